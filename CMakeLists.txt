@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(erd VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the data-set reader and the evaluation are benchmarked, and a Debug
+# build is asked for explicitly (BUILD_TYPE=Debug scripts/build.sh).
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(ERD_WERROR "Turn warnings into errors" OFF)
+option(ERD_BUILD_TESTS "Build the tests" ON)
+option(ERD_BUILD_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
+# GCC 12 at -O3 reports -Wrestrict on plain std::string concatenation inside libstdc++
+# (GCC bug 105329, fixed in GCC 13): a false positive, so it is not allowed to fail the build.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
+if(ERD_WERROR)
+  add_compile_options(-Werror)
+endif()
+# -march=native is left out on purpose: results must not depend on the machine that built
+# them. -O3 gives the auto-vectoriser the parser and distance loops.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+find_package(CLI11 REQUIRED)
+
+add_subdirectory(src/erd)
+
+if(ERD_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(ERD_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

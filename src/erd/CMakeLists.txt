@@ -1,0 +1,46 @@
+# One library, one target per module; each links only the modules it may depend on
+# (docs/design.md has the table; tools/check_deps.py enforces it for #includes).
+set(ERD_INCLUDE_ROOT ${PROJECT_SOURCE_DIR}/src)
+
+function(erd_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(erd_${name} STATIC ${M_SOURCES})
+  target_include_directories(erd_${name} PUBLIC ${ERD_INCLUDE_ROOT})
+  target_link_libraries(erd_${name} PUBLIC ${M_DEPS})
+endfunction()
+
+erd_module(core
+  SOURCES core/error.cpp core/numpy_random.cpp core/parallel.cpp
+  DEPS Threads::Threads)
+erd_module(kinematics
+  SOURCES kinematics/rotation.cpp kinematics/skeleton.cpp kinematics/forward_kinematics.cpp
+  DEPS erd_core Eigen3::Eigen)
+erd_module(data
+  SOURCES data/expmap_reader.cpp data/h36m.cpp data/normalization.cpp data/test_windows.cpp
+  DEPS erd_core erd_kinematics PkgConfig::ZSTD)
+erd_module(io
+  SOURCES io/atomic_file.cpp io/table.cpp
+  DEPS erd_core)
+erd_module(eval
+  SOURCES eval/euler_error.cpp eval/protocol.cpp eval/published.cpp eval/report.cpp
+  DEPS erd_core erd_kinematics erd_data erd_io)
+erd_module(baselines
+  SOURCES baselines/zero_velocity.cpp baselines/constant_velocity.cpp baselines/ngram.cpp
+  DEPS erd_core erd_kinematics erd_data Eigen3::Eigen)
+
+add_executable(erd_cli
+  cli/main.cpp cli/cmd_info.cpp cli/cmd_eval.cpp cli/predictors.cpp cli/progress.cpp
+  cli/data_flags.cpp)
+set_target_properties(erd_cli PROPERTIES OUTPUT_NAME erd RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(erd_cli PRIVATE erd_eval erd_baselines CLI11::CLI11)
+target_compile_definitions(erd_cli PRIVATE ERD_VERSION="${PROJECT_VERSION}")
+
+# The commit goes into every results file's provenance header; scripts/build.sh reconfigures
+# on each build, so it stays current.
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} describe --always --dirty --abbrev=12
+                OUTPUT_VARIABLE ERD_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT ERD_GIT_COMMIT)
+  set(ERD_GIT_COMMIT "unknown")
+endif()
+set_source_files_properties(cli/data_flags.cpp PROPERTIES COMPILE_DEFINITIONS
+  "ERD_GIT_COMMIT=\"${ERD_GIT_COMMIT}\";ERD_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")

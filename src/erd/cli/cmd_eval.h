@@ -1,0 +1,33 @@
+// File: cli/cmd_eval.h
+//
+// `erd eval`: models/baselines x actions x horizons on the standard Human3.6M test, the
+// table to stdout (md, csv or json), optionally files under a results folder.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "erd/cli/data_flags.h"
+#include "erd/cli/predictors.h"
+
+namespace erd::cli {
+
+struct EvalFlags {
+  DataFlags data;
+  std::string models = "zero-velocity";
+  std::string actions = "all";
+  std::string horizons = "80,160,320,400,560,1000";
+  std::string format = "md";
+  int decimals = 2;
+  std::optional<std::string> out;
+  std::optional<std::string> results;
+  std::string name = "eval";
+  PredictorOptions predictor;
+};
+
+CLI::App* add_eval(CLI::App& app, EvalFlags& flags);
+int run_eval(const EvalFlags& flags, bool quiet);
+
+}  // namespace erd::cli

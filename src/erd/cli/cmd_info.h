@@ -1,0 +1,20 @@
+// File: cli/cmd_info.h
+//
+// `erd info`: what the data set holds (files and frames per subject), which files are
+// missing, which actions can be tested, and the normalisation split of the training set.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include "erd/cli/data_flags.h"
+
+namespace erd::cli {
+
+struct InfoFlags {
+  DataFlags data;
+};
+
+CLI::App* add_info(CLI::App& app, InfoFlags& flags);
+int run_info(const InfoFlags& flags, bool quiet);
+
+}  // namespace erd::cli

@@ -1,0 +1,34 @@
+#include "erd/cli/data_flags.h"
+
+#include "erd/core/parallel.h"
+
+#ifndef ERD_GIT_COMMIT
+#define ERD_GIT_COMMIT "unknown"
+#endif
+#ifndef ERD_BUILD_TYPE
+#define ERD_BUILD_TYPE "unknown"
+#endif
+
+namespace erd::cli {
+namespace {
+std::string g_command_line;
+}
+
+void add_data_flags(CLI::App& app, DataFlags& flags) {
+  app.add_option("--data", flags.data,
+                 "Human3.6M exp-map folder (S1 ... S11); default: $ERD_DATA, else "
+                 "../shared/data/h3.6m/dataset");
+}
+
+void set_command_line(int argc, char** argv) {
+  g_command_line = "erd";
+  for (int i = 1; i < argc; ++i) g_command_line += std::string(" ") + argv[i];
+}
+
+std::vector<std::string> provenance(const std::string& data_dir) {
+  return {"command: " + g_command_line, std::string("commit: ") + ERD_GIT_COMMIT,
+          "threads: " + std::to_string(core::threads()), std::string("build: ") + ERD_BUILD_TYPE,
+          "data: " + data_dir};
+}
+
+}  // namespace erd::cli

@@ -1,0 +1,62 @@
+// erd: the command-line front end. Only this file catches erd::Error; it prints
+// `erd: error: <message>` to stderr and returns the exit code documented in docs/cli.md:
+// 0 success, 1 failure during the work, 2 usage error, 3 internal error.
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "erd/cli/cmd_eval.h"
+#include "erd/cli/cmd_info.h"
+#include "erd/core/error.h"
+#include "erd/core/parallel.h"
+
+namespace {
+
+int exit_code(erd::ErrorKind kind) {
+  switch (kind) {
+    case erd::ErrorKind::kInvalidArgument: return 2;
+    case erd::ErrorKind::kInternal: return 3;
+    default: return 1;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"erd: learning and predicting human motion (Fragkiadaki et al., ICCV 2015, and beyond)"};
+  app.set_version_flag("--version", std::string("erd ") + ERD_VERSION);
+  app.require_subcommand(1);
+  int threads = 0;
+  bool quiet = false;
+  bool verbose = false;
+  app.add_option("--threads", threads, "Worker threads (0: all cores)")->capture_default_str();
+  app.add_flag("-q,--quiet", quiet, "No progress on stderr");
+  app.add_flag("-v,--verbose", verbose, "On error, also print where in the source it was raised");
+
+  erd::cli::InfoFlags info;
+  erd::cli::EvalFlags eval;
+  CLI::App* info_cmd = erd::cli::add_info(app, info);
+  CLI::App* eval_cmd = erd::cli::add_eval(app, eval);
+  for (CLI::App* sub : {info_cmd, eval_cmd}) sub->fallthrough();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  erd::cli::set_command_line(argc, argv);
+  erd::core::set_threads(threads);
+  try {
+    if (*info_cmd) return erd::cli::run_info(info, quiet);
+    if (*eval_cmd) return erd::cli::run_eval(eval, quiet);
+    return 2;
+  } catch (const erd::Error& e) {
+    std::cerr << "erd: error: " << e.what() << "\n";
+    if (verbose) std::cerr << "  raised at " << e.where().file_name() << ":" << e.where().line() << "\n";
+    return exit_code(e.kind());
+  } catch (const std::exception& e) {
+    std::cerr << "erd: internal error: " << e.what() << "\n";
+    return 3;
+  }
+}

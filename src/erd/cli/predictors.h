@@ -1,0 +1,29 @@
+// File: cli/predictors.h
+//
+// Maps `--model NAME` to an eval::Predictor. Each entry adapts a library model or baseline;
+// the evaluation code never sees the concrete type.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "erd/core/progress.h"
+#include "erd/data/h36m.h"
+#include "erd/eval/predictor.h"
+
+namespace erd::cli {
+
+struct PredictorOptions {
+  std::string ngram_train = "paper";  // "paper": walking, eating, smoking; "all": 15 actions
+  Index ngram_window = 6;
+};
+
+std::vector<std::string> predictor_names();  // zero-velocity, constant-velocity, 6-gram
+// "all" -> every name; otherwise a comma-separated list, each checked.
+std::vector<std::string> parse_models(std::string_view list);
+
+eval::Predictor make_predictor(std::string_view name, const data::H36mDataset& dataset,
+                               const PredictorOptions& options, ProgressSink& progress);
+
+}  // namespace erd::cli

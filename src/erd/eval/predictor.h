@@ -1,0 +1,19 @@
+// File: eval/predictor.h
+//
+// What every model and baseline looks like to the evaluation: observed frames in, future
+// frames out. `observed` is [n_observed, D] raw (un-normalised) frames at the evaluation
+// frame rate (Human3.6M: D = 99, 25 fps); the result must be [n_future, D] in the same
+// layout, with the training mean (0 on Human3.6M) in dims the model does not predict.
+// A predictor may keep state between calls but must not depend on call order for its
+// output (each test window is independent).
+#pragma once
+
+#include <functional>
+
+#include "erd/core/frames.h"
+
+namespace erd::eval {
+
+using Predictor = std::function<Frames(const Frames& observed, Index n_future)>;
+
+}  // namespace erd::eval

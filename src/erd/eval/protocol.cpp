@@ -1,0 +1,94 @@
+#include "erd/eval/protocol.h"
+
+#include <cmath>
+
+#include "erd/core/error.h"
+#include "erd/eval/euler_error.h"
+
+namespace erd::eval {
+
+Index horizon_frame(int ms) {
+  ERD_CHECK(ms > 0 && ms % 40 == 0 && ms / 40 <= data::kFutureFrames, ErrorKind::kInvalidArgument,
+            "horizon ", ms, " ms: expected a multiple of 40 ms (one 25 fps frame) from 40 to ",
+            40 * data::kFutureFrames);
+  return ms / 40 - 1;
+}
+
+TestSet load_test_set(const data::H36mDataset& dataset, const std::vector<std::string>& actions,
+                      ProgressSink& progress) {
+  TestSet out;
+  for (const auto& a : actions) {
+    TestAction t;
+    t.action = a;
+    for (int sub = 1; sub <= 2; ++sub) {
+      const data::SequenceId id{data::kTestSubject, a, sub};
+      if (!dataset.has(id)) t.missing.push_back(data::sequence_name(id));
+    }
+    out.actions.push_back(std::move(t));
+  }
+  // Sub-action 2 windows depend on sub-action 1's length too (one random stream), so an
+  // action with one missing file is not testable at all (protocol.md 1.6).
+  std::vector<data::SequenceId> wanted;
+  std::vector<std::size_t> owner;
+  for (std::size_t a = 0; a < out.actions.size(); ++a) {
+    if (!out.actions[a].testable()) continue;
+    for (int sub = 1; sub <= 2; ++sub) {
+      wanted.push_back({data::kTestSubject, out.actions[a].action, sub});
+      owner.push_back(a);
+    }
+  }
+  const std::vector<data::Motion> loaded = dataset.load_all(wanted, progress);
+  for (std::size_t i = 0; i < wanted.size(); ++i) {
+    out.actions[owner[i]].sequences[wanted[i].subaction - 1] = data::subsample(loaded[i]).frames;
+  }
+  for (auto& t : out.actions) {
+    if (t.testable()) t.windows = data::srnn_test_windows(t.sequences[0].rows(), t.sequences[1].rows());
+  }
+  return out;
+}
+
+double ActionResult::mean_cumulative(Index frames) const {
+  ERD_CHECK(testable(), ErrorKind::kInvalidArgument, action, ": not testable");
+  double s = 0.0;
+  for (const auto& e : window_errors) s += cumulative_error(e, frames);
+  return s / static_cast<double>(window_errors.size());
+}
+
+ActionResult evaluate_action(const Predictor& predictor, const TestAction& action) {
+  ActionResult r;
+  r.action = action.action;
+  r.missing = action.missing;
+  if (!action.testable()) return r;
+  r.mean_errors.assign(data::kFutureFrames, 0.0);
+  for (const auto& w : action.windows) {
+    const Frames& seq = action.sequences[w.subaction - 1];
+    const Frames observed = seq.slice_rows(w.start, data::kObservedFrames);
+    const Frames truth = seq.slice_rows(w.start + data::kObservedFrames, data::kFutureFrames);
+    const Frames predicted = predictor(observed, data::kFutureFrames);
+    ERD_CHECK(predicted.rows() == data::kFutureFrames && predicted.cols() == truth.cols(),
+              ErrorKind::kShape, action.action, ": the predictor returned ", predicted.rows(), "x",
+              predicted.cols(), " frames, expected ", data::kFutureFrames, "x", truth.cols());
+    for (float v : predicted.values()) {
+      ERD_CHECK(std::isfinite(v), ErrorKind::kNumeric, action.action,
+                ": the predictor returned a non-finite value (window start ", w.start, ")");
+    }
+    r.window_errors.push_back(euler_frame_errors(truth, predicted));
+    for (Index t = 0; t < data::kFutureFrames; ++t) r.mean_errors[t] += r.window_errors.back()[t];
+  }
+  for (double& e : r.mean_errors) e /= static_cast<double>(action.windows.size());
+  return r;
+}
+
+std::vector<ActionResult> evaluate(const Predictor& predictor, const TestSet& test,
+                                   ProgressSink& progress) {
+  std::vector<ActionResult> out;
+  progress.begin("evaluating", static_cast<Index>(test.actions.size()));
+  for (const auto& a : test.actions) {
+    out.push_back(evaluate_action(predictor, a));
+    progress.advance(static_cast<Index>(out.size()));
+  }
+  progress.end();
+  return out;
+}
+
+}  // namespace erd::eval

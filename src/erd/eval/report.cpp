@@ -1,0 +1,227 @@
+#include "erd/eval/report.h"
+
+#include <cmath>
+#include <optional>
+
+#include "erd/eval/published.h"
+#include "erd/io/table.h"
+
+namespace erd::eval {
+namespace {
+
+std::string join(const std::vector<std::string>& parts, std::string_view sep) {
+  std::string out;
+  for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? std::string(sep) : "") + parts[i];
+  return out;
+}
+
+// The published value at `ms`, if that horizon is one of the standard six and a value exists.
+std::optional<double> published_at(const PublishedRow& row, int ms) {
+  for (std::size_t k = 0; k < kStandardHorizonsMs.size(); ++k) {
+    if (kStandardHorizonsMs[k] == ms && !std::isnan(row.values[k])) return row.values[k];
+  }
+  return std::nullopt;
+}
+
+struct Mean {
+  Index actions = 0;
+  std::vector<double> errors;  // [100]
+};
+
+Mean mean_over_testable(const ModelResults& m) {
+  Mean out;
+  out.errors.assign(data::kFutureFrames, 0.0);
+  for (const auto& a : m.actions) {
+    if (!a.testable()) continue;
+    ++out.actions;
+    for (Index t = 0; t < data::kFutureFrames; ++t) out.errors[t] += a.mean_errors[t];
+  }
+  for (double& e : out.errors) e /= out.actions > 0 ? static_cast<double>(out.actions) : 1.0;
+  return out;
+}
+
+const ActionResult* find_walking(const ModelResults& m) {
+  for (const auto& a : m.actions) {
+    if (a.action == "walking" && a.testable()) return &a;
+  }
+  return nullptr;
+}
+
+std::vector<double> table1_values(const ActionResult& walking, bool cumulative) {
+  std::vector<double> out;
+  for (int ms : kTable1HorizonsMs) {
+    out.push_back(cumulative ? walking.mean_cumulative(ms / 40) : walking.mean_errors[horizon_frame(ms)]);
+  }
+  return out;
+}
+
+std::string json_numbers(const std::vector<double>& v) {
+  std::vector<std::string> parts;
+  for (double x : v) parts.push_back(std::isnan(x) ? "null" : io::format_shortest(x));
+  return "[" + join(parts, ", ") + "]";
+}
+
+}  // namespace
+
+std::string report_markdown(const std::vector<ModelResults>& results, const ReportOptions& options) {
+  std::string out;
+  for (const auto& line : options.provenance) out += "<!-- " + line + " -->\n";
+  if (!options.provenance.empty()) out += "\n";
+  const int dec = options.decimals;
+  std::vector<std::string> header = {"action", "source"};
+  for (int ms : options.horizons_ms) header.push_back(std::to_string(ms));
+  std::vector<std::string> notes;
+  for (const auto& m : results) {
+    io::Table table{header, {}};
+    std::vector<std::string> gaps;
+    for (const auto& a : m.actions) {
+      if (!a.testable()) {
+        gaps.push_back(a.action + " (missing " + join(a.missing, ", ") + ")");
+        std::vector<std::string> row = {a.action, "not testable: missing " + join(a.missing, ", ")};
+        row.resize(header.size(), "–");
+        table.rows.push_back(row);
+      } else {
+        std::vector<std::string> row = {a.action, "erd"};
+        for (int ms : options.horizons_ms) row.push_back(io::format_fixed(a.mean_errors[horizon_frame(ms)], dec));
+        table.rows.push_back(row);
+      }
+      if (auto pub = find_published(m.model, a.action)) {
+        std::vector<std::string> row = {a.action, "published"};
+        for (int ms : options.horizons_ms) {
+          const auto v = published_at(*pub, ms);
+          row.push_back(v ? io::format_fixed(*v, 2) : "–");
+        }
+        table.rows.push_back(row);
+        if (!pub->note.empty()) notes.push_back(m.model + ", " + a.action + ": " + std::string(pub->note));
+      }
+    }
+    const Mean mean = mean_over_testable(m);
+    if (mean.actions > 0) {
+      std::vector<std::string> row = {"mean of " + std::to_string(mean.actions) + " testable actions", "erd"};
+      for (int ms : options.horizons_ms) row.push_back(io::format_fixed(mean.errors[horizon_frame(ms)], dec));
+      table.rows.push_back(row);
+    }
+    if (auto pub = find_published(m.model, "average")) {
+      std::vector<std::string> row = {"average of 15 actions (not comparable)", "published"};
+      for (int ms : options.horizons_ms) {
+        const auto v = published_at(*pub, ms);
+        row.push_back(v ? io::format_fixed(*v, 2) : "–");
+      }
+      table.rows.push_back(row);
+    }
+    out += "## " + m.model + "\n\nEuler-angle error (radians), standard protocol: subject 5, 8 windows per action, "
+           "50 observed frames at 25 fps.\n\n";
+    out += io::to_markdown(table) + "\n";
+    if (auto pub = find_published(m.model, "walking")) {
+      out += "Published values: " + std::string(pub->source) + ".\n\n";
+    }
+    if (!gaps.empty()) out += "Not testable here (a subject-5 file is missing): " + join(gaps, "; ") + ".\n\n";
+  }
+  for (const auto& n : notes) out += "Note: " + n + ".\n\n";
+
+  // The ERD paper's Table 1 form, for walking.
+  io::Table t1{{"model", "measure"}, {}};
+  for (int ms : kTable1HorizonsMs) t1.header.push_back(std::to_string(ms));
+  for (const auto& m : results) {
+    const ActionResult* walking = find_walking(m);
+    if (!walking) continue;
+    for (const bool cumulative : {true, false}) {
+      std::vector<std::string> row = {m.model, cumulative ? "euler_cum (erd)" : "euler_frame (erd)"};
+      for (double v : table1_values(*walking, cumulative)) row.push_back(io::format_fixed(v, dec));
+      t1.rows.push_back(row);
+    }
+    if (auto paper = find_table1(m.model)) {
+      std::vector<std::string> row = {m.model, "ERD paper Table 1 (" + std::string(paper->paper_name) + ")"};
+      for (double v : paper->values) row.push_back(io::format_fixed(v, 2));
+      t1.rows.push_back(row);
+    }
+  }
+  if (!t1.rows.empty()) {
+    out += "## ERD paper Table 1 form (walking)\n\n"
+           "`euler_cum`: mean over the 8 windows of the norm of the stacked per-frame Euler errors of all "
+           "predicted frames up to the horizon. This is our reading of the paper's unstated metric "
+           "(`../shared/notes/baselines.md` 4.3-4.4), not a definition from the paper; the paper also used "
+           "its own test prefixes. `euler_frame`: the standard per-frame error at the same horizons.\n\n";
+    out += io::to_markdown(t1) + "\n";
+  }
+  return out;
+}
+
+std::string report_csv(const std::vector<ModelResults>& results, const ReportOptions& options) {
+  std::string out;
+  for (const auto& line : options.provenance) out += "# " + line + "\n";
+  io::Table table{{"model", "action", "status"}, {}};
+  for (int ms : options.horizons_ms) table.header.push_back(std::to_string(ms));
+  for (const auto& m : results) {
+    for (const auto& a : m.actions) {
+      std::vector<std::string> row = {m.model, a.action, a.testable() ? "ok" : "missing " + join(a.missing, " ")};
+      for (int ms : options.horizons_ms) {
+        row.push_back(a.testable() ? io::format_shortest(a.mean_errors[horizon_frame(ms)]) : "");
+      }
+      table.rows.push_back(row);
+    }
+  }
+  return out + io::to_csv(table);
+}
+
+std::string report_json(const std::vector<ModelResults>& results, const ReportOptions& options) {
+  std::vector<std::string> prov;
+  for (const auto& p : options.provenance) prov.push_back(io::json_string(p));
+  std::vector<std::string> horizons;
+  for (int ms : options.horizons_ms) horizons.push_back(std::to_string(ms));
+  std::vector<std::string> rows;
+  std::vector<std::string> means;
+  std::vector<std::string> table1;
+  for (const auto& m : results) {
+    for (const auto& a : m.actions) {
+      std::string r = "    {\"model\": " + io::json_string(m.model) + ", \"action\": " + io::json_string(a.action) +
+                      ", \"testable\": " + (a.testable() ? "true" : "false");
+      std::vector<std::string> missing;
+      for (const auto& f : a.missing) missing.push_back(io::json_string(f));
+      r += ", \"missing\": [" + join(missing, ", ") + "]";
+      if (a.testable()) {
+        std::vector<double> v;
+        for (int ms : options.horizons_ms) v.push_back(a.mean_errors[horizon_frame(ms)]);
+        r += ", \"errors\": " + json_numbers(v);
+      } else {
+        r += ", \"errors\": null";
+      }
+      if (auto pub = find_published(m.model, a.action)) {
+        std::vector<double> v;
+        for (int ms : options.horizons_ms) v.push_back(published_at(*pub, ms).value_or(std::nan("")));
+        r += ", \"published\": {\"errors\": " + json_numbers(v) + ", \"source\": " + io::json_string(pub->source) +
+             ", \"note\": " + io::json_string(pub->note) + "}";
+      }
+      rows.push_back(r + "}");
+    }
+    const Mean mean = mean_over_testable(m);
+    if (mean.actions > 0) {
+      std::vector<double> v;
+      for (int ms : options.horizons_ms) v.push_back(mean.errors[horizon_frame(ms)]);
+      means.push_back("    {\"model\": " + io::json_string(m.model) + ", \"testable_actions\": " +
+                      std::to_string(mean.actions) + ", \"errors\": " + json_numbers(v) + "}");
+    }
+    if (const ActionResult* walking = find_walking(m)) {
+      std::string r = "    {\"model\": " + io::json_string(m.model) +
+                      ", \"euler_cum\": " + json_numbers(table1_values(*walking, true)) +
+                      ", \"euler_frame\": " + json_numbers(table1_values(*walking, false));
+      if (auto paper = find_table1(m.model)) {
+        r += ", \"paper\": " + json_numbers(std::vector<double>(paper->values.begin(), paper->values.end()));
+      }
+      table1.push_back(r + "}");
+    }
+  }
+  std::vector<std::string> t1h;
+  for (int ms : kTable1HorizonsMs) t1h.push_back(std::to_string(ms));
+  std::string out = "{\n";
+  out += "  \"provenance\": [" + join(prov, ", ") + "],\n";
+  out += "  \"metric\": \"euler_frame: Euler-angle error (radians), standard Human3.6M protocol\",\n";
+  out += "  \"horizons_ms\": [" + join(horizons, ", ") + "],\n";
+  out += "  \"results\": [\n" + join(rows, ",\n") + "\n  ],\n";
+  out += "  \"means_over_testable_actions\": [\n" + join(means, ",\n") + "\n  ],\n";
+  out += "  \"table1_walking\": {\"horizons_ms\": [" + join(t1h, ", ") + "], \"rows\": [\n" + join(table1, ",\n") +
+         "\n  ]}\n}\n";
+  return out;
+}
+
+}  // namespace erd::eval

@@ -1,0 +1,32 @@
+// File: eval/report.h
+//
+// Result tables of `erd eval`: one row per (model, action) with the error at each
+// requested horizon, the published numbers beside ours (with their sources), actions that
+// cannot be tested as named gaps, the mean over the testable actions (never called
+// "average": it is not the published 15-action average), and for walking the ERD paper's
+// Table 1 form. Markdown for people, CSV and JSON for tools.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "erd/eval/protocol.h"
+
+namespace erd::eval {
+
+struct ModelResults {
+  std::string model;
+  std::vector<ActionResult> actions;
+};
+
+struct ReportOptions {
+  std::vector<int> horizons_ms = {kStandardHorizonsMs.begin(), kStandardHorizonsMs.end()};
+  int decimals = 2;                     // Markdown only; CSV and JSON keep full precision
+  std::vector<std::string> provenance;  // written first, as comments / a "provenance" field
+};
+
+std::string report_markdown(const std::vector<ModelResults>& results, const ReportOptions& options);
+std::string report_csv(const std::vector<ModelResults>& results, const ReportOptions& options);
+std::string report_json(const std::vector<ModelResults>& results, const ReportOptions& options);
+
+}  // namespace erd::eval

@@ -1,0 +1,30 @@
+// File: io/table.h
+//
+// A plain text table (header + rows of cells) and its Markdown and CSV forms, plus
+// locale-independent number formatting: results files must read the same on every
+// machine, so numbers never go through printf's locale.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace erd::io {
+
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+
+std::string to_markdown(const Table& table);
+// RFC 4180: cells with a comma, quote or newline are quoted, quotes doubled.
+std::string to_csv(const Table& table);
+
+// Fixed-point with `decimals` digits after the point, C locale ("0.39", "-1.50").
+std::string format_fixed(double value, int decimals);
+// Shortest form that reads back to the same double (for CSV and JSON).
+std::string format_shortest(double value);
+// A JSON string literal, quotes included.
+std::string json_string(std::string_view s);
+
+}  // namespace erd::io
