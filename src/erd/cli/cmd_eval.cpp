@@ -68,6 +68,9 @@ CLI::App* add_eval(CLI::App& app, EvalFlags& flags) {
   cmd->add_option("--ngram-window", flags.predictor.ngram_window, "Frames compared by the N-gram (the paper: 6)")
       ->check(CLI::Range(1, 50))
       ->capture_default_str();
+  cmd->add_flag("--keep-test-duplicates", flags.predictor.keep_test_duplicates,
+                "Keep training files that are identical to subject-5 test files (S8 smoking, S6 posing, "
+                "S11 sittingdown_2 in this release)");
   return cmd;
 }
 
@@ -85,11 +88,15 @@ int run_eval(const EvalFlags& flags, bool quiet) {
   const eval::TestSet test = eval::load_test_set(dataset, actions, progress);
   std::vector<eval::ModelResults> results;
   for (const auto& name : models) {
-    const eval::Predictor predictor = make_predictor(name, dataset, flags.predictor, progress);
+    MadePredictor made = make_predictor(name, dataset, flags.predictor, progress);
+    for (const auto& note : made.notes) {
+      if (!quiet) std::cerr << "note: " << note << "\n";
+      options.notes.push_back(note);
+    }
     std::string label = name;
     if (name == "6-gram" && flags.predictor.ngram_window != 6) label = std::to_string(flags.predictor.ngram_window) + "-gram";
     if (name == "6-gram" && flags.predictor.ngram_train == "all") label += " (all actions)";
-    results.push_back({label, eval::evaluate(predictor, test, progress)});
+    results.push_back({label, eval::evaluate(made.predict, test, progress)});
   }
 
   std::cout << render(flags.format, results, options) << std::flush;

@@ -17,13 +17,19 @@ namespace erd::cli {
 struct PredictorOptions {
   std::string ngram_train = "paper";  // "paper": walking, eating, smoking; "all": 15 actions
   Index ngram_window = 6;
+  // Training files identical to a subject-5 test file are left out unless this is set.
+  bool keep_test_duplicates = false;
 };
 
 std::vector<std::string> predictor_names();  // zero-velocity, constant-velocity, 6-gram
 // "all" -> every name; otherwise a comma-separated list, each checked.
 std::vector<std::string> parse_models(std::string_view list);
 
-eval::Predictor make_predictor(std::string_view name, const data::H36mDataset& dataset,
-                               const PredictorOptions& options, ProgressSink& progress);
+struct MadePredictor {
+  eval::Predictor predict;
+  std::vector<std::string> notes;  // what a reader of the results must know (data excluded, ...)
+};
+MadePredictor make_predictor(std::string_view name, const data::H36mDataset& dataset,
+                             const PredictorOptions& options, ProgressSink& progress);
 
 }  // namespace erd::cli

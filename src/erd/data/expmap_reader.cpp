@@ -29,10 +29,12 @@ std::string describe_token(const char* p, const char* line_end) {
 struct LineContext {
   std::string_view source;
   Index line;
+  bool unterminated;  // the last line, with no newline: a cut-off file looks like this
 };
 
 [[noreturn]] void fail(const LineContext& ctx, const std::string& what) {
-  throw Error(ErrorKind::kParse, detail::concat(ctx.source, ":", ctx.line, ": ", what));
+  throw Error(ErrorKind::kParse, detail::concat(ctx.source, ":", ctx.line, ": ", what,
+                                                ctx.unterminated ? " (the file ends inside this line: truncated?)" : ""));
 }
 
 // Parses one decimal at p (which is < end). Returns the position after it.
@@ -155,7 +157,7 @@ Frames parse_expmap_text(std::string_view text, std::string_view source_name, In
     const char* line_end = nl ? nl : end;
     const char* next = nl ? nl + 1 : end;
     if (line_end > p && line_end[-1] == '\r') --line_end;
-    const LineContext ctx{source_name, line};
+    const LineContext ctx{source_name, line, nl == nullptr};
     if (cols < 0) {
       // First line fixes the width.
       Index commas = 0;
@@ -167,8 +169,7 @@ Frames parse_expmap_text(std::string_view text, std::string_view source_name, In
     values.resize(at + static_cast<std::size_t>(cols));
     const Index n = parse_line(p, line_end, values.data() + at, cols, ctx);
     if (n != cols) {
-      fail(ctx, detail::concat("expected ", cols, " comma-separated values, got ", n,
-                               nl ? "" : " (the file ends inside this line: truncated?)"));
+      fail(ctx, detail::concat("expected ", cols, " comma-separated values, got ", n));
     }
     ++rows;
     p = next;

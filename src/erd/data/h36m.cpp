@@ -121,4 +121,17 @@ std::vector<Motion> H36mDataset::load_all(const std::vector<SequenceId>& ids,
   return out;
 }
 
+std::vector<std::size_t> find_duplicates(const std::vector<Motion>& train, const std::vector<Motion>& test) {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < train.size(); ++i) {
+    for (const auto& t : test) {
+      if (train[i].frames == t.frames) {
+        out.push_back(i);
+        break;
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace erd::data

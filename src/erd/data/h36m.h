@@ -86,4 +86,10 @@ class H36mDataset {
   std::filesystem::path root_;
 };
 
+// Indices of the training motions whose frames equal, value for value, those of some test
+// motion. The project's copy of the release has such pairs: S8/smoking_1,2 = S5/smoking_1,2,
+// S6/posing_1,2 = S5/posing_1,2 and S11/sittingdown_2 = S5/sittingdown_2, so a model
+// trained on "subjects 1, 6, 7, 8, 9, 11" would have seen those test sequences.
+std::vector<std::size_t> find_duplicates(const std::vector<Motion>& train, const std::vector<Motion>& test);
+
 }  // namespace erd::data

@@ -118,6 +118,7 @@ std::string report_markdown(const std::vector<ModelResults>& results, const Repo
     if (!gaps.empty()) out += "Not testable here (a subject-5 file is missing): " + join(gaps, "; ") + ".\n\n";
   }
   for (const auto& n : notes) out += "Note: " + n + ".\n\n";
+  for (const auto& n : options.notes) out += "Note: " + n + ".\n\n";
 
   // The ERD paper's Table 1 form, for walking.
   io::Table t1{{"model", "measure"}, {}};
@@ -217,6 +218,9 @@ std::string report_json(const std::vector<ModelResults>& results, const ReportOp
   out += "  \"provenance\": [" + join(prov, ", ") + "],\n";
   out += "  \"metric\": \"euler_frame: Euler-angle error (radians), standard Human3.6M protocol\",\n";
   out += "  \"horizons_ms\": [" + join(horizons, ", ") + "],\n";
+  std::vector<std::string> notes;
+  for (const auto& n : options.notes) notes.push_back(io::json_string(n));
+  out += "  \"notes\": [" + join(notes, ", ") + "],\n";
   out += "  \"results\": [\n" + join(rows, ",\n") + "\n  ],\n";
   out += "  \"means_over_testable_actions\": [\n" + join(means, ",\n") + "\n  ],\n";
   out += "  \"table1_walking\": {\"horizons_ms\": [" + join(t1h, ", ") + "], \"rows\": [\n" + join(table1, ",\n") +

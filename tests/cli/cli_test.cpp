@@ -1,0 +1,132 @@
+// End-to-end tests of the `erd` binary: exit codes, stdout and stderr on small fixtures
+// made here, and on the real data set when it is present.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <sys/wait.h>
+
+#include "tests/test_util.h"
+
+namespace erd {
+namespace {
+
+struct CliRun {
+  int code;
+  std::string out;
+  std::string err;
+};
+
+CliRun run(const std::string& args) {
+  erd::testing::TempDir tmp;
+  const std::string err_file = (tmp.path() / "stderr").string();
+  const std::string cmd = std::string(ERD_BINARY) + " " + args + " 2>" + err_file;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  CliRun r{-1, "", ""};
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int status = ::pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream e(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(e), {});
+  return r;
+}
+
+// A data folder with S5 walking (both sub-actions) long enough for the test windows.
+struct TinyData {
+  erd::testing::TempDir dir;
+  TinyData() {
+    for (int sub = 1; sub <= 2; ++sub) {
+      erd::testing::write_text(dir.path() / ("S5/walking_" + std::to_string(sub) + ".txt"),
+                               erd::testing::synthetic_h36m_text(420, 0.5 * sub));
+    }
+  }
+  std::string flag() const { return "--data " + dir.path().string(); }
+};
+
+TEST(Cli, HelpListsTheSubcommandsAndExitsZero) {
+  const CliRun r = run("--help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("eval"), std::string::npos);
+  EXPECT_NE(r.out.find("info"), std::string::npos);
+  const CliRun e = run("eval --help");
+  EXPECT_EQ(e.code, 0);
+  EXPECT_NE(e.out.find("80,160,320,400,560,1000"), std::string::npos) << "defaults shown";
+}
+
+TEST(Cli, EvalPrintsOneCsvRowPerModelAndAction) {
+  TinyData data;
+  const CliRun r = run("eval " + data.flag() + " --model zero-velocity,constant-velocity --actions walking,eating "
+                    "--format csv --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.substr(0, r.out.find('\n')), "model,action,status,80,160,320,400,560,1000");
+  EXPECT_NE(r.out.find("\nzero-velocity,walking,ok,"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\nzero-velocity,eating,missing S5/eating_1 S5/eating_2,,,,,,\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\nconstant-velocity,walking,ok,"), std::string::npos);
+  EXPECT_TRUE(r.err.empty()) << "--quiet: " << r.err;
+}
+
+TEST(Cli, EvalWithAllHorizonsHasOneColumnPerFutureFrame) {
+  TinyData data;
+  const CliRun r = run("eval " + data.flag() + " --model zero-velocity --actions walking --horizons all --format csv -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string header = r.out.substr(0, r.out.find('\n'));
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','), 3 + 99);
+  EXPECT_NE(header.find(",40,80,"), std::string::npos);
+  EXPECT_NE(header.find(",4000"), std::string::npos);
+}
+
+TEST(Cli, EvalWritesResultFilesWithProvenance) {
+  TinyData data;
+  erd::testing::TempDir out;
+  const CliRun r = run("eval " + data.flag() + " --model zero-velocity --actions walking -q --results " +
+                    out.path().string() + " --name t");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* ext : {"md", "csv", "json"}) {
+    std::ifstream f(out.path() / (std::string("t.") + ext));
+    std::string text((std::istreambuf_iterator<char>(f)), {});
+    EXPECT_NE(text.find("command: erd eval"), std::string::npos) << ext;
+  }
+  EXPECT_NE(r.out.find("| walking | published | 0.39 |"), std::string::npos) << r.out;
+}
+
+TEST(Cli, UsageErrorsExitTwoWithAClearMessage) {
+  const CliRun bad_model = run("eval --model nope");
+  EXPECT_EQ(bad_model.code, 2);
+  EXPECT_NE(bad_model.err.find("erd: error: unknown model \"nope\""), std::string::npos) << bad_model.err;
+  const CliRun bad_horizon = run("eval --horizons 81");
+  EXPECT_EQ(bad_horizon.code, 2);
+  EXPECT_NE(bad_horizon.err.find("horizon 81 ms"), std::string::npos) << bad_horizon.err;
+  const CliRun bad_flag = run("eval --no-such-flag");
+  EXPECT_EQ(bad_flag.code, 2);
+  EXPECT_EQ(run("").code, 2);
+}
+
+TEST(Cli, MissingDataDirectoryExitsOneAndSaysWhereItLooked) {
+  const CliRun r = run("eval --data /nonexistent/h36m -q");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("/nonexistent/h36m"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("ERD_DATA"), std::string::npos) << r.err;
+}
+
+TEST(Cli, BadDataFileExitsOneNamingFileAndLine) {
+  TinyData data;
+  erd::testing::write_text(data.dir.path() / "S5/walking_2.txt", "0.1,0.2\n");
+  const CliRun r = run("eval " + data.flag() + " --model zero-velocity --actions walking -q");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("walking_2.txt:1: expected 99 comma-separated values, got 2"), std::string::npos) << r.err;
+}
+
+TEST(Cli, InfoOnTheRealDataListsTheMissingFiles) {
+  ERD_REQUIRE_DATA(dir);
+  const CliRun r = run("info -q --data " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("missing files (21)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| all | 189 | 210 | 429921 |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("walking: windows 1087 955 1145 332 660 304 201 54"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("54 used dims"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace erd

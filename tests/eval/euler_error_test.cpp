@@ -1,0 +1,68 @@
+#include "erd/eval/euler_error.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "erd/kinematics/skeleton.h"
+
+namespace erd::eval {
+namespace {
+
+// A [T, 99] sequence where the right-knee x angle (dim 9) ramps and everything else is 0.
+Frames knee_ramp(Index T, double slope, double offset = 0.0) {
+  Frames f(T, kinematics::kH36mDims);
+  for (Index t = 0; t < T; ++t) f(t, 9) = static_cast<float>(offset + slope * static_cast<double>(t));
+  return f;
+}
+
+TEST(EulerError, IsZeroForAPerfectPrediction) {
+  const Frames gt = knee_ramp(10, 0.01);
+  for (double e : euler_frame_errors(gt, gt)) EXPECT_EQ(e, 0.0);
+}
+
+TEST(EulerError, IsTheAngleDifferenceOnTheComparedDims) {
+  // A pure x rotation converts to (-theta, 0, 0), so the error is |theta_gt - theta_pred|.
+  const Frames gt = knee_ramp(10, 0.01);
+  const Frames pred = knee_ramp(10, 0.01, 0.2);
+  for (double e : euler_frame_errors(gt, pred)) EXPECT_NEAR(e, 0.2, 1e-6);
+}
+
+TEST(EulerError, FiltersDimsOnTheGroundTruthNotThePrediction) {
+  // The ground truth is constant in dim 9, so it is not compared; a prediction that moves
+  // there scores 0. Filtering on the prediction would give the opposite.
+  const Frames gt = knee_ramp(10, 0.0, 0.3);
+  const Frames pred = knee_ramp(10, 0.05);
+  for (double e : euler_frame_errors(gt, pred)) EXPECT_EQ(e, 0.0);
+  // And a constant prediction against moving ground truth is scored in full.
+  const auto e = euler_frame_errors(pred, gt);
+  EXPECT_NEAR(e[9], std::abs(0.45 - 0.3), 1e-6);
+}
+
+TEST(EulerError, IgnoresTheRootDims) {
+  Frames gt = knee_ramp(10, 0.01);
+  Frames pred = gt;
+  for (Index t = 0; t < 10; ++t) {
+    for (Index d = 0; d < 6; ++d) {
+      gt(t, d) = static_cast<float>(t);
+      pred(t, d) = -5.0f;
+    }
+  }
+  for (double e : euler_frame_errors(gt, pred)) EXPECT_EQ(e, 0.0);
+}
+
+TEST(CumulativeError, OfAConstantErrorGrowsWithTheSquareRootOfTheHorizon) {
+  // baselines.md 4.4 unit check: per-frame error e everywhere gives CUM(h) = e sqrt(t(h)).
+  const std::vector<double> e(100, 0.7);
+  for (Index t : {1, 2, 4, 14, 100}) EXPECT_NEAR(cumulative_error(e, t), 0.7 * std::sqrt(t), 1e-12);
+  EXPECT_THROW(cumulative_error(e, 0), Error);
+  EXPECT_THROW(cumulative_error(e, 101), Error);
+}
+
+TEST(EulerError, RejectsMismatchedShapes) {
+  EXPECT_THROW(euler_frame_errors(knee_ramp(10, 0.1), knee_ramp(9, 0.1)), Error);
+  EXPECT_THROW(euler_frame_errors(Frames(3, 98), Frames(3, 98)), Error);
+}
+
+}  // namespace
+}  // namespace erd::eval

@@ -1,0 +1,147 @@
+#include "erd/eval/protocol.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "erd/baselines/zero_velocity.h"
+#include "erd/core/parallel.h"
+#include "erd/eval/published.h"
+#include "erd/io/table.h"
+#include "tests/test_util.h"
+
+namespace erd::eval {
+namespace {
+
+TEST(Horizons, MapMillisecondsToFutureFrames) {
+  EXPECT_EQ(horizon_frame(80), 1);
+  EXPECT_EQ(horizon_frame(160), 3);
+  EXPECT_EQ(horizon_frame(320), 7);
+  EXPECT_EQ(horizon_frame(400), 9);
+  EXPECT_EQ(horizon_frame(560), 13);
+  EXPECT_EQ(horizon_frame(1000), 24);
+  EXPECT_THROW(horizon_frame(81), Error);
+  EXPECT_THROW(horizon_frame(4040), Error);
+  EXPECT_THROW(horizon_frame(0), Error);
+}
+
+TEST(Protocol, UntestableActionIsANamedGap) {
+  erd::testing::TempDir tmp;
+  erd::testing::write_text(tmp.path() / "S5/walking_1.txt", erd::testing::synthetic_h36m_text(400, 0.0));
+  const data::H36mDataset d(tmp.path());
+  NullProgress quiet;
+  const TestSet test = load_test_set(d, {"walking"}, quiet);
+  ASSERT_EQ(test.actions.size(), 1u);
+  EXPECT_FALSE(test.actions[0].testable());
+  EXPECT_EQ(test.actions[0].missing, (std::vector<std::string>{"S5/walking_2"}));
+  const ActionResult r = evaluate_action(baselines::zero_velocity_predict, test.actions[0]);
+  EXPECT_FALSE(r.testable());
+  EXPECT_TRUE(r.mean_errors.empty());
+}
+
+TEST(Protocol, RejectsAPredictorThatReturnsTheWrongShape) {
+  erd::testing::TempDir tmp;
+  for (int sub = 1; sub <= 2; ++sub) {
+    erd::testing::write_text(tmp.path() / ("S5/walking_" + std::to_string(sub) + ".txt"),
+                             erd::testing::synthetic_h36m_text(400, sub));
+  }
+  const data::H36mDataset d(tmp.path());
+  NullProgress quiet;
+  const TestSet test = load_test_set(d, {"walking"}, quiet);
+  ASSERT_TRUE(test.actions[0].testable());
+  const Predictor short_one = [](const Frames& obs, Index n) { return Frames(n - 1, obs.cols()); };
+  EXPECT_THROW(evaluate_action(short_one, test.actions[0]), Error);
+  const Predictor nan_one = [](const Frames& obs, Index n) { return Frames(n, obs.cols(), std::nanf("")); };
+  EXPECT_THROW(evaluate_action(nan_one, test.actions[0]), Error);
+}
+
+class RealData : public ::testing::Test {
+ protected:
+  static const TestSet& test_set() {
+    static const TestSet set = [] {
+      const auto dir = erd::testing::real_data_dir();
+      if (!dir) return TestSet{};
+      core::set_threads(2);
+      NullProgress quiet;
+      TestSet s = load_test_set(data::H36mDataset(*dir), data::parse_actions("all"), quiet);
+      core::set_threads(1);
+      return s;
+    }();
+    return set;
+  }
+  void SetUp() override {
+    if (!erd::testing::real_data_dir()) GTEST_SKIP() << "Human3.6M not found: set ERD_DATA to the exp-map folder";
+  }
+  static const TestAction& action(const std::string& name) {
+    for (const auto& a : test_set().actions) {
+      if (a.action == name) return a;
+    }
+    throw std::runtime_error("no action " + name);
+  }
+};
+
+TEST_F(RealData, ZeroVelocityWalkingMatchesThePerWindowTable) {
+  // protocol.md 4.7, to 1e-4 (printed to 4 decimals).
+  const double table[8][6] = {
+      {0.4029, 0.5667, 0.7845, 1.1592, 1.5237, 1.6657}, {0.4659, 0.7995, 0.9735, 1.1240, 1.4435, 1.3003},
+      {0.3296, 0.7582, 1.1428, 1.1618, 1.3163, 1.3277}, {0.3571, 0.5417, 0.5459, 0.7117, 1.3541, 0.9654},
+      {0.4161, 0.8124, 0.9328, 0.9344, 1.1613, 1.2185}, {0.4064, 0.6409, 0.8959, 1.1019, 1.3120, 1.4987},
+      {0.5318, 0.8932, 1.3906, 1.5072, 1.3464, 1.2856}, {0.2392, 0.4120, 1.2246, 1.5172, 1.3501, 1.2619}};
+  const ActionResult r = evaluate_action(baselines::zero_velocity_predict, action("walking"));
+  ASSERT_EQ(r.window_errors.size(), 8u);
+  for (int i = 0; i < 8; ++i) {
+    for (int k = 0; k < 6; ++k) {
+      EXPECT_NEAR(r.window_errors[i][horizon_frame(kStandardHorizonsMs[k])], table[i][k], 0.5e-4 + 1e-9)
+          << "window " << i << " at " << kStandardHorizonsMs[k] << " ms";
+    }
+  }
+}
+
+TEST_F(RealData, ZeroVelocityMatchesTheFiveDecimalTableForAllElevenActions) {
+  // protocol.md 5 ("ours", two independent implementations agreeing to 5e-6).
+  struct Row {
+    const char* action;
+    double v[6];
+  };
+  const Row rows[] = {
+      {"walking", {0.39363, 0.67805, 0.98630, 1.15217, 1.35094, 1.31546}},
+      {"eating", {0.27082, 0.47858, 0.72704, 0.86276, 1.03770, 1.37545}},
+      {"smoking", {0.25848, 0.48322, 0.96956, 0.94852, 1.02282, 1.69442}},
+      {"greeting", {0.54300, 0.88762, 1.30433, 1.49161, 1.78587, 1.79703}},
+      {"phoning", {0.63655, 1.21069, 1.65449, 1.82709, 1.81382, 2.03640}},
+      {"posing", {0.28175, 0.56991, 1.12953, 1.36680, 1.80626, 2.77749}},
+      {"purchases", {0.61696, 0.88303, 1.19441, 1.26987, 1.64131, 2.45170}},
+      {"sitting", {0.39837, 0.62553, 1.02110, 1.17523, 1.26263, 1.62841}},
+      {"takingphoto", {0.24765, 0.50704, 0.78830, 0.91668, 1.02538, 1.26872}},
+      {"walkingdog", {0.60281, 0.98042, 1.35621, 1.49568, 1.73870, 1.96015}},
+      {"walkingtogether", {0.33389, 0.66115, 0.94250, 0.99489, 1.09503, 1.52175}},
+  };
+  for (const Row& row : rows) {
+    const ActionResult r = evaluate_action(baselines::zero_velocity_predict, action(row.action));
+    for (int k = 0; k < 6; ++k) {
+      const double ours = r.mean_errors[horizon_frame(kStandardHorizonsMs[k])];
+      EXPECT_NEAR(ours, row.v[k], 1e-5) << row.action << " at " << kStandardHorizonsMs[k] << " ms";
+      // Two decimals equal the published table, except the known misprint.
+      const auto pub = find_published("zero-velocity", row.action);
+      ASSERT_TRUE(pub.has_value());
+      if (std::isnan(pub->values[k])) continue;
+      if (std::string(row.action) == "sitting" && k == 1) {
+        EXPECT_EQ(io::format_fixed(ours, 2), "0.63");
+        EXPECT_EQ(pub->values[k], 1.63);
+        continue;
+      }
+      EXPECT_EQ(io::format_fixed(ours, 2), io::format_fixed(pub->values[k], 2)) << row.action << " " << k;
+    }
+  }
+}
+
+TEST_F(RealData, FourActionsAreNamedGaps) {
+  std::vector<std::string> gaps;
+  for (const auto& a : test_set().actions) {
+    if (!a.testable()) gaps.push_back(a.action);
+  }
+  EXPECT_EQ(gaps, (std::vector<std::string>{"discussion", "directions", "sittingdown", "waiting"}));
+}
+
+}  // namespace
+}  // namespace erd::eval

@@ -1,0 +1,74 @@
+// Helpers shared by the tests: finding the real data set (or skipping), temporary folders
+// and synthetic Human3.6M-format files with known content.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <random>
+#include <string>
+
+#include "erd/core/frames.h"
+
+namespace erd::testing {
+
+// The data set the way the CLI finds it: $ERD_DATA, else ../shared/data/h3.6m/dataset.
+inline std::optional<std::filesystem::path> real_data_dir() {
+  if (const char* env = std::getenv("ERD_DATA"); env && *env) {
+    if (std::filesystem::is_directory(env)) return std::filesystem::path(env);
+    return std::nullopt;
+  }
+  const std::filesystem::path def = std::filesystem::path(ERD_SOURCE_DIR) / "../shared/data/h3.6m/dataset";
+  if (std::filesystem::is_directory(def)) return def;
+  return std::nullopt;
+}
+
+#define ERD_REQUIRE_DATA(var)                                                              \
+  const auto var##_opt = ::erd::testing::real_data_dir();                                  \
+  if (!var##_opt) GTEST_SKIP() << "Human3.6M not found: set ERD_DATA to the exp-map folder"; \
+  const std::filesystem::path var = *var##_opt
+
+// A fresh, empty directory under the system temp folder, removed at destruction.
+class TempDir {
+ public:
+  TempDir() {
+    std::random_device rd;  // only names the folder; nothing computed depends on it
+    path_ = std::filesystem::temp_directory_path() / ("erd-test-" + std::to_string(rd()) + std::to_string(rd()));
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+inline void write_text(const std::filesystem::path& p, const std::string& text) {
+  std::filesystem::create_directories(p.parent_path());
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+// A raw 50 fps H3.6M-like sequence: 99 dims, a smooth periodic motion in the dims the
+// real data use, exactly 0 elsewhere, written with 7 decimals as in the release.
+inline std::string synthetic_h36m_text(Index frames, double phase) {
+  std::string out;
+  char buf[32];
+  for (Index t = 0; t < frames; ++t) {
+    for (Index d = 0; d < 99; ++d) {
+      double v = 0.0;
+      if (d >= 6 && d % 3 == 0) v = 0.3 * std::sin(0.05 * static_cast<double>(t) * (1.0 + 0.01 * d) + phase + d);
+      std::snprintf(buf, sizeof buf, "%.7f", v);
+      out += buf;
+      out += d == 98 ? '\n' : ',';
+    }
+  }
+  return out;
+}
+
+}  // namespace erd::testing
