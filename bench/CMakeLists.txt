@@ -1,1 +1,10 @@
+# Benchmarks are built in CI (so they do not rot) and run by hand on a quiet machine.
+function(erd_bench name)
+  cmake_parse_arguments(B "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${B_LIBS})
+  target_compile_definitions(${name} PRIVATE ERD_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+                             ERD_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+endfunction()
 
+erd_bench(bench_expmap_reader LIBS erd_data)

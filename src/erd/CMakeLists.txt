@@ -10,7 +10,7 @@ function(erd_module name)
 endfunction()
 
 erd_module(core
-  SOURCES core/error.cpp core/numpy_random.cpp core/parallel.cpp
+  SOURCES core/error.cpp core/memory.cpp core/numpy_random.cpp core/parallel.cpp
   DEPS Threads::Threads)
 erd_module(kinematics
   SOURCES kinematics/rotation.cpp kinematics/skeleton.cpp kinematics/forward_kinematics.cpp

@@ -10,17 +10,24 @@
 #include <vector>
 
 #include "erd/core/error.h"
+#include "erd/core/memory.h"
 #include "erd/core/types.h"
 
 namespace erd {
+
+using FloatBuffer = std::vector<float, core::PopulatingAllocator<float>>;
 
 class Frames {
  public:
   Frames() = default;
   Frames(Index rows, Index cols, float fill = 0.0f)
       : rows_(rows), cols_(cols), values_(checked_size(rows, cols), fill) {}
-  Frames(Index rows, Index cols, std::vector<float> values)
-      : rows_(rows), cols_(cols), values_(std::move(values)) {
+  Frames(Index rows, Index cols, FloatBuffer values) : rows_(rows), cols_(cols), values_(std::move(values)) {
+    ERD_CHECK(values_.size() == checked_size(rows, cols), ErrorKind::kShape, "Frames: ", values_.size(),
+              " values, expected ", rows, "*", cols);
+  }
+  Frames(Index rows, Index cols, const std::vector<float>& values)
+      : rows_(rows), cols_(cols), values_(values.begin(), values.end()) {
     ERD_CHECK(values_.size() == checked_size(rows, cols), ErrorKind::kShape,
               "Frames: ", values_.size(), " values, expected ", rows, "*", cols);
   }
@@ -56,14 +63,14 @@ class Frames {
 
   Index rows_ = 0;
   Index cols_ = 0;
-  std::vector<float> values_;
+  FloatBuffer values_;
 };
 
 inline Frames Frames::slice_rows(Index first, Index count) const {
   ERD_CHECK(first >= 0 && count >= 0 && first + count <= rows_, ErrorKind::kShape,
             "Frames::slice_rows: rows [", first, ", ", first + count, ") outside [0, ", rows_, ")");
   auto begin = values_.begin() + first * cols_;
-  return Frames(count, cols_, std::vector<float>(begin, begin + count * cols_));
+  return Frames(count, cols_, FloatBuffer(begin, begin + count * cols_));
 }
 
 }  // namespace erd

@@ -1,15 +1,22 @@
 #include "erd/data/expmap_reader.h"
 
+#include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <memory>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <zstd.h>
+#include <zstd_errors.h>
 
 #include "erd/core/error.h"
+#include "erd/core/memory.h"
 
 namespace erd::data {
 namespace {
@@ -19,6 +26,21 @@ constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8
                              1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 
 bool is_digit(char c) { return static_cast<unsigned char>(c - '0') < 10; }
+
+// SWAR digit handling on 8 ASCII bytes, first character in the lowest byte (the
+// technique of simdjson and fast_float, Lemire 2018).
+bool all_digits8(std::uint64_t v) {
+  return ((v & 0xF0F0F0F0F0F0F0F0ull) | (((v + 0x0606060606060606ull) & 0xF0F0F0F0F0F0F0F0ull) >> 4)) ==
+         0x3333333333333333ull;
+}
+std::uint64_t parse_digits8(std::uint64_t v) {
+  constexpr std::uint64_t kMask = 0x000000FF000000FFull;
+  constexpr std::uint64_t kMul1 = 0x000F424000000064ull;  // 100 + (1000000 << 32)
+  constexpr std::uint64_t kMul2 = 0x0000271000000001ull;  // 1 + (10000 << 32)
+  v -= 0x3030303030303030ull;
+  v = (v * 10) + (v >> 8);
+  return (((v & kMask) * kMul1) + (((v >> 16) & kMask) * kMul2)) >> 32;
+}
 
 std::string describe_token(const char* p, const char* line_end) {
   const char* e = p;
@@ -46,11 +68,9 @@ struct LineContext {
 const char* parse_number(const char* p, const char* end, double* out, const LineContext& ctx,
                          Index column) {
   const char* token = p;
-  bool negative = false;
-  if (*p == '-' || *p == '+') {
-    negative = *p == '-';
-    ++p;
-  }
+  // Branch-free sign: in motion data the sign is a coin flip, which a branch mispredicts.
+  const bool negative = *p == '-';
+  p += static_cast<int>(negative) | static_cast<int>(*p == '+');
   const char* digits_begin = p;
   std::uint64_t m = 0;
   int digits = 0;
@@ -63,6 +83,19 @@ const char* parse_number(const char* p, const char* end, double* out, const Line
   if (p < end && *p == '.') {
     ++p;
     const char* frac_begin = p;
+    // The release writes exactly 7 decimals: take them in one 8-byte step when they are
+    // followed by a non-digit (the separator), and fall through to the loop otherwise.
+    if (std::endian::native == std::endian::little && end - p >= 8 && !is_digit(p[7])) {
+      std::uint64_t chunk = 0;
+      std::memcpy(&chunk, p, 8);
+      // Drop the separator byte (the highest, little-endian) and put a leading '0' in
+      // front, so the 8 bytes read as the 7 digits' value.
+      chunk = (chunk << 8) | 0x30;
+      if (all_digits8(chunk)) {
+        m = m * 10000000 + parse_digits8(chunk);
+        p += 7;
+      }
+    }
     while (p < end && is_digit(*p)) {
       m = m * 10 + static_cast<std::uint64_t>(*p - '0');
       ++p;
@@ -142,91 +175,126 @@ Frames parse_expmap_text(std::string_view text, std::string_view source_name, In
   while (end > p && (end[-1] == '\n' || end[-1] == '\r' || is_blank(end[-1]))) --end;
   ERD_CHECK(end > p, ErrorKind::kParse, source_name, ": empty file, expected lines of ",
             cols > 0 ? std::to_string(cols) : std::string("comma-separated"), " values");
-
-  std::vector<float> values;
-  std::vector<float> line_buffer;
-  if (cols > 0) {
-    // A Human3.6M line is about 10.6 bytes per value; reserving avoids regrowth.
-    values.reserve(static_cast<std::size_t>(text.size() / 10 + static_cast<std::size_t>(cols)));
-  }
-  Index line = 0;
+  const char* first_nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+  if (cols < 0) cols = std::count(p, first_nl ? first_nl : end, ',') + 1;  // the first line fixes the width
+  // Size the buffer from the first line's length (lines of one file are nearly equal in
+  // length) rather than counting lines, which would read the whole text twice.
+  const std::size_t first_len = static_cast<std::size_t>((first_nl ? first_nl : end) - p) + 1;
+  const std::size_t rows_guess = static_cast<std::size_t>(end - p) / first_len * 9 / 8 + 8;
+  FloatBuffer values;  // not zeroed: every value is parsed
+  values.reserve(rows_guess * static_cast<std::size_t>(cols));
   Index rows = 0;
   while (p < end) {
-    ++line;
     const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
     const char* line_end = nl ? nl : end;
     const char* next = nl ? nl + 1 : end;
     if (line_end > p && line_end[-1] == '\r') --line_end;
-    const LineContext ctx{source_name, line, nl == nullptr};
-    if (cols < 0) {
-      // First line fixes the width.
-      Index commas = 0;
-      for (const char* q = p; q < line_end; ++q) commas += *q == ',';
-      cols = commas + 1;
-      values.reserve(static_cast<std::size_t>(text.size() / 10 + static_cast<std::size_t>(cols)));
-    }
+    const LineContext ctx{source_name, rows + 1, nl == nullptr};
     const std::size_t at = values.size();
     values.resize(at + static_cast<std::size_t>(cols));
     const Index n = parse_line(p, line_end, values.data() + at, cols, ctx);
-    if (n != cols) {
-      fail(ctx, detail::concat("expected ", cols, " comma-separated values, got ", n));
-    }
+    if (n != cols) fail(ctx, detail::concat("expected ", cols, " comma-separated values, got ", n));
     ++rows;
     p = next;
   }
   return Frames(rows, cols, std::move(values));
 }
 
-std::string read_text_file(const std::filesystem::path& path) {
-  const std::string name = path.string();
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(name.c_str(), "rb"), &std::fclose);
-  if (!file) {
-    ERD_CHECK(std::filesystem::exists(path), ErrorKind::kNotFound, name, ": no such file");
-    throw Error(ErrorKind::kIo, detail::concat(name, ": cannot open: ", std::strerror(errno)));
-  }
-  std::string raw;
-  std::fseek(file.get(), 0, SEEK_END);
-  const long size = std::ftell(file.get());
-  ERD_CHECK(size >= 0, ErrorKind::kIo, name, ": cannot determine the file size");
-  std::fseek(file.get(), 0, SEEK_SET);
-  raw.resize(static_cast<std::size_t>(size));
-  ERD_CHECK(std::fread(raw.data(), 1, raw.size(), file.get()) == raw.size(), ErrorKind::kIo, name,
-            ": read failed");
-  if (path.extension() != ".zst") return raw;
+namespace {
 
-  // Streaming decompression: it works whether or not the frame header records the size.
-  std::string text;
-  const unsigned long long expected = ZSTD_getFrameContentSize(raw.data(), raw.size());
-  ERD_CHECK(expected != ZSTD_CONTENTSIZE_ERROR, ErrorKind::kParse, name,
-            ": not a zstd file (bad frame header)");
-  if (expected != ZSTD_CONTENTSIZE_UNKNOWN) text.reserve(static_cast<std::size_t>(expected));
+// The bytes of a file without copies: plain files are mapped (the parser reads the page
+// cache directly), .zst files are decompressed once into an uninitialised buffer.
+class FileText {
+ public:
+  explicit FileText(const std::filesystem::path& path);
+  ~FileText();
+  FileText(const FileText&) = delete;
+  FileText& operator=(const FileText&) = delete;
+  std::string_view view() const { return text_; }
+
+ private:
+  void* map_ = nullptr;
+  std::size_t map_size_ = 0;
+  std::unique_ptr<char[]> heap_;  // decompressed text
+  std::string_view text_;
+};
+
+FileText::FileText(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  const int fd = ::open(name.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    const int err = errno;
+    ERD_CHECK(err != ENOENT, ErrorKind::kNotFound, name, ": no such file");
+    throw Error(ErrorKind::kIo, detail::concat(name, ": cannot open: ", std::strerror(err)));
+  }
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw Error(ErrorKind::kIo, detail::concat(name, ": not a regular file"));
+  }
+  map_size_ = static_cast<std::size_t>(st.st_size);
+  if (map_size_ > 0) {
+    map_ = ::mmap(nullptr, map_size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+    if (map_ == MAP_FAILED) {
+      map_ = nullptr;
+      const int err = errno;
+      ::close(fd);
+      throw Error(ErrorKind::kIo, detail::concat(name, ": cannot map: ", std::strerror(err)));
+    }
+    ::madvise(map_, map_size_, MADV_SEQUENTIAL);
+  }
+  ::close(fd);
+  const std::string_view raw(static_cast<const char*>(map_), map_size_);
+  if (path.extension() != ".zst") {
+    text_ = raw;
+    return;
+  }
+  // The frame header records the size when the file was compressed in one go (the zstd
+  // CLI does): then one call decodes into an exact buffer. Several frames, or frames
+  // without a size, take the streaming path.
+  const unsigned long long size = ZSTD_getFrameContentSize(raw.data(), raw.size());
+  ERD_CHECK(size != ZSTD_CONTENTSIZE_ERROR, ErrorKind::kParse, name, ": not a zstd file (bad frame header)");
   std::unique_ptr<ZSTD_DCtx, std::size_t (*)(ZSTD_DCtx*)> ctx(ZSTD_createDCtx(), &ZSTD_freeDCtx);
+  if (size != ZSTD_CONTENTSIZE_UNKNOWN && size > 0) {
+    heap_.reset(new char[size]);
+    const std::size_t got = ZSTD_decompressDCtx(ctx.get(), heap_.get(), size, raw.data(), raw.size());
+    if (!ZSTD_isError(got) && got == size) {
+      text_ = std::string_view(heap_.get(), size);
+      return;
+    }
+    ERD_CHECK(ZSTD_isError(got) && ZSTD_getErrorCode(got) == ZSTD_error_dstSize_tooSmall, ErrorKind::kParse, name,
+              ": corrupt or truncated zstd data",
+              ZSTD_isError(got) ? std::string(": ") + ZSTD_getErrorName(got) : std::string());
+    ZSTD_DCtx_reset(ctx.get(), ZSTD_reset_session_only);
+  }
+  std::string text;
   ZSTD_inBuffer in{raw.data(), raw.size(), 0};
   std::vector<char> chunk(ZSTD_DStreamOutSize());
-  std::size_t last = 1;
-  while (in.pos < in.size) {
+  std::size_t left = 1;
+  while (in.pos < in.size || left != 0) {
     ZSTD_outBuffer out{chunk.data(), chunk.size(), 0};
-    last = ZSTD_decompressStream(ctx.get(), &out, &in);
-    ERD_CHECK(!ZSTD_isError(last), ErrorKind::kParse, name, ": corrupt zstd data: ",
-              ZSTD_getErrorName(last));
-    text.append(chunk.data(), out.pos);
-  }
-  // Drain what the decoder still holds for the last frame.
-  while (last != 0) {
-    ZSTD_outBuffer out{chunk.data(), chunk.size(), 0};
-    last = ZSTD_decompressStream(ctx.get(), &out, &in);
-    ERD_CHECK(!ZSTD_isError(last), ErrorKind::kParse, name, ": corrupt zstd data: ",
-              ZSTD_getErrorName(last));
-    ERD_CHECK(out.pos > 0 || last == 0, ErrorKind::kParse, name,
+    left = ZSTD_decompressStream(ctx.get(), &out, &in);
+    ERD_CHECK(!ZSTD_isError(left), ErrorKind::kParse, name, ": corrupt zstd data: ", ZSTD_getErrorName(left));
+    ERD_CHECK(out.pos > 0 || in.pos < in.size || left == 0, ErrorKind::kParse, name,
               ": truncated zstd data (the last frame is incomplete)");
     text.append(chunk.data(), out.pos);
   }
-  return text;
+  heap_.reset(new char[text.size()]);
+  std::memcpy(heap_.get(), text.data(), text.size());
+  text_ = std::string_view(heap_.get(), text.size());
 }
 
+FileText::~FileText() {
+  if (map_) ::munmap(map_, map_size_);
+}
+
+}  // namespace
+
+std::string read_text_file(const std::filesystem::path& path) { return std::string(FileText(path).view()); }
+
 Frames read_expmap_file(const std::filesystem::path& path, Index cols) {
-  const std::string text = read_text_file(path);
-  return parse_expmap_text(text, path.string(), cols);
+  const FileText text(path);
+  return parse_expmap_text(text.view(), path.string(), cols);
 }
 
 }  // namespace erd::data
