@@ -47,8 +47,10 @@ double time_ours(const std::vector<fs::path>& files, int threads, std::vector<er
   erd::core::set_threads(threads);
   std::vector<erd::Frames> frames(files.size());
   const auto t0 = std::chrono::steady_clock::now();
-  erd::core::parallel_for(static_cast<Index>(files.size()),
-                          [&](Index i) { frames[static_cast<std::size_t>(i)] = erd::data::read_expmap_file(files[static_cast<std::size_t>(i)]); });
+  erd::core::parallel_for(static_cast<Index>(files.size()), [&](Index i) {
+    frames[static_cast<std::size_t>(i)] =
+        erd::data::read_expmap_file(files[static_cast<std::size_t>(i)]);
+  });
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (out) *out = std::move(frames);
   return s;
@@ -61,11 +63,14 @@ int main(int argc, char** argv) {
     const int runs = std::stoi(arg(argc, argv, "--runs", "5"));
     const std::string python = arg(argc, argv, "--python", "/usr/bin/python3");
     const std::string data_flag = arg(argc, argv, "--data", "");
-    const fs::path data = erd::data::resolve_data_dir(data_flag.empty() ? std::nullopt : std::optional(data_flag));
+    const fs::path data =
+        erd::data::resolve_data_dir(data_flag.empty() ? std::nullopt : std::optional(data_flag));
     const erd::data::H36mDataset dataset(data);
-    const std::vector<int> subjects(erd::data::kH36mSubjects.begin(), erd::data::kH36mSubjects.end());
+    const std::vector<int> subjects(erd::data::kH36mSubjects.begin(),
+                                    erd::data::kH36mSubjects.end());
     std::vector<fs::path> zst_files;
-    for (const auto& id : erd::data::H36mDataset::sequences(subjects, erd::data::parse_actions("all"))) {
+    for (const auto& id :
+         erd::data::H36mDataset::sequences(subjects, erd::data::parse_actions("all"))) {
       if (auto f = dataset.file(id)) zst_files.push_back(*f);
     }
 
@@ -80,7 +85,8 @@ int main(int argc, char** argv) {
       if (rel.extension() == ".zst") rel.replace_extension("");
       const fs::path out = tmp / rel;
       fs::create_directories(out.parent_path());
-      std::ofstream(out, std::ios::binary).write(text.data(), static_cast<std::streamsize>(text.size()));
+      std::ofstream(out, std::ios::binary)
+          .write(text.data(), static_cast<std::streamsize>(text.size()));
       txt_files.push_back(out);
       text_bytes += text.size();
       zst_bytes += fs::file_size(f);
@@ -92,8 +98,8 @@ int main(int argc, char** argv) {
     }
 
     // numpy, RUNS passes over all files; per-file sums for the check.
-    const std::string cmd = python + " " + std::string(ERD_BENCH_DIR) + "/numpy_loadtxt.py " + list.string() + " " +
-                            std::to_string(std::max(1, runs / 2));
+    const std::string cmd = python + " " + std::string(ERD_BENCH_DIR) + "/numpy_loadtxt.py " +
+                            list.string() + " " + std::to_string(std::max(1, runs / 2));
     std::cerr << "running numpy.loadtxt (" << std::max(1, runs / 2) << " passes)...\n";
     FILE* pipe = ::popen(cmd.c_str(), "r");
     std::string output;
@@ -127,11 +133,13 @@ int main(int argc, char** argv) {
     // Check before timing.
     std::vector<erd::Frames> frames;
     time_ours(txt_files, 2, &frames);
-    if (numpy_sums.size() != frames.size()) throw std::runtime_error("numpy read a different number of files");
+    if (numpy_sums.size() != frames.size())
+      throw std::runtime_error("numpy read a different number of files");
     for (std::size_t i = 0; i < frames.size(); ++i) {
       double sum = 0;
       for (float v : frames[i].values()) sum += v;
-      if (frames[i].rows() != numpy_rows[i] || std::abs(sum - numpy_sums[i]) > 1e-9 * (1 + std::abs(sum))) {
+      if (frames[i].rows() != numpy_rows[i] ||
+          std::abs(sum - numpy_sums[i]) > 1e-9 * (1 + std::abs(sum))) {
         throw std::runtime_error("mismatch with numpy on " + txt_files[i].string());
       }
     }
@@ -146,9 +154,12 @@ int main(int argc, char** argv) {
 
     const double mb = static_cast<double>(text_bytes) / 1e6;
     const double t_np = median(numpy_times);
-    std::printf("bench_expmap_reader: %zu files, %.1f MB of text (%.1f MB as .zst), median of %d runs, %s build\n",
-                txt_files.size(), mb, static_cast<double>(zst_bytes) / 1e6, runs, ERD_BUILD_TYPE);
-    std::printf("all values checked against numpy %s: rows equal, float64 sums equal to 1e-9\n", numpy_version.c_str());
+    std::printf(
+        "bench_expmap_reader: %zu files, %.1f MB of text (%.1f MB as .zst), median of %d runs, %s "
+        "build\n",
+        txt_files.size(), mb, static_cast<double>(zst_bytes) / 1e6, runs, ERD_BUILD_TYPE);
+    std::printf("all values checked against numpy %s: rows equal, float64 sums equal to 1e-9\n",
+                numpy_version.c_str());
     std::printf("%-40s %10s %10s %8s\n", "case", "seconds", "MB/s", "x numpy");
     auto row = [&](const char* name, double s) {
       std::printf("%-40s %10.3f %10.1f %8.2f\n", name, s, mb / s, t_np / s);

@@ -2,14 +2,14 @@
 // and synthetic Human3.6M-format files with known content.
 #pragma once
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <optional>
 #include <random>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "erd/core/frames.h"
 
@@ -21,13 +21,14 @@ inline std::optional<std::filesystem::path> real_data_dir() {
     if (std::filesystem::is_directory(env)) return std::filesystem::path(env);
     return std::nullopt;
   }
-  const std::filesystem::path def = std::filesystem::path(ERD_SOURCE_DIR) / "../shared/data/h3.6m/dataset";
+  const std::filesystem::path def =
+      std::filesystem::path(ERD_SOURCE_DIR) / "../shared/data/h3.6m/dataset";
   if (std::filesystem::is_directory(def)) return def;
   return std::nullopt;
 }
 
-#define ERD_REQUIRE_DATA(var)                                                              \
-  const auto var##_opt = ::erd::testing::real_data_dir();                                  \
+#define ERD_REQUIRE_DATA(var)                                                                \
+  const auto var##_opt = ::erd::testing::real_data_dir();                                    \
   if (!var##_opt) GTEST_SKIP() << "Human3.6M not found: set ERD_DATA to the exp-map folder"; \
   const std::filesystem::path var = *var##_opt
 
@@ -36,7 +37,8 @@ class TempDir {
  public:
   TempDir() {
     std::random_device rd;  // only names the folder; nothing computed depends on it
-    path_ = std::filesystem::temp_directory_path() / ("erd-test-" + std::to_string(rd()) + std::to_string(rd()));
+    path_ = std::filesystem::temp_directory_path() /
+            ("erd-test-" + std::to_string(rd()) + std::to_string(rd()));
     std::filesystem::create_directories(path_);
   }
   ~TempDir() {
@@ -62,7 +64,8 @@ inline std::string synthetic_h36m_text(Index frames, double phase) {
   for (Index t = 0; t < frames; ++t) {
     for (Index d = 0; d < 99; ++d) {
       double v = 0.0;
-      if (d >= 6 && d % 3 == 0) v = 0.3 * std::sin(0.05 * static_cast<double>(t) * (1.0 + 0.01 * d) + phase + d);
+      if (d >= 6 && d % 3 == 0)
+        v = 0.3 * std::sin(0.05 * static_cast<double>(t) * (1.0 + 0.01 * d) + phase + d);
       std::snprintf(buf, sizeof buf, "%.7f", v);
       out += buf;
       out += d == 98 ? '\n' : ',';

@@ -5,6 +5,7 @@
 #include "erd/baselines/zero_velocity.h"
 #include "erd/core/parallel.h"
 #include "erd/eval/protocol.h"
+
 #include "tests/test_util.h"
 
 namespace erd::baselines {
@@ -13,7 +14,8 @@ namespace {
 Frames ramp(Index T, Index D, float start, float step) {
   Frames f(T, D);
   for (Index t = 0; t < T; ++t) {
-    for (Index d = 0; d < D; ++d) f(t, d) = start + step * static_cast<float>(t) + static_cast<float>(d);
+    for (Index d = 0; d < D; ++d)
+      f(t, d) = start + step * static_cast<float>(t) + static_cast<float>(d);
   }
   return f;
 }
@@ -32,7 +34,8 @@ TEST(ConstantVelocity, ContinuesTheLastChange) {
   const Frames obs = ramp(5, 3, 0.0f, 0.5f);
   const Frames out = constant_velocity_predict(obs, 3);
   for (Index k = 1; k <= 3; ++k) {
-    for (Index d = 0; d < 3; ++d) EXPECT_FLOAT_EQ(out(k - 1, d), obs(4, d) + 0.5f * static_cast<float>(k));
+    for (Index d = 0; d < 3; ++d)
+      EXPECT_FLOAT_EQ(out(k - 1, d), obs(4, d) + 0.5f * static_cast<float>(k));
   }
   EXPECT_THROW(constant_velocity_predict(Frames(1, 3), 3), Error);
 }

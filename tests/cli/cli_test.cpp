@@ -1,9 +1,9 @@
 // End-to-end tests of the `erd` binary: exit codes, stdout and stderr on small fixtures
 // made here, and on the real data set when it is present.
-#include <gtest/gtest.h>
-
 #include <array>
 #include <cstdio>
+
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include "tests/test_util.h"
@@ -57,19 +57,23 @@ TEST(Cli, HelpListsTheSubcommandsAndExitsZero) {
 
 TEST(Cli, EvalPrintsOneCsvRowPerModelAndAction) {
   TinyData data;
-  const CliRun r = run("eval " + data.flag() + " --model zero-velocity,constant-velocity --actions walking,eating "
-                    "--format csv --quiet");
+  const CliRun r = run("eval " + data.flag() +
+                       " --model zero-velocity,constant-velocity --actions walking,eating "
+                       "--format csv --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out.substr(0, r.out.find('\n')), "model,action,status,80,160,320,400,560,1000");
   EXPECT_NE(r.out.find("\nzero-velocity,walking,ok,"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("\nzero-velocity,eating,missing S5/eating_1 S5/eating_2,,,,,,\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\nzero-velocity,eating,missing S5/eating_1 S5/eating_2,,,,,,\n"),
+            std::string::npos)
+      << r.out;
   EXPECT_NE(r.out.find("\nconstant-velocity,walking,ok,"), std::string::npos);
   EXPECT_TRUE(r.err.empty()) << "--quiet: " << r.err;
 }
 
 TEST(Cli, EvalWithAllHorizonsHasOneColumnPerFutureFrame) {
   TinyData data;
-  const CliRun r = run("eval " + data.flag() + " --model zero-velocity --actions walking --horizons all --format csv -q");
+  const CliRun r = run("eval " + data.flag() +
+                       " --model zero-velocity --actions walking --horizons all --format csv -q");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string header = r.out.substr(0, r.out.find('\n'));
   EXPECT_EQ(std::count(header.begin(), header.end(), ','), 3 + 99);
@@ -80,8 +84,9 @@ TEST(Cli, EvalWithAllHorizonsHasOneColumnPerFutureFrame) {
 TEST(Cli, EvalWritesResultFilesWithProvenance) {
   TinyData data;
   erd::testing::TempDir out;
-  const CliRun r = run("eval " + data.flag() + " --model zero-velocity --actions walking -q --results " +
-                    out.path().string() + " --name t");
+  const CliRun r =
+      run("eval " + data.flag() + " --model zero-velocity --actions walking -q --results " +
+          out.path().string() + " --name t");
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* ext : {"md", "csv", "json"}) {
     std::ifstream f(out.path() / (std::string("t.") + ext));
@@ -94,7 +99,8 @@ TEST(Cli, EvalWritesResultFilesWithProvenance) {
 TEST(Cli, UsageErrorsExitTwoWithAClearMessage) {
   const CliRun bad_model = run("eval --model nope");
   EXPECT_EQ(bad_model.code, 2);
-  EXPECT_NE(bad_model.err.find("erd: error: unknown model \"nope\""), std::string::npos) << bad_model.err;
+  EXPECT_NE(bad_model.err.find("erd: error: unknown model \"nope\""), std::string::npos)
+      << bad_model.err;
   const CliRun bad_horizon = run("eval --horizons 81");
   EXPECT_EQ(bad_horizon.code, 2);
   EXPECT_NE(bad_horizon.err.find("horizon 81 ms"), std::string::npos) << bad_horizon.err;
@@ -115,7 +121,9 @@ TEST(Cli, BadDataFileExitsOneNamingFileAndLine) {
   erd::testing::write_text(data.dir.path() / "S5/walking_2.txt", "0.1,0.2\n");
   const CliRun r = run("eval " + data.flag() + " --model zero-velocity --actions walking -q");
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.err.find("walking_2.txt:1: expected 99 comma-separated values, got 2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("walking_2.txt:1: expected 99 comma-separated values, got 2"),
+            std::string::npos)
+      << r.err;
 }
 
 TEST(Cli, InfoOnTheRealDataListsTheMissingFiles) {
@@ -124,7 +132,8 @@ TEST(Cli, InfoOnTheRealDataListsTheMissingFiles) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("missing files (21)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("| all | 189 | 210 | 429921 |"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("walking: windows 1087 955 1145 332 660 304 201 54"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("walking: windows 1087 955 1145 332 660 304 201 54"), std::string::npos)
+      << r.out;
   EXPECT_NE(r.out.find("54 used dims"), std::string::npos) << r.out;
 }
 

@@ -1,9 +1,9 @@
 #include "erd/core/numpy_random.h"
 
-#include <gtest/gtest.h>
-
 #include <fstream>
 #include <sstream>
+
+#include <gtest/gtest.h>
 
 #include "erd/core/error.h"
 
@@ -50,7 +50,8 @@ TEST(NumpyRandomState, ReproducesNumpyOnOneStreamOfMixedRanges) {
     std::istringstream fields(line);
     std::int64_t low = 0, high = 0, value = 0;
     fields >> low >> high >> value;
-    ASSERT_EQ(gen.randint(low, high), value) << "randint(" << low << ", " << high << ") at case " << checked;
+    ASSERT_EQ(gen.randint(low, high), value)
+        << "randint(" << low << ", " << high << ") at case " << checked;
     ++checked;
   }
   EXPECT_GT(checked, 200);

@@ -1,10 +1,10 @@
 #include "erd/core/parallel.h"
 
-#include <gtest/gtest.h>
-
 #include <atomic>
 #include <stdexcept>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 namespace erd::core {
 namespace {
@@ -19,7 +19,10 @@ TEST(ParallelFor, VisitsEveryItemExactlyOnce) {
 
 TEST(ParallelFor, RethrowsTheErrorOfAnItem) {
   set_threads(2);
-  EXPECT_THROW(parallel_for(100, [](Index i) { if (i == 37) throw std::runtime_error("item 37"); }),
+  EXPECT_THROW(parallel_for(100,
+                            [](Index i) {
+                              if (i == 37) throw std::runtime_error("item 37");
+                            }),
                std::runtime_error);
   set_threads(1);
 }

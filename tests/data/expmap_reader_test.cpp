@@ -1,11 +1,11 @@
 #include "erd/data/expmap_reader.h"
 
-#include <gtest/gtest.h>
+#include <zstd.h>
 
 #include <cstdlib>
 #include <random>
 
-#include <zstd.h>
+#include <gtest/gtest.h>
 
 #include "tests/test_util.h"
 
@@ -67,14 +67,17 @@ TEST(ExpmapReader, AcceptsCrlfAndTrailingBlankLinesAndNoFinalNewline) {
 
 TEST(ExpmapReader, TakesTheWidthFromTheFirstLineWhenAsked) {
   EXPECT_EQ(parse_expmap_text("1,2,3,4\n5,6,7,8\n", "f.txt", -1).cols(), 4);
-  EXPECT_NE(parse_error("1,2,3,4\n5,6,7\n", -1).find("f.txt:2: expected 4 comma-separated values, got 3"),
-            std::string::npos);
+  EXPECT_NE(
+      parse_error("1,2,3,4\n5,6,7\n", -1).find("f.txt:2: expected 4 comma-separated values, got 3"),
+      std::string::npos);
 }
 
 TEST(ExpmapReader, WrongColumnCountNamesFileLineAndCounts) {
   const std::string text = line_of(99) + line_of(98) + line_of(99);
-  EXPECT_NE(parse_error(text).find("f.txt:2: expected 99 comma-separated values, got 98"), std::string::npos);
-  EXPECT_NE(parse_error(line_of(99) + line_of(100)).find("f.txt:2: expected 99 comma-separated values, got 100"),
+  EXPECT_NE(parse_error(text).find("f.txt:2: expected 99 comma-separated values, got 98"),
+            std::string::npos);
+  EXPECT_NE(parse_error(line_of(99) + line_of(100))
+                .find("f.txt:2: expected 99 comma-separated values, got 100"),
             std::string::npos);
 }
 
@@ -82,10 +85,13 @@ TEST(ExpmapReader, GarbageIsAParseErrorWithTheToken) {
   std::string text = line_of(99);
   text += "0.1,abc" + line_of(97).insert(0, ",");
   const std::string msg = parse_error(text);
-  EXPECT_NE(msg.find("f.txt:2: column 2: expected a number, got \"abc\""), std::string::npos) << msg;
-  EXPECT_NE(parse_error("0.1,0.2x,0.3\n", 3).find("column 2: expected ',' or end of line"), std::string::npos);
+  EXPECT_NE(msg.find("f.txt:2: column 2: expected a number, got \"abc\""), std::string::npos)
+      << msg;
+  EXPECT_NE(parse_error("0.1,0.2x,0.3\n", 3).find("column 2: expected ',' or end of line"),
+            std::string::npos);
   EXPECT_NE(parse_error("0.1,,0.3\n", 3).find("column 2: expected a number"), std::string::npos);
-  EXPECT_NE(parse_error("0.1,0.2,\n", 3).find("column 3: expected a number after ','"), std::string::npos);
+  EXPECT_NE(parse_error("0.1,0.2,\n", 3).find("column 3: expected a number after ','"),
+            std::string::npos);
 }
 
 TEST(ExpmapReader, NanAndInfAreRejected) {
@@ -110,12 +116,14 @@ TEST(ExpmapReader, TruncatedLastLineIsAnError) {
     EXPECT_NE(msg.find("f.txt:2: "), std::string::npos) << msg;
     EXPECT_NE(msg.find("truncated?"), std::string::npos) << msg;
   }
-  EXPECT_NE(parse_error(line_of(99) + line_of(99).substr(0, 499)).find("expected 99 comma-separated values, got 50"),
+  EXPECT_NE(parse_error(line_of(99) + line_of(99).substr(0, 499))
+                .find("expected 99 comma-separated values, got 50"),
             std::string::npos);
 }
 
 TEST(ExpmapReader, BlankLineInsideTheFileIsAnError) {
-  EXPECT_NE(parse_error("1,2\n\n3,4\n", 2).find("f.txt:2: expected a number, got an empty line"), std::string::npos);
+  EXPECT_NE(parse_error("1,2\n\n3,4\n", 2).find("f.txt:2: expected a number, got an empty line"),
+            std::string::npos);
 }
 
 TEST(ExpmapReader, ReadsPlainAndZstdFilesAlike) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "erd/core/parallel.h"
+
 #include "tests/test_util.h"
 
 namespace erd::data {
@@ -10,7 +11,8 @@ namespace {
 
 TEST(H36mDataset, PrefersPlainTextOverZstdAndReportsMissingFilesByName) {
   erd::testing::TempDir tmp;
-  erd::testing::write_text(tmp.path() / "S5/walking_1.txt", erd::testing::synthetic_h36m_text(10, 0.0));
+  erd::testing::write_text(tmp.path() / "S5/walking_1.txt",
+                           erd::testing::synthetic_h36m_text(10, 0.0));
   erd::testing::write_text(tmp.path() / "S5/walking_1.txt.zst", "not read: .txt wins");
   const H36mDataset d(tmp.path());
   EXPECT_EQ(d.file({5, "walking", 1})->filename(), "walking_1.txt");
@@ -50,7 +52,8 @@ TEST(Subsample, KeepsEvenOrOddRawFrames) {
 
 TEST(ParseActions, AcceptsAllAndListsAndRejectsUnknownNames) {
   EXPECT_EQ(parse_actions("all").size(), 15u);
-  EXPECT_EQ(parse_actions("walking,eating,walking"), (std::vector<std::string>{"walking", "eating"}));
+  EXPECT_EQ(parse_actions("walking,eating,walking"),
+            (std::vector<std::string>{"walking", "eating"}));
   try {
     parse_actions("walking,jumping");
     ADD_FAILURE();
@@ -76,10 +79,10 @@ TEST(H36mRealData, Has189FilesAndExactlyTheDocumentedMissingOnes) {
   for (const auto& id : missing) names.push_back(sequence_name(id));
   std::sort(names.begin(), names.end());
   std::vector<std::string> expected = {
-      "S5/directions_1", "S5/discussion_1", "S5/discussion_2", "S5/sittingdown_1", "S5/waiting_1",
-      "S5/waiting_2",    "S7/discussion_1", "S7/discussion_2", "S7/phoning_1",     "S7/sitting_1",
-      "S7/sittingdown_1", "S7/sittingdown_2", "S7/smoking_1",  "S7/smoking_2",     "S7/waiting_1",
-      "S7/waiting_2",    "S9/discussion_1", "S9/discussion_2", "S9/smoking_1",     "S9/smoking_2",
+      "S5/directions_1",  "S5/discussion_1",  "S5/discussion_2", "S5/sittingdown_1", "S5/waiting_1",
+      "S5/waiting_2",     "S7/discussion_1",  "S7/discussion_2", "S7/phoning_1",     "S7/sitting_1",
+      "S7/sittingdown_1", "S7/sittingdown_2", "S7/smoking_1",    "S7/smoking_2",     "S7/waiting_1",
+      "S7/waiting_2",     "S9/discussion_1",  "S9/discussion_2", "S9/smoking_1",     "S9/smoking_2",
       "S11/sittingdown_1"};
   std::sort(expected.begin(), expected.end());
   EXPECT_EQ(names, expected);
@@ -98,7 +101,8 @@ TEST(H36mRealData, FindsTheTrainingFilesThatDuplicateTestFiles) {
   const H36mDataset d(dir);
   NullProgress quiet;
   core::set_threads(1);
-  std::vector<SequenceId> test_ids = H36mDataset::sequences({5}, {"smoking", "posing", "sittingdown"});
+  std::vector<SequenceId> test_ids =
+      H36mDataset::sequences({5}, {"smoking", "posing", "sittingdown"});
   std::erase_if(test_ids, [&](const SequenceId& id) { return !d.has(id); });
   std::vector<SequenceId> train_ids;
   for (const auto& id : H36mDataset::sequences({6, 8, 11}, {"smoking", "posing", "sittingdown"})) {
@@ -106,9 +110,10 @@ TEST(H36mRealData, FindsTheTrainingFilesThatDuplicateTestFiles) {
   }
   const auto train_present = d.load_all(train_ids, quiet);
   std::vector<std::string> dup;
-  for (std::size_t i : find_duplicates(train_present, d.load_all(test_ids, quiet))) dup.push_back(train_present[i].name);
-  EXPECT_EQ(dup, (std::vector<std::string>{"S6/posing_1", "S6/posing_2", "S8/smoking_1", "S8/smoking_2",
-                                           "S11/sittingdown_2"}));
+  for (std::size_t i : find_duplicates(train_present, d.load_all(test_ids, quiet)))
+    dup.push_back(train_present[i].name);
+  EXPECT_EQ(dup, (std::vector<std::string>{"S6/posing_1", "S6/posing_2", "S8/smoking_1",
+                                           "S8/smoking_2", "S11/sittingdown_2"}));
 }
 
 }  // namespace

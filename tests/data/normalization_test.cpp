@@ -4,6 +4,7 @@
 
 #include "erd/core/parallel.h"
 #include "erd/data/h36m.h"
+
 #include "tests/test_util.h"
 
 namespace erd::data {
@@ -56,17 +57,24 @@ TEST(NormStats, RealTrainingSetHasThe54UsedDimsAndTheDocumentedValues) {
   EXPECT_EQ(total, 362416);
   const NormStats s = compute_norm_stats(frames);
   std::vector<Index> used;
-  for (auto [lo, hi] : std::vector<std::pair<int, int>>{{0, 9}, {12, 15}, {21, 24}, {27, 30}, {36, 47}, {51, 57},
-                                                        {60, 62}, {75, 81}, {84, 86}}) {
+  for (auto [lo, hi] : std::vector<std::pair<int, int>>{{0, 9},
+                                                        {12, 15},
+                                                        {21, 24},
+                                                        {27, 30},
+                                                        {36, 47},
+                                                        {51, 57},
+                                                        {60, 62},
+                                                        {75, 81},
+                                                        {84, 86}}) {
     for (int d2 = lo; d2 <= hi; ++d2) used.push_back(d2);
   }
   EXPECT_EQ(s.used, used);
   EXPECT_EQ(s.ignored.size(), 45u);
   // protocol.md 1.5 (double accumulation), printed to 7 significant digits.
-  const double mean[] = {-0.04823547, 0.2893716, 3.632031, 0.0003306053, -0.002633975,
-                         0.0002155024, 0.4488594, 0.005613129, -0.09282649, -0.7160116};
-  const double stdv[] = {3.346731, 2.163805, 6.693833, 0.008685352, 0.01303944,
-                         0.00555077, 0.4477709, 0.284939, 0.14691, 0.6181937};
+  const double mean[] = {-0.04823547,  0.2893716, 3.632031,    0.0003306053, -0.002633975,
+                         0.0002155024, 0.4488594, 0.005613129, -0.09282649,  -0.7160116};
+  const double stdv[] = {3.346731,   2.163805,  6.693833, 0.008685352, 0.01303944,
+                         0.00555077, 0.4477709, 0.284939, 0.14691,     0.6181937};
   for (int k = 0; k < 10; ++k) {
     EXPECT_NEAR(s.mean[k], mean[k], 1e-6 * std::abs(mean[k]) + 1e-9) << k;
     EXPECT_NEAR(s.std[k], stdv[k], 1e-5 * stdv[k]) << k;

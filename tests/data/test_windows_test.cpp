@@ -4,6 +4,7 @@
 
 #include "erd/core/error.h"
 #include "erd/data/h36m.h"
+
 #include "tests/test_util.h"
 
 namespace erd::data {

@@ -1,8 +1,8 @@
 #include "erd/eval/euler_error.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "erd/kinematics/skeleton.h"
 
@@ -12,7 +12,8 @@ namespace {
 // A [T, 99] sequence where the right-knee x angle (dim 9) ramps and everything else is 0.
 Frames knee_ramp(Index T, double slope, double offset = 0.0) {
   Frames f(T, kinematics::kH36mDims);
-  for (Index t = 0; t < T; ++t) f(t, 9) = static_cast<float>(offset + slope * static_cast<double>(t));
+  for (Index t = 0; t < T; ++t)
+    f(t, 9) = static_cast<float>(offset + slope * static_cast<double>(t));
   return f;
 }
 

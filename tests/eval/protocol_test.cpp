@@ -1,13 +1,14 @@
 #include "erd/eval/protocol.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "erd/baselines/zero_velocity.h"
 #include "erd/core/parallel.h"
 #include "erd/eval/published.h"
 #include "erd/io/table.h"
+
 #include "tests/test_util.h"
 
 namespace erd::eval {
@@ -27,7 +28,8 @@ TEST(Horizons, MapMillisecondsToFutureFrames) {
 
 TEST(Protocol, UntestableActionIsANamedGap) {
   erd::testing::TempDir tmp;
-  erd::testing::write_text(tmp.path() / "S5/walking_1.txt", erd::testing::synthetic_h36m_text(400, 0.0));
+  erd::testing::write_text(tmp.path() / "S5/walking_1.txt",
+                           erd::testing::synthetic_h36m_text(400, 0.0));
   const data::H36mDataset d(tmp.path());
   NullProgress quiet;
   const TestSet test = load_test_set(d, {"walking"}, quiet);
@@ -51,7 +53,9 @@ TEST(Protocol, RejectsAPredictorThatReturnsTheWrongShape) {
   ASSERT_TRUE(test.actions[0].testable());
   const Predictor short_one = [](const Frames& obs, Index n) { return Frames(n - 1, obs.cols()); };
   EXPECT_THROW(evaluate_action(short_one, test.actions[0]), Error);
-  const Predictor nan_one = [](const Frames& obs, Index n) { return Frames(n, obs.cols(), std::nanf("")); };
+  const Predictor nan_one = [](const Frames& obs, Index n) {
+    return Frames(n, obs.cols(), std::nanf(""));
+  };
   EXPECT_THROW(evaluate_action(nan_one, test.actions[0]), Error);
 }
 
@@ -70,7 +74,8 @@ class RealData : public ::testing::Test {
     return set;
   }
   void SetUp() override {
-    if (!erd::testing::real_data_dir()) GTEST_SKIP() << "Human3.6M not found: set ERD_DATA to the exp-map folder";
+    if (!erd::testing::real_data_dir())
+      GTEST_SKIP() << "Human3.6M not found: set ERD_DATA to the exp-map folder";
   }
   static const TestAction& action(const std::string& name) {
     for (const auto& a : test_set().actions) {
@@ -82,16 +87,20 @@ class RealData : public ::testing::Test {
 
 TEST_F(RealData, ZeroVelocityWalkingMatchesThePerWindowTable) {
   // protocol.md 4.7, to 1e-4 (printed to 4 decimals).
-  const double table[8][6] = {
-      {0.4029, 0.5667, 0.7845, 1.1592, 1.5237, 1.6657}, {0.4659, 0.7995, 0.9735, 1.1240, 1.4435, 1.3003},
-      {0.3296, 0.7582, 1.1428, 1.1618, 1.3163, 1.3277}, {0.3571, 0.5417, 0.5459, 0.7117, 1.3541, 0.9654},
-      {0.4161, 0.8124, 0.9328, 0.9344, 1.1613, 1.2185}, {0.4064, 0.6409, 0.8959, 1.1019, 1.3120, 1.4987},
-      {0.5318, 0.8932, 1.3906, 1.5072, 1.3464, 1.2856}, {0.2392, 0.4120, 1.2246, 1.5172, 1.3501, 1.2619}};
+  const double table[8][6] = {{0.4029, 0.5667, 0.7845, 1.1592, 1.5237, 1.6657},
+                              {0.4659, 0.7995, 0.9735, 1.1240, 1.4435, 1.3003},
+                              {0.3296, 0.7582, 1.1428, 1.1618, 1.3163, 1.3277},
+                              {0.3571, 0.5417, 0.5459, 0.7117, 1.3541, 0.9654},
+                              {0.4161, 0.8124, 0.9328, 0.9344, 1.1613, 1.2185},
+                              {0.4064, 0.6409, 0.8959, 1.1019, 1.3120, 1.4987},
+                              {0.5318, 0.8932, 1.3906, 1.5072, 1.3464, 1.2856},
+                              {0.2392, 0.4120, 1.2246, 1.5172, 1.3501, 1.2619}};
   const ActionResult r = evaluate_action(baselines::zero_velocity_predict, action("walking"));
   ASSERT_EQ(r.window_errors.size(), 8u);
   for (int i = 0; i < 8; ++i) {
     for (int k = 0; k < 6; ++k) {
-      EXPECT_NEAR(r.window_errors[i][horizon_frame(kStandardHorizonsMs[k])], table[i][k], 0.5e-4 + 1e-9)
+      EXPECT_NEAR(r.window_errors[i][horizon_frame(kStandardHorizonsMs[k])], table[i][k],
+                  0.5e-4 + 1e-9)
           << "window " << i << " at " << kStandardHorizonsMs[k] << " ms";
     }
   }
@@ -130,7 +139,8 @@ TEST_F(RealData, ZeroVelocityMatchesTheFiveDecimalTableForAllElevenActions) {
         EXPECT_EQ(pub->values[k], 1.63);
         continue;
       }
-      EXPECT_EQ(io::format_fixed(ours, 2), io::format_fixed(pub->values[k], 2)) << row.action << " " << k;
+      EXPECT_EQ(io::format_fixed(ours, 2), io::format_fixed(pub->values[k], 2))
+          << row.action << " " << k;
     }
   }
 }

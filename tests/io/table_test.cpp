@@ -1,11 +1,12 @@
 #include "erd/io/table.h"
 
-#include <gtest/gtest.h>
-
 #include <fstream>
 #include <sstream>
 
+#include <gtest/gtest.h>
+
 #include "erd/io/atomic_file.h"
+
 #include "tests/test_util.h"
 
 namespace erd::io {
@@ -41,7 +42,8 @@ TEST(AtomicFile, WritesAndReplacesWholeFiles) {
   EXPECT_EQ(s.str(), "second");
   // No temporary file is left behind.
   int files = 0;
-  for (const auto& e : std::filesystem::directory_iterator(p.parent_path())) files += e.is_regular_file();
+  for (const auto& e : std::filesystem::directory_iterator(p.parent_path()))
+    files += e.is_regular_file();
   EXPECT_EQ(files, 1);
 }
 

@@ -1,11 +1,12 @@
 #include "erd/kinematics/forward_kinematics.h"
 
-#include <gtest/gtest.h>
-
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "erd/data/h36m.h"
 #include "erd/kinematics/rotation.h"
+
 #include "tests/test_util.h"
 
 namespace erd::kinematics {
@@ -16,33 +17,36 @@ std::vector<float> rest_frame() { return std::vector<float>(kH36mDims, 0.0f); }
 TEST(H36mSkeleton, HasTheReferenceParentsAndNames) {
   const Skeleton& s = h36m_skeleton();
   ASSERT_EQ(s.size(), kH36mJoints);
-  const Index parents[] = {-1, 0, 1, 2, 3, 4, 0, 6, 7, 8, 9, 0, 11, 12, 13, 14,
+  const Index parents[] = {-1, 0,  1,  2,  3,  4,  0,  6,  7,  8,  9,  0,  11, 12, 13, 14,
                            12, 16, 17, 18, 19, 20, 19, 22, 12, 24, 25, 26, 27, 28, 27, 30};
   for (Index j = 0; j < s.size(); ++j) EXPECT_EQ(s.joint(j).parent, parents[j]) << j;
   EXPECT_EQ(s.find("RightUpLeg"), 1);
   EXPECT_EQ(s.find("LeftForeArm"), 18);
   EXPECT_FALSE(s.find("Tail").has_value());
   for (Index j = 1; j < s.size(); ++j) {
-    const bool right = s.joint(j).name.find("Right") != std::string::npos || s.joint(j).name.rfind("R_", 0) == 0;
-    const bool left = s.joint(j).name.find("Left") != std::string::npos || s.joint(j).name.rfind("L_", 0) == 0;
+    const bool right =
+        s.joint(j).name.find("Right") != std::string::npos || s.joint(j).name.rfind("R_", 0) == 0;
+    const bool left =
+        s.joint(j).name.find("Left") != std::string::npos || s.joint(j).name.rfind("L_", 0) == 0;
     EXPECT_EQ(s.joint(j).side == Side::kRight, right) << s.joint(j).name;
     EXPECT_EQ(s.joint(j).side == Side::kLeft, left) << s.joint(j).name;
   }
 }
 
 TEST(Skeleton, RejectsAParentAfterItsChild) {
-  EXPECT_THROW(Skeleton({{"a", -1, {0, 0, 0}, Side::kCentre}, {"b", 2, {0, 0, 0}, Side::kCentre},
+  EXPECT_THROW(Skeleton({{"a", -1, {0, 0, 0}, Side::kCentre},
+                         {"b", 2, {0, 0, 0}, Side::kCentre},
                          {"c", 0, {0, 0, 0}, Side::kCentre}}),
                Error);
 }
 
 TEST(ForwardKinematics, RestPoseFacesPlusZWithRightOnMinusX) {
   const auto p = joint_positions_root_relative(h36m_skeleton(), rest_frame());
-  EXPECT_NEAR(p[1].x(), -132.948591, 1e-9);   // right hip
-  EXPECT_NEAR(p[6].x(), 132.948826, 1e-9);    // left hip
-  EXPECT_GT(p[4].z(), p[3].z());              // toes in front of the ankle: facing +z
-  EXPECT_GT(p[15].y(), 600.0);                // head end up
-  EXPECT_LT(p[3].y(), -800.0);                // ankles down
+  EXPECT_NEAR(p[1].x(), -132.948591, 1e-9);  // right hip
+  EXPECT_NEAR(p[6].x(), 132.948826, 1e-9);   // left hip
+  EXPECT_GT(p[4].z(), p[3].z());             // toes in front of the ankle: facing +z
+  EXPECT_GT(p[15].y(), 600.0);               // head end up
+  EXPECT_LT(p[3].y(), -800.0);               // ankles down
   // The arm offsets all point along +y, so in the rest pose the arms are on the spine's
   // line; their sides show only once the shoulders rotate (see the real-data test).
 }
@@ -79,7 +83,7 @@ TEST(ForwardKinematics, RootIncrementsIntegrateToATrajectory) {
   const int n = 100;
   Frames f(n + 1, kH36mDims);
   for (Index t = 1; t <= n; ++t) {
-    f(t, 2) = 10.0f;                                         // 10 mm forward per frame
+    f(t, 2) = 10.0f;                                           // 10 mm forward per frame
     f(t, 4) = static_cast<float>(2.0 * std::numbers::pi / n);  // yaw about +y
   }
   const RootTrajectory traj = integrate_root(f);

@@ -1,9 +1,9 @@
 #include "erd/kinematics/rotation.h"
 
-#include <gtest/gtest.h>
-
 #include <numbers>
 #include <random>
+
+#include <gtest/gtest.h>
 
 namespace erd::kinematics {
 namespace {
@@ -45,7 +45,8 @@ TEST(ExpMap, RoundTripsThroughRotationMatrixAndQuaternion) {
   for (const auto& r : test_vectors()) {
     const Eigen::Vector3d back = rotmat_to_expmap(expmap_to_rotmat(r));
     // At exactly pi, r and -r are the same rotation; compare rotations there.
-    EXPECT_LT((expmap_to_rotmat(back) - expmap_to_rotmat(r)).cwiseAbs().maxCoeff(), 1e-12) << r.transpose();
+    EXPECT_LT((expmap_to_rotmat(back) - expmap_to_rotmat(r)).cwiseAbs().maxCoeff(), 1e-12)
+        << r.transpose();
     if (r.norm() < kPi - 1e-6) {
       EXPECT_LT((back - r).norm(), 1e-9) << r.transpose();
       EXPECT_LT((quat_to_expmap(expmap_to_quat(r)) - r).norm(), 1e-12) << r.transpose();
@@ -103,7 +104,9 @@ TEST(ProtocolConversions, ReproduceThePublishedTestVectors) {
         {0.07040539751709317, 0.3807507418608232, 0.9219934646783334}},
        {-0.389039770, 0.084228831, 0.019569661}},
       {{-0.3754151, 0, 0},
-       {{1, 0, 0}, {0, 0.9303555462526986, 0.366658634804204}, {0, -0.366658634804204, 0.9303555462526986}},
+       {{1, 0, 0},
+        {0, 0.9303555462526986, 0.366658634804204},
+        {0, -0.366658634804204, 0.9303555462526986}},
        {0.375414975, 0, 0}},
       {{1, 2, 3},
        {{-0.6949204496409018, 0.7135209594872696, 0.0892928435554542},
@@ -111,16 +114,20 @@ TEST(ProtocolConversions, ReproduceThePublishedTestVectors) {
         {0.6929781332018851, 0.6313496543457315, 0.34810751936888384}},
        {1.213755030, -0.089411930, 2.342988809}},
       {{0, kPi / 2, 0},
-       {{1.517819644414331e-07, 0, 0.999999924109015}, {0, 1, 0}, {-0.999999924109015, 0, 1.517819644414331e-07}},
+       {{1.517819644414331e-07, 0, 0.999999924109015},
+        {0, 1, 0},
+        {-0.999999924109015, 0, 1.517819644414331e-07}},
        {0, -1.570406735, 0}},
   };
   for (const auto& c : cases) {
     const Eigen::Matrix3d R = expmap_to_rotmat_protocol(c.r);
     for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) EXPECT_NEAR(R(i, j), c.R[i][j], 1e-9) << c.r.transpose() << " R" << i << j;
+      for (int j = 0; j < 3; ++j)
+        EXPECT_NEAR(R(i, j), c.R[i][j], 1e-9) << c.r.transpose() << " R" << i << j;
     }
     // Euler values are given to 9 decimals.
-    EXPECT_LT((rotmat_to_euler_protocol(R) - c.euler).cwiseAbs().maxCoeff(), 1e-9) << c.r.transpose();
+    EXPECT_LT((rotmat_to_euler_protocol(R) - c.euler).cwiseAbs().maxCoeff(), 1e-9)
+        << c.r.transpose();
   }
 }
 
@@ -130,7 +137,8 @@ TEST(ProtocolConversions, EulerSatisfiesTheTransposedZyxCharacterisation) {
     if (r.norm() > kPi - 1e-3) continue;
     const Eigen::Matrix3d R = expmap_to_rotmat(r);
     const Eigen::Vector3d e = rotmat_to_euler_protocol(R);
-    const Eigen::Matrix3d rebuilt = euler_to_rotmat(Eigen::Vector3d(e[2], e[1], e[0]), EulerOrder::kZyx);
+    const Eigen::Matrix3d rebuilt =
+        euler_to_rotmat(Eigen::Vector3d(e[2], e[1], e[0]), EulerOrder::kZyx);
     EXPECT_LT((rebuilt - R.transpose()).cwiseAbs().maxCoeff(), 1e-9) << r.transpose();
   }
 }

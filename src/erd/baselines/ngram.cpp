@@ -33,15 +33,16 @@ NGram::NGram(std::vector<Frames> sequences, std::vector<Index> feature_dims, NGr
   const Index F = static_cast<Index>(feature_dims_.size());
   Index rows = 0;
   for (const auto& s : sequences_) {
-    ERD_CHECK(s.cols() == dims, ErrorKind::kShape, "n-gram: training sequences have ", s.cols(), " and ",
-              dims, " dims");
+    ERD_CHECK(s.cols() == dims, ErrorKind::kShape, "n-gram: training sequences have ", s.cols(),
+              " and ", dims, " dims");
     offset_.push_back(rows);
     rows += s.rows();
   }
   features_.resize(static_cast<std::size_t>(rows * F));
   for (std::size_t k = 0; k < sequences_.size(); ++k) {
     for (Index t = 0; t < sequences_[k].rows(); ++t) {
-      for (Index f = 0; f < F; ++f) features_[(offset_[k] + t) * F + f] = sequences_[k](t, feature_dims_[f]);
+      for (Index f = 0; f < F; ++f)
+        features_[(offset_[k] + t) * F + f] = sequences_[k](t, feature_dims_[f]);
     }
   }
 }
@@ -56,8 +57,9 @@ NGram::Match NGram::match(const Frames& observed, Index n_future) const {
   const Index N = config_.window;
   ERD_CHECK(observed.rows() >= N, ErrorKind::kShape, "n-gram: needs ", N, " observed frames, got ",
             observed.rows());
-  ERD_CHECK(observed.cols() == sequences_.front().cols(), ErrorKind::kShape, "n-gram: observed frames have ",
-            observed.cols(), " dims, the training data ", sequences_.front().cols());
+  ERD_CHECK(observed.cols() == sequences_.front().cols(), ErrorKind::kShape,
+            "n-gram: observed frames have ", observed.cols(), " dims, the training data ",
+            sequences_.front().cols());
   const Index F = static_cast<Index>(feature_dims_.size());
   const Index rows = static_cast<Index>(features_.size()) / F;
   using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -86,8 +88,9 @@ NGram::Match NGram::match(const Frames& observed, Index n_future) const {
       }
     }
   }
-  ERD_CHECK(best.sequence >= 0, ErrorKind::kInvalidArgument, "n-gram: no training sequence has ", N + n_future,
-            " frames, needed for a window of ", N, " and ", n_future, " future frames");
+  ERD_CHECK(best.sequence >= 0, ErrorKind::kInvalidArgument, "n-gram: no training sequence has ",
+            N + n_future, " frames, needed for a window of ", N, " and ", n_future,
+            " future frames");
   best.distance = std::sqrt(best_sq);
   return best;
 }

@@ -50,7 +50,7 @@ class NGram {
   NGramConfig config_;
   std::vector<Frames> sequences_;
   std::vector<Index> feature_dims_;
-  std::vector<Index> offset_;   // first row of sequence k in features_
+  std::vector<Index> offset_;    // first row of sequence k in features_
   std::vector<float> features_;  // [sum T_k, F], the feature dims of every frame
 };
 

@@ -7,7 +7,8 @@
 namespace erd::baselines {
 
 Frames zero_velocity_predict(const Frames& observed, Index n_future) {
-  ERD_CHECK(observed.rows() >= 1, ErrorKind::kShape, "zero-velocity: needs at least 1 observed frame");
+  ERD_CHECK(observed.rows() >= 1, ErrorKind::kShape,
+            "zero-velocity: needs at least 1 observed frame");
   ERD_CHECK(n_future >= 0, ErrorKind::kInvalidArgument, "zero-velocity: n_future = ", n_future);
   Frames out(n_future, observed.cols());
   const auto last = observed.row(observed.rows() - 1);

@@ -24,7 +24,8 @@ std::vector<int> parse_horizons(const std::string& list) {
     int ms = 0;
     const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), ms);
     ERD_CHECK(ec == std::errc() && end == item.data() + item.size(), ErrorKind::kInvalidArgument,
-              "--horizons: \"", item, "\" is not a whole number of milliseconds; expected e.g. 80,160,320 or all");
+              "--horizons: \"", item,
+              "\" is not a whole number of milliseconds; expected e.g. 80,160,320 or all");
     eval::horizon_frame(ms);  // validates
     out.push_back(ms);
     start = comma + 1;
@@ -42,15 +43,19 @@ std::string render(const std::string& format, const std::vector<eval::ModelResul
 }  // namespace
 
 CLI::App* add_eval(CLI::App& app, EvalFlags& flags) {
-  CLI::App* cmd = app.add_subcommand(
-      "eval", "Evaluate models and baselines on the standard Human3.6M test (subject 5, 8 windows per action)");
+  CLI::App* cmd = app.add_subcommand("eval",
+                                     "Evaluate models and baselines on the standard Human3.6M test "
+                                     "(subject 5, 8 windows per action)");
   add_data_flags(*cmd, flags.data);
-  cmd->add_option("--model", flags.models, "Comma-separated models, or all: zero-velocity, constant-velocity, 6-gram")
+  cmd->add_option("--model", flags.models,
+                  "Comma-separated models, or all: zero-velocity, constant-velocity, 6-gram")
       ->capture_default_str();
-  cmd->add_option("--actions", flags.actions, "Comma-separated actions, or all (15; untestable ones are listed as gaps)")
+  cmd->add_option("--actions", flags.actions,
+                  "Comma-separated actions, or all (15; untestable ones are listed as gaps)")
       ->capture_default_str();
   cmd->add_option("--horizons", flags.horizons,
-                  "Milliseconds after the last observed frame (multiples of 40 up to 4000), or all (every frame)")
+                  "Milliseconds after the last observed frame (multiples of 40 up to 4000), or all "
+                  "(every frame)")
       ->capture_default_str();
   cmd->add_option("--format", flags.format, "Output on stdout: md, csv or json")
       ->check(CLI::IsMember({"md", "csv", "json"}))
@@ -58,19 +63,23 @@ CLI::App* add_eval(CLI::App& app, EvalFlags& flags) {
   cmd->add_option("--decimals", flags.decimals, "Decimals in the Markdown table")
       ->check(CLI::Range(0, 9))
       ->capture_default_str();
-  cmd->add_option("--out", flags.out, "Also write the output (with a provenance header) to this file");
-  cmd->add_option("--results", flags.results, "Write NAME.md, NAME.csv and NAME.json into this folder");
+  cmd->add_option("--out", flags.out,
+                  "Also write the output (with a provenance header) to this file");
+  cmd->add_option("--results", flags.results,
+                  "Write NAME.md, NAME.csv and NAME.json into this folder");
   cmd->add_option("--name", flags.name, "File stem for --results")->capture_default_str();
   cmd->add_option("--ngram-train", flags.predictor.ngram_train,
                   "6-gram database: paper (walking, eating, smoking, as in the ERD paper) or all")
       ->check(CLI::IsMember({"paper", "all"}))
       ->capture_default_str();
-  cmd->add_option("--ngram-window", flags.predictor.ngram_window, "Frames compared by the N-gram (the paper: 6)")
+  cmd->add_option("--ngram-window", flags.predictor.ngram_window,
+                  "Frames compared by the N-gram (the paper: 6)")
       ->check(CLI::Range(1, 50))
       ->capture_default_str();
-  cmd->add_flag("--keep-test-duplicates", flags.predictor.keep_test_duplicates,
-                "Keep training files that are identical to subject-5 test files (S8 smoking, S6 posing, "
-                "S11 sittingdown_2 in this release)");
+  cmd->add_flag(
+      "--keep-test-duplicates", flags.predictor.keep_test_duplicates,
+      "Keep training files that are identical to subject-5 test files (S8 smoking, S6 posing, "
+      "S11 sittingdown_2 in this release)");
   return cmd;
 }
 
@@ -94,7 +103,8 @@ int run_eval(const EvalFlags& flags, bool quiet) {
       options.notes.push_back(note);
     }
     std::string label = name;
-    if (name == "6-gram" && flags.predictor.ngram_window != 6) label = std::to_string(flags.predictor.ngram_window) + "-gram";
+    if (name == "6-gram" && flags.predictor.ngram_window != 6)
+      label = std::to_string(flags.predictor.ngram_window) + "-gram";
     if (name == "6-gram" && flags.predictor.ngram_train == "all") label += " (all actions)";
     results.push_back({label, eval::evaluate(made.predict, test, progress)});
   }
@@ -106,7 +116,8 @@ int run_eval(const EvalFlags& flags, bool quiet) {
   if (flags.results) {
     const std::filesystem::path dir(*flags.results);
     for (const std::string format : {"md", "csv", "json"}) {
-      io::write_file_atomic(dir / (flags.name + "." + format), render(format, results, with_provenance));
+      io::write_file_atomic(dir / (flags.name + "." + format),
+                            render(format, results, with_provenance));
     }
     if (!quiet) std::cerr << "wrote " << (dir / flags.name).string() << ".{md,csv,json}\n";
   }

@@ -15,7 +15,8 @@ std::string ranges(const std::vector<Index>& dims) {
   for (std::size_t i = 0; i < dims.size();) {
     std::size_t j = i;
     while (j + 1 < dims.size() && dims[j + 1] == dims[j] + 1) ++j;
-    out += (out.empty() ? "" : ", ") + std::to_string(dims[i]) + (j > i ? "-" + std::to_string(dims[j]) : "");
+    out += (out.empty() ? "" : ", ") + std::to_string(dims[i]) +
+           (j > i ? "-" + std::to_string(dims[j]) : "");
     i = j + 1;
   }
   return out;
@@ -24,7 +25,8 @@ std::string ranges(const std::vector<Index>& dims) {
 }  // namespace
 
 CLI::App* add_info(CLI::App& app, InfoFlags& flags) {
-  CLI::App* cmd = app.add_subcommand("info", "Show what the Human3.6M data set holds and what is missing");
+  CLI::App* cmd =
+      app.add_subcommand("info", "Show what the Human3.6M data set holds and what is missing");
   add_data_flags(*cmd, flags.data);
   return cmd;
 }
@@ -56,9 +58,11 @@ int run_info(const InfoFlags& flags, bool quiet) {
     }
     total_files += files;
     total_frames += frames;
-    std::cout << "| S" << s << " | " << files << " | " << 2 * actions.size() << " | " << frames << " |\n";
+    std::cout << "| S" << s << " | " << files << " | " << 2 * actions.size() << " | " << frames
+              << " |\n";
   }
-  std::cout << "| all | " << total_files << " | " << all.size() << " | " << total_frames << " |\n\n";
+  std::cout << "| all | " << total_files << " | " << all.size() << " | " << total_frames
+            << " |\n\n";
 
   const auto missing = dataset.missing(all);
   std::cout << "missing files (" << missing.size() << "):";
@@ -91,7 +95,8 @@ int run_info(const InfoFlags& flags, bool quiet) {
   std::vector<const Frames*> train;
   const auto split = data::standard_split();
   for (std::size_t i = 0; i < present.size(); ++i) {
-    if (std::find(split.train.begin(), split.train.end(), present[i].subject) != split.train.end()) {
+    if (std::find(split.train.begin(), split.train.end(), present[i].subject) !=
+        split.train.end()) {
       train.push_back(&motions[i].frames);
     }
   }
@@ -100,8 +105,9 @@ int run_info(const InfoFlags& flags, bool quiet) {
     Index frames = 0;
     for (const Frames* f : train) frames += f->rows();
     std::cout << "\nnormalisation (training subjects 1, 6, 7, 8, 9, 11, all actions, " << frames
-              << " raw frames): " << stats.used.size() << " used dims (" << ranges(stats.used) << "), "
-              << stats.ignored.size() << " ignored (std < 1e-4: " << ranges(stats.ignored) << ")\n";
+              << " raw frames): " << stats.used.size() << " used dims (" << ranges(stats.used)
+              << "), " << stats.ignored.size() << " ignored (std < 1e-4: " << ranges(stats.ignored)
+              << ")\n";
   }
   return 0;
 }

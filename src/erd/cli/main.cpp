@@ -14,16 +14,20 @@ namespace {
 
 int exit_code(erd::ErrorKind kind) {
   switch (kind) {
-    case erd::ErrorKind::kInvalidArgument: return 2;
-    case erd::ErrorKind::kInternal: return 3;
-    default: return 1;
+    case erd::ErrorKind::kInvalidArgument:
+      return 2;
+    case erd::ErrorKind::kInternal:
+      return 3;
+    default:
+      return 1;
   }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"erd: learning and predicting human motion (Fragkiadaki et al., ICCV 2015, and beyond)"};
+  CLI::App app{
+      "erd: learning and predicting human motion (Fragkiadaki et al., ICCV 2015, and beyond)"};
   app.set_version_flag("--version", std::string("erd ") + ERD_VERSION);
   app.require_subcommand(1);
   int threads = 0;
@@ -53,7 +57,8 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const erd::Error& e) {
     std::cerr << "erd: error: " << e.what() << "\n";
-    if (verbose) std::cerr << "  raised at " << e.where().file_name() << ":" << e.where().line() << "\n";
+    if (verbose)
+      std::cerr << "  raised at " << e.where().file_name() << ":" << e.where().line() << "\n";
     return exit_code(e.kind());
   } catch (const std::exception& e) {
     std::cerr << "erd: internal error: " << e.what() << "\n";

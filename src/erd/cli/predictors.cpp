@@ -16,7 +16,7 @@ namespace {
 // both 25 fps phases of every file as separate sequences, un-normalised; features are the
 // joint dims that vary over the raw training frames.
 MadePredictor make_ngram(const data::H36mDataset& dataset, const PredictorOptions& options,
-                           ProgressSink& progress) {
+                         ProgressSink& progress) {
   std::vector<std::string> actions;
   if (options.ngram_train == "paper") {
     actions.assign(data::kErdPaperActions.begin(), data::kErdPaperActions.end());
@@ -30,7 +30,8 @@ MadePredictor make_ngram(const data::H36mDataset& dataset, const PredictorOption
   auto ids = data::H36mDataset::sequences(data::standard_split().train, actions);
   // Training files missing from the data set are skipped (they are listed by `erd info`).
   std::erase_if(ids, [&](const data::SequenceId& id) { return !dataset.has(id); });
-  ERD_CHECK(!ids.empty(), ErrorKind::kNotFound, "6-gram: no training files found in ", dataset.root().string());
+  ERD_CHECK(!ids.empty(), ErrorKind::kNotFound, "6-gram: no training files found in ",
+            dataset.root().string());
   std::vector<data::Motion> raw = dataset.load_all(ids, progress);
   std::vector<std::string> notes;
   if (!options.keep_test_duplicates) {
@@ -44,8 +45,10 @@ MadePredictor make_ngram(const data::H36mDataset& dataset, const PredictorOption
       raw.erase(raw.begin() + static_cast<std::ptrdiff_t>(*it));
     }
     if (!names.empty()) {
-      notes.push_back("6-gram: training files identical to subject-5 test files were left out of the database: " +
-                      names + " (--keep-test-duplicates keeps them)");
+      notes.push_back(
+          "6-gram: training files identical to subject-5 test files were left out of the "
+          "database: " +
+          names + " (--keep-test-duplicates keeps them)");
     }
   }
   std::vector<const Frames*> raw_frames;
@@ -53,17 +56,23 @@ MadePredictor make_ngram(const data::H36mDataset& dataset, const PredictorOption
   const data::NormStats stats = data::compute_norm_stats(raw_frames);
   std::vector<Frames> sequences;
   for (const auto& m : raw) {
-    for (Index phase = 0; phase < 2; ++phase) sequences.push_back(data::subsample(m, 2, phase).frames);
+    for (Index phase = 0; phase < 2; ++phase)
+      sequences.push_back(data::subsample(m, 2, phase).frames);
   }
-  auto ngram = std::make_shared<baselines::NGram>(std::move(sequences), baselines::ngram_feature_dims(stats),
-                                                  baselines::NGramConfig{options.ngram_window});
-  return {[ngram](const Frames& observed, Index n_future) { return ngram->predict(observed, n_future); },
+  auto ngram =
+      std::make_shared<baselines::NGram>(std::move(sequences), baselines::ngram_feature_dims(stats),
+                                         baselines::NGramConfig{options.ngram_window});
+  return {[ngram](const Frames& observed, Index n_future) {
+            return ngram->predict(observed, n_future);
+          },
           std::move(notes)};
 }
 
 }  // namespace
 
-std::vector<std::string> predictor_names() { return {"zero-velocity", "constant-velocity", "6-gram"}; }
+std::vector<std::string> predictor_names() {
+  return {"zero-velocity", "constant-velocity", "6-gram"};
+}
 
 std::vector<std::string> parse_models(std::string_view list) {
   const auto names = predictor_names();
@@ -73,8 +82,9 @@ std::vector<std::string> parse_models(std::string_view list) {
   while (start <= list.size()) {
     const std::size_t comma = std::min(list.find(',', start), list.size());
     const std::string name(list.substr(start, comma - start));
-    ERD_CHECK(std::find(names.begin(), names.end(), name) != names.end(), ErrorKind::kInvalidArgument,
-              "unknown model \"", name, "\"; expected \"all\" or a comma-separated list of: zero-velocity, "
+    ERD_CHECK(std::find(names.begin(), names.end(), name) != names.end(),
+              ErrorKind::kInvalidArgument, "unknown model \"", name,
+              "\"; expected \"all\" or a comma-separated list of: zero-velocity, "
               "constant-velocity, 6-gram");
     if (std::find(out.begin(), out.end(), name) == out.end()) out.push_back(name);
     start = comma + 1;

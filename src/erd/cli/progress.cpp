@@ -32,7 +32,8 @@ void StderrProgress::end() {
   std::lock_guard lock(mutex_);
   if (quiet_) return;
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  std::fprintf(stderr, "%s%s: %td/%td done in %.2f s\n", tty_ ? "\r\033[K" : "", what_.c_str(), done_, total_, s);
+  std::fprintf(stderr, "%s%s: %td/%td done in %.2f s\n", tty_ ? "\r\033[K" : "", what_.c_str(),
+               done_, total_, s);
 }
 
 void StderrProgress::draw(Index done) {

@@ -4,13 +4,20 @@ namespace erd {
 
 std::string_view error_kind_name(ErrorKind kind) {
   switch (kind) {
-    case ErrorKind::kInvalidArgument: return "invalid argument";
-    case ErrorKind::kNotFound: return "not found";
-    case ErrorKind::kParse: return "parse error";
-    case ErrorKind::kShape: return "shape error";
-    case ErrorKind::kIo: return "i/o error";
-    case ErrorKind::kNumeric: return "numeric error";
-    case ErrorKind::kInternal: return "internal error";
+    case ErrorKind::kInvalidArgument:
+      return "invalid argument";
+    case ErrorKind::kNotFound:
+      return "not found";
+    case ErrorKind::kParse:
+      return "parse error";
+    case ErrorKind::kShape:
+      return "shape error";
+    case ErrorKind::kIo:
+      return "i/o error";
+    case ErrorKind::kNumeric:
+      return "numeric error";
+    case ErrorKind::kInternal:
+      return "internal error";
   }
   return "unknown error";
 }

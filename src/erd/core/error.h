@@ -55,9 +55,9 @@ std::string concat(const Parts&... parts) {
 
 // Checks stay on in release builds: they sit at function entry, never in inner loops, and
 // the message is only built when the check fails.
-#define ERD_CHECK(cond, kind, ...)                                  \
-  do {                                                              \
-    if (!(cond)) {                                                  \
+#define ERD_CHECK(cond, kind, ...)                                    \
+  do {                                                                \
+    if (!(cond)) {                                                    \
       throw ::erd::Error((kind), ::erd::detail::concat(__VA_ARGS__)); \
-    }                                                               \
+    }                                                                 \
   } while (false)

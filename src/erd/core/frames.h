@@ -22,9 +22,10 @@ class Frames {
   Frames() = default;
   Frames(Index rows, Index cols, float fill = 0.0f)
       : rows_(rows), cols_(cols), values_(checked_size(rows, cols), fill) {}
-  Frames(Index rows, Index cols, FloatBuffer values) : rows_(rows), cols_(cols), values_(std::move(values)) {
-    ERD_CHECK(values_.size() == checked_size(rows, cols), ErrorKind::kShape, "Frames: ", values_.size(),
-              " values, expected ", rows, "*", cols);
+  Frames(Index rows, Index cols, FloatBuffer values)
+      : rows_(rows), cols_(cols), values_(std::move(values)) {
+    ERD_CHECK(values_.size() == checked_size(rows, cols), ErrorKind::kShape,
+              "Frames: ", values_.size(), " values, expected ", rows, "*", cols);
   }
   Frames(Index rows, Index cols, const std::vector<float>& values)
       : rows_(rows), cols_(cols), values_(values.begin(), values.end()) {

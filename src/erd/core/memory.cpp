@@ -1,8 +1,8 @@
 #include "erd/core/memory.h"
 
-#include <sys/mman.h>
-
 #include <cstdlib>
+
+#include <sys/mman.h>
 
 namespace erd::core {
 namespace {
@@ -11,7 +11,8 @@ constexpr std::size_t kMapThreshold = std::size_t{256} << 10;
 
 void* allocate_large(std::size_t bytes) {
   if (bytes >= kMapThreshold) {
-    void* p = ::mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_POPULATE, -1, 0);
+    void* p = ::mmap(nullptr, bytes, PROT_READ | PROT_WRITE,
+                     MAP_PRIVATE | MAP_ANONYMOUS | MAP_POPULATE, -1, 0);
     if (p == MAP_FAILED) throw std::bad_alloc();
     return p;
   }

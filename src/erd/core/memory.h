@@ -20,7 +20,8 @@ struct PopulatingAllocator {
   using value_type = T;
   PopulatingAllocator() = default;
   template <typename U>
-  PopulatingAllocator(const PopulatingAllocator<U>&) noexcept {}  // NOLINT(google-explicit-constructor)
+  PopulatingAllocator(const PopulatingAllocator<U>&) noexcept {
+  }  // NOLINT(google-explicit-constructor)
   T* allocate(std::size_t n) { return static_cast<T*>(allocate_large(n * sizeof(T))); }
   void deallocate(T* p, std::size_t n) noexcept { deallocate_large(p, n * sizeof(T)); }
   // Default-initialises: vector<float, ...>(n) leaves the floats unset, for buffers that a
@@ -34,7 +35,9 @@ struct PopulatingAllocator {
     }
   }
   template <typename U>
-  bool operator==(const PopulatingAllocator<U>&) const noexcept { return true; }
+  bool operator==(const PopulatingAllocator<U>&) const noexcept {
+    return true;
+  }
 };
 
 }  // namespace erd::core

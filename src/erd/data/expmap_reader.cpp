@@ -1,5 +1,10 @@
 #include "erd/data/expmap_reader.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+#include <zstd.h>
+#include <zstd_errors.h>
+
 #include <algorithm>
 #include <bit>
 #include <charconv>
@@ -8,12 +13,8 @@
 #include <cstring>
 #include <memory>
 
-#include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
-#include <unistd.h>
-#include <zstd.h>
-#include <zstd_errors.h>
 
 #include "erd/core/error.h"
 #include "erd/core/memory.h"
@@ -30,8 +31,8 @@ bool is_digit(char c) { return static_cast<unsigned char>(c - '0') < 10; }
 // SWAR digit handling on 8 ASCII bytes, first character in the lowest byte (the
 // technique of simdjson and fast_float, Lemire 2018).
 bool all_digits8(std::uint64_t v) {
-  return ((v & 0xF0F0F0F0F0F0F0F0ull) | (((v + 0x0606060606060606ull) & 0xF0F0F0F0F0F0F0F0ull) >> 4)) ==
-         0x3333333333333333ull;
+  return ((v & 0xF0F0F0F0F0F0F0F0ull) |
+          (((v + 0x0606060606060606ull) & 0xF0F0F0F0F0F0F0F0ull) >> 4)) == 0x3333333333333333ull;
 }
 std::uint64_t parse_digits8(std::uint64_t v) {
   constexpr std::uint64_t kMask = 0x000000FF000000FFull;
@@ -55,8 +56,10 @@ struct LineContext {
 };
 
 [[noreturn]] void fail(const LineContext& ctx, const std::string& what) {
-  throw Error(ErrorKind::kParse, detail::concat(ctx.source, ":", ctx.line, ": ", what,
-                                                ctx.unterminated ? " (the file ends inside this line: truncated?)" : ""));
+  throw Error(
+      ErrorKind::kParse,
+      detail::concat(ctx.source, ":", ctx.line, ": ", what,
+                     ctx.unterminated ? " (the file ends inside this line: truncated?)" : ""));
 }
 
 // Parses one decimal at p (which is < end). Returns the position after it.
@@ -175,8 +178,10 @@ Frames parse_expmap_text(std::string_view text, std::string_view source_name, In
   while (end > p && (end[-1] == '\n' || end[-1] == '\r' || is_blank(end[-1]))) --end;
   ERD_CHECK(end > p, ErrorKind::kParse, source_name, ": empty file, expected lines of ",
             cols > 0 ? std::to_string(cols) : std::string("comma-separated"), " values");
-  const char* first_nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
-  if (cols < 0) cols = std::count(p, first_nl ? first_nl : end, ',') + 1;  // the first line fixes the width
+  const char* first_nl =
+      static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+  if (cols < 0)
+    cols = std::count(p, first_nl ? first_nl : end, ',') + 1;  // the first line fixes the width
   // Size the buffer from the first line's length (lines of one file are nearly equal in
   // length) rather than counting lines, which would read the whole text twice.
   const std::size_t first_len = static_cast<std::size_t>((first_nl ? first_nl : end) - p) + 1;
@@ -185,7 +190,8 @@ Frames parse_expmap_text(std::string_view text, std::string_view source_name, In
   values.reserve(rows_guess * static_cast<std::size_t>(cols));
   Index rows = 0;
   while (p < end) {
-    const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+    const char* nl =
+        static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
     const char* line_end = nl ? nl : end;
     const char* next = nl ? nl + 1 : end;
     if (line_end > p && line_end[-1] == '\r') --line_end;
@@ -253,17 +259,19 @@ FileText::FileText(const std::filesystem::path& path) {
   // CLI does): then one call decodes into an exact buffer. Several frames, or frames
   // without a size, take the streaming path.
   const unsigned long long size = ZSTD_getFrameContentSize(raw.data(), raw.size());
-  ERD_CHECK(size != ZSTD_CONTENTSIZE_ERROR, ErrorKind::kParse, name, ": not a zstd file (bad frame header)");
+  ERD_CHECK(size != ZSTD_CONTENTSIZE_ERROR, ErrorKind::kParse, name,
+            ": not a zstd file (bad frame header)");
   std::unique_ptr<ZSTD_DCtx, std::size_t (*)(ZSTD_DCtx*)> ctx(ZSTD_createDCtx(), &ZSTD_freeDCtx);
   if (size != ZSTD_CONTENTSIZE_UNKNOWN && size > 0) {
     heap_.reset(new char[size]);
-    const std::size_t got = ZSTD_decompressDCtx(ctx.get(), heap_.get(), size, raw.data(), raw.size());
+    const std::size_t got =
+        ZSTD_decompressDCtx(ctx.get(), heap_.get(), size, raw.data(), raw.size());
     if (!ZSTD_isError(got) && got == size) {
       text_ = std::string_view(heap_.get(), size);
       return;
     }
-    ERD_CHECK(ZSTD_isError(got) && ZSTD_getErrorCode(got) == ZSTD_error_dstSize_tooSmall, ErrorKind::kParse, name,
-              ": corrupt or truncated zstd data",
+    ERD_CHECK(ZSTD_isError(got) && ZSTD_getErrorCode(got) == ZSTD_error_dstSize_tooSmall,
+              ErrorKind::kParse, name, ": corrupt or truncated zstd data",
               ZSTD_isError(got) ? std::string(": ") + ZSTD_getErrorName(got) : std::string());
     ZSTD_DCtx_reset(ctx.get(), ZSTD_reset_session_only);
   }
@@ -274,7 +282,8 @@ FileText::FileText(const std::filesystem::path& path) {
   while (in.pos < in.size || left != 0) {
     ZSTD_outBuffer out{chunk.data(), chunk.size(), 0};
     left = ZSTD_decompressStream(ctx.get(), &out, &in);
-    ERD_CHECK(!ZSTD_isError(left), ErrorKind::kParse, name, ": corrupt zstd data: ", ZSTD_getErrorName(left));
+    ERD_CHECK(!ZSTD_isError(left), ErrorKind::kParse, name,
+              ": corrupt zstd data: ", ZSTD_getErrorName(left));
     ERD_CHECK(out.pos > 0 || in.pos < in.size || left == 0, ErrorKind::kParse, name,
               ": truncated zstd data (the last frame is incomplete)");
     text.append(chunk.data(), out.pos);
@@ -290,7 +299,9 @@ FileText::~FileText() {
 
 }  // namespace
 
-std::string read_text_file(const std::filesystem::path& path) { return std::string(FileText(path).view()); }
+std::string read_text_file(const std::filesystem::path& path) {
+  return std::string(FileText(path).view());
+}
 
 Frames read_expmap_file(const std::filesystem::path& path, Index cols) {
   const FileText text(path);

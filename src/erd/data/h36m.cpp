@@ -60,9 +60,10 @@ std::filesystem::path resolve_data_dir(const std::optional<std::string>& flag) {
   if (auto dir = find_data_dir(flag)) return *dir;
   std::string looked;
   for (const auto& c : data_dir_candidates(flag)) looked += " " + c.string();
-  throw Error(ErrorKind::kNotFound,
-              detail::concat("Human3.6M data directory not found (looked at:", looked,
-                             "); pass --data DIR or set ERD_DATA to the folder holding S1 ... S11"));
+  throw Error(
+      ErrorKind::kNotFound,
+      detail::concat("Human3.6M data directory not found (looked at:", looked,
+                     "); pass --data DIR or set ERD_DATA to the folder holding S1 ... S11"));
 }
 
 H36mDataset::H36mDataset(std::filesystem::path root) : root_(std::move(root)) {
@@ -71,8 +72,8 @@ H36mDataset::H36mDataset(std::filesystem::path root) : root_(std::move(root)) {
 }
 
 std::optional<std::filesystem::path> H36mDataset::file(const SequenceId& id) const {
-  const std::filesystem::path base =
-      root_ / detail::concat("S", id.subject) / detail::concat(id.action, "_", id.subaction, ".txt");
+  const std::filesystem::path base = root_ / detail::concat("S", id.subject) /
+                                     detail::concat(id.action, "_", id.subaction, ".txt");
   if (std::filesystem::is_regular_file(base)) return base;
   std::filesystem::path zst = base;
   zst += ".zst";
@@ -102,10 +103,12 @@ std::vector<SequenceId> H36mDataset::missing(const std::vector<SequenceId>& ids)
 Motion H36mDataset::load(const SequenceId& id) const {
   const auto path = file(id);
   ERD_CHECK(path.has_value(), ErrorKind::kNotFound, sequence_name(id), ": file missing (neither ",
-            (root_ / detail::concat("S", id.subject) / (id.action + "_" + std::to_string(id.subaction) + ".txt")).string(),
+            (root_ / detail::concat("S", id.subject) /
+             (id.action + "_" + std::to_string(id.subaction) + ".txt"))
+                .string(),
             " nor its .zst exists)");
-  return Motion{read_expmap_file(*path, kinematics::kH36mDims), kH36mFps, &kinematics::h36m_skeleton(),
-                sequence_name(id)};
+  return Motion{read_expmap_file(*path, kinematics::kH36mDims), kH36mFps,
+                &kinematics::h36m_skeleton(), sequence_name(id)};
 }
 
 std::vector<Motion> H36mDataset::load_all(const std::vector<SequenceId>& ids,
@@ -121,7 +124,8 @@ std::vector<Motion> H36mDataset::load_all(const std::vector<SequenceId>& ids,
   return out;
 }
 
-std::vector<std::size_t> find_duplicates(const std::vector<Motion>& train, const std::vector<Motion>& test) {
+std::vector<std::size_t> find_duplicates(const std::vector<Motion>& train,
+                                         const std::vector<Motion>& test) {
   std::vector<std::size_t> out;
   for (std::size_t i = 0; i < train.size(); ++i) {
     for (const auto& t : test) {

@@ -24,15 +24,16 @@ namespace erd::data {
 
 // The reference's "all" order (Martinez, define_actions).
 inline constexpr std::array<std::string_view, 15> kH36mActions = {
-    "walking",    "eating",      "smoking",     "discussion", "directions",
-    "greeting",   "phoning",     "posing",      "purchases",  "sitting",
-    "sittingdown", "takingphoto", "waiting",    "walkingdog", "walkingtogether"};
+    "walking",     "eating",      "smoking", "discussion", "directions",
+    "greeting",    "phoning",     "posing",  "purchases",  "sitting",
+    "sittingdown", "takingphoto", "waiting", "walkingdog", "walkingtogether"};
 inline constexpr std::array<int, 7> kH36mSubjects = {1, 5, 6, 7, 8, 9, 11};
 inline constexpr double kH36mFps = 50.0;
 inline constexpr int kTestSubject = 5;
 
 // The ERD paper's training activities for ERD, LSTM-3LR, CRBM and the 6-gram (ERD section 4).
-inline constexpr std::array<std::string_view, 3> kErdPaperActions = {"walking", "eating", "smoking"};
+inline constexpr std::array<std::string_view, 3> kErdPaperActions = {"walking", "eating",
+                                                                     "smoking"};
 
 struct SequenceId {
   int subject = 0;
@@ -90,6 +91,7 @@ class H36mDataset {
 // motion. The project's copy of the release has such pairs: S8/smoking_1,2 = S5/smoking_1,2,
 // S6/posing_1,2 = S5/posing_1,2 and S11/sittingdown_2 = S5/sittingdown_2, so a model
 // trained on "subjects 1, 6, 7, 8, 9, 11" would have seen those test sequences.
-std::vector<std::size_t> find_duplicates(const std::vector<Motion>& train, const std::vector<Motion>& test);
+std::vector<std::size_t> find_duplicates(const std::vector<Motion>& train,
+                                         const std::vector<Motion>& test);
 
 }  // namespace erd::data

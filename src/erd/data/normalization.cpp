@@ -17,14 +17,18 @@ NormStats compute_norm_stats(std::span<const Frames* const> sequences, double mi
               f->cols(), " dims, the first has ", dims);
     for (Index t = 0; t < f->rows(); ++t) {
       const auto row = f->row(t);
-      for (Index d = 0; d < dims; ++d) sum[static_cast<std::size_t>(d)] += row[static_cast<std::size_t>(d)];
+      for (Index d = 0; d < dims; ++d)
+        sum[static_cast<std::size_t>(d)] += row[static_cast<std::size_t>(d)];
     }
     count += f->rows();
   }
-  ERD_CHECK(count > 0, ErrorKind::kInvalidArgument, "compute_norm_stats: the sequences have no frames");
+  ERD_CHECK(count > 0, ErrorKind::kInvalidArgument,
+            "compute_norm_stats: the sequences have no frames");
   NormStats s;
   s.mean.resize(static_cast<std::size_t>(dims));
-  for (Index d = 0; d < dims; ++d) s.mean[static_cast<std::size_t>(d)] = sum[static_cast<std::size_t>(d)] / static_cast<double>(count);
+  for (Index d = 0; d < dims; ++d)
+    s.mean[static_cast<std::size_t>(d)] =
+        sum[static_cast<std::size_t>(d)] / static_cast<double>(count);
   // Second pass about the mean: no cancellation, unlike E[x^2] - E[x]^2.
   std::vector<double> ss(static_cast<std::size_t>(dims), 0.0);
   for (const Frames* f : sequences) {
@@ -58,7 +62,8 @@ Frames normalize(const Frames& frames, const NormStats& stats) {
   for (Index t = 0; t < frames.rows(); ++t) {
     for (Index k = 0; k < used; ++k) {
       const auto d = static_cast<std::size_t>(stats.used[static_cast<std::size_t>(k)]);
-      out(t, k) = static_cast<float>((frames(t, static_cast<Index>(d)) - stats.mean[d]) / stats.std[d]);
+      out(t, k) =
+          static_cast<float>((frames(t, static_cast<Index>(d)) - stats.mean[d]) / stats.std[d]);
     }
   }
   return out;
@@ -71,10 +76,12 @@ Frames unnormalize(const Frames& normalized, const NormStats& stats) {
   const Index dims = static_cast<Index>(stats.mean.size());
   Frames out(normalized.rows(), dims);
   for (Index t = 0; t < normalized.rows(); ++t) {
-    for (Index d = 0; d < dims; ++d) out(t, d) = static_cast<float>(stats.mean[static_cast<std::size_t>(d)]);
+    for (Index d = 0; d < dims; ++d)
+      out(t, d) = static_cast<float>(stats.mean[static_cast<std::size_t>(d)]);
     for (Index k = 0; k < used; ++k) {
       const auto d = static_cast<std::size_t>(stats.used[static_cast<std::size_t>(k)]);
-      out(t, static_cast<Index>(d)) = static_cast<float>(normalized(t, k) * stats.std[d] + stats.mean[d]);
+      out(t, static_cast<Index>(d)) =
+          static_cast<float>(normalized(t, k) * stats.std[d] + stats.mean[d]);
     }
   }
   return out;

@@ -8,8 +8,8 @@ namespace erd::data {
 std::vector<TestWindow> srnn_test_windows(Index t1, Index t2) {
   const Index span = kObservedFrames + kFutureFrames;
   for (const Index t : {t1, t2}) {
-    ERD_CHECK(t - span > kFirstStart, ErrorKind::kInvalidArgument, "test windows: a sequence of ", t,
-              " frames (25 fps) is too short; need at least ", kFirstStart + span + 1);
+    ERD_CHECK(t - span > kFirstStart, ErrorKind::kInvalidArgument, "test windows: a sequence of ",
+              t, " frames (25 fps) is too short; need at least ", kFirstStart + span + 1);
   }
   NumpyRandomState gen(kTestSeed);
   std::vector<TestWindow> out;

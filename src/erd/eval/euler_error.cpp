@@ -19,7 +19,8 @@ std::vector<double> to_protocol_euler(const Frames& expmap) {
     // Triple 0 is the root rotation: converted and zeroed in the reference, so skipped.
     for (Index k = 1; k < kinematics::kH36mJoints; ++k) {
       const Index d = kinematics::h36m_rotation_dim(k);
-      const Eigen::Vector3d r(row[static_cast<std::size_t>(d)], row[static_cast<std::size_t>(d + 1)],
+      const Eigen::Vector3d r(row[static_cast<std::size_t>(d)],
+                              row[static_cast<std::size_t>(d + 1)],
                               row[static_cast<std::size_t>(d + 2)]);
       const Eigen::Vector3d e =
           kinematics::rotmat_to_euler_protocol(kinematics::expmap_to_rotmat_protocol(r));
@@ -33,8 +34,8 @@ std::vector<double> to_protocol_euler(const Frames& expmap) {
 
 std::vector<double> euler_frame_errors(const Frames& gt, const Frames& pred) {
   ERD_CHECK(gt.rows() == pred.rows() && gt.cols() == pred.cols(), ErrorKind::kShape,
-            "Euler error: prediction is ", pred.rows(), "x", pred.cols(), ", ground truth ", gt.rows(),
-            "x", gt.cols());
+            "Euler error: prediction is ", pred.rows(), "x", pred.cols(), ", ground truth ",
+            gt.rows(), "x", gt.cols());
   ERD_CHECK(gt.rows() > 0, ErrorKind::kShape, "Euler error: no frames to score");
   const Index T = gt.rows();
   const Index D = gt.cols();
@@ -58,7 +59,8 @@ std::vector<double> euler_frame_errors(const Frames& gt, const Frames& pred) {
   for (Index t = 0; t < T; ++t) {
     double s = 0.0;
     for (Index d : dims) {
-      const double x = g[static_cast<std::size_t>(t * D + d)] - p[static_cast<std::size_t>(t * D + d)];
+      const double x =
+          g[static_cast<std::size_t>(t * D + d)] - p[static_cast<std::size_t>(t * D + d)];
       s += x * x;
     }
     e[static_cast<std::size_t>(t)] = std::sqrt(s);
@@ -67,10 +69,12 @@ std::vector<double> euler_frame_errors(const Frames& gt, const Frames& pred) {
 }
 
 double cumulative_error(std::span<const double> frame_errors, Index frames) {
-  ERD_CHECK(frames >= 1 && frames <= static_cast<Index>(frame_errors.size()), ErrorKind::kInvalidArgument,
-            "cumulative_error: horizon of ", frames, " frames, have ", frame_errors.size());
+  ERD_CHECK(frames >= 1 && frames <= static_cast<Index>(frame_errors.size()),
+            ErrorKind::kInvalidArgument, "cumulative_error: horizon of ", frames, " frames, have ",
+            frame_errors.size());
   double s = 0.0;
-  for (Index t = 0; t < frames; ++t) s += frame_errors[static_cast<std::size_t>(t)] * frame_errors[static_cast<std::size_t>(t)];
+  for (Index t = 0; t < frames; ++t)
+    s += frame_errors[static_cast<std::size_t>(t)] * frame_errors[static_cast<std::size_t>(t)];
   return std::sqrt(s);
 }
 

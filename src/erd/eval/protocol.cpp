@@ -42,7 +42,8 @@ TestSet load_test_set(const data::H36mDataset& dataset, const std::vector<std::s
     out.actions[owner[i]].sequences[wanted[i].subaction - 1] = data::subsample(loaded[i]).frames;
   }
   for (auto& t : out.actions) {
-    if (t.testable()) t.windows = data::srnn_test_windows(t.sequences[0].rows(), t.sequences[1].rows());
+    if (t.testable())
+      t.windows = data::srnn_test_windows(t.sequences[0].rows(), t.sequences[1].rows());
   }
   return out;
 }

@@ -33,9 +33,9 @@ Index horizon_frame(int ms);
 
 struct TestAction {
   std::string action;
-  std::vector<std::string> missing;             // files whose absence makes it untestable
-  std::array<Frames, 2> sequences;              // sub-actions 1, 2 at 25 fps, raw 99 dims
-  std::vector<data::TestWindow> windows;        // empty when not testable
+  std::vector<std::string> missing;       // files whose absence makes it untestable
+  std::array<Frames, 2> sequences;        // sub-actions 1, 2 at 25 fps, raw 99 dims
+  std::vector<data::TestWindow> windows;  // empty when not testable
   bool testable() const { return missing.empty(); }
 };
 

@@ -50,7 +50,8 @@ const ActionResult* find_walking(const ModelResults& m) {
 std::vector<double> table1_values(const ActionResult& walking, bool cumulative) {
   std::vector<double> out;
   for (int ms : kTable1HorizonsMs) {
-    out.push_back(cumulative ? walking.mean_cumulative(ms / 40) : walking.mean_errors[horizon_frame(ms)]);
+    out.push_back(cumulative ? walking.mean_cumulative(ms / 40)
+                             : walking.mean_errors[horizon_frame(ms)]);
   }
   return out;
 }
@@ -63,7 +64,8 @@ std::string json_numbers(const std::vector<double>& v) {
 
 }  // namespace
 
-std::string report_markdown(const std::vector<ModelResults>& results, const ReportOptions& options) {
+std::string report_markdown(const std::vector<ModelResults>& results,
+                            const ReportOptions& options) {
   std::string out;
   for (const auto& line : options.provenance) out += "<!-- " + line + " -->\n";
   if (!options.provenance.empty()) out += "\n";
@@ -82,7 +84,8 @@ std::string report_markdown(const std::vector<ModelResults>& results, const Repo
         table.rows.push_back(row);
       } else {
         std::vector<std::string> row = {a.action, "erd"};
-        for (int ms : options.horizons_ms) row.push_back(io::format_fixed(a.mean_errors[horizon_frame(ms)], dec));
+        for (int ms : options.horizons_ms)
+          row.push_back(io::format_fixed(a.mean_errors[horizon_frame(ms)], dec));
         table.rows.push_back(row);
       }
       if (auto pub = find_published(m.model, a.action)) {
@@ -92,13 +95,16 @@ std::string report_markdown(const std::vector<ModelResults>& results, const Repo
           row.push_back(v ? io::format_fixed(*v, 2) : "–");
         }
         table.rows.push_back(row);
-        if (!pub->note.empty()) notes.push_back(m.model + ", " + a.action + ": " + std::string(pub->note));
+        if (!pub->note.empty())
+          notes.push_back(m.model + ", " + a.action + ": " + std::string(pub->note));
       }
     }
     const Mean mean = mean_over_testable(m);
     if (mean.actions > 0) {
-      std::vector<std::string> row = {"mean of " + std::to_string(mean.actions) + " testable actions", "erd"};
-      for (int ms : options.horizons_ms) row.push_back(io::format_fixed(mean.errors[horizon_frame(ms)], dec));
+      std::vector<std::string> row = {
+          "mean of " + std::to_string(mean.actions) + " testable actions", "erd"};
+      for (int ms : options.horizons_ms)
+        row.push_back(io::format_fixed(mean.errors[horizon_frame(ms)], dec));
       table.rows.push_back(row);
     }
     if (auto pub = find_published(m.model, "average")) {
@@ -109,13 +115,15 @@ std::string report_markdown(const std::vector<ModelResults>& results, const Repo
       }
       table.rows.push_back(row);
     }
-    out += "## " + m.model + "\n\nEuler-angle error (radians), standard protocol: subject 5, 8 windows per action, "
+    out += "## " + m.model +
+           "\n\nEuler-angle error (radians), standard protocol: subject 5, 8 windows per action, "
            "50 observed frames at 25 fps.\n\n";
     out += io::to_markdown(table) + "\n";
     if (auto pub = find_published(m.model, "walking")) {
       out += "Published values: " + std::string(pub->source) + ".\n\n";
     }
-    if (!gaps.empty()) out += "Not testable here (a subject-5 file is missing): " + join(gaps, "; ") + ".\n\n";
+    if (!gaps.empty())
+      out += "Not testable here (a subject-5 file is missing): " + join(gaps, "; ") + ".\n\n";
   }
   for (const auto& n : notes) out += "Note: " + n + ".\n\n";
   for (const auto& n : options.notes) out += "Note: " + n + ".\n\n";
@@ -127,22 +135,28 @@ std::string report_markdown(const std::vector<ModelResults>& results, const Repo
     const ActionResult* walking = find_walking(m);
     if (!walking) continue;
     for (const bool cumulative : {true, false}) {
-      std::vector<std::string> row = {m.model, cumulative ? "euler_cum (erd)" : "euler_frame (erd)"};
+      std::vector<std::string> row = {m.model,
+                                      cumulative ? "euler_cum (erd)" : "euler_frame (erd)"};
       for (double v : table1_values(*walking, cumulative)) row.push_back(io::format_fixed(v, dec));
       t1.rows.push_back(row);
     }
     if (auto paper = find_table1(m.model)) {
-      std::vector<std::string> row = {m.model, "ERD paper Table 1 (" + std::string(paper->paper_name) + ")"};
+      std::vector<std::string> row = {m.model,
+                                      "ERD paper Table 1 (" + std::string(paper->paper_name) + ")"};
       for (double v : paper->values) row.push_back(io::format_fixed(v, 2));
       t1.rows.push_back(row);
     }
   }
   if (!t1.rows.empty()) {
-    out += "## ERD paper Table 1 form (walking)\n\n"
-           "`euler_cum`: mean over the 8 windows of the norm of the stacked per-frame Euler errors of all "
-           "predicted frames up to the horizon. This is our reading of the paper's unstated metric "
-           "(`../shared/notes/baselines.md` 4.3-4.4), not a definition from the paper; the paper also used "
-           "its own test prefixes. `euler_frame`: the standard per-frame error at the same horizons.\n\n";
+    out +=
+        "## ERD paper Table 1 form (walking)\n\n"
+        "`euler_cum`: mean over the 8 windows of the norm of the stacked per-frame Euler errors of "
+        "all "
+        "predicted frames up to the horizon. This is our reading of the paper's unstated metric "
+        "(`../shared/notes/baselines.md` 4.3-4.4), not a definition from the paper; the paper also "
+        "used "
+        "its own test prefixes. `euler_frame`: the standard per-frame error at the same "
+        "horizons.\n\n";
     out += io::to_markdown(t1) + "\n";
   }
   return out;
@@ -155,7 +169,8 @@ std::string report_csv(const std::vector<ModelResults>& results, const ReportOpt
   for (int ms : options.horizons_ms) table.header.push_back(std::to_string(ms));
   for (const auto& m : results) {
     for (const auto& a : m.actions) {
-      std::vector<std::string> row = {m.model, a.action, a.testable() ? "ok" : "missing " + join(a.missing, " ")};
+      std::vector<std::string> row = {m.model, a.action,
+                                      a.testable() ? "ok" : "missing " + join(a.missing, " ")};
       for (int ms : options.horizons_ms) {
         row.push_back(a.testable() ? io::format_shortest(a.mean_errors[horizon_frame(ms)]) : "");
       }
@@ -175,7 +190,8 @@ std::string report_json(const std::vector<ModelResults>& results, const ReportOp
   std::vector<std::string> table1;
   for (const auto& m : results) {
     for (const auto& a : m.actions) {
-      std::string r = "    {\"model\": " + io::json_string(m.model) + ", \"action\": " + io::json_string(a.action) +
+      std::string r = "    {\"model\": " + io::json_string(m.model) +
+                      ", \"action\": " + io::json_string(a.action) +
                       ", \"testable\": " + (a.testable() ? "true" : "false");
       std::vector<std::string> missing;
       for (const auto& f : a.missing) missing.push_back(io::json_string(f));
@@ -189,8 +205,10 @@ std::string report_json(const std::vector<ModelResults>& results, const ReportOp
       }
       if (auto pub = find_published(m.model, a.action)) {
         std::vector<double> v;
-        for (int ms : options.horizons_ms) v.push_back(published_at(*pub, ms).value_or(std::nan("")));
-        r += ", \"published\": {\"errors\": " + json_numbers(v) + ", \"source\": " + io::json_string(pub->source) +
+        for (int ms : options.horizons_ms)
+          v.push_back(published_at(*pub, ms).value_or(std::nan("")));
+        r += ", \"published\": {\"errors\": " + json_numbers(v) +
+             ", \"source\": " + io::json_string(pub->source) +
              ", \"note\": " + io::json_string(pub->note) + "}";
       }
       rows.push_back(r + "}");
@@ -207,7 +225,8 @@ std::string report_json(const std::vector<ModelResults>& results, const ReportOp
                       ", \"euler_cum\": " + json_numbers(table1_values(*walking, true)) +
                       ", \"euler_frame\": " + json_numbers(table1_values(*walking, false));
       if (auto paper = find_table1(m.model)) {
-        r += ", \"paper\": " + json_numbers(std::vector<double>(paper->values.begin(), paper->values.end()));
+        r += ", \"paper\": " +
+             json_numbers(std::vector<double>(paper->values.begin(), paper->values.end()));
       }
       table1.push_back(r + "}");
     }
@@ -216,15 +235,16 @@ std::string report_json(const std::vector<ModelResults>& results, const ReportOp
   for (int ms : kTable1HorizonsMs) t1h.push_back(std::to_string(ms));
   std::string out = "{\n";
   out += "  \"provenance\": [" + join(prov, ", ") + "],\n";
-  out += "  \"metric\": \"euler_frame: Euler-angle error (radians), standard Human3.6M protocol\",\n";
+  out +=
+      "  \"metric\": \"euler_frame: Euler-angle error (radians), standard Human3.6M protocol\",\n";
   out += "  \"horizons_ms\": [" + join(horizons, ", ") + "],\n";
   std::vector<std::string> notes;
   for (const auto& n : options.notes) notes.push_back(io::json_string(n));
   out += "  \"notes\": [" + join(notes, ", ") + "],\n";
   out += "  \"results\": [\n" + join(rows, ",\n") + "\n  ],\n";
   out += "  \"means_over_testable_actions\": [\n" + join(means, ",\n") + "\n  ],\n";
-  out += "  \"table1_walking\": {\"horizons_ms\": [" + join(t1h, ", ") + "], \"rows\": [\n" + join(table1, ",\n") +
-         "\n  ]}\n}\n";
+  out += "  \"table1_walking\": {\"horizons_ms\": [" + join(t1h, ", ") + "], \"rows\": [\n" +
+         join(table1, ",\n") + "\n  ]}\n}\n";
   return out;
 }
 

@@ -23,7 +23,7 @@ struct ReportOptions {
   std::vector<int> horizons_ms = {kStandardHorizonsMs.begin(), kStandardHorizonsMs.end()};
   int decimals = 2;                     // Markdown only; CSV and JSON keep full precision
   std::vector<std::string> provenance;  // written first, as comments / a "provenance" field
-  std::vector<std::string> notes;       // caveats about the data or the models, printed with the tables
+  std::vector<std::string> notes;  // caveats about the data or the models, printed with the tables
 };
 
 std::string report_markdown(const std::vector<ModelResults>& results, const ReportOptions& options);

@@ -1,11 +1,12 @@
 #include "erd/io/atomic_file.h"
 
 #include <fcntl.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
+
+#include <sys/stat.h>
 
 #include "erd/core/error.h"
 
@@ -27,7 +28,8 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
       const int err = errno;
       ::close(fd);
       ::unlink(tmp.c_str());
-      throw Error(ErrorKind::kIo, detail::concat(path.string(), ": write failed: ", std::strerror(err)));
+      throw Error(ErrorKind::kIo,
+                  detail::concat(path.string(), ": write failed: ", std::strerror(err)));
     }
     written += static_cast<std::size_t>(n);
   }
@@ -38,7 +40,8 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
   if (!synced || std::rename(tmp.c_str(), path.c_str()) != 0) {
     const int err = errno;
     ::unlink(tmp.c_str());
-    throw Error(ErrorKind::kIo, detail::concat(path.string(), ": cannot replace: ", std::strerror(err)));
+    throw Error(ErrorKind::kIo,
+                detail::concat(path.string(), ": cannot replace: ", std::strerror(err)));
   }
 }
 

@@ -13,8 +13,9 @@ Eigen::Vector3d triple(std::span<const float> frame, Index dim) {
 
 void check_frame(const Skeleton& skeleton, std::span<const float> frame) {
   const Index need = 3 * skeleton.size() + 3;
-  ERD_CHECK(static_cast<Index>(frame.size()) >= need, ErrorKind::kShape, "joint_positions: frame has ",
-            frame.size(), " dims, the skeleton of ", skeleton.size(), " joints needs ", need);
+  ERD_CHECK(static_cast<Index>(frame.size()) >= need, ErrorKind::kShape,
+            "joint_positions: frame has ", frame.size(), " dims, the skeleton of ", skeleton.size(),
+            " joints needs ", need);
 }
 
 }  // namespace
@@ -69,10 +70,12 @@ Frames global_joint_positions(const Skeleton& skeleton, const Frames& frames) {
   const RootTrajectory traj = integrate_root(frames);
   Frames out(frames.rows(), 3 * skeleton.size());
   for (Index t = 0; t < frames.rows(); ++t) {
-    const auto p = joint_positions(skeleton, frames.row(t), traj.rotation[static_cast<std::size_t>(t)],
-                                   traj.position[static_cast<std::size_t>(t)]);
+    const auto p =
+        joint_positions(skeleton, frames.row(t), traj.rotation[static_cast<std::size_t>(t)],
+                        traj.position[static_cast<std::size_t>(t)]);
     for (Index j = 0; j < skeleton.size(); ++j) {
-      for (Index c = 0; c < 3; ++c) out(t, 3 * j + c) = static_cast<float>(p[static_cast<std::size_t>(j)][c]);
+      for (Index c = 0; c < 3; ++c)
+        out(t, 3 * j + c) = static_cast<float>(p[static_cast<std::size_t>(j)][c]);
     }
   }
   return out;

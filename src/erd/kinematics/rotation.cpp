@@ -16,12 +16,18 @@ Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& a) {
 // Axis index permutation of an order: R = R_axes[0] * R_axes[1] * R_axes[2].
 std::array<int, 3> axes_of(EulerOrder order) {
   switch (order) {
-    case EulerOrder::kXyz: return {0, 1, 2};
-    case EulerOrder::kXzy: return {0, 2, 1};
-    case EulerOrder::kYxz: return {1, 0, 2};
-    case EulerOrder::kYzx: return {1, 2, 0};
-    case EulerOrder::kZxy: return {2, 0, 1};
-    case EulerOrder::kZyx: return {2, 1, 0};
+    case EulerOrder::kXyz:
+      return {0, 1, 2};
+    case EulerOrder::kXzy:
+      return {0, 2, 1};
+    case EulerOrder::kYxz:
+      return {1, 0, 2};
+    case EulerOrder::kYzx:
+      return {1, 2, 0};
+    case EulerOrder::kZxy:
+      return {2, 0, 1};
+    case EulerOrder::kZyx:
+      return {2, 1, 0};
   }
   return {0, 1, 2};
 }
@@ -72,12 +78,18 @@ Eigen::Vector3d rotmat_to_expmap(const Eigen::Matrix3d& R) {
 
 std::string_view euler_order_name(EulerOrder order) {
   switch (order) {
-    case EulerOrder::kXyz: return "XYZ";
-    case EulerOrder::kXzy: return "XZY";
-    case EulerOrder::kYxz: return "YXZ";
-    case EulerOrder::kYzx: return "YZX";
-    case EulerOrder::kZxy: return "ZXY";
-    case EulerOrder::kZyx: return "ZYX";
+    case EulerOrder::kXyz:
+      return "XYZ";
+    case EulerOrder::kXzy:
+      return "XZY";
+    case EulerOrder::kYxz:
+      return "YXZ";
+    case EulerOrder::kYzx:
+      return "YZX";
+    case EulerOrder::kZxy:
+      return "ZXY";
+    case EulerOrder::kZyx:
+      return "ZYX";
   }
   return "?";
 }
