@@ -7,4 +7,4 @@ bash "$root/scripts/setup.sh"
 bash "$root/scripts/build.sh"
 cd "$root"
 exec "$root/build/erd" eval --model zero-velocity,constant-velocity,6-gram --actions all \
-  --horizons 80,160,320,400,560,1000 --format md --out results/baselines.md "$@"
+  --horizons 80,160,320,400,560,1000 --format md --results results --name baselines "$@"

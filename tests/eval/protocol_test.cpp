@@ -26,6 +26,21 @@ TEST(Horizons, MapMillisecondsToFutureFrames) {
   EXPECT_THROW(horizon_frame(0), Error);
 }
 
+TEST(ActionResult, CumulativeReadingsOfAConstantErrorGrowLikeTheSquareRoot) {
+  ActionResult r;
+  r.action = "walking";
+  r.window_errors.assign(8, std::vector<double>(100, 0.5));
+  r.window_errors[3].assign(100, 1.5);  // the mean is over windows: (7 * 0.5 + 1.5) / 8
+  const double e = (7 * 0.5 + 1.5) / 8;
+  EXPECT_NEAR(r.mean_cumulative(14), e * std::sqrt(14.0), 1e-12);  // 560 ms, every frame
+  EXPECT_NEAR(r.mean_cumulative_grid(7), e * std::sqrt(7.0), 1e-12);  // 560 ms, 80 ms grid
+  // The grid reading uses frames 2, 4, ... (1-based) only.
+  r.window_errors.assign(8, std::vector<double>(100, 0.0));
+  for (auto& w : r.window_errors) w[0] = 9.0;
+  EXPECT_EQ(r.mean_cumulative_grid(3), 0.0);
+  EXPECT_EQ(r.mean_cumulative(1), 9.0);
+}
+
 TEST(Protocol, UntestableActionIsANamedGap) {
   erd::testing::TempDir tmp;
   erd::testing::write_text(tmp.path() / "S5/walking_1.txt",

@@ -55,6 +55,19 @@ double ActionResult::mean_cumulative(Index frames) const {
   return s / static_cast<double>(window_errors.size());
 }
 
+double ActionResult::mean_cumulative_grid(Index grid_points) const {
+  ERD_CHECK(testable(), ErrorKind::kInvalidArgument, action, ": not testable");
+  ERD_CHECK(grid_points >= 1 && 2 * grid_points <= data::kFutureFrames, ErrorKind::kInvalidArgument,
+            "mean_cumulative_grid: ", grid_points, " grid points");
+  double s = 0.0;
+  for (const auto& e : window_errors) {
+    double sq = 0.0;
+    for (Index k = 1; k <= grid_points; ++k) sq += e[2 * k - 1] * e[2 * k - 1];
+    s += std::sqrt(sq);
+  }
+  return s / static_cast<double>(window_errors.size());
+}
+
 ActionResult evaluate_action(const Predictor& predictor, const TestAction& action) {
   ActionResult r;
   r.action = action.action;

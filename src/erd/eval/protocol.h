@@ -54,6 +54,8 @@ struct ActionResult {
   bool testable() const { return missing.empty(); }
   // Mean over windows of the cumulative error up to `frames` frames (Table 1 reading).
   double mean_cumulative(Index frames) const;
+  // The same over the 80 ms grid only: frames 2, 4, ..., 2 * grid_points (1-based).
+  double mean_cumulative_grid(Index grid_points) const;
 };
 
 ActionResult evaluate_action(const Predictor& predictor, const TestAction& action);

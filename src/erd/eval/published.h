@@ -23,6 +23,7 @@ struct PublishedRow {
   std::array<double, 6> values;
   std::string_view source;
   std::string_view note;  // empty, or a caveat such as a misprint
+  int misprint = -1;      // index into values of a cell known to be misprinted, or -1
 };
 std::span<const PublishedRow> published_standard();
 std::optional<PublishedRow> find_published(std::string_view model, std::string_view action);

@@ -47,11 +47,27 @@ const ActionResult* find_walking(const ModelResults& m) {
   return nullptr;
 }
 
-std::vector<double> table1_values(const ActionResult& walking, bool cumulative) {
+// The three Table 1 readings (baselines.md 4.4), in the order they are printed.
+enum class Table1Measure { kCumulative, kCumulativeGrid, kFrame };
+constexpr Table1Measure kTable1Measures[] = {Table1Measure::kCumulative, Table1Measure::kCumulativeGrid,
+                                             Table1Measure::kFrame};
+const char* measure_name(Table1Measure m) {
+  switch (m) {
+    case Table1Measure::kCumulative: return "euler_cum";
+    case Table1Measure::kCumulativeGrid: return "euler_cum80";
+    case Table1Measure::kFrame: return "euler_frame";
+  }
+  return "?";
+}
+
+std::vector<double> table1_values(const ActionResult& walking, Table1Measure measure) {
   std::vector<double> out;
   for (int ms : kTable1HorizonsMs) {
-    out.push_back(cumulative ? walking.mean_cumulative(ms / 40)
-                             : walking.mean_errors[horizon_frame(ms)]);
+    switch (measure) {
+      case Table1Measure::kCumulative: out.push_back(walking.mean_cumulative(ms / 40)); break;
+      case Table1Measure::kCumulativeGrid: out.push_back(walking.mean_cumulative_grid(ms / 80)); break;
+      case Table1Measure::kFrame: out.push_back(walking.mean_errors[horizon_frame(ms)]); break;
+    }
   }
   return out;
 }
@@ -83,7 +99,7 @@ std::string report_markdown(const std::vector<ModelResults>& results,
         row.resize(header.size(), "–");
         table.rows.push_back(row);
       } else {
-        std::vector<std::string> row = {a.action, "erd"};
+        std::vector<std::string> row = {a.action, "ours"};
         for (int ms : options.horizons_ms)
           row.push_back(io::format_fixed(a.mean_errors[horizon_frame(ms)], dec));
         table.rows.push_back(row);
@@ -92,7 +108,8 @@ std::string report_markdown(const std::vector<ModelResults>& results,
         std::vector<std::string> row = {a.action, "published"};
         for (int ms : options.horizons_ms) {
           const auto v = published_at(*pub, ms);
-          row.push_back(v ? io::format_fixed(*v, 2) : "–");
+          const bool misprint = pub->misprint >= 0 && kStandardHorizonsMs[pub->misprint] == ms;
+          row.push_back(v ? io::format_fixed(*v, 2) + (misprint ? " (misprint)" : "") : "–");
         }
         table.rows.push_back(row);
         if (!pub->note.empty())
@@ -102,7 +119,7 @@ std::string report_markdown(const std::vector<ModelResults>& results,
     const Mean mean = mean_over_testable(m);
     if (mean.actions > 0) {
       std::vector<std::string> row = {
-          "mean of " + std::to_string(mean.actions) + " testable actions", "erd"};
+          "mean of " + std::to_string(mean.actions) + " testable actions", "ours"};
       for (int ms : options.horizons_ms)
         row.push_back(io::format_fixed(mean.errors[horizon_frame(ms)], dec));
       table.rows.push_back(row);
@@ -134,10 +151,9 @@ std::string report_markdown(const std::vector<ModelResults>& results,
   for (const auto& m : results) {
     const ActionResult* walking = find_walking(m);
     if (!walking) continue;
-    for (const bool cumulative : {true, false}) {
-      std::vector<std::string> row = {m.model,
-                                      cumulative ? "euler_cum (erd)" : "euler_frame (erd)"};
-      for (double v : table1_values(*walking, cumulative)) row.push_back(io::format_fixed(v, dec));
+    for (const Table1Measure measure : kTable1Measures) {
+      std::vector<std::string> row = {m.model, std::string(measure_name(measure)) + " (ours)"};
+      for (double v : table1_values(*walking, measure)) row.push_back(io::format_fixed(v, dec));
       t1.rows.push_back(row);
     }
     if (auto paper = find_table1(m.model)) {
@@ -150,13 +166,11 @@ std::string report_markdown(const std::vector<ModelResults>& results,
   if (!t1.rows.empty()) {
     out +=
         "## ERD paper Table 1 form (walking)\n\n"
-        "`euler_cum`: mean over the 8 windows of the norm of the stacked per-frame Euler errors of "
-        "all "
-        "predicted frames up to the horizon. This is our reading of the paper's unstated metric "
-        "(`../shared/notes/baselines.md` 4.3-4.4), not a definition from the paper; the paper also "
-        "used "
-        "its own test prefixes. `euler_frame`: the standard per-frame error at the same "
-        "horizons.\n\n";
+        "The paper does not define its error; these are our readings of it "
+        "(`../shared/notes/baselines.md` 4.3-4.4), on the standard test windows, not the paper's "
+        "own prefixes. `euler_cum`: mean over the 8 windows of the norm of the stacked per-frame "
+        "Euler errors of all predicted frames up to the horizon. `euler_cum80`: the same over "
+        "only the frames on the 80 ms grid. `euler_frame`: the standard per-frame error.\n\n";
     out += io::to_markdown(t1) + "\n";
   }
   return out;
@@ -221,9 +235,11 @@ std::string report_json(const std::vector<ModelResults>& results, const ReportOp
                       std::to_string(mean.actions) + ", \"errors\": " + json_numbers(v) + "}");
     }
     if (const ActionResult* walking = find_walking(m)) {
-      std::string r = "    {\"model\": " + io::json_string(m.model) +
-                      ", \"euler_cum\": " + json_numbers(table1_values(*walking, true)) +
-                      ", \"euler_frame\": " + json_numbers(table1_values(*walking, false));
+      std::string r = "    {\"model\": " + io::json_string(m.model);
+      for (const Table1Measure measure : kTable1Measures) {
+        r += ", \"" + std::string(measure_name(measure)) +
+             "\": " + json_numbers(table1_values(*walking, measure));
+      }
       if (auto paper = find_table1(m.model)) {
         r += ", \"paper\": " +
              json_numbers(std::vector<double>(paper->values.begin(), paper->values.end()));
