@@ -11,8 +11,13 @@ function(erd_test file)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     ERD_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ERD_BINARY="$<TARGET_FILE:erd_cli>")
+  # Tests on the real data set have "Real" in their name and get the CTest label "data"
+  # (`ctest -L data`, `ctest -LE data`); they skip with a message when the data is absent.
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30
-                       PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+                       TEST_FILTER "-*Real*" PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1")
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 30
+                       TEST_FILTER "*Real*" TEST_SUFFIX "_data"
+                       PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1" LABELS data)
 endfunction()
 
 erd_test(core/numpy_random_test LIBS erd_core)

@@ -87,7 +87,7 @@ TEST(NGramFeatureDims, LeaveOutTheRootAndTheIgnoredDims) {
   EXPECT_EQ(ngram_feature_dims(s), (std::vector<Index>{6, 9, 12}));
 }
 
-TEST(Baselines, GiveBitwiseIdenticalResultsOnRepeatedAndParallelRuns) {
+TEST(Baselines, GiveBitwiseIdenticalResultsOnRepeatedAndParallelRunsOnRealData) {
   ERD_REQUIRE_DATA(dir);
   const data::H36mDataset d(dir);
   NullProgress quiet;

@@ -135,6 +135,10 @@ TEST(Cli, InfoOnTheRealDataListsTheMissingFiles) {
   EXPECT_NE(r.out.find("walking: windows 1087 955 1145 332 660 304 201 54"), std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("54 used dims"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("subject-5 test file: S6/posing_1 S6/posing_2 S8/smoking_1 S8/smoking_2 "
+                       "S11/sittingdown_2"),
+            std::string::npos)
+      << r.out;
 }
 
 }  // namespace

@@ -92,6 +92,16 @@ int run_info(const InfoFlags& flags, bool quiet) {
     std::cout << " (25 fps lengths " << t[0] << ", " << t[1] << ")\n";
   }
 
+  std::vector<data::Motion> test_motions;
+  std::vector<data::Motion> other_motions;
+  for (std::size_t i = 0; i < present.size(); ++i) {
+    (present[i].subject == data::kTestSubject ? test_motions : other_motions).push_back(motions[i]);
+  }
+  std::cout << "\nfiles of other subjects identical to a subject-5 test file:";
+  const auto dups = data::find_duplicates(other_motions, test_motions);
+  for (std::size_t i : dups) std::cout << " " << other_motions[i].name;
+  std::cout << (dups.empty() ? " none\n" : "\n");
+
   std::vector<const Frames*> train;
   const auto split = data::standard_split();
   for (std::size_t i = 0; i < present.size(); ++i) {
