@@ -19,7 +19,7 @@ erd_module(data
   SOURCES data/expmap_reader.cpp data/h36m.cpp data/normalization.cpp data/test_windows.cpp
   DEPS erd_core erd_kinematics PkgConfig::ZSTD)
 erd_module(io
-  SOURCES io/atomic_file.cpp io/table.cpp
+  SOURCES io/atomic_file.cpp io/json.cpp io/safetensors.cpp io/table.cpp
   DEPS erd_core)
 erd_module(eval
   SOURCES eval/euler_error.cpp eval/protocol.cpp eval/published.cpp eval/report.cpp

@@ -1,0 +1,1 @@
+#include "erd/io/json.h"
