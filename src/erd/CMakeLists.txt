@@ -10,8 +10,11 @@ function(erd_module name)
 endfunction()
 
 erd_module(core
-  SOURCES core/error.cpp core/memory.cpp core/numpy_random.cpp core/parallel.cpp
+  SOURCES core/error.cpp core/memory.cpp core/numpy_random.cpp core/parallel.cpp core/rng.cpp
   DEPS Threads::Threads)
+erd_module(nn
+  SOURCES nn/gemm.cpp nn/linear.cpp nn/lstm.cpp nn/loss.cpp nn/optim.cpp nn/param_store.cpp
+  DEPS erd_core Eigen3::Eigen PkgConfig::OPENBLAS)
 erd_module(kinematics
   SOURCES kinematics/rotation.cpp kinematics/skeleton.cpp kinematics/forward_kinematics.cpp
   DEPS erd_core Eigen3::Eigen)

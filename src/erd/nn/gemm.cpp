@@ -1,0 +1,64 @@
+#include "erd/nn/gemm.h"
+
+#include <cblas.h>
+
+#include <limits>
+
+#include "erd/core/error.h"
+
+namespace erd::nn {
+namespace {
+
+// BLAS takes int; sizes are checked once here instead of at every call site.
+int blas_int(Index v, const char* what) {
+  ERD_CHECK(v >= 0 && v <= std::numeric_limits<int>::max(), ErrorKind::kShape, "gemm: ", what,
+            " = ", v, " does not fit a BLAS int");
+  return static_cast<int>(v);
+}
+
+}  // namespace
+
+template <>
+void gemm<float>(bool trans_a, bool trans_b, Index M, Index N, Index K, float alpha, const float* A,
+                 Index lda, const float* B, Index ldb, float beta, float* C, Index ldc) {
+  if (M == 0 || N == 0) return;
+  cblas_sgemm(CblasRowMajor, trans_a ? CblasTrans : CblasNoTrans, trans_b ? CblasTrans : CblasNoTrans,
+              blas_int(M, "M"), blas_int(N, "N"), blas_int(K, "K"), alpha, A, blas_int(lda, "lda"), B,
+              blas_int(ldb, "ldb"), beta, C, blas_int(ldc, "ldc"));
+}
+
+template <>
+void gemm<double>(bool trans_a, bool trans_b, Index M, Index N, Index K, double alpha,
+                  const double* A, Index lda, const double* B, Index ldb, double beta, double* C,
+                  Index ldc) {
+  if (M == 0 || N == 0) return;
+  cblas_dgemm(CblasRowMajor, trans_a ? CblasTrans : CblasNoTrans, trans_b ? CblasTrans : CblasNoTrans,
+              blas_int(M, "M"), blas_int(N, "N"), blas_int(K, "K"), alpha, A, blas_int(lda, "lda"), B,
+              blas_int(ldb, "ldb"), beta, C, blas_int(ldc, "ldc"));
+}
+
+template <typename T>
+void gemm_reference(bool trans_a, bool trans_b, Index M, Index N, Index K, T alpha, const T* A,
+                    Index lda, const T* B, Index ldb, T beta, T* C, Index ldc) {
+  for (Index i = 0; i < M; ++i) {
+    for (Index j = 0; j < N; ++j) {
+      double s = 0.0;
+      for (Index k = 0; k < K; ++k) {
+        const T a = trans_a ? A[k * lda + i] : A[i * lda + k];
+        const T b = trans_b ? B[j * ldb + k] : B[k * ldb + j];
+        s += static_cast<double>(a) * static_cast<double>(b);
+      }
+      // beta == 0 overwrites, as BLAS does, so uninitialised C (even NaN) is fine.
+      C[i * ldc + j] = static_cast<T>(alpha * s + (beta == T(0) ? 0.0 : beta * C[i * ldc + j]));
+    }
+  }
+}
+
+template void gemm_reference<float>(bool, bool, Index, Index, Index, float, const float*, Index,
+                                    const float*, Index, float, float*, Index);
+template void gemm_reference<double>(bool, bool, Index, Index, Index, double, const double*, Index,
+                                     const double*, Index, double, double*, Index);
+
+void set_gemm_threads(int n) { openblas_set_num_threads(n); }
+
+}  // namespace erd::nn

@@ -1,0 +1,28 @@
+// File: nn/gemm.h
+//
+// The one door to BLAS: C = alpha * op(A) * op(B) + beta * C on row-major matrices, for
+// float (training) and double (gradient checks). Every matrix product of the network
+// core goes through here, so the BLAS path stays visible and measurable
+// (bench_gemm compares it with gemm_reference, the naive triple loop tests use).
+//
+//   // y[N, O] = x[N, I] * W^T with W stored [O, I] (PyTorch nn.Linear layout)
+//   gemm(false, true, N, O, I, 1.0f, x, I, W, I, 0.0f, y, O);
+#pragma once
+
+#include "erd/core/types.h"
+
+namespace erd::nn {
+
+// op(A) is [M, K], op(B) is [K, N], C is [M, N]; lda/ldb/ldc are row strides.
+template <typename T>
+void gemm(bool trans_a, bool trans_b, Index M, Index N, Index K, T alpha, const T* A, Index lda,
+          const T* B, Index ldb, T beta, T* C, Index ldc);
+
+template <typename T>
+void gemm_reference(bool trans_a, bool trans_b, Index M, Index N, Index K, T alpha, const T* A,
+                    Index lda, const T* B, Index ldb, T beta, T* C, Index ldc);
+
+// Threads BLAS may use; set once at start-up with core::set_threads.
+void set_gemm_threads(int n);
+
+}  // namespace erd::nn

@@ -1,0 +1,129 @@
+#include "erd/nn/lstm.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include <Eigen/Core>
+
+#include "erd/nn/gemm.h"
+
+namespace erd::nn {
+namespace {
+
+template <typename T>
+using Arr = Eigen::Map<Eigen::Array<T, Eigen::Dynamic, 1>>;
+template <typename T>
+using CArr = Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>>;
+
+}  // namespace
+
+template <typename T>
+void lstm_forward(const T* x, const LstmParams<T>& p, Index steps, Index B, Index D, Index H,
+                  const T* h0, const T* c0, const LstmCache<T>& cache) {
+  const Index G = 4 * H;
+  // Input projection of every step at once: gates = x W_ih^T + b.
+  for (Index r = 0; r < steps * B; ++r) std::memcpy(cache.gates + r * G, p.b, sizeof(T) * G);
+  gemm<T>(false, true, steps * B, G, D, T(1), x, D, p.w_ih, D, T(1), cache.gates, G);
+
+  const Eigen::Array<T, Eigen::Dynamic, 1> zeros = Eigen::Array<T, Eigen::Dynamic, 1>::Zero(H);
+  for (Index t = 0; t < steps; ++t) {
+    T* pre = cache.gates + t * B * G;
+    const T* h_prev = t > 0 ? cache.h + (t - 1) * B * H : h0;
+    const T* c_prev = t > 0 ? cache.c + (t - 1) * B * H : c0;
+    if (h_prev) gemm<T>(false, true, B, G, H, T(1), h_prev, H, p.w_hh, H, T(1), pre, G);
+    for (Index b = 0; b < B; ++b) {
+      T* gb = pre + b * G;
+      Arr<T> ai(gb, H), af(gb + H, H), ag(gb + 2 * H, H), ao(gb + 3 * H, H);
+      const CArr<T> cp(c_prev ? c_prev + b * H : zeros.data(), H);
+      Arr<T> c(cache.c + (t * B + b) * H, H);
+      Arr<T> tc(cache.tanh_c + (t * B + b) * H, H);
+      Arr<T> h(cache.h + (t * B + b) * H, H);
+      if (p.peep) {
+        ai += CArr<T>(p.peep, H) * cp;
+        af += CArr<T>(p.peep + H, H) * cp;
+      }
+      ai = ai.logistic();
+      af = af.logistic();
+      ag = ag.tanh();
+      c = af * cp + ai * ag;
+      if (p.peep) ao += CArr<T>(p.peep + 2 * H, H) * c;
+      ao = ao.logistic();
+      tc = c.tanh();
+      h = ao * tc;
+    }
+  }
+}
+
+template <typename T>
+void lstm_backward(const T* dh, const T* x, const LstmParams<T>& p, Index steps, Index B, Index D,
+                   Index H, const T* h0, const T* c0, const LstmCache<T>& cache, T recurrent_clip,
+                   T* scratch, const LstmGrads<T>& g, T* dx) {
+  const Index G = 4 * H;
+  T* dpre_all = scratch;                      // [T, B, 4H] gradients of the pre-activations
+  T* dh_next = scratch + steps * B * G;       // [B, H] carried to step t-1
+  T* dc_next = dh_next + B * H;               // [B, H]
+  std::fill(dh_next, dh_next + 2 * B * H, T(0));
+  const Eigen::Array<T, Eigen::Dynamic, 1> zeros = Eigen::Array<T, Eigen::Dynamic, 1>::Zero(H);
+
+  for (Index t = steps - 1; t >= 0; --t) {
+    const T* c_prev = t > 0 ? cache.c + (t - 1) * B * H : c0;
+    T* dpre = dpre_all + t * B * G;
+    for (Index b = 0; b < B; ++b) {
+      const T* gb = cache.gates + (t * B + b) * G;
+      const CArr<T> i(gb, H), f(gb + H, H), gg(gb + 2 * H, H), o(gb + 3 * H, H);
+      const CArr<T> c(cache.c + (t * B + b) * H, H);
+      const CArr<T> tc(cache.tanh_c + (t * B + b) * H, H);
+      const CArr<T> cp(c_prev ? c_prev + b * H : zeros.data(), H);
+      Arr<T> dhb(dh_next + b * H, H);  // holds dh from step t+1; becomes the total dh
+      Arr<T> dcb(dc_next + b * H, H);
+      dhb += CArr<T>(dh + (t * B + b) * H, H);
+      T* db_ = dpre + b * G;
+      Arr<T> dpi(db_, H), dpf(db_ + H, H), dpg(db_ + 2 * H, H), dpo(db_ + 3 * H, H);
+      dpo = dhb * tc * o * (T(1) - o);
+      dcb += dhb * o * (T(1) - tc * tc);
+      if (p.peep) dcb += dpo * CArr<T>(p.peep + 2 * H, H);
+      dpi = dcb * gg * i * (T(1) - i);
+      dpf = dcb * cp * f * (T(1) - f);
+      dpg = dcb * i * (T(1) - gg * gg);
+      // dc for step t-1: through the forget gate and the input/forget peepholes.
+      dcb = dcb * f;
+      if (p.peep) {
+        dcb += dpi * CArr<T>(p.peep, H) + dpf * CArr<T>(p.peep + H, H);
+        Arr<T>(g.peep, H) += dpi * cp;
+        Arr<T>(g.peep + H, H) += dpf * cp;
+        Arr<T>(g.peep + 2 * H, H) += dpo * c;
+      }
+    }
+    if (t == 0) break;  // nothing flows into h0 and c0
+    // dh for step t-1: through the recurrent weights.
+    gemm<T>(false, false, B, H, G, T(1), dpre, G, p.w_hh, H, T(0), dh_next, H);
+    if (recurrent_clip > T(0)) {
+      for (Index k = 0; k < 2 * B * H; ++k) {
+        dh_next[k] = std::clamp(dh_next[k], -recurrent_clip, recurrent_clip);
+      }
+    }
+  }
+  // Weight gradients of all steps at once. w_hh sees h_{t-1}: rows 1..T-1 of dpre against
+  // h 0..T-2, plus step 0 against h0 if it was given.
+  gemm<T>(true, false, G, H, (steps - 1) * B, T(1), dpre_all + B * G, G, cache.h, H, T(1), g.w_hh, H);
+  if (h0) gemm<T>(true, false, G, H, B, T(1), dpre_all, G, h0, H, T(1), g.w_hh, H);
+  gemm<T>(true, false, G, D, steps * B, T(1), dpre_all, G, x, D, T(1), g.w_ih, D);
+  for (Index r = 0; r < steps * B; ++r) {
+    Arr<T>(g.b, G) += CArr<T>(dpre_all + r * G, G);
+  }
+  if (dx) gemm<T>(false, false, steps * B, D, G, T(1), dpre_all, G, p.w_ih, D, T(1), dx, D);
+}
+
+template void lstm_forward<float>(const float*, const LstmParams<float>&, Index, Index, Index, Index,
+                                  const float*, const float*, const LstmCache<float>&);
+template void lstm_forward<double>(const double*, const LstmParams<double>&, Index, Index, Index,
+                                   Index, const double*, const double*, const LstmCache<double>&);
+template void lstm_backward<float>(const float*, const float*, const LstmParams<float>&, Index, Index,
+                                   Index, Index, const float*, const float*, const LstmCache<float>&,
+                                   float, float*, const LstmGrads<float>&, float*);
+template void lstm_backward<double>(const double*, const double*, const LstmParams<double>&, Index,
+                                    Index, Index, Index, const double*, const double*,
+                                    const LstmCache<double>&, double, double*,
+                                    const LstmGrads<double>&, double*);
+
+}  // namespace erd::nn

@@ -1,0 +1,36 @@
+#include "erd/nn/gemm.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <vector>
+
+namespace erd::nn {
+namespace {
+
+TEST(Gemm, MatchesTheReferenceForEveryTransposeAndOddShapes) {
+  std::mt19937 gen(5);
+  std::uniform_real_distribution<float> u(-1, 1);
+  for (bool ta : {false, true}) {
+    for (bool tb : {false, true}) {
+      const Index M = 7, N = 5, K = 13;
+      std::vector<float> A(M * K), B(K * N), C(M * N), R(M * N);
+      for (auto& v : A) v = u(gen);
+      for (auto& v : B) v = u(gen);
+      for (std::size_t k = 0; k < C.size(); ++k) C[k] = R[k] = u(gen);
+      const Index lda = ta ? M : K, ldb = tb ? K : N;
+      gemm<float>(ta, tb, M, N, K, 0.5f, A.data(), lda, B.data(), ldb, 2.0f, C.data(), N);
+      gemm_reference<float>(ta, tb, M, N, K, 0.5f, A.data(), lda, B.data(), ldb, 2.0f, R.data(), N);
+      for (std::size_t k = 0; k < C.size(); ++k) EXPECT_NEAR(C[k], R[k], 1e-5) << ta << tb << k;
+    }
+  }
+}
+
+TEST(Gemm, BetaZeroIgnoresWhatCHeld) {
+  std::vector<double> A = {1, 2}, B = {3, 4}, C = {std::nan("")};
+  gemm<double>(false, false, 1, 1, 2, 1.0, A.data(), 2, B.data(), 1, 0.0, C.data(), 1);
+  EXPECT_EQ(C[0], 11.0);
+}
+
+}  // namespace
+}  // namespace erd::nn

@@ -1,0 +1,59 @@
+// The shared gradient check of style.md 2.6: central differences in double with eps 1e-6,
+// passing when |analytic - numeric| <= 1e-5 + 1e-4 |numeric| for every checked element.
+// For large tensors a seeded sample of max_checks elements is checked.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "erd/core/types.h"
+
+namespace erd::testing {
+
+inline void expect_gradient(const std::string& name, std::vector<double>& x,
+                            const std::vector<double>& analytic,
+                            const std::function<double()>& loss, Index max_checks = 400,
+                            unsigned seed = 1) {
+  ASSERT_EQ(x.size(), analytic.size()) << name;
+  std::vector<std::size_t> idx(x.size());
+  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+  if (static_cast<Index>(idx.size()) > max_checks) {
+    std::mt19937 gen(seed);
+    std::shuffle(idx.begin(), idx.end(), gen);
+    idx.resize(static_cast<std::size_t>(max_checks));
+  }
+  constexpr double kEps = 1e-6;
+  int failures = 0;
+  for (std::size_t i : idx) {
+    const double keep = x[i];
+    x[i] = keep + kEps;
+    const double up = loss();
+    x[i] = keep - kEps;
+    const double down = loss();
+    x[i] = keep;
+    const double numeric = (up - down) / (2 * kEps);
+    if (std::abs(analytic[i] - numeric) > 1e-5 + 1e-4 * std::abs(numeric) && failures++ < 5) {
+      ADD_FAILURE() << name << "[" << i << "]: analytic " << analytic[i] << ", numeric " << numeric;
+    }
+  }
+  EXPECT_EQ(failures, 0) << name;
+}
+
+inline std::vector<double> random_vector(std::size_t n, std::mt19937& gen, double scale = 1.0) {
+  std::uniform_real_distribution<double> u(-scale, scale);
+  std::vector<double> v(n);
+  for (auto& x : v) x = u(gen);
+  return v;
+}
+
+inline double dot(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
+  return s;
+}
+
+}  // namespace erd::testing
