@@ -27,6 +27,9 @@ erd_module(io
 erd_module(eval
   SOURCES eval/euler_error.cpp eval/protocol.cpp eval/published.cpp eval/report.cpp
   DEPS erd_core erd_kinematics erd_data erd_io)
+erd_module(models
+  SOURCES models/erd.cpp
+  DEPS erd_core erd_nn erd_kinematics)
 erd_module(baselines
   SOURCES baselines/zero_velocity.cpp baselines/constant_velocity.cpp baselines/ngram.cpp
   DEPS erd_core erd_kinematics erd_data Eigen3::Eigen)

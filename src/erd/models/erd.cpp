@@ -1,0 +1,342 @@
+#include "erd/models/erd.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "erd/core/error.h"
+#include "erd/nn/linear.h"
+#include "erd/nn/lstm.h"
+
+namespace erd::models {
+namespace {
+
+// Copies rows of a [R, a] and a [R, b] matrix side by side into [R, a + b].
+void concat_rows(const float* left, Index a, const float* right, Index b, Index rows, float* out) {
+  for (Index r = 0; r < rows; ++r) {
+    std::memcpy(out + r * (a + b), left + r * a, sizeof(float) * a);
+    std::memcpy(out + r * (a + b) + a, right + r * b, sizeof(float) * b);
+  }
+}
+
+// The inverse for gradients: adds the two column blocks of [R, a + b] into [R, a] and [R, b]
+// (either may be nullptr when nobody wants it).
+void split_rows_add(const float* in, Index a, Index b, Index rows, float* left, float* right) {
+  for (Index r = 0; r < rows; ++r) {
+    const float* row = in + r * (a + b);
+    if (left) {
+      for (Index j = 0; j < a; ++j) left[r * a + j] += row[j];
+    }
+    if (right) {
+      for (Index j = 0; j < b; ++j) right[r * b + j] += row[a + j];
+    }
+  }
+}
+
+void zero(FloatBuffer& v) { std::fill(v.begin(), v.end(), 0.0f); }
+
+}  // namespace
+
+ErdConfig erd_paper_config(Index input_dims) {
+  ErdConfig c;
+  c.name = "erd";
+  c.input_dims = input_dims;
+  return c;
+}
+
+ErdConfig lstm3lr_paper_config(Index input_dims) {
+  // protocol.md 7.2: no encoder layer (x goes straight into the LSTMs), three layers of
+  // 1000 with skip input and output, one linear output layer.
+  ErdConfig c;
+  c.name = "lstm3lr";
+  c.input_dims = input_dims;
+  c.encoder = {};
+  c.lstm = {1000, 1000, 1000};
+  c.decoder = {};
+  return c;
+}
+
+ErdModel::ErdModel(ErdConfig config) : config_(std::move(config)) {
+  ERD_CHECK(config_.input_dims > 0, ErrorKind::kInvalidArgument, "ERD: input_dims must be > 0");
+  ERD_CHECK(!config_.lstm.empty(), ErrorKind::kInvalidArgument, "ERD: needs at least one LSTM layer");
+  Index in = config_.input_dims;
+  auto add_dense = [&](std::vector<Dense>& layers, const std::string& prefix, const std::vector<DenseSpec>& specs) {
+    for (std::size_t k = 0; k < specs.size(); ++k) {
+      ERD_CHECK(specs[k].size > 0, ErrorKind::kInvalidArgument, "ERD: ", prefix, " layer ", k, " has size 0");
+      Dense d{in, specs[k].size, specs[k].relu, 0, 0, {}, {}};
+      d.w = params_.add(prefix + "." + std::to_string(k) + ".weight", {d.out, d.in});
+      d.b = params_.add(prefix + "." + std::to_string(k) + ".bias", {d.out});
+      layers.push_back(std::move(d));
+      in = specs[k].size;
+    }
+  };
+  add_dense(encoder_, "encoder", config_.encoder);
+  stack_in_dims_ = in;
+  Index prev_h = 0;
+  for (std::size_t k = 0; k < config_.lstm.size(); ++k) {
+    const Index H = config_.lstm[k];
+    ERD_CHECK(H > 0, ErrorKind::kInvalidArgument, "ERD: LSTM layer ", k, " has size 0");
+    const Index layer_in = k == 0 ? stack_in_dims_ : prev_h + (config_.skip_input ? stack_in_dims_ : 0);
+    const std::string s = std::to_string(k);
+    Lstm l;
+    l.in = layer_in;
+    l.hidden = H;
+    l.w_ih = params_.add("lstm.weight_ih_l" + s, {4 * H, layer_in});
+    l.w_hh = params_.add("lstm.weight_hh_l" + s, {4 * H, H});
+    l.b = params_.add("lstm.bias_ih_l" + s, {4 * H});
+    l.peep = config_.peepholes ? params_.add("lstm.peephole_l" + s, {3 * H}) : -1;
+    lstm_.push_back(std::move(l));
+    prev_h = H;
+  }
+  stack_out_dims_ = 0;
+  if (config_.skip_output) {
+    for (Index H : config_.lstm) stack_out_dims_ += H;
+  } else {
+    stack_out_dims_ = config_.lstm.back();
+  }
+  in = stack_out_dims_;
+  add_dense(decoder_, "decoder", config_.decoder);
+  out_layer_ = Dense{in, output_dims(), false, 0, 0, {}, {}};
+  out_layer_.w = params_.add("output.weight", {out_layer_.out, out_layer_.in});
+  out_layer_.b = params_.add("output.bias", {out_layer_.out});
+  params_.finalize();
+}
+
+Index ErdModel::output_dims() const {
+  return config_.output == OutputKind::kGmm ? nn::gmm_output_size(config_.gmm.components, config_.input_dims)
+                                            : config_.input_dims;
+}
+
+void ErdModel::init(Rng& rng) {
+  for (Index h = 0; h < static_cast<Index>(params_.entries().size()); ++h) {
+    const std::string& name = params_.entry(h).name;
+    const bool bias = name.find("bias") != std::string::npos;
+    if (bias) {
+      std::fill(params_.param(h), params_.param(h) + params_.entry(h).size, 0.0f);
+    } else {
+      params_.init_uniform(h, config_.init_scale, rng);
+    }
+  }
+}
+
+void ErdModel::allocate(Index steps, Index batch) {
+  steps_ = steps;
+  batch_ = batch;
+  const Index rows = steps * batch;
+  if (rows <= capacity_) return;
+  capacity_ = rows;
+  auto size = [rows](FloatBuffer& v, Index cols) { v.resize(static_cast<std::size_t>(rows * cols)); };
+  for (auto* layers : {&encoder_, &decoder_}) {
+    for (auto& d : *layers) {
+      size(d.y, d.out);
+      size(d.dy, d.out);
+    }
+  }
+  size(out_layer_.y, out_layer_.out);
+  size(dloss_, out_layer_.out);
+  for (std::size_t k = 0; k < lstm_.size(); ++k) {
+    Lstm& l = lstm_[k];
+    if (k > 0 && config_.skip_input) {
+      size(l.input, l.in);
+      size(l.dinput, l.in);
+    }
+    size(l.gates, 4 * l.hidden);
+    size(l.c, l.hidden);
+    size(l.tanh_c, l.hidden);
+    size(l.h, l.hidden);
+    size(l.dh, l.hidden);
+    l.scratch.resize(static_cast<std::size_t>(nn::lstm_scratch_size(steps, batch, l.hidden)));
+  }
+  if (config_.skip_output) {
+    size(stack_out_, stack_out_dims_);
+    size(dstack_out_, stack_out_dims_);
+  }
+}
+
+void ErdModel::run_dense_forward(std::vector<Dense>& layers, const float* x, Index in) {
+  const Index rows = steps_ * batch_;
+  for (auto& d : layers) {
+    ERD_CHECK(d.in == in, ErrorKind::kInternal, "ERD: dense layer input mismatch");
+    nn::linear_forward(x, params_.param(d.w), params_.param(d.b), rows, d.in, d.out, d.y.data());
+    if (d.relu) nn::relu_forward(d.y.data(), rows * d.out, d.y.data());
+    x = d.y.data();
+    in = d.out;
+  }
+}
+
+const float* ErdModel::lstm_input(std::size_t k, const float* stack_in) {
+  if (k == 0) return stack_in;
+  if (!config_.skip_input) return lstm_[k - 1].h.data();
+  concat_rows(lstm_[k - 1].h.data(), lstm_[k - 1].hidden, stack_in, stack_in_dims_, steps_ * batch_,
+              lstm_[k].input.data());
+  return lstm_[k].input.data();
+}
+
+const float* ErdModel::forward(const float* x, Index steps, Index batch) {
+  ERD_CHECK(steps > 0 && batch > 0, ErrorKind::kShape, "ERD forward: T = ", steps, ", B = ", batch);
+  allocate(steps, batch);
+  x_ = x;
+  const Index rows = steps * batch;
+  run_dense_forward(encoder_, x, config_.input_dims);
+  const float* stack_in = encoder_.empty() ? x : encoder_.back().y.data();
+  for (std::size_t k = 0; k < lstm_.size(); ++k) {
+    Lstm& l = lstm_[k];
+    const nn::LstmParams<float> p{params_.param(l.w_ih), params_.param(l.w_hh), params_.param(l.b),
+                                  l.peep >= 0 ? params_.param(l.peep) : nullptr};
+    const float* h0 = use_state_ ? h0_[k].data() : nullptr;
+    const float* c0 = use_state_ ? c0_[k].data() : nullptr;
+    nn::lstm_forward(lstm_input(k, stack_in), p, steps, batch, l.in, l.hidden, h0, c0,
+                     {l.gates.data(), l.c.data(), l.tanh_c.data(), l.h.data()});
+  }
+  const float* stack_out = lstm_.back().h.data();
+  if (config_.skip_output) {
+    Index col = 0;
+    for (const Lstm& l : lstm_) {
+      for (Index r = 0; r < rows; ++r) {
+        std::memcpy(stack_out_.data() + r * stack_out_dims_ + col, l.h.data() + r * l.hidden,
+                    sizeof(float) * l.hidden);
+      }
+      col += l.hidden;
+    }
+    stack_out = stack_out_.data();
+  }
+  run_dense_forward(decoder_, stack_out, stack_out_dims_);
+  const float* dec_out = decoder_.empty() ? stack_out : decoder_.back().y.data();
+  nn::linear_forward(dec_out, params_.param(out_layer_.w), params_.param(out_layer_.b), rows, out_layer_.in,
+                     out_layer_.out, out_layer_.y.data());
+  return out_layer_.y.data();
+}
+
+double ErdModel::loss(const float* targets) {
+  if (config_.output == OutputKind::kGmm) {
+    return nn::gmm_loss(out_layer_.y.data(), targets, steps_, batch_, config_.input_dims, config_.gmm,
+                        dloss_.data());
+  }
+  return nn::euclidean_loss(out_layer_.y.data(), targets, steps_, batch_, config_.input_dims, dloss_.data());
+}
+
+void ErdModel::run_dense_backward(std::vector<Dense>& layers, const float* x, float* dx_out) {
+  const Index rows = steps_ * batch_;
+  for (Index k = static_cast<Index>(layers.size()) - 1; k >= 0; --k) {
+    Dense& d = layers[k];
+    if (d.relu) {
+      // Gradient with respect to the pre-activation: the mask of the ReLU output.
+      for (Index i = 0; i < rows * d.out; ++i) {
+        if (!(d.y[i] > 0.0f)) d.dy[i] = 0.0f;
+      }
+    }
+    const float* layer_in = k == 0 ? x : layers[k - 1].y.data();
+    float* dx = k == 0 ? dx_out : layers[k - 1].dy.data();
+    nn::linear_backward(d.dy.data(), layer_in, params_.param(d.w), rows, d.in, d.out, dx,
+                        params_.grad(d.w), params_.grad(d.b));
+  }
+}
+
+void ErdModel::backward() {
+  ERD_CHECK(x_ != nullptr, ErrorKind::kInternal, "ERD backward before forward");
+  const Index rows = steps_ * batch_;
+  for (auto* layers : {&encoder_, &decoder_}) {
+    for (auto& d : *layers) zero(d.dy);
+  }
+  for (auto& l : lstm_) {
+    zero(l.dh);
+    zero(l.dinput);
+  }
+  zero(dstack_out_);
+
+  // Output layer, then the decoder, down to the gradient of the LSTM stack's output.
+  const float* stack_out = config_.skip_output ? stack_out_.data() : lstm_.back().h.data();
+  float* dstack_out = config_.skip_output ? dstack_out_.data() : lstm_.back().dh.data();
+  const float* dec_out = decoder_.empty() ? stack_out : decoder_.back().y.data();
+  float* ddec_out = decoder_.empty() ? dstack_out : decoder_.back().dy.data();
+  nn::linear_backward(dloss_.data(), dec_out, params_.param(out_layer_.w), rows, out_layer_.in, out_layer_.out,
+                      ddec_out, params_.grad(out_layer_.w), params_.grad(out_layer_.b));
+  run_dense_backward(decoder_, stack_out, dstack_out);
+  if (config_.skip_output) {
+    Index col = 0;
+    for (Lstm& l : lstm_) {
+      for (Index r = 0; r < rows; ++r) {
+        const float* src = dstack_out_.data() + r * stack_out_dims_ + col;
+        float* dst = l.dh.data() + r * l.hidden;
+        for (Index j = 0; j < l.hidden; ++j) dst[j] += src[j];
+      }
+      col += l.hidden;
+    }
+  }
+
+  // The LSTM stack, top to bottom; skip inputs send part of each layer's input gradient
+  // to the stack input.
+  const float* stack_in = encoder_.empty() ? x_ : encoder_.back().y.data();
+  // The encoder's output gradient is the stack input's (none without an encoder: x is data).
+  float* dstack_in = encoder_.empty() ? nullptr : encoder_.back().dy.data();
+  for (Index k = static_cast<Index>(lstm_.size()) - 1; k >= 0; --k) {
+    Lstm& l = lstm_[k];
+    const nn::LstmParams<float> p{params_.param(l.w_ih), params_.param(l.w_hh), params_.param(l.b),
+                                  l.peep >= 0 ? params_.param(l.peep) : nullptr};
+    const nn::LstmGrads<float> g{params_.grad(l.w_ih), params_.grad(l.w_hh), params_.grad(l.b),
+                                 l.peep >= 0 ? params_.grad(l.peep) : nullptr};
+    const float* input = k == 0 ? stack_in : (config_.skip_input ? l.input.data() : lstm_[k - 1].h.data());
+    float* dinput = nullptr;
+    if (k == 0) {
+      dinput = dstack_in;
+    } else {
+      dinput = config_.skip_input ? l.dinput.data() : lstm_[k - 1].dh.data();
+    }
+    const float* h0 = use_state_ ? h0_[k].data() : nullptr;
+    const float* c0 = use_state_ ? c0_[k].data() : nullptr;
+    nn::lstm_backward(l.dh.data(), input, p, steps_, batch_, l.in, l.hidden, h0, c0,
+                      {l.gates.data(), l.c.data(), l.tanh_c.data(), l.h.data()},
+                      static_cast<float>(config_.recurrent_clip), l.scratch.data(), g, dinput);
+    if (k > 0 && config_.skip_input) {
+      split_rows_add(l.dinput.data(), lstm_[k - 1].hidden, stack_in_dims_, rows, lstm_[k - 1].dh.data(), dstack_in);
+    }
+  }
+  if (!encoder_.empty()) run_dense_backward(encoder_, x_, nullptr);
+}
+
+Frames ErdModel::generate(const Frames& prefix, Index n_future, GmmDecode decode, Rng* rng) {
+  const Index D = config_.input_dims;
+  ERD_CHECK(prefix.cols() == D && prefix.rows() >= 1, ErrorKind::kShape, "ERD generate: prefix is ",
+            prefix.rows(), "x", prefix.cols(), ", expected at least 1 frame of ", D, " dims");
+  ERD_CHECK(config_.output != OutputKind::kGmm || decode != GmmDecode::kSample || rng != nullptr,
+            ErrorKind::kInvalidArgument, "ERD generate: sampling needs an Rng");
+  h0_.resize(lstm_.size());
+  c0_.resize(lstm_.size());
+  std::vector<double> normals(static_cast<std::size_t>(D));
+  Frames out(n_future, D);
+  std::vector<float> frame(static_cast<std::size_t>(D));
+  auto next_frame = [&](const float* y) {
+    if (config_.output == OutputKind::kEuclidean) {
+      std::copy(y, y + D, frame.begin());
+    } else if (decode == GmmDecode::kMostProbableMean) {
+      nn::gmm_most_probable_mean(y, D, config_.gmm, frame.data());
+    } else {
+      for (auto& z : normals) z = rng->normal();
+      nn::gmm_sample(y, D, config_.gmm, rng->uniform(), normals.data(), frame.data());
+    }
+  };
+  // Carrying the state gives the same outputs as the reference's re-run from zero state over
+  // the whole growing sequence (protocol.md 7.6), at a fraction of the cost.
+  auto keep_state = [&](Index last_row) {
+    for (std::size_t k = 0; k < lstm_.size(); ++k) {
+      const Lstm& l = lstm_[k];
+      h0_[k].assign(l.h.begin() + last_row * l.hidden, l.h.begin() + (last_row + 1) * l.hidden);
+      c0_[k].assign(l.c.begin() + last_row * l.hidden, l.c.begin() + (last_row + 1) * l.hidden);
+    }
+  };
+  use_state_ = false;
+  const float* y = forward(prefix.values().data(), prefix.rows(), 1);
+  next_frame(y + (prefix.rows() - 1) * output_dims());
+  keep_state(prefix.rows() - 1);
+  for (Index f = 0; f < n_future; ++f) {
+    std::copy(frame.begin(), frame.end(), out.row(f).begin());
+    if (f + 1 == n_future) break;
+    use_state_ = true;
+    y = forward(frame.data(), 1, 1);
+    next_frame(y);
+    keep_state(0);
+  }
+  use_state_ = false;
+  return out;
+}
+
+}  // namespace erd::models

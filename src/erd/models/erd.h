@@ -1,0 +1,120 @@
+// File: models/erd.h
+//
+// The Encoder-Recurrent-Decoder of Fragkiadaki et al. (ICCV 2015, section 3.1) and, as a
+// configuration of the same network, its LSTM-3LR baseline (section 4):
+//
+//   x_t -> encoder MLP -> LSTM stack -> decoder MLP -> output layer -> prediction of x_{t+1}
+//
+// Every size, the number of layers, the skip connections of the SRNN re-implementation
+// (skip input: LSTM layer k > 0 also sees the stack input; skip output: the decoder sees
+// all LSTM layers' outputs), peepholes and the output type (Euclidean regression or the
+// paper's Gaussian mixture) are configuration. Presets give the published networks
+// (protocol.md 7.1-7.3): erd_paper_config() has 17,348,054 parameters at D = 54 and
+// lstm3lr_paper_config() 20,831,054.
+//
+// Sequences are time-major [T, B, D] in normalised units. The model sees tensors only;
+// data sets, files and normalisation belong to its callers.
+//
+//   ErdModel model(erd_paper_config(54));
+//   Rng rng(1); model.init(rng);
+//   model.forward(x, T, B);  double loss = model.loss(targets);  model.backward();
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "erd/core/frames.h"
+#include "erd/core/rng.h"
+#include "erd/nn/loss.h"
+#include "erd/nn/param_store.h"
+
+namespace erd::models {
+
+struct DenseSpec {
+  Index size;
+  bool relu;
+};
+
+enum class OutputKind { kEuclidean, kGmm };
+
+struct ErdConfig {
+  std::string name = "erd";
+  Index input_dims = 54;  // D: the used dims of the normalised frame (protocol.md 1.5)
+  std::vector<DenseSpec> encoder = {{500, true}, {500, false}};
+  std::vector<Index> lstm = {1000, 1000};
+  bool skip_input = true;
+  bool skip_output = true;
+  bool peepholes = true;
+  std::vector<DenseSpec> decoder = {{500, true}, {100, true}};
+  OutputKind output = OutputKind::kEuclidean;
+  nn::GmmConfig gmm;
+  double init_scale = 0.05;     // weights from U(-a, a), biases 0 (protocol.md 7.3)
+  double recurrent_clip = 25.0;  // elementwise clip of the gradient carried through h and c
+};
+
+ErdConfig erd_paper_config(Index input_dims);
+ErdConfig lstm3lr_paper_config(Index input_dims);
+
+// How a GMM model turns its output into the next frame when generating.
+enum class GmmDecode { kMostProbableMean, kSample };
+
+class ErdModel {
+ public:
+  explicit ErdModel(ErdConfig config);
+
+  const ErdConfig& config() const { return config_; }
+  nn::ParamStore& params() { return params_; }
+  const nn::ParamStore& params() const { return params_; }
+  Index output_dims() const;  // D, or K(1 + 2D) for the GMM
+
+  void init(Rng& rng);
+
+  // x: [T, B, D] -> the network output [T, B, output_dims()], valid until the next call.
+  const float* forward(const float* x, Index steps, Index batch);
+  // After forward: the loss against next-frame targets [T, B, D], and its gradient kept
+  // for backward.
+  double loss(const float* targets);
+  // Accumulates the parameter gradients of the last forward/loss into params().grads().
+  void backward();
+
+  // Observes `prefix` ([n, D], normalised) and feeds each prediction back as the next
+  // input for n_future frames; returns them [n_future, D]. `rng` is needed for kSample.
+  Frames generate(const Frames& prefix, Index n_future, GmmDecode decode = GmmDecode::kMostProbableMean,
+                  Rng* rng = nullptr);
+
+ private:
+  struct Dense {
+    Index in, out;
+    bool relu;
+    Index w, b;          // ParamStore handles
+    FloatBuffer y, dy;   // [T*B, out]
+  };
+  struct Lstm {
+    Index in, hidden;
+    Index w_ih, w_hh, b, peep;  // peep = -1 without peepholes
+    FloatBuffer input, dinput;  // [T*B, in], only when the input is a concatenation
+    FloatBuffer gates, c, tanh_c, h, dh, scratch;
+  };
+
+  void allocate(Index steps, Index batch);
+  const float* lstm_input(std::size_t k, const float* stack_in);
+  void run_dense_forward(std::vector<Dense>& layers, const float* x, Index in);
+  // Backward through dense layers whose last dy is filled; dx_out (+=) may be nullptr.
+  void run_dense_backward(std::vector<Dense>& layers, const float* x, float* dx_out);
+
+  ErdConfig config_;
+  nn::ParamStore params_;
+  std::vector<Dense> encoder_, decoder_;
+  Dense out_layer_;
+  std::vector<Lstm> lstm_;
+  Index stack_in_dims_ = 0, stack_out_dims_ = 0;
+  Index steps_ = 0, batch_ = 0, capacity_ = 0;
+  const float* x_ = nullptr;  // input of the last forward (caller-owned)
+  FloatBuffer stack_out_, dstack_out_, dloss_;
+  // Initial state of the next forward, per layer ([B, H] each), for generation.
+  std::vector<FloatBuffer> h0_, c0_;
+  bool use_state_ = false;
+};
+
+}  // namespace erd::models

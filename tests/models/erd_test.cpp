@@ -1,0 +1,176 @@
+#include "erd/models/erd.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "erd/nn/optim.h"
+
+namespace erd::models {
+namespace {
+
+ErdConfig tiny(OutputKind output) {
+  ErdConfig c;
+  c.name = "tiny";
+  c.input_dims = 4;
+  c.encoder = {{6, true}, {5, false}};
+  c.lstm = {4, 3};
+  c.decoder = {{5, true}, {4, true}};
+  c.output = output;
+  c.gmm = {2, 1e-2};
+  c.init_scale = 0.5;
+  return c;
+}
+
+ErdConfig tiny_lstm3lr() {
+  ErdConfig c = lstm3lr_paper_config(4);
+  c.lstm = {4, 3, 5};
+  c.init_scale = 0.5;
+  return c;
+}
+
+std::vector<float> random_floats(std::size_t n, unsigned seed, float scale = 1.0f) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<float> u(-scale, scale);
+  std::vector<float> v(n);
+  for (auto& x : v) x = u(gen);
+  return v;
+}
+
+TEST(ErdConfig, PaperPresetsHaveThePublishedParameterCounts) {
+  // protocol.md 7.1-7.2, counted from the reference code.
+  EXPECT_EQ(ErdModel(erd_paper_config(54)).params().size(), 17348054);
+  EXPECT_EQ(ErdModel(lstm3lr_paper_config(54)).params().size(), 20831054);
+}
+
+TEST(ErdConfig, RejectsEmptyLayers) {
+  ErdConfig c = tiny(OutputKind::kEuclidean);
+  c.lstm = {};
+  EXPECT_THROW(ErdModel{c}, Error);
+  c = tiny(OutputKind::kEuclidean);
+  c.encoder[0].size = 0;
+  EXPECT_THROW(ErdModel{c}, Error);
+}
+
+// Whole-model check in float (style.md 2.6): central differences with eps 1e-3 on a
+// seeded sample of parameters. Float rounding of a loss of order 10 is about 1e-6, so the
+// numeric gradient is good to ~1e-3; the tolerance is 2e-3 + 3e-2 |numeric|. Every
+// parameter, biases included, is drawn from U(-0.5, 0.5): with the reference's zero biases
+// the ReLU inputs of a tiny deep net are ~1e-3, within eps of the kink, where finite
+// differences mislead.
+void expect_model_gradients(ErdConfig config, unsigned seed) {
+  ErdModel model(config);
+  Rng rng(seed);
+  for (float& p : model.params().params()) p = static_cast<float>(rng.uniform(-0.5, 0.5));
+  const Index T = 3, B = 2, D = config.input_dims;
+  const auto x = random_floats(T * B * D, seed + 1);
+  const auto target = random_floats(T * B * D, seed + 2);
+  model.forward(x.data(), T, B);
+  model.loss(target.data());
+  model.params().zero_grads();
+  model.backward();
+  const std::vector<float> analytic(model.params().grads().begin(), model.params().grads().end());
+  auto params = model.params().params();
+  std::mt19937 gen(seed);
+  int failures = 0;
+  for (int n = 0; n < 300; ++n) {
+    const std::size_t i = std::uniform_int_distribution<std::size_t>(0, params.size() - 1)(gen);
+    const float keep = params[i];
+    params[i] = keep + 1e-3f;
+    model.forward(x.data(), T, B);
+    const double up = model.loss(target.data());
+    params[i] = keep - 1e-3f;
+    model.forward(x.data(), T, B);
+    const double down = model.loss(target.data());
+    params[i] = keep;
+    const double numeric = (up - down) / (static_cast<double>(keep + 1e-3f) - static_cast<double>(keep - 1e-3f));
+    if (std::abs(analytic[i] - numeric) > 2e-3 + 3e-2 * std::abs(numeric) && failures++ < 5) {
+      ADD_FAILURE() << config.name << " param " << i << ": analytic " << analytic[i] << ", numeric " << numeric;
+    }
+  }
+  EXPECT_EQ(failures, 0);
+}
+
+TEST(ErdModel, EuclideanGradientsMatchFiniteDifferences) { expect_model_gradients(tiny(OutputKind::kEuclidean), 1); }
+TEST(ErdModel, GmmGradientsMatchFiniteDifferences) { expect_model_gradients(tiny(OutputKind::kGmm), 2); }
+TEST(ErdModel, Lstm3lrGradientsMatchFiniteDifferences) { expect_model_gradients(tiny_lstm3lr(), 3); }
+
+TEST(ErdModel, WithoutSkipsOrPeepholesGradientsStillMatch) {
+  ErdConfig c = tiny(OutputKind::kEuclidean);
+  c.skip_input = c.skip_output = c.peepholes = false;
+  expect_model_gradients(c, 4);
+}
+
+TEST(ErdModel, OverfitsATinyBatch) {
+  ErdConfig c = tiny(OutputKind::kEuclidean);
+  c.encoder = {{16, true}, {16, false}};
+  c.lstm = {16, 16};
+  c.decoder = {{16, true}, {8, true}};
+  c.init_scale = 0.1;
+  ErdModel model(c);
+  Rng rng(5);
+  model.init(rng);
+  const Index T = 6, B = 3, D = 4;
+  // A smooth sequence to predict one step ahead.
+  std::vector<float> x(T * B * D), y(T * B * D);
+  for (Index t = 0; t < T; ++t) {
+    for (Index b = 0; b < B; ++b) {
+      for (Index d = 0; d < D; ++d) {
+        x[(t * B + b) * D + d] = std::sin(0.5f * t + b + d);
+        y[(t * B + b) * D + d] = std::sin(0.5f * (t + 1) + b + d);
+      }
+    }
+  }
+  nn::Adam adam;
+  double first = 0, last = 0;
+  for (int step = 0; step < 500; ++step) {
+    model.forward(x.data(), T, B);
+    last = model.loss(y.data());
+    if (step == 0) first = last;
+    model.params().zero_grads();
+    model.backward();
+    adam.step(model.params().params(), model.params().grads(), 1e-2);
+  }
+  EXPECT_GT(first, 5.0);
+  EXPECT_LT(last, 0.05 * first);
+}
+
+TEST(ErdModel, GenerationCarryingStateEqualsRerunningTheWholeSequence) {
+  // The reference re-runs the network from zero state over the growing sequence and keeps
+  // the last output (protocol.md 7.6); carrying the state must give the same frames.
+  for (const ErdConfig& c : {tiny(OutputKind::kEuclidean), tiny_lstm3lr()}) {
+    ErdModel model(c);
+    Rng rng(6);
+    model.init(rng);
+    const Index n = 5, future = 4, D = c.input_dims;
+    const auto p = random_floats(n * D, 7);
+    const Frames prefix(n, D, p);
+    const Frames fast = model.generate(prefix, future);
+    std::vector<float> seq = p;
+    for (Index f = 0; f < future; ++f) {
+      const Index len = n + f;
+      const float* y = model.forward(seq.data(), len, 1);
+      for (Index d = 0; d < D; ++d) {
+        EXPECT_NEAR(fast(f, d), y[(len - 1) * D + d], 1e-5) << c.name << " frame " << f;
+      }
+      seq.insert(seq.end(), y + (len - 1) * D, y + len * D);
+    }
+  }
+}
+
+TEST(ErdModel, GmmSamplingIsSeededAndMostProbableMeanIsDeterministic) {
+  ErdModel model(tiny(OutputKind::kGmm));
+  Rng rng(8);
+  model.init(rng);
+  const Frames prefix(3, 4, random_floats(12, 9));
+  EXPECT_EQ(model.generate(prefix, 5), model.generate(prefix, 5));
+  Rng a(1), b(1), c(2);
+  const Frames s1 = model.generate(prefix, 5, GmmDecode::kSample, &a);
+  EXPECT_EQ(s1, model.generate(prefix, 5, GmmDecode::kSample, &b));
+  EXPECT_NE(s1, model.generate(prefix, 5, GmmDecode::kSample, &c));
+  EXPECT_THROW(model.generate(prefix, 5, GmmDecode::kSample, nullptr), Error);
+}
+
+}  // namespace
+}  // namespace erd::models
