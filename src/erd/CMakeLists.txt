@@ -30,6 +30,9 @@ erd_module(eval
 erd_module(models
   SOURCES models/erd.cpp
   DEPS erd_core erd_nn erd_kinematics)
+erd_module(train
+  SOURCES train/windows.cpp train/trainer.cpp
+  DEPS erd_core erd_nn erd_models erd_data erd_io)
 erd_module(baselines
   SOURCES baselines/zero_velocity.cpp baselines/constant_velocity.cpp baselines/ngram.cpp
   DEPS erd_core erd_kinematics erd_data Eigen3::Eigen)

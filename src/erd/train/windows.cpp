@@ -1,0 +1,57 @@
+#include "erd/train/windows.h"
+
+#include <numeric>
+
+#include "erd/core/error.h"
+
+namespace erd::train {
+
+std::vector<Window> make_windows(const std::vector<Frames>& streams, const WindowSpec& spec) {
+  ERD_CHECK(spec.length >= 1 && spec.stride >= 1 && spec.first >= 0, ErrorKind::kInvalidArgument,
+            "windows: length and stride must be >= 1");
+  std::vector<Window> out;
+  for (std::size_t s = 0; s < streams.size(); ++s) {
+    const Index n = streams[s].rows();
+    for (Index a = spec.first; a + spec.length + 1 < n; a += spec.stride) out.push_back({static_cast<Index>(s), a});
+  }
+  return out;
+}
+
+std::vector<Index> epoch_order(Index windows, std::uint64_t seed, Index epoch) {
+  std::vector<Index> order(static_cast<std::size_t>(windows));
+  std::iota(order.begin(), order.end(), Index{0});
+  Rng rng = Rng(seed).split("shuffle").split(std::to_string(epoch));
+  // Fisher-Yates with our own generator: std::shuffle's use of the engine is unspecified.
+  for (Index i = windows - 1; i > 0; --i) {
+    std::swap(order[i], order[static_cast<Index>(rng.below(static_cast<std::uint64_t>(i + 1)))]);
+  }
+  return order;
+}
+
+void fill_batch(const std::vector<Frames>& streams, const std::vector<Window>& windows,
+                const std::vector<Index>& order, Index begin, Index batch, const WindowSpec& spec,
+                double noise_std, std::uint64_t seed, Index epoch, float* x, float* y) {
+  ERD_CHECK(begin >= 0 && begin + batch <= static_cast<Index>(order.size()), ErrorKind::kInvalidArgument,
+            "fill_batch: windows [", begin, ", ", begin + batch, ") outside the epoch of ", order.size());
+  const Index D = streams.front().cols();
+  const Index L = spec.length;
+  for (Index b = 0; b < batch; ++b) {
+    const Window& w = windows[order[begin + b]];
+    const Frames& s = streams[w.stream];
+    // Noise of window (epoch, position in the shuffled order): independent of batch size.
+    Rng rng = Rng(seed).split("noise").split(std::to_string(epoch) + "/" + std::to_string(begin + b));
+    for (Index t = 0; t < L; ++t) {
+      const auto in = s.row(w.start + t);
+      const auto out = s.row(w.start + t + 1);
+      float* xr = x + (t * batch + b) * D;
+      float* yr = y + (t * batch + b) * D;
+      const bool noisy = noise_std > 0.0 && rng.uniform() < 0.5;
+      for (Index d = 0; d < D; ++d) {
+        xr[d] = in[d] + (noisy ? static_cast<float>(noise_std * rng.normal()) : 0.0f);
+        yr[d] = out[d];
+      }
+    }
+  }
+}
+
+}  // namespace erd::train

@@ -1,0 +1,45 @@
+// File: train/windows.h
+//
+// Training windows and mini-batches for next-frame prediction (protocol.md 7.4-7.5, the
+// SRNN recipe): from every normalised training stream, windows of `length` frames start at
+// frame `first` and advance by `stride`; a window starting at a feeds frames a .. a+L-1
+// and targets a+1 .. a+L, and is kept while a + L + 1 < n. Each epoch shuffles the windows
+// and cuts them into consecutive batches (the last may be smaller). The denoising
+// curriculum adds N(0, std^2) to every dim of a randomly chosen half of the input frames
+// (a fair coin per frame and window), fresh each epoch; targets stay clean.
+//
+// Everything random is a function of (seed, epoch), so a resumed run rebuilds exactly the
+// batches an uninterrupted one would have seen.
+#pragma once
+
+#include <vector>
+
+#include "erd/core/frames.h"
+#include "erd/core/rng.h"
+
+namespace erd::train {
+
+struct WindowSpec {
+  Index length = 150;
+  Index first = 16;
+  Index stride = 100;
+};
+
+struct Window {
+  Index stream;
+  Index start;
+};
+
+std::vector<Window> make_windows(const std::vector<Frames>& streams, const WindowSpec& spec);
+
+// One epoch's batch order: a permutation of the windows from Rng(seed).split("shuffle")
+// for this epoch.
+std::vector<Index> epoch_order(Index windows, std::uint64_t seed, Index epoch);
+
+// Fills x and y ([L, B, D], time-major) for windows order[begin .. begin + B), adding the
+// curriculum noise of this epoch with standard deviation noise_std (0: none).
+void fill_batch(const std::vector<Frames>& streams, const std::vector<Window>& windows,
+                const std::vector<Index>& order, Index begin, Index batch, const WindowSpec& spec,
+                double noise_std, std::uint64_t seed, Index epoch, float* x, float* y);
+
+}  // namespace erd::train
