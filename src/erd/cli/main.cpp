@@ -7,8 +7,10 @@
 
 #include "erd/cli/cmd_eval.h"
 #include "erd/cli/cmd_info.h"
+#include "erd/cli/cmd_train.h"
 #include "erd/core/error.h"
 #include "erd/core/parallel.h"
+#include "erd/nn/gemm.h"
 
 namespace {
 
@@ -39,9 +41,11 @@ int main(int argc, char** argv) {
 
   erd::cli::InfoFlags info;
   erd::cli::EvalFlags eval;
+  erd::cli::TrainFlags train;
   CLI::App* info_cmd = erd::cli::add_info(app, info);
   CLI::App* eval_cmd = erd::cli::add_eval(app, eval);
-  for (CLI::App* sub : {info_cmd, eval_cmd}) sub->fallthrough();
+  CLI::App* train_cmd = erd::cli::add_train(app, train);
+  for (CLI::App* sub : {info_cmd, eval_cmd, train_cmd}) sub->fallthrough();
 
   try {
     app.parse(argc, argv);
@@ -51,9 +55,11 @@ int main(int argc, char** argv) {
   }
   erd::cli::set_command_line(argc, argv);
   erd::core::set_threads(threads);
+  erd::nn::set_gemm_threads(erd::core::threads());
   try {
     if (*info_cmd) return erd::cli::run_info(info, quiet);
     if (*eval_cmd) return erd::cli::run_eval(eval, quiet);
+    if (*train_cmd) return erd::cli::run_train(train, quiet);
     return 2;
   } catch (const erd::Error& e) {
     std::cerr << "erd: error: " << e.what() << "\n";

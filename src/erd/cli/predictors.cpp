@@ -7,7 +7,8 @@
 #include "erd/baselines/ngram.h"
 #include "erd/baselines/zero_velocity.h"
 #include "erd/core/error.h"
-#include "erd/data/normalization.h"
+#include "erd/data/training_set.h"
+#include "erd/train/checkpoint.h"
 
 namespace erd::cli {
 namespace {
@@ -17,51 +18,27 @@ namespace {
 // joint dims that vary over the raw training frames.
 MadePredictor make_ngram(const data::H36mDataset& dataset, const PredictorOptions& options,
                          ProgressSink& progress) {
-  std::vector<std::string> actions;
-  if (options.ngram_train == "paper") {
-    actions.assign(data::kErdPaperActions.begin(), data::kErdPaperActions.end());
-  } else if (options.ngram_train == "all") {
-    actions = data::parse_actions("all");
+  data::TrainingSetSpec spec;
+  if (options.ngram_train == "all") {
+    spec.actions = data::parse_actions("all");
   } else {
-    throw Error(ErrorKind::kInvalidArgument,
-                "--ngram-train: expected \"paper\" (walking, eating, smoking) or \"all\", got \"" +
-                    options.ngram_train + "\"");
+    ERD_CHECK(options.ngram_train == "paper", ErrorKind::kInvalidArgument,
+              "--ngram-train: expected \"paper\" (walking, eating, smoking) or \"all\", got \"",
+              options.ngram_train, "\"");
   }
-  auto ids = data::H36mDataset::sequences(data::standard_split().train, actions);
-  // Training files missing from the data set are skipped (they are listed by `erd info`).
-  std::erase_if(ids, [&](const data::SequenceId& id) { return !dataset.has(id); });
-  ERD_CHECK(!ids.empty(), ErrorKind::kNotFound, "6-gram: no training files found in ",
-            dataset.root().string());
-  std::vector<data::Motion> raw = dataset.load_all(ids, progress);
+  spec.drop_test_duplicates = !options.keep_test_duplicates;
+  data::TrainingSet set = data::build_training_set(dataset, spec, progress);
   std::vector<std::string> notes;
-  if (!options.keep_test_duplicates) {
-    auto test_ids = data::H36mDataset::sequences({data::kTestSubject}, actions);
-    std::erase_if(test_ids, [&](const data::SequenceId& id) { return !dataset.has(id); });
-    NullProgress quiet;
-    const auto dups = data::find_duplicates(raw, dataset.load_all(test_ids, quiet));
+  if (!set.excluded.empty()) {
     std::string names;
-    for (auto it = dups.rbegin(); it != dups.rend(); ++it) {
-      names = raw[*it].name + (names.empty() ? "" : ", ") + names;
-      raw.erase(raw.begin() + static_cast<std::ptrdiff_t>(*it));
-    }
-    if (!names.empty()) {
-      notes.push_back(
-          "6-gram: training files identical to subject-5 test files were left out of the "
-          "database: " +
-          names + " (--keep-test-duplicates keeps them)");
-    }
+    for (const auto& n : set.excluded) names += (names.empty() ? "" : ", ") + n;
+    notes.push_back(
+        "6-gram: training files identical to subject-5 test files were left out of the database: " +
+        names + " (--keep-test-duplicates keeps them)");
   }
-  std::vector<const Frames*> raw_frames;
-  for (const auto& m : raw) raw_frames.push_back(&m.frames);
-  const data::NormStats stats = data::compute_norm_stats(raw_frames);
-  std::vector<Frames> sequences;
-  for (const auto& m : raw) {
-    for (Index phase = 0; phase < 2; ++phase)
-      sequences.push_back(data::subsample(m, 2, phase).frames);
-  }
-  auto ngram =
-      std::make_shared<baselines::NGram>(std::move(sequences), baselines::ngram_feature_dims(stats),
-                                         baselines::NGramConfig{options.ngram_window});
+  const auto features = baselines::ngram_feature_dims(set.norm);
+  auto ngram = std::make_shared<baselines::NGram>(std::move(set.streams), features,
+                                                  baselines::NGramConfig{options.ngram_window});
   return {[ngram](const Frames& observed, Index n_future) {
             return ngram->predict(observed, n_future);
           },
@@ -69,6 +46,12 @@ MadePredictor make_ngram(const data::H36mDataset& dataset, const PredictorOption
 }
 
 }  // namespace
+
+eval::Predictor model_predictor(models::ErdModel& model, const data::NormStats& norm) {
+  return [&model, &norm](const Frames& observed, Index n_future) {
+    return data::unnormalize(model.generate(data::normalize(observed, norm), n_future), norm);
+  };
+}
 
 std::vector<std::string> predictor_names() {
   return {"zero-velocity", "constant-velocity", "6-gram"};
@@ -82,10 +65,11 @@ std::vector<std::string> parse_models(std::string_view list) {
   while (start <= list.size()) {
     const std::size_t comma = std::min(list.find(',', start), list.size());
     const std::string name(list.substr(start, comma - start));
-    ERD_CHECK(std::find(names.begin(), names.end(), name) != names.end(),
+    const bool model_file = name.ends_with(".safetensors");
+    ERD_CHECK(model_file || std::find(names.begin(), names.end(), name) != names.end(),
               ErrorKind::kInvalidArgument, "unknown model \"", name,
               "\"; expected \"all\" or a comma-separated list of: zero-velocity, "
-              "constant-velocity, 6-gram");
+              "constant-velocity, 6-gram, or model files (*.safetensors)");
     if (std::find(out.begin(), out.end(), name) == out.end()) out.push_back(name);
     start = comma + 1;
   }
@@ -97,6 +81,14 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset& dat
   if (name == "zero-velocity") return {baselines::zero_velocity_predict, {}};
   if (name == "constant-velocity") return {baselines::constant_velocity_predict, {}};
   if (name == "6-gram") return make_ngram(dataset, options, progress);
+  if (name.ends_with(".safetensors")) {
+    auto loaded = std::make_shared<train::LoadedModel>(train::load_model(std::string(name)));
+    eval::Predictor inner = model_predictor(*loaded->model, loaded->norm);
+    return {[loaded, inner](const Frames& observed, Index n_future) {
+              return inner(observed, n_future);
+            },
+            {}};
+  }
   throw Error(ErrorKind::kInvalidArgument, "unknown model \"" + std::string(name) + "\"");
 }
 

@@ -10,7 +10,9 @@
 
 #include "erd/core/progress.h"
 #include "erd/data/h36m.h"
+#include "erd/data/normalization.h"
 #include "erd/eval/predictor.h"
+#include "erd/models/erd.h"
 
 namespace erd::cli {
 
@@ -22,13 +24,18 @@ struct PredictorOptions {
 };
 
 std::vector<std::string> predictor_names();  // zero-velocity, constant-velocity, 6-gram
-// "all" -> every name; otherwise a comma-separated list, each checked.
+// "all" -> every baseline; otherwise a comma-separated list of baseline names and paths of
+// model files (*.safetensors), each checked.
 std::vector<std::string> parse_models(std::string_view list);
 
 struct MadePredictor {
   eval::Predictor predict;
   std::vector<std::string> notes;  // what a reader of the results must know (data excluded, ...)
 };
+// A trained network as a predictor: normalise the observed frames, generate, un-normalise
+// (ignored dims come back as the training mean). The model must outlive the predictor.
+eval::Predictor model_predictor(models::ErdModel& model, const data::NormStats& norm);
+
 MadePredictor make_predictor(std::string_view name, const data::H36mDataset& dataset,
                              const PredictorOptions& options, ProgressSink& progress);
 

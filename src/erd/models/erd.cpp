@@ -57,11 +57,14 @@ ErdConfig lstm3lr_paper_config(Index input_dims) {
 
 ErdModel::ErdModel(ErdConfig config) : config_(std::move(config)) {
   ERD_CHECK(config_.input_dims > 0, ErrorKind::kInvalidArgument, "ERD: input_dims must be > 0");
-  ERD_CHECK(!config_.lstm.empty(), ErrorKind::kInvalidArgument, "ERD: needs at least one LSTM layer");
+  ERD_CHECK(!config_.lstm.empty(), ErrorKind::kInvalidArgument,
+            "ERD: needs at least one LSTM layer");
   Index in = config_.input_dims;
-  auto add_dense = [&](std::vector<Dense>& layers, const std::string& prefix, const std::vector<DenseSpec>& specs) {
+  auto add_dense = [&](std::vector<Dense>& layers, const std::string& prefix,
+                       const std::vector<DenseSpec>& specs) {
     for (std::size_t k = 0; k < specs.size(); ++k) {
-      ERD_CHECK(specs[k].size > 0, ErrorKind::kInvalidArgument, "ERD: ", prefix, " layer ", k, " has size 0");
+      ERD_CHECK(specs[k].size > 0, ErrorKind::kInvalidArgument, "ERD: ", prefix, " layer ", k,
+                " has size 0");
       Dense d{in, specs[k].size, specs[k].relu, 0, 0, {}, {}};
       d.w = params_.add(prefix + "." + std::to_string(k) + ".weight", {d.out, d.in});
       d.b = params_.add(prefix + "." + std::to_string(k) + ".bias", {d.out});
@@ -75,7 +78,8 @@ ErdModel::ErdModel(ErdConfig config) : config_(std::move(config)) {
   for (std::size_t k = 0; k < config_.lstm.size(); ++k) {
     const Index H = config_.lstm[k];
     ERD_CHECK(H > 0, ErrorKind::kInvalidArgument, "ERD: LSTM layer ", k, " has size 0");
-    const Index layer_in = k == 0 ? stack_in_dims_ : prev_h + (config_.skip_input ? stack_in_dims_ : 0);
+    const Index layer_in =
+        k == 0 ? stack_in_dims_ : prev_h + (config_.skip_input ? stack_in_dims_ : 0);
     const std::string s = std::to_string(k);
     Lstm l;
     l.in = layer_in;
@@ -102,8 +106,9 @@ ErdModel::ErdModel(ErdConfig config) : config_(std::move(config)) {
 }
 
 Index ErdModel::output_dims() const {
-  return config_.output == OutputKind::kGmm ? nn::gmm_output_size(config_.gmm.components, config_.input_dims)
-                                            : config_.input_dims;
+  return config_.output == OutputKind::kGmm
+             ? nn::gmm_output_size(config_.gmm.components, config_.input_dims)
+             : config_.input_dims;
 }
 
 void ErdModel::init(Rng& rng) {
@@ -124,7 +129,9 @@ void ErdModel::allocate(Index steps, Index batch) {
   const Index rows = steps * batch;
   if (rows <= capacity_) return;
   capacity_ = rows;
-  auto size = [rows](FloatBuffer& v, Index cols) { v.resize(static_cast<std::size_t>(rows * cols)); };
+  auto size = [rows](FloatBuffer& v, Index cols) {
+    v.resize(static_cast<std::size_t>(rows * cols));
+  };
   for (auto* layers : {&encoder_, &decoder_}) {
     for (auto& d : *layers) {
       size(d.y, d.out);
@@ -201,17 +208,18 @@ const float* ErdModel::forward(const float* x, Index steps, Index batch) {
   }
   run_dense_forward(decoder_, stack_out, stack_out_dims_);
   const float* dec_out = decoder_.empty() ? stack_out : decoder_.back().y.data();
-  nn::linear_forward(dec_out, params_.param(out_layer_.w), params_.param(out_layer_.b), rows, out_layer_.in,
-                     out_layer_.out, out_layer_.y.data());
+  nn::linear_forward(dec_out, params_.param(out_layer_.w), params_.param(out_layer_.b), rows,
+                     out_layer_.in, out_layer_.out, out_layer_.y.data());
   return out_layer_.y.data();
 }
 
 double ErdModel::loss(const float* targets) {
   if (config_.output == OutputKind::kGmm) {
-    return nn::gmm_loss(out_layer_.y.data(), targets, steps_, batch_, config_.input_dims, config_.gmm,
-                        dloss_.data());
+    return nn::gmm_loss(out_layer_.y.data(), targets, steps_, batch_, config_.input_dims,
+                        config_.gmm, dloss_.data());
   }
-  return nn::euclidean_loss(out_layer_.y.data(), targets, steps_, batch_, config_.input_dims, dloss_.data());
+  return nn::euclidean_loss(out_layer_.y.data(), targets, steps_, batch_, config_.input_dims,
+                            dloss_.data());
 }
 
 void ErdModel::run_dense_backward(std::vector<Dense>& layers, const float* x, float* dx_out) {
@@ -248,8 +256,9 @@ void ErdModel::backward() {
   float* dstack_out = config_.skip_output ? dstack_out_.data() : lstm_.back().dh.data();
   const float* dec_out = decoder_.empty() ? stack_out : decoder_.back().y.data();
   float* ddec_out = decoder_.empty() ? dstack_out : decoder_.back().dy.data();
-  nn::linear_backward(dloss_.data(), dec_out, params_.param(out_layer_.w), rows, out_layer_.in, out_layer_.out,
-                      ddec_out, params_.grad(out_layer_.w), params_.grad(out_layer_.b));
+  nn::linear_backward(dloss_.data(), dec_out, params_.param(out_layer_.w), rows, out_layer_.in,
+                      out_layer_.out, ddec_out, params_.grad(out_layer_.w),
+                      params_.grad(out_layer_.b));
   run_dense_backward(decoder_, stack_out, dstack_out);
   if (config_.skip_output) {
     Index col = 0;
@@ -274,7 +283,8 @@ void ErdModel::backward() {
                                   l.peep >= 0 ? params_.param(l.peep) : nullptr};
     const nn::LstmGrads<float> g{params_.grad(l.w_ih), params_.grad(l.w_hh), params_.grad(l.b),
                                  l.peep >= 0 ? params_.grad(l.peep) : nullptr};
-    const float* input = k == 0 ? stack_in : (config_.skip_input ? l.input.data() : lstm_[k - 1].h.data());
+    const float* input =
+        k == 0 ? stack_in : (config_.skip_input ? l.input.data() : lstm_[k - 1].h.data());
     float* dinput = nullptr;
     if (k == 0) {
       dinput = dstack_in;
@@ -287,7 +297,8 @@ void ErdModel::backward() {
                       {l.gates.data(), l.c.data(), l.tanh_c.data(), l.h.data()},
                       static_cast<float>(config_.recurrent_clip), l.scratch.data(), g, dinput);
     if (k > 0 && config_.skip_input) {
-      split_rows_add(l.dinput.data(), lstm_[k - 1].hidden, stack_in_dims_, rows, lstm_[k - 1].dh.data(), dstack_in);
+      split_rows_add(l.dinput.data(), lstm_[k - 1].hidden, stack_in_dims_, rows,
+                     lstm_[k - 1].dh.data(), dstack_in);
     }
   }
   if (!encoder_.empty()) run_dense_backward(encoder_, x_, nullptr);

@@ -49,7 +49,7 @@ struct ErdConfig {
   std::vector<DenseSpec> decoder = {{500, true}, {100, true}};
   OutputKind output = OutputKind::kEuclidean;
   nn::GmmConfig gmm;
-  double init_scale = 0.05;     // weights from U(-a, a), biases 0 (protocol.md 7.3)
+  double init_scale = 0.05;      // weights from U(-a, a), biases 0 (protocol.md 7.3)
   double recurrent_clip = 25.0;  // elementwise clip of the gradient carried through h and c
 };
 
@@ -80,15 +80,15 @@ class ErdModel {
 
   // Observes `prefix` ([n, D], normalised) and feeds each prediction back as the next
   // input for n_future frames; returns them [n_future, D]. `rng` is needed for kSample.
-  Frames generate(const Frames& prefix, Index n_future, GmmDecode decode = GmmDecode::kMostProbableMean,
-                  Rng* rng = nullptr);
+  Frames generate(const Frames& prefix, Index n_future,
+                  GmmDecode decode = GmmDecode::kMostProbableMean, Rng* rng = nullptr);
 
  private:
   struct Dense {
     Index in, out;
     bool relu;
-    Index w, b;          // ParamStore handles
-    FloatBuffer y, dy;   // [T*B, out]
+    Index w, b;         // ParamStore handles
+    FloatBuffer y, dy;  // [T*B, out]
   };
   struct Lstm {
     Index in, hidden;

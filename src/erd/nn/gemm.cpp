@@ -22,9 +22,10 @@ template <>
 void gemm<float>(bool trans_a, bool trans_b, Index M, Index N, Index K, float alpha, const float* A,
                  Index lda, const float* B, Index ldb, float beta, float* C, Index ldc) {
   if (M == 0 || N == 0) return;
-  cblas_sgemm(CblasRowMajor, trans_a ? CblasTrans : CblasNoTrans, trans_b ? CblasTrans : CblasNoTrans,
-              blas_int(M, "M"), blas_int(N, "N"), blas_int(K, "K"), alpha, A, blas_int(lda, "lda"), B,
-              blas_int(ldb, "ldb"), beta, C, blas_int(ldc, "ldc"));
+  cblas_sgemm(CblasRowMajor, trans_a ? CblasTrans : CblasNoTrans,
+              trans_b ? CblasTrans : CblasNoTrans, blas_int(M, "M"), blas_int(N, "N"),
+              blas_int(K, "K"), alpha, A, blas_int(lda, "lda"), B, blas_int(ldb, "ldb"), beta, C,
+              blas_int(ldc, "ldc"));
 }
 
 template <>
@@ -32,9 +33,10 @@ void gemm<double>(bool trans_a, bool trans_b, Index M, Index N, Index K, double 
                   const double* A, Index lda, const double* B, Index ldb, double beta, double* C,
                   Index ldc) {
   if (M == 0 || N == 0) return;
-  cblas_dgemm(CblasRowMajor, trans_a ? CblasTrans : CblasNoTrans, trans_b ? CblasTrans : CblasNoTrans,
-              blas_int(M, "M"), blas_int(N, "N"), blas_int(K, "K"), alpha, A, blas_int(lda, "lda"), B,
-              blas_int(ldb, "ldb"), beta, C, blas_int(ldc, "ldc"));
+  cblas_dgemm(CblasRowMajor, trans_a ? CblasTrans : CblasNoTrans,
+              trans_b ? CblasTrans : CblasNoTrans, blas_int(M, "M"), blas_int(N, "N"),
+              blas_int(K, "K"), alpha, A, blas_int(lda, "lda"), B, blas_int(ldb, "ldb"), beta, C,
+              blas_int(ldc, "ldc"));
 }
 
 template <typename T>

@@ -69,7 +69,8 @@ double gmm_loss(const T* y, const T* target, Index steps, Index B, Index D, cons
         const double e = static_cast<double>(x[d]) - mu[k * D + d];
         drow[K + k * D + d] = static_cast<T>(scale * gamma * (-e / var));
         // d/dvar of 0.5 (log var + e^2/var) = 0.5 (1/var - e^2/var^2); dvar/ds = exp(s).
-        drow[K + K * D + k * D + d] = static_cast<T>(scale * gamma * 0.5 * (1.0 / var - e * e / (var * var)) * ev);
+        drow[K + K * D + k * D + d] =
+            static_cast<T>(scale * gamma * 0.5 * (1.0 / var - e * e / (var * var)) * ev);
       }
     }
   }
@@ -106,7 +107,8 @@ void gmm_sample(const T* y, Index D, const GmmConfig& config, double u, const do
   for (double acc = w[0]; k + 1 < K && u >= acc; acc += w[++k]) {
   }
   for (Index d = 0; d < D; ++d) {
-    const double var = std::exp(static_cast<double>(y[K + K * D + k * D + d])) + config.variance_pad;
+    const double var =
+        std::exp(static_cast<double>(y[K + K * D + k * D + d])) + config.variance_pad;
     frame[d] = static_cast<T>(y[K + k * D + d] + std::sqrt(var) * normals[d]);
   }
 }
@@ -119,7 +121,8 @@ template double gmm_loss<double>(const double*, const double*, Index, Index, Ind
                                  const GmmConfig&, double*);
 template void gmm_most_probable_mean<float>(const float*, Index, const GmmConfig&, float*);
 template void gmm_most_probable_mean<double>(const double*, Index, const GmmConfig&, double*);
-template void gmm_sample<float>(const float*, Index, const GmmConfig&, double, const double*, float*);
+template void gmm_sample<float>(const float*, Index, const GmmConfig&, double, const double*,
+                                float*);
 template void gmm_sample<double>(const double*, Index, const GmmConfig&, double, const double*,
                                  double*);
 

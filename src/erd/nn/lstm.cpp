@@ -59,9 +59,9 @@ void lstm_backward(const T* dh, const T* x, const LstmParams<T>& p, Index steps,
                    Index H, const T* h0, const T* c0, const LstmCache<T>& cache, T recurrent_clip,
                    T* scratch, const LstmGrads<T>& g, T* dx) {
   const Index G = 4 * H;
-  T* dpre_all = scratch;                      // [T, B, 4H] gradients of the pre-activations
-  T* dh_next = scratch + steps * B * G;       // [B, H] carried to step t-1
-  T* dc_next = dh_next + B * H;               // [B, H]
+  T* dpre_all = scratch;                 // [T, B, 4H] gradients of the pre-activations
+  T* dh_next = scratch + steps * B * G;  // [B, H] carried to step t-1
+  T* dc_next = dh_next + B * H;          // [B, H]
   std::fill(dh_next, dh_next + 2 * B * H, T(0));
   const Eigen::Array<T, Eigen::Dynamic, 1> zeros = Eigen::Array<T, Eigen::Dynamic, 1>::Zero(H);
 
@@ -105,7 +105,8 @@ void lstm_backward(const T* dh, const T* x, const LstmParams<T>& p, Index steps,
   }
   // Weight gradients of all steps at once. w_hh sees h_{t-1}: rows 1..T-1 of dpre against
   // h 0..T-2, plus step 0 against h0 if it was given.
-  gemm<T>(true, false, G, H, (steps - 1) * B, T(1), dpre_all + B * G, G, cache.h, H, T(1), g.w_hh, H);
+  gemm<T>(true, false, G, H, (steps - 1) * B, T(1), dpre_all + B * G, G, cache.h, H, T(1), g.w_hh,
+          H);
   if (h0) gemm<T>(true, false, G, H, B, T(1), dpre_all, G, h0, H, T(1), g.w_hh, H);
   gemm<T>(true, false, G, D, steps * B, T(1), dpre_all, G, x, D, T(1), g.w_ih, D);
   for (Index r = 0; r < steps * B; ++r) {
@@ -114,13 +115,14 @@ void lstm_backward(const T* dh, const T* x, const LstmParams<T>& p, Index steps,
   if (dx) gemm<T>(false, false, steps * B, D, G, T(1), dpre_all, G, p.w_ih, D, T(1), dx, D);
 }
 
-template void lstm_forward<float>(const float*, const LstmParams<float>&, Index, Index, Index, Index,
-                                  const float*, const float*, const LstmCache<float>&);
+template void lstm_forward<float>(const float*, const LstmParams<float>&, Index, Index, Index,
+                                  Index, const float*, const float*, const LstmCache<float>&);
 template void lstm_forward<double>(const double*, const LstmParams<double>&, Index, Index, Index,
                                    Index, const double*, const double*, const LstmCache<double>&);
-template void lstm_backward<float>(const float*, const float*, const LstmParams<float>&, Index, Index,
-                                   Index, Index, const float*, const float*, const LstmCache<float>&,
-                                   float, float*, const LstmGrads<float>&, float*);
+template void lstm_backward<float>(const float*, const float*, const LstmParams<float>&, Index,
+                                   Index, Index, Index, const float*, const float*,
+                                   const LstmCache<float>&, float, float*, const LstmGrads<float>&,
+                                   float*);
 template void lstm_backward<double>(const double*, const double*, const LstmParams<double>&, Index,
                                     Index, Index, Index, const double*, const double*,
                                     const LstmCache<double>&, double, double*,

@@ -17,13 +17,15 @@ double noise_at(const TrainConfig& config, long long iteration) {
 Trainer::Trainer(models::ErdModel& model, std::vector<Frames> streams, TrainConfig config)
     : model_(model), streams_(std::move(streams)), config_(std::move(config)) {
   ERD_CHECK(!streams_.empty(), ErrorKind::kInvalidArgument, "train: no training sequences");
-  ERD_CHECK(streams_.front().cols() == model_.config().input_dims, ErrorKind::kShape, "train: frames have ",
-            streams_.front().cols(), " dims, the model expects ", model_.config().input_dims);
+  ERD_CHECK(streams_.front().cols() == model_.config().input_dims, ErrorKind::kShape,
+            "train: frames have ", streams_.front().cols(), " dims, the model expects ",
+            model_.config().input_dims);
   ERD_CHECK(config_.batch >= 1, ErrorKind::kInvalidArgument, "train: batch must be >= 1");
   ERD_CHECK(config_.optimizer == "sgd" || config_.optimizer == "adam", ErrorKind::kInvalidArgument,
             "train: optimizer must be sgd or adam, got ", config_.optimizer);
   windows_ = make_windows(streams_, config_.windows);
-  ERD_CHECK(!windows_.empty(), ErrorKind::kInvalidArgument, "train: no sequence is longer than a window of ",
+  ERD_CHECK(!windows_.empty(), ErrorKind::kInvalidArgument,
+            "train: no sequence is longer than a window of ",
             config_.windows.length + config_.windows.first + 1, " frames");
   sgd_.momentum = config_.momentum;
   start_epoch();
@@ -46,13 +48,14 @@ StepReport Trainer::step() {
     state_.position = 0;
     start_epoch();
   }
-  const Index B = std::min<Index>(config_.batch, static_cast<Index>(order_.size()) - state_.position);
+  const Index B =
+      std::min<Index>(config_.batch, static_cast<Index>(order_.size()) - state_.position);
   const Index L = config_.windows.length;
   const Index D = model_.config().input_dims;
   x_.resize(static_cast<std::size_t>(L * B * D));
   y_.resize(static_cast<std::size_t>(L * B * D));
-  fill_batch(streams_, windows_, order_, state_.position, B, config_.windows, state_.epoch_noise, config_.seed,
-             state_.epoch, x_.data(), y_.data());
+  fill_batch(streams_, windows_, order_, state_.position, B, config_.windows, state_.epoch_noise,
+             config_.seed, state_.epoch, x_.data(), y_.data());
   model_.forward(x_.data(), L, B);
   const double loss = model_.loss(y_.data());
   auto& ps = model_.params();
@@ -61,9 +64,9 @@ StepReport Trainer::step() {
   const double norm = nn::clip_global_norm(ps.grads(), config_.clip);
   // A numerical failure stops the run before it touches the parameters, so the last
   // checkpoint stays good.
-  ERD_CHECK(std::isfinite(loss) && std::isfinite(norm), ErrorKind::kNumeric, "iteration ", state_.iteration + 1,
-            ": ", std::isfinite(loss) ? "gradient norm" : "loss", " is not finite (loss ", loss, ", gradient norm ",
-            norm, ")");
+  ERD_CHECK(std::isfinite(loss) && std::isfinite(norm), ErrorKind::kNumeric, "iteration ",
+            state_.iteration + 1, ": ", std::isfinite(loss) ? "gradient norm" : "loss",
+            " is not finite (loss ", loss, ", gradient norm ", norm, ")");
   if (config_.optimizer == "sgd") {
     sgd_.step(ps.params(), ps.grads(), state_.epoch_lr);
   } else {

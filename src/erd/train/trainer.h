@@ -32,8 +32,9 @@ struct TrainConfig {
   nn::StepSchedule lr{1e-3, {{1500, 0.1}, {4500, 0.1}}};
   double clip = 25.0;
   // (iteration from which it applies, noise std); the reference's curriculum.
-  std::vector<std::pair<long long, double>> noise = {{0, 1e-5},   {250, 0.01},  {500, 0.05},  {1000, 0.1},
-                                                     {1300, 0.2}, {2000, 0.3},  {2500, 0.5},  {3300, 0.7}};
+  std::vector<std::pair<long long, double>> noise = {{0, 1e-5},   {250, 0.01}, {500, 0.05},
+                                                     {1000, 0.1}, {1300, 0.2}, {2000, 0.3},
+                                                     {2500, 0.5}, {3300, 0.7}};
   std::uint64_t seed = 1;
 };
 
@@ -42,8 +43,8 @@ double noise_at(const TrainConfig& config, long long iteration);
 struct TrainState {
   long long iteration = 0;  // steps done
   Index epoch = 0;
-  Index position = 0;       // windows of this epoch already used
-  double epoch_lr = 0.0;    // schedules read at the start of the epoch
+  Index position = 0;     // windows of this epoch already used
+  double epoch_lr = 0.0;  // schedules read at the start of the epoch
   double epoch_noise = 0.0;
 };
 
@@ -68,6 +69,8 @@ class Trainer {
   // The optimiser buffers, for checkpoints (velocity for SGD; m, v for Adam).
   nn::SgdMomentum& sgd() { return sgd_; }
   nn::Adam& adam() { return adam_; }
+  const nn::SgdMomentum& sgd() const { return sgd_; }
+  const nn::Adam& adam() const { return adam_; }
   void restore(const TrainState& state);
 
  private:

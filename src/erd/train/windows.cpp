@@ -12,7 +12,8 @@ std::vector<Window> make_windows(const std::vector<Frames>& streams, const Windo
   std::vector<Window> out;
   for (std::size_t s = 0; s < streams.size(); ++s) {
     const Index n = streams[s].rows();
-    for (Index a = spec.first; a + spec.length + 1 < n; a += spec.stride) out.push_back({static_cast<Index>(s), a});
+    for (Index a = spec.first; a + spec.length + 1 < n; a += spec.stride)
+      out.push_back({static_cast<Index>(s), a});
   }
   return out;
 }
@@ -31,15 +32,17 @@ std::vector<Index> epoch_order(Index windows, std::uint64_t seed, Index epoch) {
 void fill_batch(const std::vector<Frames>& streams, const std::vector<Window>& windows,
                 const std::vector<Index>& order, Index begin, Index batch, const WindowSpec& spec,
                 double noise_std, std::uint64_t seed, Index epoch, float* x, float* y) {
-  ERD_CHECK(begin >= 0 && begin + batch <= static_cast<Index>(order.size()), ErrorKind::kInvalidArgument,
-            "fill_batch: windows [", begin, ", ", begin + batch, ") outside the epoch of ", order.size());
+  ERD_CHECK(begin >= 0 && begin + batch <= static_cast<Index>(order.size()),
+            ErrorKind::kInvalidArgument, "fill_batch: windows [", begin, ", ", begin + batch,
+            ") outside the epoch of ", order.size());
   const Index D = streams.front().cols();
   const Index L = spec.length;
   for (Index b = 0; b < batch; ++b) {
     const Window& w = windows[order[begin + b]];
     const Frames& s = streams[w.stream];
     // Noise of window (epoch, position in the shuffled order): independent of batch size.
-    Rng rng = Rng(seed).split("noise").split(std::to_string(epoch) + "/" + std::to_string(begin + b));
+    Rng rng =
+        Rng(seed).split("noise").split(std::to_string(epoch) + "/" + std::to_string(begin + b));
     for (Index t = 0; t < L; ++t) {
       const auto in = s.row(w.start + t);
       const auto out = s.row(w.start + t + 1);

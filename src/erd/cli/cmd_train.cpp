@@ -1,0 +1,280 @@
+#include "erd/cli/cmd_train.h"
+
+#include <unistd.h>
+
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "erd/cli/predictors.h"
+#include "erd/cli/progress.h"
+#include "erd/core/error.h"
+#include "erd/data/training_set.h"
+#include "erd/eval/protocol.h"
+#include "erd/io/json.h"
+#include "erd/train/checkpoint.h"
+
+namespace erd::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> split(const std::string& list) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', start), list.size());
+    if (comma > start) out.push_back(list.substr(start, comma - start));
+    start = comma + 1;
+  }
+  return out;
+}
+
+template <typename T>
+T parse_number(const std::string& s, const std::string& flag) {
+  T v{};
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  ERD_CHECK(ec == std::errc() && end == s.data() + s.size(), ErrorKind::kInvalidArgument, flag,
+            ": \"", s, "\" is not a number");
+  return v;
+}
+
+// "500r,500": layer sizes, "r" marking a ReLU.
+std::vector<models::DenseSpec> parse_dense(const std::string& list, const std::string& flag) {
+  std::vector<models::DenseSpec> out;
+  if (list == "none") return out;
+  for (std::string item : split(list)) {
+    const bool relu = !item.empty() && item.back() == 'r';
+    if (relu) item.pop_back();
+    out.push_back({parse_number<Index>(item, flag), relu});
+  }
+  return out;
+}
+
+// "1500:0.1,4500:0.1" -> (iteration, value) pairs.
+std::vector<std::pair<long long, double>> parse_schedule(const std::string& list,
+                                                         const std::string& flag) {
+  std::vector<std::pair<long long, double>> out;
+  for (const std::string& item : split(list)) {
+    const std::size_t colon = item.find(':');
+    ERD_CHECK(colon != std::string::npos, ErrorKind::kInvalidArgument, flag,
+              ": expected ITERATION:VALUE, got \"", item, "\"");
+    out.emplace_back(parse_number<long long>(item.substr(0, colon), flag),
+                     std::stod(item.substr(colon + 1)));
+  }
+  return out;
+}
+
+models::ErdConfig model_config(const TrainFlags& f, Index dims) {
+  models::ErdConfig c;
+  if (f.model == "erd" || f.model == "erd-gmm") {
+    c = models::erd_paper_config(dims);
+    if (f.model == "erd-gmm") {
+      c.name = "erd-gmm";
+      c.output = models::OutputKind::kGmm;
+      c.gmm = {f.gmm_components, f.gmm_pad};
+    }
+  } else {
+    c = models::lstm3lr_paper_config(dims);
+  }
+  if (f.encoder) c.encoder = parse_dense(*f.encoder, "--encoder");
+  if (f.decoder) c.decoder = parse_dense(*f.decoder, "--decoder");
+  if (f.lstm) {
+    c.lstm.clear();
+    for (const auto& s : split(*f.lstm)) c.lstm.push_back(parse_number<Index>(s, "--lstm"));
+  }
+  return c;
+}
+
+std::string format_duration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const long long s = std::llround(seconds);
+  char buf[32];
+  if (s >= 3600) {
+    std::snprintf(buf, sizeof buf, "%lldh%02lldm", s / 3600, (s / 60) % 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%lldm%02llds", s / 60, s % 60);
+  }
+  return buf;
+}
+
+}  // namespace
+
+CLI::App* add_train(CLI::App& app, TrainFlags& f) {
+  CLI::App* cmd = app.add_subcommand(
+      "train", "Train an ERD, ERD-GMM or LSTM-3LR on Human3.6M (the SRNN recipe by default)");
+  add_data_flags(*cmd, f.data);
+  cmd->add_option("--model", f.model, "erd, erd-gmm or lstm3lr")
+      ->check(CLI::IsMember({"erd", "erd-gmm", "lstm3lr"}))
+      ->capture_default_str();
+  cmd->add_option("--actions", f.actions, "Training actions, comma-separated, or all")
+      ->capture_default_str();
+  cmd->add_option("--out", f.out, "Run folder for checkpoints and logs (default runs/<model>)");
+  cmd->add_flag("--resume", f.resume, "Continue the run in --out from its last checkpoint");
+  cmd->add_option("--iterations", f.iterations, "Training iterations (mini-batches)")
+      ->capture_default_str();
+  cmd->add_option("--batch", f.batch, "Windows per mini-batch")->capture_default_str();
+  cmd->add_option("--seq", f.seq, "Window length in 25 fps frames")->capture_default_str();
+  cmd->add_option("--stride", f.stride, "Frames between window starts")->capture_default_str();
+  cmd->add_option("--optimizer", f.optimizer, "sgd (momentum) or adam")
+      ->check(CLI::IsMember({"sgd", "adam"}))
+      ->capture_default_str();
+  cmd->add_option("--lr", f.lr, "Learning rate")->capture_default_str();
+  cmd->add_option("--lr-drops", f.lr_drops,
+                  "ITERATION:FACTOR,...: multiply the rate after each iteration")
+      ->capture_default_str();
+  cmd->add_option("--momentum", f.momentum, "SGD momentum")->capture_default_str();
+  cmd->add_option("--clip", f.clip, "Global gradient-norm clip")->capture_default_str();
+  cmd->add_option("--noise", f.noise, "ITERATION:STD,...: the denoising curriculum on the inputs")
+      ->capture_default_str();
+  cmd->add_option("--encoder", f.encoder, "Encoder sizes, e.g. 500r,500 (r: ReLU), or none");
+  cmd->add_option("--lstm", f.lstm, "LSTM sizes, e.g. 1000,1000");
+  cmd->add_option("--decoder", f.decoder, "Decoder sizes, e.g. 500r,100r, or none");
+  cmd->add_option("--gmm-components", f.gmm_components, "Mixture components of erd-gmm")
+      ->capture_default_str();
+  cmd->add_option("--gmm-pad", f.gmm_pad, "Variance padding of erd-gmm")->capture_default_str();
+  cmd->add_option("--seed", f.seed, "Seed of initialisation, shuffling and noise")
+      ->capture_default_str();
+  cmd->add_option("--checkpoint-every", f.checkpoint_every, "Iterations between checkpoints")
+      ->capture_default_str();
+  cmd->add_option("--validate-every", f.validate_every,
+                  "Iterations between validations on the subject-5 test windows of the training "
+                  "actions (0: never)")
+      ->capture_default_str();
+  return cmd;
+}
+
+int run_train(const TrainFlags& f, bool quiet) {
+  const std::vector<std::string> actions = data::parse_actions(f.actions);
+  train::TrainConfig tc;
+  tc.windows = {f.seq, 16, f.stride};
+  tc.batch = f.batch;
+  tc.iterations = f.iterations;
+  tc.optimizer = f.optimizer;
+  tc.momentum = f.momentum;
+  tc.lr = {f.lr, parse_schedule(f.lr_drops, "--lr-drops")};
+  tc.clip = f.clip;
+  tc.noise = parse_schedule(f.noise, "--noise");
+  tc.seed = f.seed;
+  ERD_CHECK(f.checkpoint_every >= 1, ErrorKind::kInvalidArgument,
+            "--checkpoint-every must be >= 1");
+  const fs::path out = f.out.empty() ? fs::path("runs") / f.model : fs::path(f.out);
+  const fs::path checkpoint = out / "checkpoint.safetensors";
+  ERD_CHECK(f.resume || !fs::exists(checkpoint), ErrorKind::kInvalidArgument, checkpoint.string(),
+            " exists: pass --resume to continue that run, or choose another --out");
+  ERD_CHECK(!f.resume || fs::exists(checkpoint), ErrorKind::kInvalidArgument,
+            "--resume: ", checkpoint.string(), " does not exist");
+  const auto data_dir = data::resolve_data_dir(f.data.data);
+  const data::H36mDataset dataset(data_dir);
+
+  StderrProgress progress(quiet);
+  data::TrainingSetSpec spec;
+  spec.actions = actions;
+  const data::TrainingSet set = data::build_training_set(dataset, spec, progress);
+  const Index dims = static_cast<Index>(set.norm.used.size());
+
+  std::unique_ptr<models::ErdModel> model;
+  std::optional<train::LoadedModel> resumed;
+  if (f.resume) {
+    resumed = train::load_model(checkpoint);
+    model = std::move(resumed->model);
+    ERD_CHECK(resumed->train_state.has_value(), ErrorKind::kInvalidArgument, checkpoint.string(),
+              " holds no training state (a final model?), cannot resume");
+    tc = *resumed->train_config;
+    tc.iterations = f.iterations;  // a resumed run may be extended
+  } else {
+    model = std::make_unique<models::ErdModel>(model_config(f, dims));
+    Rng init = Rng(f.seed).split("init");
+    model->init(init);
+  }
+  train::Trainer trainer(*model, data::normalized_streams(set), tc);
+  if (resumed) {
+    trainer.sgd() = resumed->sgd;
+    trainer.adam() = resumed->adam;
+    trainer.restore(*resumed->train_state);
+  }
+  if (!quiet) {
+    std::cerr << "train: " << model->config().name << ", " << model->params().size()
+              << " parameters, " << set.streams.size() << " streams, " << trainer.windows()
+              << " windows of " << tc.windows.length << " frames, batch " << tc.batch << ", "
+              << tc.iterations << " iterations";
+    if (!set.excluded.empty()) std::cerr << "; left out as test duplicates:";
+    for (const auto& n : set.excluded) std::cerr << " " << n;
+    std::cerr << (resumed ? "; resuming at iteration " + std::to_string(trainer.state().iteration)
+                          : "")
+              << "\n";
+  }
+
+  fs::create_directories(out);
+  const bool new_log = !fs::exists(out / "log.csv") || !resumed;
+  std::ofstream log(out / "log.csv", new_log ? std::ios::trunc : std::ios::app);
+  if (new_log) log << "iteration,loss,grad_norm,lr,noise,seconds\n";
+  std::ofstream val_log(out / "validation.csv", new_log ? std::ios::trunc : std::ios::app);
+  if (new_log) val_log << "iteration,action,80,160,320,400,560,1000\n";
+
+  // Validation on the standard test windows of the training actions.
+  NullProgress silent;
+  const eval::TestSet test = eval::load_test_set(dataset, actions, silent);
+  auto validate = [&](long long iteration) {
+    const eval::Predictor predict = model_predictor(*model, set.norm);
+    std::string summary;
+    for (const auto& r : eval::evaluate(predict, test, silent)) {
+      if (!r.testable()) continue;
+      val_log << iteration << "," << r.action;
+      for (int ms : eval::kStandardHorizonsMs)
+        val_log << "," << r.mean_errors[eval::horizon_frame(ms)];
+      val_log << "\n";
+      char buf[96];
+      std::snprintf(buf, sizeof buf, " %s %.2f/%.2f/%.2f", r.action.c_str(), r.mean_errors[1],
+                    r.mean_errors[3], r.mean_errors[9]);
+      summary += buf;
+    }
+    val_log.flush();
+    if (!quiet)
+      std::cerr << "\rvalidation at " << iteration << " (80/160/400 ms):" << summary << "\033[K\n";
+  };
+  auto save = [&](const fs::path& path) {
+    const std::string prov = io::to_json(
+        io::JsonValue::object({{"seed", io::JsonValue::integer(static_cast<std::int64_t>(f.seed))},
+                               {"actions", io::JsonValue::string(f.actions)},
+                               {"iteration", io::JsonValue::integer(trainer.state().iteration)}}));
+    train::save_model(path, *model, set.norm, {&trainer, prov});
+  };
+
+  const bool tty = ::isatty(STDERR_FILENO) == 1;
+  const auto start = std::chrono::steady_clock::now();
+  const long long first = trainer.state().iteration;
+  while (!trainer.done()) {
+    const train::StepReport r = trainer.step();
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double rate = static_cast<double>(r.iteration - first) / elapsed;
+    log << r.iteration << "," << r.loss << "," << r.grad_norm << "," << r.lr << "," << r.noise
+        << "," << elapsed << "\n";
+    if (!quiet && (tty || r.iteration % 10 == 0 || r.iteration == tc.iterations)) {
+      char line[256];
+      std::snprintf(
+          line, sizeof line,
+          "%siter %lld/%lld  loss %.4g  |g| %.3g  lr %.3g  noise %.3g  %.3g it/s  ETA %s%s",
+          tty ? "\r" : "", r.iteration, tc.iterations, r.loss, r.grad_norm, r.lr, r.noise, rate,
+          format_duration(static_cast<double>(tc.iterations - r.iteration) / rate).c_str(),
+          tty ? "\033[K" : "\n");
+      std::cerr << line << std::flush;
+    }
+    if (r.iteration % f.checkpoint_every == 0 || trainer.done()) {
+      log.flush();
+      save(checkpoint);
+    }
+    if (f.validate_every > 0 && (r.iteration % f.validate_every == 0 || trainer.done()))
+      validate(r.iteration);
+  }
+  if (!quiet && tty) std::cerr << "\n";
+  if (!quiet) std::cerr << "train: done; " << checkpoint.string() << "\n";
+  return 0;
+}
+
+}  // namespace erd::cli

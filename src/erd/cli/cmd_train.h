@@ -1,0 +1,44 @@
+// File: cli/cmd_train.h
+//
+// `erd train`: trains an ERD, ERD-GMM or LSTM-3LR on Human3.6M with the reference recipe
+// (protocol.md 7), writing checkpoints (safetensors, atomic) and a CSV log into --out;
+// `--resume` continues a killed run from its last checkpoint exactly.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "erd/cli/data_flags.h"
+
+namespace erd::cli {
+
+struct TrainFlags {
+  DataFlags data;
+  std::string model = "erd";
+  std::string actions = "walking,eating,smoking";
+  std::string out;
+  bool resume = false;
+  long long iterations = 15000;
+  long long batch = 100;
+  long long seq = 150;
+  long long stride = 100;
+  std::string optimizer = "sgd";
+  double lr = 1e-3;
+  std::string lr_drops = "1500:0.1,4500:0.1";
+  double momentum = 0.99;
+  double clip = 25.0;
+  std::string noise = "0:1e-5,250:0.01,500:0.05,1000:0.1,1300:0.2,2000:0.3,2500:0.5,3300:0.7";
+  std::optional<std::string> encoder, lstm, decoder;
+  long long gmm_components = 5;
+  double gmm_pad = 1e-4;
+  unsigned long long seed = 1;
+  long long checkpoint_every = 250;
+  long long validate_every = 250;
+};
+
+CLI::App* add_train(CLI::App& app, TrainFlags& flags);
+int run_train(const TrainFlags& flags, bool quiet);
+
+}  // namespace erd::cli

@@ -1,0 +1,42 @@
+// File: data/training_set.h
+//
+// The training data of a model or data-driven baseline: the files of the training subjects
+// for the chosen actions (missing files skipped and listed), without the files that are
+// identical to a subject-5 test file (see find_duplicates), the normalisation statistics
+// over all their raw 50 fps frames (protocol.md 1.5), and their 25 fps streams: the even
+// frames, and the odd frames as separate sequences when both phases are asked for (SRNN
+// trains on both, protocol.md 1.3).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "erd/core/progress.h"
+#include "erd/data/h36m.h"
+#include "erd/data/normalization.h"
+
+namespace erd::data {
+
+struct TrainingSetSpec {
+  std::vector<int> subjects = standard_split().train;
+  std::vector<std::string> actions = {"walking", "eating", "smoking"};
+  bool both_phases = true;
+  bool drop_test_duplicates = true;
+};
+
+struct TrainingSet {
+  NormStats norm;
+  std::vector<Frames> streams;            // 25 fps, raw 99 dims
+  std::vector<std::string> stream_names;  // "S1/walking_1 (even)", ...
+  std::vector<std::string> missing;       // training files not in the data set
+  std::vector<std::string> excluded;      // training files identical to a test file
+  Index raw_frames = 0;
+};
+
+TrainingSet build_training_set(const H36mDataset& dataset, const TrainingSetSpec& spec,
+                               ProgressSink& progress);
+
+// The streams normalised and cut to the used dims, as the networks see them.
+std::vector<Frames> normalized_streams(const TrainingSet& set);
+
+}  // namespace erd::data

@@ -1,0 +1,267 @@
+#include "erd/train/checkpoint.h"
+
+#include "erd/core/error.h"
+#include "erd/io/json.h"
+#include "erd/io/safetensors.h"
+
+namespace erd::train {
+namespace {
+
+using io::JsonValue;
+
+JsonValue dense_json(const std::vector<models::DenseSpec>& layers) {
+  JsonValue::Array out;
+  for (const auto& d : layers) {
+    out.push_back(JsonValue::object(
+        {{"size", JsonValue::integer(d.size)}, {"relu", JsonValue::boolean(d.relu)}}));
+  }
+  return JsonValue::array(std::move(out));
+}
+
+const JsonValue& member(const JsonValue& obj, std::string_view key, const std::string& source) {
+  const JsonValue* v = obj.find(key);
+  ERD_CHECK(v != nullptr, ErrorKind::kParse, source, ": configuration lacks \"", key, "\"");
+  return *v;
+}
+
+Index as_index(const JsonValue& v, std::string_view key, const std::string& source) {
+  const auto u = v.as_uint64();
+  ERD_CHECK(u.has_value() && *u < (1ull << 40), ErrorKind::kParse, source, ": \"", key,
+            "\" must be a non-negative integer");
+  return static_cast<Index>(*u);
+}
+
+std::vector<models::DenseSpec> dense_from(const JsonValue& v, std::string_view key,
+                                          const std::string& source) {
+  std::vector<models::DenseSpec> out;
+  for (const auto& d : v.as_array()) {
+    out.push_back(
+        {as_index(member(d, "size", source), "size", source), member(d, "relu", source).as_bool()});
+  }
+  (void)key;
+  return out;
+}
+
+std::string lstm_bias_hh_name(const std::string& bias_ih) {
+  std::string s = bias_ih;
+  s.replace(s.find("bias_ih"), 7, "bias_hh");
+  return s;
+}
+
+}  // namespace
+
+std::string config_to_json(const models::ErdConfig& c) {
+  JsonValue::Array lstm;
+  for (Index h : c.lstm) lstm.push_back(JsonValue::integer(h));
+  return io::to_json(JsonValue::object({
+      {"name", JsonValue::string(c.name)},
+      {"input_dims", JsonValue::integer(c.input_dims)},
+      {"encoder", dense_json(c.encoder)},
+      {"lstm", JsonValue::array(std::move(lstm))},
+      {"skip_input", JsonValue::boolean(c.skip_input)},
+      {"skip_output", JsonValue::boolean(c.skip_output)},
+      {"peepholes", JsonValue::boolean(c.peepholes)},
+      {"decoder", dense_json(c.decoder)},
+      {"output", JsonValue::string(c.output == models::OutputKind::kGmm ? "gmm" : "euclidean")},
+      {"gmm_components", JsonValue::integer(c.gmm.components)},
+      {"gmm_variance_pad", JsonValue::number(c.gmm.variance_pad)},
+      {"init_scale", JsonValue::number(c.init_scale)},
+      {"recurrent_clip", JsonValue::number(c.recurrent_clip)},
+  }));
+}
+
+models::ErdConfig config_from_json(const std::string& json, const std::string& source) {
+  const JsonValue v = io::parse_json(json, source);
+  models::ErdConfig c;
+  c.name = member(v, "name", source).as_string();
+  c.input_dims = as_index(member(v, "input_dims", source), "input_dims", source);
+  c.encoder = dense_from(member(v, "encoder", source), "encoder", source);
+  c.lstm.clear();
+  for (const auto& h : member(v, "lstm", source).as_array())
+    c.lstm.push_back(as_index(h, "lstm", source));
+  c.skip_input = member(v, "skip_input", source).as_bool();
+  c.skip_output = member(v, "skip_output", source).as_bool();
+  c.peepholes = member(v, "peepholes", source).as_bool();
+  c.decoder = dense_from(member(v, "decoder", source), "decoder", source);
+  const std::string output = member(v, "output", source).as_string();
+  ERD_CHECK(output == "gmm" || output == "euclidean", ErrorKind::kParse, source,
+            ": unknown output \"", output, "\"");
+  c.output = output == "gmm" ? models::OutputKind::kGmm : models::OutputKind::kEuclidean;
+  c.gmm.components = as_index(member(v, "gmm_components", source), "gmm_components", source);
+  c.gmm.variance_pad = member(v, "gmm_variance_pad", source).as_double();
+  c.init_scale = member(v, "init_scale", source).as_double();
+  c.recurrent_clip = member(v, "recurrent_clip", source).as_double();
+  return c;
+}
+
+std::string train_config_to_json(const TrainConfig& t) {
+  JsonValue::Array drops;
+  for (const auto& [it, f] : t.lr.boundaries) {
+    drops.push_back(JsonValue::array({JsonValue::integer(it), JsonValue::number(f)}));
+  }
+  JsonValue::Array noise;
+  for (const auto& [it, s] : t.noise)
+    noise.push_back(JsonValue::array({JsonValue::integer(it), JsonValue::number(s)}));
+  return io::to_json(JsonValue::object({
+      {"window_length", JsonValue::integer(t.windows.length)},
+      {"window_first", JsonValue::integer(t.windows.first)},
+      {"window_stride", JsonValue::integer(t.windows.stride)},
+      {"batch", JsonValue::integer(t.batch)},
+      {"iterations", JsonValue::integer(t.iterations)},
+      {"optimizer", JsonValue::string(t.optimizer)},
+      {"momentum", JsonValue::number(t.momentum)},
+      {"lr", JsonValue::number(t.lr.base)},
+      {"lr_drops", JsonValue::array(std::move(drops))},
+      {"clip", JsonValue::number(t.clip)},
+      {"noise", JsonValue::array(std::move(noise))},
+      {"seed", JsonValue::integer(static_cast<std::int64_t>(t.seed))},
+  }));
+}
+
+TrainConfig train_config_from_json(const std::string& json, const std::string& source) {
+  const JsonValue v = io::parse_json(json, source);
+  TrainConfig t;
+  t.windows.length = as_index(member(v, "window_length", source), "window_length", source);
+  t.windows.first = as_index(member(v, "window_first", source), "window_first", source);
+  t.windows.stride = as_index(member(v, "window_stride", source), "window_stride", source);
+  t.batch = as_index(member(v, "batch", source), "batch", source);
+  t.iterations = as_index(member(v, "iterations", source), "iterations", source);
+  t.optimizer = member(v, "optimizer", source).as_string();
+  t.momentum = member(v, "momentum", source).as_double();
+  t.lr.base = member(v, "lr", source).as_double();
+  t.lr.boundaries.clear();
+  for (const auto& d : member(v, "lr_drops", source).as_array()) {
+    t.lr.boundaries.emplace_back(as_index(d.as_array().at(0), "lr_drops", source),
+                                 d.as_array().at(1).as_double());
+  }
+  t.clip = member(v, "clip", source).as_double();
+  t.noise.clear();
+  for (const auto& n : member(v, "noise", source).as_array()) {
+    t.noise.emplace_back(as_index(n.as_array().at(0), "noise", source),
+                         n.as_array().at(1).as_double());
+  }
+  t.seed = member(v, "seed", source).as_uint64().value_or(1);
+  return t;
+}
+
+void save_model(const std::filesystem::path& path, const models::ErdModel& model,
+                const data::NormStats& norm, const CheckpointExtras& extras) {
+  io::Safetensors st;
+  st.metadata = {{"format", "pt"},
+                 {"erd.format_version", "1"},
+                 {"erd.model", model.config().name},
+                 {"erd.config", config_to_json(model.config())},
+                 {"erd.representation",
+                  R"({"fps":25,"units":"mm","root":"h36m_delta6","exp_map_convention":"row"})"}};
+  if (!extras.provenance.empty()) st.metadata.emplace_back("erd.provenance", extras.provenance);
+  const nn::ParamStore& ps = model.params();
+  for (const auto& e : ps.entries()) {
+    std::vector<std::int64_t> shape(e.shape.begin(), e.shape.end());
+    st.tensors.push_back(io::Tensor::f32(
+        e.name, shape, {ps.params().data() + e.offset, static_cast<std::size_t>(e.size)}));
+    if (e.name.find("lstm.bias_ih_l") == 0) {
+      const std::vector<float> zeros(static_cast<std::size_t>(e.size), 0.0f);
+      st.tensors.push_back(io::Tensor::f32(lstm_bias_hh_name(e.name), shape, zeros));
+    }
+  }
+  const auto D = static_cast<std::int64_t>(norm.mean.size());
+  st.tensors.push_back(io::Tensor::f64("norm.mean", {D}, norm.mean));
+  st.tensors.push_back(io::Tensor::f64("norm.std", {D}, norm.std));
+  std::vector<std::int64_t> used(norm.used.begin(), norm.used.end());
+  st.tensors.push_back(
+      io::Tensor::i64("norm.dims_to_use", {static_cast<std::int64_t>(used.size())}, used));
+  if (const Trainer* tr = extras.trainer) {
+    const TrainState& s = tr->state();
+    st.metadata.emplace_back("erd.train_config", train_config_to_json(tr->config()));
+    st.metadata.emplace_back(
+        "erd.train_state",
+        io::to_json(JsonValue::object({{"iteration", JsonValue::integer(s.iteration)},
+                                       {"epoch", JsonValue::integer(s.epoch)},
+                                       {"position", JsonValue::integer(s.position)},
+                                       {"epoch_lr", JsonValue::number(s.epoch_lr)},
+                                       {"epoch_noise", JsonValue::number(s.epoch_noise)},
+                                       {"adam_t", JsonValue::integer(tr->adam().t)}})));
+    auto add_buffer = [&](const char* name, const FloatBuffer& b) {
+      if (!b.empty())
+        st.tensors.push_back(io::Tensor::f32(name, {static_cast<std::int64_t>(b.size())}, b));
+    };
+    add_buffer("optim.sgd_velocity", tr->sgd().velocity);
+    add_buffer("optim.adam_m", tr->adam().m);
+    add_buffer("optim.adam_v", tr->adam().v);
+  }
+  io::write_safetensors(path, st);
+}
+
+LoadedModel load_model(const std::filesystem::path& path) {
+  const std::string source = path.string();
+  const io::Safetensors st = io::read_safetensors(path);
+  const auto config_json = st.meta("erd.config");
+  ERD_CHECK(config_json.has_value(), ErrorKind::kParse, source,
+            ": not an erd model file (no erd.config in the metadata)");
+  LoadedModel out;
+  out.model =
+      std::make_unique<models::ErdModel>(config_from_json(*config_json, source + " erd.config"));
+  nn::ParamStore& ps = out.model->params();
+  for (Index h = 0; h < static_cast<Index>(ps.entries().size()); ++h) {
+    const auto& e = ps.entry(h);
+    const io::Tensor& t = st.at(e.name);
+    ERD_CHECK(t.shape == std::vector<std::int64_t>(e.shape.begin(), e.shape.end()),
+              ErrorKind::kShape, source, ": ", e.name,
+              " has the wrong shape for the configuration");
+    std::vector<float> v = t.as_f32();
+    if (e.name.find("lstm.bias_ih_l") == 0) {
+      if (const io::Tensor* hh = st.find(lstm_bias_hh_name(e.name))) {
+        const std::vector<float> b = hh->as_f32();
+        ERD_CHECK(b.size() == v.size(), ErrorKind::kShape, source, ": ", hh->name,
+                  " has the wrong size");
+        for (std::size_t k = 0; k < v.size(); ++k) v[k] += b[k];
+      }
+    }
+    std::copy(v.begin(), v.end(), ps.param(h));
+  }
+  out.norm.mean = st.at("norm.mean").as_f64();
+  out.norm.std = st.at("norm.std").as_f64();
+  for (std::int64_t d : st.at("norm.dims_to_use").as_i64()) {
+    ERD_CHECK(d >= 0 && d < static_cast<std::int64_t>(out.norm.mean.size()), ErrorKind::kParse,
+              source, ": norm.dims_to_use holds ", d, ", outside the frame");
+    out.norm.used.push_back(d);
+  }
+  for (Index d = 0; d < static_cast<Index>(out.norm.mean.size()); ++d) {
+    if (std::find(out.norm.used.begin(), out.norm.used.end(), d) == out.norm.used.end())
+      out.norm.ignored.push_back(d);
+  }
+  ERD_CHECK(static_cast<Index>(out.norm.used.size()) == out.model->config().input_dims,
+            ErrorKind::kParse, source, ": ", out.norm.used.size(), " used dims, the model expects ",
+            out.model->config().input_dims);
+  out.provenance = st.meta("erd.provenance").value_or("");
+  if (const auto tc = st.meta("erd.train_config")) {
+    out.train_config = train_config_from_json(*tc, source + " erd.train_config");
+    const auto sj = st.meta("erd.train_state");
+    ERD_CHECK(sj.has_value(), ErrorKind::kParse, source,
+              ": erd.train_config without erd.train_state");
+    const JsonValue s = io::parse_json(*sj, source + " erd.train_state");
+    TrainState state;
+    state.iteration =
+        static_cast<long long>(member(s, "iteration", source).as_uint64().value_or(0));
+    state.epoch = static_cast<Index>(member(s, "epoch", source).as_uint64().value_or(0));
+    state.position = static_cast<Index>(member(s, "position", source).as_uint64().value_or(0));
+    state.epoch_lr = member(s, "epoch_lr", source).as_double();
+    state.epoch_noise = member(s, "epoch_noise", source).as_double();
+    out.train_state = state;
+    out.adam.t = static_cast<long long>(member(s, "adam_t", source).as_uint64().value_or(0));
+    auto buffer = [&](const char* name, FloatBuffer& b) {
+      if (const io::Tensor* t = st.find(name)) {
+        const std::vector<float> v = t->as_f32();
+        ERD_CHECK(static_cast<Index>(v.size()) == ps.size(), ErrorKind::kShape, source, ": ", name,
+                  " has ", v.size(), " values, the model ", ps.size());
+        b.assign(v.begin(), v.end());
+      }
+    };
+    buffer("optim.sgd_velocity", out.sgd.velocity);
+    buffer("optim.adam_m", out.adam.m);
+    buffer("optim.adam_v", out.adam.v);
+  }
+  return out;
+}
+
+}  // namespace erd::train

@@ -1,0 +1,51 @@
+// File: train/checkpoint.h
+//
+// erd model files and training checkpoints, in safetensors (formats.md 1.5): the
+// parameters under their PyTorch state_dict names (an LSTM layer's single bias is written
+// as bias_ih_l<k> with a zero bias_hh_l<k>, and the two are summed on reading), the
+// normalisation statistics as norm.mean / norm.std / norm.dims_to_use, and the model
+// configuration as JSON in the metadata. A training checkpoint adds the optimiser buffers
+// and the trainer state, so `erd train --resume` continues exactly. Written atomically.
+//
+//   save_model("models/erd.safetensors", model, stats, {});
+//   LoadedModel m = load_model("models/erd.safetensors");
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "erd/data/normalization.h"
+#include "erd/models/erd.h"
+#include "erd/train/trainer.h"
+
+namespace erd::train {
+
+struct CheckpointExtras {
+  const Trainer* trainer = nullptr;  // training state and optimiser buffers, if any
+  std::string provenance;            // JSON text (command, commit, seed, ...), optional
+};
+
+void save_model(const std::filesystem::path& path, const models::ErdModel& model,
+                const data::NormStats& norm, const CheckpointExtras& extras);
+
+struct LoadedModel {
+  std::unique_ptr<models::ErdModel> model;
+  data::NormStats norm;
+  std::optional<TrainConfig> train_config;
+  std::optional<TrainState> train_state;
+  nn::SgdMomentum sgd;  // restored buffers (empty when the file has none)
+  nn::Adam adam;
+  std::string provenance;
+};
+
+LoadedModel load_model(const std::filesystem::path& path);
+
+// The JSON forms kept in the metadata (also used for the models/ sidecars).
+std::string config_to_json(const models::ErdConfig& config);
+models::ErdConfig config_from_json(const std::string& json, const std::string& source);
+std::string train_config_to_json(const TrainConfig& config);
+TrainConfig train_config_from_json(const std::string& json, const std::string& source);
+
+}  // namespace erd::train
