@@ -216,6 +216,7 @@ int run_train(const TrainFlags& f, bool quiet) {
   std::ofstream val_log(out / "validation.csv", new_log ? std::ios::trunc : std::ios::app);
   if (new_log) val_log << "iteration,action,80,160,320,400,560,1000\n";
 
+  const bool tty = ::isatty(STDERR_FILENO) == 1;
   // Validation on the standard test windows of the training actions.
   NullProgress silent;
   const eval::TestSet test = eval::load_test_set(dataset, actions, silent);
@@ -234,8 +235,10 @@ int run_train(const TrainFlags& f, bool quiet) {
       summary += buf;
     }
     val_log.flush();
-    if (!quiet)
-      std::cerr << "\rvalidation at " << iteration << " (80/160/400 ms):" << summary << "\033[K\n";
+    if (!quiet) {
+      std::cerr << (tty ? "\r" : "") << "validation at " << iteration << " (80/160/400 ms):" << summary
+                << (tty ? "\033[K\n" : "\n");
+    }
   };
   auto save = [&](const fs::path& path) {
     const std::string prov = io::to_json(
@@ -245,7 +248,6 @@ int run_train(const TrainFlags& f, bool quiet) {
     train::save_model(path, *model, set.norm, {&trainer, prov});
   };
 
-  const bool tty = ::isatty(STDERR_FILENO) == 1;
   const auto start = std::chrono::steady_clock::now();
   const long long first = trainer.state().iteration;
   while (!trainer.done()) {

@@ -1,0 +1,65 @@
+// End-to-end tests of `erd train`: a killed-and-resumed run ends bitwise where an
+// uninterrupted one does, an existing run is never overwritten, and `erd eval` reads the
+// checkpoint. Tiny networks on the real data, a few iterations each.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+
+#include "erd/io/safetensors.h"
+#include "tests/test_util.h"
+
+namespace erd {
+namespace {
+
+int run(const std::string& args, std::string* out = nullptr) {
+  const std::string cmd = std::string(ERD_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  std::string text;
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) text.append(buf.data(), n);
+  const int status = ::pclose(pipe);
+  if (out) *out = text;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+const char* kTiny =
+    "train -q --model erd --encoder 16r,16 --lstm 16,16 --decoder 16r,8r --batch 8 --seq 30 --stride 50 "
+    "--checkpoint-every 3 --validate-every 0 --noise 0:0.1 --seed 5";
+
+std::vector<std::vector<float>> params_of(const std::filesystem::path& file) {
+  std::vector<std::vector<float>> out;
+  for (const auto& t : io::read_safetensors(file).tensors) {
+    if (t.dtype == io::DType::kF32) out.push_back(t.as_f32());
+  }
+  return out;
+}
+
+TEST(CliTrain, ResumedRunEndsBitwiseWhereAnUninterruptedOneDoesOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  erd::testing::TempDir tmp;
+  const std::string data = " --data " + dir.string();
+  const auto a = tmp.path() / "a", b = tmp.path() / "b";
+  std::string log;
+  ASSERT_EQ(run(std::string(kTiny) + data + " --iterations 8 --out " + a.string(), &log), 0) << log;
+  ASSERT_EQ(run(std::string(kTiny) + data + " --iterations 5 --out " + b.string(), &log), 0) << log;
+  ASSERT_EQ(run(std::string(kTiny) + data + " --iterations 8 --resume --out " + b.string(), &log), 0) << log;
+  EXPECT_EQ(params_of(a / "checkpoint.safetensors"), params_of(b / "checkpoint.safetensors"));
+
+  // An existing run is not overwritten without --resume.
+  EXPECT_EQ(run(std::string(kTiny) + data + " --iterations 8 --out " + a.string(), &log), 2);
+  EXPECT_NE(log.find("pass --resume"), std::string::npos) << log;
+
+  // The checkpoint is a model erd eval can score.
+  ASSERT_EQ(run("eval -q --format csv --actions walking" + data + " --model " + (a / "checkpoint.safetensors").string(),
+                &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("checkpoint.safetensors,walking,ok,"), std::string::npos) << log;
+}
+
+}  // namespace
+}  // namespace erd
