@@ -32,14 +32,14 @@ erd_module(models
   SOURCES models/erd.cpp
   DEPS erd_core erd_nn erd_kinematics)
 erd_module(train
-  SOURCES train/checkpoint.cpp train/windows.cpp train/trainer.cpp
+  SOURCES train/benchmark.cpp train/checkpoint.cpp train/windows.cpp train/trainer.cpp
   DEPS erd_core erd_nn erd_models erd_data erd_io)
 erd_module(baselines
   SOURCES baselines/zero_velocity.cpp baselines/constant_velocity.cpp baselines/ngram.cpp
   DEPS erd_core erd_kinematics erd_data Eigen3::Eigen)
 
 add_executable(erd_cli
-  cli/main.cpp cli/cmd_info.cpp cli/cmd_eval.cpp cli/cmd_train.cpp cli/predictors.cpp cli/progress.cpp
+  cli/main.cpp cli/cmd_bench.cpp cli/cmd_info.cpp cli/cmd_eval.cpp cli/cmd_train.cpp cli/predictors.cpp cli/progress.cpp
   cli/data_flags.cpp)
 set_target_properties(erd_cli PROPERTIES OUTPUT_NAME erd RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(erd_cli PRIVATE erd_eval erd_baselines erd_train CLI11::CLI11)

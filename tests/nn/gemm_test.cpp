@@ -34,3 +34,28 @@ TEST(Gemm, BetaZeroIgnoresWhatCHeld) {
 
 }  // namespace
 }  // namespace erd::nn
+
+namespace erd::nn {
+namespace {
+
+TEST(Gemm, SingleRowProductsTakeTheVectorPathAndAgree) {
+  std::mt19937 gen(8);
+  std::uniform_real_distribution<float> u(-1, 1);
+  for (bool ta : {false, true}) {
+    for (bool tb : {false, true}) {
+      const Index M = 1, N = 33, K = 17;
+      const Index lda = ta ? 3 : K;  // a strided column when A is transposed
+      std::vector<float> A(K * 3), B(K * N), C(N), R(N);
+      for (auto& v : A) v = u(gen);
+      for (auto& v : B) v = u(gen);
+      for (Index k = 0; k < N; ++k) C[k] = R[k] = u(gen);
+      const Index ldb = tb ? K : N;
+      gemm<float>(ta, tb, M, N, K, 1.5f, A.data(), lda, B.data(), ldb, 0.5f, C.data(), N);
+      gemm_reference<float>(ta, tb, M, N, K, 1.5f, A.data(), lda, B.data(), ldb, 0.5f, R.data(), N);
+      for (Index k = 0; k < N; ++k) EXPECT_NEAR(C[k], R[k], 1e-5) << ta << tb << k;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace erd::nn

@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "erd/cli/cmd_bench.h"
 #include "erd/cli/cmd_eval.h"
 #include "erd/cli/cmd_info.h"
 #include "erd/cli/cmd_train.h"
@@ -42,10 +43,12 @@ int main(int argc, char** argv) {
   erd::cli::InfoFlags info;
   erd::cli::EvalFlags eval;
   erd::cli::TrainFlags train;
+  erd::cli::BenchFlags bench;
   CLI::App* info_cmd = erd::cli::add_info(app, info);
   CLI::App* eval_cmd = erd::cli::add_eval(app, eval);
   CLI::App* train_cmd = erd::cli::add_train(app, train);
-  for (CLI::App* sub : {info_cmd, eval_cmd, train_cmd}) sub->fallthrough();
+  CLI::App* bench_cmd = erd::cli::add_bench(app, bench);
+  for (CLI::App* sub : {info_cmd, eval_cmd, train_cmd, bench_cmd}) sub->fallthrough();
 
   try {
     app.parse(argc, argv);
@@ -60,6 +63,7 @@ int main(int argc, char** argv) {
     if (*info_cmd) return erd::cli::run_info(info, quiet);
     if (*eval_cmd) return erd::cli::run_eval(eval, quiet);
     if (*train_cmd) return erd::cli::run_train(train, quiet);
+    if (*bench_cmd) return erd::cli::run_bench(bench);
     return 2;
   } catch (const erd::Error& e) {
     std::cerr << "erd: error: " << e.what() << "\n";

@@ -22,6 +22,19 @@ template <>
 void gemm<float>(bool trans_a, bool trans_b, Index M, Index N, Index K, float alpha, const float* A,
                  Index lda, const float* B, Index ldb, float beta, float* C, Index ldc) {
   if (M == 0 || N == 0) return;
+  if (M == 1 && K > 0) {
+    // One row (generation at batch 1): a matrix-vector product, bound by reading B once.
+    // OpenBLAS's sgemv streams B at close to memory bandwidth; its sgemm does not for M = 1.
+    const int inc_a = trans_a ? blas_int(lda, "lda") : 1;
+    if (trans_b) {  // C = A B^T with B [N, K]: y = B a
+      cblas_sgemv(CblasRowMajor, CblasNoTrans, blas_int(N, "N"), blas_int(K, "K"), alpha, B,
+                  blas_int(ldb, "ldb"), A, inc_a, beta, C, 1);
+    } else {  // C = A B with B [K, N]: y = B^T a
+      cblas_sgemv(CblasRowMajor, CblasTrans, blas_int(K, "K"), blas_int(N, "N"), alpha, B,
+                  blas_int(ldb, "ldb"), A, inc_a, beta, C, 1);
+    }
+    return;
+  }
   cblas_sgemm(CblasRowMajor, trans_a ? CblasTrans : CblasNoTrans,
               trans_b ? CblasTrans : CblasNoTrans, blas_int(M, "M"), blas_int(N, "N"),
               blas_int(K, "K"), alpha, A, blas_int(lda, "lda"), B, blas_int(ldb, "ldb"), beta, C,

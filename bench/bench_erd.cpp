@@ -1,0 +1,106 @@
+// bench_erd: erd's ERD and LSTM-3LR against PyTorch on this CPU, same shapes, same thread
+// count, in one invocation: a full training step (batch 16, 100 steps, 54 dims, SGD with
+// clipping) and a batch-1 generation step. Prints both sides, the ratio, the achieved
+// GFLOP/s and the fraction of the SGEMM peak measured here (2048^3), and peak memory.
+//
+//   build/bench/bench_erd [--steps 5] [--threads 2] [--python /usr/bin/python3]
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <sys/wait.h>
+
+#include "erd/core/parallel.h"
+#include "erd/nn/gemm.h"
+#include "erd/train/benchmark.h"
+
+namespace {
+
+std::string arg(int argc, char** argv, const std::string& name, const std::string& def) {
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (argv[i] == name) return argv[i + 1];
+  }
+  return def;
+}
+
+double sgemm_peak_gflops() {
+  const erd::Index n = 2048;
+  std::vector<float> a(n * n, 1.0f), b(n * n, 0.5f), c(n * n);
+  double best = 0;
+  for (int r = 0; r < 4; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    erd::nn::gemm<float>(false, false, n, n, n, 1.0f, a.data(), n, b.data(), n, 0.0f, c.data(), n);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    best = std::max(best, 2.0 * n * n * n / s / 1e9);
+  }
+  return best;
+}
+
+struct SideResult {
+  double train_s = 0, gen_ms = 0;
+  long max_rss_kb = 0;
+  std::string version;
+};
+
+// Runs one side in its own process under /usr/bin/time, so each peak RSS is its own.
+SideResult run_side(const std::string& command) {
+  const std::string cmd = "/usr/bin/time -f 'max_rss_kb=%M' " + command + " 2>&1";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  SideResult r;
+  char line[512];
+  while (std::fgets(line, sizeof line, pipe)) {
+    std::sscanf(line, "train_step_s=%lf", &r.train_s);
+    std::sscanf(line, "gen_step_ms=%lf", &r.gen_ms);
+    std::sscanf(line, "max_rss_kb=%ld", &r.max_rss_kb);
+    if (std::string(line).rfind("torch=", 0) == 0)
+      r.version = std::string(line).substr(6, std::string(line).find(' ') - 6);
+    std::sscanf(line, "gen_step_ms=%lf", &r.gen_ms);
+  }
+  if (::pclose(pipe) != 0 || r.train_s == 0) throw std::runtime_error("failed: " + cmd);
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const int steps = std::stoi(arg(argc, argv, "--steps", "5"));
+    const int threads = std::stoi(arg(argc, argv, "--threads", "2"));
+    const std::string python = arg(argc, argv, "--python", "/usr/bin/python3");
+    erd::core::set_threads(threads);
+    erd::nn::set_gemm_threads(threads);
+    const double peak = sgemm_peak_gflops();
+    std::printf(
+        "bench_erd: batch 16, 100 steps, 54 dims, %d timed steps (median), %d threads, %s build\n",
+        steps, threads, ERD_BUILD_TYPE);
+    std::printf("SGEMM 2048^3 peak measured here: %.1f GFLOP/s\n", peak);
+    std::printf("%-9s %-12s %10s %10s %7s %9s %7s\n", "model", "case", "PyTorch", "erd", "ratio",
+                "GFLOP/s", "% peak");
+    for (const std::string model : {"erd", "lstm3lr"}) {
+      const auto config = model == "erd" ? erd::models::erd_paper_config(54)
+                                         : erd::models::lstm3lr_paper_config(54);
+      const double gflop = 3.0 * erd::train::forward_flops(config, 16 * 100) / 1e9;
+      const SideResult ours = run_side(std::string(ERD_BINARY) + " --threads " +
+                                       std::to_string(threads) + " bench --model " + model +
+                                       " --batch 16 --seq 100 --steps " + std::to_string(steps));
+      const SideResult torch =
+          run_side(python + " " + ERD_BENCH_DIR + "/torch_erd.py " + model + " 16 100 " +
+                   std::to_string(steps) + " " + std::to_string(threads));
+      const double gflops = gflop / ours.train_s;
+      std::printf("%-9s %-12s %9.3fs %9.3fs %6.2fx %9.1f %6.1f%%\n", model.c_str(), "train step",
+                  torch.train_s, ours.train_s, torch.train_s / ours.train_s, gflops,
+                  100.0 * gflops / peak);
+      std::printf("%-9s %-12s %8.3fms %8.3fms %6.2fx\n", model.c_str(), "gen step", torch.gen_ms,
+                  ours.gen_ms, torch.gen_ms / ours.gen_ms);
+      std::printf("%-9s %-12s %8.0fMB %8.0fMB %6.2fx   (process peak RSS; PyTorch %s)\n",
+                  model.c_str(), "peak memory", torch.max_rss_kb / 1024.0, ours.max_rss_kb / 1024.0,
+                  static_cast<double>(torch.max_rss_kb) / static_cast<double>(ours.max_rss_kb),
+                  torch.version.c_str());
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_erd: %s\n", e.what());
+    return 1;
+  }
+}
