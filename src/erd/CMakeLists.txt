@@ -20,13 +20,13 @@ erd_module(kinematics
   DEPS erd_core Eigen3::Eigen)
 erd_module(data
   SOURCES data/expmap_reader.cpp data/h36m.cpp data/normalization.cpp data/test_windows.cpp
-    data/training_set.cpp
+    data/expmap_writer.cpp data/training_set.cpp
   DEPS erd_core erd_kinematics PkgConfig::ZSTD)
 erd_module(io
   SOURCES io/atomic_file.cpp io/json.cpp io/safetensors.cpp io/table.cpp
   DEPS erd_core)
 erd_module(eval
-  SOURCES eval/euler_error.cpp eval/protocol.cpp eval/published.cpp eval/report.cpp
+  SOURCES eval/euler_error.cpp eval/motion_stats.cpp eval/protocol.cpp eval/published.cpp eval/report.cpp
   DEPS erd_core erd_kinematics erd_data erd_io)
 erd_module(models
   SOURCES models/erd.cpp
@@ -39,7 +39,8 @@ erd_module(baselines
   DEPS erd_core erd_kinematics erd_data Eigen3::Eigen)
 
 add_executable(erd_cli
-  cli/main.cpp cli/cmd_bench.cpp cli/cmd_info.cpp cli/cmd_eval.cpp cli/cmd_train.cpp cli/predictors.cpp cli/progress.cpp
+  cli/main.cpp cli/cmd_bench.cpp cli/cmd_eval.cpp cli/cmd_generate.cpp cli/cmd_info.cpp
+  cli/cmd_predict.cpp cli/cmd_train.cpp cli/prefix.cpp cli/predictors.cpp cli/progress.cpp
   cli/data_flags.cpp)
 set_target_properties(erd_cli PROPERTIES OUTPUT_NAME erd RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(erd_cli PRIVATE erd_eval erd_baselines erd_train CLI11::CLI11)

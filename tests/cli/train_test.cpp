@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdio>
+#include <fstream>
 
 #include "erd/io/safetensors.h"
 #include "tests/test_util.h"
@@ -59,6 +60,32 @@ TEST(CliTrain, ResumedRunEndsBitwiseWhereAnUninterruptedOneDoesOnRealData) {
             0)
       << log;
   EXPECT_NE(log.find("checkpoint.safetensors,walking,ok,"), std::string::npos) << log;
+
+  // predict writes exp-map text that the reader takes back (99 values a line).
+  const auto model = (a / "checkpoint.safetensors").string();
+  const auto pred = tmp.path() / "pred.txt";
+  ASSERT_EQ(run("predict --action walking --window 2 --frames 100" + data + " --model " + model + " --out " +
+                    pred.string(),
+                &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("Euler-angle error against the ground truth: 80 ms"), std::string::npos) << log;
+  std::ifstream in(pred);
+  std::string line;
+  int lines = 0;
+  while (std::getline(in, line)) {
+    ++lines;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 98);
+  }
+  EXPECT_EQ(lines, 100);
+  // ... and a prefix from that file works too; generate reports its two checks.
+  ASSERT_EQ(run("predict --input " + pred.string() + " --input-fps 25 --frames 3 --model " + model, &log), 0) << log;
+  ASSERT_EQ(run("generate --seconds 2" + data + " --model " + model + " --out " + (tmp.path() / "g.txt").string(),
+                &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("mean joint speed over the last 2.0 s"), std::string::npos) << log;
+  EXPECT_NE(log.find("distance to the nearest training pose"), std::string::npos) << log;
 }
 
 }  // namespace

@@ -236,8 +236,8 @@ int run_train(const TrainFlags& f, bool quiet) {
     }
     val_log.flush();
     if (!quiet) {
-      std::cerr << (tty ? "\r" : "") << "validation at " << iteration << " (80/160/400 ms):" << summary
-                << (tty ? "\033[K\n" : "\n");
+      std::cerr << (tty ? "\r" : "") << "validation at " << iteration
+                << " (80/160/400 ms):" << summary << (tty ? "\033[K\n" : "\n");
     }
   };
   auto save = [&](const fs::path& path) {

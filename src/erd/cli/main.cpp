@@ -7,7 +7,9 @@
 
 #include "erd/cli/cmd_bench.h"
 #include "erd/cli/cmd_eval.h"
+#include "erd/cli/cmd_generate.h"
 #include "erd/cli/cmd_info.h"
+#include "erd/cli/cmd_predict.h"
 #include "erd/cli/cmd_train.h"
 #include "erd/core/error.h"
 #include "erd/core/parallel.h"
@@ -44,11 +46,16 @@ int main(int argc, char** argv) {
   erd::cli::EvalFlags eval;
   erd::cli::TrainFlags train;
   erd::cli::BenchFlags bench;
+  erd::cli::PredictFlags predict;
+  erd::cli::GenerateFlags generate;
   CLI::App* info_cmd = erd::cli::add_info(app, info);
   CLI::App* eval_cmd = erd::cli::add_eval(app, eval);
   CLI::App* train_cmd = erd::cli::add_train(app, train);
+  CLI::App* predict_cmd = erd::cli::add_predict(app, predict);
+  CLI::App* generate_cmd = erd::cli::add_generate(app, generate);
   CLI::App* bench_cmd = erd::cli::add_bench(app, bench);
-  for (CLI::App* sub : {info_cmd, eval_cmd, train_cmd, bench_cmd}) sub->fallthrough();
+  for (CLI::App* sub : {info_cmd, eval_cmd, train_cmd, predict_cmd, generate_cmd, bench_cmd})
+    sub->fallthrough();
 
   try {
     app.parse(argc, argv);
@@ -64,6 +71,8 @@ int main(int argc, char** argv) {
     if (*eval_cmd) return erd::cli::run_eval(eval, quiet);
     if (*train_cmd) return erd::cli::run_train(train, quiet);
     if (*bench_cmd) return erd::cli::run_bench(bench);
+    if (*predict_cmd) return erd::cli::run_predict(predict, quiet);
+    if (*generate_cmd) return erd::cli::run_generate(generate, quiet);
     return 2;
   } catch (const erd::Error& e) {
     std::cerr << "erd: error: " << e.what() << "\n";

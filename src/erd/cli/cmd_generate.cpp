@@ -1,0 +1,69 @@
+#include "erd/cli/cmd_generate.h"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "erd/cli/cmd_predict.h"
+#include "erd/core/error.h"
+#include "erd/data/expmap_writer.h"
+#include "erd/data/training_set.h"
+#include "erd/eval/motion_stats.h"
+#include "erd/io/atomic_file.h"
+#include "erd/train/checkpoint.h"
+
+namespace erd::cli {
+
+CLI::App* add_generate(CLI::App& app, GenerateFlags& f) {
+  CLI::App* cmd = app.add_subcommand(
+      "generate", "Synthesise long motion from a prefix; report freezing and drift");
+  add_model_flags(*cmd, f.model, f.sample, f.seed);
+  add_prefix_flags(*cmd, f.prefix);
+  cmd->add_option("--seconds", f.seconds, "Length of the synthesis")
+      ->check(CLI::Range(0.08, 600.0))
+      ->capture_default_str();
+  cmd->add_option("--out", f.out, "Output file, or - for stdout")->capture_default_str();
+  return cmd;
+}
+
+int run_generate(const GenerateFlags& f, bool quiet) {
+  const Index frames = std::lround(f.seconds * 25.0);
+  const Prefix prefix = load_prefix(f.prefix, frames);
+  train::LoadedModel loaded = train::load_model(f.model);
+  Rng rng = Rng(f.seed).split("sample");
+  const Frames motion = data::unnormalize(
+      loaded.model->generate(
+          data::normalize(prefix.observed, loaded.norm), frames,
+          f.sample ? models::GmmDecode::kSample : models::GmmDecode::kMostProbableMean, &rng),
+      loaded.norm);
+  const std::string text = data::format_expmap_text(motion);
+  if (f.out == "-") {
+    std::cout << text;
+  } else {
+    io::write_file_atomic(f.out, text);
+  }
+  if (quiet) return 0;
+  // The checks compare with real motion: the training data of the paper's three actions.
+  const data::H36mDataset dataset(data::resolve_data_dir(f.prefix.data.data));
+  NullProgress silent;
+  const data::TrainingSet train_set = data::build_training_set(dataset, {}, silent);
+  const Index tail = std::min<Index>(50, frames);
+  const Frames last = motion.slice_rows(frames - tail, tail);
+  double data_speed = 0.0;
+  for (const auto& s : train_set.streams) data_speed += eval::mean_joint_speed(s, 25.0);
+  data_speed /= static_cast<double>(train_set.streams.size());
+  const double speed = tail >= 2 ? eval::mean_joint_speed(last, 25.0) : 0.0;
+  const double distance = eval::nearest_pose_distance(last, train_set.streams, 5);
+  std::fprintf(
+      stderr,
+      "generate: %lld frames (%.1f s) after %s\n"
+      "  mean joint speed over the last %.1f s: %.1f mm/s (training data of walking, eating, "
+      "smoking: "
+      "%.1f mm/s)\n"
+      "  distance to the nearest training pose over the last %.1f s: %.1f mm (mean per-joint)\n",
+      static_cast<long long>(frames), f.seconds, prefix.description.c_str(), tail / 25.0, speed,
+      data_speed, tail / 25.0, distance);
+  return 0;
+}
+
+}  // namespace erd::cli

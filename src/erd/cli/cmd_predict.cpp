@@ -1,0 +1,62 @@
+#include "erd/cli/cmd_predict.h"
+
+#include <iostream>
+
+#include "erd/data/expmap_writer.h"
+#include "erd/eval/euler_error.h"
+#include "erd/eval/protocol.h"
+#include "erd/io/atomic_file.h"
+#include "erd/train/checkpoint.h"
+
+namespace erd::cli {
+
+void add_model_flags(CLI::App& cmd, std::string& model, bool& sample, unsigned long long& seed) {
+  cmd.add_option("--model", model, "Trained model file (.safetensors)")->required();
+  cmd.add_flag("--sample", sample,
+               "GMM models: sample the mixture instead of taking the most probable mean");
+  cmd.add_option("--seed", seed, "Seed of --sample")->capture_default_str();
+}
+
+CLI::App* add_predict(CLI::App& app, PredictFlags& f) {
+  CLI::App* cmd = app.add_subcommand(
+      "predict", "Continue a motion prefix with a trained model; write exp-map text");
+  add_model_flags(*cmd, f.model, f.sample, f.seed);
+  add_prefix_flags(*cmd, f.prefix);
+  cmd->add_option("--frames", f.frames, "Frames to predict (25 fps)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--out", f.out, "Output file, or - for stdout")->capture_default_str();
+  return cmd;
+}
+
+int run_predict(const PredictFlags& f, bool quiet) {
+  const Prefix prefix = load_prefix(f.prefix, f.frames);
+  train::LoadedModel loaded = train::load_model(f.model);
+  Rng rng = Rng(f.seed).split("sample");
+  const Frames future = data::unnormalize(
+      loaded.model->generate(
+          data::normalize(prefix.observed, loaded.norm), f.frames,
+          f.sample ? models::GmmDecode::kSample : models::GmmDecode::kMostProbableMean, &rng),
+      loaded.norm);
+  const std::string text = data::format_expmap_text(future);
+  if (f.out == "-") {
+    std::cout << text;
+  } else {
+    io::write_file_atomic(f.out, text);
+  }
+  if (!quiet) {
+    std::cerr << "predict: " << f.frames << " frames after " << prefix.description << "\n";
+    if (prefix.truth && prefix.truth->rows() == f.frames) {
+      const auto e = eval::euler_frame_errors(*prefix.truth, future);
+      std::cerr << "Euler-angle error against the ground truth:";
+      for (int ms : eval::kStandardHorizonsMs) {
+        if (eval::horizon_frame(ms) < f.frames)
+          std::cerr << " " << ms << " ms " << e[eval::horizon_frame(ms)];
+      }
+      std::cerr << "\n";
+    }
+  }
+  return 0;
+}
+
+}  // namespace erd::cli

@@ -1,0 +1,29 @@
+// File: cli/cmd_predict.h
+//
+// `erd predict`: continues a prefix with a trained model for --frames frames (25 fps)
+// and writes them as exp-map text, the layout of the input. For a test window it also
+// prints the Euler-angle error against the ground truth at the standard horizons.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include "erd/cli/prefix.h"
+
+namespace erd::cli {
+
+struct PredictFlags {
+  PrefixFlags prefix;
+  std::string model;
+  long long frames = 100;
+  std::string out = "-";
+  bool sample = false;
+  unsigned long long seed = 1;
+};
+
+CLI::App* add_predict(CLI::App& app, PredictFlags& flags);
+int run_predict(const PredictFlags& flags, bool quiet);
+
+// Shared with `erd generate`: --model, --sample, --seed.
+void add_model_flags(CLI::App& cmd, std::string& model, bool& sample, unsigned long long& seed);
+
+}  // namespace erd::cli
