@@ -55,14 +55,14 @@ TEST(CliTrain, ResumedRunEndsBitwiseWhereAnUninterruptedOneDoesOnRealData) {
   EXPECT_NE(log.find("pass --resume"), std::string::npos) << log;
 
   // The checkpoint is a model erd eval can score.
+  const auto model = (a / "checkpoint.safetensors").string();
   ASSERT_EQ(run("eval -q --format csv --actions walking" + data + " --model " + (a / "checkpoint.safetensors").string(),
                 &log),
             0)
       << log;
-  EXPECT_NE(log.find("checkpoint.safetensors,walking,ok,"), std::string::npos) << log;
+  EXPECT_NE(log.find("erd (" + model + "),walking,ok,"), std::string::npos) << log;
 
   // predict writes exp-map text that the reader takes back (99 values a line).
-  const auto model = (a / "checkpoint.safetensors").string();
   const auto pred = tmp.path() / "pred.txt";
   ASSERT_EQ(run("predict --action walking --window 2 --frames 100" + data + " --model " + model + " --out " +
                     pred.string(),

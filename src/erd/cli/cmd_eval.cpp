@@ -102,11 +102,8 @@ int run_eval(const EvalFlags& flags, bool quiet) {
       if (!quiet) std::cerr << "note: " << note << "\n";
       options.notes.push_back(note);
     }
-    std::string label = name;
-    if (name == "6-gram" && flags.predictor.ngram_window != 6)
-      label = std::to_string(flags.predictor.ngram_window) + "-gram";
-    if (name == "6-gram" && flags.predictor.ngram_train == "all") label += " (all actions)";
-    results.push_back({label, eval::evaluate(made.predict, test, progress)});
+    results.push_back(
+        {made.label, made.published_as, eval::evaluate(made.predict, test, progress)});
   }
 
   std::cout << render(flags.format, results, options) << std::flush;

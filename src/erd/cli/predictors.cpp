@@ -39,10 +39,14 @@ MadePredictor make_ngram(const data::H36mDataset& dataset, const PredictorOption
   const auto features = baselines::ngram_feature_dims(set.norm);
   auto ngram = std::make_shared<baselines::NGram>(std::move(set.streams), features,
                                                   baselines::NGramConfig{options.ngram_window});
+  // Only the paper's setting (N = 6, walking/eating/smoking) is what its Table 1 reports.
+  std::string label = std::to_string(options.ngram_window) + "-gram";
+  const bool paper = options.ngram_window == 6 && options.ngram_train == "paper";
+  if (options.ngram_train == "all") label += " (all actions)";
   return {[ngram](const Frames& observed, Index n_future) {
             return ngram->predict(observed, n_future);
           },
-          std::move(notes)};
+          label, paper ? "6-gram" : "", std::move(notes)};
 }
 
 }  // namespace
@@ -78,15 +82,22 @@ std::vector<std::string> parse_models(std::string_view list) {
 
 MadePredictor make_predictor(std::string_view name, const data::H36mDataset& dataset,
                              const PredictorOptions& options, ProgressSink& progress) {
-  if (name == "zero-velocity") return {baselines::zero_velocity_predict, {}};
-  if (name == "constant-velocity") return {baselines::constant_velocity_predict, {}};
+  if (name == "zero-velocity")
+    return {baselines::zero_velocity_predict, "zero-velocity", "zero-velocity", {}};
+  if (name == "constant-velocity")
+    return {baselines::constant_velocity_predict, "constant-velocity", "", {}};
   if (name == "6-gram") return make_ngram(dataset, options, progress);
   if (name.ends_with(".safetensors")) {
     auto loaded = std::make_shared<train::LoadedModel>(train::load_model(std::string(name)));
     eval::Predictor inner = model_predictor(*loaded->model, loaded->norm);
+    // Published ERD and LSTM-3LR numbers are of the reference's Euclidean models.
+    const std::string kind = loaded->model->config().name;
+    const std::string published = kind == "erd" || kind == "lstm3lr" ? kind : "";
     return {[loaded, inner](const Frames& observed, Index n_future) {
               return inner(observed, n_future);
             },
+            kind + " (" + std::string(name) + ")",
+            published,
             {}};
   }
   throw Error(ErrorKind::kInvalidArgument, "unknown model \"" + std::string(name) + "\"");

@@ -30,6 +30,8 @@ std::vector<std::string> parse_models(std::string_view list);
 
 struct MadePredictor {
   eval::Predictor predict;
+  std::string label;               // how results name it
+  std::string published_as;        // the name of its published numbers (eval/published.h), or empty
   std::vector<std::string> notes;  // what a reader of the results must know (data excluded, ...)
 };
 // A trained network as a predictor: normalise the observed frames, generate, un-normalise

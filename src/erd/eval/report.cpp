@@ -49,13 +49,16 @@ const ActionResult* find_walking(const ModelResults& m) {
 
 // The three Table 1 readings (baselines.md 4.4), in the order they are printed.
 enum class Table1Measure { kCumulative, kCumulativeGrid, kFrame };
-constexpr Table1Measure kTable1Measures[] = {Table1Measure::kCumulative, Table1Measure::kCumulativeGrid,
-                                             Table1Measure::kFrame};
+constexpr Table1Measure kTable1Measures[] = {Table1Measure::kCumulative,
+                                             Table1Measure::kCumulativeGrid, Table1Measure::kFrame};
 const char* measure_name(Table1Measure m) {
   switch (m) {
-    case Table1Measure::kCumulative: return "euler_cum";
-    case Table1Measure::kCumulativeGrid: return "euler_cum80";
-    case Table1Measure::kFrame: return "euler_frame";
+    case Table1Measure::kCumulative:
+      return "euler_cum";
+    case Table1Measure::kCumulativeGrid:
+      return "euler_cum80";
+    case Table1Measure::kFrame:
+      return "euler_frame";
   }
   return "?";
 }
@@ -64,9 +67,15 @@ std::vector<double> table1_values(const ActionResult& walking, Table1Measure mea
   std::vector<double> out;
   for (int ms : kTable1HorizonsMs) {
     switch (measure) {
-      case Table1Measure::kCumulative: out.push_back(walking.mean_cumulative(ms / 40)); break;
-      case Table1Measure::kCumulativeGrid: out.push_back(walking.mean_cumulative_grid(ms / 80)); break;
-      case Table1Measure::kFrame: out.push_back(walking.mean_errors[horizon_frame(ms)]); break;
+      case Table1Measure::kCumulative:
+        out.push_back(walking.mean_cumulative(ms / 40));
+        break;
+      case Table1Measure::kCumulativeGrid:
+        out.push_back(walking.mean_cumulative_grid(ms / 80));
+        break;
+      case Table1Measure::kFrame:
+        out.push_back(walking.mean_errors[horizon_frame(ms)]);
+        break;
     }
   }
   return out;
@@ -104,7 +113,7 @@ std::string report_markdown(const std::vector<ModelResults>& results,
           row.push_back(io::format_fixed(a.mean_errors[horizon_frame(ms)], dec));
         table.rows.push_back(row);
       }
-      if (auto pub = find_published(m.model, a.action)) {
+      if (auto pub = find_published(m.published_as, a.action)) {
         std::vector<std::string> row = {a.action, "published"};
         for (int ms : options.horizons_ms) {
           const auto v = published_at(*pub, ms);
@@ -124,7 +133,7 @@ std::string report_markdown(const std::vector<ModelResults>& results,
         row.push_back(io::format_fixed(mean.errors[horizon_frame(ms)], dec));
       table.rows.push_back(row);
     }
-    if (auto pub = find_published(m.model, "average")) {
+    if (auto pub = find_published(m.published_as, "average")) {
       std::vector<std::string> row = {"average of 15 actions (not comparable)", "published"};
       for (int ms : options.horizons_ms) {
         const auto v = published_at(*pub, ms);
@@ -136,7 +145,7 @@ std::string report_markdown(const std::vector<ModelResults>& results,
            "\n\nEuler-angle error (radians), standard protocol: subject 5, 8 windows per action, "
            "50 observed frames at 25 fps.\n\n";
     out += io::to_markdown(table) + "\n";
-    if (auto pub = find_published(m.model, "walking")) {
+    if (auto pub = find_published(m.published_as, "walking")) {
       out += "Published values: " + std::string(pub->source) + ".\n\n";
     }
     if (!gaps.empty())
@@ -156,7 +165,7 @@ std::string report_markdown(const std::vector<ModelResults>& results,
       for (double v : table1_values(*walking, measure)) row.push_back(io::format_fixed(v, dec));
       t1.rows.push_back(row);
     }
-    if (auto paper = find_table1(m.model)) {
+    if (auto paper = find_table1(m.published_as)) {
       std::vector<std::string> row = {m.model,
                                       "ERD paper Table 1 (" + std::string(paper->paper_name) + ")"};
       for (double v : paper->values) row.push_back(io::format_fixed(v, 2));
@@ -217,7 +226,7 @@ std::string report_json(const std::vector<ModelResults>& results, const ReportOp
       } else {
         r += ", \"errors\": null";
       }
-      if (auto pub = find_published(m.model, a.action)) {
+      if (auto pub = find_published(m.published_as, a.action)) {
         std::vector<double> v;
         for (int ms : options.horizons_ms)
           v.push_back(published_at(*pub, ms).value_or(std::nan("")));
@@ -240,7 +249,7 @@ std::string report_json(const std::vector<ModelResults>& results, const ReportOp
         r += ", \"" + std::string(measure_name(measure)) +
              "\": " + json_numbers(table1_values(*walking, measure));
       }
-      if (auto paper = find_table1(m.model)) {
+      if (auto paper = find_table1(m.published_as)) {
         r += ", \"paper\": " +
              json_numbers(std::vector<double>(paper->values.begin(), paper->values.end()));
       }

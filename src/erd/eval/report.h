@@ -15,7 +15,8 @@
 namespace erd::eval {
 
 struct ModelResults {
-  std::string model;
+  std::string model;         // the label printed
+  std::string published_as;  // the name its published numbers are filed under, or empty
   std::vector<ActionResult> actions;
 };
 
