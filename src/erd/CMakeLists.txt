@@ -23,7 +23,7 @@ erd_module(data
     data/expmap_writer.cpp data/training_set.cpp
   DEPS erd_core erd_kinematics PkgConfig::ZSTD)
 erd_module(io
-  SOURCES io/atomic_file.cpp io/json.cpp io/safetensors.cpp io/table.cpp
+  SOURCES io/atomic_file.cpp io/half.cpp io/json.cpp io/safetensors.cpp io/table.cpp
   DEPS erd_core)
 erd_module(eval
   SOURCES eval/euler_error.cpp eval/motion_stats.cpp eval/protocol.cpp eval/published.cpp eval/report.cpp
@@ -39,7 +39,7 @@ erd_module(baselines
   DEPS erd_core erd_kinematics erd_data Eigen3::Eigen)
 
 add_executable(erd_cli
-  cli/main.cpp cli/cmd_bench.cpp cli/cmd_eval.cpp cli/cmd_generate.cpp cli/cmd_info.cpp
+  cli/main.cpp cli/cmd_bench.cpp cli/cmd_eval.cpp cli/cmd_export.cpp cli/cmd_generate.cpp cli/cmd_info.cpp
   cli/cmd_predict.cpp cli/cmd_train.cpp cli/prefix.cpp cli/predictors.cpp cli/progress.cpp
   cli/data_flags.cpp)
 set_target_properties(erd_cli PROPERTIES OUTPUT_NAME erd RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,15 +1,15 @@
 // End-to-end tests of `erd train`: a killed-and-resumed run ends bitwise where an
 // uninterrupted one does, an existing run is never overwritten, and `erd eval` reads the
 // checkpoint. Tiny networks on the real data, a few iterations each.
-#include <gtest/gtest.h>
-
-#include <sys/wait.h>
-
 #include <array>
 #include <cstdio>
 #include <fstream>
 
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
 #include "erd/io/safetensors.h"
+
 #include "tests/test_util.h"
 
 namespace erd {
@@ -28,7 +28,8 @@ int run(const std::string& args, std::string* out = nullptr) {
 }
 
 const char* kTiny =
-    "train -q --model erd --encoder 16r,16 --lstm 16,16 --decoder 16r,8r --batch 8 --seq 30 --stride 50 "
+    "train -q --model erd --encoder 16r,16 --lstm 16,16 --decoder 16r,8r --batch 8 --seq 30 "
+    "--stride 50 "
     "--checkpoint-every 3 --validate-every 0 --noise 0:0.1 --seed 5";
 
 std::vector<std::vector<float>> params_of(const std::filesystem::path& file) {
@@ -47,7 +48,9 @@ TEST(CliTrain, ResumedRunEndsBitwiseWhereAnUninterruptedOneDoesOnRealData) {
   std::string log;
   ASSERT_EQ(run(std::string(kTiny) + data + " --iterations 8 --out " + a.string(), &log), 0) << log;
   ASSERT_EQ(run(std::string(kTiny) + data + " --iterations 5 --out " + b.string(), &log), 0) << log;
-  ASSERT_EQ(run(std::string(kTiny) + data + " --iterations 8 --resume --out " + b.string(), &log), 0) << log;
+  ASSERT_EQ(run(std::string(kTiny) + data + " --iterations 8 --resume --out " + b.string(), &log),
+            0)
+      << log;
   EXPECT_EQ(params_of(a / "checkpoint.safetensors"), params_of(b / "checkpoint.safetensors"));
 
   // An existing run is not overwritten without --resume.
@@ -56,7 +59,8 @@ TEST(CliTrain, ResumedRunEndsBitwiseWhereAnUninterruptedOneDoesOnRealData) {
 
   // The checkpoint is a model erd eval can score.
   const auto model = (a / "checkpoint.safetensors").string();
-  ASSERT_EQ(run("eval -q --format csv --actions walking" + data + " --model " + (a / "checkpoint.safetensors").string(),
+  ASSERT_EQ(run("eval -q --format csv --actions walking" + data + " --model " +
+                    (a / "checkpoint.safetensors").string(),
                 &log),
             0)
       << log;
@@ -64,12 +68,13 @@ TEST(CliTrain, ResumedRunEndsBitwiseWhereAnUninterruptedOneDoesOnRealData) {
 
   // predict writes exp-map text that the reader takes back (99 values a line).
   const auto pred = tmp.path() / "pred.txt";
-  ASSERT_EQ(run("predict --action walking --window 2 --frames 100" + data + " --model " + model + " --out " +
-                    pred.string(),
+  ASSERT_EQ(run("predict --action walking --window 2 --frames 100" + data + " --model " + model +
+                    " --out " + pred.string(),
                 &log),
             0)
       << log;
-  EXPECT_NE(log.find("Euler-angle error against the ground truth: 80 ms"), std::string::npos) << log;
+  EXPECT_NE(log.find("Euler-angle error against the ground truth: 80 ms"), std::string::npos)
+      << log;
   std::ifstream in(pred);
   std::string line;
   int lines = 0;
@@ -79,13 +84,26 @@ TEST(CliTrain, ResumedRunEndsBitwiseWhereAnUninterruptedOneDoesOnRealData) {
   }
   EXPECT_EQ(lines, 100);
   // ... and a prefix from that file works too; generate reports its two checks.
-  ASSERT_EQ(run("predict --input " + pred.string() + " --input-fps 25 --frames 3 --model " + model, &log), 0) << log;
-  ASSERT_EQ(run("generate --seconds 2" + data + " --model " + model + " --out " + (tmp.path() / "g.txt").string(),
+  ASSERT_EQ(
+      run("predict --input " + pred.string() + " --input-fps 25 --frames 3 --model " + model, &log),
+      0)
+      << log;
+  ASSERT_EQ(run("generate --seconds 2" + data + " --model " + model + " --out " +
+                    (tmp.path() / "g.txt").string(),
                 &log),
             0)
       << log;
   EXPECT_NE(log.find("mean joint speed over the last 2.0 s"), std::string::npos) << log;
   EXPECT_NE(log.find("distance to the nearest training pose"), std::string::npos) << log;
+
+  // export --half writes a model of F16 parameters, without the training state.
+  const auto half = (tmp.path() / "half.safetensors").string();
+  ASSERT_EQ(run("export -q --half --model " + model + " --out " + half, &log), 0) << log;
+  EXPECT_EQ(io::read_safetensors(half).at("output.weight").dtype, io::DType::kF16);
+  EXPECT_EQ(io::read_safetensors(half).find("optim.sgd_velocity"), nullptr);
+  ASSERT_EQ(run("predict -q --action walking --frames 10" + data + " --model " + half, &log), 0)
+      << log;
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 10);
 }
 
 }  // namespace

@@ -428,7 +428,6 @@ TEST(Safetensors, TellsUnknownDtypesFromUnsupportedOnes) {
                       "unknown dtype \"f32\""));
   // A valid file with a dtype erd does not model gets its own message.
   for (const auto& [dtype, bytes] : std::vector<std::pair<std::string, int>>{{"BF16", 2},
-                                                                             {"F16", 2},
                                                                              {"F8_E4M3", 1},
                                                                              {"C64", 8},
                                                                              {"U16", 2},

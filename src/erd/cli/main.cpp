@@ -7,6 +7,7 @@
 
 #include "erd/cli/cmd_bench.h"
 #include "erd/cli/cmd_eval.h"
+#include "erd/cli/cmd_export.h"
 #include "erd/cli/cmd_generate.h"
 #include "erd/cli/cmd_info.h"
 #include "erd/cli/cmd_predict.h"
@@ -48,14 +49,18 @@ int main(int argc, char** argv) {
   erd::cli::BenchFlags bench;
   erd::cli::PredictFlags predict;
   erd::cli::GenerateFlags generate;
+  erd::cli::ExportFlags export_flags;
   CLI::App* info_cmd = erd::cli::add_info(app, info);
   CLI::App* eval_cmd = erd::cli::add_eval(app, eval);
   CLI::App* train_cmd = erd::cli::add_train(app, train);
   CLI::App* predict_cmd = erd::cli::add_predict(app, predict);
   CLI::App* generate_cmd = erd::cli::add_generate(app, generate);
+  CLI::App* export_cmd = erd::cli::add_export(app, export_flags);
   CLI::App* bench_cmd = erd::cli::add_bench(app, bench);
-  for (CLI::App* sub : {info_cmd, eval_cmd, train_cmd, predict_cmd, generate_cmd, bench_cmd})
+  for (CLI::App* sub :
+       {info_cmd, eval_cmd, train_cmd, predict_cmd, generate_cmd, export_cmd, bench_cmd}) {
     sub->fallthrough();
+  }
 
   try {
     app.parse(argc, argv);
@@ -73,6 +78,7 @@ int main(int argc, char** argv) {
     if (*bench_cmd) return erd::cli::run_bench(bench);
     if (*predict_cmd) return erd::cli::run_predict(predict, quiet);
     if (*generate_cmd) return erd::cli::run_generate(generate, quiet);
+    if (*export_cmd) return erd::cli::run_export(export_flags, quiet);
     return 2;
   } catch (const erd::Error& e) {
     std::cerr << "erd: error: " << e.what() << "\n";

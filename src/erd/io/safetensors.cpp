@@ -15,6 +15,7 @@
 
 #include "erd/core/error.h"
 #include "erd/io/atomic_file.h"
+#include "erd/io/half.h"
 #include "erd/io/json.h"
 #include "erd/io/table.h"
 
@@ -52,7 +53,7 @@ constexpr std::array<DTypeInfo, 22> kAllDTypes = {{
     {"F8_E8M0", 8, std::nullopt},
     {"I16", 16, std::nullopt},
     {"U16", 16, std::nullopt},
-    {"F16", 16, std::nullopt},
+    {"F16", 16, DType::kF16},
     {"BF16", 16, std::nullopt},
     {"I32", 32, DType::kI32},
     {"U32", 32, std::nullopt},
@@ -77,12 +78,14 @@ const DTypeInfo* find_dtype(std::string_view name) {
 int layout_rank(DType dtype) {
   switch (dtype) {
     case DType::kI64:
-      return 5;
+      return 6;
     case DType::kF64:
-      return 4;
+      return 5;
     case DType::kF32:
-      return 3;
+      return 4;
     case DType::kI32:
+      return 3;
+    case DType::kF16:
       return 2;
     case DType::kU8:
       return 1;
@@ -364,6 +367,8 @@ std::string_view dtype_name(DType dtype) {
       return "U8";
     case DType::kBool:
       return "BOOL";
+    case DType::kF16:
+      return "F16";
   }
   return "?";
 }
@@ -376,6 +381,8 @@ std::size_t dtype_size(DType dtype) {
     case DType::kF32:
     case DType::kI32:
       return 4;
+    case DType::kF16:
+      return 2;
     case DType::kU8:
     case DType::kBool:
       return 1;
@@ -421,6 +428,14 @@ Tensor Tensor::boolean(std::string name, std::vector<std::int64_t> shape,
                 std::span<const std::uint8_t>(zero_one));
 }
 
+Tensor Tensor::f16(std::string name, std::vector<std::int64_t> shape,
+                   std::span<const float> values) {
+  std::vector<std::uint16_t> halves(values.size());
+  for (std::size_t i = 0; i < values.size(); ++i) halves[i] = float_to_half(values[i]);
+  return encode(std::move(name), DType::kF16, std::move(shape),
+                std::span<const std::uint16_t>(halves));
+}
+
 std::int64_t Tensor::numel() const {
   std::int64_t n = 1;
   for (const std::int64_t d : shape) {
@@ -434,7 +449,15 @@ std::int64_t Tensor::numel() const {
   return n;
 }
 
-std::vector<float> Tensor::as_f32() const { return decode<float>(*this, DType::kF32); }
+std::vector<float> Tensor::as_f32() const {
+  if (dtype == DType::kF16) {
+    const std::vector<std::uint16_t> halves = decode<std::uint16_t>(*this, DType::kF16);
+    std::vector<float> out(halves.size());
+    for (std::size_t i = 0; i < halves.size(); ++i) out[i] = half_to_float(halves[i]);
+    return out;
+  }
+  return decode<float>(*this, DType::kF32);
+}
 std::vector<double> Tensor::as_f64() const { return decode<double>(*this, DType::kF64); }
 std::vector<std::int64_t> Tensor::as_i64() const {
   return decode<std::int64_t>(*this, DType::kI64);

@@ -31,8 +31,9 @@
 
 namespace erd::io {
 
-// The dtypes erd reads and writes; all round-trip through every PyTorch version.
-enum class DType { kF32, kF64, kI64, kI32, kU8, kBool };
+// The dtypes erd reads and writes; all round-trip through every PyTorch version. F16 is
+// used only for shipped model weights (half the size); as_f32 widens it exactly.
+enum class DType { kF32, kF64, kI64, kI32, kU8, kBool, kF16 };
 
 std::string_view dtype_name(DType dtype);  // "F32", ..., "BOOL", as in the header
 std::size_t dtype_size(DType dtype);       // bytes per element
@@ -62,13 +63,16 @@ struct Tensor {
                    std::span<const std::uint8_t> values);
   static Tensor boolean(std::string name, std::vector<std::int64_t> shape,
                         std::span<const bool> values);
+  // Stores float values as F16 (round to nearest even).
+  static Tensor f16(std::string name, std::vector<std::int64_t> shape,
+                    std::span<const float> values);
 
   // Product of `shape`; throws kInvalidArgument for a negative dimension or overflow.
   std::int64_t numel() const;
 
   // Each throws kInvalidArgument naming the tensor when `dtype` differs, and kShape when
   // `bytes` does not hold numel() elements.
-  std::vector<float> as_f32() const;
+  std::vector<float> as_f32() const;  // also reads F16
   std::vector<double> as_f64() const;
   std::vector<std::int64_t> as_i64() const;
   std::vector<std::int32_t> as_i32() const;

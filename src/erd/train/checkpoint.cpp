@@ -1,5 +1,7 @@
 #include "erd/train/checkpoint.h"
 
+#include <algorithm>
+
 #include "erd/core/error.h"
 #include "erd/io/json.h"
 #include "erd/io/safetensors.h"
@@ -157,11 +159,14 @@ void save_model(const std::filesystem::path& path, const models::ErdModel& model
   const nn::ParamStore& ps = model.params();
   for (const auto& e : ps.entries()) {
     std::vector<std::int64_t> shape(e.shape.begin(), e.shape.end());
-    st.tensors.push_back(io::Tensor::f32(
-        e.name, shape, {ps.params().data() + e.offset, static_cast<std::size_t>(e.size)}));
+    const std::span<const float> values{ps.params().data() + e.offset,
+                                        static_cast<std::size_t>(e.size)};
+    st.tensors.push_back(extras.half ? io::Tensor::f16(e.name, shape, values)
+                                     : io::Tensor::f32(e.name, shape, values));
     if (e.name.find("lstm.bias_ih_l") == 0) {
       const std::vector<float> zeros(static_cast<std::size_t>(e.size), 0.0f);
-      st.tensors.push_back(io::Tensor::f32(lstm_bias_hh_name(e.name), shape, zeros));
+      st.tensors.push_back(extras.half ? io::Tensor::f16(lstm_bias_hh_name(e.name), shape, zeros)
+                                       : io::Tensor::f32(lstm_bias_hh_name(e.name), shape, zeros));
     }
   }
   const auto D = static_cast<std::int64_t>(norm.mean.size());
