@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package that erd needs to build, test and benchmark.
-# Idempotent: when everything is present it does nothing (no apt-get update).
+# Installs every Debian 12 package that erd needs to build and test; with --bench also what
+# the side-by-side benchmarks run (PyTorch, GNU time). Idempotent: when everything is
+# present it does nothing (no apt-get update).
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
@@ -8,6 +9,9 @@ packages=(
   libgtest-dev libgmock-dev
   zstd python3 python3-numpy
 )
+if [ "${1:-}" = "--bench" ]; then
+  packages+=(python3-torch time)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
