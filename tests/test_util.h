@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "erd/core/error.h"
 #include "erd/core/frames.h"
 
 namespace erd::testing {
@@ -72,6 +73,25 @@ inline std::string synthetic_h36m_text(Index frames, double phase) {
     }
   }
   return out;
+}
+
+// Passes when `f` throws an erd::Error of `kind` whose message contains `part`.
+template <typename F>
+::testing::AssertionResult throws_error(F&& f, ErrorKind kind, std::string_view part) {
+  try {
+    f();
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    if (e.kind() != kind) {
+      return ::testing::AssertionFailure() << "threw " << error_kind_name(e.kind()) << ", expected "
+                                           << error_kind_name(kind) << ": " << what;
+    }
+    if (what.find(part) == std::string::npos) {
+      return ::testing::AssertionFailure() << "message \"" << what << "\" lacks \"" << part << "\"";
+    }
+    return ::testing::AssertionSuccess();
+  }
+  return ::testing::AssertionFailure() << "did not throw";
 }
 
 }  // namespace erd::testing

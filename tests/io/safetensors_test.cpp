@@ -18,24 +18,7 @@
 namespace erd::io {
 namespace {
 
-// Passes when `f` throws an erd::Error of `kind` whose message contains `part`.
-template <typename F>
-::testing::AssertionResult throws_error(F&& f, ErrorKind kind, std::string_view part) {
-  try {
-    f();
-  } catch (const Error& e) {
-    const std::string what = e.what();
-    if (e.kind() != kind) {
-      return ::testing::AssertionFailure() << "threw " << error_kind_name(e.kind()) << ", expected "
-                                           << error_kind_name(kind) << ": " << what;
-    }
-    if (what.find(part) == std::string::npos) {
-      return ::testing::AssertionFailure() << "message \"" << what << "\" lacks \"" << part << "\"";
-    }
-    return ::testing::AssertionSuccess();
-  }
-  return ::testing::AssertionFailure() << "did not throw";
-}
+using erd::testing::throws_error;
 
 std::string le64(std::uint64_t n) {
   std::string s;

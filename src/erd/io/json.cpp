@@ -434,7 +434,17 @@ void append_json(std::string& out, const JsonValue& value) {
   }
 }
 
-std::string_view kind_name(JsonValue::Kind kind) {
+template <typename T, typename Variant>
+const T& expect_kind(const Variant& v, JsonValue::Kind want, JsonValue::Kind got) {
+  const T* p = std::get_if<T>(&v);
+  ERD_CHECK(p != nullptr, ErrorKind::kInvalidArgument, "JSON value is ", json_kind_name(got),
+            ", expected ", json_kind_name(want));
+  return *p;
+}
+
+}  // namespace
+
+std::string_view json_kind_name(JsonValue::Kind kind) {
   switch (kind) {
     case JsonValue::Kind::kNull:
       return "null";
@@ -451,16 +461,6 @@ std::string_view kind_name(JsonValue::Kind kind) {
   }
   return "an unknown kind";
 }
-
-template <typename T, typename Variant>
-const T& expect_kind(const Variant& v, JsonValue::Kind want, JsonValue::Kind got) {
-  const T* p = std::get_if<T>(&v);
-  ERD_CHECK(p != nullptr, ErrorKind::kInvalidArgument, "JSON value is ", kind_name(got),
-            ", expected ", kind_name(want));
-  return *p;
-}
-
-}  // namespace
 
 JsonValue JsonValue::boolean(bool value) {
   JsonValue v;

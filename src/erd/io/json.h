@@ -87,6 +87,9 @@ class JsonValue {
 // 1-based line and column counted in bytes.
 JsonValue parse_json(std::string_view text, std::string_view source_name);
 
+// "null", "a boolean", "a number", "a string", "an array", "an object": for messages.
+std::string_view json_kind_name(JsonValue::Kind kind);
+
 // Compact form: no whitespace, members in order, numbers as their token.
 std::string to_json(const JsonValue& value);
 

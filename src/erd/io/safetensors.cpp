@@ -153,23 +153,7 @@ struct Entry {
   std::uint64_t nbytes = 0;
 };
 
-std::string_view kind_phrase(const JsonValue& v) {
-  switch (v.kind()) {
-    case JsonValue::Kind::kNull:
-      return "null";
-    case JsonValue::Kind::kBool:
-      return "a boolean";
-    case JsonValue::Kind::kNumber:
-      return "a number";
-    case JsonValue::Kind::kString:
-      return "a string";
-    case JsonValue::Kind::kArray:
-      return "an array";
-    case JsonValue::Kind::kObject:
-      return "an object";
-  }
-  return "unknown";
-}
+std::string_view kind_phrase(const JsonValue& v) { return json_kind_name(v.kind()); }
 
 // Everything found wrong in the file goes through here, so all messages start with the
 // file name.
