@@ -29,19 +29,7 @@ CLI::App* add_generate(CLI::App& app, GenerateFlags& f) {
 int run_generate(const GenerateFlags& f, bool quiet) {
   const Index frames = std::lround(f.seconds * 25.0);
   const Prefix prefix = load_prefix(f.prefix, frames);
-  train::LoadedModel loaded = train::load_model(f.model);
-  Rng rng = Rng(f.seed).split("sample");
-  const Frames motion = data::unnormalize(
-      loaded.model->generate(
-          data::normalize(prefix.observed, loaded.norm), frames,
-          f.sample ? models::GmmDecode::kSample : models::GmmDecode::kMostProbableMean, &rng),
-      loaded.norm);
-  const std::string text = data::format_expmap_text(motion);
-  if (f.out == "-") {
-    std::cout << text;
-  } else {
-    io::write_file_atomic(f.out, text);
-  }
+  const Frames motion = continue_and_write(f.model, prefix, frames, f.sample, f.seed, f.out);
   if (quiet) return 0;
   // The checks compare with real motion: the training data of the paper's three actions.
   const data::H36mDataset dataset(data::resolve_data_dir(f.prefix.data.data));

@@ -29,21 +29,27 @@ CLI::App* add_predict(CLI::App& app, PredictFlags& f) {
   return cmd;
 }
 
-int run_predict(const PredictFlags& f, bool quiet) {
-  const Prefix prefix = load_prefix(f.prefix, f.frames);
-  train::LoadedModel loaded = train::load_model(f.model);
-  Rng rng = Rng(f.seed).split("sample");
-  const Frames future = data::unnormalize(
+Frames continue_and_write(const std::string& model, const Prefix& prefix, Index frames, bool sample,
+                          unsigned long long seed, const std::string& out) {
+  train::LoadedModel loaded = train::load_model(model);
+  Rng rng = Rng(seed).split("sample");
+  Frames future = data::unnormalize(
       loaded.model->generate(
-          data::normalize(prefix.observed, loaded.norm), f.frames,
-          f.sample ? models::GmmDecode::kSample : models::GmmDecode::kMostProbableMean, &rng),
+          data::normalize(prefix.observed, loaded.norm), frames,
+          sample ? models::GmmDecode::kSample : models::GmmDecode::kMostProbableMean, &rng),
       loaded.norm);
   const std::string text = data::format_expmap_text(future);
-  if (f.out == "-") {
+  if (out == "-") {
     std::cout << text;
   } else {
-    io::write_file_atomic(f.out, text);
+    io::write_file_atomic(out, text);
   }
+  return future;
+}
+
+int run_predict(const PredictFlags& f, bool quiet) {
+  const Prefix prefix = load_prefix(f.prefix, f.frames);
+  const Frames future = continue_and_write(f.model, prefix, f.frames, f.sample, f.seed, f.out);
   if (!quiet) {
     std::cerr << "predict: " << f.frames << " frames after " << prefix.description << "\n";
     if (prefix.truth && prefix.truth->rows() == f.frames) {
