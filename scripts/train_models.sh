@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Trains the three networks of the ERD paper's Table 1 on walking, eating and smoking with
+# the SRNN recipe shortened for a 2-core CPU (protocol.md 7.5; what was changed is listed
+# below), then exports them to models/ as F16 and evaluates them into results/erd.md.
+# Each run checkpoints every 100 iterations into runs/<model>/ and resumes where it
+# stopped when this script is run again.
+#
+# Changes from the reference recipe, and why:
+#   batch 32 instead of 100 windows (3x less work per iteration);
+#   2000 iterations instead of 15,000, with the learning rate x0.1 after 1500;
+#   the noise curriculum compressed 3x in iterations (it reaches std 0.7 at 1100 instead
+#   of 3300), so the model sees the whole curriculum.
+# At about 3.3 s per iteration (ERD, 2 threads) a model takes about 2 hours.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+bash scripts/setup.sh
+bash scripts/build.sh
+recipe=(--actions walking,eating,smoking --iterations 2000 --batch 32 --seq 150 --lr 1e-3
+        --lr-drops 1500:0.1,4000:0.1
+        --noise 0:1e-5,83:0.01,167:0.05,333:0.1,433:0.2,667:0.3,833:0.5,1100:0.7
+        --checkpoint-every 100 --validate-every 100 --seed 1)
+for model in ${MODELS:-erd lstm3lr erd-gmm}; do
+  resume=()
+  [ -f "runs/$model/checkpoint.safetensors" ] && resume=(--resume)
+  build/erd train --model "$model" "${recipe[@]}" --out "runs/$model" "${resume[@]}"
+  build/erd export --half --model "runs/$model/checkpoint.safetensors" --out "models/$model.safetensors"
+  cp "runs/$model/log.csv" "models/$model.log.csv"
+  cp "runs/$model/validation.csv" "models/$model.validation.csv"
+done
+build/erd eval --model models/erd.safetensors,models/lstm3lr.safetensors,models/erd-gmm.safetensors,zero-velocity \
+  --actions walking,eating,smoking --results results --name erd
