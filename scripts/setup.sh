@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libopenblas-dev libzstd-dev libcli11-dev
   libgtest-dev libgmock-dev
   zstd python3 python3-numpy
+  assimp-testmodels
 )
 if [ "${1:-}" = "--bench" ]; then
   packages+=(python3-torch time)

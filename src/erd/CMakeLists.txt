@@ -23,8 +23,9 @@ erd_module(data
     data/expmap_writer.cpp data/training_set.cpp
   DEPS erd_core erd_kinematics PkgConfig::ZSTD)
 erd_module(io
-  SOURCES io/atomic_file.cpp io/half.cpp io/json.cpp io/safetensors.cpp io/table.cpp
-  DEPS erd_core)
+  SOURCES io/atomic_file.cpp io/bvh.cpp io/bvh_h36m.cpp io/half.cpp io/json.cpp io/safetensors.cpp
+    io/table.cpp
+  DEPS erd_core erd_kinematics)
 erd_module(eval
   SOURCES eval/euler_error.cpp eval/motion_stats.cpp eval/protocol.cpp eval/published.cpp eval/report.cpp
   DEPS erd_core erd_kinematics erd_data erd_io)

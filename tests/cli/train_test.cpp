@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include "erd/io/bvh.h"
 #include "erd/io/safetensors.h"
 
 #include "tests/test_util.h"
@@ -95,6 +96,17 @@ TEST(CliTrain, ResumedRunEndsBitwiseWhereAnUninterruptedOneDoesOnRealData) {
       << log;
   EXPECT_NE(log.find("mean joint speed over the last 2.0 s"), std::string::npos) << log;
   EXPECT_NE(log.find("distance to the nearest training pose"), std::string::npos) << log;
+
+  // A .bvh output is BVH; export --motion turns exp-map text into BVH too.
+  const auto bvh = (tmp.path() / "pred.bvh").string();
+  ASSERT_EQ(
+      run("predict -q --action walking --frames 20" + data + " --model " + model + " --out " + bvh,
+          &log),
+      0)
+      << log;
+  EXPECT_EQ(io::read_bvh(bvh).frames, 20);
+  ASSERT_EQ(run("export -q --motion " + pred.string() + " --fps 25 --out " + bvh, &log), 0) << log;
+  EXPECT_EQ(io::read_bvh(bvh).frames, 100);
 
   // export --half writes a model of F16 parameters, without the training state.
   const auto half = (tmp.path() / "half.safetensors").string();

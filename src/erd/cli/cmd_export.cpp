@@ -3,6 +3,11 @@
 #include <filesystem>
 #include <iostream>
 
+#include "erd/core/error.h"
+#include "erd/data/expmap_reader.h"
+#include "erd/io/atomic_file.h"
+#include "erd/io/bvh_h36m.h"
+#include "erd/kinematics/skeleton.h"
 #include "erd/train/checkpoint.h"
 
 namespace erd::cli {
@@ -10,13 +15,35 @@ namespace erd::cli {
 CLI::App* add_export(CLI::App& app, ExportFlags& f) {
   CLI::App* cmd = app.add_subcommand(
       "export", "Write a model file from a checkpoint (no training state; --half for F16)");
-  cmd->add_option("--model", f.model, "Checkpoint or model file (.safetensors)")->required();
-  cmd->add_option("--out", f.out, "Model file to write")->required();
-  cmd->add_flag("--half", f.half, "Store the parameters as F16");
+  auto* model =
+      cmd->add_option("--model", f.model, "Checkpoint or model file (.safetensors) to export");
+  auto* motion =
+      cmd->add_option("--motion", f.motion, "Exp-map text file (99 values a line) to write as BVH");
+  model->excludes(motion);
+  cmd->add_option("--out", f.out, "File to write (.safetensors for --model, .bvh for --motion)")
+      ->required();
+  cmd->add_flag("--half", f.half, "--model: store the parameters as F16");
+  cmd->add_option("--fps", f.fps,
+                  "--motion: frame rate of the file (the release: 50; erd predict writes 25)")
+      ->capture_default_str();
+  cmd->add_option("--scale", f.scale, "--motion: multiply lengths (0.001 for metres)")
+      ->capture_default_str();
+  cmd->add_flag("--no-lift", f.no_lift,
+                "--motion: keep the root height as integrated (no floor at y = 0)");
   return cmd;
 }
 
 int run_export(const ExportFlags& f, bool quiet) {
+  ERD_CHECK(!f.model.empty() || !f.motion.empty(), ErrorKind::kInvalidArgument,
+            "export: give --model or --motion");
+  if (!f.motion.empty()) {
+    const Frames frames = data::read_expmap_file(f.motion, kinematics::kH36mDims);
+    const io::Bvh bvh = io::h36m_to_bvh(frames, {f.fps, !f.no_lift, f.scale});
+    io::write_file_atomic(f.out, io::format_bvh(bvh));
+    if (!quiet)
+      std::cerr << "export: " << f.out << ", " << bvh.frames << " frames at " << f.fps << " fps\n";
+    return 0;
+  }
   const train::LoadedModel m = train::load_model(f.model);
   train::save_model(f.out, *m.model, m.norm, {nullptr, m.provenance, f.half});
   if (!quiet) {

@@ -1,8 +1,9 @@
 // File: cli/cmd_export.h
 //
-// `erd export`: turns a training checkpoint into a model file to ship or share: the
-// parameters (optionally as F16, half the size), the normalisation statistics and the
-// configuration, without the optimiser buffers and training state.
+// `erd export`: turns a training checkpoint into a model file to ship or share (the
+// parameters, optionally as F16, the normalisation statistics and the configuration,
+// without the optimiser buffers and training state); or, with --motion, writes Human3.6M
+// exp-map text as BVH that Blender, three.js and assimp import (io/bvh_h36m.h).
 #pragma once
 
 #include <string>
@@ -13,6 +14,10 @@ namespace erd::cli {
 
 struct ExportFlags {
   std::string model;
+  std::string motion;  // an exp-map text file to write as BVH instead
+  double fps = 50.0;
+  double scale = 1.0;
+  bool no_lift = false;
   std::string out;
   bool half = false;
 };

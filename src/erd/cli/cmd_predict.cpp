@@ -6,6 +6,7 @@
 #include "erd/eval/euler_error.h"
 #include "erd/eval/protocol.h"
 #include "erd/io/atomic_file.h"
+#include "erd/io/bvh_h36m.h"
 #include "erd/train/checkpoint.h"
 
 namespace erd::cli {
@@ -38,7 +39,10 @@ Frames continue_and_write(const std::string& model, const Prefix& prefix, Index 
           data::normalize(prefix.observed, loaded.norm), frames,
           sample ? models::GmmDecode::kSample : models::GmmDecode::kMostProbableMean, &rng),
       loaded.norm);
-  const std::string text = data::format_expmap_text(future);
+  // A .bvh name gets BVH (25 fps, the root trajectory from the predicted increments).
+  const std::string text = out.ends_with(".bvh")
+                               ? io::format_bvh(io::h36m_to_bvh(future, {25.0, true, 1.0}))
+                               : data::format_expmap_text(future);
   if (out == "-") {
     std::cout << text;
   } else {

@@ -1,0 +1,25 @@
+// File: io/bvh_h36m.h
+//
+// Human3.6M exp-map motion as BVH (formats.md 3): one ROOT (Hips) with 6 channels, 24
+// rotating JOINTs, the 7 "Site" leaves as End Sites; 78 values a frame; millimetres, +y up,
+// the body facing +z. The root trajectory comes from integrating the per-frame increments
+// at the data's own rate (never subsample before integrating); rotations are the column-
+// convention transposes of the exp maps, decomposed in the orders that keep the middle
+// angle away from +-90 degrees (root YZX, joints ZYX, formats.md 3.4), with each angle
+// unwrapped against the previous frame so there are no 360-degree jumps.
+#pragma once
+
+#include "erd/core/frames.h"
+#include "erd/io/bvh.h"
+
+namespace erd::io {
+
+struct H36mBvhOptions {
+  double fps = 50.0;   // rate of the frames (and of their root increments)
+  bool lift = true;    // shift the root so the lowest joint over the clip is at y = 0
+  double scale = 1.0;  // multiplies offsets and positions (0.001: metres)
+};
+
+Bvh h36m_to_bvh(const Frames& frames, const H36mBvhOptions& options);
+
+}  // namespace erd::io

@@ -1,0 +1,167 @@
+#include "erd/io/bvh.h"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "erd/data/h36m.h"
+#include "erd/io/bvh_h36m.h"
+#include "erd/kinematics/forward_kinematics.h"
+
+#include "tests/test_util.h"
+
+namespace erd::io {
+namespace {
+
+using erd::testing::throws_error;
+
+// A root with one joint and an End Site; the root turns 90 degrees about z in frame 2.
+constexpr const char* kTwoJoints =
+    "HIERARCHY\n"
+    "ROOT Hips\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation "
+    "Xrotation\n"
+    "\tJOINT Upper Arm\n\t{\n\t\tOFFSET 0 10 0\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
+    "\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 5 0\n\t\t}\n\t}\n}\n"
+    "MOTION\nFrames: 2\nFrame Time: .0083333\n"
+    "1 2 3 0 0 0 0 0 0\n"
+    "0 0 0 90 0 0 0 0 0\n";
+
+TEST(Bvh, ParsesTheHierarchyChannelsAndFrames) {
+  const Bvh b = parse_bvh(kTwoJoints, "t.bvh");
+  ASSERT_EQ(b.nodes.size(), 3u);
+  EXPECT_EQ(b.nodes[1].name, "Upper Arm");  // the rest of the line: names may have spaces
+  EXPECT_TRUE(b.nodes[2].end_site);
+  EXPECT_EQ(b.channels, 9);
+  EXPECT_EQ(b.frames, 2);
+  EXPECT_DOUBLE_EQ(b.frame_time, 0.0083333);
+  EXPECT_EQ(b.nodes[1].first_value, 6);
+  // Frame 0: translated root; frame 1: the root's z rotation swings the arm from +y to -x.
+  auto p = bvh_positions(b, 0);
+  EXPECT_LT((p[2] - Eigen::Vector3d(1, 17, 3)).norm(), 1e-12);
+  p = bvh_positions(b, 1);
+  EXPECT_LT((p[1] - Eigen::Vector3d(-10, 0, 0)).norm(), 1e-12);
+  EXPECT_LT((p[2] - Eigen::Vector3d(-15, 0, 0)).norm(), 1e-12);
+}
+
+TEST(Bvh, AcceptsRealWorldQuirks) {
+  // BOM, CRLF, lower-case keywords, a named End Site, a frame wrapped over two lines.
+  std::string text =
+      "\xEF\xBB\xBFhierarchy\r\nroot A\r\n{\r\noffset 0 0 0\r\nchannels 3 xrotation yrotation "
+      "zrotation\r\n"
+      "End Site tip\r\n{\r\nOFFSET 1 0 0\r\n}\r\n}\r\nmotion\r\nframes: 1\r\nframe time: 0.04\r\n0 "
+      "0\r\n90\r\n";
+  const Bvh b = parse_bvh(text, "q.bvh");
+  EXPECT_EQ(b.frames, 1);
+  EXPECT_LT((bvh_positions(b, 0)[1] - Eigen::Vector3d(0, 1, 0)).norm(), 1e-12);
+}
+
+TEST(Bvh, MalformedFilesGiveTheLineAndWhatWasExpected) {
+  auto rejects = [](const std::string& text, std::string_view part) {
+    return throws_error([&] { parse_bvh(text, "w.bvh"); }, ErrorKind::kParse, part);
+  };
+  std::string short_frame = kTwoJoints;
+  short_frame.resize(short_frame.size() - 8);  // the last frame loses 4 values
+  EXPECT_TRUE(rejects(short_frame, "w.bvh:20: expected 9 values for frame 2 of 2, got 5 (the file ends early)"));
+  std::string bad_channel = kTwoJoints;
+  bad_channel.replace(bad_channel.find("Yrotation\n\t\tEnd"), 9, "Wrotation");
+  EXPECT_TRUE(rejects(bad_channel,
+                      "w.bvh:9: expected a channel name (Xposition ... Zrotation), got Wrotation"));
+  std::string repeated = kTwoJoints;
+  repeated.replace(repeated.find("Zrotation Xrotation Yrotation"), 29,
+                   "Zrotation Zrotation Yrotation");
+  EXPECT_TRUE(rejects(repeated, "channel Zrotation repeated in joint Upper Arm"));
+  std::string nan = kTwoJoints;
+  nan.replace(nan.rfind("90"), 2, "nan");
+  EXPECT_TRUE(rejects(nan, "w.bvh:20: expected a channel value, got \"nan\""));
+  EXPECT_TRUE(rejects(std::string(kTwoJoints).replace(0, 9, "HIERACHY"),
+                      "w.bvh:1: expected HIERARCHY, got HIERACHY"));
+  std::string second_root = kTwoJoints;
+  second_root.replace(second_root.find("MOTION"), 6, "ROOT B\n{\nOFFSET 0 0 0\n}\nMOTION");
+  EXPECT_TRUE(rejects(second_root, "a second ROOT"));
+  EXPECT_TRUE(rejects("HIERARCHY\nROOT A\n{\nOFFSET 0 0\n",
+                      "expected an OFFSET value, got the end of the file"));
+}
+
+TEST(Bvh, WritesWhatItReadsAndRejectsBadNames) {
+  Bvh b = parse_bvh(kTwoJoints, "t.bvh");
+  EXPECT_TRUE(throws_error([&] { format_bvh(b); }, ErrorKind::kInvalidArgument, "\"Upper Arm\""));
+  b.nodes[1].name = "UpperArm";
+  const std::string text = format_bvh(b);
+  EXPECT_NE(text.find("ROOT Hips\n{\n\tOFFSET 0.000000 0.000000 0.000000\n"), std::string::npos)
+      << text;
+  EXPECT_NE(
+      text.find(
+          "\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0.000000 5.000000 0.000000\n\t\t}\n\t}\n}\nMOTION\n"),
+      std::string::npos)
+      << text;
+  EXPECT_NE(text.find("Frame Time: 0.0083333\n"), std::string::npos);
+  const Bvh again = parse_bvh(text, "again.bvh");
+  EXPECT_EQ(again.values, b.values);
+  EXPECT_EQ(format_bvh(again), text);
+}
+
+TEST(Bvh, ReadsTheCmuAndBoxingFilesOfAssimpTestmodels) {
+  const std::filesystem::path dir = "/usr/share/assimp/models/BVH";
+  if (!std::filesystem::exists(dir / "01_01.bvh"))
+    GTEST_SKIP() << "assimp-testmodels not installed";
+  const Bvh cmu = read_bvh(dir / "01_01.bvh");
+  EXPECT_EQ(cmu.nodes.size(), 38u);  // ROOT + 30 JOINTs + 7 End Sites
+  EXPECT_EQ(cmu.channels, 96);
+  EXPECT_EQ(cmu.frames, 2752);
+  EXPECT_DOUBLE_EQ(cmu.frame_time, 0.0083333);
+  EXPECT_TRUE(cmu.warnings.empty());
+  // Y up and facing +z: the left leg is at +x, the head above the hips.
+  const auto p = bvh_positions(cmu, 100);
+  const auto find = [&](const std::string& name) {
+    for (std::size_t i = 0; i < cmu.nodes.size(); ++i) {
+      if (cmu.nodes[i].name == name) return i;
+    }
+    return std::size_t{0};
+  };
+  EXPECT_GT(p[find("Head")].y(), p[find("Hips")].y());
+  const Bvh boxing = read_bvh(dir / "Boxing_Toes.bvh");
+  EXPECT_EQ(boxing.frames, 3069);
+  EXPECT_EQ(boxing.channels, 66);
+  ASSERT_EQ(boxing.warnings.size(), 1u);  // its 3070th frame line
+  EXPECT_NE(boxing.warnings[0].find("values after the last frame ignored"), std::string::npos);
+}
+
+TEST(H36mBvh, RoundTripsToTheSameJointPositionsOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  const data::H36mDataset d(dir);
+  const Frames raw = d.load({5, "walking", 1}).frames.slice_rows(0, 400);
+  const Bvh bvh = parse_bvh(format_bvh(h36m_to_bvh(raw, {50.0, false, 1.0})), "walk.bvh");
+  EXPECT_EQ(bvh.channels, 78);
+  EXPECT_EQ(bvh.nodes.size(), 32u);
+  EXPECT_DOUBLE_EQ(bvh.frame_time, 0.02);
+  const Frames ref = kinematics::global_joint_positions(kinematics::h36m_skeleton(), raw);
+  double worst = 0.0;
+  for (Index t = 0; t < raw.rows(); t += 7) {
+    const auto p = bvh_positions(bvh, t);
+    for (Index j = 0; j < 32; ++j) {
+      worst = std::max(
+          worst,
+          (p[j] - Eigen::Vector3d(ref(t, 3 * j), ref(t, 3 * j + 1), ref(t, 3 * j + 2))).norm());
+    }
+  }
+  EXPECT_LT(worst, 1e-3) << "mm";  // formats.md 3.10: <= 1e-3 mm with %.6f
+  // No frame-to-frame jump above 180 degrees in any channel (continuity, 3.4 step 5).
+  for (Index t = 1; t < bvh.frames; ++t) {
+    for (Index k = 3; k < bvh.channels; ++k)
+      EXPECT_LT(std::abs(bvh.value(t, k) - bvh.value(t - 1, k)), 180.0) << t << " " << k;
+  }
+}
+
+TEST(H36mBvh, LiftPutsTheLowestJointOnTheFloor) {
+  Frames f(3, 99);
+  for (Index t = 0; t < 3; ++t) f(t, 1) = 1.0f;  // rises 1 mm a frame
+  const Bvh b = h36m_to_bvh(f, {});
+  double lowest = 1e9;
+  for (Index t = 0; t < b.frames; ++t) {
+    for (const auto& p : bvh_positions(b, t)) lowest = std::min(lowest, p.y());
+  }
+  EXPECT_NEAR(lowest, 0.0, 1e-4);  // the lift is computed from float positions
+}
+
+}  // namespace
+}  // namespace erd::io
