@@ -6,7 +6,9 @@
 
 #include "erd/data/h36m.h"
 #include "erd/io/bvh_h36m.h"
+#include "erd/io/bvh_motion.h"
 #include "erd/kinematics/forward_kinematics.h"
+#include "erd/kinematics/rotation.h"
 
 #include "tests/test_util.h"
 
@@ -61,7 +63,8 @@ TEST(Bvh, MalformedFilesGiveTheLineAndWhatWasExpected) {
   };
   std::string short_frame = kTwoJoints;
   short_frame.resize(short_frame.size() - 8);  // the last frame loses 4 values
-  EXPECT_TRUE(rejects(short_frame, "w.bvh:20: expected 9 values for frame 2 of 2, got 5 (the file ends early)"));
+  EXPECT_TRUE(rejects(short_frame,
+                      "w.bvh:20: expected 9 values for frame 2 of 2, got 5 (the file ends early)"));
   std::string bad_channel = kTwoJoints;
   bad_channel.replace(bad_channel.find("Yrotation\n\t\tEnd"), 9, "Wrotation");
   EXPECT_TRUE(rejects(bad_channel,
@@ -161,6 +164,59 @@ TEST(H36mBvh, LiftPutsTheLowestJointOnTheFloor) {
     for (const auto& p : bvh_positions(b, t)) lowest = std::min(lowest, p.y());
   }
   EXPECT_NEAR(lowest, 0.0, 1e-4);  // the lift is computed from float positions
+}
+
+}  // namespace
+}  // namespace erd::io
+
+namespace erd::io {
+namespace {
+
+TEST(BvhImport, RecoversTheHuman36mFrameFromItsBvhOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  const data::H36mDataset d(dir);
+  const Frames raw = d.load({5, "walking", 1}).frames.slice_rows(0, 300);
+  const Bvh bvh = parse_bvh(format_bvh(h36m_to_bvh(raw, {50.0, false, 1.0})), "walk.bvh");
+  const BvhMotion m = bvh_to_motion(bvh, {});
+  ASSERT_EQ(m.frames.cols(), 99);
+  ASSERT_EQ(m.frames.rows(), 300);
+  EXPECT_EQ(m.fps, 50.0);
+  double worst_root = 0.0, worst_rot = 0.0;
+  for (Index t = 0; t < raw.rows(); ++t) {
+    for (Index k = 0; k < 6 && t > 0; ++k)
+      worst_root = std::max(worst_root, std::abs(double(m.frames(t, k) - raw(t, k))));
+    for (Index j = 1; j < 32; ++j) {
+      const Index c = 3 * j + 3;
+      const auto R = kinematics::expmap_to_rotmat({raw(t, c), raw(t, c + 1), raw(t, c + 2)});
+      const auto S =
+          kinematics::expmap_to_rotmat({m.frames(t, c), m.frames(t, c + 1), m.frames(t, c + 2)});
+      worst_rot = std::max(worst_rot, (R - S).cwiseAbs().maxCoeff());
+    }
+  }
+  EXPECT_LT(worst_root, 1e-4);  // formats.md 3.10: 1.0e-5 measured with %.6f
+  EXPECT_LT(worst_rot, 1e-6);
+}
+
+TEST(BvhImport, CmuFileResampledTo25FpsExportsBackToTheSamePoses) {
+  const std::filesystem::path file = "/usr/share/assimp/models/BVH/01_01.bvh";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "assimp-testmodels not installed";
+  const Bvh cmu = read_bvh(file);
+  const BvhMotion m = bvh_to_motion(cmu, {25.0, 1.0});
+  EXPECT_EQ(m.fps, 25.0);
+  EXPECT_EQ(m.frames.rows(), (cmu.frames - 1) * 25 / 120 + 1);
+  EXPECT_EQ(m.skeleton.size(), 38);
+  EXPECT_EQ(m.skeleton.joint(m.skeleton.find("LeftUpLeg").value()).side, kinematics::Side::kLeft);
+  const Bvh back =
+      parse_bvh(format_bvh(motion_to_bvh(m.skeleton, m.frames, {25.0, false, 1.0})), "back.bvh");
+  // Frame 5k at 25 fps is frame 24k at 120 fps: no interpolation there, so poses must agree,
+  // up to where the original root sits (the root trajectory is re-integrated from frame 0).
+  for (Index k : {0, 5, 50, 100}) {
+    const auto a = bvh_positions(cmu, 24 * k / 5);
+    const auto b = bvh_positions(back, k);
+    const Eigen::Vector3d shift = a[0] - b[0];
+    for (std::size_t j = 0; j < a.size(); ++j)
+      EXPECT_LT((a[j] - b[j] - shift).norm(), 1e-3) << k << " " << j;
+  }
 }
 
 }  // namespace

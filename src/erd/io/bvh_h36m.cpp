@@ -46,9 +46,14 @@ bool is_site(const kinematics::Skeleton& s, Index j) {
 }  // namespace
 
 Bvh h36m_to_bvh(const Frames& frames, const H36mBvhOptions& options) {
-  const kinematics::Skeleton& skeleton = kinematics::h36m_skeleton();
-  ERD_CHECK(frames.cols() == kinematics::kH36mDims, ErrorKind::kShape, "BVH export: frames have ",
-            frames.cols(), " dims, expected ", kinematics::kH36mDims);
+  return motion_to_bvh(kinematics::h36m_skeleton(), frames, options);
+}
+
+Bvh motion_to_bvh(const kinematics::Skeleton& skeleton, const Frames& frames,
+                  const H36mBvhOptions& options) {
+  ERD_CHECK(frames.cols() == 3 + 3 * skeleton.size(), ErrorKind::kShape, "BVH export: frames have ",
+            frames.cols(), " dims, the skeleton of ", skeleton.size(), " joints needs ",
+            3 + 3 * skeleton.size());
   ERD_CHECK(frames.rows() >= 1 && options.fps > 0 && options.scale > 0, ErrorKind::kInvalidArgument,
             "BVH export: needs at least one frame, a positive rate and scale");
   Bvh bvh;

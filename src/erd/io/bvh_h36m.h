@@ -11,6 +11,7 @@
 
 #include "erd/core/frames.h"
 #include "erd/io/bvh.h"
+#include "erd/kinematics/skeleton.h"
 
 namespace erd::io {
 
@@ -21,5 +22,10 @@ struct H36mBvhOptions {
 };
 
 Bvh h36m_to_bvh(const Frames& frames, const H36mBvhOptions& options);
+
+// The same for any skeleton in the Human3.6M frame layout (3 + 3J dims, e.g. an imported
+// BVH, io/bvh_motion.h): leaves become End Sites, every other joint gets ZYX rotations.
+Bvh motion_to_bvh(const kinematics::Skeleton& skeleton, const Frames& frames,
+                  const H36mBvhOptions& options);
 
 }  // namespace erd::io
