@@ -5,7 +5,7 @@
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
-  libeigen3-dev libopenblas-dev libzstd-dev libcli11-dev
+  libeigen3-dev libopenblas-dev libzstd-dev libcli11-dev libpng-dev
   libgtest-dev libgmock-dev
   zstd python3 python3-numpy
   assimp-testmodels

@@ -23,9 +23,12 @@ erd_module(data
     data/expmap_writer.cpp data/training_set.cpp
   DEPS erd_core erd_kinematics PkgConfig::ZSTD)
 erd_module(io
-  SOURCES io/atomic_file.cpp io/bvh.cpp io/bvh_h36m.cpp io/bvh_motion.cpp io/half.cpp io/json.cpp io/safetensors.cpp
-    io/table.cpp
-  DEPS erd_core erd_kinematics)
+  SOURCES io/atomic_file.cpp io/bvh.cpp io/bvh_h36m.cpp io/bvh_motion.cpp io/half.cpp io/image.cpp io/json.cpp
+    io/safetensors.cpp io/table.cpp
+  DEPS erd_core erd_kinematics PkgConfig::PNG)
+erd_module(render
+  SOURCES render/skeleton_renderer.cpp
+  DEPS erd_core erd_kinematics erd_io)
 erd_module(eval
   SOURCES eval/euler_error.cpp eval/motion_stats.cpp eval/protocol.cpp eval/published.cpp eval/report.cpp
   DEPS erd_core erd_kinematics erd_data erd_io)
@@ -41,10 +44,10 @@ erd_module(baselines
 
 add_executable(erd_cli
   cli/main.cpp cli/cmd_bench.cpp cli/cmd_eval.cpp cli/cmd_export.cpp cli/cmd_generate.cpp cli/cmd_info.cpp
-  cli/cmd_predict.cpp cli/cmd_train.cpp cli/prefix.cpp cli/predictors.cpp cli/progress.cpp
+  cli/cmd_predict.cpp cli/cmd_render.cpp cli/cmd_train.cpp cli/prefix.cpp cli/predictors.cpp cli/progress.cpp
   cli/data_flags.cpp)
 set_target_properties(erd_cli PROPERTIES OUTPUT_NAME erd RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_link_libraries(erd_cli PRIVATE erd_eval erd_baselines erd_train CLI11::CLI11)
+target_link_libraries(erd_cli PRIVATE erd_eval erd_baselines erd_train erd_render CLI11::CLI11)
 target_compile_definitions(erd_cli PRIVATE ERD_VERSION="${PROJECT_VERSION}")
 
 # The commit goes into every results file's provenance header; scripts/build.sh reconfigures

@@ -11,6 +11,7 @@
 #include "erd/cli/cmd_generate.h"
 #include "erd/cli/cmd_info.h"
 #include "erd/cli/cmd_predict.h"
+#include "erd/cli/cmd_render.h"
 #include "erd/cli/cmd_train.h"
 #include "erd/core/error.h"
 #include "erd/core/parallel.h"
@@ -50,15 +51,17 @@ int main(int argc, char** argv) {
   erd::cli::PredictFlags predict;
   erd::cli::GenerateFlags generate;
   erd::cli::ExportFlags export_flags;
+  erd::cli::RenderFlags render;
   CLI::App* info_cmd = erd::cli::add_info(app, info);
   CLI::App* eval_cmd = erd::cli::add_eval(app, eval);
   CLI::App* train_cmd = erd::cli::add_train(app, train);
   CLI::App* predict_cmd = erd::cli::add_predict(app, predict);
   CLI::App* generate_cmd = erd::cli::add_generate(app, generate);
   CLI::App* export_cmd = erd::cli::add_export(app, export_flags);
+  CLI::App* render_cmd = erd::cli::add_render(app, render);
   CLI::App* bench_cmd = erd::cli::add_bench(app, bench);
-  for (CLI::App* sub :
-       {info_cmd, eval_cmd, train_cmd, predict_cmd, generate_cmd, export_cmd, bench_cmd}) {
+  for (CLI::App* sub : {info_cmd, eval_cmd, train_cmd, predict_cmd, generate_cmd, export_cmd,
+                        render_cmd, bench_cmd}) {
     sub->fallthrough();
   }
 
@@ -79,6 +82,7 @@ int main(int argc, char** argv) {
     if (*predict_cmd) return erd::cli::run_predict(predict, quiet);
     if (*generate_cmd) return erd::cli::run_generate(generate, quiet);
     if (*export_cmd) return erd::cli::run_export(export_flags, quiet);
+    if (*render_cmd) return erd::cli::run_render(render, quiet);
     return 2;
   } catch (const erd::Error& e) {
     std::cerr << "erd: error: " << e.what() << "\n";

@@ -1,0 +1,120 @@
+#include "erd/cli/cmd_render.h"
+
+#include <cmath>
+#include <iostream>
+
+#include "erd/cli/cmd_predict.h"
+#include "erd/core/error.h"
+#include "erd/data/expmap_reader.h"
+#include "erd/data/motion.h"
+#include "erd/kinematics/forward_kinematics.h"
+#include "erd/render/skeleton_renderer.h"
+
+namespace erd::cli {
+namespace {
+
+struct Row {
+  Frames frames;       // 25 fps, 99 dims
+  Index observed = 0;  // leading frames drawn in the prefix colours
+};
+
+constexpr render::Palette kObserved{{30, 130, 60}, {120, 190, 90}, {70, 120, 80}};
+constexpr render::Palette kFuture{{40, 90, 200}, {210, 50, 40}, {90, 90, 90}};
+
+}  // namespace
+
+CLI::App* add_render(CLI::App& app, RenderFlags& f) {
+  CLI::App* cmd = app.add_subcommand(
+      "render", "Draw motion as a filmstrip PNG (one row per motion, or a model's Figure 2)");
+  cmd->add_option("--motion", f.motions, "Exp-map text files, one row each (repeat the flag)");
+  cmd->add_option("--fps", f.fps, "Frame rate of the --motion files (resampled to 25)")
+      ->capture_default_str();
+  cmd->add_option("--model", f.model,
+                  "A model: draw the truth and its prediction for a test window");
+  add_prefix_flags(*cmd, f.prefix);
+  cmd->add_option("--start", f.start, "--motion: first frame (25 fps) of the strip")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--every", f.every, "Frames (25 fps) between tiles")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--count", f.count, "Tiles per row")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  cmd->add_option("--size", f.size, "Tile width in pixels (height is 1.25x)")
+      ->check(CLI::Range(32, 2000))
+      ->capture_default_str();
+  cmd->add_option("--out", f.out, "PNG file to write")->required();
+  return cmd;
+}
+
+int run_render(const RenderFlags& f, bool quiet) {
+  ERD_CHECK(f.motions.empty() != f.model.empty(), ErrorKind::kInvalidArgument,
+            "render: give --motion files or --model");
+  std::vector<Row> rows;
+  if (!f.model.empty()) {
+    const Index future = f.every * f.count;
+    const Prefix prefix = load_prefix(f.prefix, future);
+    ERD_CHECK(prefix.truth.has_value(), ErrorKind::kInvalidArgument,
+              "render --model: needs a test window, not --input");
+    const Frames predicted =
+        continue_and_write(f.model, prefix, prefix.truth->rows(), false, 1, "/dev/null");
+    auto joined = [&](const Frames& tail) {
+      Frames all(prefix.observed.rows() + tail.rows(), prefix.observed.cols());
+      for (Index t = 0; t < all.rows(); ++t) {
+        const auto src = t < prefix.observed.rows() ? prefix.observed.row(t)
+                                                    : tail.row(t - prefix.observed.rows());
+        std::copy(src.begin(), src.end(), all.row(t).begin());
+      }
+      return all;
+    };
+    // The last observed frames, then the future: the tiles straddle the prediction start.
+    rows.push_back({joined(*prefix.truth), prefix.observed.rows()});
+    rows.push_back({joined(predicted), prefix.observed.rows()});
+  } else {
+    const long step = std::lround(f.fps / 25.0);
+    ERD_CHECK(step >= 1 && std::abs(f.fps - 25.0 * static_cast<double>(step)) < 1e-9,
+              ErrorKind::kInvalidArgument, "--fps: ", f.fps, " is not a multiple of 25");
+    for (const auto& file : f.motions) {
+      const Frames raw = data::read_expmap_file(file, kinematics::kH36mDims);
+      rows.push_back(
+          {data::subsample({raw, f.fps, &kinematics::h36m_skeleton(), file}, step).frames, 0});
+    }
+  }
+  const Index tile_w = f.size, tile_h = f.size * 5 / 4;
+  render::SkeletonRenderer renderer({tile_w, tile_h, 28.0, {250, 250, 250}, true});
+  io::Image sheet(tile_w * f.count, tile_h * static_cast<Index>(rows.size()));
+  const auto& skeleton = kinematics::h36m_skeleton();
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const Row& row = rows[r];
+    // Tiles end just after the prefix when there is one, else start at the first frame.
+    const Index first = row.observed > 0 ? std::max<Index>(0, row.observed - 2 * f.every) : f.start;
+    std::vector<std::vector<Eigen::Vector3d>> poses;
+    std::vector<Index> which;
+    for (Index k = 0; k < f.count; ++k) {
+      const Index t = first + k * f.every;
+      if (t >= row.frames.rows()) break;
+      poses.push_back(kinematics::joint_positions_root_relative(skeleton, row.frames.row(t)));
+      which.push_back(t);
+    }
+    double lowest = 0.0;
+    for (const auto& p : poses) {
+      for (const auto& q : p) lowest = std::min(lowest, q.y());
+    }
+    for (auto& p : poses) {
+      for (auto& q : p) q.y() -= lowest;  // stand on the floor
+    }
+    const render::Camera camera = renderer.camera_for(poses);
+    for (std::size_t k = 0; k < poses.size(); ++k) {
+      const bool observed = which[k] < row.observed;
+      sheet.paste(renderer.render(skeleton, poses[k], camera, observed ? kObserved : kFuture),
+                  static_cast<Index>(k) * tile_w, static_cast<Index>(r) * tile_h);
+    }
+  }
+  io::write_png(f.out, sheet);
+  if (!quiet)
+    std::cerr << "render: " << f.out << " (" << sheet.width() << "x" << sheet.height() << ")\n";
+  return 0;
+}
+
+}  // namespace erd::cli
