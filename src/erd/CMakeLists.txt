@@ -39,8 +39,8 @@ erd_module(train
   SOURCES train/benchmark.cpp train/checkpoint.cpp train/windows.cpp train/trainer.cpp
   DEPS erd_core erd_nn erd_models erd_data erd_io)
 erd_module(baselines
-  SOURCES baselines/zero_velocity.cpp baselines/constant_velocity.cpp baselines/ngram.cpp
-  DEPS erd_core erd_kinematics erd_data Eigen3::Eigen)
+  SOURCES baselines/zero_velocity.cpp baselines/constant_velocity.cpp baselines/crbm.cpp baselines/ngram.cpp
+  DEPS erd_core erd_nn erd_kinematics erd_data Eigen3::Eigen)
 
 add_executable(erd_cli
   cli/main.cpp cli/cmd_bench.cpp cli/cmd_eval.cpp cli/cmd_export.cpp cli/cmd_generate.cpp cli/cmd_info.cpp
