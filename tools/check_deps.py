@@ -18,7 +18,7 @@ ALLOWED = {
     "video": {"core", "kinematics", "io"},
     "models": {"core", "nn", "kinematics"},
     "baselines": {"core", "nn", "kinematics", "data"},
-    "train": {"core", "nn", "models", "data", "video", "io"},
+    "train": {"core", "nn", "models", "baselines", "data", "video", "io"},
     "eval": {"core", "kinematics", "data", "io"},
     "cli": None,  # everything
 }

@@ -36,8 +36,8 @@ erd_module(models
   SOURCES models/erd.cpp
   DEPS erd_core erd_nn erd_kinematics)
 erd_module(train
-  SOURCES train/benchmark.cpp train/checkpoint.cpp train/windows.cpp train/trainer.cpp
-  DEPS erd_core erd_nn erd_models erd_data erd_io)
+  SOURCES train/benchmark.cpp train/checkpoint.cpp train/crbm_training.cpp train/windows.cpp train/trainer.cpp
+  DEPS erd_core erd_nn erd_models erd_baselines erd_data erd_io)
 erd_module(baselines
   SOURCES baselines/zero_velocity.cpp baselines/constant_velocity.cpp baselines/crbm.cpp baselines/ngram.cpp
   DEPS erd_core erd_nn erd_kinematics erd_data Eigen3::Eigen)

@@ -118,5 +118,20 @@ TEST(CliTrain, ResumedRunEndsBitwiseWhereAnUninterruptedOneDoesOnRealData) {
   EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 10);
 }
 
+TEST(CliTrain, CrbmTrainsResumesAndEvaluatesOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  erd::testing::TempDir tmp;
+  const std::string common = " -q --model crbm --crbm-hidden 8 --actions walking --data " + dir.string() + " --out ";
+  const auto a = tmp.path() / "a", b = tmp.path() / "b";
+  std::string log;
+  ASSERT_EQ(run("train" + common + a.string() + " --epochs 2", &log), 0) << log;
+  ASSERT_EQ(run("train" + common + b.string() + " --epochs 1", &log), 0) << log;
+  ASSERT_EQ(run("train" + common + b.string() + " --epochs 2 --resume", &log), 0) << log;
+  EXPECT_EQ(params_of(a / "checkpoint.safetensors"), params_of(b / "checkpoint.safetensors"));
+  const std::string model = (a / "checkpoint.safetensors").string();
+  ASSERT_EQ(run("eval -q --format csv --actions walking --data " + dir.string() + " --model " + model, &log), 0) << log;
+  EXPECT_NE(log.find("crbm (" + model + "),walking,ok,"), std::string::npos) << log;
+}
+
 }  // namespace
 }  // namespace erd

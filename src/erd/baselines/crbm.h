@@ -60,6 +60,8 @@ class Crbm {
   std::vector<float>& B() { return B_; }
   std::vector<float>& b() { return b_; }
   std::vector<float>& c() { return c_; }
+  // The momentum increments, so that a resumed training continues exactly.
+  std::vector<std::vector<float>*> increments() { return {&dW_, &dA_, &dB_, &db_, &dc_}; }
 
  private:
   Index D_, H_, n_;

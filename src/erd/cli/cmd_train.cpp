@@ -17,6 +17,7 @@
 #include "erd/eval/protocol.h"
 #include "erd/io/json.h"
 #include "erd/train/checkpoint.h"
+#include "erd/train/crbm_training.h"
 
 namespace erd::cli {
 namespace {
@@ -108,8 +109,8 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
   CLI::App* cmd = app.add_subcommand(
       "train", "Train an ERD, ERD-GMM or LSTM-3LR on Human3.6M (the SRNN recipe by default)");
   add_data_flags(*cmd, f.data);
-  cmd->add_option("--model", f.model, "erd, erd-gmm or lstm3lr")
-      ->check(CLI::IsMember({"erd", "erd-gmm", "lstm3lr"}))
+  cmd->add_option("--model", f.model, "erd, erd-gmm, lstm3lr or crbm")
+      ->check(CLI::IsMember({"erd", "erd-gmm", "lstm3lr", "crbm"}))
       ->capture_default_str();
   cmd->add_option("--actions", f.actions, "Training actions, comma-separated, or all")
       ->capture_default_str();
@@ -141,6 +142,15 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
       ->capture_default_str();
   cmd->add_option("--checkpoint-every", f.checkpoint_every, "Iterations between checkpoints")
       ->capture_default_str();
+  cmd->add_option("--epochs", f.epochs, "crbm: epochs of CD-1")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--crbm-hidden", f.crbm_hidden, "crbm: hidden units")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--crbm-order", f.crbm_order, "crbm: past frames (order n)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--validate-every", f.validate_every,
                   "Iterations between validations on the subject-5 test windows of the training "
                   "actions (0: never)")
@@ -148,7 +158,70 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
   return cmd;
 }
 
+namespace {
+
+// The CRBM: z-scored used dims of the training streams, CD-1 epochs, a checkpoint every
+// --checkpoint-every epochs (the file is also the model for erd eval).
+int run_crbm_train(const TrainFlags& f, bool quiet) {
+  const fs::path out = f.out.empty() ? fs::path("runs") / "crbm" : fs::path(f.out);
+  const fs::path file = out / "checkpoint.safetensors";
+  ERD_CHECK(f.resume || !fs::exists(file), ErrorKind::kInvalidArgument, file.string(),
+            " exists: pass --resume to continue that run, or choose another --out");
+  const data::H36mDataset dataset(data::resolve_data_dir(f.data.data));
+  StderrProgress progress(quiet);
+  data::TrainingSetSpec spec;
+  spec.actions = data::parse_actions(f.actions);
+  const data::TrainingSet set = data::build_training_set(dataset, spec, progress);
+  train::CrbmFile state;
+  if (f.resume) {
+    state = train::load_crbm(file);
+  } else {
+    baselines::CrbmConfig config;
+    config.hidden = f.crbm_hidden;
+    config.order = f.crbm_order;
+    Rng init = Rng(f.seed).split("init");
+    state.model =
+        std::make_unique<baselines::Crbm>(static_cast<Index>(set.norm.used.size()), config, init);
+    state.norm = set.norm;
+    state.seed = f.seed;
+  }
+  Rng shuffle = Rng(state.seed).split("shuffle");
+  state.model->set_training_data(data::normalized_streams(set), shuffle);
+  fs::create_directories(out);
+  std::ofstream log(out / "log.csv", f.resume ? std::ios::app : std::ios::trunc);
+  if (!f.resume) log << "epoch,reconstruction_error_per_case,seconds\n";
+  if (!quiet) {
+    std::cerr << "train: crbm, " << state.model->cases() << " training cases, " << f.epochs
+              << " epochs"
+              << (f.resume ? ", resuming after epoch " + std::to_string(state.epochs_done) : "")
+              << "\n";
+  }
+  const auto start = std::chrono::steady_clock::now();
+  progress.begin("epochs", f.epochs);
+  for (Index e = state.epochs_done + 1; e <= f.epochs; ++e) {
+    Rng sample = Rng(state.seed).split("sample").split(std::to_string(e));
+    const double err =
+        state.model->train_epoch(e, sample) / static_cast<double>(state.model->cases());
+    ERD_CHECK(std::isfinite(err), ErrorKind::kNumeric, "crbm epoch ", e,
+              ": reconstruction error is not finite");
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    log << e << "," << err << "," << seconds << "\n";
+    progress.advance(e);
+    if (e % f.checkpoint_every == 0 || e == f.epochs) {
+      log.flush();
+      train::save_crbm(file, *state.model, state.norm, e, state.seed);
+    }
+  }
+  progress.end();
+  if (!quiet) std::cerr << "train: done; " << file.string() << "\n";
+  return 0;
+}
+
+}  // namespace
+
 int run_train(const TrainFlags& f, bool quiet) {
+  if (f.model == "crbm") return run_crbm_train(f, quiet);
   const std::vector<std::string> actions = data::parse_actions(f.actions);
   train::TrainConfig tc;
   tc.windows = {f.seq, 16, f.stride};

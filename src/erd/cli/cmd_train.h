@@ -1,8 +1,9 @@
 // File: cli/cmd_train.h
 //
 // `erd train`: trains an ERD, ERD-GMM or LSTM-3LR on Human3.6M with the reference recipe
-// (protocol.md 7), writing checkpoints (safetensors, atomic) and a CSV log into --out;
-// `--resume` continues a killed run from its last checkpoint exactly.
+// (protocol.md 7), or the CRBM baseline with its authors' recipe (baselines.md 1), writing
+// checkpoints (safetensors, atomic) and a CSV log into --out; `--resume` continues a killed
+// run from its last checkpoint exactly.
 #pragma once
 
 #include <optional>
@@ -36,6 +37,9 @@ struct TrainFlags {
   unsigned long long seed = 1;
   long long checkpoint_every = 250;
   long long validate_every = 250;
+  long long epochs = 2000;  // --model crbm: epochs of CD-1 (the reference's 2000)
+  long long crbm_hidden = 150;
+  long long crbm_order = 3;
 };
 
 CLI::App* add_train(CLI::App& app, TrainFlags& flags);

@@ -8,7 +8,9 @@
 #include "erd/baselines/zero_velocity.h"
 #include "erd/core/error.h"
 #include "erd/data/training_set.h"
+#include "erd/io/safetensors.h"
 #include "erd/train/checkpoint.h"
+#include "erd/train/crbm_training.h"
 
 namespace erd::cli {
 namespace {
@@ -87,6 +89,21 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset& dat
   if (name == "constant-velocity")
     return {baselines::constant_velocity_predict, "constant-velocity", "", {}};
   if (name == "6-gram") return make_ngram(dataset, options, progress);
+  if (name.ends_with(".safetensors") && io::read_safetensors(std::string(name)).meta("erd.model") ==
+                                            std::optional<std::string>("crbm")) {
+    // Stochastic: one seeded stream per call, in the fixed order of the test windows.
+    auto crbm = std::make_shared<train::CrbmFile>(train::load_crbm(std::string(name)));
+    auto calls = std::make_shared<Index>(0);
+    return {[crbm, calls](const Frames& observed, Index n_future) {
+              Rng rng = Rng(crbm->seed).split("sample").split(std::to_string((*calls)++));
+              return data::unnormalize(
+                  crbm->model->generate(data::normalize(observed, crbm->norm), n_future, rng),
+                  crbm->norm);
+            },
+            "crbm (" + std::string(name) + ")",
+            "crbm",
+            {}};
+  }
   if (name.ends_with(".safetensors")) {
     auto loaded = std::make_shared<train::LoadedModel>(train::load_model(std::string(name)));
     eval::Predictor inner = model_predictor(*loaded->model, loaded->norm);

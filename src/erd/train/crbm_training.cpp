@@ -1,0 +1,117 @@
+#include "erd/train/crbm_training.h"
+
+#include <algorithm>
+
+#include "erd/core/error.h"
+#include "erd/io/json.h"
+#include "erd/io/safetensors.h"
+
+namespace erd::train {
+namespace {
+
+constexpr const char* kParamNames[] = {"crbm.W", "crbm.A", "crbm.B", "crbm.b", "crbm.c"};
+constexpr const char* kIncrementNames[] = {"crbm.dW", "crbm.dA", "crbm.dB", "crbm.db", "crbm.dc"};
+
+std::vector<std::vector<float>*> params_of(baselines::Crbm& m) {
+  return {&m.W(), &m.A(), &m.B(), &m.b(), &m.c()};
+}
+
+}  // namespace
+
+void save_crbm(const std::filesystem::path& path, baselines::Crbm& model,
+               const data::NormStats& norm, Index epochs_done, std::uint64_t seed) {
+  using io::JsonValue;
+  const auto& c = model.config();
+  io::Safetensors st;
+  st.metadata = {
+      {"format", "pt"},
+      {"erd.format_version", "1"},
+      {"erd.model", "crbm"},
+      {"erd.config",
+       io::to_json(JsonValue::object({{"dims", JsonValue::integer(model.dims())},
+                                      {"hidden", JsonValue::integer(c.hidden)},
+                                      {"order", JsonValue::integer(c.order)},
+                                      {"learning_rate", JsonValue::number(c.learning_rate)},
+                                      {"weight_decay", JsonValue::number(c.weight_decay)},
+                                      {"momentum", JsonValue::number(c.momentum)},
+                                      {"batch", JsonValue::integer(c.batch)},
+                                      {"gibbs", JsonValue::integer(c.gibbs)}}))},
+      {"erd.train_state", io::to_json(JsonValue::object(
+                              {{"epochs", JsonValue::integer(epochs_done)},
+                               {"seed", JsonValue::integer(static_cast<std::int64_t>(seed))}}))}};
+  const auto params = params_of(model);
+  const auto incs = model.increments();
+  for (std::size_t k = 0; k < params.size(); ++k) {
+    st.tensors.push_back(io::Tensor::f32(
+        kParamNames[k], {static_cast<std::int64_t>(params[k]->size())}, *params[k]));
+    st.tensors.push_back(io::Tensor::f32(kIncrementNames[k],
+                                         {static_cast<std::int64_t>(incs[k]->size())}, *incs[k]));
+  }
+  const auto D = static_cast<std::int64_t>(norm.mean.size());
+  st.tensors.push_back(io::Tensor::f64("norm.mean", {D}, norm.mean));
+  st.tensors.push_back(io::Tensor::f64("norm.std", {D}, norm.std));
+  const std::vector<std::int64_t> used(norm.used.begin(), norm.used.end());
+  st.tensors.push_back(
+      io::Tensor::i64("norm.dims_to_use", {static_cast<std::int64_t>(used.size())}, used));
+  io::write_safetensors(path, st);
+}
+
+CrbmFile load_crbm(const std::filesystem::path& path) {
+  const std::string source = path.string();
+  const io::Safetensors st = io::read_safetensors(path);
+  ERD_CHECK(st.meta("erd.model") == std::optional<std::string>("crbm"), ErrorKind::kParse, source,
+            ": not a CRBM model file");
+  const io::JsonValue cfg =
+      io::parse_json(st.meta("erd.config").value_or("{}"), source + " erd.config");
+  auto get_int = [&](const char* key) {
+    const io::JsonValue* v = cfg.find(key);
+    ERD_CHECK(v && v->as_uint64(), ErrorKind::kParse, source, ": erd.config lacks integer \"", key,
+              "\"");
+    return static_cast<Index>(*v->as_uint64());
+  };
+  auto get_num = [&](const char* key) {
+    const io::JsonValue* v = cfg.find(key);
+    ERD_CHECK(v && v->is_number(), ErrorKind::kParse, source, ": erd.config lacks number \"", key,
+              "\"");
+    return v->as_double();
+  };
+  baselines::CrbmConfig c;
+  c.hidden = get_int("hidden");
+  c.order = get_int("order");
+  c.learning_rate = get_num("learning_rate");
+  c.weight_decay = get_num("weight_decay");
+  c.momentum = get_num("momentum");
+  c.batch = get_int("batch");
+  c.gibbs = get_int("gibbs");
+  Rng unused(0);
+  CrbmFile out;
+  out.model = std::make_unique<baselines::Crbm>(get_int("dims"), c, unused);
+  const auto params = params_of(*out.model);
+  const auto incs = out.model->increments();
+  for (std::size_t k = 0; k < params.size(); ++k) {
+    for (auto [target, name] :
+         {std::pair{params[k], kParamNames[k]}, std::pair{incs[k], kIncrementNames[k]}}) {
+      const std::vector<float> v = st.at(name).as_f32();
+      ERD_CHECK(v.size() == target->size(), ErrorKind::kShape, source, ": ", name, " has ",
+                v.size(), " values, expected ", target->size());
+      *target = v;
+    }
+  }
+  out.norm.mean = st.at("norm.mean").as_f64();
+  out.norm.std = st.at("norm.std").as_f64();
+  for (std::int64_t d : st.at("norm.dims_to_use").as_i64()) out.norm.used.push_back(d);
+  for (Index d = 0; d < static_cast<Index>(out.norm.mean.size()); ++d) {
+    if (std::find(out.norm.used.begin(), out.norm.used.end(), d) == out.norm.used.end())
+      out.norm.ignored.push_back(d);
+  }
+  ERD_CHECK(static_cast<Index>(out.norm.used.size()) == out.model->dims(), ErrorKind::kParse,
+            source, ": norm.dims_to_use does not match the model");
+  const io::JsonValue state =
+      io::parse_json(st.meta("erd.train_state").value_or("{}"), source + " erd.train_state");
+  if (const io::JsonValue* e = state.find("epochs"); e && e->as_uint64())
+    out.epochs_done = static_cast<Index>(*e->as_uint64());
+  if (const io::JsonValue* s = state.find("seed"); s && s->as_uint64()) out.seed = *s->as_uint64();
+  return out;
+}
+
+}  // namespace erd::train
