@@ -28,5 +28,13 @@ for model in ${MODELS:-erd lstm3lr erd-gmm}; do
   cp "runs/$model/log.csv" "models/$model.log.csv"
   cp "runs/$model/validation.csv" "models/$model.validation.csv"
 done
-build/erd eval --model models/erd.safetensors,models/lstm3lr.safetensors,models/erd-gmm.safetensors,zero-velocity \
+# The CRBM baseline with its authors' recipe (baselines.md 1.3): 150 hidden units, order 3,
+# 2000 epochs of CD-1 (about 25 minutes on 2 cores).
+resume=()
+[ -f runs/crbm/checkpoint.safetensors ] && resume=(--resume)
+build/erd train --model crbm --actions walking,eating,smoking --epochs 2000 --checkpoint-every 50 --seed 1 \
+  --out runs/crbm "${resume[@]}"
+cp runs/crbm/checkpoint.safetensors models/crbm.safetensors
+cp runs/crbm/log.csv models/crbm.log.csv
+build/erd eval --model models/erd.safetensors,models/lstm3lr.safetensors,models/erd-gmm.safetensors,models/crbm.safetensors,zero-velocity \
   --actions walking,eating,smoking --results results --name erd
