@@ -7,6 +7,7 @@
 #include "erd/core/error.h"
 #include "erd/data/expmap_reader.h"
 #include "erd/data/motion.h"
+#include "erd/io/gif.h"
 #include "erd/kinematics/forward_kinematics.h"
 #include "erd/render/skeleton_renderer.h"
 
@@ -44,7 +45,9 @@ CLI::App* add_render(CLI::App& app, RenderFlags& f) {
   cmd->add_option("--size", f.size, "Tile width in pixels (height is 1.25x)")
       ->check(CLI::Range(32, 2000))
       ->capture_default_str();
-  cmd->add_option("--out", f.out, "PNG file to write")->required();
+  cmd->add_option("--out", f.out,
+                  "PNG (a filmstrip) or GIF (an animation, rows side by side) to write")
+      ->required();
   return cmd;
 }
 
@@ -83,7 +86,11 @@ int run_render(const RenderFlags& f, bool quiet) {
   }
   const Index tile_w = f.size, tile_h = f.size * 5 / 4;
   render::SkeletonRenderer renderer({tile_w, tile_h, 28.0, {250, 250, 250}, true});
+  // A PNG is a sheet (rows of tiles); a GIF plays the tiles as frames, the rows side by side.
+  const bool gif = f.out.ends_with(".gif");
   io::Image sheet(tile_w * f.count, tile_h * static_cast<Index>(rows.size()));
+  std::vector<io::Image> frames(static_cast<std::size_t>(f.count),
+                                io::Image(tile_w * static_cast<Index>(rows.size()), tile_h));
   const auto& skeleton = kinematics::h36m_skeleton();
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const Row& row = rows[r];
@@ -107,9 +114,20 @@ int run_render(const RenderFlags& f, bool quiet) {
     const render::Camera camera = renderer.camera_for(poses);
     for (std::size_t k = 0; k < poses.size(); ++k) {
       const bool observed = which[k] < row.observed;
-      sheet.paste(renderer.render(skeleton, poses[k], camera, observed ? kObserved : kFuture),
-                  static_cast<Index>(k) * tile_w, static_cast<Index>(r) * tile_h);
+      const io::Image tile =
+          renderer.render(skeleton, poses[k], camera, observed ? kObserved : kFuture);
+      if (gif) {
+        frames[k].paste(tile, static_cast<Index>(r) * tile_w, 0);
+      } else {
+        sheet.paste(tile, static_cast<Index>(k) * tile_w, static_cast<Index>(r) * tile_h);
+      }
     }
+  }
+  if (gif) {
+    // Real time: --every frames at 25 fps is 4 * every hundredths of a second.
+    io::write_gif(f.out, frames, static_cast<int>(4 * f.every));
+    if (!quiet) std::cerr << "render: " << f.out << " (" << frames.size() << " frames)\n";
+    return 0;
   }
   io::write_png(f.out, sheet);
   if (!quiet)
