@@ -12,37 +12,63 @@
 
 namespace erd::io {
 
+namespace {
+
+// The rename is durable only once the directory itself is synced (formats.md 1.6 step 6).
+// Some file systems cannot sync a directory and say EINVAL; the rename is then as durable
+// as that file system makes it, which is not an error of ours.
+void fsync_directory(const std::filesystem::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  ERD_CHECK(fd >= 0, ErrorKind::kIo, dir.string(),
+            ": cannot open the directory to make the rename durable: ", std::strerror(errno));
+  const bool synced = ::fsync(fd) == 0 || errno == EINVAL;
+  const int sync_errno = errno;
+  const bool closed = ::close(fd) == 0;
+  ERD_CHECK(synced, ErrorKind::kIo, dir.string(),
+            ": fsync of the directory failed: ", std::strerror(sync_errno));
+  ERD_CHECK(closed, ErrorKind::kIo, dir.string(),
+            ": close of the directory failed: ", std::strerror(errno));
+}
+
+}  // namespace
+
 void write_file_atomic(const std::filesystem::path& path, std::string_view content) {
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   ERD_CHECK(!ec, ErrorKind::kIo, dir.string(), ": cannot create directory: ", ec.message());
   std::string tmp = (dir / ("." + path.filename().string() + ".tmp-XXXXXX")).string();
-  const int fd = ::mkstemp(tmp.data());
+  const int fd = ::mkostemp(tmp.data(), O_CLOEXEC);
   ERD_CHECK(fd >= 0, ErrorKind::kIo, tmp, ": cannot create: ", std::strerror(errno));
+  auto fail = [&](const char* what, int err) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw Error(ErrorKind::kIo,
+                detail::concat(path.string(), ": ", what, ": ", std::strerror(err)));
+  };
   std::size_t written = 0;
   while (written < content.size()) {
     const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw Error(ErrorKind::kIo,
-                  detail::concat(path.string(), ": write failed: ", std::strerror(err)));
-    }
+    if (n <= 0) fail("write failed", errno);
     written += static_cast<std::size_t>(n);
   }
-  // mkstemp creates 0600; results are ordinary files.
-  ::fchmod(fd, 0644);
-  const bool synced = ::fsync(fd) == 0;
-  ::close(fd);
-  if (!synced || std::rename(tmp.c_str(), path.c_str()) != 0) {
+  // mkstemp creates 0600; results and models are ordinary files.
+  if (::fchmod(fd, 0644) != 0) fail("fchmod failed", errno);
+  if (::fsync(fd) != 0) fail("fsync failed", errno);
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw Error(ErrorKind::kIo,
+                detail::concat(path.string(), ": close failed: ", std::strerror(err)));
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const int err = errno;
     ::unlink(tmp.c_str());
     throw Error(ErrorKind::kIo,
                 detail::concat(path.string(), ": cannot replace: ", std::strerror(err)));
   }
+  fsync_directory(dir);
 }
 
 }  // namespace erd::io

@@ -320,21 +320,6 @@ class HeaderReader {
   std::string_view source_;
 };
 
-void fsync_directory(const std::filesystem::path& dir) {
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  ERD_CHECK(fd >= 0, ErrorKind::kIo, dir.string(),
-            ": cannot open the directory to make the rename durable: ", std::strerror(errno));
-  // Some file systems cannot sync a directory and say EINVAL; the rename is then as
-  // durable as that file system makes it, which is not an error of ours.
-  const bool synced = ::fsync(fd) == 0 || errno == EINVAL;
-  const int sync_errno = errno;
-  const bool closed = ::close(fd) == 0;
-  ERD_CHECK(synced, ErrorKind::kIo, dir.string(),
-            ": fsync of the directory failed: ", std::strerror(sync_errno));
-  ERD_CHECK(closed, ErrorKind::kIo, dir.string(),
-            ": close of the directory failed: ", std::strerror(errno));
-}
-
 }  // namespace
 
 std::string_view dtype_name(DType dtype) {
@@ -560,9 +545,6 @@ std::string serialize_safetensors(const Safetensors& st) {
 void write_safetensors(const std::filesystem::path& path, const Safetensors& st) {
   const std::string content = serialize_safetensors(st);
   write_file_atomic(path, content);
-  // write_file_atomic stops at the rename; the directory entry is only durable once the
-  // directory itself is synced (formats.md 1.6 step 6).
-  fsync_directory(path.has_parent_path() ? path.parent_path() : std::filesystem::path("."));
 }
 
 Safetensors parse_safetensors(std::string_view bytes, std::string_view source_name) {
