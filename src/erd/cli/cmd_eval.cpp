@@ -76,6 +76,10 @@ CLI::App* add_eval(CLI::App& app, EvalFlags& flags) {
                   "Frames compared by the N-gram (the paper: 6)")
       ->check(CLI::Range(1, 50))
       ->capture_default_str();
+  cmd->add_option("--seeds", flags.seeds,
+                  "Stochastic models (crbm): evaluate seeds 1..N, one row each, and their mean")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
   cmd->add_flag(
       "--keep-test-duplicates", flags.predictor.keep_test_duplicates,
       "Keep training files that are identical to subject-5 test files (S8 smoking, S6 posing, "
@@ -102,8 +106,46 @@ int run_eval(const EvalFlags& flags, bool quiet) {
       if (!quiet) std::cerr << "note: " << note << "\n";
       options.notes.push_back(note);
     }
-    results.push_back(
-        {made.label, made.published_as, eval::evaluate(made.predict, test, progress)});
+    if (!made.stochastic || flags.seeds <= 1) {
+      results.push_back(
+          {made.label, made.published_as, eval::evaluate(made.predict, test, progress)});
+      continue;
+    }
+    // Stochastic models: one row per seed 1..N, then their mean (per-frame errors averaged
+    // over the seeds, window by window; the Table 1 readings of that row are of the averaged
+    // errors).
+    eval::ModelResults mean{
+        made.label + " (mean of " + std::to_string(flags.seeds) + " seeds)", made.published_as, {}};
+    for (int s = 1; s <= flags.seeds; ++s) {
+      PredictorOptions po = flags.predictor;
+      po.seed = static_cast<std::uint64_t>(s);
+      const MadePredictor seeded = make_predictor(name, dataset, po, progress);
+      eval::ModelResults r{seeded.label + " seed " + std::to_string(s), "",
+                           eval::evaluate(seeded.predict, test, progress)};
+      if (mean.actions.empty()) {
+        mean.actions = r.actions;
+      } else {
+        for (std::size_t a = 0; a < r.actions.size(); ++a) {
+          if (!r.actions[a].testable()) continue;
+          for (std::size_t w = 0; w < r.actions[a].window_errors.size(); ++w) {
+            for (std::size_t t = 0; t < r.actions[a].window_errors[w].size(); ++t) {
+              mean.actions[a].window_errors[w][t] += r.actions[a].window_errors[w][t];
+            }
+          }
+          for (std::size_t t = 0; t < r.actions[a].mean_errors.size(); ++t) {
+            mean.actions[a].mean_errors[t] += r.actions[a].mean_errors[t];
+          }
+        }
+      }
+      results.push_back(std::move(r));
+    }
+    for (auto& a : mean.actions) {
+      for (auto& w : a.window_errors) {
+        for (double& e : w) e /= flags.seeds;
+      }
+      for (double& e : a.mean_errors) e /= flags.seeds;
+    }
+    results.push_back(std::move(mean));
   }
 
   std::cout << render(flags.format, results, options) << std::flush;

@@ -25,6 +25,7 @@ struct EvalFlags {
   std::optional<std::string> results;
   std::string name = "eval";
   PredictorOptions predictor;
+  int seeds = 1;
 };
 
 CLI::App* add_eval(CLI::App& app, EvalFlags& flags);

@@ -94,15 +94,17 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset& dat
     // Stochastic: one seeded stream per call, in the fixed order of the test windows.
     auto crbm = std::make_shared<train::CrbmFile>(train::load_crbm(std::string(name)));
     auto calls = std::make_shared<Index>(0);
-    return {[crbm, calls](const Frames& observed, Index n_future) {
-              Rng rng = Rng(crbm->seed).split("sample").split(std::to_string((*calls)++));
+    const std::uint64_t seed = options.seed;
+    return {[crbm, calls, seed](const Frames& observed, Index n_future) {
+              Rng rng = Rng(seed).split("sample").split(std::to_string((*calls)++));
               return data::unnormalize(
                   crbm->model->generate(data::normalize(observed, crbm->norm), n_future, rng),
                   crbm->norm);
             },
             "crbm (" + std::string(name) + ")",
             "crbm",
-            {}};
+            {},
+            true};
   }
   if (name.ends_with(".safetensors")) {
     auto loaded = std::make_shared<train::LoadedModel>(train::load_model(std::string(name)));

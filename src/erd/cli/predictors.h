@@ -19,6 +19,8 @@ namespace erd::cli {
 struct PredictorOptions {
   std::string ngram_train = "paper";  // "paper": walking, eating, smoking; "all": 15 actions
   Index ngram_window = 6;
+  // Seed of stochastic models (the CRBM's hidden samples).
+  std::uint64_t seed = 1;
   // Training files identical to a subject-5 test file are left out unless this is set.
   bool keep_test_duplicates = false;
 };
@@ -33,6 +35,7 @@ struct MadePredictor {
   std::string label;               // how results name it
   std::string published_as;        // the name of its published numbers (eval/published.h), or empty
   std::vector<std::string> notes;  // what a reader of the results must know (data excluded, ...)
+  bool stochastic = false;         // its predictions depend on PredictorOptions::seed
 };
 // A trained network as a predictor: normalise the observed frames, generate, un-normalise
 // (ignored dims come back as the training mean). The model must outlive the predictor.
