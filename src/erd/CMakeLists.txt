@@ -13,7 +13,7 @@ erd_module(core
   SOURCES core/error.cpp core/memory.cpp core/numpy_random.cpp core/parallel.cpp core/rng.cpp
   DEPS Threads::Threads)
 erd_module(nn
-  SOURCES nn/gemm.cpp nn/linear.cpp nn/lstm.cpp nn/loss.cpp nn/optim.cpp nn/param_store.cpp
+  SOURCES nn/cholesky.cpp nn/gemm.cpp nn/linear.cpp nn/lstm.cpp nn/loss.cpp nn/optim.cpp nn/param_store.cpp nn/scg.cpp
   DEPS erd_core Eigen3::Eigen PkgConfig::OPENBLAS)
 erd_module(kinematics
   SOURCES kinematics/rotation.cpp kinematics/skeleton.cpp kinematics/forward_kinematics.cpp
@@ -39,7 +39,7 @@ erd_module(train
   SOURCES train/benchmark.cpp train/checkpoint.cpp train/crbm_training.cpp train/windows.cpp train/trainer.cpp
   DEPS erd_core erd_nn erd_models erd_baselines erd_data erd_io)
 erd_module(baselines
-  SOURCES baselines/zero_velocity.cpp baselines/constant_velocity.cpp baselines/crbm.cpp baselines/ngram.cpp
+  SOURCES baselines/zero_velocity.cpp baselines/constant_velocity.cpp baselines/crbm.cpp baselines/gpdm.cpp baselines/ngram.cpp
   DEPS erd_core erd_nn erd_kinematics erd_data Eigen3::Eigen)
 
 add_executable(erd_cli
