@@ -213,6 +213,36 @@ TEST(Gpdm, MapConditioningLowersTheObjectiveBelowTheNearestFrames) {
   EXPECT_LT(map, nearest - 1.0);
 }
 
+TEST(Gpdm, PrefixObjectiveEqualsTheJointObjectiveAndItsGradient) {
+  for (bool second_order : {true, false}) {
+    GpdmConfig config{.second_order = second_order};
+    config.outer_iterations = 3;
+    Gpdm g({cycle(20, 4, 9.0, 0.0), cycle(17, 4, 9.0, 2.0)}, config);
+    GpdmFitState fit;
+    while (!g.fit_step(fit).stop) {
+    }
+    const Frames prefix = cycle(7, 4, 9.0, 4.2);
+    std::mt19937 gen(3);
+    std::vector<double> x = testing::random_vector(7 * 3, gen, 1.0);
+    GpdmState joint = g.state();
+    joint.starts.push_back(joint.N);
+    for (Index t = 0; t < prefix.rows(); ++t)
+      for (Index d = 0; d < 4; ++d) joint.Y.push_back(prefix(t, d) - g.mean()[d]);
+    joint.N += prefix.rows();
+    joint.X.insert(joint.X.end(), x.begin(), x.end());
+    GpdmGradient full;
+    const double expected = gpdm_objective(joint, config, &full);
+    GpdmPrefixObjective objective(g, prefix);
+    std::vector<double> grad(x.size());
+    EXPECT_NEAR(objective(x, grad), expected, 1e-9 * std::abs(expected)) << second_order;
+    EXPECT_NEAR(objective(x, {}), expected, 1e-9 * std::abs(expected)) << second_order;
+    const std::size_t offset = g.state().X.size();
+    for (std::size_t i = 0; i < x.size(); ++i)
+      EXPECT_NEAR(grad[i], full.dX[offset + i], 1e-7 * (1.0 + std::abs(full.dX[offset + i])))
+          << second_order << " " << i;
+  }
+}
+
 TEST(Gpdm, RejectsTooShortSequencesAndPrefixes) {
   EXPECT_TRUE(testing::throws_error([] { Gpdm({cycle(2, 3, 5.0, 0.0)}, GpdmConfig{}); },
                                     ErrorKind::kInvalidArgument, "at least 3"));

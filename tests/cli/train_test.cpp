@@ -133,5 +133,43 @@ TEST(CliTrain, CrbmTrainsResumesAndEvaluatesOnRealData) {
   EXPECT_NE(log.find("crbm (" + model + "),walking,ok,"), std::string::npos) << log;
 }
 
+std::vector<std::vector<double>> f64_tensors_of(const std::filesystem::path& file) {
+  std::vector<std::vector<double>> out;
+  for (const auto& t : io::read_safetensors(file).tensors) {
+    if (t.dtype == io::DType::kF64) out.push_back(t.as_f64());
+  }
+  return out;
+}
+
+TEST(CliTrain, GpdmFitsResumesAndEvaluatesOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  erd::testing::TempDir tmp;
+  // 12 walking blocks of 10 frames: N = 120, a fraction of a second per outer iteration.
+  const std::string common =
+      " -q --model gpdm --gpdm-frames 10 --data " + dir.string() + " --out ";
+  const auto a = tmp.path() / "a", b = tmp.path() / "b";
+  std::string log;
+  ASSERT_EQ(run("--threads 1 train" + common + a.string() + " --gpdm-iterations 3", &log), 0) << log;
+  ASSERT_EQ(run("--threads 1 train" + common + b.string() + " --gpdm-iterations 1", &log), 0) << log;
+  ASSERT_EQ(run("--threads 1 train" + common + b.string() + " --gpdm-iterations 3 --resume", &log), 0) << log;
+  EXPECT_EQ(f64_tensors_of(a / "checkpoint.safetensors"), f64_tensors_of(b / "checkpoint.safetensors"));
+  std::ifstream csv(a / "log.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "outer,objective,scg_cycles,seconds");
+  const std::string model = (a / "checkpoint.safetensors").string();
+  for (const char* mode : {"map", "nearest"}) {
+    ASSERT_EQ(run("--threads 1 eval -q --format csv --actions walking --gpdm-conditioning " + std::string(mode) +
+                      " --data " + dir.string() + " --model " + model,
+                  &log),
+              0)
+        << log;
+    EXPECT_NE(log.find(std::string(mode == std::string("map") ? "gpdm (" : "gpdm nearest-frame (") +
+                       model + "),walking,ok,"),
+              std::string::npos)
+        << log;
+  }
+}
+
 }  // namespace
 }  // namespace erd

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numbers>
 
@@ -350,9 +351,9 @@ Gpdm::Gpdm(GpdmState state, std::vector<double> mean, GpdmConfig config)
 
 GpdmStepResult Gpdm::fit_step(GpdmFitState& fit) {
   GpdmStepResult result;
-  if (fit.done || fit.outer >= config_.outer_iterations) {
-    fit.done = result.stop = true;
-    if (kinv_y_.empty()) prepare_prediction();
+  if (fit_finished(fit)) {
+    result.stop = true;
+    if (!fitted()) prepare_prediction();
     return result;
   }
   const GpdmState before = s_;
@@ -403,8 +404,9 @@ GpdmStepResult Gpdm::fit_step(GpdmFitState& fit) {
   // No progress in a whole budget: the next outer iteration gets 10 more cycles.
   fit.cycles = !r.converged && r.value == r.first_value ? fit.cycles + 10 : config_.cycles;
   fit.last_value = r.value;
-  fit.done = result.stop = settled || fit.outer >= config_.outer_iterations;
-  if (fit.done) prepare_prediction();
+  fit.settled = settled;
+  result.stop = fit_finished(fit);
+  if (result.stop) prepare_prediction();
   return result;
 }
 
@@ -412,8 +414,9 @@ void Gpdm::prepare_prediction() {
   const Index N = s_.N, D = s_.D;
   std::vector<double> d2, k_rbf, K;
   observation_kernel(s_, d2, k_rbf, K);
+  chol_y_.factor(K, N, "GPDM K_Y");
   kinv_y_ = s_.Y;
-  nn::cholesky(K, N, "GPDM K_Y").solve(kinv_y_, D);
+  chol_y_.solve(kinv_y_, D);
 
   DynamicsRows dyn;
   dynamics_rows(s_, config_.second_order, dyn);
@@ -426,9 +429,11 @@ void Gpdm::prepare_prediction() {
   nn::gemm<double>(false, true, Np, Np, Qi, a1, dyn.in.data(), Qi, dyn.in.data(), Qi, 1.0,
                    KX.data(), Np);
   for (Index i = 0; i < Np; ++i) KX[at(i, i, Np)] += 1.0 / a4;
+  chol_x_.factor(KX, Np, "GPDM K_X");
   kinv_xout_ = dyn.out;
-  nn::cholesky(KX, Np, "GPDM K_X").solve(kinv_xout_, s_.q);
+  chol_x_.solve(kinv_xout_, s_.q);
   x_in_ = std::move(dyn.in);
+  x_out_ = std::move(dyn.out);
 }
 
 std::vector<double> Gpdm::decode(std::span<const double> x) const {
@@ -479,27 +484,238 @@ std::vector<double> Gpdm::condition(const Frames& prefix, GpdmConditioning mode)
   }
   if (mode == GpdmConditioning::kNearest) return X;
 
-  // Mode A: the prefix as a new sequence, the training latents and all parameters fixed,
-  // L minimised over the new latents only.
-  GpdmState joint = s_;
-  joint.starts.push_back(N);
-  joint.N = N + P;
-  joint.Y.insert(joint.Y.end(), Yp.begin(), Yp.end());
-  joint.X.insert(joint.X.end(), X.begin(), X.end());
-  const auto offset = static_cast<long>(N * q);
-  GpdmGradient g;
-  GpdmObjective L(config_);
-  const nn::ScgObjective objective = [&](std::span<const double> p, std::span<double> dp) {
-    std::copy(p.begin(), p.end(), joint.X.begin() + offset);
-    if (dp.empty()) return L(joint, nullptr);
-    const double value = L(joint, &g);
-    std::copy(g.dX.begin() + offset, g.dX.end(), dp.begin());
-    return value;
-  };
+  // Mode A: MAP latents for the prefix with the model fixed.
+  GpdmPrefixObjective objective(*this, prefix);
   for (Index restart = 0; restart < config_.map_restarts; ++restart) {
-    if (nn::scg_minimize(objective, X, {config_.cycles, 1e-4, 1e-4}).converged) break;
+    if (nn::scg_minimize(std::ref(objective), X, {config_.cycles, 1e-4, 1e-4}).converged) break;
   }
   return X;
+}
+
+namespace {
+
+// The block terms of one GP: for K = [A B; B^T C] (A the fixed training block, factorised)
+// and targets Z = [Z1; Z2] (A^-1 Z1 given), the value k/2 ln|K| + 1/2 tr(Z^T K^-1 Z) less
+// its A-only part k/2 ln|A| + 1/2 tr(Z1^T A^-1 Z1), and the gradient blocks
+// Gamma12 = dL/dK12 [n, m], Gamma22 = dL/dK22 [m, m], dZ2 = (K^-1 Z)_2 [m, k], all times
+// `scale`.
+struct BlockTerms {
+  double value = 0.0;
+  std::vector<double> gamma12, gamma22, dZ2;
+};
+
+BlockTerms block_terms(const nn::Cholesky& chol_a, const std::vector<double>& ainv_z1,
+                       const std::vector<double>& Bk, const std::vector<double>& Ck,
+                       const std::vector<double>& Z2, Index n, Index m, Index k, double scale,
+                       bool gradient) {
+  BlockTerms out;
+  std::vector<double> U = Bk;  // A^-1 B [n, m]
+  chol_a.solve(U, m);
+  std::vector<double> S = Ck;  // C - B^T A^-1 B
+  nn::gemm<double>(true, false, m, m, n, -1.0, Bk.data(), m, U.data(), m, 1.0, S.data(), m);
+  const nn::Cholesky chol_s = nn::cholesky(S, m, "GPDM Schur complement");
+  std::vector<double> R = Z2;  // Z2 - B^T A^-1 Z1
+  nn::gemm<double>(true, false, m, k, n, -1.0, Bk.data(), m, ainv_z1.data(), k, 1.0, R.data(), k);
+  std::vector<double> alpha2 = R;  // (K^-1 Z)_2 = S^-1 R
+  chol_s.solve(alpha2, k);
+  out.value = scale * (0.5 * static_cast<double>(k) * chol_s.log_det() + 0.5 * sum_product(R, alpha2));
+  if (!gradient) return out;
+  std::vector<double> alpha1 = ainv_z1;  // (K^-1 Z)_1 = A^-1 Z1 - U alpha2
+  nn::gemm<double>(false, false, n, k, m, -1.0, U.data(), m, alpha2.data(), k, 1.0, alpha1.data(), k);
+  std::vector<double> s_inv;
+  chol_s.inverse(s_inv);
+  const double kd = static_cast<double>(k);
+  // (K^-1)_12 = -U S^-1, (K^-1)_22 = S^-1.
+  out.gamma12.assign(static_cast<std::size_t>(n * m), 0.0);
+  nn::gemm<double>(false, false, n, m, m, -0.5 * scale * kd, U.data(), m, s_inv.data(), m, 0.0,
+                   out.gamma12.data(), m);
+  nn::gemm<double>(false, true, n, m, k, -0.5 * scale, alpha1.data(), k, alpha2.data(), k, 1.0,
+                   out.gamma12.data(), m);
+  out.gamma22 = s_inv;
+  nn::gemm<double>(false, true, m, m, k, -0.5 * scale, alpha2.data(), k, alpha2.data(), k,
+                   0.5 * scale * kd, out.gamma22.data(), m);
+  out.dZ2 = std::move(alpha2);
+  for (double& v : out.dZ2) v *= scale;
+  return out;
+}
+
+// Kernel blocks between fixed rows F [n, c] and new rows V [m, c] for
+// k(x, x') = lin x.x' + amp exp(-iw/2 |x - x'|^2) (+ noise on the new diagonal), and the
+// gradient they send to V: dV_j += 2 sum_i g12_ij dk(F_i, V_j)/dV_j + 2 sum_l g22_jl dk(V_j, V_l)/dV_j.
+struct KernelParts {
+  double lin = 0.0, amp = 1.0, inv_width = 1.0, noise = 0.0;
+};
+
+void kernel_blocks(const KernelParts& p, const double* F, Index n, const double* V, Index m,
+                   Index c, std::vector<double>& B_rbf, std::vector<double>& C_rbf,
+                   std::vector<double>& Bk, std::vector<double>& Ck) {
+  squared_distances(F, n, V, m, c, B_rbf);
+  rbf(B_rbf, p.inv_width, p.amp, B_rbf);
+  squared_distances(V, m, V, m, c, C_rbf);
+  rbf(C_rbf, p.inv_width, p.amp, C_rbf);
+  Bk = B_rbf;
+  Ck = C_rbf;
+  if (p.lin != 0.0) {
+    nn::gemm<double>(false, true, n, m, c, p.lin, F, c, V, c, 1.0, Bk.data(), m);
+    nn::gemm<double>(false, true, m, m, c, p.lin, V, c, V, c, 1.0, Ck.data(), m);
+  }
+  for (Index j = 0; j < m; ++j) Ck[at(j, j, m)] += p.noise;
+}
+
+void add_kernel_input_gradient(const KernelParts& p, const double* F, Index n, const double* V,
+                               Index m, Index c, const BlockTerms& t,
+                               const std::vector<double>& B_rbf, const std::vector<double>& C_rbf,
+                               double* dV) {
+  for (Index j = 0; j < m; ++j) {
+    for (Index i = 0; i < n; ++i) {
+      const double g = 2.0 * t.gamma12[at(i, j, m)];
+      if (g == 0.0) continue;
+      const double e = B_rbf[at(i, j, m)];
+      for (Index d = 0; d < c; ++d)
+        dV[at(j, d, c)] += g * (p.lin * F[at(i, d, c)] - p.inv_width * (V[at(j, d, c)] - F[at(i, d, c)]) * e);
+    }
+    for (Index l = 0; l < m; ++l) {
+      const double g = 2.0 * t.gamma22[at(j, l, m)];
+      const double e = C_rbf[at(j, l, m)];
+      for (Index d = 0; d < c; ++d)
+        dV[at(j, d, c)] += g * (p.lin * V[at(l, d, c)] - p.inv_width * (V[at(j, d, c)] - V[at(l, d, c)]) * e);
+    }
+  }
+}
+
+}  // namespace
+
+GpdmPrefixObjective::GpdmPrefixObjective(const Gpdm& model, const Frames& prefix)
+    : m_(model), M_(prefix.rows()) {
+  const GpdmState& s = model.s_;
+  const Index N = s.N, D = s.D, q = s.q;
+  ERD_CHECK(model.fitted(), ErrorKind::kInvalidArgument, "GPDM: the model is not fitted");
+  ERD_CHECK(prefix.cols() == D && M_ >= 3, ErrorKind::kShape, "GPDM prefix: ", M_, "x",
+            prefix.cols(), " frames, expected at least 3 of ", D, " dims");
+  y_new_.resize(static_cast<std::size_t>(M_ * D));
+  for (Index t = 0; t < M_; ++t)
+    for (Index d = 0; d < D; ++d)
+      y_new_[at(t, d, D)] = (prefix(t, d) - model.mean_[static_cast<std::size_t>(d)]) *
+                            s.w[static_cast<std::size_t>(d)];
+  // Everything of L that the prefix latents do not change.
+  const GpdmConfig& c = model.config_;
+  const double Nt = static_cast<double>(N + M_), Dd = static_cast<double>(D),
+               qd = static_cast<double>(q);
+  double sum_log_w = 0.0, sum_w2 = 0.0, fit_y = 0.0;
+  for (double wd : s.w) {
+    sum_log_w += std::log(wd);
+    sum_w2 += wd * wd;
+  }
+  for (Index i = 0; i < N; ++i)
+    for (Index d = 0; d < D; ++d) {
+      const double wd = s.w[static_cast<std::size_t>(d)];
+      fit_y += s.Y[at(i, d, D)] * wd * wd * model.kinv_y_[at(i, d, D)];
+    }
+  constant_ = 0.5 * Dd * Nt * kLog2Pi + 0.5 * Dd * model.chol_y_.log_det() + 0.5 * fit_y -
+              Nt * sum_log_w;
+  constant_ += s.log_theta[0] + s.log_theta[1] + s.log_theta[2];
+  constant_ += -Dd * std::log(2.0) + 0.5 * Dd * std::log(2.0 * std::numbers::pi * c.w_variance) +
+               sum_w2 / (2.0 * c.w_variance);
+  const Index lag = c.second_order ? 2 : 1;
+  const Index Np = static_cast<Index>(model.x_out_.size()) / q;
+  const Index rows = Np + (M_ - lag);
+  double starts = 0.0;
+  for (Index st : s.starts) {
+    for (Index k = 0; k < q; ++k) {
+      const double x0 = s.X[at(st, k, q)];
+      starts += 0.5 * x0 * x0;
+      if (c.second_order) {
+        const double v0 = s.X[at(st + 1, k, q)] - x0;
+        starts += 0.5 * v0 * v0;
+      }
+    }
+  }
+  // One start-prior normaliser per sequence, the prefix's included.
+  starts += static_cast<double>(s.starts.size() + 1) * (c.second_order ? qd : 0.5 * qd) * kLog2Pi;
+  constant_ += c.balance * (0.5 * qd * static_cast<double>(rows) * kLog2Pi +
+                            0.5 * qd * model.chol_x_.log_det() +
+                            0.5 * sum_product(model.x_out_, model.kinv_xout_) + starts);
+  constant_ += s.log_alpha[0] + s.log_alpha[1] + s.log_alpha[2] + s.log_alpha[3];
+}
+
+double GpdmPrefixObjective::operator()(std::span<const double> x_new, std::span<double> grad) {
+  const GpdmState& s = m_.s_;
+  const GpdmConfig& c = m_.config_;
+  const Index N = s.N, D = s.D, q = s.q, M = M_;
+  ERD_CHECK(static_cast<Index>(x_new.size()) == M * q, ErrorKind::kShape, "GPDM prefix: ",
+            x_new.size(), " latent values, expected ", M * q);
+  const bool want = !grad.empty();
+  double L = constant_;
+
+  // Observation GP: fixed rows are the training latents.
+  const KernelParts obs{0.0, constrained(s.log_theta[1]), constrained(s.log_theta[0]),
+                        1.0 / constrained(s.log_theta[2])};
+  std::vector<double> B_rbf, C_rbf, Bk, Ck;
+  kernel_blocks(obs, s.X.data(), N, x_new.data(), M, q, B_rbf, C_rbf, Bk, Ck);
+  std::vector<double> ainv_z1 = m_.kinv_y_;  // A^-1 Y W
+  for (Index i = 0; i < N; ++i)
+    for (Index d = 0; d < D; ++d) ainv_z1[at(i, d, D)] *= s.w[static_cast<std::size_t>(d)];
+  const BlockTerms ty =
+      block_terms(m_.chol_y_, ainv_z1, Bk, Ck, y_new_, N, M, D, 1.0, want);
+  L += ty.value;
+
+  // Dynamics GP: fixed rows are the training rows, new rows come from the prefix latents.
+  const Index lag = c.second_order ? 2 : 1, Qi = lag * q, Mp = M - lag;
+  const Index Np = static_cast<Index>(m_.x_out_.size()) / q;
+  std::vector<double> in(static_cast<std::size_t>(Mp * Qi)), out(static_cast<std::size_t>(Mp * q));
+  for (Index r = 0; r < Mp; ++r) {
+    const Index t = r + lag;
+    for (Index l = 1; l <= lag; ++l)
+      for (Index k = 0; k < q; ++k) in[at(r, (l - 1) * q + k, Qi)] = x_new[at(t - l, k, q)];
+    for (Index k = 0; k < q; ++k)
+      out[at(r, k, q)] = x_new[at(t, k, q)] - (c.second_order ? x_new[at(t - 1, k, q)] : 0.0);
+  }
+  const KernelParts dyn{constrained(s.log_alpha[0]), constrained(s.log_alpha[2]),
+                        constrained(s.log_alpha[1]), 1.0 / constrained(s.log_alpha[3])};
+  std::vector<double> Bx_rbf, Cx_rbf, Bx, Cx;
+  kernel_blocks(dyn, m_.x_in_.data(), Np, in.data(), Mp, Qi, Bx_rbf, Cx_rbf, Bx, Cx);
+  const BlockTerms tx =
+      block_terms(m_.chol_x_, m_.kinv_xout_, Bx, Cx, out, Np, Mp, q, c.balance, want);
+  L += tx.value;
+
+  // The prefix's start priors.
+  double starts = 0.0;
+  for (Index k = 0; k < q; ++k) {
+    const double x0 = x_new[static_cast<std::size_t>(k)];
+    starts += 0.5 * x0 * x0;
+    if (c.second_order) {
+      const double v0 = x_new[static_cast<std::size_t>(q + k)] - x0;
+      starts += 0.5 * v0 * v0;
+    }
+  }
+  L += c.balance * starts;
+  if (!want) return L;
+
+  std::fill(grad.begin(), grad.end(), 0.0);
+  add_kernel_input_gradient(obs, s.X.data(), N, x_new.data(), M, q, ty, B_rbf, C_rbf, grad.data());
+  std::vector<double> d_in(in.size(), 0.0);
+  add_kernel_input_gradient(dyn, m_.x_in_.data(), Np, in.data(), Mp, Qi, tx, Bx_rbf, Cx_rbf,
+                            d_in.data());
+  for (Index r = 0; r < Mp; ++r) {
+    const Index t = r + lag;
+    for (Index k = 0; k < q; ++k) {
+      for (Index l = 1; l <= lag; ++l) grad[at(t - l, k, q)] += d_in[at(r, (l - 1) * q + k, Qi)];
+      const double d_out = tx.dZ2[at(r, k, q)];
+      grad[at(t, k, q)] += d_out;
+      if (c.second_order) grad[at(t - 1, k, q)] -= d_out;
+    }
+  }
+  for (Index k = 0; k < q; ++k) {
+    const double x0 = x_new[static_cast<std::size_t>(k)];
+    if (c.second_order) {
+      const double v0 = x_new[static_cast<std::size_t>(q + k)] - x0;
+      grad[static_cast<std::size_t>(k)] += c.balance * (x0 - v0);
+      grad[static_cast<std::size_t>(q + k)] += c.balance * v0;
+    } else {
+      grad[static_cast<std::size_t>(k)] += c.balance * x0;
+    }
+  }
+  return L;
 }
 
 Frames Gpdm::predict(const Frames& prefix, Index n_future, GpdmConditioning mode) const {

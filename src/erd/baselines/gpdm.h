@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "erd/core/frames.h"
+#include "erd/nn/cholesky.h"
 
 namespace erd::baselines {
 
@@ -88,7 +89,7 @@ struct GpdmFitState {
   Index outer = 0;  // outer iterations done
   Index cycles = 10;
   double last_value = 0.0;
-  bool done = false;
+  bool settled = false;  // the stopping rule held: more iterations would not move the fit
 };
 
 struct GpdmStepResult {
@@ -107,6 +108,11 @@ class Gpdm {
 
   // One outer iteration of the reference's fitting loop (2.7).
   GpdmStepResult fit_step(GpdmFitState& fit);
+  bool fit_finished(const GpdmFitState& fit) const {
+    return fit.settled || fit.outer >= config_.outer_iterations;
+  }
+  // A resumed fit may be given more (or fewer) outer iterations than it started with.
+  void set_outer_iterations(Index n) { config_.outer_iterations = n; }
 
   // Continues `prefix` (>= 2 frames of D dims, not centred) by n_future frames.
   Frames predict(const Frames& prefix, Index n_future, GpdmConditioning mode) const;
@@ -114,20 +120,46 @@ class Gpdm {
   std::vector<double> condition(const Frames& prefix, GpdmConditioning mode) const;
 
   const GpdmState& state() const { return s_; }
+  bool fitted() const { return !kinv_y_.empty(); }
   const std::vector<double>& mean() const { return mean_; }
   const GpdmConfig& config() const { return config_; }
   double objective() const { return gpdm_objective(s_, config_, nullptr); }
 
  private:
-  void prepare_prediction();  // caches K_Y^-1 Y, the dynamics rows and K_X^-1 X_out
+  friend class GpdmPrefixObjective;
+  void prepare_prediction();  // factorises the training K_Y and K_X, caches the solves
   std::vector<double> decode(std::span<const double> x) const;  // latent -> centred pose
 
   GpdmState s_;
   std::vector<double> mean_;  // [D]
   GpdmConfig config_;
-  std::vector<double> kinv_y_;     // [N, D]
-  std::vector<double> x_in_;       // [Np, q or 2q]
-  std::vector<double> kinv_xout_;  // [Np, q]
+  nn::Cholesky chol_y_, chol_x_;   // of the training K_Y [N, N] and K_X [Np, Np]
+  std::vector<double> kinv_y_;     // K_Y^-1 Y [N, D]
+  std::vector<double> x_in_;       // dynamics inputs [Np, q or 2q]
+  std::vector<double> x_out_;      // dynamics outputs [Np, q]
+  std::vector<double> kinv_xout_;  // K_X^-1 X_out [Np, q]
+};
+
+// Mode A's objective (baselines.md 2.10) as a function of the prefix latents alone: L of
+// the training data plus the prefix as a new sequence, training latents and parameters
+// fixed. The training blocks of K_Y and K_X are factorised once (Gpdm keeps them), so an
+// evaluation works on Schur complements in O(N^2 M) instead of refactorising the
+// (N + M)-square matrices in O((N + M)^3): for K = [A B; B^T C] with A fixed,
+//   ln|K| = ln|A| + ln|S|,  S = C - B^T A^-1 B,
+//   Z^T K^-1 Z = Z1^T A^-1 Z1 + R^T S^-1 R,  R = Z2 - B^T A^-1 Z1.
+// Its value equals gpdm_objective on the joint state, constants included (tested).
+class GpdmPrefixObjective {
+ public:
+  // prefix: M >= 3 frames of D dims, not centred. The model must be fitted.
+  GpdmPrefixObjective(const Gpdm& model, const Frames& prefix);
+  // x_new: [M, q]; fills grad ([M, q]) unless it is empty.
+  double operator()(std::span<const double> x_new, std::span<double> grad);
+
+ private:
+  const Gpdm& m_;
+  Index M_;
+  std::vector<double> y_new_;  // centred prefix times W [M, D]
+  double constant_ = 0.0;      // the terms that do not depend on x_new
 };
 
 }  // namespace erd::baselines

@@ -76,6 +76,11 @@ CLI::App* add_eval(CLI::App& app, EvalFlags& flags) {
                   "Frames compared by the N-gram (the paper: 6)")
       ->check(CLI::Range(1, 50))
       ->capture_default_str();
+  cmd->add_option("--gpdm-conditioning", flags.predictor.gpdm_conditioning,
+                  "How a GPDM model places the observed frames in latent space: map (MAP "
+                  "latents, model fixed) or nearest (nearest training frames)")
+      ->check(CLI::IsMember({"map", "nearest"}))
+      ->capture_default_str();
   cmd->add_option("--seeds", flags.seeds,
                   "Stochastic models (crbm): evaluate seeds 1..N, one row each, and their mean")
       ->check(CLI::Range(1, 100))

@@ -18,6 +18,7 @@
 #include "erd/io/json.h"
 #include "erd/train/checkpoint.h"
 #include "erd/train/crbm_training.h"
+#include "erd/train/gpdm_training.h"
 
 namespace erd::cli {
 namespace {
@@ -107,13 +108,16 @@ std::string format_duration(double seconds) {
 
 CLI::App* add_train(CLI::App& app, TrainFlags& f) {
   CLI::App* cmd = app.add_subcommand(
-      "train", "Train an ERD, ERD-GMM or LSTM-3LR on Human3.6M (the SRNN recipe by default)");
+      "train",
+      "Train an ERD, ERD-GMM or LSTM-3LR (the SRNN recipe by default), or the CRBM or GPDM "
+      "baseline, on Human3.6M");
   add_data_flags(*cmd, f.data);
-  cmd->add_option("--model", f.model, "erd, erd-gmm, lstm3lr or crbm")
-      ->check(CLI::IsMember({"erd", "erd-gmm", "lstm3lr", "crbm"}))
+  cmd->add_option("--model", f.model, "erd, erd-gmm, lstm3lr, crbm or gpdm")
+      ->check(CLI::IsMember({"erd", "erd-gmm", "lstm3lr", "crbm", "gpdm"}))
       ->capture_default_str();
-  cmd->add_option("--actions", f.actions, "Training actions, comma-separated, or all")
-      ->capture_default_str();
+  cmd->add_option("--actions", f.actions,
+                  "Training actions, comma-separated, or all (default walking,eating,smoking; "
+                  "walking for gpdm, as in the paper)");
   cmd->add_option("--out", f.out, "Run folder for checkpoints and logs (default runs/<model>)");
   cmd->add_flag("--resume", f.resume, "Continue the run in --out from its last checkpoint");
   cmd->add_option("--iterations", f.iterations, "Training iterations (mini-batches)")
@@ -151,6 +155,17 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
   cmd->add_option("--crbm-order", f.crbm_order, "crbm: past frames (order n)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option("--gpdm-frames", f.gpdm_frames,
+                  "gpdm: frames of the block taken from each training stream")
+      ->check(CLI::Range(3LL, 100000LL))
+      ->capture_default_str();
+  cmd->add_option("--gpdm-start", f.gpdm_start, "gpdm: first frame of each block (25 fps)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--gpdm-iterations", f.gpdm_iterations,
+                  "gpdm: outer iterations (closed-form W, then 10 SCG cycles)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--validate-every", f.validate_every,
                   "Iterations between validations on the subject-5 test windows of the training "
                   "actions (0: never)")
@@ -159,6 +174,11 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
 }
 
 namespace {
+
+std::string training_actions(const TrainFlags& f) {
+  if (!f.actions.empty()) return f.actions;
+  return f.model == "gpdm" ? "walking" : "walking,eating,smoking";
+}
 
 // The CRBM: z-scored used dims of the training streams, CD-1 epochs, a checkpoint every
 // --checkpoint-every epochs (the file is also the model for erd eval).
@@ -170,7 +190,7 @@ int run_crbm_train(const TrainFlags& f, bool quiet) {
   const data::H36mDataset dataset(data::resolve_data_dir(f.data.data));
   StderrProgress progress(quiet);
   data::TrainingSetSpec spec;
-  spec.actions = data::parse_actions(f.actions);
+  spec.actions = data::parse_actions(training_actions(f));
   const data::TrainingSet set = data::build_training_set(dataset, spec, progress);
   train::CrbmFile state;
   if (f.resume) {
@@ -218,11 +238,71 @@ int run_crbm_train(const TrainFlags& f, bool quiet) {
   return 0;
 }
 
+// The GPDM: one block per walking stream (train/gpdm_training.h), the reference's fitting
+// loop, a checkpoint every --checkpoint-every outer iterations (the file is the model).
+int run_gpdm_train(const TrainFlags& f, bool quiet) {
+  const fs::path out = f.out.empty() ? fs::path("runs") / "gpdm" : fs::path(f.out);
+  const fs::path file = out / "checkpoint.safetensors";
+  ERD_CHECK(f.resume || !fs::exists(file), ErrorKind::kInvalidArgument, file.string(),
+            " exists: pass --resume to continue that run, or choose another --out");
+  train::GpdmFile state;
+  if (f.resume) {
+    state = train::load_gpdm(file);
+    state.model->set_outer_iterations(f.gpdm_iterations);
+  } else {
+    const data::H36mDataset dataset(data::resolve_data_dir(f.data.data));
+    StderrProgress progress(quiet);
+    train::GpdmSubsetSpec spec;
+    spec.actions = data::parse_actions(training_actions(f));
+    spec.frames = f.gpdm_frames;
+    spec.start = f.gpdm_start;
+    train::GpdmSubset subset = train::build_gpdm_subset(dataset, spec, progress);
+    baselines::GpdmConfig config;
+    config.outer_iterations = f.gpdm_iterations;
+    state.model = std::make_unique<baselines::Gpdm>(subset.sequences, config);
+    state.fit.cycles = config.cycles;
+    state.norm = std::move(subset.norm);
+    state.sequence_names = std::move(subset.names);
+  }
+  fs::create_directories(out);
+  std::ofstream log(out / "log.csv", f.resume ? std::ios::app : std::ios::trunc);
+  if (!f.resume) log << "outer,objective,scg_cycles,seconds\n";
+  const baselines::GpdmState& s = state.model->state();
+  if (!quiet) {
+    std::cerr << "train: gpdm, " << s.N << " frames in " << s.starts.size() << " sequences, "
+              << s.D << " dims, latent " << s.q << ", up to "
+              << state.model->config().outer_iterations << " outer iterations"
+              << (f.resume ? ", resuming after " + std::to_string(state.fit.outer) : "") << "\n";
+  }
+  const auto start = std::chrono::steady_clock::now();
+  StderrProgress progress(quiet);
+  progress.begin("outer iterations", state.model->config().outer_iterations);
+  while (!state.model->fit_finished(state.fit)) {
+    const baselines::GpdmStepResult r = state.model->fit_step(state.fit);
+    ERD_CHECK(std::isfinite(r.value), ErrorKind::kNumeric, "gpdm outer iteration ",
+              state.fit.outer, ": the objective is not finite");
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    log << state.fit.outer << "," << r.value << "," << r.cycles_run << "," << seconds << "\n";
+    progress.advance(state.fit.outer);
+    if (state.fit.outer % f.checkpoint_every == 0 || r.stop) {
+      log.flush();
+      train::save_gpdm(file, *state.model, state.fit, state.norm, state.sequence_names);
+    }
+  }
+  progress.end();
+  if (!quiet)
+    std::cerr << "train: done after " << state.fit.outer << " outer iterations; " << file.string()
+              << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int run_train(const TrainFlags& f, bool quiet) {
   if (f.model == "crbm") return run_crbm_train(f, quiet);
-  const std::vector<std::string> actions = data::parse_actions(f.actions);
+  if (f.model == "gpdm") return run_gpdm_train(f, quiet);
+  const std::vector<std::string> actions = data::parse_actions(training_actions(f));
   train::TrainConfig tc;
   tc.windows = {f.seq, 16, f.stride};
   tc.batch = f.batch;
@@ -316,7 +396,7 @@ int run_train(const TrainFlags& f, bool quiet) {
   auto save = [&](const fs::path& path) {
     const std::string prov = io::to_json(
         io::JsonValue::object({{"seed", io::JsonValue::integer(static_cast<std::int64_t>(f.seed))},
-                               {"actions", io::JsonValue::string(f.actions)},
+                               {"actions", io::JsonValue::string(training_actions(f))},
                                {"iteration", io::JsonValue::integer(trainer.state().iteration)}}));
     train::save_model(path, *model, set.norm, {&trainer, prov});
   };

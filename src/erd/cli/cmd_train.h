@@ -18,7 +18,7 @@ namespace erd::cli {
 struct TrainFlags {
   DataFlags data;
   std::string model = "erd";
-  std::string actions = "walking,eating,smoking";
+  std::string actions;  // empty: walking,eating,smoking (the paper's), walking for gpdm
   std::string out;
   bool resume = false;
   long long iterations = 15000;
@@ -40,6 +40,9 @@ struct TrainFlags {
   long long epochs = 2000;  // --model crbm: epochs of CD-1 (the reference's 2000)
   long long crbm_hidden = 150;
   long long crbm_order = 3;
+  long long gpdm_frames = 100;      // --model gpdm: frames per walking stream (baselines.md 2.11)
+  long long gpdm_start = 16;        // first frame of each block
+  long long gpdm_iterations = 100;  // outer iterations (W update + 10 SCG cycles each)
 };
 
 CLI::App* add_train(CLI::App& app, TrainFlags& flags);

@@ -11,6 +11,7 @@
 #include "erd/io/safetensors.h"
 #include "erd/train/checkpoint.h"
 #include "erd/train/crbm_training.h"
+#include "erd/train/gpdm_training.h"
 
 namespace erd::cli {
 namespace {
@@ -89,8 +90,32 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset& dat
   if (name == "constant-velocity")
     return {baselines::constant_velocity_predict, "constant-velocity", "", {}};
   if (name == "6-gram") return make_ngram(dataset, options, progress);
-  if (name.ends_with(".safetensors") && io::read_safetensors(std::string(name)).meta("erd.model") ==
-                                            std::optional<std::string>("crbm")) {
+  const std::optional<std::string> kind_of_file =
+      name.ends_with(".safetensors") ? io::read_safetensors(std::string(name)).meta("erd.model")
+                                     : std::nullopt;
+  if (kind_of_file == std::optional<std::string>("gpdm")) {
+    ERD_CHECK(options.gpdm_conditioning == "map" || options.gpdm_conditioning == "nearest",
+              ErrorKind::kInvalidArgument, "--gpdm-conditioning: expected map or nearest, got \"",
+              options.gpdm_conditioning, "\"");
+    auto gpdm = std::make_shared<train::GpdmFile>(train::load_gpdm(std::string(name)));
+    ERD_CHECK(gpdm->model->fit_finished(gpdm->fit), ErrorKind::kInvalidArgument, name,
+              ": the GPDM fit has not finished (", gpdm->fit.outer, " of ",
+              gpdm->model->config().outer_iterations,
+              " outer iterations); resume it with erd train --model gpdm --resume");
+    const bool map = options.gpdm_conditioning == "map";
+    const auto mode = map ? baselines::GpdmConditioning::kMap : baselines::GpdmConditioning::kNearest;
+    return {[gpdm, mode](const Frames& observed, Index n_future) {
+              return train::gpdm_predict_frames(*gpdm, observed, n_future, mode);
+            },
+            std::string(map ? "gpdm" : "gpdm nearest-frame") + " (" + std::string(name) + ")",
+            "gpdm",
+            {map ? "GPDM: the observed frames get MAP latent points with the model fixed "
+                   "(baselines.md 2.10 mode A); --gpdm-conditioning nearest uses the nearest "
+                   "training frames instead"
+                 : "GPDM: the observed frames get the latent points of their nearest training "
+                   "frames (baselines.md 2.10 mode B)"}};
+  }
+  if (kind_of_file == std::optional<std::string>("crbm")) {
     // Stochastic: one seeded stream per call, in the fixed order of the test windows.
     auto crbm = std::make_shared<train::CrbmFile>(train::load_crbm(std::string(name)));
     auto calls = std::make_shared<Index>(0);

@@ -1,0 +1,198 @@
+#include "erd/train/gpdm_training.h"
+
+#include <algorithm>
+
+#include "erd/core/error.h"
+#include "erd/data/training_set.h"
+#include "erd/io/json.h"
+#include "erd/io/safetensors.h"
+
+namespace erd::train {
+namespace {
+
+std::vector<std::int64_t> shape(std::initializer_list<Index> dims) {
+  return {dims.begin(), dims.end()};
+}
+
+}  // namespace
+
+GpdmSubset build_gpdm_subset(const data::H36mDataset& dataset, const GpdmSubsetSpec& spec,
+                             ProgressSink& progress) {
+  ERD_CHECK(spec.frames >= 3 && spec.start >= 0, ErrorKind::kInvalidArgument,
+            "GPDM subset: need frames >= 3 and start >= 0, got frames ", spec.frames, ", start ",
+            spec.start);
+  data::TrainingSetSpec ts;
+  ts.actions = spec.actions;
+  ts.both_phases = false;
+  const data::TrainingSet set = data::build_training_set(dataset, ts, progress);
+  GpdmSubset out;
+  out.missing = set.missing;
+  std::vector<Frames> crops;
+  for (std::size_t k = 0; k < set.streams.size(); ++k) {
+    const Frames& s = set.streams[k];
+    ERD_CHECK(s.rows() >= spec.start + spec.frames, ErrorKind::kInvalidArgument, "GPDM subset: ",
+              set.stream_names[k], " has ", s.rows(), " frames at 25 fps, fewer than start ",
+              spec.start, " + ", spec.frames);
+    crops.push_back(s.slice_rows(spec.start, spec.frames));
+    out.names.push_back(set.stream_names[k] + " [" + std::to_string(spec.start) + ", " +
+                        std::to_string(spec.start + spec.frames) + ")");
+  }
+  std::vector<const Frames*> ptrs;
+  for (const Frames& c : crops) ptrs.push_back(&c);
+  out.norm = data::compute_norm_stats(ptrs);
+  const auto D = static_cast<Index>(out.norm.used.size());
+  for (const Frames& c : crops) {
+    Frames used(c.rows(), D);
+    for (Index t = 0; t < c.rows(); ++t)
+      for (Index d = 0; d < D; ++d) used(t, d) = c(t, out.norm.used[static_cast<std::size_t>(d)]);
+    out.sequences.push_back(std::move(used));
+  }
+  return out;
+}
+
+void save_gpdm(const std::filesystem::path& path, const baselines::Gpdm& model,
+               const baselines::GpdmFitState& fit, const data::NormStats& norm,
+               const std::vector<std::string>& sequence_names) {
+  using io::JsonValue;
+  const baselines::GpdmState& s = model.state();
+  const baselines::GpdmConfig& c = model.config();
+  io::JsonValue::Array names;
+  for (const auto& n : sequence_names) names.push_back(JsonValue::string(n));
+  io::Safetensors st;
+  st.metadata = {
+      {"format", "pt"},
+      {"erd.format_version", "1"},
+      {"erd.model", "gpdm"},
+      {"erd.config",
+       io::to_json(JsonValue::object({{"latent_dims", JsonValue::integer(c.latent_dims)},
+                                      {"second_order", JsonValue::boolean(c.second_order)},
+                                      {"balance", JsonValue::number(c.balance)},
+                                      {"w_variance", JsonValue::number(c.w_variance)},
+                                      {"outer_iterations", JsonValue::integer(c.outer_iterations)},
+                                      {"cycles", JsonValue::integer(c.cycles)},
+                                      {"map_restarts", JsonValue::integer(c.map_restarts)}}))},
+      {"erd.sequences", io::to_json(JsonValue::array(std::move(names)))}};
+  st.tensors.push_back(io::Tensor::f64("gpdm.Y", shape({s.N, s.D}), s.Y));
+  st.tensors.push_back(io::Tensor::f64("gpdm.X", shape({s.N, s.q}), s.X));
+  st.tensors.push_back(io::Tensor::f64("gpdm.mean", shape({s.D}), model.mean()));
+  st.tensors.push_back(io::Tensor::f64("gpdm.w", shape({s.D}), s.w));
+  st.tensors.push_back(io::Tensor::f64(
+      "gpdm.log_theta", shape({3}), std::vector<double>(s.log_theta.begin(), s.log_theta.end())));
+  st.tensors.push_back(io::Tensor::f64(
+      "gpdm.log_alpha", shape({4}), std::vector<double>(s.log_alpha.begin(), s.log_alpha.end())));
+  st.tensors.push_back(io::Tensor::i64(
+      "gpdm.starts", shape({static_cast<Index>(s.starts.size())}),
+      std::vector<std::int64_t>(s.starts.begin(), s.starts.end())));
+  // The fit state as numbers, so that a resumed fit compares with the exact last value.
+  st.tensors.push_back(io::Tensor::f64(
+      "gpdm.fit_state", shape({4}),
+      std::vector<double>{static_cast<double>(fit.outer), static_cast<double>(fit.cycles), fit.last_value,
+       fit.settled ? 1.0 : 0.0}));
+  const auto D = static_cast<Index>(norm.mean.size());
+  st.tensors.push_back(io::Tensor::f64("norm.mean", shape({D}), norm.mean));
+  st.tensors.push_back(io::Tensor::f64("norm.std", shape({D}), norm.std));
+  st.tensors.push_back(io::Tensor::i64("norm.dims_to_use",
+                                       shape({static_cast<Index>(norm.used.size())}),
+                                       std::vector<std::int64_t>(norm.used.begin(), norm.used.end())));
+  io::write_safetensors(path, st);
+}
+
+GpdmFile load_gpdm(const std::filesystem::path& path) {
+  const std::string source = path.string();
+  const io::Safetensors st = io::read_safetensors(path);
+  ERD_CHECK(st.meta("erd.model") == std::optional<std::string>("gpdm"), ErrorKind::kParse, source,
+            ": not a GPDM model file");
+  const io::JsonValue cfg =
+      io::parse_json(st.meta("erd.config").value_or("{}"), source + " erd.config");
+  auto get = [&](const char* key) -> const io::JsonValue& {
+    const io::JsonValue* v = cfg.find(key);
+    ERD_CHECK(v != nullptr, ErrorKind::kParse, source, ": erd.config lacks \"", key, "\"");
+    return *v;
+  };
+  auto get_int = [&](const char* key) {
+    const auto v = get(key).as_uint64();
+    ERD_CHECK(v.has_value(), ErrorKind::kParse, source, ": erd.config \"", key,
+              "\" is not a non-negative integer");
+    return static_cast<Index>(*v);
+  };
+  baselines::GpdmConfig c;
+  c.latent_dims = get_int("latent_dims");
+  ERD_CHECK(get("second_order").is_bool(), ErrorKind::kParse, source,
+            ": erd.config \"second_order\" is not a boolean");
+  c.second_order = get("second_order").as_bool();
+  c.balance = get("balance").as_double();
+  c.w_variance = get("w_variance").as_double();
+  c.outer_iterations = get_int("outer_iterations");
+  c.cycles = get_int("cycles");
+  c.map_restarts = get_int("map_restarts");
+
+  auto tensor = [&](const char* name, std::vector<std::int64_t> expected) {
+    const io::Tensor& t = st.at(name);
+    ERD_CHECK(t.shape == expected, ErrorKind::kShape, source, ": ", name, " has the wrong shape");
+    return t.as_f64();
+  };
+  const io::Tensor& x = st.at("gpdm.X");
+  const io::Tensor& y = st.at("gpdm.Y");
+  ERD_CHECK(x.shape.size() == 2 && y.shape.size() == 2 && x.shape[0] == y.shape[0] &&
+                x.shape[1] == c.latent_dims,
+            ErrorKind::kShape, source, ": gpdm.X and gpdm.Y do not fit each other and the config");
+  baselines::GpdmState s;
+  s.N = y.shape[0];
+  s.D = y.shape[1];
+  s.q = c.latent_dims;
+  s.Y = y.as_f64();
+  s.X = x.as_f64();
+  s.w = tensor("gpdm.w", {s.D});
+  const auto lt = tensor("gpdm.log_theta", {3});
+  const auto la = tensor("gpdm.log_alpha", {4});
+  std::copy(lt.begin(), lt.end(), s.log_theta.begin());
+  std::copy(la.begin(), la.end(), s.log_alpha.begin());
+  for (std::int64_t v : st.at("gpdm.starts").as_i64()) s.starts.push_back(v);
+  std::vector<double> mean = tensor("gpdm.mean", {s.D});
+  const auto fs = tensor("gpdm.fit_state", {4});
+
+  GpdmFile out;
+  out.model = std::make_unique<baselines::Gpdm>(std::move(s), std::move(mean), c);
+  out.fit = {static_cast<Index>(fs[0]), static_cast<Index>(fs[1]), fs[2], fs[3] != 0.0};
+  out.norm.mean = st.at("norm.mean").as_f64();
+  out.norm.std = st.at("norm.std").as_f64();
+  for (std::int64_t d : st.at("norm.dims_to_use").as_i64()) out.norm.used.push_back(d);
+  for (Index d = 0; d < static_cast<Index>(out.norm.mean.size()); ++d) {
+    if (std::find(out.norm.used.begin(), out.norm.used.end(), d) == out.norm.used.end())
+      out.norm.ignored.push_back(d);
+  }
+  ERD_CHECK(static_cast<Index>(out.norm.used.size()) == out.model->state().D, ErrorKind::kParse,
+            source, ": norm.dims_to_use does not match the model's ", out.model->state().D,
+            " dims");
+  for (Index d : out.norm.used)
+    ERD_CHECK(d >= 0 && d < static_cast<Index>(out.norm.mean.size()), ErrorKind::kParse, source,
+              ": norm.dims_to_use has ", d, ", outside the ", out.norm.mean.size(), " dims");
+  if (const auto seqs = st.meta("erd.sequences")) {
+    const io::JsonValue v = io::parse_json(*seqs, source + " erd.sequences");
+    if (v.is_array())
+      for (const auto& n : v.as_array())
+        if (n.is_string()) out.sequence_names.push_back(n.as_string());
+  }
+  return out;
+}
+
+Frames gpdm_predict_frames(const GpdmFile& gpdm, const Frames& observed, Index n_future,
+                           baselines::GpdmConditioning mode) {
+  const auto dims = static_cast<Index>(gpdm.norm.mean.size());
+  ERD_CHECK(observed.cols() == dims, ErrorKind::kShape, "GPDM: observed frames have ",
+            observed.cols(), " dims, expected ", dims);
+  const auto D = static_cast<Index>(gpdm.norm.used.size());
+  Frames used(observed.rows(), D);
+  for (Index t = 0; t < observed.rows(); ++t)
+    for (Index d = 0; d < D; ++d) used(t, d) = observed(t, gpdm.norm.used[static_cast<std::size_t>(d)]);
+  const Frames pred = gpdm.model->predict(used, n_future, mode);
+  Frames out(n_future, dims);
+  for (Index t = 0; t < n_future; ++t) {
+    for (Index d : gpdm.norm.ignored)
+      out(t, d) = static_cast<float>(gpdm.norm.mean[static_cast<std::size_t>(d)]);
+    for (Index d = 0; d < D; ++d) out(t, gpdm.norm.used[static_cast<std::size_t>(d)]) = pred(t, d);
+  }
+  return out;
+}
+
+}  // namespace erd::train
