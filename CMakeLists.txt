@@ -15,6 +15,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(ERD_WERROR "Turn warnings into errors" OFF)
 option(ERD_BUILD_TESTS "Build the tests" ON)
 option(ERD_BUILD_BENCH "Build the benchmarks" ON)
+option(ERD_FUZZ "Build the libFuzzer targets (clang; with ASan and UBSan)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 # GCC 12 at -O3 reports -Wrestrict on plain std::string concatenation inside libstdc++
@@ -28,6 +29,16 @@ endif()
 # -march=native is left out on purpose: results must not depend on the machine that built
 # them. -O3 gives the auto-vectoriser the parser and distance loops.
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+if(ERD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ERD_FUZZ needs clang (CXX=clang++-14)")
+  endif()
+  # Coverage instrumentation for the fuzzers in every object; tests link without libFuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
@@ -46,4 +57,7 @@ if(ERD_BUILD_TESTS)
 endif()
 if(ERD_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(ERD_FUZZ)
+  add_subdirectory(fuzz)
 endif()

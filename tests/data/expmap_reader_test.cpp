@@ -149,6 +149,38 @@ TEST(ExpmapReader, ReadsPlainAndZstdFilesAlike) {
   EXPECT_THROW(read_expmap_file(tmp.path() / "bad.txt.zst"), Error);
 }
 
+TEST(ExpmapReader, SurvivesAdversarialText) {
+  // A NUL byte inside a number.
+  std::string nul = line_of(3);
+  nul[4] = '\0';
+  EXPECT_NE(parse_error(nul, 3).find("f.txt:1:"), std::string::npos);
+  // A number with 10,000 digits after the point parses to its float; one with 10,000 digits
+  // before it is out of float range.
+  const std::string long_fraction = "0." + std::string(10000, '1');
+  const Frames f = parse_expmap_text(long_fraction + "\n", "f.txt", 1);
+  EXPECT_EQ(f(0, 0), static_cast<float>(1.0 / 9.0));
+  EXPECT_NE(parse_error("1" + std::string(10000, '0') + "\n", 1).find("f.txt:1:"),
+            std::string::npos);
+  // A line of a million values where 99 are expected: one error, no giant allocation first.
+  EXPECT_NE(parse_error(line_of(1000000)).find("f.txt:1: expected 99 comma-separated values"),
+            std::string::npos);
+  // A file that ends mid-number, and CRLF with a final line that has no newline.
+  EXPECT_NE(parse_error(line_of(3) + "0.1,0.", 3).find("f.txt:2:"), std::string::npos);
+  EXPECT_EQ(parse_expmap_text("1,2\r\n3,4", "f.txt", 2).rows(), 2);
+}
+
+TEST(ExpmapReader, ZstdHeaderAnnouncingTooMuchIsRefusedBeforeAllocating) {
+  // A frame header (RFC 8878 3.1.1) that claims 2^40 bytes of content, followed by no data:
+  // magic, descriptor 0xC0 (8-byte content size, no single segment), window 0x58, the size.
+  std::string frame = {'\x28', '\xB5', '\x2F', '\xFD', '\xC0', '\x58'};
+  for (int k = 0; k < 8; ++k) frame += static_cast<char>(((1ull << 40) >> (8 * k)) & 0xFF);
+  ASSERT_EQ(ZSTD_getFrameContentSize(frame.data(), frame.size()), 1ull << 40);
+  EXPECT_TRUE(testing::throws_error([&] { decompress_zstd(frame, "big.txt.zst"); },
+                                    ErrorKind::kParse, "more than the 1073741824-byte limit"));
+  EXPECT_TRUE(testing::throws_error([&] { decompress_zstd("not zstd at all", "x.txt.zst"); },
+                                    ErrorKind::kParse, "x.txt.zst: not a zstd file"));
+}
+
 TEST(ExpmapReader, MissingFileIsNotFound) {
   try {
     read_expmap_file("/nonexistent/S5/walking_1.txt");

@@ -85,6 +85,39 @@ TEST(Bvh, MalformedFilesGiveTheLineAndWhatWasExpected) {
                       "expected an OFFSET value, got the end of the file"));
 }
 
+TEST(Bvh, SurvivesAdversarialInput) {
+  auto rejects = [](const std::string& text, std::string_view part) {
+    return throws_error([&] { parse_bvh(text, "w.bvh"); }, ErrorKind::kParse, part);
+  };
+  // A hierarchy 10,000 joints deep parses without recursion, and its positions are computed.
+  const int depth = 10000;
+  std::string deep = "HIERARCHY\nROOT J0\n{\nOFFSET 0 0 0\nCHANNELS 1 Zrotation\n";
+  for (int k = 1; k < depth; ++k) deep += "JOINT J" + std::to_string(k) + "\n{\nOFFSET 0 1 0\n";
+  for (int k = 1; k < depth; ++k) deep += "}\n";
+  deep += "}\nMOTION\nFrames: 1\nFrame Time: 0.04\n90\n";
+  const Bvh b = parse_bvh(deep, "deep.bvh");
+  ASSERT_EQ(b.nodes.size(), static_cast<std::size_t>(depth));
+  const auto p = bvh_positions(b, 0);
+  EXPECT_LT((p.back() - Eigen::Vector3d(-(depth - 1), 0, 0)).norm(), 1e-6);
+  // A million channels on one joint, a NUL byte, and a file that ends inside the hierarchy
+  // or in the middle of a frame.
+  std::string many = kTwoJoints;
+  many.replace(many.find("CHANNELS 3"), 10, "CHANNELS 1000000");
+  EXPECT_TRUE(rejects(many, "w.bvh:9: expected a channel count from 0 to 6"));
+  std::string nul = kTwoJoints;
+  nul[nul.find("OFFSET 0 10 0") + 7] = '\0';
+  EXPECT_TRUE(rejects(nul, "w.bvh:8:"));
+  const std::string two = kTwoJoints;
+  EXPECT_TRUE(rejects(two.substr(0, two.find("\t\tEnd Site")), "got the end of the file"));
+  std::string mid = kTwoJoints;
+  mid.resize(mid.size() - 3);
+  EXPECT_TRUE(rejects(mid, "w.bvh:20: expected 9 values for frame 2 of 2"));
+  // A frame count far beyond the values present is refused without allocating for it.
+  std::string huge = kTwoJoints;
+  huge.replace(huge.find("Frames: 2"), 9, "Frames: 100000000000000");
+  EXPECT_TRUE(rejects(huge, "w.bvh:"));
+}
+
 TEST(Bvh, WritesWhatItReadsAndRejectsBadNames) {
   Bvh b = parse_bvh(kTwoJoints, "t.bvh");
   EXPECT_TRUE(throws_error([&] { format_bvh(b); }, ErrorKind::kInvalidArgument, "\"Upper Arm\""));

@@ -22,7 +22,7 @@ std::string_view error_kind_name(ErrorKind kind) {
   return "unknown error";
 }
 
-Error::Error(ErrorKind kind, const std::string& message, std::source_location where)
+Error::Error(ErrorKind kind, const std::string& message, SourceLocation where)
     : std::runtime_error(message), kind_(kind), where_(where) {}
 
 }  // namespace erd

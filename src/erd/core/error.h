@@ -8,7 +8,6 @@
 //   ERD_CHECK(x.size() == n, ErrorKind::kShape, "x has ", x.size(), " floats, expected ", n);
 #pragma once
 
-#include <source_location>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -29,17 +28,42 @@ enum class ErrorKind {
 
 std::string_view error_kind_name(ErrorKind kind);
 
+// Where an error was raised. This is std::source_location, except that libstdc++ 12 defines
+// that only for compilers with __builtin_source_location (GCC, Clang >= 15), and the fuzzing
+// build uses Debian's Clang 14, which has the three builtins below. As default arguments they
+// give the place of the call, as std::source_location::current() does.
+class SourceLocation {
+ public:
+  static constexpr SourceLocation current(const char* file = __builtin_FILE(),
+                                          unsigned line = __builtin_LINE(),
+                                          const char* function = __builtin_FUNCTION()) {
+    SourceLocation where;
+    where.file_ = file;
+    where.line_ = line;
+    where.function_ = function;
+    return where;
+  }
+  constexpr const char* file_name() const { return file_; }
+  constexpr unsigned line() const { return line_; }
+  constexpr const char* function_name() const { return function_; }
+
+ private:
+  const char* file_ = "";
+  unsigned line_ = 0;
+  const char* function_ = "";
+};
+
 class Error : public std::runtime_error {
  public:
   Error(ErrorKind kind, const std::string& message,
-        std::source_location where = std::source_location::current());
+        SourceLocation where = SourceLocation::current());
 
   ErrorKind kind() const { return kind_; }
-  const std::source_location& where() const { return where_; }
+  const SourceLocation& where() const { return where_; }
 
  private:
   ErrorKind kind_;
-  std::source_location where_;
+  SourceLocation where_;
 };
 
 namespace detail {

@@ -206,6 +206,54 @@ Frames parse_expmap_text(std::string_view text, std::string_view source_name, In
   return Frames(rows, cols, std::move(values));
 }
 
+TextBuffer decompress_zstd(std::string_view raw, std::string_view name) {
+  // The frame header records the size when the file was compressed in one go (the zstd
+  // CLI does): then one call decodes into an exact buffer. That size is outside input, so
+  // it is trusted only up to the limit; several frames, frames without a size, or a size
+  // that the data does not fill take the streaming path, which grows with what actually
+  // decompresses.
+  const unsigned long long size = ZSTD_getFrameContentSize(raw.data(), raw.size());
+  ERD_CHECK(size != ZSTD_CONTENTSIZE_ERROR, ErrorKind::kParse, name,
+            ": not a zstd file (bad frame header)");
+  ERD_CHECK(size == ZSTD_CONTENTSIZE_UNKNOWN || size <= kMaxTextBytes, ErrorKind::kParse, name,
+            ": the zstd header announces ", size, " bytes, more than the ", kMaxTextBytes,
+            "-byte limit of a motion text");
+  std::unique_ptr<ZSTD_DCtx, std::size_t (*)(ZSTD_DCtx*)> ctx(ZSTD_createDCtx(), &ZSTD_freeDCtx);
+  TextBuffer out;
+  if (size != ZSTD_CONTENTSIZE_UNKNOWN && size > 0) {
+    out.data.reset(new char[size]);
+    const std::size_t got =
+        ZSTD_decompressDCtx(ctx.get(), out.data.get(), size, raw.data(), raw.size());
+    if (!ZSTD_isError(got) && got == size) {
+      out.size = size;
+      return out;
+    }
+    ERD_CHECK(ZSTD_isError(got) && ZSTD_getErrorCode(got) == ZSTD_error_dstSize_tooSmall,
+              ErrorKind::kParse, name, ": corrupt or truncated zstd data",
+              ZSTD_isError(got) ? std::string(": ") + ZSTD_getErrorName(got) : std::string());
+    ZSTD_DCtx_reset(ctx.get(), ZSTD_reset_session_only);
+  }
+  std::string text;
+  ZSTD_inBuffer in{raw.data(), raw.size(), 0};
+  std::vector<char> chunk(ZSTD_DStreamOutSize());
+  std::size_t left = 1;
+  while (in.pos < in.size || left != 0) {
+    ZSTD_outBuffer buf{chunk.data(), chunk.size(), 0};
+    left = ZSTD_decompressStream(ctx.get(), &buf, &in);
+    ERD_CHECK(!ZSTD_isError(left), ErrorKind::kParse, name,
+              ": corrupt zstd data: ", ZSTD_getErrorName(left));
+    ERD_CHECK(buf.pos > 0 || in.pos < in.size || left == 0, ErrorKind::kParse, name,
+              ": truncated zstd data (the last frame is incomplete)");
+    ERD_CHECK(text.size() + buf.pos <= kMaxTextBytes, ErrorKind::kParse, name,
+              ": decompresses to more than the ", kMaxTextBytes, "-byte limit of a motion text");
+    text.append(chunk.data(), buf.pos);
+  }
+  out.data.reset(new char[text.size()]);
+  std::memcpy(out.data.get(), text.data(), text.size());
+  out.size = text.size();
+  return out;
+}
+
 namespace {
 
 // The bytes of a file without copies: plain files are mapped (the parser reads the page
@@ -221,7 +269,7 @@ class FileText {
  private:
   void* map_ = nullptr;
   std::size_t map_size_ = 0;
-  std::unique_ptr<char[]> heap_;  // decompressed text
+  TextBuffer decompressed_;
   std::string_view text_;
 };
 
@@ -255,42 +303,8 @@ FileText::FileText(const std::filesystem::path& path) {
     text_ = raw;
     return;
   }
-  // The frame header records the size when the file was compressed in one go (the zstd
-  // CLI does): then one call decodes into an exact buffer. Several frames, or frames
-  // without a size, take the streaming path.
-  const unsigned long long size = ZSTD_getFrameContentSize(raw.data(), raw.size());
-  ERD_CHECK(size != ZSTD_CONTENTSIZE_ERROR, ErrorKind::kParse, name,
-            ": not a zstd file (bad frame header)");
-  std::unique_ptr<ZSTD_DCtx, std::size_t (*)(ZSTD_DCtx*)> ctx(ZSTD_createDCtx(), &ZSTD_freeDCtx);
-  if (size != ZSTD_CONTENTSIZE_UNKNOWN && size > 0) {
-    heap_.reset(new char[size]);
-    const std::size_t got =
-        ZSTD_decompressDCtx(ctx.get(), heap_.get(), size, raw.data(), raw.size());
-    if (!ZSTD_isError(got) && got == size) {
-      text_ = std::string_view(heap_.get(), size);
-      return;
-    }
-    ERD_CHECK(ZSTD_isError(got) && ZSTD_getErrorCode(got) == ZSTD_error_dstSize_tooSmall,
-              ErrorKind::kParse, name, ": corrupt or truncated zstd data",
-              ZSTD_isError(got) ? std::string(": ") + ZSTD_getErrorName(got) : std::string());
-    ZSTD_DCtx_reset(ctx.get(), ZSTD_reset_session_only);
-  }
-  std::string text;
-  ZSTD_inBuffer in{raw.data(), raw.size(), 0};
-  std::vector<char> chunk(ZSTD_DStreamOutSize());
-  std::size_t left = 1;
-  while (in.pos < in.size || left != 0) {
-    ZSTD_outBuffer out{chunk.data(), chunk.size(), 0};
-    left = ZSTD_decompressStream(ctx.get(), &out, &in);
-    ERD_CHECK(!ZSTD_isError(left), ErrorKind::kParse, name,
-              ": corrupt zstd data: ", ZSTD_getErrorName(left));
-    ERD_CHECK(out.pos > 0 || in.pos < in.size || left == 0, ErrorKind::kParse, name,
-              ": truncated zstd data (the last frame is incomplete)");
-    text.append(chunk.data(), out.pos);
-  }
-  heap_.reset(new char[text.size()]);
-  std::memcpy(heap_.get(), text.data(), text.size());
-  text_ = std::string_view(heap_.get(), text.size());
+  decompressed_ = decompress_zstd(raw, name);
+  text_ = decompressed_.view();
 }
 
 FileText::~FileText() {

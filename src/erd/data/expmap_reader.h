@@ -11,6 +11,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -20,6 +21,22 @@ namespace erd::data {
 
 // cols < 0: take the column count from the first line.
 Frames parse_expmap_text(std::string_view text, std::string_view source_name, Index cols = 99);
+
+// The largest text a zstd file may decompress to (the biggest Human3.6M file is ~10 MB): a
+// bound on memory for files from anywhere, zip bombs included.
+inline constexpr std::size_t kMaxTextBytes = std::size_t{1} << 30;
+
+// Bytes in an uninitialised buffer (decompressed text is parsed once; zero-filling it
+// first would cost a tenth of the parse).
+struct TextBuffer {
+  std::unique_ptr<char[]> data;
+  std::size_t size = 0;
+  std::string_view view() const { return {data.get(), size}; }
+};
+
+// The concatenated frames of a zstd stream; kParse (naming source_name) for anything that
+// is not complete zstd data or exceeds kMaxTextBytes.
+TextBuffer decompress_zstd(std::string_view compressed, std::string_view source_name);
 
 // The whole file as text; `.zst` files are decompressed. Throws kNotFound / kIo / kParse.
 std::string read_text_file(const std::filesystem::path& path);
