@@ -7,6 +7,9 @@ function(erd_fuzz name)
   target_link_libraries(${name} PRIVATE ${F_LIBS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  # Every committed seed (regressions included) runs once under the sanitizers in ctest.
+  string(REPLACE "fuzz_" "" seeds ${name})
+  add_test(NAME ${name}_seeds COMMAND ${name} -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${seeds})
 endfunction()
 
 erd_fuzz(fuzz_expmap_text LIBS erd_data)

@@ -28,7 +28,7 @@ for t in "${targets[@]}"; do
   log="$build/$t.log"
   result=ok
   # Runs from a scratch directory so that stray files land there, not in the checkout.
-  (cd "$build" && ASAN_OPTIONS=detect_leaks=1 "$bin" "${args[@]}" "$work" "$root/fuzz/corpus/$t") \
+  (cd "$build" && ASAN_OPTIONS=detect_leaks=1 "$bin" "${args[@]}" "$work" "$root/fuzz/corpus/${t#fuzz_}") \
     > "$log" 2>&1 || { result="FAILED (see $log)"; failed=1; }
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo ?)
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*' || echo ?)

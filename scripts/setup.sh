@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package that erd needs to build and test; with --bench also what
+# Installs every Debian 12 package that erd needs to build and test (clang-14 and its
+# runtime for the sanitizer and fuzzing build); with --bench also what
 # the side-by-side benchmarks run (PyTorch, GNU time). Idempotent: when everything is
 # present it does nothing (no apt-get update).
 set -euo pipefail
@@ -9,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev
   zstd python3 python3-numpy
   assimp-testmodels
+  clang-14 libclang-rt-14-dev
 )
 if [ "${1:-}" = "--bench" ]; then
   packages+=(python3-torch time)

@@ -3,6 +3,7 @@
 #include <zstd.h>
 
 #include <cstdlib>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -167,6 +168,16 @@ TEST(ExpmapReader, SurvivesAdversarialText) {
   // A file that ends mid-number, and CRLF with a final line that has no newline.
   EXPECT_NE(parse_error(line_of(3) + "0.1,0.", 3).find("f.txt:2:"), std::string::npos);
   EXPECT_EQ(parse_expmap_text("1,2\r\n3,4", "f.txt", 2).rows(), 2);
+}
+
+TEST(ExpmapReader, ValuesBeyondFloatRangeAreAParseError) {
+  // Found by fuzz_expmap_text: a 119-digit integer is a finite double but an infinite float.
+  const auto fixture = std::filesystem::path(ERD_SOURCE_DIR) / "tests/fixtures/fuzz/expmap_float_overflow.txt";
+  EXPECT_TRUE(testing::throws_error(
+      [&] { parse_expmap_text(read_text_file(fixture), "o.txt", -1); }, ErrorKind::kParse,
+      "o.txt:1: column 2: value 1.11111e+118 is out of the range of a float"));
+  EXPECT_EQ(parse_expmap_text("3.4028234e38\n", "f.txt", 1)(0, 0),
+            std::numeric_limits<float>::max());
 }
 
 TEST(ExpmapReader, ZstdHeaderAnnouncingTooMuchIsRefusedBeforeAllocating) {

@@ -118,6 +118,15 @@ TEST(Bvh, SurvivesAdversarialInput) {
   EXPECT_TRUE(rejects(huge, "w.bvh:"));
 }
 
+TEST(Bvh, WritesBackAnyFiniteValueItReads) {
+  // Found by fuzz_bvh: an offset of 3.3e57 was read but the writer's buffer refused it.
+  const auto fixture = std::filesystem::path(ERD_SOURCE_DIR) / "tests/fixtures/fuzz/bvh_huge_value.bvh";
+  const Bvh b = read_bvh(fixture);
+  const Bvh again = parse_bvh(format_bvh(b), "again.bvh");
+  EXPECT_EQ(again.nodes[1].offset.x(), b.nodes[1].offset.x());
+  EXPECT_GT(b.nodes[1].offset.x(), 3e57);
+}
+
 TEST(Bvh, WritesWhatItReadsAndRejectsBadNames) {
   Bvh b = parse_bvh(kTwoJoints, "t.bvh");
   EXPECT_TRUE(throws_error([&] { format_bvh(b); }, ErrorKind::kInvalidArgument, "\"Upper Arm\""));

@@ -9,6 +9,7 @@
 #include <bit>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <cstdint>
 #include <cstring>
 #include <memory>
@@ -158,6 +159,11 @@ Index parse_line(const char* p, const char* line_end, float* out, Index cols,
       for (const char* q = p; q < line_end; ++q) extra += *q == ',';
       fail(ctx, detail::concat("expected ", cols, " comma-separated values, got ", cols + extra));
     }
+    // The data are float32 (as the reference loads them): a finite double beyond float's
+    // range would become infinite.
+    if (std::isinf(static_cast<float>(v))) {
+      fail(ctx, detail::concat("column ", n + 1, ": value ", v, " is out of the range of a float"));
+    }
     out[n++] = static_cast<float>(v);
     while (p < line_end && is_blank(*p)) ++p;
     if (p == line_end) return n;
@@ -176,6 +182,9 @@ Frames parse_expmap_text(std::string_view text, std::string_view source_name, In
   const char* end = p + text.size();
   // Trailing blank lines (and a final newline) are not frames.
   while (end > p && (end[-1] == '\n' || end[-1] == '\r' || is_blank(end[-1]))) --end;
+  // Whether the last line had its line break (a file cut off mid-line has none).
+  const bool last_terminated =
+      end < text.data() + text.size() && (*end == '\n' || *end == '\r');
   ERD_CHECK(end > p, ErrorKind::kParse, source_name, ": empty file, expected lines of ",
             cols > 0 ? std::to_string(cols) : std::string("comma-separated"), " values");
   const char* first_nl =
@@ -195,7 +204,7 @@ Frames parse_expmap_text(std::string_view text, std::string_view source_name, In
     const char* line_end = nl ? nl : end;
     const char* next = nl ? nl + 1 : end;
     if (line_end > p && line_end[-1] == '\r') --line_end;
-    const LineContext ctx{source_name, rows + 1, nl == nullptr};
+    const LineContext ctx{source_name, rows + 1, nl == nullptr && !last_terminated};
     const std::size_t at = values.size();
     values.resize(at + static_cast<std::size_t>(cols));
     const Index n = parse_line(p, line_end, values.data() + at, cols, ctx);

@@ -186,7 +186,9 @@ bool valid_name(const std::string& n) {
 }
 
 void append_fixed(std::string& out, double v, int decimals) {
-  char buf[64];
+  // Room for any finite double in fixed notation (up to 309 integer digits), so that every
+  // value the reader accepts can be written back.
+  char buf[400];
   const auto [end, ec] =
       std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
   ERD_CHECK(ec == std::errc(), ErrorKind::kNumeric, "BVH: value ", v, " does not fit");
