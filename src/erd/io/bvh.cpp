@@ -124,48 +124,55 @@ const char* channel_name(BvhChannel c) {
   return "?";
 }
 
-void parse_node(Lexer& lex, Bvh& bvh, Index parent, bool end_site, std::string name) {
-  const Index self = static_cast<Index>(bvh.nodes.size());
-  bvh.nodes.push_back(
-      {std::move(name), parent, Eigen::Vector3d::Zero(), {}, end_site, bvh.channels});
-  lex.expect("{");
-  lex.expect("OFFSET");
-  Eigen::Vector3d offset;
-  for (int c = 0; c < 3; ++c) offset[c] = lex.number("an OFFSET value");
-  bvh.nodes[self].offset = offset;
-  if (end_site) {
-    lex.expect("}");
-    return;
-  }
-  for (;;) {
+// The hierarchy from ROOT's name on. An explicit stack of open joints stands in for
+// recursion, so a file nested 10,000 levels deep costs heap, not stack.
+void parse_hierarchy(Lexer& lex, Bvh& bvh, std::string root_name) {
+  std::vector<Index> open;  // joints whose closing brace is still to come
+  auto begin_node = [&](Index parent, bool end_site, std::string name) {
+    const Index self = static_cast<Index>(bvh.nodes.size());
+    bvh.nodes.push_back(
+        {std::move(name), parent, Eigen::Vector3d::Zero(), {}, end_site, bvh.channels});
+    lex.expect("{");
+    lex.expect("OFFSET");
+    Eigen::Vector3d offset;
+    for (int c = 0; c < 3; ++c) offset[c] = lex.number("an OFFSET value");
+    bvh.nodes[static_cast<std::size_t>(self)].offset = offset;
+    if (end_site) {
+      lex.expect("}");
+    } else {
+      open.push_back(self);
+    }
+  };
+  begin_node(-1, false, std::move(root_name));
+  while (!open.empty()) {
+    const Index self = open.back();
     const std::string_view t = lex.next("CHANNELS, JOINT, End Site or }");
     const std::string k = lower(t);
     if (k == "channels") {
-      const Index line = lex.line();
       const double count = lex.number("a channel count");
       if (count < 0 || count > 6 || count != std::floor(count))
         lex.fail("expected a channel count from 0 to 6");
+      auto& chans = bvh.nodes[static_cast<std::size_t>(self)].channels;
       for (int c = 0; c < static_cast<int>(count); ++c) {
         const std::string_view cn = lex.next("a channel name");
         const auto ch = channel_from(cn);
         if (!ch)
           lex.fail(detail::concat("expected a channel name (Xposition ... Zrotation), got ", cn));
-        auto& chans = bvh.nodes[self].channels;
         if (std::find(chans.begin(), chans.end(), *ch) != chans.end()) {
-          lex.fail(detail::concat("channel ", cn, " repeated in joint ", bvh.nodes[self].name));
+          lex.fail(detail::concat("channel ", cn, " repeated in joint ",
+                                  bvh.nodes[static_cast<std::size_t>(self)].name));
         }
         chans.push_back(*ch);
       }
-      (void)line;
       bvh.channels += static_cast<Index>(count);
     } else if (k == "joint") {
-      parse_node(lex, bvh, self, false, lex.rest_of_line());
+      begin_node(self, false, lex.rest_of_line());
     } else if (k == "end") {
       lex.expect("Site");
       lex.rest_of_line();  // some files name their End Sites
-      parse_node(lex, bvh, self, true, "");
+      begin_node(self, true, "");
     } else if (k == "}") {
-      return;
+      open.pop_back();
     } else {
       lex.fail(detail::concat("expected CHANNELS, JOINT, End Site or }, got ", t));
     }
@@ -202,7 +209,7 @@ Bvh parse_bvh(std::string_view text, std::string_view source) {
   Bvh bvh;
   lex.expect("HIERARCHY");
   lex.expect("ROOT");
-  parse_node(lex, bvh, -1, false, lex.rest_of_line());
+  parse_hierarchy(lex, bvh, lex.rest_of_line());
   const std::string_view t = lex.next("MOTION");
   if (lower(t) == "root")
     lex.fail("a second ROOT: erd reads files with exactly one root hierarchy");
