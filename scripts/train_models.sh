@@ -36,5 +36,17 @@ build/erd train --model crbm --actions walking,eating,smoking --epochs 2000 --ch
   --out runs/crbm "${resume[@]}"
 cp runs/crbm/checkpoint.safetensors models/crbm.safetensors
 cp runs/crbm/log.csv models/crbm.log.csv
+# The GPDM baseline with its authors' recipe (baselines.md 2): 12 walking blocks of 100 frames,
+# 100 outer iterations of closed-form W + 10 SCG cycles (about 10 minutes on 2 quiet cores).
+# F64: the GP's Cholesky factors need double precision.
+resume=()
+[ -f runs/gpdm/checkpoint.safetensors ] && resume=(--resume)
+build/erd train --model gpdm --checkpoint-every 5 --out runs/gpdm "${resume[@]}"
+cp runs/gpdm/checkpoint.safetensors models/gpdm.safetensors
+cp runs/gpdm/log.csv models/gpdm.log.csv
+build/erd --threads 1 eval -q --model models/gpdm.safetensors,6-gram,zero-velocity --actions walking \
+  --results results --name gpdm
+build/erd --threads 1 eval -q --gpdm-conditioning nearest --model models/gpdm.safetensors \
+  --actions walking --results results --name gpdm_nearest
 build/erd eval --model models/erd.safetensors,models/lstm3lr.safetensors,models/erd-gmm.safetensors,models/crbm.safetensors,zero-velocity \
   --actions walking,eating,smoking --results results --name erd
