@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
-# Set up, build, and run the whole test suite (CTest + GoogleTest).
+# Set up, build, and run the whole test suite (CTest + GoogleTest); then the hardening stage
+# (scripts/sanitize.sh): the Clang ASan + UBSan build, the suite under it, and a 20 s fuzz
+# smoke per target. `--fast` stops after the first suite.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bash "$root/scripts/setup.sh"
 bash "$root/scripts/build.sh"
 python3 "$root/tools/check_deps.py" "$root/src/erd"
-cd "$root/build"
-ctest --output-on-failure -j"$(nproc)"
+(cd "$root/build" && ctest --output-on-failure -j"$(nproc)")
+if [ "${1:-}" != "--fast" ]; then
+  bash "$root/scripts/sanitize.sh" 20
+fi

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <random>
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -116,6 +117,70 @@ TEST(CliTrain, ResumedRunEndsBitwiseWhereAnUninterruptedOneDoesOnRealData) {
   ASSERT_EQ(run("predict -q --action walking --frames 10" + data + " --model " + half, &log), 0)
       << log;
   EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 10);
+}
+
+TEST(CliTrain, SurvivesSigkillAtRandomPointsAndEndsBitwiseEqualOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  erd::testing::TempDir tmp;
+  const std::string args =
+      " train -q --model erd --encoder 16r,16 --lstm 16,16 --decoder 16r,8r --batch 8 --seq 30 "
+      "--stride 50 --checkpoint-every 1 --validate-every 0 --noise 0:0.1 --seed 5 --iterations 16"
+      " --data " + dir.string() + " --out ";
+  const auto a = tmp.path() / "a", b = tmp.path() / "b";
+  std::string log;
+  ASSERT_EQ(run(args.substr(1) + a.string(), &log), 0) << log;
+  // A kill inside the third checkpoint write: the temporary file is complete, the rename
+  // never happens.
+  const std::string bin = std::string(ERD_BINARY);
+  auto shell = [&](const std::string& prefix, bool resume) {
+    const std::string cmd = prefix + bin + args + b.string() + (resume ? " --resume" : "") + " 2>&1";
+    return std::system(cmd.c_str());
+  };
+  EXPECT_NE(shell("ERD_FAULT_KILL_IN_WRITE=3 ", false), 0);
+  bool tmp_left = false;
+  for (const auto& e : std::filesystem::directory_iterator(b))
+    tmp_left |= e.path().filename().string().starts_with(".checkpoint.safetensors.tmp-");
+  EXPECT_TRUE(tmp_left) << "the kill did not land inside the checkpoint write";
+  EXPECT_EQ(io::read_safetensors(b / "checkpoint.safetensors").meta("erd.model").value_or(""),
+            "erd");
+  // Then SIGKILL at random moments until a run gets to the end.
+  std::mt19937 gen(11);
+  std::uniform_int_distribution<int> ms(50, 400);
+  int kills = 0;
+  for (int attempt = 0; attempt < 40; ++attempt) {
+    const int status =
+        shell("timeout -s KILL " + std::to_string(ms(gen) / 1000.0) + " ", true);
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) break;
+    ++kills;
+  }
+  ASSERT_EQ(shell("", true), 0);  // finished (a no-op if the loop's last run completed)
+  EXPECT_GT(kills, 0);
+  EXPECT_EQ(params_of(a / "checkpoint.safetensors"), params_of(b / "checkpoint.safetensors"));
+}
+
+TEST(CliTrain, AFailedCheckpointWriteKeepsThePreviousOneOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  erd::testing::TempDir tmp;
+  const auto c = tmp.path() / "c";
+  const std::string args = std::string(kTiny) + " --data " + dir.string() + " --out " + c.string();
+  std::string log;
+  ASSERT_EQ(run(args + " --iterations 3", &log), 0) << log;
+  const auto before = params_of(c / "checkpoint.safetensors");
+  // Files may grow to 8 KiB only (the checkpoint is larger): the write fails with EFBIG.
+  const std::string limited = "bash -c 'ulimit -f 8; trap \"\" XFSZ; exec " +
+                              std::string(ERD_BINARY) + " " + args + " --iterations 6 --resume' 2>&1";
+  FILE* pipe = ::popen(limited.c_str(), "r");
+  std::array<char, 4096> buf{};
+  std::string text;
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) text.append(buf.data(), n);
+  const int status = ::pclose(pipe);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << text;
+  EXPECT_NE(text.find("checkpoint.safetensors: write failed: File too large"), std::string::npos)
+      << text;
+  EXPECT_EQ(params_of(c / "checkpoint.safetensors"), before);
+  for (const auto& e : std::filesystem::directory_iterator(c))
+    EXPECT_FALSE(e.path().filename().string().starts_with(".checkpoint")) << e.path();
 }
 
 TEST(CliTrain, CrbmTrainsResumesAndEvaluatesOnRealData) {

@@ -3,7 +3,10 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <csignal>
+#include <cstdlib>
 #include <cstring>
 
 #include <sys/stat.h>
@@ -28,6 +31,18 @@ void fsync_directory(const std::filesystem::path& dir) {
             ": fsync of the directory failed: ", std::strerror(sync_errno));
   ERD_CHECK(closed, ErrorKind::kIo, dir.string(),
             ": close of the directory failed: ", std::strerror(errno));
+}
+
+// Fault injection for the kill-and-resume test: with ERD_FAULT_KILL_IN_WRITE=n in the
+// environment, the process kills itself (SIGKILL, as a power cut or the OOM killer would)
+// in its n-th atomic write, after the temporary file is complete and before the rename.
+void maybe_kill_in_write() {
+  static const long target = [] {
+    const char* v = std::getenv("ERD_FAULT_KILL_IN_WRITE");
+    return v ? std::strtol(v, nullptr, 10) : 0L;
+  }();
+  static std::atomic<long> writes{0};
+  if (target > 0 && ++writes == target) ::raise(SIGKILL);
 }
 
 }  // namespace
@@ -62,6 +77,7 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
     throw Error(ErrorKind::kIo,
                 detail::concat(path.string(), ": close failed: ", std::strerror(err)));
   }
+  maybe_kill_in_write();
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const int err = errno;
     ::unlink(tmp.c_str());
