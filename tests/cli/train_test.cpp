@@ -2,6 +2,7 @@
 // uninterrupted one does, an existing run is never overwritten, and `erd eval` reads the
 // checkpoint. Tiny networks on the real data, a few iterations each.
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <random>
@@ -156,6 +157,37 @@ TEST(CliTrain, SurvivesSigkillAtRandomPointsAndEndsBitwiseEqualOnRealData) {
   ASSERT_EQ(shell("", true), 0);  // finished (a no-op if the loop's last run completed)
   EXPECT_GT(kills, 0);
   EXPECT_EQ(params_of(a / "checkpoint.safetensors"), params_of(b / "checkpoint.safetensors"));
+}
+
+TEST(CliTrain, AnExplodingLossStopsWithTheLastGoodCheckpointOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  erd::testing::TempDir tmp;
+  const auto a = tmp.path() / "a", c = tmp.path() / "c";
+  const std::string data = " --data " + dir.string();
+  std::string log;
+  // A learning rate of 1e30: the first loss is finite, the first update sends the weights to
+  // ~1e31 and the second loss overflows. The run stops with exit 1 and keeps the checkpoint
+  // of iteration 1, whose weights are finite.
+  const std::string exploding =
+      "train -q --model erd --encoder 16r,16 --lstm 16,16 --decoder 16r,8r --batch 8 --seq 30 "
+      "--stride 50 --checkpoint-every 1 --validate-every 0 --noise 0:0.1 --seed 5 --lr 1e30 "
+      "--iterations 6" + data + " --out " + c.string();
+  EXPECT_EQ(run(exploding, &log), 1) << log;
+  EXPECT_NE(log.find("iteration 2: loss is not finite"), std::string::npos) << log;
+  const io::Safetensors st = io::read_safetensors(c / "checkpoint.safetensors");
+  EXPECT_NE(st.meta("erd.train_state").value_or("").find("\"iteration\":1,"), std::string::npos);
+  for (const auto& p : params_of(c / "checkpoint.safetensors"))
+    for (float v : p) ASSERT_TRUE(std::isfinite(v));
+  // A resumed run keeps its recipe: a flag that would change it is a usage error, not
+  // silently ignored.
+  ASSERT_EQ(run(std::string(kTiny) + data + " --iterations 3 --out " + a.string(), &log), 0) << log;
+  EXPECT_EQ(run(std::string(kTiny) + data + " --iterations 9 --resume --lr 0.5 --out " + a.string(),
+                &log),
+            2)
+      << log;
+  EXPECT_NE(log.find("--resume continues the recipe saved in the checkpoint, and --lr differ"),
+            std::string::npos)
+      << log;
 }
 
 TEST(CliTrain, AFailedCheckpointWriteKeepsThePreviousOneOnRealData) {

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -170,10 +171,37 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
                   "Iterations between validations on the subject-5 test windows of the training "
                   "actions (0: never)")
       ->capture_default_str();
+  // What a resumed run cannot change: the recipe comes from its checkpoint, so that the
+  // resumed run is the run it continues. Only the length and the cadence may change.
+  for (const char* name :
+       {"--actions", "--batch", "--seq", "--stride", "--optimizer", "--lr", "--lr-drops",
+        "--momentum", "--clip", "--noise", "--encoder", "--lstm", "--decoder", "--gmm-components",
+        "--gmm-pad", "--seed", "--crbm-hidden", "--crbm-order", "--gpdm-frames", "--gpdm-start"}) {
+    cmd->get_option(name)->each(
+        [&f, flag = std::string(name)](const std::string&) { f.recipe_flags_given.push_back(flag); });
+  }
   return cmd;
 }
 
 namespace {
+
+bool given(const TrainFlags& f, std::string_view flag) {
+  return std::find(f.recipe_flags_given.begin(), f.recipe_flags_given.end(), flag) !=
+         f.recipe_flags_given.end();
+}
+
+// A resumed run continues the recipe saved in its checkpoint, so that it is the run it
+// continues: a recipe flag of this command that disagrees with it is a usage error, never
+// silently ignored. `changed` lists the flags whose values differ from the saved ones.
+void check_resumed_recipe(const TrainFlags& f, const std::vector<std::string>& changed) {
+  std::string names;
+  for (const auto& n : changed)
+    if (given(f, n)) names += (names.empty() ? "" : ", ") + n;
+  ERD_CHECK(names.empty(), ErrorKind::kInvalidArgument,
+            "--resume continues the recipe saved in the checkpoint, and ", names,
+            " differ from it (only --iterations, --epochs, --gpdm-iterations, --checkpoint-every "
+            "and --validate-every may change; start a new --out for a new recipe)");
+}
 
 std::string training_actions(const TrainFlags& f) {
   if (!f.actions.empty()) return f.actions;
@@ -195,6 +223,11 @@ int run_crbm_train(const TrainFlags& f, bool quiet) {
   train::CrbmFile state;
   if (f.resume) {
     state = train::load_crbm(file);
+    std::vector<std::string> changed;
+    if (state.model->config().hidden != f.crbm_hidden) changed.push_back("--crbm-hidden");
+    if (state.model->config().order != f.crbm_order) changed.push_back("--crbm-order");
+    if (state.seed != f.seed) changed.push_back("--seed");
+    check_resumed_recipe(f, changed);
   } else {
     baselines::CrbmConfig config;
     config.hidden = f.crbm_hidden;
@@ -248,6 +281,10 @@ int run_gpdm_train(const TrainFlags& f, bool quiet) {
   train::GpdmFile state;
   if (f.resume) {
     state = train::load_gpdm(file);
+    const baselines::GpdmState& s = state.model->state();
+    std::vector<std::string> changed;
+    if (s.N != static_cast<Index>(s.starts.size()) * f.gpdm_frames) changed.push_back("--gpdm-frames");
+    check_resumed_recipe(f, changed);
     state.model->set_outer_iterations(f.gpdm_iterations);
   } else {
     const data::H36mDataset dataset(data::resolve_data_dir(f.data.data));
@@ -337,8 +374,25 @@ int run_train(const TrainFlags& f, bool quiet) {
     model = std::move(resumed->model);
     ERD_CHECK(resumed->train_state.has_value(), ErrorKind::kInvalidArgument, checkpoint.string(),
               " holds no training state (a final model?), cannot resume");
+    const train::TrainConfig asked = tc;
     tc = *resumed->train_config;
     tc.iterations = f.iterations;  // a resumed run may be extended
+    std::vector<std::string> changed;
+    if (asked.batch != tc.batch) changed.push_back("--batch");
+    if (asked.windows.length != tc.windows.length) changed.push_back("--seq");
+    if (asked.windows.stride != tc.windows.stride) changed.push_back("--stride");
+    if (asked.optimizer != tc.optimizer) changed.push_back("--optimizer");
+    if (asked.momentum != tc.momentum) changed.push_back("--momentum");
+    if (asked.lr.base != tc.lr.base) changed.push_back("--lr");
+    if (asked.lr.boundaries != tc.lr.boundaries) changed.push_back("--lr-drops");
+    if (asked.clip != tc.clip) changed.push_back("--clip");
+    if (asked.noise != tc.noise) changed.push_back("--noise");
+    if (asked.seed != tc.seed) changed.push_back("--seed");
+    if (train::config_to_json(model_config(f, dims)) != train::config_to_json(model->config())) {
+      for (const char* flag : {"--encoder", "--lstm", "--decoder", "--gmm-components", "--gmm-pad"})
+        changed.push_back(flag);
+    }
+    check_resumed_recipe(f, changed);
   } else {
     model = std::make_unique<models::ErdModel>(model_config(f, dims));
     Rng init = Rng(f.seed).split("init");

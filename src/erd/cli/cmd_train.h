@@ -8,6 +8,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -43,6 +44,8 @@ struct TrainFlags {
   long long gpdm_frames = 100;      // --model gpdm: frames per walking stream (baselines.md 2.11)
   long long gpdm_start = 16;        // first frame of each block
   long long gpdm_iterations = 100;  // outer iterations (W update + 10 SCG cycles each)
+  // Recipe flags given on the command line (a resumed run keeps the recipe it was saved with).
+  std::vector<std::string> recipe_flags_given;
 };
 
 CLI::App* add_train(CLI::App& app, TrainFlags& flags);
