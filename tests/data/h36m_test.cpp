@@ -30,6 +30,29 @@ TEST(H36mDataset, PrefersPlainTextOverZstdAndReportsMissingFilesByName) {
   EXPECT_EQ(sequence_name(missing[0]), "S5/walking_2");
 }
 
+TEST(H36mDataset, LoadsInParallelExactlyAsSerially) {
+  // Run under ThreadSanitizer by scripts/sanitize.sh: the parallel loader's workers write
+  // disjoint slots of one vector and report progress through one sink.
+  erd::testing::TempDir tmp;
+  for (int s : {1, 6, 7, 8})
+    for (int a = 1; a <= 2; ++a)
+      erd::testing::write_text(tmp.path() / ("S" + std::to_string(s)) / ("walking_" + std::to_string(a) + ".txt"),
+                               erd::testing::synthetic_h36m_text(40 + s + a, 0.1 * s + a));
+  const H36mDataset d(tmp.path());
+  const auto ids = H36mDataset::sequences({1, 6, 7, 8}, {"walking"});
+  NullProgress quiet;
+  core::set_threads(1);
+  const auto serial = d.load_all(ids, quiet);
+  core::set_threads(2);
+  const auto parallel = d.load_all(ids, quiet);
+  core::set_threads(1);
+  ASSERT_EQ(serial.size(), parallel.size());
+  for (std::size_t k = 0; k < serial.size(); ++k) {
+    EXPECT_EQ(serial[k].name, parallel[k].name);
+    EXPECT_EQ(serial[k].frames, parallel[k].frames);
+  }
+}
+
 TEST(H36mDataset, NotADirectoryIsNotFound) {
   EXPECT_THROW(H36mDataset("/nonexistent/h36m"), Error);
   EXPECT_FALSE(find_data_dir(std::string("/nonexistent/h36m")).has_value());
