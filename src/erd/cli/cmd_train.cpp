@@ -90,6 +90,8 @@ models::ErdConfig model_config(const TrainFlags& f, Index dims) {
     c.lstm.clear();
     for (const auto& s : split(*f.lstm)) c.lstm.push_back(parse_number<Index>(s, "--lstm"));
   }
+  ERD_CHECK(f.bptt_truncate >= 0, ErrorKind::kInvalidArgument, "--bptt-truncate must be >= 0");
+  c.bptt_truncate = f.bptt_truncate;
   return c;
 }
 
@@ -140,6 +142,10 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
   cmd->add_option("--encoder", f.encoder, "Encoder sizes, e.g. 500r,500 (r: ReLU), or none");
   cmd->add_option("--lstm", f.lstm, "LSTM sizes, e.g. 1000,1000");
   cmd->add_option("--decoder", f.decoder, "Decoder sizes, e.g. 500r,100r, or none");
+  cmd->add_option("--bptt-truncate", f.bptt_truncate,
+                  "Back-propagate through the last this many steps of a window (the reference's "
+                  "truncate_gradient); 0: the whole window")
+      ->capture_default_str();
   cmd->add_option("--gmm-components", f.gmm_components, "Mixture components of erd-gmm")
       ->capture_default_str();
   cmd->add_option("--gmm-pad", f.gmm_pad, "Variance padding of erd-gmm")->capture_default_str();
@@ -175,7 +181,8 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
   // resumed run is the run it continues. Only the length and the cadence may change.
   for (const char* name :
        {"--actions", "--batch", "--seq", "--stride", "--optimizer", "--lr", "--lr-drops",
-        "--momentum", "--clip", "--noise", "--encoder", "--lstm", "--decoder", "--gmm-components",
+        "--momentum", "--clip", "--noise", "--encoder", "--lstm", "--decoder", "--bptt-truncate",
+        "--gmm-components",
         "--gmm-pad", "--seed", "--crbm-hidden", "--crbm-order", "--gpdm-frames", "--gpdm-start"}) {
     cmd->get_option(name)->each(
         [&f, flag = std::string(name)](const std::string&) { f.recipe_flags_given.push_back(flag); });
@@ -389,7 +396,8 @@ int run_train(const TrainFlags& f, bool quiet) {
     if (asked.noise != tc.noise) changed.push_back("--noise");
     if (asked.seed != tc.seed) changed.push_back("--seed");
     if (train::config_to_json(model_config(f, dims)) != train::config_to_json(model->config())) {
-      for (const char* flag : {"--encoder", "--lstm", "--decoder", "--gmm-components", "--gmm-pad"})
+      for (const char* flag :
+           {"--encoder", "--lstm", "--decoder", "--bptt-truncate", "--gmm-components", "--gmm-pad"})
         changed.push_back(flag);
     }
     check_resumed_recipe(f, changed);

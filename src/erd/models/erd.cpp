@@ -295,7 +295,8 @@ void ErdModel::backward() {
     const float* c0 = use_state_ ? c0_[k].data() : nullptr;
     nn::lstm_backward(l.dh.data(), input, p, steps_, batch_, l.in, l.hidden, h0, c0,
                       {l.gates.data(), l.c.data(), l.tanh_c.data(), l.h.data()},
-                      static_cast<float>(config_.recurrent_clip), l.scratch.data(), g, dinput);
+                      static_cast<float>(config_.recurrent_clip), config_.bptt_truncate,
+                      l.scratch.data(), g, dinput);
     if (k > 0 && config_.skip_input) {
       split_rows_add(l.dinput.data(), lstm_[k - 1].hidden, stack_in_dims_, rows,
                      lstm_[k - 1].dh.data(), dstack_in);

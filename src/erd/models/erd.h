@@ -51,6 +51,9 @@ struct ErdConfig {
   nn::GmmConfig gmm;
   double init_scale = 0.05;      // weights from U(-a, a), biases 0 (protocol.md 7.3)
   double recurrent_clip = 25.0;  // elementwise clip of the gradient carried through h and c
+  // BPTT through the last this many steps of a window (the reference's truncate_gradient,
+  // protocol.md 7.5); 0: the whole window.
+  Index bptt_truncate = 100;
 };
 
 ErdConfig erd_paper_config(Index input_dims);

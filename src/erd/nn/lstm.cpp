@@ -57,15 +57,17 @@ void lstm_forward(const T* x, const LstmParams<T>& p, Index steps, Index B, Inde
 template <typename T>
 void lstm_backward(const T* dh, const T* x, const LstmParams<T>& p, Index steps, Index B, Index D,
                    Index H, const T* h0, const T* c0, const LstmCache<T>& cache, T recurrent_clip,
-                   T* scratch, const LstmGrads<T>& g, T* dx) {
+                   Index truncate, T* scratch, const LstmGrads<T>& g, T* dx) {
   const Index G = 4 * H;
+  // Steps [first, steps) are back-propagated.
+  const Index first = truncate > 0 && truncate < steps ? steps - truncate : 0;
   T* dpre_all = scratch;                 // [T, B, 4H] gradients of the pre-activations
   T* dh_next = scratch + steps * B * G;  // [B, H] carried to step t-1
   T* dc_next = dh_next + B * H;          // [B, H]
   std::fill(dh_next, dh_next + 2 * B * H, T(0));
   const Eigen::Array<T, Eigen::Dynamic, 1> zeros = Eigen::Array<T, Eigen::Dynamic, 1>::Zero(H);
 
-  for (Index t = steps - 1; t >= 0; --t) {
+  for (Index t = steps - 1; t >= first; --t) {
     const T* c_prev = t > 0 ? cache.c + (t - 1) * B * H : c0;
     T* dpre = dpre_all + t * B * G;
     for (Index b = 0; b < B; ++b) {
@@ -94,7 +96,7 @@ void lstm_backward(const T* dh, const T* x, const LstmParams<T>& p, Index steps,
         Arr<T>(g.peep + 2 * H, H) += dpo * c;
       }
     }
-    if (t == 0) break;  // nothing flows into h0 and c0
+    if (t == first) break;  // nothing flows into h0 and c0, or past the truncation
     // dh for step t-1: through the recurrent weights.
     gemm<T>(false, false, B, H, G, T(1), dpre, G, p.w_hh, H, T(0), dh_next, H);
     if (recurrent_clip > T(0)) {
@@ -103,16 +105,21 @@ void lstm_backward(const T* dh, const T* x, const LstmParams<T>& p, Index steps,
       }
     }
   }
-  // Weight gradients of all steps at once. w_hh sees h_{t-1}: rows 1..T-1 of dpre against
-  // h 0..T-2, plus step 0 against h0 if it was given.
-  gemm<T>(true, false, G, H, (steps - 1) * B, T(1), dpre_all + B * G, G, cache.h, H, T(1), g.w_hh,
-          H);
-  if (h0) gemm<T>(true, false, G, H, B, T(1), dpre_all, G, h0, H, T(1), g.w_hh, H);
-  gemm<T>(true, false, G, D, steps * B, T(1), dpre_all, G, x, D, T(1), g.w_ih, D);
-  for (Index r = 0; r < steps * B; ++r) {
-    Arr<T>(g.b, G) += CArr<T>(dpre_all + r * G, G);
+  // Weight gradients of the kept steps at once. w_hh sees h_{t-1}: rows first+1..T-1 of
+  // dpre against h first..T-2, plus step `first` against h_{first-1} (h0 at step 0, if given).
+  const Index kept = steps - first;
+  const T* dpre_kept = dpre_all + first * B * G;
+  gemm<T>(true, false, G, H, (kept - 1) * B, T(1), dpre_kept + B * G, G, cache.h + first * B * H, H,
+          T(1), g.w_hh, H);
+  const T* h_before = first > 0 ? cache.h + (first - 1) * B * H : h0;
+  if (h_before) gemm<T>(true, false, G, H, B, T(1), dpre_kept, G, h_before, H, T(1), g.w_hh, H);
+  gemm<T>(true, false, G, D, kept * B, T(1), dpre_kept, G, x + first * B * D, D, T(1), g.w_ih, D);
+  for (Index r = 0; r < kept * B; ++r) {
+    Arr<T>(g.b, G) += CArr<T>(dpre_kept + r * G, G);
   }
-  if (dx) gemm<T>(false, false, steps * B, D, G, T(1), dpre_all, G, p.w_ih, D, T(1), dx, D);
+  if (dx)
+    gemm<T>(false, false, kept * B, D, G, T(1), dpre_kept, G, p.w_ih, D, T(1), dx + first * B * D,
+            D);
 }
 
 template void lstm_forward<float>(const float*, const LstmParams<float>&, Index, Index, Index,
@@ -121,11 +128,11 @@ template void lstm_forward<double>(const double*, const LstmParams<double>&, Ind
                                    Index, const double*, const double*, const LstmCache<double>&);
 template void lstm_backward<float>(const float*, const float*, const LstmParams<float>&, Index,
                                    Index, Index, Index, const float*, const float*,
-                                   const LstmCache<float>&, float, float*, const LstmGrads<float>&,
-                                   float*);
+                                   const LstmCache<float>&, float, Index, float*,
+                                   const LstmGrads<float>&, float*);
 template void lstm_backward<double>(const double*, const double*, const LstmParams<double>&, Index,
                                     Index, Index, Index, const double*, const double*,
-                                    const LstmCache<double>&, double, double*,
+                                    const LstmCache<double>&, double, Index, double*,
                                     const LstmGrads<double>&, double*);
 
 }  // namespace erd::nn

@@ -54,11 +54,15 @@ void lstm_forward(const T* x, const LstmParams<T>& p, Index steps, Index B, Inde
 // dh: [T, B, H] gradient of the loss with respect to the outputs h. scratch: T*B*4H + 2*B*H
 // values. dx: [T, B, D] (+=) or nullptr. recurrent_clip > 0 clips the gradient carried to
 // the previous step's h and c elementwise to [-clip, clip] (the reference's g_clip);
-// 0 disables it. Gradients with respect to h0 and c0 are not computed.
+// 0 disables it. truncate > 0 back-propagates through the last `truncate` steps only, as
+// Theano's scan(truncate_gradient=k) of the reference does (protocol.md 7.5: k = 100): the
+// earlier steps contribute nothing to the weight gradients and get no dx, and the first
+// kept step treats the state it starts from as a constant. 0 (or >= steps) is full BPTT.
+// Gradients with respect to h0 and c0 are not computed.
 template <typename T>
 void lstm_backward(const T* dh, const T* x, const LstmParams<T>& p, Index steps, Index B, Index D,
                    Index H, const T* h0, const T* c0, const LstmCache<T>& cache, T recurrent_clip,
-                   T* scratch, const LstmGrads<T>& g, T* dx);
+                   Index truncate, T* scratch, const LstmGrads<T>& g, T* dx);
 
 constexpr Index lstm_scratch_size(Index steps, Index B, Index H) {
   return steps * B * 4 * H + 2 * B * H;

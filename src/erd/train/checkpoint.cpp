@@ -69,6 +69,7 @@ std::string config_to_json(const models::ErdConfig& c) {
       {"gmm_variance_pad", JsonValue::number(c.gmm.variance_pad)},
       {"init_scale", JsonValue::number(c.init_scale)},
       {"recurrent_clip", JsonValue::number(c.recurrent_clip)},
+      {"bptt_truncate", JsonValue::integer(c.bptt_truncate)},
   }));
 }
 
@@ -93,6 +94,9 @@ models::ErdConfig config_from_json(const std::string& json, const std::string& s
   c.gmm.variance_pad = member(v, "gmm_variance_pad", source).as_double();
   c.init_scale = member(v, "init_scale", source).as_double();
   c.recurrent_clip = member(v, "recurrent_clip", source).as_double();
+  // Files written before truncation existed trained with full BPTT.
+  const JsonValue* truncate = v.find("bptt_truncate");
+  c.bptt_truncate = truncate ? as_index(*truncate, "bptt_truncate", source) : 0;
   return c;
 }
 
