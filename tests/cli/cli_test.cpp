@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include "erd/io/image.h"
+
 #include "tests/test_util.h"
 
 namespace erd {
@@ -139,6 +141,35 @@ TEST(Cli, InfoOnTheRealDataListsTheMissingFiles) {
                        "S11/sittingdown_2"),
             std::string::npos)
       << r.out;
+}
+
+TEST(Cli, PlotDrawsResultsAndTrainingLogs) {
+  erd::testing::TempDir tmp;
+  const auto results = tmp.path() / "r.csv", log = tmp.path() / "run" / "log.csv";
+  erd::testing::write_text(results,
+                           "# command: erd eval\nmodel,action,status,80,160\n"
+                           "zero-velocity,walking,ok,0.39,0.68\nzero-velocity,eating,ok,0.27,0.48\n");
+  erd::testing::write_text(log, "iteration,loss,grad_norm\n1,100,5\n2,50,4\n3,20,3\n");
+  const auto png = (tmp.path() / "r.png").string(), svg = (tmp.path() / "l.svg").string();
+  CliRun r = run("-q plot --results " + results.string() +
+                 " --action eating --published zero-velocity --width 640 --height 360 --out " + png);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::Image img = io::read_png(png);
+  EXPECT_EQ(img.width(), 640);
+  EXPECT_EQ(img.height(), 360);
+  r = run("-q plot --log " + log.string() + " --out " + svg);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(svg);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(text.find("<polyline"), std::string::npos);
+  EXPECT_NE(text.find(">run</text>"), std::string::npos);  // the series is named by its run folder
+  r = run("-q plot --log " + log.string() + " --column speed --out " + svg);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("no column \"speed\" (columns: iteration, loss, grad_norm)"), std::string::npos)
+      << r.err;
+  r = run("-q plot --results " + results.string() + " --out x.gif");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("expected a .svg or .png file"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -47,5 +47,23 @@ TEST(AtomicFile, WritesAndReplacesWholeFiles) {
   EXPECT_EQ(files, 1);
 }
 
+TEST(Csv, ParsesWhatItWritesAndSkipsProvenance) {
+  const Table t{{"model", "action", "80"},
+                {{"a, \"quoted\" b", "walking", "0.39"}, {"multi\nline", "eating", ""}}};
+  const Table back = parse_csv("# command: erd eval\n# commit: x\n" + to_csv(t), "r.csv");
+  EXPECT_EQ(back.header, t.header);
+  EXPECT_EQ(back.rows, t.rows);
+  EXPECT_EQ(parse_csv("a,b\r\n1,2\r\n", "crlf.csv").rows[0][1], "2");
+}
+
+TEST(Csv, RejectsRaggedRowsAndOpenQuotesWithTheLine) {
+  EXPECT_TRUE(testing::throws_error([] { parse_csv("a,b\n1,2\n3\n", "r.csv"); },
+                                    ErrorKind::kParse, "r.csv:3: expected 2 cells as in the header, got 1"));
+  EXPECT_TRUE(testing::throws_error([] { parse_csv("a\n\"open\n", "q.csv"); }, ErrorKind::kParse,
+                                    "q.csv:2: a quoted cell is not closed"));
+  EXPECT_TRUE(testing::throws_error([] { parse_csv("# only provenance\n", "e.csv"); },
+                                    ErrorKind::kParse, "e.csv: no header line"));
+}
+
 }  // namespace
 }  // namespace erd::io

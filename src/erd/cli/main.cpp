@@ -10,6 +10,7 @@
 #include "erd/cli/cmd_export.h"
 #include "erd/cli/cmd_generate.h"
 #include "erd/cli/cmd_info.h"
+#include "erd/cli/cmd_plot.h"
 #include "erd/cli/cmd_predict.h"
 #include "erd/cli/cmd_render.h"
 #include "erd/cli/cmd_train.h"
@@ -52,6 +53,7 @@ int main(int argc, char** argv) {
   erd::cli::GenerateFlags generate;
   erd::cli::ExportFlags export_flags;
   erd::cli::RenderFlags render;
+  erd::cli::PlotFlags plot;
   CLI::App* info_cmd = erd::cli::add_info(app, info);
   CLI::App* eval_cmd = erd::cli::add_eval(app, eval);
   CLI::App* train_cmd = erd::cli::add_train(app, train);
@@ -59,6 +61,7 @@ int main(int argc, char** argv) {
   CLI::App* generate_cmd = erd::cli::add_generate(app, generate);
   CLI::App* export_cmd = erd::cli::add_export(app, export_flags);
   CLI::App* render_cmd = erd::cli::add_render(app, render);
+  CLI::App* plot_cmd = erd::cli::add_plot(app, plot);
   CLI::App* bench_cmd = erd::cli::add_bench(app, bench);
   for (CLI::App* sub : {info_cmd, eval_cmd, train_cmd, predict_cmd, generate_cmd, export_cmd,
                         render_cmd, bench_cmd}) {
@@ -83,6 +86,7 @@ int main(int argc, char** argv) {
     if (*generate_cmd) return erd::cli::run_generate(generate, quiet);
     if (*export_cmd) return erd::cli::run_export(export_flags, quiet);
     if (*render_cmd) return erd::cli::run_render(render, quiet);
+    if (*plot_cmd) return erd::cli::run_plot(plot, quiet);
     return 2;
   } catch (const erd::Error& e) {
     std::cerr << "erd: error: " << e.what() << "\n";

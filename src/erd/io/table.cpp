@@ -96,4 +96,58 @@ std::string json_string(std::string_view s) {
   return out + "\"";
 }
 
+Table parse_csv(std::string_view text, std::string_view source) {
+  Table table;
+  std::size_t pos = 0, line = 1;
+  bool header_seen = false;
+  while (pos < text.size()) {
+    if (!header_seen && text[pos] == '#') {  // provenance lines
+      const std::size_t nl = text.find('\n', pos);
+      pos = nl == std::string_view::npos ? text.size() : nl + 1;
+      ++line;
+      continue;
+    }
+    const std::size_t row_line = line;
+    std::vector<std::string> cells(1);
+    bool quoted = false, ended = false;
+    while (pos < text.size() && !ended) {
+      const char c = text[pos++];
+      if (quoted) {
+        if (c == '"') {
+          if (pos < text.size() && text[pos] == '"') {
+            cells.back() += '"';
+            ++pos;
+          } else {
+            quoted = false;
+          }
+        } else {
+          if (c == '\n') ++line;
+          cells.back() += c;
+        }
+      } else if (c == '"' && cells.back().empty()) {
+        quoted = true;
+      } else if (c == ',') {
+        cells.emplace_back();
+      } else if (c == '\n') {
+        ended = true;
+        ++line;
+      } else if (c != '\r' || (pos < text.size() && text[pos] != '\n')) {
+        cells.back() += c;
+      }
+    }
+    ERD_CHECK(!quoted, ErrorKind::kParse, source, ":", row_line, ": a quoted cell is not closed");
+    if (cells.size() == 1 && cells[0].empty()) continue;  // blank line
+    if (!header_seen) {
+      table.header = std::move(cells);
+      header_seen = true;
+      continue;
+    }
+    ERD_CHECK(cells.size() == table.header.size(), ErrorKind::kParse, source, ":", row_line,
+              ": expected ", table.header.size(), " cells as in the header, got ", cells.size());
+    table.rows.push_back(std::move(cells));
+  }
+  ERD_CHECK(header_seen, ErrorKind::kParse, source, ": no header line");
+  return table;
+}
+
 }  // namespace erd::io

@@ -19,6 +19,10 @@ struct Table {
 std::string to_markdown(const Table& table);
 // RFC 4180: cells with a comma, quote or newline are quoted, quotes doubled.
 std::string to_csv(const Table& table);
+// The reverse of to_csv, for erd's own CSV files: lines starting with '#' before the header
+// (provenance) are skipped, CRLF is accepted, and a row whose cell count differs from the
+// header's, or an unterminated quote, throws kParse naming `source` and the line.
+Table parse_csv(std::string_view text, std::string_view source);
 
 // Fixed-point with `decimals` digits after the point, C locale ("0.39", "-1.50").
 std::string format_fixed(double value, int decimals);

@@ -1,0 +1,158 @@
+#include "erd/cli/cmd_plot.h"
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+
+#include "erd/core/error.h"
+#include "erd/data/expmap_reader.h"
+#include "erd/eval/protocol.h"
+#include "erd/eval/published.h"
+#include "erd/io/atomic_file.h"
+#include "erd/io/image.h"
+#include "erd/io/table.h"
+#include "erd/render/plot.h"
+
+namespace erd::cli {
+namespace fs = std::filesystem;
+namespace {
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= s.size()) {
+    const std::size_t comma = std::min(s.find(',', start), s.size());
+    if (comma > start) out.push_back(s.substr(start, comma - start));
+    start = comma + 1;
+  }
+  return out;
+}
+
+// A cell as a number; empty cells (missing actions) are NaN, anything else that is not a
+// number is an error naming the file and the column.
+double cell_number(const std::string& cell, const std::string& source, const std::string& column) {
+  if (cell.empty()) return std::numeric_limits<double>::quiet_NaN();
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
+  ERD_CHECK(ec == std::errc() && end == cell.data() + cell.size(), ErrorKind::kParse, source,
+            ": column ", column, ": expected a number, got \"", cell, "\"");
+  return v;
+}
+
+Index column_of(const io::Table& t, const std::string& name, const std::string& source) {
+  for (std::size_t k = 0; k < t.header.size(); ++k)
+    if (t.header[k] == name) return static_cast<Index>(k);
+  std::string have;
+  for (const auto& h : t.header) have += (have.empty() ? "" : ", ") + h;
+  throw Error(ErrorKind::kInvalidArgument,
+              source + ": no column \"" + name + "\" (columns: " + have + ")");
+}
+
+io::Table read_csv(const std::string& path) {
+  return io::parse_csv(data::read_text_file(path), path);
+}
+
+render::LinePlot results_plot(const PlotFlags& f) {
+  const io::Table t = read_csv(f.results);
+  const Index model_col = column_of(t, "model", f.results), action_col = column_of(t, "action", f.results);
+  const Index status_col = column_of(t, "status", f.results);
+  ERD_CHECK(!t.rows.empty(), ErrorKind::kInvalidArgument, f.results, ": no result rows");
+  const std::string action = f.action.empty() ? t.rows[0][static_cast<std::size_t>(action_col)] : f.action;
+  // Horizon columns are the numeric ones after "status".
+  std::vector<std::pair<Index, double>> horizons;
+  for (std::size_t k = static_cast<std::size_t>(status_col) + 1; k < t.header.size(); ++k)
+    horizons.emplace_back(static_cast<Index>(k), cell_number(t.header[k], f.results, "header"));
+  render::LinePlot p{f.title.empty() ? action : f.title, "ms after the last observed frame",
+                     "Euler-angle error (rad)", {}, false};
+  for (const auto& row : t.rows) {
+    if (row[static_cast<std::size_t>(action_col)] != action) continue;
+    if (row[static_cast<std::size_t>(status_col)] != "ok") continue;
+    render::PlotSeries s{row[static_cast<std::size_t>(model_col)], {}, {}, false};
+    for (const auto& [col, ms] : horizons) {
+      s.x.push_back(ms);
+      s.y.push_back(cell_number(row[static_cast<std::size_t>(col)], f.results, t.header[static_cast<std::size_t>(col)]));
+    }
+    p.series.push_back(std::move(s));
+  }
+  ERD_CHECK(!p.series.empty(), ErrorKind::kInvalidArgument, f.results, ": no evaluated rows for \"",
+            action, "\"");
+  for (const std::string& name : split(f.published)) {
+    const auto row = eval::find_published(name, action);
+    ERD_CHECK(row.has_value(), ErrorKind::kInvalidArgument, "--published: no published numbers of \"",
+              name, "\" for ", action);
+    render::PlotSeries s{name + " (published)", {}, {}, true};
+    for (std::size_t k = 0; k < row->values.size(); ++k) {
+      s.x.push_back(eval::kStandardHorizonsMs[k]);
+      s.y.push_back(row->values[k]);
+    }
+    p.series.push_back(std::move(s));
+  }
+  return p;
+}
+
+render::LinePlot log_plot(const PlotFlags& f) {
+  const std::vector<std::string> files = split(f.logs);
+  ERD_CHECK(!files.empty(), ErrorKind::kInvalidArgument, "--log: no file given");
+  render::LinePlot p;
+  for (const std::string& file : files) {
+    const io::Table t = read_csv(file);
+    const bool validation = !t.header.empty() && t.header.size() > 1 && t.header[1] == "action";
+    const std::string column = !f.column.empty() ? f.column : (validation ? "80" : "loss");
+    const Index y_col = column_of(t, column, file);
+    std::string action = f.action;
+    if (validation && action.empty() && !t.rows.empty()) action = t.rows[0][1];
+    // The run folder names the series: runs/erd/log.csv -> erd.
+    const fs::path parent = fs::path(file).parent_path();
+    render::PlotSeries s{parent.empty() ? file : parent.filename().string(), {}, {}, false};
+    if (files.size() == 1) s.name += validation ? " " + action : "";
+    for (const auto& row : t.rows) {
+      if (validation && row[1] != action) continue;
+      s.x.push_back(cell_number(row[0], file, t.header[0]));
+      s.y.push_back(cell_number(row[static_cast<std::size_t>(y_col)], file, column));
+    }
+    p.x_label = t.header[0];
+    p.y_label = validation ? "Euler-angle error at " + column + " ms (rad)" : column;
+    p.log_y = !validation && column == "loss";
+    p.title = f.title.empty() ? (validation ? "validation, " + action : "training " + column) : f.title;
+    p.series.push_back(std::move(s));
+  }
+  return p;
+}
+
+}  // namespace
+
+CLI::App* add_plot(CLI::App& app, PlotFlags& f) {
+  CLI::App* cmd = app.add_subcommand(
+      "plot", "Draw error-versus-horizon curves of erd eval results, or training curves");
+  cmd->add_option("--results", f.results, "An erd eval CSV (results/NAME.csv)");
+  cmd->add_option("--log", f.logs, "erd train logs (run/log.csv or run/validation.csv), comma-separated");
+  cmd->add_option("--column", f.column, "--log: the column to draw (default loss; 80 for validation.csv)");
+  cmd->add_option("--action", f.action, "The action to draw (default: the first in the file)");
+  cmd->add_option("--published", f.published,
+                  "--results: published rows to draw dashed, e.g. zero-velocity,erd,lstm-3lr");
+  cmd->add_option("--title", f.title, "Plot title");
+  cmd->add_option("--out", f.out, "Output file, .svg or .png")->required();
+  cmd->add_option("--width", f.width, "Width in pixels")->check(CLI::Range(200LL, 4000LL))->capture_default_str();
+  cmd->add_option("--height", f.height, "Height in pixels")->check(CLI::Range(150LL, 4000LL))->capture_default_str();
+  return cmd;
+}
+
+int run_plot(const PlotFlags& f, bool quiet) {
+  ERD_CHECK(f.results.empty() != f.logs.empty(), ErrorKind::kInvalidArgument,
+            "plot: give exactly one of --results and --log");
+  const std::string ext = fs::path(f.out).extension().string();
+  ERD_CHECK(ext == ".svg" || ext == ".png", ErrorKind::kInvalidArgument, "--out ", f.out,
+            ": expected a .svg or .png file");
+  const render::LinePlot p = f.results.empty() ? log_plot(f) : results_plot(f);
+  if (ext == ".svg") {
+    io::write_file_atomic(f.out, render::plot_svg(p, f.width, f.height));
+  } else {
+    io::write_png(f.out, render::plot_image(p, f.width, f.height));
+  }
+  if (!quiet) std::cerr << "plot: " << p.series.size() << " curves -> " << f.out << "\n";
+  return 0;
+}
+
+}  // namespace erd::cli
