@@ -188,6 +188,11 @@ TEST(ExpmapReader, ZstdHeaderAnnouncingTooMuchIsRefusedBeforeAllocating) {
   ASSERT_EQ(ZSTD_getFrameContentSize(frame.data(), frame.size()), 1ull << 40);
   EXPECT_TRUE(testing::throws_error([&] { decompress_zstd(frame, "big.txt.zst"); },
                                     ErrorKind::kParse, "more than the 1073741824-byte limit"));
+  // Within the limit but more than 14 bytes of zstd data can hold: refused the same way.
+  std::string small = frame;
+  for (int k = 0; k < 8; ++k) small[6 + k] = static_cast<char>(((1ull << 24) >> (8 * k)) & 0xFF);
+  EXPECT_TRUE(testing::throws_error([&] { decompress_zstd(small, "lie.txt.zst"); },
+                                    ErrorKind::kParse, "more than 14 bytes of zstd data can hold"));
   EXPECT_TRUE(testing::throws_error([&] { decompress_zstd("not zstd at all", "x.txt.zst"); },
                                     ErrorKind::kParse, "x.txt.zst: not a zstd file"));
 }

@@ -227,6 +227,11 @@ TextBuffer decompress_zstd(std::string_view raw, std::string_view name) {
   ERD_CHECK(size == ZSTD_CONTENTSIZE_UNKNOWN || size <= kMaxTextBytes, ErrorKind::kParse, name,
             ": the zstd header announces ", size, " bytes, more than the ", kMaxTextBytes,
             "-byte limit of a motion text");
+  // No zstd data expands more than 32768-fold (a 4-byte RLE block holds at most 128 KiB), so
+  // a larger announcement is a lie, found before a buffer is sized from it.
+  ERD_CHECK(size == ZSTD_CONTENTSIZE_UNKNOWN || size / 32768 <= raw.size(), ErrorKind::kParse,
+            name, ": the zstd header announces ", size, " bytes, more than ", raw.size(),
+            " bytes of zstd data can hold (corrupt or truncated)");
   std::unique_ptr<ZSTD_DCtx, std::size_t (*)(ZSTD_DCtx*)> ctx(ZSTD_createDCtx(), &ZSTD_freeDCtx);
   TextBuffer out;
   if (size != ZSTD_CONTENTSIZE_UNKNOWN && size > 0) {
@@ -244,10 +249,11 @@ TextBuffer decompress_zstd(std::string_view raw, std::string_view name) {
   }
   std::string text;
   ZSTD_inBuffer in{raw.data(), raw.size(), 0};
-  std::vector<char> chunk(ZSTD_DStreamOutSize());
+  const std::size_t chunk_size = ZSTD_DStreamOutSize();
+  std::unique_ptr<char[]> chunk(new char[chunk_size]);  // not zeroed: zstd writes before we read
   std::size_t left = 1;
   while (in.pos < in.size || left != 0) {
-    ZSTD_outBuffer buf{chunk.data(), chunk.size(), 0};
+    ZSTD_outBuffer buf{chunk.get(), chunk_size, 0};
     left = ZSTD_decompressStream(ctx.get(), &buf, &in);
     ERD_CHECK(!ZSTD_isError(left), ErrorKind::kParse, name,
               ": corrupt zstd data: ", ZSTD_getErrorName(left));
@@ -255,7 +261,7 @@ TextBuffer decompress_zstd(std::string_view raw, std::string_view name) {
               ": truncated zstd data (the last frame is incomplete)");
     ERD_CHECK(text.size() + buf.pos <= kMaxTextBytes, ErrorKind::kParse, name,
               ": decompresses to more than the ", kMaxTextBytes, "-byte limit of a motion text");
-    text.append(chunk.data(), buf.pos);
+    text.append(chunk.get(), buf.pos);
   }
   out.data.reset(new char[text.size()]);
   std::memcpy(out.data.get(), text.data(), text.size());
