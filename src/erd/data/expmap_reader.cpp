@@ -196,7 +196,10 @@ Frames parse_expmap_text(std::string_view text, std::string_view source_name, In
   const std::size_t first_len = static_cast<std::size_t>((first_nl ? first_nl : end) - p) + 1;
   const std::size_t rows_guess = static_cast<std::size_t>(end - p) / first_len * 9 / 8 + 8;
   FloatBuffer values;  // not zeroed: every value is parsed
-  values.reserve(rows_guess * static_cast<std::size_t>(cols));
+  // Never more than the text can hold (a value takes at least two bytes, "0,"): a file with
+  // one enormous first line must not reserve nine times its size.
+  const std::size_t text_values = static_cast<std::size_t>(end - p) / 2 + 1;
+  values.reserve(std::min(rows_guess * static_cast<std::size_t>(cols), text_values));
   Index rows = 0;
   while (p < end) {
     const char* nl =
@@ -215,7 +218,7 @@ Frames parse_expmap_text(std::string_view text, std::string_view source_name, In
   return Frames(rows, cols, std::move(values));
 }
 
-TextBuffer decompress_zstd(std::string_view raw, std::string_view name) {
+TextBuffer decompress_zstd(std::string_view raw, std::string_view name, std::size_t max_bytes) {
   // The frame header records the size when the file was compressed in one go (the zstd
   // CLI does): then one call decodes into an exact buffer. That size is outside input, so
   // it is trusted only up to the limit; several frames, frames without a size, or a size
@@ -224,8 +227,8 @@ TextBuffer decompress_zstd(std::string_view raw, std::string_view name) {
   const unsigned long long size = ZSTD_getFrameContentSize(raw.data(), raw.size());
   ERD_CHECK(size != ZSTD_CONTENTSIZE_ERROR, ErrorKind::kParse, name,
             ": not a zstd file (bad frame header)");
-  ERD_CHECK(size == ZSTD_CONTENTSIZE_UNKNOWN || size <= kMaxTextBytes, ErrorKind::kParse, name,
-            ": the zstd header announces ", size, " bytes, more than the ", kMaxTextBytes,
+  ERD_CHECK(size == ZSTD_CONTENTSIZE_UNKNOWN || size <= max_bytes, ErrorKind::kParse, name,
+            ": the zstd header announces ", size, " bytes, more than the ", max_bytes,
             "-byte limit of a motion text");
   // No zstd data expands more than 32768-fold (a 4-byte RLE block holds at most 128 KiB), so
   // a larger announcement is a lie, found before a buffer is sized from it.
@@ -259,8 +262,8 @@ TextBuffer decompress_zstd(std::string_view raw, std::string_view name) {
               ": corrupt zstd data: ", ZSTD_getErrorName(left));
     ERD_CHECK(buf.pos > 0 || in.pos < in.size || left == 0, ErrorKind::kParse, name,
               ": truncated zstd data (the last frame is incomplete)");
-    ERD_CHECK(text.size() + buf.pos <= kMaxTextBytes, ErrorKind::kParse, name,
-              ": decompresses to more than the ", kMaxTextBytes, "-byte limit of a motion text");
+    ERD_CHECK(text.size() + buf.pos <= max_bytes, ErrorKind::kParse, name,
+              ": decompresses to more than the ", max_bytes, "-byte limit of a motion text");
     text.append(chunk.get(), buf.pos);
   }
   out.data.reset(new char[text.size()]);

@@ -35,8 +35,10 @@ struct TextBuffer {
 };
 
 // The concatenated frames of a zstd stream; kParse (naming source_name) for anything that
-// is not complete zstd data or exceeds kMaxTextBytes.
-TextBuffer decompress_zstd(std::string_view compressed, std::string_view source_name);
+// is not complete zstd data or would exceed max_bytes (the fuzz target uses a smaller limit,
+// so that its time goes to our code rather than to expanding zip bombs).
+TextBuffer decompress_zstd(std::string_view compressed, std::string_view source_name,
+                           std::size_t max_bytes = kMaxTextBytes);
 
 // The whole file as text; `.zst` files are decompressed. Throws kNotFound / kIo / kParse.
 std::string read_text_file(const std::filesystem::path& path);
