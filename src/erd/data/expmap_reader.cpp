@@ -236,6 +236,11 @@ TextBuffer decompress_zstd(std::string_view raw, std::string_view name, std::siz
             name, ": the zstd header announces ", size, " bytes, more than ", raw.size(),
             " bytes of zstd data can hold (corrupt or truncated)");
   std::unique_ptr<ZSTD_DCtx, std::size_t (*)(ZSTD_DCtx*)> ctx(ZSTD_createDCtx(), &ZSTD_freeDCtx);
+  // The streaming decoder allocates the window the frame header asks for; a window larger
+  // than the output limit (or zstd's default 2^27) is refused instead.
+  int window_log = 10;
+  while (window_log < 27 && (std::size_t{1} << window_log) < max_bytes) ++window_log;
+  ZSTD_DCtx_setParameter(ctx.get(), ZSTD_d_windowLogMax, window_log);
   TextBuffer out;
   if (size != ZSTD_CONTENTSIZE_UNKNOWN && size > 0) {
     out.data.reset(new char[size]);
