@@ -11,6 +11,7 @@ packages=(
   zstd python3 python3-numpy
   assimp-testmodels
   clang-14 libclang-rt-14-dev
+  ffmpeg
 )
 if [ "${1:-}" = "--bench" ]; then
   packages+=(python3-torch time)

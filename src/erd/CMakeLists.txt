@@ -23,7 +23,7 @@ erd_module(data
     data/expmap_writer.cpp data/training_set.cpp
   DEPS erd_core erd_kinematics PkgConfig::ZSTD)
 erd_module(io
-  SOURCES io/atomic_file.cpp io/bvh.cpp io/bvh_h36m.cpp io/bvh_motion.cpp io/gif.cpp io/half.cpp io/image.cpp io/json.cpp
+  SOURCES io/atomic_file.cpp io/bvh.cpp io/bvh_h36m.cpp io/bvh_motion.cpp io/gif.cpp io/half.cpp io/image.cpp io/json.cpp io/video.cpp
     io/safetensors.cpp io/table.cpp
   DEPS erd_core erd_kinematics PkgConfig::PNG)
 erd_module(render

@@ -8,6 +8,7 @@
 #include "erd/data/expmap_reader.h"
 #include "erd/data/motion.h"
 #include "erd/io/gif.h"
+#include "erd/io/video.h"
 #include "erd/kinematics/forward_kinematics.h"
 #include "erd/render/skeleton_renderer.h"
 
@@ -87,7 +88,8 @@ int run_render(const RenderFlags& f, bool quiet) {
   const Index tile_w = f.size, tile_h = f.size * 5 / 4;
   render::SkeletonRenderer renderer({tile_w, tile_h, 28.0, {250, 250, 250}, true});
   // A PNG is a sheet (rows of tiles); a GIF plays the tiles as frames, the rows side by side.
-  const bool gif = f.out.ends_with(".gif");
+  const bool mp4 = f.out.ends_with(".mp4");
+  const bool gif = f.out.ends_with(".gif") || mp4;  // both play the tiles as frames
   io::Image sheet(tile_w * f.count, tile_h * static_cast<Index>(rows.size()));
   std::vector<io::Image> frames(static_cast<std::size_t>(f.count),
                                 io::Image(tile_w * static_cast<Index>(rows.size()), tile_h));
@@ -122,6 +124,11 @@ int run_render(const RenderFlags& f, bool quiet) {
         sheet.paste(tile, static_cast<Index>(k) * tile_w, static_cast<Index>(r) * tile_h);
       }
     }
+  }
+  if (mp4) {
+    io::write_mp4(f.out, frames, 25.0 / static_cast<double>(f.every));
+    if (!quiet) std::cerr << "render: " << f.out << " (" << frames.size() << " frames)\n";
+    return 0;
   }
   if (gif) {
     // Real time: --every frames at 25 fps is 4 * every hundredths of a second.

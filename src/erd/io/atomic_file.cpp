@@ -45,6 +45,17 @@ void maybe_kill_in_write() {
   if (target > 0 && ++writes == target) ::raise(SIGKILL);
 }
 
+void rename_durably(const std::string& tmp, const std::filesystem::path& path,
+                    const std::filesystem::path& dir) {
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw Error(ErrorKind::kIo,
+                detail::concat(path.string(), ": cannot replace: ", std::strerror(err)));
+  }
+  fsync_directory(dir);
+}
+
 }  // namespace
 
 void write_file_atomic(const std::filesystem::path& path, std::string_view content) {
@@ -78,13 +89,21 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
                 detail::concat(path.string(), ": close failed: ", std::strerror(err)));
   }
   maybe_kill_in_write();
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
+  rename_durably(tmp, path, dir);
+}
+
+void commit_file_atomic(const std::filesystem::path& temporary, const std::filesystem::path& path) {
+  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
+  const int fd = ::open(temporary.c_str(), O_RDONLY | O_CLOEXEC);
+  const bool synced = fd >= 0 && ::fsync(fd) == 0;
+  const int err = errno;
+  if (fd >= 0) ::close(fd);
+  if (!synced) {
+    ::unlink(temporary.c_str());
     throw Error(ErrorKind::kIo,
-                detail::concat(path.string(), ": cannot replace: ", std::strerror(err)));
+                detail::concat(path.string(), ": fsync failed: ", std::strerror(err)));
   }
-  fsync_directory(dir);
+  rename_durably(temporary.string(), path, dir);
 }
 
 }  // namespace erd::io

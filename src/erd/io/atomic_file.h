@@ -14,4 +14,9 @@ namespace erd::io {
 
 void write_file_atomic(const std::filesystem::path& path, std::string_view content);
 
+// The last steps of the same sequence for a temporary file another program wrote (ffmpeg's
+// MP4): fsync it, rename it over `path`, fsync the directory. On error the temporary file is
+// removed and kIo thrown.
+void commit_file_atomic(const std::filesystem::path& temporary, const std::filesystem::path& path);
+
 }  // namespace erd::io

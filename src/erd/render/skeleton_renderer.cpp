@@ -124,8 +124,8 @@ io::Image SkeletonRenderer::render(const kinematics::Skeleton& skeleton,
 
   for (Index j = 1; j < skeleton.size(); ++j) {
     const Index q = skeleton.joint(j).parent;
-    const Eigen::Vector3d a = joints[static_cast<std::size_t>(q)],
-                          b = joints[static_cast<std::size_t>(j)];
+    const Eigen::Vector3d& a = joints[static_cast<std::size_t>(q)];
+    const Eigen::Vector3d& b = joints[static_cast<std::size_t>(j)];
     const double length = (b - a).norm();
     if (length < 1.0) continue;
     const kinematics::Side side = skeleton.joint(j).side;
