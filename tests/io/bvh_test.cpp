@@ -125,6 +125,11 @@ TEST(Bvh, WritesBackAnyFiniteValueItReads) {
   const Bvh again = parse_bvh(format_bvh(b), "again.bvh");
   EXPECT_EQ(again.nodes[1].offset.x(), b.nodes[1].offset.x());
   EXPECT_GT(b.nodes[1].offset.x(), 3e57);
+  // Found by fuzz_bvh: a frame time of 8.3e-25 s was read, then written as 0.0000000.
+  const Bvh tiny = read_bvh(std::filesystem::path(ERD_SOURCE_DIR) /
+                            "tests/fixtures/fuzz/bvh_tiny_frame_time.bvh");
+  EXPECT_TRUE(throws_error([&] { format_bvh(tiny); }, ErrorKind::kInvalidArgument,
+                           "below the 1e-6 s the writer's 7 decimals can express"));
 }
 
 TEST(Bvh, WritesWhatItReadsAndRejectsBadNames) {

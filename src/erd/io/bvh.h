@@ -52,7 +52,8 @@ Bvh parse_bvh(std::string_view text, std::string_view source_name);
 Bvh read_bvh(const std::filesystem::path& path);
 
 // The text of a file in the writer rules of formats.md 2.6 (tabs, %.6f, one frame a line).
-// Throws kInvalidArgument for names outside [A-Za-z][A-Za-z0-9_]*, duplicates, or no frames.
+// Throws kInvalidArgument for names outside [A-Za-z][A-Za-z0-9_]*, duplicates, no frames, or a
+// frame time below 1e-6 s.
 std::string format_bvh(const Bvh& bvh);
 
 // World positions of every node (End Sites included) at one frame.
