@@ -590,6 +590,7 @@ Safetensors parse_safetensors(std::string_view bytes, std::string_view source_na
   for (Entry& e : entries) reader.size(e);
   // 8. InvalidOffset
   std::vector<const Entry*> sorted;
+  sorted.reserve(entries.size());
   for (const Entry& e : entries) sorted.push_back(&e);
   std::stable_sort(sorted.begin(), sorted.end(), [](const Entry* a, const Entry* b) {
     return a->begin != b->begin ? a->begin < b->begin : a->end < b->end;
