@@ -1,5 +1,6 @@
 // End-to-end tests of the `erd` binary: exit codes, stdout and stderr on small fixtures
 // made here, and on the real data set when it is present.
+#include <algorithm>
 #include <array>
 #include <cstdio>
 
@@ -170,6 +171,31 @@ TEST(Cli, PlotDrawsResultsAndTrainingLogs) {
   r = run("-q plot --results " + results.string() + " --out x.gif");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("expected a .svg or .png file"), std::string::npos) << r.err;
+}
+
+TEST(Cli, RenderDrawsTheTruthAndEachModelOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  erd::testing::TempDir tmp;
+  const auto png = (tmp.path() / "f.png").string();
+  // The Figure 2 layout: a row for the truth, then one per model, tiles of 60 x 75 pixels.
+  CliRun r = run("-q render --data " + dir.string() +
+                 " --model zero-velocity,constant-velocity --action walking --window 1 --every 5"
+                 " --count 4 --size 60 --out " + png);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::Image img = io::read_png(png);
+  EXPECT_EQ(img.width(), 4 * 60);
+  EXPECT_EQ(img.height(), 3 * 75);
+  // Each row is labelled in its top-left corner (dark text on the light background).
+  for (int row = 0; row < 3; ++row) {
+    bool dark = false;
+    for (Index y = row * 75 + 6; y < row * 75 + 20; ++y)
+      for (Index x = 6; x < 40; ++x) dark |= img.at(x, y) == io::Rgb{60, 60, 60};
+    EXPECT_TRUE(dark) << "row " << row;
+  }
+  // predict takes the same names: a baseline continues a test window.
+  r = run("-q predict --data " + dir.string() + " --model zero-velocity --action walking --frames 3 --out -");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3);
 }
 
 }  // namespace

@@ -29,7 +29,7 @@ CLI::App* add_generate(CLI::App& app, GenerateFlags& f) {
 int run_generate(const GenerateFlags& f, bool quiet) {
   const Index frames = std::lround(f.seconds * 25.0);
   const Prefix prefix = load_prefix(f.prefix, frames);
-  const Frames motion = continue_and_write(f.model, prefix, frames, f.sample, f.seed, f.out);
+  const Frames motion = continue_and_write(f.model, prefix, frames, f.sample, f.seed, f.out, f.prefix.data);
   if (quiet) return 0;
   // The checks compare with real motion: the training data of the paper's three actions.
   const data::H36mDataset dataset(data::resolve_data_dir(f.prefix.data.data));

@@ -7,6 +7,8 @@
 #include "erd/eval/protocol.h"
 #include "erd/io/atomic_file.h"
 #include "erd/io/bvh_h36m.h"
+#include "erd/cli/predictors.h"
+#include "erd/io/safetensors.h"
 #include "erd/train/checkpoint.h"
 
 namespace erd::cli {
@@ -31,14 +33,27 @@ CLI::App* add_predict(CLI::App& app, PredictFlags& f) {
 }
 
 Frames continue_and_write(const std::string& model, const Prefix& prefix, Index frames, bool sample,
-                          unsigned long long seed, const std::string& out) {
-  train::LoadedModel loaded = train::load_model(model);
-  Rng rng = Rng(seed).split("sample");
-  Frames future = data::unnormalize(
-      loaded.model->generate(
-          data::normalize(prefix.observed, loaded.norm), frames,
-          sample ? models::GmmDecode::kSample : models::GmmDecode::kMostProbableMean, &rng),
-      loaded.norm);
+                          unsigned long long seed, const std::string& out, const DataFlags& data) {
+  const std::optional<std::string> kind =
+      model.ends_with(".safetensors") ? io::read_safetensors(model).meta("erd.model") : std::nullopt;
+  Frames future;
+  if (model.ends_with(".safetensors") && kind != std::optional<std::string>("crbm") &&
+      kind != std::optional<std::string>("gpdm")) {
+    // A network: --sample draws from a GMM output instead of taking its most probable mean.
+    train::LoadedModel loaded = train::load_model(model);
+    Rng rng = Rng(seed).split("sample");
+    future = data::unnormalize(
+        loaded.model->generate(
+            data::normalize(prefix.observed, loaded.norm), frames,
+            sample ? models::GmmDecode::kSample : models::GmmDecode::kMostProbableMean, &rng),
+        loaded.norm);
+  } else {
+    const data::H36mDataset dataset(data::resolve_data_dir(data.data));
+    PredictorOptions options;
+    options.seed = seed;
+    NullProgress quiet;
+    future = make_predictor(model, dataset, options, quiet).predict(prefix.observed, frames);
+  }
   // A .bvh name gets BVH (25 fps, the root trajectory from the predicted increments).
   const std::string text = out.ends_with(".bvh")
                                ? io::format_bvh(io::h36m_to_bvh(future, {25.0, true, 1.0}))
@@ -53,7 +68,8 @@ Frames continue_and_write(const std::string& model, const Prefix& prefix, Index 
 
 int run_predict(const PredictFlags& f, bool quiet) {
   const Prefix prefix = load_prefix(f.prefix, f.frames);
-  const Frames future = continue_and_write(f.model, prefix, f.frames, f.sample, f.seed, f.out);
+  const Frames future =
+      continue_and_write(f.model, prefix, f.frames, f.sample, f.seed, f.out, f.prefix.data);
   if (!quiet) {
     std::cerr << "predict: " << f.frames << " frames after " << prefix.description << "\n";
     if (prefix.truth && prefix.truth->rows() == f.frames) {

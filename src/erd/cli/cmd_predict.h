@@ -25,9 +25,11 @@ int run_predict(const PredictFlags& flags, bool quiet);
 
 // Shared with `erd generate`: --model, --sample, --seed.
 void add_model_flags(CLI::App& cmd, std::string& model, bool& sample, unsigned long long& seed);
-// Loads the model, continues the prefix for `frames` frames (raw 99 dims) and writes them as
-// exp-map text to `out` ("-": stdout), or as BVH when `out` ends in .bvh.
+// Loads the model (a network checkpoint, a CRBM or GPDM file, or a baseline name),
+// continues the prefix for `frames` frames (raw 99 dims) and writes them as exp-map text to
+// `out` ("-": stdout), or as BVH when `out` ends in .bvh. `data` locates the training data
+// the 6-gram searches.
 Frames continue_and_write(const std::string& model, const Prefix& prefix, Index frames, bool sample,
-                          unsigned long long seed, const std::string& out);
+                          unsigned long long seed, const std::string& out, const DataFlags& data);
 
 }  // namespace erd::cli

@@ -1,6 +1,8 @@
 #include "erd/cli/cmd_render.h"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 
 #include "erd/cli/cmd_predict.h"
@@ -10,6 +12,7 @@
 #include "erd/io/gif.h"
 #include "erd/io/video.h"
 #include "erd/kinematics/forward_kinematics.h"
+#include "erd/render/font.h"
 #include "erd/render/skeleton_renderer.h"
 
 namespace erd::cli {
@@ -18,7 +21,19 @@ namespace {
 struct Row {
   Frames frames;       // 25 fps, 99 dims
   Index observed = 0;  // leading frames drawn in the prefix colours
+  std::string label;   // drawn in the row's top-left corner
 };
+
+std::vector<std::string> split_models(const std::string& list) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', start), list.size());
+    if (comma > start) out.push_back(list.substr(start, comma - start));
+    start = comma + 1;
+  }
+  return out;
+}
 
 constexpr render::Palette kObserved{{30, 130, 60}, {120, 190, 90}, {70, 120, 80}};
 constexpr render::Palette kFuture{{40, 90, 200}, {210, 50, 40}, {90, 90, 90}};
@@ -32,7 +47,8 @@ CLI::App* add_render(CLI::App& app, RenderFlags& f) {
   cmd->add_option("--fps", f.fps, "Frame rate of the --motion files (resampled to 25)")
       ->capture_default_str();
   cmd->add_option("--model", f.model,
-                  "A model: draw the truth and its prediction for a test window");
+                  "Models or baselines, comma-separated: draw the truth and each one's prediction "
+                  "for a test window (the paper's Figure 2)");
   add_prefix_flags(*cmd, f.prefix);
   cmd->add_option("--start", f.start, "--motion: first frame (25 fps) of the strip")
       ->check(CLI::NonNegativeNumber)
@@ -61,8 +77,6 @@ int run_render(const RenderFlags& f, bool quiet) {
     const Prefix prefix = load_prefix(f.prefix, future);
     ERD_CHECK(prefix.truth.has_value(), ErrorKind::kInvalidArgument,
               "render --model: needs a test window, not --input");
-    const Frames predicted =
-        continue_and_write(f.model, prefix, prefix.truth->rows(), false, 1, "/dev/null");
     auto joined = [&](const Frames& tail) {
       Frames all(prefix.observed.rows() + tail.rows(), prefix.observed.cols());
       for (Index t = 0; t < all.rows(); ++t) {
@@ -73,8 +87,14 @@ int run_render(const RenderFlags& f, bool quiet) {
       return all;
     };
     // The last observed frames, then the future: the tiles straddle the prediction start.
-    rows.push_back({joined(*prefix.truth), prefix.observed.rows()});
-    rows.push_back({joined(predicted), prefix.observed.rows()});
+    rows.push_back({joined(*prefix.truth), prefix.observed.rows(), "ground truth"});
+    for (const std::string& model : split_models(f.model)) {
+      const Frames predicted =
+          continue_and_write(model, prefix, prefix.truth->rows(), false, 1, "/dev/null",
+                             f.prefix.data);
+      rows.push_back({joined(predicted), prefix.observed.rows(),
+                      std::filesystem::path(model).stem().string()});
+    }
   } else {
     const long step = std::lround(f.fps / 25.0);
     ERD_CHECK(step >= 1 && std::abs(f.fps - 25.0 * static_cast<double>(step)) < 1e-9,
@@ -82,7 +102,8 @@ int run_render(const RenderFlags& f, bool quiet) {
     for (const auto& file : f.motions) {
       const Frames raw = data::read_expmap_file(file, kinematics::kH36mDims);
       rows.push_back(
-          {data::subsample({raw, f.fps, &kinematics::h36m_skeleton(), file}, step).frames, 0});
+          {data::subsample({raw, f.fps, &kinematics::h36m_skeleton(), file}, step).frames, 0,
+           std::filesystem::path(file).filename().string()});
     }
   }
   const Index tile_w = f.size, tile_h = f.size * 5 / 4;
@@ -120,10 +141,14 @@ int run_render(const RenderFlags& f, bool quiet) {
           renderer.render(skeleton, poses[k], camera, observed ? kObserved : kFuture);
       if (gif) {
         frames[k].paste(tile, static_cast<Index>(r) * tile_w, 0);
+        render::draw_text(frames[k], static_cast<Index>(r) * tile_w + 6, 6, row.label,
+                          {60, 60, 60}, 2);
       } else {
         sheet.paste(tile, static_cast<Index>(k) * tile_w, static_cast<Index>(r) * tile_h);
       }
     }
+    if (!gif)
+      render::draw_text(sheet, 6, static_cast<Index>(r) * tile_h + 6, row.label, {60, 60, 60}, 2);
   }
   if (mp4) {
     io::write_mp4(f.out, frames, 25.0 / static_cast<double>(f.every));
