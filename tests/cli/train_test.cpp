@@ -1,6 +1,7 @@
 // End-to-end tests of `erd train`: a killed-and-resumed run ends bitwise where an
 // uninterrupted one does, an existing run is never overwritten, and `erd eval` reads the
 // checkpoint. Tiny networks on the real data, a few iterations each.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -157,6 +158,19 @@ TEST(CliTrain, SurvivesSigkillAtRandomPointsAndEndsBitwiseEqualOnRealData) {
   ASSERT_EQ(shell("", true), 0);  // finished (a no-op if the loop's last run completed)
   EXPECT_GT(kills, 0);
   EXPECT_EQ(params_of(a / "checkpoint.safetensors"), params_of(b / "checkpoint.safetensors"));
+  // The log holds every iteration once, in order, each row complete: what was logged after
+  // the last checkpoint of a killed run was trimmed before the resumed run logged it again.
+  std::ifstream csv(b / "log.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "iteration,loss,grad_norm,lr,noise,seconds");
+  int expected = 1;
+  while (std::getline(csv, line)) {
+    EXPECT_EQ(line.substr(0, line.find(',')), std::to_string(expected)) << line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 5) << line;
+    ++expected;
+  }
+  EXPECT_EQ(expected, 17);
 }
 
 TEST(CliTrain, AnExplodingLossStopsWithTheLastGoodCheckpointOnRealData) {

@@ -14,8 +14,10 @@
 #include "erd/cli/predictors.h"
 #include "erd/cli/progress.h"
 #include "erd/core/error.h"
+#include "erd/data/expmap_reader.h"
 #include "erd/data/training_set.h"
 #include "erd/eval/protocol.h"
+#include "erd/io/atomic_file.h"
 #include "erd/io/json.h"
 #include "erd/train/checkpoint.h"
 #include "erd/train/crbm_training.h"
@@ -210,6 +212,31 @@ void check_resumed_recipe(const TrainFlags& f, const std::vector<std::string>& c
             "and --validate-every may change; start a new --out for a new recipe)");
 }
 
+// A resumed run's logs end where its checkpoint does: rows logged after the last checkpoint
+// (the kill came before the next one) would be logged again, and a row cut by the kill
+// would break the CSV. Keeps the header and the complete rows whose first cell is at most
+// `last`; rewrites the file atomically. A missing file is left missing.
+void trim_log(const fs::path& path, long long last) {
+  if (!fs::exists(path)) return;
+  const std::string text = data::read_text_file(path);
+  std::string kept;
+  std::size_t pos = 0;
+  bool header = true;
+  while (pos < text.size()) {
+    const std::size_t nl = text.find('\n', pos);
+    if (nl == std::string::npos) break;  // a cut last row
+    const std::string_view line(text.data() + pos, nl - pos);
+    long long first = 0;
+    const auto [end, ec] = std::from_chars(line.data(), line.data() + line.size(), first);
+    if (header || (ec == std::errc() && end < line.data() + line.size() && *end == ',' &&
+                   first <= last))
+      kept.append(line).push_back('\n');
+    header = false;
+    pos = nl + 1;
+  }
+  io::write_file_atomic(path, kept);
+}
+
 std::string training_actions(const TrainFlags& f) {
   if (!f.actions.empty()) return f.actions;
   return f.model == "gpdm" ? "walking" : "walking,eating,smoking";
@@ -248,6 +275,7 @@ int run_crbm_train(const TrainFlags& f, bool quiet) {
   Rng shuffle = Rng(state.seed).split("shuffle");
   state.model->set_training_data(data::normalized_streams(set), shuffle);
   fs::create_directories(out);
+  if (f.resume) trim_log(out / "log.csv", state.epochs_done);
   std::ofstream log(out / "log.csv", f.resume ? std::ios::app : std::ios::trunc);
   if (!f.resume) log << "epoch,reconstruction_error_per_case,seconds\n";
   if (!quiet) {
@@ -309,6 +337,7 @@ int run_gpdm_train(const TrainFlags& f, bool quiet) {
     state.sequence_names = std::move(subset.names);
   }
   fs::create_directories(out);
+  if (f.resume) trim_log(out / "log.csv", state.fit.outer);
   std::ofstream log(out / "log.csv", f.resume ? std::ios::app : std::ios::trunc);
   if (!f.resume) log << "outer,objective,scg_cycles,seconds\n";
   const baselines::GpdmState& s = state.model->state();
@@ -426,6 +455,10 @@ int run_train(const TrainFlags& f, bool quiet) {
 
   fs::create_directories(out);
   const bool new_log = !fs::exists(out / "log.csv") || !resumed;
+  if (!new_log) {
+    trim_log(out / "log.csv", trainer.state().iteration);
+    trim_log(out / "validation.csv", trainer.state().iteration);
+  }
   std::ofstream log(out / "log.csv", new_log ? std::ios::trunc : std::ios::app);
   if (new_log) log << "iteration,loss,grad_norm,lr,noise,seconds\n";
   std::ofstream val_log(out / "validation.csv", new_log ? std::ios::trunc : std::ios::app);
