@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package that erd needs to build and test (clang-14 and its
-# runtime for the sanitizer and fuzzing build); with --bench also what
+# runtime for the sanitizer and fuzzing build, ffmpeg for MP4, blender for the BVH
+# integration test); with --bench also what
 # the side-by-side benchmarks run (PyTorch, GNU time). Idempotent: when everything is
 # present it does nothing (no apt-get update).
 set -euo pipefail
@@ -11,7 +12,7 @@ packages=(
   zstd python3 python3-numpy
   assimp-testmodels
   clang-14 libclang-rt-14-dev
-  ffmpeg
+  ffmpeg blender
 )
 if [ "${1:-}" = "--bench" ]; then
   packages+=(python3-torch time)
