@@ -130,6 +130,11 @@ TEST(Bvh, WritesBackAnyFiniteValueItReads) {
                             "tests/fixtures/fuzz/bvh_tiny_frame_time.bvh");
   EXPECT_TRUE(throws_error([&] { format_bvh(tiny); }, ErrorKind::kInvalidArgument,
                            "below the 1e-6 s the writer's 7 decimals can express"));
+  // Found by fuzz_bvh under UBSan: a 74-digit frame count was cast to an integer before the
+  // check against the file size.
+  EXPECT_TRUE(throws_error(
+      [] { read_bvh(std::filesystem::path(ERD_SOURCE_DIR) / "tests/fixtures/fuzz/bvh_huge_frame_count.bvh"); },
+      ErrorKind::kParse, "cannot fit in a file of"));
 }
 
 TEST(Bvh, WritesWhatItReadsAndRejectsBadNames) {

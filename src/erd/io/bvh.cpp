@@ -221,13 +221,13 @@ Bvh parse_bvh(std::string_view text, std::string_view source) {
   lex.expect("Time:");
   bvh.frame_time = lex.number("the frame time in seconds");
   if (!(bvh.frame_time > 0)) lex.fail("expected a positive frame time");
+  // Counts are checked against the text before anything is sized from them (or converted:
+  // a frame count beyond Index's range is undefined behaviour to cast).
+  ERD_CHECK(frames * static_cast<double>(std::max<Index>(bvh.channels, 1)) <=
+                static_cast<double>(text.size()),
+            ErrorKind::kParse, source, ": ", frames, " frames of ", bvh.channels,
+            " values cannot fit in a file of ", text.size(), " bytes");
   bvh.frames = static_cast<Index>(frames);
-  // Counts are checked against the text before anything is sized from them.
-  ERD_CHECK(
-      static_cast<double>(bvh.frames) * static_cast<double>(std::max<Index>(bvh.channels, 1)) <=
-          static_cast<double>(text.size()),
-      ErrorKind::kParse, source, ": ", bvh.frames, " frames of ", bvh.channels,
-      " values cannot fit in a file of ", text.size(), " bytes");
   bvh.values.resize(static_cast<std::size_t>(bvh.frames * bvh.channels));
   for (Index f = 0; f < bvh.frames; ++f) {
     for (Index k = 0; k < bvh.channels; ++k) {
