@@ -55,7 +55,7 @@ ErdConfig lstm3lr_paper_config(Index input_dims) {
   return c;
 }
 
-ErdModel::ErdModel(ErdConfig config) : config_(std::move(config)) {
+ErdModel::ErdModel(ErdConfig config, Index max_parameters) : config_(std::move(config)) {
   ERD_CHECK(config_.input_dims > 0, ErrorKind::kInvalidArgument, "ERD: input_dims must be > 0");
   ERD_CHECK(!config_.lstm.empty(), ErrorKind::kInvalidArgument,
             "ERD: needs at least one LSTM layer");
@@ -102,6 +102,9 @@ ErdModel::ErdModel(ErdConfig config) : config_(std::move(config)) {
   out_layer_ = Dense{in, output_dims(), false, 0, 0, {}, {}};
   out_layer_.w = params_.add("output.weight", {out_layer_.out, out_layer_.in});
   out_layer_.b = params_.add("output.bias", {out_layer_.out});
+  ERD_CHECK(max_parameters < 0 || params_.size() <= max_parameters, ErrorKind::kParse,
+            "ERD: the configuration has ", params_.size(), " parameters, more than the ",
+            max_parameters, " values stored with it");
   params_.finalize();
 }
 

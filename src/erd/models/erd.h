@@ -64,7 +64,9 @@ enum class GmmDecode { kMostProbableMean, kSample };
 
 class ErdModel {
  public:
-  explicit ErdModel(ErdConfig config);
+  // max_parameters >= 0 refuses (kParse) a configuration with more parameters than that
+  // before anything is allocated: a model file's configuration must fit the tensors it has.
+  explicit ErdModel(ErdConfig config, Index max_parameters = -1);
 
   const ErdConfig& config() const { return config_; }
   nn::ParamStore& params() { return params_; }

@@ -1,6 +1,7 @@
 #include "erd/nn/param_store.h"
 
 #include <algorithm>
+#include <limits>
 
 #include "erd/core/error.h"
 
@@ -9,11 +10,17 @@ namespace erd::nn {
 Index ParamStore::add(std::string name, std::vector<Index> shape) {
   ERD_CHECK(!finalized_, ErrorKind::kInternal, "ParamStore::add(", name, ") after finalize");
   ERD_CHECK(!find(name).has_value(), ErrorKind::kInternal, "ParamStore: duplicate tensor ", name);
+  // Shapes may come from a configuration in a file: products are checked, never overflowed.
+  constexpr Index kMax = std::numeric_limits<Index>::max();
   Index size = 1;
   for (Index d : shape) {
     ERD_CHECK(d >= 0, ErrorKind::kShape, "ParamStore: ", name, " has a negative dimension");
+    ERD_CHECK(d == 0 || size <= kMax / d, ErrorKind::kShape, "ParamStore: ", name,
+              " has more elements than an index can count");
     size *= d;
   }
+  ERD_CHECK(total_ <= kMax - size, ErrorKind::kShape, "ParamStore: ", name,
+            " takes the parameter count past what an index can count");
   entries_.push_back({std::move(name), std::move(shape), total_, size});
   total_ += size;
   return static_cast<Index>(entries_.size()) - 1;

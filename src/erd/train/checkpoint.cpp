@@ -207,9 +207,14 @@ LoadedModel load_model(const std::filesystem::path& path) {
   const auto config_json = st.meta("erd.config");
   ERD_CHECK(config_json.has_value(), ErrorKind::kParse, source,
             ": not an erd model file (no erd.config in the metadata)");
+  // The configuration is outside input: it may not ask for more parameters than the file
+  // holds float values (checked before the model allocates anything).
+  Index stored = 0;
+  for (const io::Tensor& t : st.tensors)
+    if (t.dtype == io::DType::kF32 || t.dtype == io::DType::kF16) stored += t.numel();
   LoadedModel out;
-  out.model =
-      std::make_unique<models::ErdModel>(config_from_json(*config_json, source + " erd.config"));
+  out.model = std::make_unique<models::ErdModel>(
+      config_from_json(*config_json, source + " erd.config"), stored);
   nn::ParamStore& ps = out.model->params();
   for (Index h = 0; h < static_cast<Index>(ps.entries().size()); ++h) {
     const auto& e = ps.entry(h);

@@ -83,9 +83,20 @@ CrbmFile load_crbm(const std::filesystem::path& path) {
   c.momentum = get_num("momentum");
   c.batch = get_int("batch");
   c.gibbs = get_int("gibbs");
+  // Sizes from the configuration must match the stored W before anything is allocated.
+  const Index dims = get_int("dims");
+  const std::int64_t w_size = st.at("crbm.W").numel();
+  const auto dd = static_cast<double>(dims), hd = static_cast<double>(c.hidden),
+             nd = static_cast<double>(c.order);
+  ERD_CHECK(dims > 0 && c.hidden > 0 && c.order > 0 &&
+                hd * dd == static_cast<double>(w_size) &&
+                dd * nd * dd == static_cast<double>(st.at("crbm.A").numel()) &&
+                hd * nd * dd == static_cast<double>(st.at("crbm.B").numel()),
+            ErrorKind::kShape, source, ": erd.config (dims ", dims, ", hidden ", c.hidden,
+            ", order ", c.order, ") does not match the stored crbm.W, crbm.A, crbm.B");
   Rng unused(0);
   CrbmFile out;
-  out.model = std::make_unique<baselines::Crbm>(get_int("dims"), c, unused);
+  out.model = std::make_unique<baselines::Crbm>(dims, c, unused);
   const auto params = params_of(*out.model);
   const auto incs = out.model->increments();
   for (std::size_t k = 0; k < params.size(); ++k) {
