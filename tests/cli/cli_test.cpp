@@ -198,11 +198,12 @@ TEST(Cli, RenderDrawsTheTruthAndEachModelOnRealData) {
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3);
 }
 
-TEST(Cli, AModelFileAskingForMoreParametersThanItHoldsIsRefusedBeforeAllocating) {
+TEST(Cli, AModelFileAskingForMoreParametersThanItHoldsIsRefusedBeforeAllocatingOnRealData) {
+  ERD_REQUIRE_DATA(dir);  // eval finds the data set before it loads models
   // erd.config asks for an LSTM of 10^7 units (4e14 parameters); the file holds 4 floats.
   const std::string file =
       std::string(ERD_SOURCE_DIR) + "/tests/fixtures/fuzz/model_huge_config.safetensors";
-  const CliRun r = run("eval -q --actions walking --model " + file);
+  const CliRun r = run("eval -q --actions walking --data " + dir.string() + " --model " + file);
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("the configuration has 400002770000054 parameters, more than the 4 values"),
             std::string::npos)
