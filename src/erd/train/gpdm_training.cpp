@@ -38,6 +38,7 @@ GpdmSubset build_gpdm_subset(const data::H36mDataset& dataset, const GpdmSubsetS
                         std::to_string(spec.start + spec.frames) + ")");
   }
   std::vector<const Frames*> ptrs;
+  ptrs.reserve(crops.size());
   for (const Frames& c : crops) ptrs.push_back(&c);
   out.norm = data::compute_norm_stats(ptrs);
   const auto D = static_cast<Index>(out.norm.used.size());
@@ -126,7 +127,7 @@ GpdmFile load_gpdm(const std::filesystem::path& path) {
   c.cycles = get_int("cycles");
   c.map_restarts = get_int("map_restarts");
 
-  auto tensor = [&](const char* name, std::vector<std::int64_t> expected) {
+  auto tensor = [&](const char* name, const std::vector<std::int64_t>& expected) {
     const io::Tensor& t = st.at(name);
     ERD_CHECK(t.shape == expected, ErrorKind::kShape, source, ": ", name, " has the wrong shape");
     return t.as_f64();
