@@ -77,6 +77,9 @@ void dynamics_rows(const GpdmState& s, bool second_order, DynamicsRows& d) {
 void check_state(const GpdmState& s) {
   ERD_CHECK(s.N >= 3 && s.D >= 1 && s.q >= 1, ErrorKind::kShape, "GPDM: N = ", s.N, ", D = ", s.D,
             ", q = ", s.q, "; expected N >= 3, D >= 1, q >= 1");
+  // Every evaluation holds several N x N matrices in double: checked before any is sized.
+  ERD_CHECK(s.N <= kGpdmMaxFrames, ErrorKind::kInvalidArgument, "GPDM: ", s.N,
+            " frames; at most ", kGpdmMaxFrames, " fit (each N x N kernel matrix takes 8 N^2 bytes)");
   ERD_CHECK(static_cast<Index>(s.Y.size()) == s.N * s.D, ErrorKind::kShape, "GPDM: Y has ",
             s.Y.size(), " values, expected N*D = ", s.N * s.D);
   ERD_CHECK(static_cast<Index>(s.X.size()) == s.N * s.q, ErrorKind::kShape, "GPDM: X has ",

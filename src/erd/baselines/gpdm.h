@@ -32,6 +32,10 @@
 
 namespace erd::baselines {
 
+// The largest training set (plus prefix) the model accepts: its kernel matrices take
+// 8 N^2 bytes each (800 MB at this size), and a fit costs O(N^3) per evaluation.
+inline constexpr Index kGpdmMaxFrames = 10000;
+
 struct GpdmConfig {
   Index latent_dims = 3;     // q
   bool second_order = true;  // false: input x_{t-1}, output x_t (model type [2 0 5])
