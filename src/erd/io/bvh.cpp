@@ -1,6 +1,12 @@
 #include "erd/io/bvh.h"
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -228,14 +234,14 @@ Bvh parse_bvh(std::string_view text, std::string_view source) {
             ErrorKind::kParse, source, ": ", frames, " frames of ", bvh.channels,
             " values cannot fit in a file of ", text.size(), " bytes");
   bvh.frames = static_cast<Index>(frames);
-  bvh.values.resize(static_cast<std::size_t>(bvh.frames * bvh.channels));
+  bvh.values.reserve(static_cast<std::size_t>(bvh.frames * bvh.channels));  // not zeroed first
   for (Index f = 0; f < bvh.frames; ++f) {
     for (Index k = 0; k < bvh.channels; ++k) {
       if (lex.at_end()) {
         lex.fail(detail::concat("expected ", bvh.channels, " values for frame ", f + 1, " of ",
                                 bvh.frames, ", got ", k, " (the file ends early)"));
       }
-      bvh.values[f * bvh.channels + k] = lex.number("a channel value");
+      bvh.values.push_back(lex.number("a channel value"));
     }
   }
   if (!lex.at_end())
@@ -245,15 +251,31 @@ Bvh parse_bvh(std::string_view text, std::string_view source) {
 }
 
 Bvh read_bvh(const std::filesystem::path& path) {
-  std::FILE* f = std::fopen(path.string().c_str(), "rb");
-  ERD_CHECK(f != nullptr, std::filesystem::exists(path) ? ErrorKind::kIo : ErrorKind::kNotFound,
-            path.string(), std::filesystem::exists(path) ? ": cannot open" : ": no such file");
-  std::string text;
-  char buf[1 << 16];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
-  std::fclose(f);
-  return parse_bvh(text, path.string());
+  // The text is parsed where the page cache has it (a 10-minute capture is ~50 MB; copying it
+  // first cost as much as parsing it).
+  const std::string name = path.string();
+  const int fd = ::open(name.c_str(), O_RDONLY | O_CLOEXEC);
+  ERD_CHECK(fd >= 0, errno == ENOENT ? ErrorKind::kNotFound : ErrorKind::kIo, name,
+            errno == ENOENT ? ": no such file" : ": cannot open");
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw Error(ErrorKind::kIo, name + ": not a regular file");
+  }
+  const auto size = static_cast<std::size_t>(st.st_size);
+  if (size == 0) {
+    ::close(fd);
+    return parse_bvh({}, name);
+  }
+  void* map = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+  ::close(fd);
+  ERD_CHECK(map != MAP_FAILED, ErrorKind::kIo, name, ": cannot map");
+  struct Unmap {
+    void* p;
+    std::size_t n;
+    ~Unmap() { ::munmap(p, n); }
+  } unmap{map, size};
+  return parse_bvh(std::string_view(static_cast<const char*>(map), size), name);
 }
 
 std::string format_bvh(const Bvh& bvh) {
