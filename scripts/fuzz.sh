@@ -22,7 +22,8 @@ for t in "${targets[@]}"; do
   [ -x "$bin" ] || { echo "fuzz.sh: $bin is not built: run scripts/sanitize.sh first" >&2; exit 2; }
   work="$build/corpus/$t"
   mkdir -p "$work" "$build/crashes"
-  args=(-max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1
+  # A fixed seed keeps the CI smoke run repeatable; FUZZ_SEED=0 lets libFuzzer pick one.
+  args=(-seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1
         -artifact_prefix="$build/crashes/$t-")
   [ -n "${dict[$t]:-}" ] && args+=(-dict="$root/fuzz/dict/${dict[$t]}.dict")
   log="$build/$t.log"
