@@ -52,7 +52,7 @@ void Crbm::hidden_probabilities(const float* v, const float* c_hat, float* p) co
   for (Index j = 0; j < H_; ++j) p[j] = sigmoid(p[j]);
 }
 
-void Crbm::set_training_data(std::vector<Frames> sequences, Rng& shuffle) {
+void Crbm::set_training_data(const std::vector<Frames>& sequences, Rng& shuffle) {
   ERD_CHECK(!sequences.empty(), ErrorKind::kInvalidArgument, "CRBM: no training sequences");
   Index rows = 0;
   for (const auto& s : sequences) {

@@ -46,7 +46,7 @@ class Crbm {
 
   // Training data: z-scored sequences. Builds the valid cases (every frame after the first
   // n of each sequence) and their one fixed permutation.
-  void set_training_data(std::vector<Frames> sequences, Rng& shuffle);
+  void set_training_data(const std::vector<Frames>& sequences, Rng& shuffle);
   // One epoch (1-based `epoch` picks the momentum); returns sum over cases of |v - v-|^2.
   double train_epoch(Index epoch, Rng& sample);
   Index cases() const { return static_cast<Index>(cases_.size()); }

@@ -83,6 +83,7 @@ std::vector<double> table1_values(const ActionResult& walking, Table1Measure mea
 
 std::string json_numbers(const std::vector<double>& v) {
   std::vector<std::string> parts;
+  parts.reserve(v.size());
   for (double x : v) parts.push_back(std::isnan(x) ? "null" : io::format_shortest(x));
   return "[" + join(parts, ", ") + "]";
 }
@@ -257,6 +258,7 @@ std::string report_json(const std::vector<ModelResults>& results, const ReportOp
     }
   }
   std::vector<std::string> t1h;
+  t1h.reserve(std::size(kTable1HorizonsMs));
   for (int ms : kTable1HorizonsMs) t1h.push_back(std::to_string(ms));
   std::string out = "{\n";
   out += "  \"provenance\": [" + join(prov, ", ") + "],\n";

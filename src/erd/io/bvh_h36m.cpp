@@ -20,7 +20,7 @@ double unwrap(double a, double previous) { return a - 360.0 * std::round((a - pr
 // or its twin (a + 180, 180 - b, c + 180), whichever moves less after unwrapping.
 Eigen::Vector3d continuous_euler(const Eigen::Matrix3d& M, kinematics::EulerOrder order,
                                  const Eigen::Vector3d* previous) {
-  const Eigen::Vector3d e = kinematics::rotmat_to_euler(M, order) * kDeg;
+  Eigen::Vector3d e = kinematics::rotmat_to_euler(M, order) * kDeg;  // returned by move
   if (!previous) return e;
   Eigen::Vector3d best;
   double best_change = std::numeric_limits<double>::infinity();
