@@ -33,6 +33,8 @@ int exit_code(erd::ErrorKind kind) {
 
 }  // namespace
 
+// NOLINTNEXTLINE(bugprone-exception-escape): outside the catch below only start-up allocations
+// can throw, and running out of memory before any work has started may terminate.
 int main(int argc, char** argv) {
   CLI::App app{
       "erd: learning and predicting human motion (Fragkiadaki et al., ICCV 2015, and beyond)"};
