@@ -173,12 +173,7 @@ void save_model(const std::filesystem::path& path, const models::ErdModel& model
                                        : io::Tensor::f32(lstm_bias_hh_name(e.name), shape, zeros));
     }
   }
-  const auto D = static_cast<std::int64_t>(norm.mean.size());
-  st.tensors.push_back(io::Tensor::f64("norm.mean", {D}, norm.mean));
-  st.tensors.push_back(io::Tensor::f64("norm.std", {D}, norm.std));
-  std::vector<std::int64_t> used(norm.used.begin(), norm.used.end());
-  st.tensors.push_back(
-      io::Tensor::i64("norm.dims_to_use", {static_cast<std::int64_t>(used.size())}, used));
+  add_norm_tensors(st, norm);
   if (const Trainer* tr = extras.trainer) {
     const TrainState& s = tr->state();
     st.metadata.emplace_back("erd.train_config", train_config_to_json(tr->config()));
@@ -199,6 +194,31 @@ void save_model(const std::filesystem::path& path, const models::ErdModel& model
     add_buffer("optim.adam_v", tr->adam().v);
   }
   io::write_safetensors(path, st);
+}
+
+void add_norm_tensors(io::Safetensors& st, const data::NormStats& norm) {
+  const auto D = static_cast<std::int64_t>(norm.mean.size());
+  st.tensors.push_back(io::Tensor::f64("norm.mean", {D}, norm.mean));
+  st.tensors.push_back(io::Tensor::f64("norm.std", {D}, norm.std));
+  const std::vector<std::int64_t> used(norm.used.begin(), norm.used.end());
+  st.tensors.push_back(
+      io::Tensor::i64("norm.dims_to_use", {static_cast<std::int64_t>(used.size())}, used));
+}
+
+data::NormStats read_norm_tensors(const io::Safetensors& st, const std::string& source) {
+  data::NormStats norm;
+  norm.mean = st.at("norm.mean").as_f64();
+  norm.std = st.at("norm.std").as_f64();
+  for (std::int64_t d : st.at("norm.dims_to_use").as_i64()) {
+    ERD_CHECK(d >= 0 && d < static_cast<std::int64_t>(norm.mean.size()), ErrorKind::kParse,
+              source, ": norm.dims_to_use holds ", d, ", outside the frame");
+    norm.used.push_back(d);
+  }
+  for (Index d = 0; d < static_cast<Index>(norm.mean.size()); ++d) {
+    if (std::find(norm.used.begin(), norm.used.end(), d) == norm.used.end())
+      norm.ignored.push_back(d);
+  }
+  return norm;
 }
 
 LoadedModel load_model(const std::filesystem::path& path) {
@@ -233,17 +253,7 @@ LoadedModel load_model(const std::filesystem::path& path) {
     }
     std::copy(v.begin(), v.end(), ps.param(h));
   }
-  out.norm.mean = st.at("norm.mean").as_f64();
-  out.norm.std = st.at("norm.std").as_f64();
-  for (std::int64_t d : st.at("norm.dims_to_use").as_i64()) {
-    ERD_CHECK(d >= 0 && d < static_cast<std::int64_t>(out.norm.mean.size()), ErrorKind::kParse,
-              source, ": norm.dims_to_use holds ", d, ", outside the frame");
-    out.norm.used.push_back(d);
-  }
-  for (Index d = 0; d < static_cast<Index>(out.norm.mean.size()); ++d) {
-    if (std::find(out.norm.used.begin(), out.norm.used.end(), d) == out.norm.used.end())
-      out.norm.ignored.push_back(d);
-  }
+  out.norm = read_norm_tensors(st, source);
   ERD_CHECK(static_cast<Index>(out.norm.used.size()) == out.model->config().input_dims,
             ErrorKind::kParse, source, ": ", out.norm.used.size(), " used dims, the model expects ",
             out.model->config().input_dims);

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "erd/data/normalization.h"
+#include "erd/io/safetensors.h"
 #include "erd/models/erd.h"
 #include "erd/train/trainer.h"
 
@@ -42,6 +43,12 @@ struct LoadedModel {
 };
 
 LoadedModel load_model(const std::filesystem::path& path);
+
+// The normalisation statistics every model file carries (norm.mean, norm.std,
+// norm.dims_to_use; formats.md 1.5), shared by the network, CRBM and GPDM files. Reading
+// checks that every used dim lies inside the frame and derives the ignored dims.
+void add_norm_tensors(io::Safetensors& st, const data::NormStats& norm);
+data::NormStats read_norm_tensors(const io::Safetensors& st, const std::string& source);
 
 // The JSON forms kept in the metadata (also used for the models/ sidecars).
 std::string config_to_json(const models::ErdConfig& config);

@@ -5,6 +5,7 @@
 #include "erd/core/error.h"
 #include "erd/io/json.h"
 #include "erd/io/safetensors.h"
+#include "erd/train/checkpoint.h"
 
 namespace erd::train {
 namespace {
@@ -47,12 +48,7 @@ void save_crbm(const std::filesystem::path& path, baselines::Crbm& model,
     st.tensors.push_back(io::Tensor::f32(kIncrementNames[k],
                                          {static_cast<std::int64_t>(incs[k]->size())}, *incs[k]));
   }
-  const auto D = static_cast<std::int64_t>(norm.mean.size());
-  st.tensors.push_back(io::Tensor::f64("norm.mean", {D}, norm.mean));
-  st.tensors.push_back(io::Tensor::f64("norm.std", {D}, norm.std));
-  const std::vector<std::int64_t> used(norm.used.begin(), norm.used.end());
-  st.tensors.push_back(
-      io::Tensor::i64("norm.dims_to_use", {static_cast<std::int64_t>(used.size())}, used));
+  add_norm_tensors(st, norm);
   io::write_safetensors(path, st);
 }
 
@@ -108,13 +104,7 @@ CrbmFile load_crbm(const std::filesystem::path& path) {
       *target = v;
     }
   }
-  out.norm.mean = st.at("norm.mean").as_f64();
-  out.norm.std = st.at("norm.std").as_f64();
-  for (std::int64_t d : st.at("norm.dims_to_use").as_i64()) out.norm.used.push_back(d);
-  for (Index d = 0; d < static_cast<Index>(out.norm.mean.size()); ++d) {
-    if (std::find(out.norm.used.begin(), out.norm.used.end(), d) == out.norm.used.end())
-      out.norm.ignored.push_back(d);
-  }
+  out.norm = read_norm_tensors(st, source);
   ERD_CHECK(static_cast<Index>(out.norm.used.size()) == out.model->dims(), ErrorKind::kParse,
             source, ": norm.dims_to_use does not match the model");
   const io::JsonValue state =

@@ -6,6 +6,7 @@
 #include "erd/data/training_set.h"
 #include "erd/io/json.h"
 #include "erd/io/safetensors.h"
+#include "erd/train/checkpoint.h"
 
 namespace erd::train {
 namespace {
@@ -89,12 +90,7 @@ void save_gpdm(const std::filesystem::path& path, const baselines::Gpdm& model,
       "gpdm.fit_state", shape({4}),
       std::vector<double>{static_cast<double>(fit.outer), static_cast<double>(fit.cycles), fit.last_value,
        fit.settled ? 1.0 : 0.0}));
-  const auto D = static_cast<Index>(norm.mean.size());
-  st.tensors.push_back(io::Tensor::f64("norm.mean", shape({D}), norm.mean));
-  st.tensors.push_back(io::Tensor::f64("norm.std", shape({D}), norm.std));
-  st.tensors.push_back(io::Tensor::i64("norm.dims_to_use",
-                                       shape({static_cast<Index>(norm.used.size())}),
-                                       std::vector<std::int64_t>(norm.used.begin(), norm.used.end())));
+  add_norm_tensors(st, norm);
   io::write_safetensors(path, st);
 }
 
@@ -155,19 +151,10 @@ GpdmFile load_gpdm(const std::filesystem::path& path) {
   GpdmFile out;
   out.model = std::make_unique<baselines::Gpdm>(std::move(s), std::move(mean), c);
   out.fit = {static_cast<Index>(fs[0]), static_cast<Index>(fs[1]), fs[2], fs[3] != 0.0};
-  out.norm.mean = st.at("norm.mean").as_f64();
-  out.norm.std = st.at("norm.std").as_f64();
-  for (std::int64_t d : st.at("norm.dims_to_use").as_i64()) out.norm.used.push_back(d);
-  for (Index d = 0; d < static_cast<Index>(out.norm.mean.size()); ++d) {
-    if (std::find(out.norm.used.begin(), out.norm.used.end(), d) == out.norm.used.end())
-      out.norm.ignored.push_back(d);
-  }
+  out.norm = read_norm_tensors(st, source);
   ERD_CHECK(static_cast<Index>(out.norm.used.size()) == out.model->state().D, ErrorKind::kParse,
             source, ": norm.dims_to_use does not match the model's ", out.model->state().D,
             " dims");
-  for (Index d : out.norm.used)
-    ERD_CHECK(d >= 0 && d < static_cast<Index>(out.norm.mean.size()), ErrorKind::kParse, source,
-              ": norm.dims_to_use has ", d, ", outside the ", out.norm.mean.size(), " dims");
   if (const auto seqs = st.meta("erd.sequences")) {
     const io::JsonValue v = io::parse_json(*seqs, source + " erd.sequences");
     if (v.is_array())
