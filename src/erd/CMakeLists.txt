@@ -44,7 +44,7 @@ erd_module(baselines
 
 add_executable(erd_cli
   cli/main.cpp cli/cmd_bench.cpp cli/cmd_eval.cpp cli/cmd_export.cpp cli/cmd_generate.cpp cli/cmd_info.cpp
-  cli/cmd_plot.cpp cli/cmd_predict.cpp cli/cmd_render.cpp cli/cmd_train.cpp cli/prefix.cpp cli/predictors.cpp cli/progress.cpp
+  cli/cmd_plot.cpp cli/comma_list.cpp cli/cmd_predict.cpp cli/cmd_render.cpp cli/cmd_train.cpp cli/prefix.cpp cli/predictors.cpp cli/progress.cpp
   cli/data_flags.cpp)
 set_target_properties(erd_cli PROPERTIES OUTPUT_NAME erd RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(erd_cli PRIVATE erd_eval erd_baselines erd_train erd_render CLI11::CLI11)

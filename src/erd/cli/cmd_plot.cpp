@@ -6,6 +6,7 @@
 #include <iostream>
 #include <limits>
 
+#include "erd/cli/comma_list.h"
 #include "erd/core/error.h"
 #include "erd/data/expmap_reader.h"
 #include "erd/eval/protocol.h"
@@ -18,17 +19,6 @@
 namespace erd::cli {
 namespace fs = std::filesystem;
 namespace {
-
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= s.size()) {
-    const std::size_t comma = std::min(s.find(',', start), s.size());
-    if (comma > start) out.push_back(s.substr(start, comma - start));
-    start = comma + 1;
-  }
-  return out;
-}
 
 // A cell as a number; empty cells (missing actions) are NaN, anything else that is not a
 // number is an error naming the file and the column.
@@ -78,7 +68,7 @@ render::LinePlot results_plot(const PlotFlags& f) {
   }
   ERD_CHECK(!p.series.empty(), ErrorKind::kInvalidArgument, f.results, ": no evaluated rows for \"",
             action, "\"");
-  for (const std::string& name : split(f.published)) {
+  for (const std::string& name : split_commas(f.published)) {
     const auto row = eval::find_published(name, action);
     ERD_CHECK(row.has_value(), ErrorKind::kInvalidArgument, "--published: no published numbers of \"",
               name, "\" for ", action);
@@ -93,7 +83,7 @@ render::LinePlot results_plot(const PlotFlags& f) {
 }
 
 render::LinePlot log_plot(const PlotFlags& f) {
-  const std::vector<std::string> files = split(f.logs);
+  const std::vector<std::string> files = split_commas(f.logs);
   ERD_CHECK(!files.empty(), ErrorKind::kInvalidArgument, "--log: no file given");
   render::LinePlot p;
   for (const std::string& file : files) {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "erd/cli/comma_list.h"
 #include "erd/cli/cmd_predict.h"
 #include "erd/core/error.h"
 #include "erd/data/expmap_reader.h"
@@ -23,17 +24,6 @@ struct Row {
   Index observed = 0;  // leading frames drawn in the prefix colours
   std::string label;   // drawn in the row's top-left corner
 };
-
-std::vector<std::string> split_models(const std::string& list) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= list.size()) {
-    const std::size_t comma = std::min(list.find(',', start), list.size());
-    if (comma > start) out.push_back(list.substr(start, comma - start));
-    start = comma + 1;
-  }
-  return out;
-}
 
 constexpr render::Palette kObserved{{30, 130, 60}, {120, 190, 90}, {70, 120, 80}};
 constexpr render::Palette kFuture{{40, 90, 200}, {210, 50, 40}, {90, 90, 90}};
@@ -88,7 +78,7 @@ int run_render(const RenderFlags& f, bool quiet) {
     };
     // The last observed frames, then the future: the tiles straddle the prediction start.
     rows.push_back({joined(*prefix.truth), prefix.observed.rows(), "ground truth"});
-    for (const std::string& model : split_models(f.model)) {
+    for (const std::string& model : split_commas(f.model)) {
       const Frames predicted =
           continue_and_write(model, prefix, prefix.truth->rows(), false, 1, "/dev/null",
                              f.prefix.data);

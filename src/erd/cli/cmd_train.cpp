@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "erd/cli/comma_list.h"
 #include "erd/cli/predictors.h"
 #include "erd/cli/progress.h"
 #include "erd/core/error.h"
@@ -28,17 +29,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> split(const std::string& list) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= list.size()) {
-    const std::size_t comma = std::min(list.find(',', start), list.size());
-    if (comma > start) out.push_back(list.substr(start, comma - start));
-    start = comma + 1;
-  }
-  return out;
-}
-
 template <typename T>
 T parse_number(const std::string& s, const std::string& flag) {
   T v{};
@@ -52,7 +42,7 @@ T parse_number(const std::string& s, const std::string& flag) {
 std::vector<models::DenseSpec> parse_dense(const std::string& list, const std::string& flag) {
   std::vector<models::DenseSpec> out;
   if (list == "none") return out;
-  for (std::string item : split(list)) {
+  for (std::string item : split_commas(list)) {
     const bool relu = !item.empty() && item.back() == 'r';
     if (relu) item.pop_back();
     out.push_back({parse_number<Index>(item, flag), relu});
@@ -64,7 +54,7 @@ std::vector<models::DenseSpec> parse_dense(const std::string& list, const std::s
 std::vector<std::pair<long long, double>> parse_schedule(const std::string& list,
                                                          const std::string& flag) {
   std::vector<std::pair<long long, double>> out;
-  for (const std::string& item : split(list)) {
+  for (const std::string& item : split_commas(list)) {
     const std::size_t colon = item.find(':');
     ERD_CHECK(colon != std::string::npos, ErrorKind::kInvalidArgument, flag,
               ": expected ITERATION:VALUE, got \"", item, "\"");
@@ -90,7 +80,7 @@ models::ErdConfig model_config(const TrainFlags& f, Index dims) {
   if (f.decoder) c.decoder = parse_dense(*f.decoder, "--decoder");
   if (f.lstm) {
     c.lstm.clear();
-    for (const auto& s : split(*f.lstm)) c.lstm.push_back(parse_number<Index>(s, "--lstm"));
+    for (const auto& s : split_commas(*f.lstm)) c.lstm.push_back(parse_number<Index>(s, "--lstm"));
   }
   ERD_CHECK(f.bptt_truncate >= 0, ErrorKind::kInvalidArgument, "--bptt-truncate must be >= 0");
   c.bptt_truncate = f.bptt_truncate;
