@@ -138,6 +138,54 @@ void kernel_gradient(const nn::Cholesky& chol, const std::vector<double>& B, Ind
                    0.5 * scale * static_cast<double>(k), gamma.data(), n);
 }
 
+// The unit Gaussians on a sequence's first latent point and, second order, its first
+// velocity (baselines.md 2.4), without their normaliser: 1/2 |x_s|^2 + 1/2 |x_{s+1} - x_s|^2
+// for the sequence starting at row `start` of X [., q].
+double start_prior(const double* X, Index start, Index q, bool second_order) {
+  double v = 0.0;
+  for (Index c = 0; c < q; ++c) {
+    const double x0 = X[at(start, c, q)];
+    v += 0.5 * x0 * x0;
+    if (second_order) {
+      const double v0 = X[at(start + 1, c, q)] - x0;
+      v += 0.5 * v0 * v0;
+    }
+  }
+  return v;
+}
+
+// dX += scale * d start_prior / dX.
+void add_start_prior_gradient(const double* X, Index start, Index q, bool second_order,
+                              double scale, double* dX) {
+  for (Index c = 0; c < q; ++c) {
+    const double x0 = X[at(start, c, q)];
+    if (second_order) {
+      const double v0 = X[at(start + 1, c, q)] - x0;
+      dX[at(start, c, q)] += scale * (x0 - v0);
+      dX[at(start + 1, c, q)] += scale * v0;
+    } else {
+      dX[at(start, c, q)] += scale * x0;
+    }
+  }
+}
+
+// The terms of L in w and the hyperparameter priors alone, for N observed frames:
+// -N sum ln w_d, the half-normal prior on w, and the 1/theta and 1/alpha priors.
+double scale_and_prior_terms(const GpdmState& s, double N, double kappa2) {
+  const double Dd = static_cast<double>(s.D);
+  double sum_log_w = 0.0, sum_w2 = 0.0;
+  for (double wd : s.w) {
+    sum_log_w += std::log(wd);
+    sum_w2 += wd * wd;
+  }
+  double L = -N * sum_log_w;
+  L += s.log_theta[0] + s.log_theta[1] + s.log_theta[2];  // p(theta) ~ prod 1/theta_i
+  L += -Dd * std::log(2.0) + 0.5 * Dd * std::log(2.0 * std::numbers::pi * kappa2) +
+       sum_w2 / (2.0 * kappa2);
+  L += s.log_alpha[0] + s.log_alpha[1] + s.log_alpha[2] + s.log_alpha[3];  // prod 1/alpha_j
+  return L;
+}
+
 }  // namespace
 
 // The work buffers of one evaluation; kept between evaluations so that a fit of thousands
@@ -169,21 +217,14 @@ double GpdmObjective::operator()(const GpdmState& s, GpdmGradient* grad) {
     for (Index d = 0; d < D; ++d)
       b.A[at(i, d, D)] = s.Y[at(i, d, D)] * s.w[static_cast<std::size_t>(d)];
   b.chol_y.solve(b.A, D);
-  double fit_y = 0.0, sum_log_w = 0.0, sum_w2 = 0.0;
+  double fit_y = 0.0;
   for (Index i = 0; i < N; ++i)
     for (Index d = 0; d < D; ++d)
       fit_y += s.Y[at(i, d, D)] * s.w[static_cast<std::size_t>(d)] * b.A[at(i, d, D)];
-  for (double wd : s.w) {
-    sum_log_w += std::log(wd);
-    sum_w2 += wd * wd;
-  }
   const double Nd = static_cast<double>(N), Dd = static_cast<double>(D),
                qd = static_cast<double>(q);
-  double L =
-      0.5 * Dd * Nd * kLog2Pi + 0.5 * Dd * b.chol_y.log_det() + 0.5 * fit_y - Nd * sum_log_w;
-  L += s.log_theta[0] + s.log_theta[1] + s.log_theta[2];  // p(theta) ~ prod 1/theta_i
-  L += -Dd * std::log(2.0) + 0.5 * Dd * std::log(2.0 * std::numbers::pi * kappa2) +
-       sum_w2 / (2.0 * kappa2);
+  double L = 0.5 * Dd * Nd * kLog2Pi + 0.5 * Dd * b.chol_y.log_det() + 0.5 * fit_y +
+             scale_and_prior_terms(s, Nd, kappa2);
 
   // Dynamics: lambda [ (q Np/2) ln 2pi + (q/2) ln|K_X| + 1/2 tr(Xout^T K_X^-1 Xout) + starts ].
   DynamicsRows& dyn = b.dyn;
@@ -203,20 +244,11 @@ double GpdmObjective::operator()(const GpdmState& s, GpdmGradient* grad) {
   b.B = dyn.out;  // K_X^-1 Xout
   b.chol_x.solve(b.B, q);
   double starts = 0.0;
-  for (Index st : s.starts) {
-    for (Index c = 0; c < q; ++c) {
-      const double x0 = s.X[at(st, c, q)];
-      starts += 0.5 * x0 * x0;
-      if (config_.second_order) {
-        const double v0 = s.X[at(st + 1, c, q)] - x0;
-        starts += 0.5 * v0 * v0;
-      }
-    }
-    starts += (config_.second_order ? qd : 0.5 * qd) * kLog2Pi;
-  }
+  for (Index st : s.starts)
+    starts += start_prior(s.X.data(), st, q, config_.second_order) +
+              (config_.second_order ? qd : 0.5 * qd) * kLog2Pi;
   L += lambda * (0.5 * qd * static_cast<double>(Np) * kLog2Pi + 0.5 * qd * b.chol_x.log_det() +
                  0.5 * sum_product(dyn.out, b.B) + starts);
-  L += s.log_alpha[0] + s.log_alpha[1] + s.log_alpha[2] + s.log_alpha[3];
   if (grad == nullptr) return L;
 
   // Gradients (baselines.md 2.5). Observation part, Gamma_Y = dL/dK_Y.
@@ -263,18 +295,8 @@ double GpdmObjective::operator()(const GpdmState& s, GpdmGradient* grad) {
       if (config_.second_order) grad->dX[at(t - 1, c, q)] -= d_out;
     }
   }
-  for (Index st : s.starts) {
-    for (Index c = 0; c < q; ++c) {
-      const double x0 = s.X[at(st, c, q)];
-      if (config_.second_order) {
-        const double v0 = s.X[at(st + 1, c, q)] - x0;
-        grad->dX[at(st, c, q)] += lambda * (x0 - v0);
-        grad->dX[at(st + 1, c, q)] += lambda * v0;
-      } else {
-        grad->dX[at(st, c, q)] += lambda * x0;
-      }
-    }
-  }
+  for (Index st : s.starts)
+    add_start_prior_gradient(s.X.data(), st, q, config_.second_order, lambda, grad->dX.data());
   return L;
 }
 
@@ -604,41 +626,24 @@ GpdmPrefixObjective::GpdmPrefixObjective(const Gpdm& model, const Frames& prefix
   const GpdmConfig& c = model.config_;
   const double Nt = static_cast<double>(N + M_), Dd = static_cast<double>(D),
                qd = static_cast<double>(q);
-  double sum_log_w = 0.0, sum_w2 = 0.0, fit_y = 0.0;
-  for (double wd : s.w) {
-    sum_log_w += std::log(wd);
-    sum_w2 += wd * wd;
-  }
+  double fit_y = 0.0;
   for (Index i = 0; i < N; ++i)
     for (Index d = 0; d < D; ++d) {
       const double wd = s.w[static_cast<std::size_t>(d)];
       fit_y += s.Y[at(i, d, D)] * wd * wd * model.kinv_y_[at(i, d, D)];
     }
-  constant_ = 0.5 * Dd * Nt * kLog2Pi + 0.5 * Dd * model.chol_y_.log_det() + 0.5 * fit_y -
-              Nt * sum_log_w;
-  constant_ += s.log_theta[0] + s.log_theta[1] + s.log_theta[2];
-  constant_ += -Dd * std::log(2.0) + 0.5 * Dd * std::log(2.0 * std::numbers::pi * c.w_variance) +
-               sum_w2 / (2.0 * c.w_variance);
+  constant_ = 0.5 * Dd * Nt * kLog2Pi + 0.5 * Dd * model.chol_y_.log_det() + 0.5 * fit_y +
+              scale_and_prior_terms(s, Nt, c.w_variance);
   const Index lag = c.second_order ? 2 : 1;
   const Index Np = static_cast<Index>(model.x_out_.size()) / q;
   const Index rows = Np + (M_ - lag);
   double starts = 0.0;
-  for (Index st : s.starts) {
-    for (Index k = 0; k < q; ++k) {
-      const double x0 = s.X[at(st, k, q)];
-      starts += 0.5 * x0 * x0;
-      if (c.second_order) {
-        const double v0 = s.X[at(st + 1, k, q)] - x0;
-        starts += 0.5 * v0 * v0;
-      }
-    }
-  }
+  for (Index st : s.starts) starts += start_prior(s.X.data(), st, q, c.second_order);
   // One start-prior normaliser per sequence, the prefix's included.
   starts += static_cast<double>(s.starts.size() + 1) * (c.second_order ? qd : 0.5 * qd) * kLog2Pi;
   constant_ += c.balance * (0.5 * qd * static_cast<double>(rows) * kLog2Pi +
                             0.5 * qd * model.chol_x_.log_det() +
                             0.5 * sum_product(model.x_out_, model.kinv_xout_) + starts);
-  constant_ += s.log_alpha[0] + s.log_alpha[1] + s.log_alpha[2] + s.log_alpha[3];
 }
 
 double GpdmPrefixObjective::operator()(std::span<const double> x_new, std::span<double> grad) {
@@ -682,16 +687,7 @@ double GpdmPrefixObjective::operator()(std::span<const double> x_new, std::span<
   L += tx.value;
 
   // The prefix's start priors.
-  double starts = 0.0;
-  for (Index k = 0; k < q; ++k) {
-    const double x0 = x_new[static_cast<std::size_t>(k)];
-    starts += 0.5 * x0 * x0;
-    if (c.second_order) {
-      const double v0 = x_new[static_cast<std::size_t>(q + k)] - x0;
-      starts += 0.5 * v0 * v0;
-    }
-  }
-  L += c.balance * starts;
+  L += c.balance * start_prior(x_new.data(), 0, q, c.second_order);
   if (!want) return L;
 
   std::fill(grad.begin(), grad.end(), 0.0);
@@ -708,16 +704,7 @@ double GpdmPrefixObjective::operator()(std::span<const double> x_new, std::span<
       if (c.second_order) grad[at(t - 1, k, q)] -= d_out;
     }
   }
-  for (Index k = 0; k < q; ++k) {
-    const double x0 = x_new[static_cast<std::size_t>(k)];
-    if (c.second_order) {
-      const double v0 = x_new[static_cast<std::size_t>(q + k)] - x0;
-      grad[static_cast<std::size_t>(k)] += c.balance * (x0 - v0);
-      grad[static_cast<std::size_t>(q + k)] += c.balance * v0;
-    } else {
-      grad[static_cast<std::size_t>(k)] += c.balance * x0;
-    }
-  }
+  add_start_prior_gradient(x_new.data(), 0, q, c.second_order, c.balance, grad.data());
   return L;
 }
 
