@@ -8,6 +8,7 @@ function(erd_bench name)
 endfunction()
 
 erd_bench(bench_expmap_reader LIBS erd_data)
+erd_bench(bench_bvh LIBS erd_io)
 erd_bench(bench_erd LIBS erd_train)
 target_compile_definitions(bench_erd PRIVATE ERD_BINARY="$<TARGET_FILE:erd_cli>")
 add_dependencies(bench_erd erd_cli)

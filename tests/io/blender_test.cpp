@@ -3,6 +3,7 @@
 // and every bone's world position in Blender equals our forward kinematics of the exp maps.
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 
 #include <gtest/gtest.h>
 
@@ -57,6 +58,8 @@ TEST(Blender, ImportsOurBvhToOurForwardKinematicsOnRealData) {
   EXPECT_EQ(compared, 25 * static_cast<Index>(frames.size()));  // 25 bones (formats.md 2.4)
   // Blender keeps poses in float32: metres of motion in millimetres leave ~1e-3 mm of rounding.
   EXPECT_LT(worst, 0.01) << "mm";
+  std::cout << "largest distance Blender - our FK over " << compared << " bone positions: " << worst
+            << " mm\n";
 }
 
 }  // namespace
