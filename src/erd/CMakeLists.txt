@@ -30,7 +30,7 @@ erd_module(render
   SOURCES render/font.cpp render/plot.cpp render/skeleton_renderer.cpp
   DEPS erd_core erd_kinematics erd_io)
 erd_module(eval
-  SOURCES eval/euler_error.cpp eval/motion_stats.cpp eval/protocol.cpp eval/published.cpp eval/report.cpp
+  SOURCES eval/euler_error.cpp eval/motion_stats.cpp eval/mpjpe.cpp eval/protocol.cpp eval/published.cpp eval/report.cpp
   DEPS erd_core erd_kinematics erd_data erd_io)
 erd_module(models
   SOURCES models/erd.cpp

@@ -1,5 +1,9 @@
 #include "erd/data/test_windows.h"
 
+#include <fstream>
+#include <sstream>
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "erd/core/error.h"
@@ -45,6 +49,63 @@ TEST(SrnnTestWindows, ReproduceTheStartIndexTableFromTheLengths) {
 TEST(SrnnTestWindows, RejectSequencesTooShortForAWindow) {
   EXPECT_THROW(srnn_test_windows(166, 1000), Error);
   EXPECT_NO_THROW(srnn_test_windows(167, 167));
+}
+
+TEST(SrnnTestWindows, RejectAnOddOrEmptyCount) {
+  EXPECT_THROW(srnn_test_windows(1500, 1261, 7), Error);
+  EXPECT_THROW(srnn_test_windows(1500, 1261, 0), Error);
+}
+
+// tests/fixtures/w256_starts.txt, written by tools/reference/w256_starts.py with numpy.
+TEST(W256TestWindows, ReproduceTheReferenceStartsForEveryTestableAction) {
+  std::ifstream in(std::string(ERD_SOURCE_DIR) + "/tests/fixtures/w256_starts.txt");
+  ASSERT_TRUE(in) << "missing fixture";
+  std::string line;
+  int actions = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    std::string action;
+    Index t1 = 0, t2 = 0;
+    fields >> action >> t1 >> t2;
+    const auto w = srnn_test_windows(t1, t2, kW256Windows);
+    ASSERT_EQ(w.size(), 256u);
+    for (Index i = 0; i < 256; ++i) {
+      Index expected = -1;
+      fields >> expected;
+      EXPECT_EQ(w[i].start, expected) << action << " window " << i;
+      EXPECT_EQ(w[i].subaction, i % 2 == 0 ? 1 : 2);
+    }
+    ++actions;
+  }
+  EXPECT_EQ(actions, 11);
+}
+
+TEST(W256TestWindows, BeginWithTheEightStandardWindows) {
+  for (const Row& r : kTable) {
+    const auto w = srnn_test_windows(r.t1, r.t2, kW256Windows);
+    for (int i = 0; i < 8; ++i) EXPECT_EQ(w[i].start, r.starts[i]) << r.action;
+  }
+}
+
+TEST(AllTestWindows, CoverTheSamplersRangeWithTheStride) {
+  // Range [16, T - 150): T = 170 gives starts 16..19, T = 168 gives 16, 17.
+  const auto w = all_test_windows(170, 168, 1);
+  ASSERT_EQ(w.size(), 6u);
+  EXPECT_EQ(w[0].start, 16);
+  EXPECT_EQ(w[3].start, 19);
+  EXPECT_EQ(w[3].subaction, 1);
+  EXPECT_EQ(w[4].subaction, 2);
+  EXPECT_EQ(w[5].start, 17);
+  const auto strided = all_test_windows(1500, 1261, 10);
+  // (1350 - 16) / 10 rounded up = 134 and (1111 - 16) / 10 rounded up = 110.
+  EXPECT_EQ(strided.size(), 134u + 110u);
+  for (const auto& x : strided) {
+    EXPECT_LT(x.start, (x.subaction == 1 ? 1500 : 1261) - 150);
+    EXPECT_EQ((x.start - 16) % 10, 0);
+  }
+  EXPECT_THROW(all_test_windows(1500, 1261, 0), Error);
+  EXPECT_THROW(all_test_windows(166, 1261, 1), Error);
 }
 
 TEST(SrnnTestWindows, MatchTheTableOnTheRealData) {

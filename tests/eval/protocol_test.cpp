@@ -6,6 +6,7 @@
 
 #include "erd/baselines/zero_velocity.h"
 #include "erd/core/parallel.h"
+#include "erd/eval/mpjpe.h"
 #include "erd/eval/published.h"
 #include "erd/io/table.h"
 
@@ -72,6 +73,62 @@ TEST(Protocol, RejectsAPredictorThatReturnsTheWrongShape) {
     return Frames(n, obs.cols(), std::nanf(""));
   };
   EXPECT_THROW(evaluate_action(nan_one, test.actions[0]), Error);
+}
+
+TEST(Protocol, SelectsTheWindowsAndTheMetric) {
+  erd::testing::TempDir tmp;
+  for (int sub = 1; sub <= 2; ++sub) {
+    erd::testing::write_text(tmp.path() / ("S5/walking_" + std::to_string(sub) + ".txt"),
+                             erd::testing::synthetic_h36m_text(400, sub));
+  }
+  const data::H36mDataset d(tmp.path());
+  NullProgress quiet;
+  const TestSet srnn = load_test_set(d, {"walking"}, quiet);
+  TestProtocol p;
+  p.windows = WindowProtocol::kW256;
+  const TestSet w256 = load_test_set(d, {"walking"}, quiet, p);
+  ASSERT_EQ(srnn.actions[0].windows.size(), 8u);
+  ASSERT_EQ(w256.actions[0].windows.size(), 256u);
+  for (int i = 0; i < 8; ++i)
+    EXPECT_EQ(w256.actions[0].windows[i].start, srnn.actions[0].windows[i].start);
+  p.windows = WindowProtocol::kAll;
+  p.stride = 7;
+  const TestSet all = load_test_set(d, {"walking"}, quiet, p);
+  // 200 frames at 25 fps: starts 16, 23, ..., < 50 in each sub-action.
+  EXPECT_EQ(all.actions[0].windows.size(), 2u * 5u);
+
+  // The MPJPE path scores each window with mpjpe_frame_errors, the mean is over windows.
+  p.metric = Metric::kMpjpe;
+  const ActionResult r =
+      evaluate_action(baselines::zero_velocity_predict, all.actions[0], Metric::kMpjpe);
+  ASSERT_EQ(r.window_errors.size(), 10u);
+  const auto& w0 = all.actions[0].windows[0];
+  const Frames& seq = all.actions[0].sequences[0];
+  const auto direct = mpjpe_frame_errors(
+      seq.slice_rows(w0.start + 50, 100),
+      baselines::zero_velocity_predict(seq.slice_rows(w0.start, 50), 100));
+  for (int t = 0; t < 100; ++t) EXPECT_DOUBLE_EQ(r.window_errors[0][t], direct[t]);
+  double mean80 = 0.0;
+  for (const auto& w : r.window_errors) mean80 += w[1] / 10.0;
+  EXPECT_NEAR(r.mean_errors[1], mean80, 1e-12);
+  EXPECT_GT(mean80, 0.0);
+}
+
+TEST(Protocol, NamesParseBackAndBadNamesAreRefused) {
+  for (const auto w : {WindowProtocol::kSrnn8, WindowProtocol::kW256, WindowProtocol::kAll})
+    EXPECT_EQ(parse_window_protocol(window_protocol_name(w)), w);
+  EXPECT_EQ(parse_metric("mpjpe"), Metric::kMpjpe);
+  EXPECT_THROW(parse_window_protocol("w128"), Error);
+  EXPECT_THROW(parse_metric("mse"), Error);
+}
+
+TEST(Published, RowsAreFiledUnderTheirProtocol) {
+  const auto a = find_published("hisrepitself", "walking");
+  const auto b = find_published("hisrepitself", "walking", "w256");
+  ASSERT_TRUE(a && b);
+  EXPECT_DOUBLE_EQ(a->values[0], 0.18);
+  EXPECT_DOUBLE_EQ(b->values[0], 0.24);
+  EXPECT_FALSE(find_published("zero-velocity", "walking", "w256"));
 }
 
 class RealData : public ::testing::Test {

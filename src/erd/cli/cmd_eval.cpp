@@ -44,8 +44,8 @@ std::string render(const std::string& format, const std::vector<eval::ModelResul
 
 CLI::App* add_eval(CLI::App& app, EvalFlags& flags) {
   CLI::App* cmd = app.add_subcommand("eval",
-                                     "Evaluate models and baselines on the standard Human3.6M test "
-                                     "(subject 5, 8 windows per action)");
+                                     "Evaluate models and baselines on the Human3.6M test "
+                                     "(subject 5; by default the standard 8 windows per action)");
   add_data_flags(*cmd, flags.data);
   cmd->add_option("--model", flags.models,
                   "Comma-separated models, or all: zero-velocity, constant-velocity, 6-gram")
@@ -56,6 +56,18 @@ CLI::App* add_eval(CLI::App& app, EvalFlags& flags) {
   cmd->add_option("--horizons", flags.horizons,
                   "Milliseconds after the last observed frame (multiples of 40 up to 4000), or all "
                   "(every frame)")
+      ->capture_default_str();
+  cmd->add_option("--protocol", flags.protocol,
+                  "Test windows: srnn8 (the standard 8 per action), w256 (256 per action, "
+                  "HisRepItself) or all (every start, --stride frames apart)")
+      ->check(CLI::IsMember({"srnn8", "w256", "all"}))
+      ->capture_default_str();
+  cmd->add_option("--stride", flags.stride, "--protocol all: 25 fps frames between window starts")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd->add_option("--metric", flags.metric,
+                  "euler (Euler-angle error, radians) or mpjpe (mean joint position error, mm)")
+      ->check(CLI::IsMember({"euler", "mpjpe"}))
       ->capture_default_str();
   cmd->add_option("--format", flags.format, "Output on stdout: md, csv or json")
       ->check(CLI::IsMember({"md", "csv", "json"}))
@@ -99,11 +111,14 @@ int run_eval(const EvalFlags& flags, bool quiet) {
   eval::ReportOptions options;
   options.horizons_ms = parse_horizons(flags.horizons);
   options.decimals = flags.decimals;
+  options.protocol.windows = eval::parse_window_protocol(flags.protocol);
+  options.protocol.stride = flags.stride;
+  options.protocol.metric = eval::parse_metric(flags.metric);
   const auto data_dir = data::resolve_data_dir(flags.data.data);
 
   StderrProgress progress(quiet);
   const data::H36mDataset dataset(data_dir);
-  const eval::TestSet test = eval::load_test_set(dataset, actions, progress);
+  const eval::TestSet test = eval::load_test_set(dataset, actions, progress, options.protocol);
   std::vector<eval::ModelResults> results;
   for (const auto& name : models) {
     MadePredictor made = make_predictor(name, dataset, flags.predictor, progress);

@@ -1,7 +1,8 @@
 // File: cli/cmd_eval.h
 //
-// `erd eval`: models/baselines x actions x horizons on the standard Human3.6M test, the
-// table to stdout (md, csv or json), optionally files under a results folder.
+// `erd eval`: models/baselines x actions x horizons on a Human3.6M test protocol (the
+// standard 8 windows by default; --protocol w256|all, --metric euler|mpjpe), the table to
+// stdout (md, csv or json), optionally files under a results folder.
 #pragma once
 
 #include <optional>
@@ -19,6 +20,9 @@ struct EvalFlags {
   std::string models = "zero-velocity";
   std::string actions = "all";
   std::string horizons = "80,160,320,400,560,1000";
+  std::string protocol = "srnn8";
+  int stride = 10;
+  std::string metric = "euler";
   std::string format = "md";
   int decimals = 2;
   std::optional<std::string> out;

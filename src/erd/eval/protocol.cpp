@@ -4,6 +4,7 @@
 
 #include "erd/core/error.h"
 #include "erd/eval/euler_error.h"
+#include "erd/eval/mpjpe.h"
 
 namespace erd::eval {
 
@@ -14,9 +15,60 @@ Index horizon_frame(int ms) {
   return ms / 40 - 1;
 }
 
+std::string window_protocol_name(WindowProtocol p) {
+  switch (p) {
+    case WindowProtocol::kSrnn8:
+      return "srnn8";
+    case WindowProtocol::kW256:
+      return "w256";
+    case WindowProtocol::kAll:
+      return "all";
+  }
+  return "?";
+}
+
+WindowProtocol parse_window_protocol(const std::string& name) {
+  for (const auto p : {WindowProtocol::kSrnn8, WindowProtocol::kW256, WindowProtocol::kAll}) {
+    if (window_protocol_name(p) == name) return p;
+  }
+  throw Error(ErrorKind::kInvalidArgument,
+              "protocol \"" + name + "\": expected srnn8 (8 windows per action, the standard), "
+              "w256 (256 windows, HisRepItself) or all (every start, --stride apart)");
+}
+
+std::string metric_name(Metric m) { return m == Metric::kEuler ? "euler" : "mpjpe"; }
+
+Metric parse_metric(const std::string& name) {
+  if (name == "euler") return Metric::kEuler;
+  if (name == "mpjpe") return Metric::kMpjpe;
+  throw Error(ErrorKind::kInvalidArgument, "metric \"" + name +
+                                               "\": expected euler (Euler-angle error, radians) or "
+                                               "mpjpe (mean joint position error, mm)");
+}
+
+std::string describe(const TestProtocol& p) {
+  std::string out = p.metric == Metric::kEuler
+                        ? "Euler-angle error (radians)"
+                        : "MPJPE (mm, 22 joints, root-relative, our forward kinematics)";
+  switch (p.windows) {
+    case WindowProtocol::kSrnn8:
+      out += ", standard protocol (srnn8): subject 5, 8 windows per action";
+      break;
+    case WindowProtocol::kW256:
+      out += ", 256-window protocol (w256, HisRepItself): subject 5, 256 windows per action";
+      break;
+    case WindowProtocol::kAll:
+      out += ", every-window protocol (all): subject 5, every start " +
+             std::to_string(p.stride) + " frames apart";
+      break;
+  }
+  return out + ", 50 observed frames at 25 fps.";
+}
+
 TestSet load_test_set(const data::H36mDataset& dataset, const std::vector<std::string>& actions,
-                      ProgressSink& progress) {
+                      ProgressSink& progress, const TestProtocol& protocol) {
   TestSet out;
+  out.protocol = protocol;
   for (const auto& a : actions) {
     TestAction t;
     t.action = a;
@@ -42,8 +94,20 @@ TestSet load_test_set(const data::H36mDataset& dataset, const std::vector<std::s
     out.actions[owner[i]].sequences[wanted[i].subaction - 1] = data::subsample(loaded[i]).frames;
   }
   for (auto& t : out.actions) {
-    if (t.testable())
-      t.windows = data::srnn_test_windows(t.sequences[0].rows(), t.sequences[1].rows());
+    if (!t.testable()) continue;
+    const Index t1 = t.sequences[0].rows();
+    const Index t2 = t.sequences[1].rows();
+    switch (protocol.windows) {
+      case WindowProtocol::kSrnn8:
+        t.windows = data::srnn_test_windows(t1, t2);
+        break;
+      case WindowProtocol::kW256:
+        t.windows = data::srnn_test_windows(t1, t2, data::kW256Windows);
+        break;
+      case WindowProtocol::kAll:
+        t.windows = data::all_test_windows(t1, t2, protocol.stride);
+        break;
+    }
   }
   return out;
 }
@@ -68,7 +132,8 @@ double ActionResult::mean_cumulative_grid(Index grid_points) const {
   return s / static_cast<double>(window_errors.size());
 }
 
-ActionResult evaluate_action(const Predictor& predictor, const TestAction& action) {
+ActionResult evaluate_action(const Predictor& predictor, const TestAction& action, Metric metric,
+                             const std::function<void()>& on_window) {
   ActionResult r;
   r.action = action.action;
   r.missing = action.missing;
@@ -86,8 +151,10 @@ ActionResult evaluate_action(const Predictor& predictor, const TestAction& actio
       ERD_CHECK(std::isfinite(v), ErrorKind::kNumeric, action.action,
                 ": the predictor returned a non-finite value (window start ", w.start, ")");
     }
-    r.window_errors.push_back(euler_frame_errors(truth, predicted));
+    r.window_errors.push_back(metric == Metric::kEuler ? euler_frame_errors(truth, predicted)
+                                                       : mpjpe_frame_errors(truth, predicted));
     for (Index t = 0; t < data::kFutureFrames; ++t) r.mean_errors[t] += r.window_errors.back()[t];
+    if (on_window) on_window();
   }
   for (double& e : r.mean_errors) e /= static_cast<double>(action.windows.size());
   return r;
@@ -96,10 +163,13 @@ ActionResult evaluate_action(const Predictor& predictor, const TestAction& actio
 std::vector<ActionResult> evaluate(const Predictor& predictor, const TestSet& test,
                                    ProgressSink& progress) {
   std::vector<ActionResult> out;
-  progress.begin("evaluating", static_cast<Index>(test.actions.size()));
+  Index total = 0;
+  for (const auto& a : test.actions) total += static_cast<Index>(a.windows.size());
+  progress.begin("evaluating", total);
+  Index done = 0;
+  const auto tick = [&] { progress.advance(++done); };
   for (const auto& a : test.actions) {
-    out.push_back(evaluate_action(predictor, a));
-    progress.advance(static_cast<Index>(out.size()));
+    out.push_back(evaluate_action(predictor, a, test.protocol.metric, tick));
   }
   progress.end();
   return out;

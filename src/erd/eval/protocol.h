@@ -1,16 +1,19 @@
 // File: eval/protocol.h
 //
-// The standard Human3.6M motion-prediction test (protocol.md 2-4): for each action, the 8
-// SRNN windows of subject 5 at 25 fps (even frames), 50 observed frames given to the
-// predictor, 100 future frames scored with the Euler-angle error, averaged over windows.
-// An action whose subject-5 files are missing is kept as a named gap, never dropped.
+// The Human3.6M motion-prediction test (protocol.md 2-4): for each action, windows of
+// subject 5 at 25 fps (even frames), 50 observed frames given to the predictor, 100 future
+// frames scored, errors averaged over windows. The standard is the 8 SRNN windows scored
+// with the Euler-angle error; TestProtocol also selects the 256-window or every-window
+// sampler (data/test_windows.h) and the MPJPE (eval/mpjpe.h). An action whose subject-5
+// files are missing is kept as a named gap, never dropped.
 //
-//   TestSet test = load_test_set(dataset, {"walking"}, progress);
+//   TestSet test = load_test_set(dataset, {"walking"}, progress);   // srnn8, Euler
 //   ActionResult r = evaluate_action(zero_velocity, test.actions[0]);
 //   r.mean_errors[horizon_frame(80)];   // 0.39363 for zero-velocity walking
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -31,6 +34,24 @@ inline constexpr std::array<int, 7> kTable1HorizonsMs = {80, 160, 240, 320, 400,
 // within the scored 100 frames.
 Index horizon_frame(int ms);
 
+enum class WindowProtocol { kSrnn8, kW256, kAll };
+enum class Metric { kEuler, kMpjpe };
+
+struct TestProtocol {
+  WindowProtocol windows = WindowProtocol::kSrnn8;
+  Index stride = 10;  // kAll: frames between consecutive starts
+  Metric metric = Metric::kEuler;
+};
+
+// "srnn8", "w256", "all"; "euler", "mpjpe". parse_* throw kInvalidArgument naming the choices.
+std::string window_protocol_name(WindowProtocol p);
+WindowProtocol parse_window_protocol(const std::string& name);
+std::string metric_name(Metric m);
+Metric parse_metric(const std::string& name);
+// One sentence for report headers, e.g. "Euler-angle error (radians), standard protocol
+// (srnn8): subject 5, 8 windows per action, 50 observed frames at 25 fps."
+std::string describe(const TestProtocol& p);
+
 struct TestAction {
   std::string action;
   std::vector<std::string> missing;       // files whose absence makes it untestable
@@ -40,16 +61,17 @@ struct TestAction {
 };
 
 struct TestSet {
+  TestProtocol protocol;
   std::vector<TestAction> actions;
 };
 
 TestSet load_test_set(const data::H36mDataset& dataset, const std::vector<std::string>& actions,
-                      ProgressSink& progress);
+                      ProgressSink& progress, const TestProtocol& protocol = {});
 
 struct ActionResult {
   std::string action;
   std::vector<std::string> missing;                // non-empty: a gap, no errors
-  std::vector<std::vector<double>> window_errors;  // [8][100] e_i(t)
+  std::vector<std::vector<double>> window_errors;  // [windows][100] e_i(t)
   std::vector<double> mean_errors;                 // [100] E(t), mean over windows
   bool testable() const { return missing.empty(); }
   // Mean over windows of the cumulative error up to `frames` frames (Table 1 reading).
@@ -58,7 +80,11 @@ struct ActionResult {
   double mean_cumulative_grid(Index grid_points) const;
 };
 
-ActionResult evaluate_action(const Predictor& predictor, const TestAction& action);
+// `on_window` (optional) is called after each scored window, for progress.
+ActionResult evaluate_action(const Predictor& predictor, const TestAction& action,
+                             Metric metric = Metric::kEuler,
+                             const std::function<void()>& on_window = {});
+// Scored with test.protocol.metric; progress counts windows.
 std::vector<ActionResult> evaluate(const Predictor& predictor, const TestSet& test,
                                    ProgressSink& progress);
 

@@ -12,6 +12,16 @@ constexpr std::string_view kMartinezSource =
     "Martinez et al. 2017, Table 1 (80-400 ms) and RNNexp issue #6 (560, 1000 ms), "
     "re-evaluation of the SRNN authors' models";
 
+constexpr std::string_view kHisRep8 =
+    "Mao et al. 2020 (HisRepItself), the authors' released evaluation of their angle model, "
+    "checkpoint/pretrained/h36m_ang_in50_out10_dctn20/test_pre_action.csv";
+constexpr std::string_view kHisRep256 =
+    "Mao et al. 2020 (HisRepItself), the authors' released 256-window evaluation of their angle "
+    "model, checkpoint/pretrained/h36m_ang_in50_out10_dctn20/test_pre_action_256_seq.csv";
+constexpr std::string_view kLtd =
+    "Mao et al. 2019 (LTD), angle model, the paper's short-term (80-400 ms) and long-term "
+    "(560, 1000 ms) tables";
+
 constexpr PublishedRow kRows[] = {
     {"zero-velocity", "walking", {0.39, 0.68, 0.99, 1.15, 1.35, 1.32}, kZvSource, ""},
     {"zero-velocity", "eating", {0.27, 0.48, 0.73, 0.86, 1.04, 1.38}, kZvSource, ""},
@@ -54,6 +64,54 @@ constexpr PublishedRow kRows[] = {
     {"srnn", "eating", {0.97, 1.14, 1.35, 1.46, 1.62, 2.09}, kMartinezSource, ""},
     {"srnn", "smoking", {1.45, 1.68, 1.94, 2.08, 2.24, 2.64}, kMartinezSource, ""},
     {"srnn", "discussion", {1.22, 1.49, 1.83, 1.93, 2.07, 2.24}, kMartinezSource, ""},
+    {"hisrepitself", "walking", {0.18, 0.30, 0.46, 0.51, 0.59, 0.64}, kHisRep8, ""},
+    {"hisrepitself", "eating", {0.16, 0.29, 0.49, 0.60, 0.74, 1.11}, kHisRep8, ""},
+    {"hisrepitself", "smoking", {0.22, 0.42, 0.86, 0.80, 0.86, 1.58}, kHisRep8, ""},
+    {"hisrepitself", "discussion", {0.20, 0.52, 0.78, 0.87, 1.30, 1.72}, kHisRep8, ""},
+    {"hisrepitself", "directions", {0.25, 0.43, 0.60, 0.69, 0.81, 1.29}, kHisRep8, ""},
+    {"hisrepitself", "greeting", {0.35, 0.60, 0.95, 1.14, 1.48, 1.57}, kHisRep8, ""},
+    {"hisrepitself", "phoning", {0.53, 1.01, 1.31, 1.43, 1.42, 1.68}, kHisRep8, ""},
+    {"hisrepitself", "posing", {0.19, 0.46, 1.09, 1.35, 1.59, 2.34}, kHisRep8, ""},
+    {"hisrepitself", "purchases", {0.42, 0.65, 1.00, 1.07, 1.43, 2.24}, kHisRep8, ""},
+    {"hisrepitself", "sitting", {0.29, 0.47, 0.83, 1.01, 1.16, 1.55}, kHisRep8, ""},
+    {"hisrepitself", "sittingdown", {0.30, 0.63, 0.92, 1.04, 1.18, 1.69}, kHisRep8, ""},
+    {"hisrepitself", "takingphoto", {0.16, 0.36, 0.58, 0.70, 0.83, 1.08}, kHisRep8, ""},
+    {"hisrepitself", "waiting", {0.22, 0.49, 0.92, 1.14, 1.54, 2.33}, kHisRep8, ""},
+    {"hisrepitself", "walkingdog", {0.46, 0.78, 1.05, 1.23, 1.58, 1.85}, kHisRep8, ""},
+    {"hisrepitself", "walkingtogether", {0.14, 0.32, 0.50, 0.55, 0.63, 1.18}, kHisRep8, ""},
+    {"hisrepitself", "average", {0.27, 0.52, 0.82, 0.94, 1.14, 1.59}, kHisRep8, ""},
+    {"ltd", "walking", {0.18, 0.31, 0.49, 0.56, 0.65, 0.67}, kLtd, ""},
+    {"ltd", "eating", {0.16, 0.29, 0.50, 0.62, 0.76, 1.12}, kLtd, ""},
+    {"ltd", "smoking", {0.22, 0.41, 0.86, 0.80, 0.87, 1.57}, kLtd, ""},
+    {"ltd", "discussion", {0.20, 0.51, 0.77, 0.85, 1.33, 1.70}, kLtd, ""},
+    {"ltd", "directions", {0.26, 0.45, 0.71, 0.79, kNa, kNa}, kLtd, ""},
+    {"ltd", "greeting", {0.36, 0.60, 0.95, 1.13, kNa, kNa}, kLtd, ""},
+    {"ltd", "phoning", {0.53, 1.02, 1.35, 1.48, kNa, kNa}, kLtd, ""},
+    {"ltd", "posing", {0.19, 0.44, 1.01, 1.24, kNa, kNa}, kLtd, ""},
+    {"ltd", "purchases", {0.43, 0.65, 1.05, 1.13, kNa, kNa}, kLtd, ""},
+    {"ltd", "sitting", {0.29, 0.45, 0.80, 0.97, kNa, kNa}, kLtd, ""},
+    {"ltd", "sittingdown", {0.30, 0.61, 0.90, 1.00, kNa, kNa}, kLtd, ""},
+    {"ltd", "takingphoto", {0.14, 0.34, 0.58, 0.70, kNa, kNa}, kLtd, ""},
+    {"ltd", "waiting", {0.23, 0.50, 0.91, 1.14, kNa, kNa}, kLtd, ""},
+    {"ltd", "walkingdog", {0.46, 0.79, 1.12, 1.29, kNa, kNa}, kLtd, ""},
+    {"ltd", "walkingtogether", {0.15, 0.34, 0.52, 0.57, kNa, kNa}, kLtd, ""},
+    {"ltd", "average", {0.27, 0.51, 0.83, 0.95, kNa, kNa}, kLtd, "80-400 ms: mean of 15 actions"},
+    {"hisrepitself", "walking", {0.24, 0.43, 0.66, 0.71, 0.84, 1.03}, kHisRep256, "", -1, "w256"},
+    {"hisrepitself", "eating", {0.20, 0.41, 0.68, 0.80, 0.98, 1.31}, kHisRep256, "", -1, "w256"},
+    {"hisrepitself", "smoking", {0.25, 0.41, 0.71, 0.83, 1.04, 1.50}, kHisRep256, "", -1, "w256"},
+    {"hisrepitself", "discussion", {0.44, 0.68, 1.09, 1.25, 1.49, 1.82}, kHisRep256, "", -1, "w256"},
+    {"hisrepitself", "directions", {0.19, 0.38, 0.74, 0.90, 1.08, 1.42}, kHisRep256, "", -1, "w256"},
+    {"hisrepitself", "greeting", {0.50, 0.79, 1.21, 1.38, 1.62, 1.99}, kHisRep256, "", -1, "w256"},
+    {"hisrepitself", "phoning", {0.32, 0.54, 0.94, 1.07, 1.28, 1.76}, kHisRep256, "", -1, "w256"},
+    {"hisrepitself", "posing", {0.27, 0.57, 1.00, 1.22, 1.55, 2.24}, kHisRep256, "", -1, "w256"},
+    {"hisrepitself", "purchases", {0.43, 0.79, 1.21, 1.32, 1.47, 1.82}, kHisRep256, "", -1, "w256"},
+    {"hisrepitself", "sitting", {0.27, 0.56, 0.94, 1.06, 1.33, 1.88}, kHisRep256, "", -1, "w256"},
+    {"hisrepitself", "sittingdown", {0.43, 0.74, 1.20, 1.39, 1.68, 2.22}, kHisRep256, "", -1, "w256"},
+    {"hisrepitself", "takingphoto", {0.19, 0.34, 0.60, 0.72, 0.92, 1.33}, kHisRep256, "", -1, "w256"},
+    {"hisrepitself", "waiting", {0.27, 0.47, 0.91, 1.07, 1.31, 1.77}, kHisRep256, "", -1, "w256"},
+    {"hisrepitself", "walkingdog", {0.42, 0.68, 1.01, 1.12, 1.30, 1.63}, kHisRep256, "", -1, "w256"},
+    {"hisrepitself", "walkingtogether", {0.24, 0.39, 0.62, 0.71, 0.86, 1.04}, kHisRep256, "", -1, "w256"},
+    {"hisrepitself", "average", {0.31, 0.55, 0.90, 1.04, 1.25, 1.65}, kHisRep256, "", -1, "w256"},
 };
 
 constexpr Table1Row kTable1[] = {
@@ -68,9 +126,10 @@ constexpr Table1Row kTable1[] = {
 
 std::span<const PublishedRow> published_standard() { return kRows; }
 
-std::optional<PublishedRow> find_published(std::string_view model, std::string_view action) {
+std::optional<PublishedRow> find_published(std::string_view model, std::string_view action,
+                                           std::string_view protocol) {
   for (const auto& r : kRows) {
-    if (r.model == model && r.action == action) return r;
+    if (r.model == model && r.action == action && r.protocol == protocol) return r;
   }
   return std::nullopt;
 }

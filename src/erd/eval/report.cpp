@@ -1,5 +1,6 @@
 #include "erd/eval/report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -37,6 +38,61 @@ Mean mean_over_testable(const ModelResults& m) {
     for (Index t = 0; t < data::kFutureFrames; ++t) out.errors[t] += a.mean_errors[t];
   }
   for (double& e : out.errors) e /= out.actions > 0 ? static_cast<double>(out.actions) : 1.0;
+  return out;
+}
+
+// Published rows are Euler-angle errors of one window protocol; MPJPE has none here.
+std::optional<PublishedRow> published_for(const ReportOptions& o, std::string_view model,
+                                          std::string_view action) {
+  if (o.protocol.metric != Metric::kEuler) return std::nullopt;
+  return find_published(model, action, window_protocol_name(o.protocol.windows));
+}
+
+// Means of every published model of this protocol over exactly the actions we could test,
+// at the horizons where all of them have a value (so they sit beside our "mean of N").
+struct PublishedMean {
+  std::string model;
+  std::vector<double> values;  // per requested horizon, NaN where incomplete
+  std::string source;
+};
+std::vector<PublishedMean> published_means(const std::vector<std::string>& actions,
+                                           const ReportOptions& o) {
+  std::vector<PublishedMean> out;
+  if (actions.empty()) return out;
+  std::vector<std::string_view> models;
+  for (const auto& r : published_standard()) {
+    if (std::find(models.begin(), models.end(), r.model) == models.end()) models.push_back(r.model);
+  }
+  for (const auto model : models) {
+    PublishedMean m{std::string(model), {}, ""};
+    bool any = false;
+    for (int ms : o.horizons_ms) {
+      double sum = 0.0;
+      bool complete = true;
+      for (const auto& a : actions) {
+        const auto row = published_for(o, model, a);
+        const auto v = row ? published_at(*row, ms) : std::nullopt;
+        if (!v || (row->misprint >= 0 && kStandardHorizonsMs[row->misprint] == ms)) {
+          complete = false;
+          break;
+        }
+        sum += *v;
+        m.source = std::string(row->source);
+      }
+      m.values.push_back(complete ? sum / static_cast<double>(actions.size()) : std::nan(""));
+      any = any || complete;
+    }
+    if (any) out.push_back(std::move(m));
+  }
+  return out;
+}
+
+std::vector<std::string> testable_actions(const std::vector<ModelResults>& results) {
+  std::vector<std::string> out;
+  if (results.empty()) return out;
+  for (const auto& a : results.front().actions) {
+    if (a.testable()) out.push_back(a.action);
+  }
   return out;
 }
 
@@ -114,7 +170,7 @@ std::string report_markdown(const std::vector<ModelResults>& results,
           row.push_back(io::format_fixed(a.mean_errors[horizon_frame(ms)], dec));
         table.rows.push_back(row);
       }
-      if (auto pub = find_published(m.published_as, a.action)) {
+      if (auto pub = published_for(options, m.published_as, a.action)) {
         std::vector<std::string> row = {a.action, "published"};
         for (int ms : options.horizons_ms) {
           const auto v = published_at(*pub, ms);
@@ -134,7 +190,7 @@ std::string report_markdown(const std::vector<ModelResults>& results,
         row.push_back(io::format_fixed(mean.errors[horizon_frame(ms)], dec));
       table.rows.push_back(row);
     }
-    if (auto pub = find_published(m.published_as, "average")) {
+    if (auto pub = published_for(options, m.published_as, "average")) {
       std::vector<std::string> row = {"average of 15 actions (not comparable)", "published"};
       for (int ms : options.horizons_ms) {
         const auto v = published_at(*pub, ms);
@@ -142,11 +198,9 @@ std::string report_markdown(const std::vector<ModelResults>& results,
       }
       table.rows.push_back(row);
     }
-    out += "## " + m.model +
-           "\n\nEuler-angle error (radians), standard protocol: subject 5, 8 windows per action, "
-           "50 observed frames at 25 fps.\n\n";
+    out += "## " + m.model + "\n\n" + describe(options.protocol) + "\n\n";
     out += io::to_markdown(table) + "\n";
-    if (auto pub = find_published(m.published_as, "walking")) {
+    if (auto pub = published_for(options, m.published_as, "walking")) {
       out += "Published values: " + std::string(pub->source) + ".\n\n";
     }
     if (!gaps.empty())
@@ -155,11 +209,32 @@ std::string report_markdown(const std::vector<ModelResults>& results,
   for (const auto& n : notes) out += "Note: " + n + ".\n\n";
   for (const auto& n : options.notes) out += "Note: " + n + ".\n\n";
 
+  const std::vector<std::string> tested = testable_actions(results);
+  const std::vector<PublishedMean> pub_means = published_means(tested, options);
+  if (!pub_means.empty()) {
+    io::Table pt{{"published model", "source"}, {}};
+    for (int ms : options.horizons_ms) pt.header.push_back(std::to_string(ms));
+    for (const auto& m : pub_means) {
+      std::vector<std::string> row = {m.model, m.source};
+      for (double v : m.values) row.push_back(std::isnan(v) ? "–" : io::format_fixed(v, 2));
+      pt.rows.push_back(row);
+    }
+    out += "## Published, same protocol (" + window_protocol_name(options.protocol.windows) +
+           "), mean over the same " + std::to_string(tested.size()) +
+           " actions\n\nMeans of the published per-action values (each rounded to 2 decimals "
+           "by its source) over exactly the actions tested above, where every one of them has a "
+           "value; they sit beside the \"mean of " + std::to_string(tested.size()) +
+           " testable actions\" rows.\n\n";
+    out += io::to_markdown(pt) + "\n";
+  }
+
   // The ERD paper's Table 1 form, for walking.
   io::Table t1{{"model", "measure"}, {}};
   for (int ms : kTable1HorizonsMs) t1.header.push_back(std::to_string(ms));
+  const bool standard = options.protocol.windows == WindowProtocol::kSrnn8 &&
+                        options.protocol.metric == Metric::kEuler;
   for (const auto& m : results) {
-    const ActionResult* walking = find_walking(m);
+    const ActionResult* walking = standard ? find_walking(m) : nullptr;
     if (!walking) continue;
     for (const Table1Measure measure : kTable1Measures) {
       std::vector<std::string> row = {m.model, std::string(measure_name(measure)) + " (ours)"};
@@ -227,7 +302,7 @@ std::string report_json(const std::vector<ModelResults>& results, const ReportOp
       } else {
         r += ", \"errors\": null";
       }
-      if (auto pub = find_published(m.published_as, a.action)) {
+      if (auto pub = published_for(options, m.published_as, a.action)) {
         std::vector<double> v;
         for (int ms : options.horizons_ms)
           v.push_back(published_at(*pub, ms).value_or(std::nan("")));
@@ -244,7 +319,9 @@ std::string report_json(const std::vector<ModelResults>& results, const ReportOp
       means.push_back("    {\"model\": " + io::json_string(m.model) + ", \"testable_actions\": " +
                       std::to_string(mean.actions) + ", \"errors\": " + json_numbers(v) + "}");
     }
-    if (const ActionResult* walking = find_walking(m)) {
+    const bool standard = options.protocol.windows == WindowProtocol::kSrnn8 &&
+                          options.protocol.metric == Metric::kEuler;
+    if (const ActionResult* walking = standard ? find_walking(m) : nullptr) {
       std::string r = "    {\"model\": " + io::json_string(m.model);
       for (const Table1Measure measure : kTable1Measures) {
         r += ", \"" + std::string(measure_name(measure)) +
@@ -262,8 +339,12 @@ std::string report_json(const std::vector<ModelResults>& results, const ReportOp
   for (int ms : kTable1HorizonsMs) t1h.push_back(std::to_string(ms));
   std::string out = "{\n";
   out += "  \"provenance\": [" + join(prov, ", ") + "],\n";
-  out +=
-      "  \"metric\": \"euler_frame: Euler-angle error (radians), standard Human3.6M protocol\",\n";
+  out += "  \"protocol\": " + io::json_string(window_protocol_name(options.protocol.windows)) +
+         ",\n";
+  if (options.protocol.windows == WindowProtocol::kAll)
+    out += "  \"stride\": " + std::to_string(options.protocol.stride) + ",\n";
+  out += "  \"metric\": " + io::json_string(metric_name(options.protocol.metric)) + ",\n";
+  out += "  \"description\": " + io::json_string(describe(options.protocol)) + ",\n";
   out += "  \"horizons_ms\": [" + join(horizons, ", ") + "],\n";
   std::vector<std::string> notes;
   for (const auto& n : options.notes) notes.push_back(io::json_string(n));

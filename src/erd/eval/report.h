@@ -21,6 +21,7 @@ struct ModelResults {
 };
 
 struct ReportOptions {
+  TestProtocol protocol;  // what the results were measured with: picks the published rows
   std::vector<int> horizons_ms = {kStandardHorizonsMs.begin(), kStandardHorizonsMs.end()};
   int decimals = 2;                     // Markdown only; CSV and JSON keep full precision
   std::vector<std::string> provenance;  // written first, as comments / a "provenance" field
