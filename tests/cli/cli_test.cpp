@@ -99,6 +99,31 @@ TEST(Cli, EvalWritesResultFilesWithProvenance) {
   EXPECT_NE(r.out.find("| walking | published | 0.39 |"), std::string::npos) << r.out;
 }
 
+TEST(Cli, EvalUnderSeveralProtocolsAndMetricsSummarisesThemAll) {
+  TinyData data;
+  const CliRun r = run("eval " + data.flag() +
+                       " --model zero-velocity --actions walking --protocol srnn8,w256,all "
+                       "--stride 5 --metric euler,mpjpe --format csv -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.substr(0, r.out.find('\n')),
+            "protocol,stride,metric,model,action,status,80,160,320,400,560,1000");
+  for (const char* p : {"srnn8,5,euler,", "srnn8,5,mpjpe,", "w256,5,euler,", "w256,5,mpjpe,",
+                        "all,5,euler,", "all,5,mpjpe,"}) {
+    EXPECT_NE(r.out.find(std::string("\n") + p + "zero-velocity,walking,ok,"), std::string::npos)
+        << p << "\n"
+        << r.out;
+  }
+  const CliRun md = run("eval " + data.flag() +
+                        " --model zero-velocity --actions walking --protocol w256 -q");
+  ASSERT_EQ(md.code, 0) << md.err;
+  EXPECT_NE(md.out.find("256 windows per action"), std::string::npos) << md.out;
+  EXPECT_EQ(md.out.find("| walking | published | 0.39 |"), std::string::npos)
+      << "the 8-window published numbers are not printed beside 256-window results";
+  const CliRun bad = run("eval --protocol w128");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("protocol \"w128\""), std::string::npos) << bad.err;
+}
+
 TEST(Cli, UsageErrorsExitTwoWithAClearMessage) {
   const CliRun bad_model = run("eval --model nope");
   EXPECT_EQ(bad_model.code, 2);

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <iostream>
 
+#include "erd/cli/comma_list.h"
 #include "erd/cli/progress.h"
 #include "erd/core/error.h"
 #include "erd/eval/report.h"
@@ -40,6 +41,13 @@ std::string render(const std::string& format, const std::vector<eval::ModelResul
   return eval::report_json(results, options);
 }
 
+std::string render_many(const std::string& format, const std::vector<eval::Evaluation>& evs,
+                        const eval::ReportOptions& options) {
+  if (format == "md") return eval::report_markdown_many(evs, options);
+  if (format == "csv") return eval::report_csv_many(evs, options);
+  return eval::report_json_many(evs, options);
+}
+
 }  // namespace
 
 CLI::App* add_eval(CLI::App& app, EvalFlags& flags) {
@@ -58,16 +66,16 @@ CLI::App* add_eval(CLI::App& app, EvalFlags& flags) {
                   "(every frame)")
       ->capture_default_str();
   cmd->add_option("--protocol", flags.protocol,
-                  "Test windows: srnn8 (the standard 8 per action), w256 (256 per action, "
-                  "HisRepItself) or all (every start, --stride frames apart)")
-      ->check(CLI::IsMember({"srnn8", "w256", "all"}))
+                  "Test windows, or a comma-separated list of them: srnn8 (the standard 8 per "
+                  "action), w256 (256 per action, HisRepItself), all (every start, --stride "
+                  "frames apart)")
       ->capture_default_str();
   cmd->add_option("--stride", flags.stride, "--protocol all: 25 fps frames between window starts")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   cmd->add_option("--metric", flags.metric,
-                  "euler (Euler-angle error, radians) or mpjpe (mean joint position error, mm)")
-      ->check(CLI::IsMember({"euler", "mpjpe"}))
+                  "euler (Euler-angle error, radians), mpjpe (mean joint position error, mm), or "
+                  "both: euler,mpjpe")
       ->capture_default_str();
   cmd->add_option("--format", flags.format, "Output on stdout: md, csv or json")
       ->check(CLI::IsMember({"md", "csv", "json"}))
@@ -104,6 +112,45 @@ CLI::App* add_eval(CLI::App& app, EvalFlags& flags) {
   return cmd;
 }
 
+namespace {
+
+// One model (or one seed of a stochastic model) as it is evaluated under every protocol.
+struct Entry {
+  MadePredictor made;
+  std::string label;
+  std::string published_as;
+  int seed_of = 0;  // > 0: seed row of a stochastic model whose mean row follows
+};
+
+// Per-frame errors averaged over the seed rows (window by window); the Table 1 readings of
+// the mean row are those of the averaged errors.
+eval::ModelResults mean_of_seeds(const std::vector<eval::ModelResults>& seeds, std::string label,
+                                 std::string published_as) {
+  eval::ModelResults mean{std::move(label), std::move(published_as), seeds.front().actions};
+  for (std::size_t s = 1; s < seeds.size(); ++s) {
+    for (std::size_t a = 0; a < mean.actions.size(); ++a) {
+      if (!mean.actions[a].testable()) continue;
+      auto& m = mean.actions[a];
+      const auto& r = seeds[s].actions[a];
+      for (std::size_t w = 0; w < m.window_errors.size(); ++w) {
+        for (std::size_t t = 0; t < m.window_errors[w].size(); ++t)
+          m.window_errors[w][t] += r.window_errors[w][t];
+      }
+      for (std::size_t t = 0; t < m.mean_errors.size(); ++t) m.mean_errors[t] += r.mean_errors[t];
+    }
+  }
+  const double n = static_cast<double>(seeds.size());
+  for (auto& a : mean.actions) {
+    for (auto& w : a.window_errors) {
+      for (double& e : w) e /= n;
+    }
+    for (double& e : a.mean_errors) e /= n;
+  }
+  return mean;
+}
+
+}  // namespace
+
 int run_eval(const EvalFlags& flags, bool quiet) {
   // Everything a user can get wrong is checked before any file is read.
   const std::vector<std::string> models = parse_models(flags.models);
@@ -111,15 +158,18 @@ int run_eval(const EvalFlags& flags, bool quiet) {
   eval::ReportOptions options;
   options.horizons_ms = parse_horizons(flags.horizons);
   options.decimals = flags.decimals;
-  options.protocol.windows = eval::parse_window_protocol(flags.protocol);
-  options.protocol.stride = flags.stride;
-  options.protocol.metric = eval::parse_metric(flags.metric);
+  std::vector<eval::WindowProtocol> window_protocols;
+  for (const auto& p : split_commas(flags.protocol))
+    window_protocols.push_back(eval::parse_window_protocol(p));
+  std::vector<eval::Metric> metrics;
+  for (const auto& m : split_commas(flags.metric)) metrics.push_back(eval::parse_metric(m));
   const auto data_dir = data::resolve_data_dir(flags.data.data);
 
   StderrProgress progress(quiet);
   const data::H36mDataset dataset(data_dir);
-  const eval::TestSet test = eval::load_test_set(dataset, actions, progress, options.protocol);
-  std::vector<eval::ModelResults> results;
+  // Predictors are made once and reused by every protocol (a 6-gram database or a model
+  // file is not rebuilt per protocol).
+  std::vector<Entry> entries;
   for (const auto& name : models) {
     MadePredictor made = make_predictor(name, dataset, flags.predictor, progress);
     for (const auto& note : made.notes) {
@@ -127,56 +177,63 @@ int run_eval(const EvalFlags& flags, bool quiet) {
       options.notes.push_back(note);
     }
     if (!made.stochastic || flags.seeds <= 1) {
-      results.push_back(
-          {made.label, made.published_as, eval::evaluate(made.predict, test, progress)});
+      const std::string label = made.label;
+      const std::string published_as = made.published_as;
+      entries.push_back({std::move(made), label, published_as, 0});
       continue;
     }
-    // Stochastic models: one row per seed 1..N, then their mean (per-frame errors averaged
-    // over the seeds, window by window; the Table 1 readings of that row are of the averaged
-    // errors).
-    eval::ModelResults mean{
-        made.label + " (mean of " + std::to_string(flags.seeds) + " seeds)", made.published_as, {}};
     for (int s = 1; s <= flags.seeds; ++s) {
       PredictorOptions po = flags.predictor;
       po.seed = static_cast<std::uint64_t>(s);
-      const MadePredictor seeded = make_predictor(name, dataset, po, progress);
-      eval::ModelResults r{seeded.label + " seed " + std::to_string(s), "",
-                           eval::evaluate(seeded.predict, test, progress)};
-      if (mean.actions.empty()) {
-        mean.actions = r.actions;
-      } else {
-        for (std::size_t a = 0; a < r.actions.size(); ++a) {
-          if (!r.actions[a].testable()) continue;
-          for (std::size_t w = 0; w < r.actions[a].window_errors.size(); ++w) {
-            for (std::size_t t = 0; t < r.actions[a].window_errors[w].size(); ++t) {
-              mean.actions[a].window_errors[w][t] += r.actions[a].window_errors[w][t];
-            }
-          }
-          for (std::size_t t = 0; t < r.actions[a].mean_errors.size(); ++t) {
-            mean.actions[a].mean_errors[t] += r.actions[a].mean_errors[t];
-          }
-        }
-      }
-      results.push_back(std::move(r));
+      MadePredictor seeded = make_predictor(name, dataset, po, progress);
+      const std::string label = seeded.label + " seed " + std::to_string(s);
+      entries.push_back({std::move(seeded), label, made.published_as, s});
     }
-    for (auto& a : mean.actions) {
-      for (auto& w : a.window_errors) {
-        for (double& e : w) e /= flags.seeds;
-      }
-      for (double& e : a.mean_errors) e /= flags.seeds;
-    }
-    results.push_back(std::move(mean));
   }
 
-  std::cout << render(flags.format, results, options) << std::flush;
+  std::vector<eval::Evaluation> evaluations;
+  for (const auto windows : window_protocols) {
+    eval::TestProtocol protocol;
+    protocol.windows = windows;
+    protocol.stride = flags.stride;
+    eval::TestSet test = eval::load_test_set(dataset, actions, progress, protocol);
+    for (const auto metric : metrics) {
+      test.protocol.metric = metric;
+      eval::Evaluation ev{test.protocol, {}};
+      std::vector<eval::ModelResults> seeds;
+      for (const auto& e : entries) {
+        ev.results.push_back({e.label, e.seed_of > 0 ? "" : e.published_as,
+                              eval::evaluate(e.made.predict, test, progress)});
+        if (e.seed_of == 0) continue;
+        seeds.push_back(ev.results.back());
+        if (e.seed_of == flags.seeds) {
+          const std::string base = e.label.substr(0, e.label.rfind(" seed "));
+          ev.results.push_back(mean_of_seeds(
+              seeds, base + " (mean of " + std::to_string(flags.seeds) + " seeds)",
+              e.published_as));
+          seeds.clear();
+        }
+      }
+      evaluations.push_back(std::move(ev));
+    }
+  }
+
+  const auto render_all = [&](const std::string& format, const eval::ReportOptions& o) {
+    if (evaluations.size() == 1) {
+      eval::ReportOptions one = o;
+      one.protocol = evaluations.front().protocol;
+      return render(format, evaluations.front().results, one);
+    }
+    return render_many(format, evaluations, o);
+  };
+  std::cout << render_all(flags.format, options) << std::flush;
   eval::ReportOptions with_provenance = options;
   with_provenance.provenance = provenance(data_dir.string());
-  if (flags.out) io::write_file_atomic(*flags.out, render(flags.format, results, with_provenance));
+  if (flags.out) io::write_file_atomic(*flags.out, render_all(flags.format, with_provenance));
   if (flags.results) {
     const std::filesystem::path dir(*flags.results);
     for (const std::string format : {"md", "csv", "json"}) {
-      io::write_file_atomic(dir / (flags.name + "." + format),
-                            render(format, results, with_provenance));
+      io::write_file_atomic(dir / (flags.name + "." + format), render_all(format, with_provenance));
     }
     if (!quiet) std::cerr << "wrote " << (dir / flags.name).string() << ".{md,csv,json}\n";
   }

@@ -356,4 +356,104 @@ std::string report_json(const std::vector<ModelResults>& results, const ReportOp
   return out;
 }
 
+namespace {
+
+ReportOptions for_evaluation(const ReportOptions& options, const Evaluation& ev) {
+  ReportOptions o = options;
+  o.protocol = ev.protocol;
+  o.provenance.clear();
+  return o;
+}
+
+std::string protocol_label(const TestProtocol& p) {
+  std::string out = window_protocol_name(p.windows);
+  if (p.windows == WindowProtocol::kAll) out += " (stride " + std::to_string(p.stride) + ")";
+  return out + ", " + metric_name(p.metric);
+}
+
+}  // namespace
+
+std::string report_markdown_many(const std::vector<Evaluation>& evaluations,
+                                 const ReportOptions& options) {
+  std::string out;
+  for (const auto& line : options.provenance) out += "<!-- " + line + " -->\n";
+  if (!options.provenance.empty()) out += "\n";
+  out += "# Summary: means over the testable actions\n\n";
+  for (const auto& ev : evaluations) {
+    const ReportOptions o = for_evaluation(options, ev);
+    io::Table table{{"model", "source"}, {}};
+    for (int ms : o.horizons_ms) table.header.push_back(std::to_string(ms));
+    for (const auto& m : ev.results) {
+      const Mean mean = mean_over_testable(m);
+      if (mean.actions == 0) continue;
+      std::vector<std::string> row = {m.model, "ours, " + std::to_string(mean.actions) + " actions"};
+      for (int ms : o.horizons_ms)
+        row.push_back(io::format_fixed(mean.errors[horizon_frame(ms)], o.decimals));
+      table.rows.push_back(row);
+    }
+    const std::vector<std::string> tested = testable_actions(ev.results);
+    for (const auto& m : published_means(tested, o)) {
+      std::vector<std::string> row = {m.model, "published, same " + std::to_string(tested.size()) +
+                                                   " actions"};
+      for (double v : m.values) row.push_back(std::isnan(v) ? "–" : io::format_fixed(v, 2));
+      table.rows.push_back(row);
+    }
+    out += "## " + protocol_label(ev.protocol) + "\n\n" + describe(ev.protocol) + "\n\n" +
+           io::to_markdown(table) + "\n";
+  }
+  for (const auto& ev : evaluations) {
+    std::string body = report_markdown(ev.results, for_evaluation(options, ev));
+    // Nest the single report's headings one level under this protocol's.
+    std::string nested;
+    std::size_t pos = 0;
+    while (pos < body.size()) {
+      const std::size_t nl = std::min(body.find('\n', pos), body.size());
+      const std::string line = body.substr(pos, nl - pos);
+      nested += (line.rfind("#", 0) == 0 ? "#" : "") + line + "\n";
+      pos = nl + 1;
+    }
+    out += "# Details: " + protocol_label(ev.protocol) + "\n\n" + nested;
+  }
+  return out;
+}
+
+std::string report_csv_many(const std::vector<Evaluation>& evaluations,
+                            const ReportOptions& options) {
+  std::string out;
+  for (const auto& line : options.provenance) out += "# " + line + "\n";
+  bool header_done = false;
+  for (const auto& ev : evaluations) {
+    const std::string body = report_csv(ev.results, for_evaluation(options, ev));
+    const std::string prefix = window_protocol_name(ev.protocol.windows) + "," +
+                               std::to_string(ev.protocol.stride) + "," +
+                               metric_name(ev.protocol.metric) + ",";
+    std::size_t pos = 0;
+    bool first = true;
+    while (pos < body.size()) {
+      const std::size_t nl = std::min(body.find('\n', pos), body.size());
+      const std::string line = body.substr(pos, nl - pos);
+      pos = nl + 1;
+      if (line.empty()) continue;
+      if (first) {
+        first = false;
+        if (!header_done) out += "protocol,stride,metric," + line + "\n";
+        header_done = true;
+        continue;
+      }
+      out += prefix + line + "\n";
+    }
+  }
+  return out;
+}
+
+std::string report_json_many(const std::vector<Evaluation>& evaluations,
+                             const ReportOptions& options) {
+  std::vector<std::string> prov;
+  for (const auto& p : options.provenance) prov.push_back(io::json_string(p));
+  std::vector<std::string> parts;
+  for (const auto& ev : evaluations) parts.push_back(report_json(ev.results, for_evaluation(options, ev)));
+  return "{\n  \"provenance\": [" + join(prov, ", ") + "],\n  \"evaluations\": [\n" +
+         join(parts, ",\n") + "]\n}\n";
+}
+
 }  // namespace erd::eval

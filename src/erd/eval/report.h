@@ -32,4 +32,18 @@ std::string report_markdown(const std::vector<ModelResults>& results, const Repo
 std::string report_csv(const std::vector<ModelResults>& results, const ReportOptions& options);
 std::string report_json(const std::vector<ModelResults>& results, const ReportOptions& options);
 
+// Several protocols or metrics in one report: a summary first (per protocol and metric, each
+// model's mean over the testable actions beside the published means of the same protocol),
+// then each one's full report. options.protocol is ignored (each Evaluation has its own).
+struct Evaluation {
+  TestProtocol protocol;
+  std::vector<ModelResults> results;
+};
+std::string report_markdown_many(const std::vector<Evaluation>& evaluations,
+                                 const ReportOptions& options);
+std::string report_csv_many(const std::vector<Evaluation>& evaluations,
+                            const ReportOptions& options);
+std::string report_json_many(const std::vector<Evaluation>& evaluations,
+                             const ReportOptions& options);
+
 }  // namespace erd::eval
