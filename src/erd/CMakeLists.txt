@@ -13,7 +13,7 @@ erd_module(core
   SOURCES core/error.cpp core/memory.cpp core/numpy_random.cpp core/parallel.cpp core/rng.cpp
   DEPS Threads::Threads)
 erd_module(nn
-  SOURCES nn/cholesky.cpp nn/gemm.cpp nn/linear.cpp nn/lstm.cpp nn/loss.cpp nn/optim.cpp nn/param_store.cpp nn/scg.cpp
+  SOURCES nn/cholesky.cpp nn/dct.cpp nn/gemm.cpp nn/layer_norm.cpp nn/linear.cpp nn/lstm.cpp nn/loss.cpp nn/optim.cpp nn/param_store.cpp nn/scg.cpp
   DEPS erd_core Eigen3::Eigen PkgConfig::OPENBLAS)
 erd_module(kinematics
   SOURCES kinematics/rotation.cpp kinematics/skeleton.cpp kinematics/forward_kinematics.cpp
@@ -33,7 +33,7 @@ erd_module(eval
   SOURCES eval/euler_error.cpp eval/motion_stats.cpp eval/mpjpe.cpp eval/protocol.cpp eval/published.cpp eval/report.cpp
   DEPS erd_core erd_kinematics erd_data erd_io)
 erd_module(models
-  SOURCES models/erd.cpp
+  SOURCES models/erd.cpp models/motion_mlp.cpp
   DEPS erd_core erd_nn erd_kinematics)
 erd_module(train
   SOURCES train/benchmark.cpp train/checkpoint.cpp train/crbm_training.cpp train/gpdm_training.cpp train/windows.cpp train/trainer.cpp

@@ -1,0 +1,88 @@
+// File: models/motion_mlp.h
+//
+// An all-MLP motion predictor in the manner of siMLPe (Guo et al., WACV 2023), for the
+// exp-map (Euler-angle) protocol: the last `observed` frames of the predicted dims go through
+//
+//   DCT along time -> spatial FC (D -> D) -> `blocks` x [h += LayerNorm_D(temporal FC(h))]
+//   -> + the spatial FC's output (outer residual) -> spatial FC (D -> D) -> inverse DCT
+//   -> first `predicted` frames -> + the last observed frame (residual output)
+//
+// Temporal FCs are [observed x observed] matrices mixing time (or DCT coefficients) with a
+// bias per output step; the layer norm is over the D dims of each step. Longer futures are
+// predicted autoregressively, `predicted` frames at a time. Every design choice of the
+// ablation table (DCT, layer norm, residual output) is a switch in the configuration.
+//
+// Data are time-major [T, B, D] raw exp-map values (radians) of the predicted dims, so every
+// temporal product is one GEMM over all B * D columns. Buffers are sized on the first call
+// with a batch and reused (page faults are expensive on this machine).
+//
+//   MotionMlp m(MotionMlpConfig{.dims = 48});
+//   Rng rng(1); m.init(rng);
+//   m.forward(x, B); double loss = m.loss(y); m.backward();
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "erd/core/frames.h"
+#include "erd/core/rng.h"
+#include "erd/nn/param_store.h"
+
+namespace erd::models {
+
+struct MotionMlpConfig {
+  Index dims = 48;       // D: predicted dims (the used exp-map dims without the root)
+  Index observed = 50;   // frames in
+  Index predicted = 10;  // frames out per pass (the training target)
+  Index blocks = 48;
+  bool dct = true;
+  bool layer_norm = true;
+  bool residual_output = true;  // predict offsets from the last observed frame
+  // Loss weight of the velocity term (siMLPe's relative loss): the per-frame L2 norm of the
+  // error of consecutive differences, beside the per-frame L2 norm of the pose error.
+  double velocity_weight = 1.0;
+};
+
+class MotionMlp {
+ public:
+  // max_parameters >= 0 refuses (kParse) a configuration with more parameters than that
+  // before anything is allocated (a model file must hold what its configuration asks).
+  explicit MotionMlp(MotionMlpConfig config, Index max_parameters = -1);
+
+  const MotionMlpConfig& config() const { return config_; }
+  nn::ParamStore& params() { return params_; }
+  const nn::ParamStore& params() const { return params_; }
+
+  // siMLPe's initialisation: the temporal FCs and the output FC near zero (Xavier with gain
+  // 1e-8), biases 0, layer-norm gains 1, the input FC as PyTorch's nn.Linear default.
+  void init(Rng& rng);
+
+  // x: [observed, B, D] -> prediction [predicted, B, D], valid until the next call.
+  const float* forward(const float* x, Index batch);
+  // After forward: mean over (step, window) of |pred - y|_2 plus velocity_weight times the
+  // mean of |d pred - d y|_2 over consecutive steps; y: [predicted, B, D]. Keeps dL/dpred.
+  double loss(const float* targets);
+  // Accumulates the parameter gradients of the last forward/loss into params().grads().
+  void backward();
+
+  // observed: [n >= observed, D] raw frames; returns [n_future, D], predicting `predicted`
+  // frames per pass and feeding them back.
+  Frames generate(const Frames& observed, Index n_future);
+
+ private:
+  void allocate(Index batch);
+
+  MotionMlpConfig config_;
+  nn::ParamStore params_;
+  Index w_in_ = 0, b_in_ = 0, w_out_ = 0, b_out_ = 0;
+  std::vector<Index> w_t_, b_t_, gamma_, beta_;  // per block
+  std::vector<float> dct_, idct_;  // [observed, observed] and its first `predicted` rows of C^T
+  Index batch_ = 0, capacity_ = 0;
+  const float* x_ = nullptr;
+  // Activations, [observed, B, D] each: the DCT of x, the input FC's output h_0, each
+  // block's input (h_l for l < blocks, then h_blocks) and pre-norm value, the outer sum.
+  FloatBuffer xc_, h0_, sum_, y1_, pred_, dpred_, dy1_, dh_, dsum_, da_, dln_;
+  std::vector<FloatBuffer> h_, a_, y_ln_, mean_, rstd_;
+};
+
+}  // namespace erd::models
