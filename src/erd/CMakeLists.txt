@@ -36,7 +36,7 @@ erd_module(models
   SOURCES models/erd.cpp models/motion_mlp.cpp
   DEPS erd_core erd_nn erd_kinematics)
 erd_module(train
-  SOURCES train/benchmark.cpp train/checkpoint.cpp train/crbm_training.cpp train/gpdm_training.cpp train/windows.cpp train/trainer.cpp
+  SOURCES train/benchmark.cpp train/checkpoint.cpp train/crbm_training.cpp train/gpdm_training.cpp train/mlp_training.cpp train/windows.cpp train/trainer.cpp
   DEPS erd_core erd_nn erd_models erd_baselines erd_data erd_io)
 erd_module(baselines
   SOURCES baselines/zero_velocity.cpp baselines/constant_velocity.cpp baselines/crbm.cpp baselines/gpdm.cpp baselines/ngram.cpp

@@ -1,5 +1,6 @@
 #include "erd/cli/cmd_eval.h"
 
+#include <algorithm>
 #include <charconv>
 #include <iostream>
 
@@ -105,6 +106,8 @@ CLI::App* add_eval(CLI::App& app, EvalFlags& flags) {
                   "Stochastic models (crbm): evaluate seeds 1..N, one row each, and their mean")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
+  cmd->add_option("--note", flags.notes,
+                  "A sentence printed with the tables (repeatable), e.g. what was left out and why");
   cmd->add_flag(
       "--keep-test-duplicates", flags.predictor.keep_test_duplicates,
       "Keep training files that are identical to subject-5 test files (S8 smoking, S6 posing, "
@@ -158,6 +161,7 @@ int run_eval(const EvalFlags& flags, bool quiet) {
   eval::ReportOptions options;
   options.horizons_ms = parse_horizons(flags.horizons);
   options.decimals = flags.decimals;
+  options.notes = flags.notes;
   std::vector<eval::WindowProtocol> window_protocols;
   for (const auto& p : split_commas(flags.protocol))
     window_protocols.push_back(eval::parse_window_protocol(p));
@@ -167,55 +171,63 @@ int run_eval(const EvalFlags& flags, bool quiet) {
 
   StderrProgress progress(quiet);
   const data::H36mDataset dataset(data_dir);
-  // Predictors are made once and reused by every protocol (a 6-gram database or a model
-  // file is not rebuilt per protocol).
-  std::vector<Entry> entries;
-  for (const auto& name : models) {
-    MadePredictor made = make_predictor(name, dataset, flags.predictor, progress);
-    for (const auto& note : made.notes) {
-      if (!quiet) std::cerr << "note: " << note << "\n";
-      options.notes.push_back(note);
-    }
-    if (!made.stochastic || flags.seeds <= 1) {
-      const std::string label = made.label;
-      const std::string published_as = made.published_as;
-      entries.push_back({std::move(made), label, published_as, 0});
-      continue;
-    }
-    for (int s = 1; s <= flags.seeds; ++s) {
-      PredictorOptions po = flags.predictor;
-      po.seed = static_cast<std::uint64_t>(s);
-      MadePredictor seeded = make_predictor(name, dataset, po, progress);
-      const std::string label = seeded.label + " seed " + std::to_string(s);
-      entries.push_back({std::move(seeded), label, made.published_as, s});
-    }
-  }
-
   std::vector<eval::Evaluation> evaluations;
   for (const auto windows : window_protocols) {
+    // Predictors are made afresh for each window protocol: a stochastic one (the CRBM) draws
+    // its samples in the order of its calls, so each protocol's numbers must not depend on
+    // which protocols ran before it. Notes are kept once.
+    std::vector<Entry> entries;
+    for (const auto& name : models) {
+      MadePredictor made = make_predictor(name, dataset, flags.predictor, progress);
+      for (const auto& note : made.notes) {
+        if (std::find(options.notes.begin(), options.notes.end(), note) != options.notes.end())
+          continue;
+        if (!quiet) std::cerr << "note: " << note << "\n";
+        options.notes.push_back(note);
+      }
+      if (!made.stochastic || flags.seeds <= 1) {
+        const std::string label = made.label;
+        const std::string published_as = made.published_as;
+        entries.push_back({std::move(made), label, published_as, 0});
+        continue;
+      }
+      for (int s = 1; s <= flags.seeds; ++s) {
+        PredictorOptions po = flags.predictor;
+        po.seed = static_cast<std::uint64_t>(s);
+        MadePredictor seeded = make_predictor(name, dataset, po, progress);
+        const std::string label = seeded.label + " seed " + std::to_string(s);
+        entries.push_back({std::move(seeded), label, made.published_as, s});
+      }
+    }
     eval::TestProtocol protocol;
     protocol.windows = windows;
     protocol.stride = flags.stride;
-    eval::TestSet test = eval::load_test_set(dataset, actions, progress, protocol);
+    const eval::TestSet test = eval::load_test_set(dataset, actions, progress, protocol);
+    // Each window is predicted once and scored with every metric.
+    std::vector<eval::Evaluation> evs;
     for (const auto metric : metrics) {
-      test.protocol.metric = metric;
-      eval::Evaluation ev{test.protocol, {}};
-      std::vector<eval::ModelResults> seeds;
-      for (const auto& e : entries) {
-        ev.results.push_back({e.label, e.seed_of > 0 ? "" : e.published_as,
-                              eval::evaluate(e.made.predict, test, progress)});
+      eval::TestProtocol p = protocol;
+      p.metric = metric;
+      evs.push_back({p, {}});
+    }
+    std::vector<std::vector<eval::ModelResults>> seeds(metrics.size());
+    for (const auto& e : entries) {
+      auto per_metric = eval::evaluate_metrics(e.made.predict, test, metrics, progress);
+      for (std::size_t m = 0; m < metrics.size(); ++m) {
+        evs[m].results.push_back(
+            {e.label, e.seed_of > 0 ? "" : e.published_as, std::move(per_metric[m])});
         if (e.seed_of == 0) continue;
-        seeds.push_back(ev.results.back());
+        seeds[m].push_back(evs[m].results.back());
         if (e.seed_of == flags.seeds) {
           const std::string base = e.label.substr(0, e.label.rfind(" seed "));
-          ev.results.push_back(mean_of_seeds(
-              seeds, base + " (mean of " + std::to_string(flags.seeds) + " seeds)",
+          evs[m].results.push_back(mean_of_seeds(
+              seeds[m], base + " (mean of " + std::to_string(flags.seeds) + " seeds)",
               e.published_as));
-          seeds.clear();
+          seeds[m].clear();
         }
       }
-      evaluations.push_back(std::move(ev));
     }
+    for (auto& ev : evs) evaluations.push_back(std::move(ev));
   }
 
   const auto render_all = [&](const std::string& format, const eval::ReportOptions& o) {

@@ -7,6 +7,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -30,6 +31,7 @@ struct EvalFlags {
   std::string name = "eval";
   PredictorOptions predictor;
   int seeds = 1;
+  std::vector<std::string> notes;
 };
 
 CLI::App* add_eval(CLI::App& app, EvalFlags& flags);

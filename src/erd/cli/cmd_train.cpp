@@ -22,6 +22,7 @@
 #include "erd/io/json.h"
 #include "erd/train/checkpoint.h"
 #include "erd/train/crbm_training.h"
+#include "erd/train/mlp_training.h"
 #include "erd/train/gpdm_training.h"
 
 namespace erd::cli {
@@ -107,8 +108,8 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
       "Train an ERD, ERD-GMM or LSTM-3LR (the SRNN recipe by default), or the CRBM or GPDM "
       "baseline, on Human3.6M");
   add_data_flags(*cmd, f.data);
-  cmd->add_option("--model", f.model, "erd, erd-gmm, lstm3lr, crbm or gpdm")
-      ->check(CLI::IsMember({"erd", "erd-gmm", "lstm3lr", "crbm", "gpdm"}))
+  cmd->add_option("--model", f.model, "erd, erd-gmm, lstm3lr, crbm, gpdm or mlp")
+      ->check(CLI::IsMember({"erd", "erd-gmm", "lstm3lr", "crbm", "gpdm", "mlp"}))
       ->capture_default_str();
   cmd->add_option("--actions", f.actions,
                   "Training actions, comma-separated, or all (default walking,eating,smoking; "
@@ -165,6 +166,29 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
                   "gpdm: outer iterations (closed-form W, then 10 SCG cycles)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option("--mlp-blocks", f.mlp_blocks, "mlp: temporal-FC blocks")
+      ->check(CLI::Range(0LL, 1000LL))
+      ->capture_default_str();
+  cmd->add_option("--mlp-observed", f.mlp_observed, "mlp: observed frames (25 fps)")
+      ->check(CLI::Range(2LL, 1000LL))
+      ->capture_default_str();
+  cmd->add_option("--mlp-predicted", f.mlp_predicted,
+                  "mlp: frames predicted per pass (the training target)")
+      ->check(CLI::Range(1LL, 1000LL))
+      ->capture_default_str();
+  cmd->add_flag("--mlp-no-dct", f.mlp_no_dct, "mlp: work on frames, not DCT coefficients");
+  cmd->add_flag("--mlp-no-norm", f.mlp_no_norm, "mlp: no layer norm in the blocks");
+  cmd->add_flag("--mlp-no-residual", f.mlp_no_residual,
+                "mlp: predict frames, not offsets from the last observed frame");
+  cmd->add_flag("--mlp-no-reverse", f.mlp_no_reverse,
+                "mlp: no time-reversed training windows");
+  cmd->add_option("--mlp-velocity-weight", f.mlp_velocity_weight,
+                  "mlp: weight of the velocity term of the loss")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
+  cmd->add_option("--weight-decay", f.weight_decay, "mlp: L2 weight decay added to the gradient")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   cmd->add_option("--validate-every", f.validate_every,
                   "Iterations between validations on the subject-5 test windows of the training "
                   "actions (0: never)")
@@ -175,7 +199,12 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
        {"--actions", "--batch", "--seq", "--stride", "--optimizer", "--lr", "--lr-drops",
         "--momentum", "--clip", "--noise", "--encoder", "--lstm", "--decoder", "--bptt-truncate",
         "--gmm-components",
-        "--gmm-pad", "--seed", "--crbm-hidden", "--crbm-order", "--gpdm-frames", "--gpdm-start"}) {
+        "--gmm-pad", "--seed", "--crbm-hidden", "--crbm-order", "--gpdm-frames", "--gpdm-start",
+        "--mlp-blocks", "--mlp-observed", "--mlp-predicted", "--mlp-no-dct", "--mlp-no-norm",
+        "--mlp-no-residual", "--mlp-no-reverse", "--mlp-velocity-weight", "--weight-decay",
+        // Not part of the recipe, but --model mlp must know whether it was given (its
+        // default differs); check_resumed_recipe never lists it as changed.
+        "--iterations"}) {
     cmd->get_option(name)->each(
         [&f, flag = std::string(name)](const std::string&) { f.recipe_flags_given.push_back(flag); });
   }
@@ -229,6 +258,7 @@ void trim_log(const fs::path& path, long long last) {
 
 std::string training_actions(const TrainFlags& f) {
   if (!f.actions.empty()) return f.actions;
+  if (f.model == "mlp") return "all";
   return f.model == "gpdm" ? "walking" : "walking,eating,smoking";
 }
 
@@ -360,11 +390,180 @@ int run_gpdm_train(const TrainFlags& f, bool quiet) {
   return 0;
 }
 
+// The all-MLP model: raw predicted dims of the training streams of all actions by default,
+// Adam steps on random windows, validation on the standard test windows.
+int run_mlp_train(const TrainFlags& f, bool quiet) {
+  const fs::path out = f.out.empty() ? fs::path("runs") / "mlp" : fs::path(f.out);
+  const fs::path file = out / "checkpoint.safetensors";
+  ERD_CHECK(f.resume || !fs::exists(file), ErrorKind::kInvalidArgument, file.string(),
+            " exists: pass --resume to continue that run, or choose another --out");
+  ERD_CHECK(!f.resume || fs::exists(file), ErrorKind::kInvalidArgument, "--resume: ",
+            file.string(), " does not exist");
+  ERD_CHECK(f.checkpoint_every >= 1, ErrorKind::kInvalidArgument,
+            "--checkpoint-every must be >= 1");
+  models::MotionMlpConfig mc;
+  mc.observed = f.mlp_observed;
+  mc.predicted = f.mlp_predicted;
+  mc.blocks = f.mlp_blocks;
+  mc.dct = !f.mlp_no_dct;
+  mc.layer_norm = !f.mlp_no_norm;
+  mc.residual_output = !f.mlp_no_residual;
+  mc.velocity_weight = f.mlp_velocity_weight;
+  train::MlpTrainConfig tc;
+  if (given(f, "--batch")) tc.batch = f.batch;
+  tc.iterations = given(f, "--iterations") ? f.iterations : 40000;
+  if (given(f, "--lr")) tc.lr.base = f.lr;
+  if (given(f, "--lr-drops")) tc.lr.boundaries = parse_schedule(f.lr_drops, "--lr-drops");
+  tc.weight_decay = f.weight_decay;
+  tc.reverse = !f.mlp_no_reverse;
+  tc.seed = f.seed;
+
+  const auto data_dir = data::resolve_data_dir(f.data.data);
+  const data::H36mDataset dataset(data_dir);
+  StderrProgress progress(quiet);
+  data::TrainingSetSpec spec;
+  spec.actions = data::parse_actions(training_actions(f));
+  const data::TrainingSet set = data::build_training_set(dataset, spec, progress);
+  // The file's statistics: the training mean for the dims it does not predict, and the
+  // predicted dims as norm.used.
+  data::NormStats norm = set.norm;
+  norm.used = train::mlp_dims(set.norm);
+  norm.ignored.clear();
+  for (Index d = 0; d < static_cast<Index>(norm.mean.size()); ++d) {
+    if (std::find(norm.used.begin(), norm.used.end(), d) == norm.used.end())
+      norm.ignored.push_back(d);
+  }
+  mc.dims = static_cast<Index>(norm.used.size());
+
+  std::unique_ptr<models::MotionMlp> model;
+  std::optional<train::MlpFile> resumed;
+  if (f.resume) {
+    resumed = train::load_mlp(file);
+    ERD_CHECK(resumed->train_config.has_value(), ErrorKind::kInvalidArgument, file.string(),
+              " holds no training state (a final model?), cannot resume");
+    std::vector<std::string> changed;
+    const train::MlpTrainConfig& saved = *resumed->train_config;
+    if (saved.batch != tc.batch) changed.push_back("--batch");
+    if (saved.lr.base != tc.lr.base) changed.push_back("--lr");
+    if (saved.lr.boundaries != tc.lr.boundaries) changed.push_back("--lr-drops");
+    if (saved.weight_decay != tc.weight_decay) changed.push_back("--weight-decay");
+    if (saved.reverse != tc.reverse) changed.push_back("--mlp-no-reverse");
+    if (saved.seed != tc.seed) changed.push_back("--seed");
+    const auto& m = resumed->model->config();
+    if (m.blocks != mc.blocks) changed.push_back("--mlp-blocks");
+    if (m.observed != mc.observed) changed.push_back("--mlp-observed");
+    if (m.predicted != mc.predicted) changed.push_back("--mlp-predicted");
+    if (m.dct != mc.dct) changed.push_back("--mlp-no-dct");
+    if (m.layer_norm != mc.layer_norm) changed.push_back("--mlp-no-norm");
+    if (m.residual_output != mc.residual_output) changed.push_back("--mlp-no-residual");
+    if (m.velocity_weight != mc.velocity_weight) changed.push_back("--mlp-velocity-weight");
+    check_resumed_recipe(f, changed);
+    ERD_CHECK(resumed->norm.used == norm.used, ErrorKind::kInvalidArgument, file.string(),
+              ": its predicted dims differ from this data set's");
+    model = std::move(resumed->model);
+    const long long iterations = tc.iterations;
+    tc = saved;
+    tc.iterations = iterations;  // a resumed run may be extended
+  } else {
+    model = std::make_unique<models::MotionMlp>(mc);
+    Rng init = Rng(f.seed).split("init");
+    model->init(init);
+  }
+  std::vector<Frames> streams;
+  streams.reserve(set.streams.size());
+  for (const Frames& s : set.streams) streams.push_back(train::select_dims(s, norm.used));
+  train::MlpTrainer trainer(*model, std::move(streams), tc);
+  if (resumed) trainer.restore(resumed->iteration, std::move(resumed->adam));
+  if (!quiet) {
+    std::cerr << "train: mlp, " << model->params().size() << " parameters, " << set.streams.size()
+              << " streams, " << trainer.windows() << " windows of "
+              << mc.observed + mc.predicted << " frames, batch " << tc.batch << ", "
+              << tc.iterations << " iterations";
+    if (!set.excluded.empty()) std::cerr << "; left out as test duplicates:";
+    for (const auto& n : set.excluded) std::cerr << " " << n;
+    std::cerr << (resumed ? "; resuming at iteration " + std::to_string(trainer.iteration()) : "")
+              << "\n";
+  }
+  fs::create_directories(out);
+  const bool new_log = !resumed || !fs::exists(out / "log.csv");
+  if (!new_log) {
+    trim_log(out / "log.csv", trainer.iteration());
+    trim_log(out / "validation.csv", trainer.iteration());
+  }
+  std::ofstream log(out / "log.csv", new_log ? std::ios::trunc : std::ios::app);
+  if (new_log) log << "iteration,loss,grad_norm,lr,seconds\n";
+  std::ofstream val_log(out / "validation.csv", new_log ? std::ios::trunc : std::ios::app);
+  if (new_log) val_log << "iteration,action,80,160,320,400,560,1000\n";
+  NullProgress silent;
+  const eval::TestSet test = eval::load_test_set(dataset, spec.actions, silent);
+  auto validate = [&](long long iteration) {
+    const eval::Predictor predict = [&](const Frames& observed, Index n_future) {
+      return train::mlp_predict(*model, norm, observed, n_future);
+    };
+    std::vector<double> mean(data::kFutureFrames, 0.0);
+    int n = 0;
+    for (const auto& r : eval::evaluate(predict, test, silent)) {
+      if (!r.testable()) continue;
+      val_log << iteration << "," << r.action;
+      for (int ms : eval::kStandardHorizonsMs)
+        val_log << "," << r.mean_errors[eval::horizon_frame(ms)];
+      val_log << "\n";
+      for (Index t = 0; t < data::kFutureFrames; ++t) mean[t] += r.mean_errors[t];
+      ++n;
+    }
+    val_log.flush();
+    if (!quiet && n > 0) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    "validation at %lld, mean of %d actions (80/160/320/400/560/1000 ms): "
+                    "%.3f %.3f %.3f %.3f %.3f %.3f\n",
+                    iteration, n, mean[1] / n, mean[3] / n, mean[7] / n, mean[9] / n,
+                    mean[13] / n, mean[24] / n);
+      std::cerr << buf;
+    }
+  };
+  auto save = [&] {
+    const std::string prov = io::to_json(
+        io::JsonValue::object({{"seed", io::JsonValue::integer(static_cast<std::int64_t>(f.seed))},
+                               {"actions", io::JsonValue::string(training_actions(f))},
+                               {"iteration", io::JsonValue::integer(trainer.iteration())}}));
+    train::save_mlp(file, *model, norm, {&trainer, prov});
+  };
+  const auto start = std::chrono::steady_clock::now();
+  const long long first = trainer.iteration();
+  progress.begin("iterations", tc.iterations);
+  while (!trainer.done()) {
+    const train::MlpStepReport r = trainer.step();
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    log << r.iteration << "," << r.loss << "," << r.grad_norm << "," << r.lr << "," << elapsed
+        << "\n";
+    progress.advance(r.iteration);
+    if (!quiet && r.iteration % 500 == 0) {
+      const double rate = static_cast<double>(r.iteration - first) / elapsed;
+      char line[200];
+      std::snprintf(line, sizeof line, "iter %lld/%lld  loss %.4g  |g| %.3g  lr %.3g  %.3g it/s\n",
+                    r.iteration, tc.iterations, r.loss, r.grad_norm, r.lr, rate);
+      std::cerr << line;
+    }
+    if (r.iteration % f.checkpoint_every == 0 || trainer.done()) {
+      log.flush();
+      save();
+    }
+    if (f.validate_every > 0 && (r.iteration % f.validate_every == 0 || trainer.done()))
+      validate(r.iteration);
+  }
+  progress.end();
+  if (!quiet) std::cerr << "train: done; " << file.string() << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int run_train(const TrainFlags& f, bool quiet) {
   if (f.model == "crbm") return run_crbm_train(f, quiet);
   if (f.model == "gpdm") return run_gpdm_train(f, quiet);
+  if (f.model == "mlp") return run_mlp_train(f, quiet);
   const std::vector<std::string> actions = data::parse_actions(training_actions(f));
   train::TrainConfig tc;
   tc.windows = {f.seq, 16, f.stride};

@@ -45,6 +45,17 @@ struct TrainFlags {
   long long gpdm_frames = 100;      // --model gpdm: frames per walking stream (baselines.md 2.11)
   long long gpdm_start = 16;        // first frame of each block
   long long gpdm_iterations = 100;  // outer iterations (W update + 10 SCG cycles each)
+  // --model mlp (models/motion_mlp.h); where --batch, --iterations, --lr and --lr-drops are
+  // not given, siMLPe's recipe: batch 256, 40000 iterations, 3e-4 then 1e-5 after 30000.
+  long long mlp_blocks = 48;
+  long long mlp_observed = 50;
+  long long mlp_predicted = 10;
+  bool mlp_no_dct = false;
+  bool mlp_no_norm = false;
+  bool mlp_no_residual = false;
+  bool mlp_no_reverse = false;
+  double mlp_velocity_weight = 1.0;
+  double weight_decay = 1e-4;
   // Recipe flags given on the command line (a resumed run keeps the recipe it was saved with).
   std::vector<std::string> recipe_flags_given;
 };

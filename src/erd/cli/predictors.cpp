@@ -12,6 +12,7 @@
 #include "erd/train/checkpoint.h"
 #include "erd/train/crbm_training.h"
 #include "erd/train/gpdm_training.h"
+#include "erd/train/mlp_training.h"
 
 namespace erd::cli {
 namespace {
@@ -130,6 +131,15 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset& dat
             "crbm",
             {},
             true};
+  }
+  if (kind_of_file == std::optional<std::string>("mlp")) {
+    auto mlp = std::make_shared<train::MlpFile>(train::load_mlp(std::string(name)));
+    return {[mlp](const Frames& observed, Index n_future) {
+              return train::mlp_predict(*mlp->model, mlp->norm, observed, n_future);
+            },
+            "mlp (" + std::string(name) + ")",
+            "",
+            {}};
   }
   if (name.ends_with(".safetensors")) {
     auto loaded = std::make_shared<train::LoadedModel>(train::load_model(std::string(name)));

@@ -132,13 +132,20 @@ double ActionResult::mean_cumulative_grid(Index grid_points) const {
   return s / static_cast<double>(window_errors.size());
 }
 
-ActionResult evaluate_action(const Predictor& predictor, const TestAction& action, Metric metric,
-                             const std::function<void()>& on_window) {
-  ActionResult r;
-  r.action = action.action;
-  r.missing = action.missing;
-  if (!action.testable()) return r;
-  r.mean_errors.assign(data::kFutureFrames, 0.0);
+namespace {
+
+// Each window is predicted once and scored with every metric: results[m] for metrics[m].
+std::vector<ActionResult> evaluate_action_metrics(const Predictor& predictor,
+                                                  const TestAction& action,
+                                                  std::span<const Metric> metrics,
+                                                  const std::function<void()>& on_window) {
+  std::vector<ActionResult> rs(metrics.size());
+  for (auto& r : rs) {
+    r.action = action.action;
+    r.missing = action.missing;
+  }
+  if (!action.testable()) return rs;
+  for (auto& r : rs) r.mean_errors.assign(data::kFutureFrames, 0.0);
   for (const auto& w : action.windows) {
     const Frames& seq = action.sequences[w.subaction - 1];
     const Frames observed = seq.slice_rows(w.start, data::kObservedFrames);
@@ -151,28 +158,50 @@ ActionResult evaluate_action(const Predictor& predictor, const TestAction& actio
       ERD_CHECK(std::isfinite(v), ErrorKind::kNumeric, action.action,
                 ": the predictor returned a non-finite value (window start ", w.start, ")");
     }
-    r.window_errors.push_back(metric == Metric::kEuler ? euler_frame_errors(truth, predicted)
-                                                       : mpjpe_frame_errors(truth, predicted));
-    for (Index t = 0; t < data::kFutureFrames; ++t) r.mean_errors[t] += r.window_errors.back()[t];
+    for (std::size_t m = 0; m < metrics.size(); ++m) {
+      ActionResult& r = rs[m];
+      r.window_errors.push_back(metrics[m] == Metric::kEuler ? euler_frame_errors(truth, predicted)
+                                                             : mpjpe_frame_errors(truth, predicted));
+      for (Index t = 0; t < data::kFutureFrames; ++t) r.mean_errors[t] += r.window_errors.back()[t];
+    }
     if (on_window) on_window();
   }
-  for (double& e : r.mean_errors) e /= static_cast<double>(action.windows.size());
-  return r;
+  for (auto& r : rs) {
+    for (double& e : r.mean_errors) e /= static_cast<double>(action.windows.size());
+  }
+  return rs;
 }
 
-std::vector<ActionResult> evaluate(const Predictor& predictor, const TestSet& test,
-                                   ProgressSink& progress) {
-  std::vector<ActionResult> out;
+}  // namespace
+
+ActionResult evaluate_action(const Predictor& predictor, const TestAction& action, Metric metric,
+                             const std::function<void()>& on_window) {
+  const Metric one[] = {metric};
+  return std::move(evaluate_action_metrics(predictor, action, one, on_window).front());
+}
+
+std::vector<std::vector<ActionResult>> evaluate_metrics(const Predictor& predictor,
+                                                        const TestSet& test,
+                                                        std::span<const Metric> metrics,
+                                                        ProgressSink& progress) {
+  std::vector<std::vector<ActionResult>> out(metrics.size());
   Index total = 0;
   for (const auto& a : test.actions) total += static_cast<Index>(a.windows.size());
   progress.begin("evaluating", total);
   Index done = 0;
   const auto tick = [&] { progress.advance(++done); };
   for (const auto& a : test.actions) {
-    out.push_back(evaluate_action(predictor, a, test.protocol.metric, tick));
+    auto rs = evaluate_action_metrics(predictor, a, metrics, tick);
+    for (std::size_t m = 0; m < metrics.size(); ++m) out[m].push_back(std::move(rs[m]));
   }
   progress.end();
   return out;
+}
+
+std::vector<ActionResult> evaluate(const Predictor& predictor, const TestSet& test,
+                                   ProgressSink& progress) {
+  const Metric one[] = {test.protocol.metric};
+  return std::move(evaluate_metrics(predictor, test, one, progress).front());
 }
 
 }  // namespace erd::eval

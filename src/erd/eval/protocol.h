@@ -14,6 +14,7 @@
 
 #include <array>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -87,5 +88,11 @@ ActionResult evaluate_action(const Predictor& predictor, const TestAction& actio
 // Scored with test.protocol.metric; progress counts windows.
 std::vector<ActionResult> evaluate(const Predictor& predictor, const TestSet& test,
                                    ProgressSink& progress);
+// One prediction per window scored with every metric (test.protocol.metric is ignored):
+// result[m][a] for metrics[m] and test.actions[a].
+std::vector<std::vector<ActionResult>> evaluate_metrics(const Predictor& predictor,
+                                                        const TestSet& test,
+                                                        std::span<const Metric> metrics,
+                                                        ProgressSink& progress);
 
 }  // namespace erd::eval

@@ -15,8 +15,10 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "erd/data/normalization.h"
+#include "erd/io/json.h"
 #include "erd/io/safetensors.h"
 #include "erd/models/erd.h"
 #include "erd/train/trainer.h"
@@ -49,6 +51,12 @@ LoadedModel load_model(const std::filesystem::path& path);
 // checks that every used dim lies inside the frame and derives the ignored dims.
 void add_norm_tensors(io::Safetensors& st, const data::NormStats& norm);
 data::NormStats read_norm_tensors(const io::Safetensors& st, const std::string& source);
+
+// Reading the JSON forms of every model file: a required member and a non-negative integer,
+// each failing with kParse naming the file and the key.
+const io::JsonValue& json_member(const io::JsonValue& obj, std::string_view key,
+                                 const std::string& source);
+Index json_index(const io::JsonValue& v, std::string_view key, const std::string& source);
 
 // The JSON forms kept in the metadata (also used for the models/ sidecars).
 std::string config_to_json(const models::ErdConfig& config);

@@ -1,0 +1,252 @@
+#include "erd/train/mlp_training.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "erd/core/error.h"
+#include "erd/io/json.h"
+#include "erd/io/safetensors.h"
+#include "erd/train/checkpoint.h"
+
+namespace erd::train {
+namespace {
+
+using io::JsonValue;
+
+std::string model_config_json(const models::MotionMlpConfig& c) {
+  return io::to_json(JsonValue::object({
+      {"dims", JsonValue::integer(c.dims)},
+      {"observed", JsonValue::integer(c.observed)},
+      {"predicted", JsonValue::integer(c.predicted)},
+      {"blocks", JsonValue::integer(c.blocks)},
+      {"dct", JsonValue::boolean(c.dct)},
+      {"layer_norm", JsonValue::boolean(c.layer_norm)},
+      {"residual_output", JsonValue::boolean(c.residual_output)},
+      {"velocity_weight", JsonValue::number(c.velocity_weight)},
+  }));
+}
+
+models::MotionMlpConfig model_config_from(const std::string& json, const std::string& source) {
+  const JsonValue v = io::parse_json(json, source);
+  models::MotionMlpConfig c;
+  c.dims = json_index(json_member(v, "dims", source), "dims", source);
+  c.observed = json_index(json_member(v, "observed", source), "observed", source);
+  c.predicted = json_index(json_member(v, "predicted", source), "predicted", source);
+  c.blocks = json_index(json_member(v, "blocks", source), "blocks", source);
+  c.dct = json_member(v, "dct", source).as_bool();
+  c.layer_norm = json_member(v, "layer_norm", source).as_bool();
+  c.residual_output = json_member(v, "residual_output", source).as_bool();
+  c.velocity_weight = json_member(v, "velocity_weight", source).as_double();
+  return c;
+}
+
+std::string train_config_json(const MlpTrainConfig& t) {
+  JsonValue::Array drops;
+  for (const auto& [it, f] : t.lr.boundaries)
+    drops.push_back(JsonValue::array({JsonValue::integer(it), JsonValue::number(f)}));
+  return io::to_json(JsonValue::object({
+      {"batch", JsonValue::integer(t.batch)},
+      {"iterations", JsonValue::integer(t.iterations)},
+      {"lr", JsonValue::number(t.lr.base)},
+      {"lr_drops", JsonValue::array(std::move(drops))},
+      {"weight_decay", JsonValue::number(t.weight_decay)},
+      {"reverse", JsonValue::boolean(t.reverse)},
+      {"seed", JsonValue::integer(static_cast<std::int64_t>(t.seed))},
+  }));
+}
+
+MlpTrainConfig train_config_from(const std::string& json, const std::string& source) {
+  const JsonValue v = io::parse_json(json, source);
+  MlpTrainConfig t;
+  t.batch = json_index(json_member(v, "batch", source), "batch", source);
+  t.iterations = json_index(json_member(v, "iterations", source), "iterations", source);
+  t.lr.base = json_member(v, "lr", source).as_double();
+  t.lr.boundaries.clear();
+  for (const auto& d : json_member(v, "lr_drops", source).as_array()) {
+    t.lr.boundaries.emplace_back(json_index(d.as_array().at(0), "lr_drops", source),
+                                 d.as_array().at(1).as_double());
+  }
+  t.weight_decay = json_member(v, "weight_decay", source).as_double();
+  t.reverse = json_member(v, "reverse", source).as_bool();
+  t.seed = json_member(v, "seed", source).as_uint64().value_or(1);
+  return t;
+}
+
+}  // namespace
+
+MlpTrainer::MlpTrainer(models::MotionMlp& model, std::vector<Frames> streams,
+                       MlpTrainConfig config)
+    : model_(model), streams_(std::move(streams)), config_(std::move(config)) {
+  const auto& c = model_.config();
+  const Index span = c.observed + c.predicted;
+  ERD_CHECK(config_.batch >= 1, ErrorKind::kInvalidArgument, "mlp training: batch ", config_.batch);
+  for (Index s = 0; s < static_cast<Index>(streams_.size()); ++s) {
+    const Frames& f = streams_[static_cast<std::size_t>(s)];
+    ERD_CHECK(f.cols() == c.dims, ErrorKind::kShape, "mlp training: stream ", s, " has ",
+              f.cols(), " dims, the model ", c.dims);
+    for (Index a = 0; a + span <= f.rows(); ++a) windows_.emplace_back(s, a);
+  }
+  ERD_CHECK(!windows_.empty(), ErrorKind::kInvalidArgument,
+            "mlp training: no stream is long enough for one window of ", span, " frames");
+  x_.assign(static_cast<std::size_t>(c.observed * config_.batch * c.dims), 0.0f);
+  y_.assign(static_cast<std::size_t>(c.predicted * config_.batch * c.dims), 0.0f);
+}
+
+void MlpTrainer::restore(long long iteration, nn::Adam adam) {
+  iteration_ = iteration;
+  adam_ = std::move(adam);
+}
+
+MlpStepReport MlpTrainer::step() {
+  const auto& c = model_.config();
+  const Index B = config_.batch, D = c.dims, T = c.observed, span = c.observed + c.predicted;
+  Rng rng = Rng(config_.seed, static_cast<std::uint64_t>(iteration_) + 1).split("mlp-batch");
+  for (Index b = 0; b < B; ++b) {
+    const auto [s, a] = windows_[rng.below(windows_.size())];
+    const bool reverse = config_.reverse && rng.uniform() < 0.5;
+    const Frames& f = streams_[static_cast<std::size_t>(s)];
+    for (Index k = 0; k < span; ++k) {
+      const Index frame = a + (reverse ? span - 1 - k : k);
+      float* dst = k < T ? x_.data() + (k * B + b) * D : y_.data() + ((k - T) * B + b) * D;
+      const auto row = f.row(frame);
+      std::copy(row.begin(), row.end(), dst);
+    }
+  }
+  model_.params().zero_grads();
+  model_.forward(x_.data(), B);
+  const double loss = model_.loss(y_.data());
+  ERD_CHECK(std::isfinite(loss), ErrorKind::kNumeric, "mlp training: the loss is ", loss,
+            " at iteration ", iteration_ + 1);
+  model_.backward();
+  auto grads = model_.params().grads();
+  const double norm = nn::global_norm(grads);
+  if (config_.weight_decay > 0.0) {
+    const auto params = model_.params().params();
+    const auto wd = static_cast<float>(config_.weight_decay);
+    for (std::size_t i = 0; i < grads.size(); ++i) grads[i] += wd * params[i];
+  }
+  const double lr = config_.lr.at(iteration_);
+  adam_.step(model_.params().params(), grads, lr);
+  ++iteration_;
+  return {iteration_, loss, norm, lr};
+}
+
+std::vector<Index> mlp_dims(const data::NormStats& norm) {
+  std::vector<Index> out;
+  for (Index d : norm.used) {
+    if (d >= 6) out.push_back(d);
+  }
+  return out;
+}
+
+Frames select_dims(const Frames& frames, const std::vector<Index>& dims) {
+  Frames out(frames.rows(), static_cast<Index>(dims.size()));
+  for (Index t = 0; t < frames.rows(); ++t) {
+    for (std::size_t k = 0; k < dims.size(); ++k)
+      out(t, static_cast<Index>(k)) = frames(t, dims[k]);
+  }
+  return out;
+}
+
+Frames mlp_predict(models::MotionMlp& model, const data::NormStats& norm, const Frames& observed,
+                   Index n_future) {
+  const Frames future = model.generate(select_dims(observed, norm.used), n_future);
+  Frames out(n_future, static_cast<Index>(norm.mean.size()));
+  for (Index t = 0; t < n_future; ++t) {
+    for (Index d = 0; d < out.cols(); ++d) out(t, d) = static_cast<float>(norm.mean[d]);
+    for (std::size_t k = 0; k < norm.used.size(); ++k)
+      out(t, norm.used[k]) = future(t, static_cast<Index>(k));
+  }
+  return out;
+}
+
+void save_mlp(const std::filesystem::path& path, const models::MotionMlp& model,
+              const data::NormStats& norm, const MlpFileExtras& extras) {
+  io::Safetensors st;
+  st.metadata = {{"format", "pt"},
+                 {"erd.format_version", "1"},
+                 {"erd.model", "mlp"},
+                 {"erd.config", model_config_json(model.config())},
+                 {"erd.representation",
+                  R"({"fps":25,"units":"radians","values":"raw exp map of norm.dims_to_use"})"}};
+  if (!extras.provenance.empty()) st.metadata.emplace_back("erd.provenance", extras.provenance);
+  const nn::ParamStore& ps = model.params();
+  for (const auto& e : ps.entries()) {
+    const std::vector<std::int64_t> shape(e.shape.begin(), e.shape.end());
+    const std::span<const float> values{ps.params().data() + e.offset,
+                                        static_cast<std::size_t>(e.size)};
+    st.tensors.push_back(extras.half ? io::Tensor::f16(e.name, shape, values)
+                                     : io::Tensor::f32(e.name, shape, values));
+  }
+  add_norm_tensors(st, norm);
+  if (const MlpTrainer* tr = extras.trainer) {
+    st.metadata.emplace_back("erd.train_config", train_config_json(tr->config()));
+    st.metadata.emplace_back(
+        "erd.train_state",
+        io::to_json(JsonValue::object({{"iteration", JsonValue::integer(tr->iteration())},
+                                       {"adam_t", JsonValue::integer(tr->adam().t)}})));
+    for (const auto& [name, buffer] :
+         {std::pair{"optim.adam_m", &tr->adam().m}, std::pair{"optim.adam_v", &tr->adam().v}}) {
+      if (!buffer->empty()) {
+        st.tensors.push_back(
+            io::Tensor::f32(name, {static_cast<std::int64_t>(buffer->size())}, *buffer));
+      }
+    }
+  }
+  io::write_safetensors(path, st);
+}
+
+bool is_mlp_file(const std::filesystem::path& path) {
+  return io::read_safetensors(path).meta("erd.model") == std::optional<std::string>("mlp");
+}
+
+MlpFile load_mlp(const std::filesystem::path& path) {
+  const std::string source = path.string();
+  const io::Safetensors st = io::read_safetensors(path);
+  ERD_CHECK(st.meta("erd.model") == std::optional<std::string>("mlp"), ErrorKind::kParse, source,
+            ": not an MLP model file (erd.model is not \"mlp\")");
+  const auto config_json = st.meta("erd.config");
+  ERD_CHECK(config_json.has_value(), ErrorKind::kParse, source, ": no erd.config in the metadata");
+  Index stored = 0;
+  for (const io::Tensor& t : st.tensors)
+    if (t.dtype == io::DType::kF32 || t.dtype == io::DType::kF16) stored += t.numel();
+  MlpFile out;
+  out.model = std::make_unique<models::MotionMlp>(
+      model_config_from(*config_json, source + " erd.config"), stored);
+  nn::ParamStore& ps = out.model->params();
+  for (Index h = 0; h < static_cast<Index>(ps.entries().size()); ++h) {
+    const auto& e = ps.entry(h);
+    const io::Tensor& t = st.at(e.name);
+    ERD_CHECK(t.shape == std::vector<std::int64_t>(e.shape.begin(), e.shape.end()),
+              ErrorKind::kShape, source, ": ", e.name,
+              " has the wrong shape for the configuration");
+    const std::vector<float> v = t.as_f32();
+    std::copy(v.begin(), v.end(), ps.param(h));
+  }
+  out.norm = read_norm_tensors(st, source);
+  ERD_CHECK(static_cast<Index>(out.norm.used.size()) == out.model->config().dims,
+            ErrorKind::kParse, source, ": ", out.norm.used.size(),
+            " predicted dims in norm.dims_to_use, the model expects ", out.model->config().dims);
+  out.provenance = st.meta("erd.provenance").value_or("");
+  if (const auto tc = st.meta("erd.train_config")) {
+    out.train_config = train_config_from(*tc, source + " erd.train_config");
+    const auto sj = st.meta("erd.train_state");
+    ERD_CHECK(sj.has_value(), ErrorKind::kParse, source,
+              ": erd.train_config without erd.train_state");
+    const JsonValue s = io::parse_json(*sj, source + " erd.train_state");
+    out.iteration = json_index(json_member(s, "iteration", source), "iteration", source);
+    out.adam.t = json_index(json_member(s, "adam_t", source), "adam_t", source);
+    for (auto [name, buffer] :
+         {std::pair{"optim.adam_m", &out.adam.m}, std::pair{"optim.adam_v", &out.adam.v}}) {
+      if (const io::Tensor* t = st.find(name)) {
+        const std::vector<float> v = t->as_f32();
+        ERD_CHECK(static_cast<Index>(v.size()) == ps.size(), ErrorKind::kShape, source, ": ",
+                  name, " has ", v.size(), " values, the model ", ps.size());
+        buffer->assign(v.begin(), v.end());
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace erd::train

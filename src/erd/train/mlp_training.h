@@ -1,0 +1,99 @@
+// File: train/mlp_training.h
+//
+// Training the all-MLP model (models/motion_mlp.h) and its model file. The data are raw
+// exp-map values of the predicted dims (the used dims without the root's six) of 25 fps
+// streams (both phases); every window of observed + predicted frames is a training case.
+// Each step draws `batch` windows uniformly with replacement from Rng(seed, iteration), each
+// reversed in time with probability 1/2 when `reverse` is set (siMLPe's augmentation),
+// and takes one Adam step with L2 weight decay added to the gradient (PyTorch's Adam
+// weight_decay) under a step learning-rate schedule. Everything random is a function of
+// (seed, iteration), so a resumed run continues exactly.
+//
+// The file is safetensors: the parameters under their names, norm.* (norm.dims_to_use are
+// the predicted dims; the mean fills the dims the model does not predict), the Adam buffers
+// in a checkpoint, the configurations and the iteration in metadata.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "erd/core/frames.h"
+#include "erd/data/normalization.h"
+#include "erd/models/motion_mlp.h"
+#include "erd/nn/optim.h"
+
+namespace erd::train {
+
+struct MlpTrainConfig {
+  Index batch = 256;
+  long long iterations = 40000;
+  nn::StepSchedule lr{3e-4, {{30000, 1.0 / 30.0}}};  // siMLPe: 3e-4, then 1e-5
+  double weight_decay = 1e-4;
+  bool reverse = true;
+  std::uint64_t seed = 1;
+};
+
+struct MlpStepReport {
+  long long iteration;  // steps done after this one
+  double loss;
+  double grad_norm;  // of the loss gradient, before weight decay
+  double lr;
+};
+
+class MlpTrainer {
+ public:
+  // streams: [n, dims] raw values of the predicted dims; those shorter than one window are
+  // skipped. Throws kInvalidArgument when no stream holds a window.
+  MlpTrainer(models::MotionMlp& model, std::vector<Frames> streams, MlpTrainConfig config);
+  MlpStepReport step();
+  bool done() const { return iteration_ >= config_.iterations; }
+  long long iteration() const { return iteration_; }
+  const MlpTrainConfig& config() const { return config_; }
+  Index windows() const { return static_cast<Index>(windows_.size()); }
+  nn::Adam& adam() { return adam_; }
+  const nn::Adam& adam() const { return adam_; }
+  void restore(long long iteration, nn::Adam adam);
+
+ private:
+  models::MotionMlp& model_;
+  std::vector<Frames> streams_;
+  MlpTrainConfig config_;
+  std::vector<std::pair<Index, Index>> windows_;  // (stream, first frame)
+  long long iteration_ = 0;
+  nn::Adam adam_;
+  FloatBuffer x_, y_;
+};
+
+// The predicted dims of a training set's statistics: used dims without the root (0-5).
+std::vector<Index> mlp_dims(const data::NormStats& norm);
+// [n, 99] -> [n, dims.size()].
+Frames select_dims(const Frames& frames, const std::vector<Index>& dims);
+// The model as a predictor: observed [n, 99] raw frames in, [n_future, 99] out, the dims it
+// does not predict (norm.ignored, the root among them) set to the training mean.
+Frames mlp_predict(models::MotionMlp& model, const data::NormStats& norm, const Frames& observed,
+                   Index n_future);
+
+struct MlpFileExtras {
+  const MlpTrainer* trainer = nullptr;  // adds the Adam buffers and the training state
+  std::string provenance;               // JSON text, optional
+  bool half = false;                    // parameters as F16 (shipped models)
+};
+void save_mlp(const std::filesystem::path& path, const models::MotionMlp& model,
+              const data::NormStats& norm, const MlpFileExtras& extras);
+
+struct MlpFile {
+  std::unique_ptr<models::MotionMlp> model;
+  data::NormStats norm;
+  std::optional<MlpTrainConfig> train_config;
+  long long iteration = 0;
+  nn::Adam adam;  // empty when the file has no optimiser state
+  std::string provenance;
+};
+MlpFile load_mlp(const std::filesystem::path& path);
+// Whether a safetensors file is an MLP model file (erd.model = "mlp").
+bool is_mlp_file(const std::filesystem::path& path);
+
+}  // namespace erd::train
