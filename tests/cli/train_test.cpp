@@ -244,6 +244,43 @@ TEST(CliTrain, CrbmTrainsResumesAndEvaluatesOnRealData) {
   EXPECT_NE(log.find("crbm (" + model + "),walking,ok,"), std::string::npos) << log;
 }
 
+TEST(CliTrain, MlpTrainsResumesExportsAndPredictsOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  erd::testing::TempDir tmp;
+  const std::string common = " -q --model mlp --mlp-blocks 3 --batch 16 --actions walking "
+                             "--checkpoint-every 2 --validate-every 0 --data " +
+                             dir.string() + " --out ";
+  const auto a = tmp.path() / "a", b = tmp.path() / "b";
+  std::string log;
+  ASSERT_EQ(run("--threads 1 train" + common + a.string() + " --iterations 5", &log), 0) << log;
+  ASSERT_EQ(run("--threads 1 train" + common + b.string() + " --iterations 3", &log), 0) << log;
+  ASSERT_EQ(run("--threads 1 train" + common + b.string() + " --iterations 5 --resume", &log), 0)
+      << log;
+  EXPECT_EQ(params_of(a / "checkpoint.safetensors"), params_of(b / "checkpoint.safetensors"));
+  EXPECT_EQ(run("--threads 1 train" + common + b.string() + " --iterations 6 --resume --mlp-no-dct",
+                &log),
+            2)
+      << "a changed recipe is refused: " << log;
+  const std::string half = (tmp.path() / "mlp16.safetensors").string();
+  ASSERT_EQ(run("export -q --half --model " + (a / "checkpoint.safetensors").string() + " --out " +
+                    half,
+                &log),
+            0)
+      << log;
+  ASSERT_EQ(run("eval -q --format csv --actions walking --data " + dir.string() + " --model " + half,
+                &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("mlp (" + half + "),walking,ok,"), std::string::npos) << log;
+  const std::string bvh = (tmp.path() / "p.bvh").string();
+  ASSERT_EQ(run("predict -q --action walking --frames 30 --data " + dir.string() + " --model " +
+                    half + " --out " + bvh,
+                &log),
+            0)
+      << log;
+  EXPECT_EQ(io::read_bvh(bvh).frames, 30);
+}
+
 std::vector<std::vector<double>> f64_tensors_of(const std::filesystem::path& file) {
   std::vector<std::vector<double>> out;
   for (const auto& t : io::read_safetensors(file).tensors) {

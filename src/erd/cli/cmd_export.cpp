@@ -9,6 +9,7 @@
 #include "erd/io/bvh_h36m.h"
 #include "erd/kinematics/skeleton.h"
 #include "erd/train/checkpoint.h"
+#include "erd/train/mlp_training.h"
 
 namespace erd::cli {
 
@@ -44,10 +45,18 @@ int run_export(const ExportFlags& f, bool quiet) {
       std::cerr << "export: " << f.out << ", " << bvh.frames << " frames at " << f.fps << " fps\n";
     return 0;
   }
-  const train::LoadedModel m = train::load_model(f.model);
-  train::save_model(f.out, *m.model, m.norm, {nullptr, m.provenance, f.half});
+  Index parameters = 0;
+  if (train::is_mlp_file(f.model)) {
+    const train::MlpFile m = train::load_mlp(f.model);
+    train::save_mlp(f.out, *m.model, m.norm, {nullptr, m.provenance, f.half});
+    parameters = m.model->params().size();
+  } else {
+    const train::LoadedModel m = train::load_model(f.model);
+    train::save_model(f.out, *m.model, m.norm, {nullptr, m.provenance, f.half});
+    parameters = m.model->params().size();
+  }
   if (!quiet) {
-    std::cerr << "export: " << f.out << ", " << m.model->params().size() << " parameters as "
+    std::cerr << "export: " << f.out << ", " << parameters << " parameters as "
               << (f.half ? "F16" : "F32") << ", " << std::filesystem::file_size(f.out)
               << " bytes\n";
   }

@@ -38,7 +38,7 @@ Frames continue_and_write(const std::string& model, const Prefix& prefix, Index 
       model.ends_with(".safetensors") ? io::read_safetensors(model).meta("erd.model") : std::nullopt;
   Frames future;
   if (model.ends_with(".safetensors") && kind != std::optional<std::string>("crbm") &&
-      kind != std::optional<std::string>("gpdm")) {
+      kind != std::optional<std::string>("gpdm") && kind != std::optional<std::string>("mlp")) {
     // A network: --sample draws from a GMM output instead of taking its most probable mean.
     train::LoadedModel loaded = train::load_model(model);
     Rng rng = Rng(seed).split("sample");
