@@ -16,6 +16,9 @@ option(ERD_WERROR "Turn warnings into errors" OFF)
 option(ERD_BUILD_TESTS "Build the tests" ON)
 option(ERD_BUILD_BENCH "Build the benchmarks" ON)
 option(ERD_FUZZ "Build the libFuzzer targets (clang; with ASan and UBSan)" OFF)
+# Data-parallel training and evaluation over MPI (core/dist.h) when Open MPI is installed
+# (Debian: libopenmpi-dev openmpi-bin); without it erd runs as one process.
+option(ERD_WITH_MPI "Build with MPI if it is found" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 # GCC 12 at -O3 reports -Wrestrict on plain std::string concatenation inside libstdc++
@@ -47,6 +50,14 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 find_package(CLI11 REQUIRED)
+if(ERD_WITH_MPI AND NOT ERD_FUZZ)
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(MPI_CXX_FOUND)
+  message(STATUS "erd: building with MPI (${MPI_CXX_LIBRARIES})")
+else()
+  message(STATUS "erd: building without MPI")
+endif()
 
 add_subdirectory(src/erd)
 

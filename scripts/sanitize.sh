@@ -17,7 +17,7 @@ cmake --build "$root/build-fuzz" -j"$(nproc)" >&2
 (cd "$root/build-fuzz" &&
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j"$(nproc)")
 tsan_tests=(core_parallel_test data_h36m_test baselines_baselines_test)
-CXX=clang++-14 cmake -S "$root" -B "$root/build-tsan" -DCMAKE_BUILD_TYPE=Debug -DERD_BUILD_BENCH=OFF \
+CXX=clang++-14 cmake -S "$root" -B "$root/build-tsan" -DCMAKE_BUILD_TYPE=Debug -DERD_BUILD_BENCH=OFF -DERD_WITH_MPI=OFF \
   -DCMAKE_CXX_FLAGS="-O1 -fsanitize=thread -fno-omit-frame-pointer" \
   -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread >&2
 cmake --build "$root/build-tsan" -j"$(nproc)" --target "${tsan_tests[@]}" >&2

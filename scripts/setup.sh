@@ -12,6 +12,7 @@ packages=(
   zstd python3 python3-numpy
   assimp-testmodels
   clang-14 libclang-rt-14-dev
+  libopenmpi-dev openmpi-bin
   ffmpeg blender
 )
 if [ "${1:-}" = "--bench" ]; then

@@ -10,8 +10,13 @@ function(erd_module name)
 endfunction()
 
 erd_module(core
-  SOURCES core/error.cpp core/memory.cpp core/numpy_random.cpp core/parallel.cpp core/rng.cpp
+  SOURCES core/dist.cpp core/error.cpp core/memory.cpp core/numpy_random.cpp core/parallel.cpp
+    core/rng.cpp
   DEPS Threads::Threads)
+if(MPI_CXX_FOUND)
+  target_link_libraries(erd_core PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(erd_core PRIVATE ERD_HAVE_MPI)
+endif()
 erd_module(nn
   SOURCES nn/cholesky.cpp nn/dct.cpp nn/gemm.cpp nn/layer_norm.cpp nn/linear.cpp nn/lstm.cpp nn/loss.cpp nn/optim.cpp nn/param_store.cpp nn/scg.cpp
   DEPS erd_core Eigen3::Eigen PkgConfig::OPENBLAS)
@@ -36,7 +41,7 @@ erd_module(models
   SOURCES models/erd.cpp models/motion_mlp.cpp
   DEPS erd_core erd_nn erd_kinematics)
 erd_module(train
-  SOURCES train/benchmark.cpp train/checkpoint.cpp train/crbm_training.cpp train/gpdm_training.cpp train/mlp_training.cpp train/windows.cpp train/trainer.cpp
+  SOURCES train/benchmark.cpp train/checkpoint.cpp train/data_parallel.cpp train/crbm_training.cpp train/gpdm_training.cpp train/mlp_training.cpp train/windows.cpp train/trainer.cpp
   DEPS erd_core erd_nn erd_models erd_baselines erd_data erd_io)
 erd_module(baselines
   SOURCES baselines/zero_velocity.cpp baselines/constant_velocity.cpp baselines/crbm.cpp baselines/gpdm.cpp baselines/ngram.cpp

@@ -14,6 +14,7 @@
 #include "erd/cli/comma_list.h"
 #include "erd/cli/predictors.h"
 #include "erd/cli/progress.h"
+#include "erd/core/dist.h"
 #include "erd/core/error.h"
 #include "erd/data/expmap_reader.h"
 #include "erd/data/training_set.h"
@@ -479,21 +480,26 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
               << " streams, " << trainer.windows() << " windows of "
               << mc.observed + mc.predicted << " frames, batch " << tc.batch << ", "
               << tc.iterations << " iterations";
+    if (dist::size() > 1) std::cerr << ", " << dist::size() << " MPI ranks";
     if (!set.excluded.empty()) std::cerr << "; left out as test duplicates:";
     for (const auto& n : set.excluded) std::cerr << " " << n;
     std::cerr << (resumed ? "; resuming at iteration " + std::to_string(trainer.iteration()) : "")
               << "\n";
   }
+  const bool lead = dist::rank() == 0;  // rank 0 alone writes (see run_train)
   fs::create_directories(out);
   const bool new_log = !resumed || !fs::exists(out / "log.csv");
-  if (!new_log) {
-    trim_log(out / "log.csv", trainer.iteration());
-    trim_log(out / "validation.csv", trainer.iteration());
+  std::ofstream log, val_log;
+  if (lead) {
+    if (!new_log) {
+      trim_log(out / "log.csv", trainer.iteration());
+      trim_log(out / "validation.csv", trainer.iteration());
+    }
+    log.open(out / "log.csv", new_log ? std::ios::trunc : std::ios::app);
+    if (new_log) log << "iteration,loss,grad_norm,lr,seconds\n";
+    val_log.open(out / "validation.csv", new_log ? std::ios::trunc : std::ios::app);
+    if (new_log) val_log << "iteration,action,80,160,320,400,560,1000\n";
   }
-  std::ofstream log(out / "log.csv", new_log ? std::ios::trunc : std::ios::app);
-  if (new_log) log << "iteration,loss,grad_norm,lr,seconds\n";
-  std::ofstream val_log(out / "validation.csv", new_log ? std::ios::trunc : std::ios::app);
-  if (new_log) val_log << "iteration,action,80,160,320,400,560,1000\n";
   NullProgress silent;
   const eval::TestSet test = eval::load_test_set(dataset, spec.actions, silent);
   auto validate = [&](long long iteration) {
@@ -546,11 +552,11 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
                     r.iteration, tc.iterations, r.loss, r.grad_norm, r.lr, rate);
       std::cerr << line;
     }
-    if (r.iteration % f.checkpoint_every == 0 || trainer.done()) {
+    if (lead && (r.iteration % f.checkpoint_every == 0 || trainer.done())) {
       log.flush();
       save();
     }
-    if (f.validate_every > 0 && (r.iteration % f.validate_every == 0 || trainer.done()))
+    if (lead && f.validate_every > 0 && (r.iteration % f.validate_every == 0 || trainer.done()))
       validate(r.iteration);
   }
   progress.end();
@@ -635,6 +641,7 @@ int run_train(const TrainFlags& f, bool quiet) {
               << " parameters, " << set.streams.size() << " streams, " << trainer.windows()
               << " windows of " << tc.windows.length << " frames, batch " << tc.batch << ", "
               << tc.iterations << " iterations";
+    if (dist::size() > 1) std::cerr << ", " << dist::size() << " MPI ranks";
     if (!set.excluded.empty()) std::cerr << "; left out as test duplicates:";
     for (const auto& n : set.excluded) std::cerr << " " << n;
     std::cerr << (resumed ? "; resuming at iteration " + std::to_string(trainer.state().iteration)
@@ -642,16 +649,22 @@ int run_train(const TrainFlags& f, bool quiet) {
               << "\n";
   }
 
+  // Under mpirun, rank 0 alone writes the logs and checkpoints and validates; the other
+  // ranks' streams stay closed (writes to them are no-ops).
+  const bool lead = dist::rank() == 0;
   fs::create_directories(out);
   const bool new_log = !fs::exists(out / "log.csv") || !resumed;
-  if (!new_log) {
-    trim_log(out / "log.csv", trainer.state().iteration);
-    trim_log(out / "validation.csv", trainer.state().iteration);
+  std::ofstream log, val_log;
+  if (lead) {
+    if (!new_log) {
+      trim_log(out / "log.csv", trainer.state().iteration);
+      trim_log(out / "validation.csv", trainer.state().iteration);
+    }
+    log.open(out / "log.csv", new_log ? std::ios::trunc : std::ios::app);
+    if (new_log) log << "iteration,loss,grad_norm,lr,noise,seconds\n";
+    val_log.open(out / "validation.csv", new_log ? std::ios::trunc : std::ios::app);
+    if (new_log) val_log << "iteration,action,80,160,320,400,560,1000\n";
   }
-  std::ofstream log(out / "log.csv", new_log ? std::ios::trunc : std::ios::app);
-  if (new_log) log << "iteration,loss,grad_norm,lr,noise,seconds\n";
-  std::ofstream val_log(out / "validation.csv", new_log ? std::ios::trunc : std::ios::app);
-  if (new_log) val_log << "iteration,action,80,160,320,400,560,1000\n";
 
   const bool tty = ::isatty(STDERR_FILENO) == 1;
   // Validation on the standard test windows of the training actions.
@@ -704,14 +717,19 @@ int run_train(const TrainFlags& f, bool quiet) {
           tty ? "\033[K" : "\n");
       std::cerr << line << std::flush;
     }
-    if (r.iteration % f.checkpoint_every == 0 || trainer.done()) {
+    if (lead && (r.iteration % f.checkpoint_every == 0 || trainer.done())) {
       log.flush();
       save(checkpoint);
     }
-    if (f.validate_every > 0 && (r.iteration % f.validate_every == 0 || trainer.done()))
+    if (lead && f.validate_every > 0 && (r.iteration % f.validate_every == 0 || trainer.done()))
       validate(r.iteration);
   }
   if (!quiet && tty) std::cerr << "\n";
+  if (!quiet && dist::size() > 1 && trainer.state().iteration > first) {
+    const auto steps = static_cast<double>(trainer.state().iteration - first);
+    std::cerr << "train: " << dist::size() << " ranks, allreduce "
+              << 1000.0 * dist::allreduce_seconds() / steps << " ms per step\n";
+  }
   if (!quiet) std::cerr << "train: done; " << checkpoint.string() << "\n";
   return 0;
 }

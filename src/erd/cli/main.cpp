@@ -14,6 +14,7 @@
 #include "erd/cli/cmd_predict.h"
 #include "erd/cli/cmd_render.h"
 #include "erd/cli/cmd_train.h"
+#include "erd/core/dist.h"
 #include "erd/core/error.h"
 #include "erd/core/parallel.h"
 #include "erd/nn/gemm.h"
@@ -36,6 +37,8 @@ int exit_code(erd::ErrorKind kind) {
 // NOLINTNEXTLINE(bugprone-exception-escape): outside the catch below only start-up allocations
 // can throw, and running out of memory before any work has started may terminate.
 int main(int argc, char** argv) {
+  // Under mpirun every process runs this; rank 0 alone prints progress and writes files.
+  erd::dist::init(&argc, &argv);
   CLI::App app{
       "erd: learning and predicting human motion (Fragkiadaki et al., ICCV 2015, and beyond)"};
   app.set_version_flag("--version", std::string("erd ") + ERD_VERSION);
@@ -77,6 +80,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   erd::cli::set_command_line(argc, argv);
+  if (erd::dist::rank() != 0) quiet = true;
   erd::core::set_threads(threads);
   erd::nn::set_gemm_threads(erd::core::threads());
   try {

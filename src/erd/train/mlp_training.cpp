@@ -7,6 +7,7 @@
 #include "erd/io/json.h"
 #include "erd/io/safetensors.h"
 #include "erd/train/checkpoint.h"
+#include "erd/train/data_parallel.h"
 
 namespace erd::train {
 namespace {
@@ -100,24 +101,34 @@ void MlpTrainer::restore(long long iteration, nn::Adam adam) {
 MlpStepReport MlpTrainer::step() {
   const auto& c = model_.config();
   const Index B = config_.batch, D = c.dims, T = c.observed, span = c.observed + c.predicted;
+  // Every rank draws the whole batch from the same stream and keeps its share of it
+  // (train/data_parallel.h), laid out [T, share, D].
+  const Shard shard = shard_of(B);
   Rng rng = Rng(config_.seed, static_cast<std::uint64_t>(iteration_) + 1).split("mlp-batch");
   for (Index b = 0; b < B; ++b) {
     const auto [s, a] = windows_[rng.below(windows_.size())];
     const bool reverse = config_.reverse && rng.uniform() < 0.5;
+    if (b < shard.begin || b >= shard.begin + shard.count) continue;
+    const Index col = b - shard.begin;
     const Frames& f = streams_[static_cast<std::size_t>(s)];
     for (Index k = 0; k < span; ++k) {
       const Index frame = a + (reverse ? span - 1 - k : k);
-      float* dst = k < T ? x_.data() + (k * B + b) * D : y_.data() + ((k - T) * B + b) * D;
+      float* dst = k < T ? x_.data() + (k * shard.count + col) * D
+                         : y_.data() + ((k - T) * shard.count + col) * D;
       const auto row = f.row(frame);
       std::copy(row.begin(), row.end(), dst);
     }
   }
   model_.params().zero_grads();
-  model_.forward(x_.data(), B);
-  const double loss = model_.loss(y_.data());
+  double local_loss = 0.0;
+  if (shard.count > 0) {
+    model_.forward(x_.data(), shard.count);
+    local_loss = model_.loss(y_.data());
+    model_.backward();
+  }
+  const double loss = reduce_step(model_.params().grads(), local_loss, shard.count, B);
   ERD_CHECK(std::isfinite(loss), ErrorKind::kNumeric, "mlp training: the loss is ", loss,
             " at iteration ", iteration_ + 1);
-  model_.backward();
   auto grads = model_.params().grads();
   const double norm = nn::global_norm(grads);
   if (config_.weight_decay > 0.0) {

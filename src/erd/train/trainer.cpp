@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "erd/core/error.h"
+#include "erd/train/data_parallel.h"
 
 namespace erd::train {
 
@@ -52,15 +53,22 @@ StepReport Trainer::step() {
       std::min<Index>(config_.batch, static_cast<Index>(order_.size()) - state_.position);
   const Index L = config_.windows.length;
   const Index D = model_.config().input_dims;
-  x_.resize(static_cast<std::size_t>(L * B * D));
-  y_.resize(static_cast<std::size_t>(L * B * D));
-  fill_batch(streams_, windows_, order_, state_.position, B, config_.windows, state_.epoch_noise,
-             config_.seed, state_.epoch, x_.data(), y_.data());
-  model_.forward(x_.data(), L, B);
-  const double loss = model_.loss(y_.data());
+  // This process's share of the global batch (all of it without MPI, train/data_parallel.h).
+  const Shard shard = shard_of(B);
   auto& ps = model_.params();
   ps.zero_grads();
-  model_.backward();
+  double local_loss = 0.0;
+  if (shard.count > 0) {
+    x_.resize(static_cast<std::size_t>(L * shard.count * D));
+    y_.resize(static_cast<std::size_t>(L * shard.count * D));
+    fill_batch(streams_, windows_, order_, state_.position + shard.begin, shard.count,
+               config_.windows, state_.epoch_noise, config_.seed, state_.epoch, x_.data(),
+               y_.data());
+    model_.forward(x_.data(), L, shard.count);
+    local_loss = model_.loss(y_.data());
+    model_.backward();
+  }
+  const double loss = reduce_step(ps.grads(), local_loss, shard.count, B);
   const double norm = nn::clip_global_norm(ps.grads(), config_.clip);
   // A numerical failure stops the run before it touches the parameters, so the last
   // checkpoint stays good.

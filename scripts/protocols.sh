@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Every model we ship, under every test protocol and metric, beside the published numbers of
+# the same protocol: srnn8 (the standard 8 windows), w256 (HisRepItself's 256 windows) and
+# all (every start, stride 10), each scored with the Euler-angle error and the MPJPE, on the
+# 11 actions our copy of the data can test. Writes results/protocols.{md,csv,json}.
+#
+# Shipped network models (models/*.safetensors) are included when present; the GPDM is left
+# out: it is a walking-only model (baselines.md 2) and its MAP conditioning costs about 7 s
+# per window, so 256 windows x 11 actions do not fit; results/gpdm.md has it on walking.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+[ "${ERD_SKIP_BUILD:-0}" = 1 ] || { bash scripts/setup.sh; bash scripts/build.sh; }
+models=zero-velocity,constant-velocity,6-gram
+notes=()
+for m in erd lstm3lr erd-gmm crbm; do
+  if [ -f "models/$m.safetensors" ]; then
+    models+=",models/$m.safetensors"
+  else
+    notes+=(--note "models/$m.safetensors is not trained yet (scripts/train_models.sh), so it is absent")
+  fi
+done
+notes+=(--note "the GPDM is absent: a walking-only model whose MAP conditioning costs about 7 s per window (results/gpdm.md has it)")
+build/erd eval -q --model "$models" --actions all --protocol srnn8,w256,all --stride 10 \
+  --metric euler,mpjpe "${notes[@]}" --results results --name protocols
