@@ -1,6 +1,7 @@
-// Data-parallel training over MPI (core/dist.h, train/data_parallel.h): the same global batch
-// and seed give the same training with 1, 2 or 3 ranks up to the order of float sums, and a
-// run resumes with another rank count. Skipped when erd is built without MPI.
+// Data-parallel training and evaluation over MPI (core/dist.h, train/data_parallel.h): the
+// same global batch and seed give the same training with 1, 2 or 3 ranks up to the order of
+// float sums, a run resumes with another rank count, and a sharded evaluation prints exactly
+// what one process prints. Skipped when erd is built without MPI.
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -126,6 +127,28 @@ TEST_F(MpiTraining, TwoRanksTrainTheSameMlpOnRealData) {
   ASSERT_EQ(run(mpirun(1) + args + (tmp.path() / "a").string(), &log), 0) << log;
   ASSERT_EQ(run(mpirun(2) + args + (tmp.path() / "b").string(), &log), 0) << log;
   expect_same_training(tmp.path() / "a", tmp.path() / "b", 2e-4);  // lr 3e-4
+}
+
+TEST_F(MpiTraining, ShardedEvaluationPrintsWhatOneProcessPrintsOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  erd::testing::TempDir tmp;
+  // A tiny CRBM as the stochastic model: its samples are keyed by the window, not the order.
+  std::string log;
+  ASSERT_EQ(run(std::string(ERD_BINARY) + " train -q --model crbm --crbm-hidden 8 --epochs 1 "
+                    "--actions walking --data " + dir.string() + " --out " +
+                    (tmp.path() / "crbm").string(),
+                &log),
+            0)
+      << log;
+  const std::string args = " --threads 1 eval -q --actions walking,eating --protocol srnn8,w256 "
+                           "--metric euler,mpjpe --format csv --data " + dir.string() +
+                           " --model zero-velocity,6-gram," +
+                           (tmp.path() / "crbm" / "checkpoint.safetensors").string();
+  std::string one, two;
+  ASSERT_EQ(run(mpirun(1) + args, &one), 0) << one;
+  ASSERT_EQ(run(mpirun(2) + args, &two), 0) << two;
+  EXPECT_EQ(one, two);
+  EXPECT_NE(one.find("w256,10,mpjpe,crbm"), std::string::npos) << one;
 }
 
 }  // namespace

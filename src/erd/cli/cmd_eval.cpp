@@ -6,6 +6,7 @@
 
 #include "erd/cli/comma_list.h"
 #include "erd/cli/progress.h"
+#include "erd/core/dist.h"
 #include "erd/core/error.h"
 #include "erd/eval/report.h"
 #include "erd/io/atomic_file.h"
@@ -238,6 +239,8 @@ int run_eval(const EvalFlags& flags, bool quiet) {
     }
     return render_many(format, evaluations, o);
   };
+  // Under mpirun every rank holds the gathered results; rank 0 alone prints and writes.
+  if (dist::rank() != 0) return 0;
   std::cout << render_all(flags.format, options) << std::flush;
   eval::ReportOptions with_provenance = options;
   with_provenance.provenance = provenance(data_dir.string());

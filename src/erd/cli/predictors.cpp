@@ -17,6 +17,18 @@
 namespace erd::cli {
 namespace {
 
+// FNV-1a over the bytes of the frames' values: a key for a window's random stream.
+std::uint64_t fnv1a(const Frames& frames) {
+  std::uint64_t h = 1469598103934665603ull;
+  const auto values = frames.values();
+  const auto* bytes = reinterpret_cast<const unsigned char*>(values.data());
+  for (std::size_t i = 0; i < values.size() * sizeof(float); ++i) {
+    h ^= bytes[i];
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
 // The 6-gram's database (baselines.md 3 and 5): training subjects of the standard split,
 // both 25 fps phases of every file as separate sequences, un-normalised; features are the
 // joint dims that vary over the raw training frames.
@@ -117,12 +129,12 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset& dat
                    "frames (baselines.md 2.10 mode B)"}};
   }
   if (kind_of_file == std::optional<std::string>("crbm")) {
-    // Stochastic: one seeded stream per call, in the fixed order of the test windows.
+    // Stochastic: each call's stream is keyed by its observed frames, so a window gets the
+    // same samples whatever order, protocol or MPI rank evaluates it.
     auto crbm = std::make_shared<train::CrbmFile>(train::load_crbm(std::string(name)));
-    auto calls = std::make_shared<Index>(0);
     const std::uint64_t seed = options.seed;
-    return {[crbm, calls, seed](const Frames& observed, Index n_future) {
-              Rng rng = Rng(seed).split("sample").split(std::to_string((*calls)++));
+    return {[crbm, seed](const Frames& observed, Index n_future) {
+              Rng rng = Rng(seed).split("sample").split(std::to_string(fnv1a(observed)));
               return data::unnormalize(
                   crbm->model->generate(data::normalize(observed, crbm->norm), n_future, rng),
                   crbm->norm);

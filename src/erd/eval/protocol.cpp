@@ -1,7 +1,9 @@
 #include "erd/eval/protocol.h"
 
+#include <algorithm>
 #include <cmath>
 
+#include "erd/core/dist.h"
 #include "erd/core/error.h"
 #include "erd/eval/euler_error.h"
 #include "erd/eval/mpjpe.h"
@@ -135,10 +137,14 @@ double ActionResult::mean_cumulative_grid(Index grid_points) const {
 namespace {
 
 // Each window is predicted once and scored with every metric: results[m] for metrics[m].
+// With first_window >= 0 the windows are numbered from it across the whole test and this
+// process scores only those of its rank (number % ranks); the others keep zero errors for
+// the allreduce of evaluate_metrics, and the means are left to it.
 std::vector<ActionResult> evaluate_action_metrics(const Predictor& predictor,
                                                   const TestAction& action,
                                                   std::span<const Metric> metrics,
-                                                  const std::function<void()>& on_window) {
+                                                  const std::function<void()>& on_window,
+                                                  Index first_window = -1) {
   std::vector<ActionResult> rs(metrics.size());
   for (auto& r : rs) {
     r.action = action.action;
@@ -146,7 +152,13 @@ std::vector<ActionResult> evaluate_action_metrics(const Predictor& predictor,
   }
   if (!action.testable()) return rs;
   for (auto& r : rs) r.mean_errors.assign(data::kFutureFrames, 0.0);
-  for (const auto& w : action.windows) {
+  for (std::size_t i = 0; i < action.windows.size(); ++i) {
+    const data::TestWindow& w = action.windows[i];
+    if (first_window >= 0 &&
+        (first_window + static_cast<Index>(i)) % dist::size() != dist::rank()) {
+      for (auto& r : rs) r.window_errors.emplace_back(data::kFutureFrames, 0.0);
+      continue;
+    }
     const Frames& seq = action.sequences[w.subaction - 1];
     const Frames observed = seq.slice_rows(w.start, data::kObservedFrames);
     const Frames truth = seq.slice_rows(w.start + data::kObservedFrames, data::kFutureFrames);
@@ -187,14 +199,42 @@ std::vector<std::vector<ActionResult>> evaluate_metrics(const Predictor& predict
   std::vector<std::vector<ActionResult>> out(metrics.size());
   Index total = 0;
   for (const auto& a : test.actions) total += static_cast<Index>(a.windows.size());
-  progress.begin("evaluating", total);
+  const Index ranks = dist::size();
+  progress.begin("evaluating", (total + ranks - 1 - dist::rank()) / ranks);
   Index done = 0;
   const auto tick = [&] { progress.advance(++done); };
+  Index first = 0;
   for (const auto& a : test.actions) {
-    auto rs = evaluate_action_metrics(predictor, a, metrics, tick);
+    auto rs = evaluate_action_metrics(predictor, a, metrics, tick, ranks > 1 ? first : -1);
+    first += static_cast<Index>(a.windows.size());
     for (std::size_t m = 0; m < metrics.size(); ++m) out[m].push_back(std::move(rs[m]));
   }
   progress.end();
+  if (ranks > 1) {
+    // Every window was scored by exactly one rank and is zero elsewhere: one sum gathers
+    // them all on every rank, and the means follow as in a single process.
+    std::vector<double> flat;
+    for (const auto& per_metric : out) {
+      for (const auto& r : per_metric) {
+        for (const auto& w : r.window_errors) flat.insert(flat.end(), w.begin(), w.end());
+      }
+    }
+    dist::allreduce_sum(std::span<double>(flat));
+    std::size_t k = 0;
+    for (auto& per_metric : out) {
+      for (auto& r : per_metric) {
+        if (!r.testable()) continue;
+        std::fill(r.mean_errors.begin(), r.mean_errors.end(), 0.0);
+        for (auto& w : r.window_errors) {
+          for (Index t = 0; t < data::kFutureFrames; ++t) {
+            w[t] = flat[k++];
+            r.mean_errors[t] += w[t];
+          }
+        }
+        for (double& e : r.mean_errors) e /= static_cast<double>(r.window_errors.size());
+      }
+    }
+  }
   return out;
 }
 
