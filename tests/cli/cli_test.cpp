@@ -113,8 +113,8 @@ TEST(Cli, EvalUnderSeveralProtocolsAndMetricsSummarisesThemAll) {
         << p << "\n"
         << r.out;
   }
-  const CliRun md = run("eval " + data.flag() +
-                        " --model zero-velocity --actions walking --protocol w256 -q");
+  const CliRun md =
+      run("eval " + data.flag() + " --model zero-velocity --actions walking --protocol w256 -q");
   ASSERT_EQ(md.code, 0) << md.err;
   EXPECT_NE(md.out.find("256 windows per action"), std::string::npos) << md.out;
   EXPECT_EQ(md.out.find("| walking | published | 0.39 |"), std::string::npos)
@@ -172,13 +172,15 @@ TEST(Cli, InfoOnTheRealDataListsTheMissingFiles) {
 TEST(Cli, PlotDrawsResultsAndTrainingLogs) {
   erd::testing::TempDir tmp;
   const auto results = tmp.path() / "r.csv", log = tmp.path() / "run" / "log.csv";
-  erd::testing::write_text(results,
-                           "# command: erd eval\nmodel,action,status,80,160\n"
-                           "zero-velocity,walking,ok,0.39,0.68\nzero-velocity,eating,ok,0.27,0.48\n");
+  erd::testing::write_text(
+      results,
+      "# command: erd eval\nmodel,action,status,80,160\n"
+      "zero-velocity,walking,ok,0.39,0.68\nzero-velocity,eating,ok,0.27,0.48\n");
   erd::testing::write_text(log, "iteration,loss,grad_norm\n1,100,5\n2,50,4\n3,20,3\n");
   const auto png = (tmp.path() / "r.png").string(), svg = (tmp.path() / "l.svg").string();
-  CliRun r = run("-q plot --results " + results.string() +
-                 " --action eating --published zero-velocity --width 640 --height 360 --out " + png);
+  CliRun r =
+      run("-q plot --results " + results.string() +
+          " --action eating --published zero-velocity --width 640 --height 360 --out " + png);
   ASSERT_EQ(r.code, 0) << r.err;
   const io::Image img = io::read_png(png);
   EXPECT_EQ(img.width(), 640);
@@ -191,7 +193,8 @@ TEST(Cli, PlotDrawsResultsAndTrainingLogs) {
   EXPECT_NE(text.find(">run</text>"), std::string::npos);  // the series is named by its run folder
   r = run("-q plot --log " + log.string() + " --column speed --out " + svg);
   EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_NE(r.err.find("no column \"speed\" (columns: iteration, loss, grad_norm)"), std::string::npos)
+  EXPECT_NE(r.err.find("no column \"speed\" (columns: iteration, loss, grad_norm)"),
+            std::string::npos)
       << r.err;
   r = run("-q plot --results " + results.string() + " --out x.gif");
   EXPECT_EQ(r.code, 2);
@@ -205,7 +208,8 @@ TEST(Cli, RenderDrawsTheTruthAndEachModelOnRealData) {
   // The Figure 2 layout: a row for the truth, then one per model, tiles of 60 x 75 pixels.
   CliRun r = run("-q render --data " + dir.string() +
                  " --model zero-velocity,constant-velocity --action walking --window 1 --every 5"
-                 " --count 4 --size 60 --out " + png);
+                 " --count 4 --size 60 --out " +
+                 png);
   ASSERT_EQ(r.code, 0) << r.err;
   const io::Image img = io::read_png(png);
   EXPECT_EQ(img.width(), 4 * 60);
@@ -217,8 +221,28 @@ TEST(Cli, RenderDrawsTheTruthAndEachModelOnRealData) {
       for (Index x = 6; x < 40; ++x) dark |= img.at(x, y) == io::Rgb{60, 60, 60};
     EXPECT_TRUE(dark) << "row " << row;
   }
+  // --overlay draws the truth in grey into the model rows; with the root trajectory a
+  // zero-velocity walker keeps moving, so its tiles differ between fixed and treadmill.
+  const auto fixed = (tmp.path() / "fixed.png").string(), tread = (tmp.path() / "t.png").string();
+  const std::string common =
+      "-q render --data " + dir.string() +
+      " --model zero-velocity --action walking --every 5 --count 6 --size 60";
+  ASSERT_EQ(run(common + " --overlay --camera fixed --out " + fixed).code, 0);
+  ASSERT_EQ(run(common + " --overlay --out " + tread).code, 0);
+  ASSERT_EQ(run(common + " --overlay --camera follow --out " + png).code, 0);
+  const io::Image a = io::read_png(fixed), b = io::read_png(tread);
+  int grey = 0;
+  for (Index y = 75; y < 150; ++y)
+    for (Index x = 0; x < a.width(); ++x)
+      grey += a.at(x, y).r == a.at(x, y).g && a.at(x, y).r < 190 && a.at(x, y).r > 100;
+  EXPECT_GT(grey, 50) << "the ground-truth ghost is drawn in the model row";
+  EXPECT_NE(a.pixels(), b.pixels());
+  r = run("-q render --data " + dir.string() + " --motion x.txt --overlay --out " + png);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("needs --model"), std::string::npos) << r.err;
   // predict takes the same names: a baseline continues a test window.
-  r = run("-q predict --data " + dir.string() + " --model zero-velocity --action walking --frames 3 --out -");
+  r = run("-q predict --data " + dir.string() +
+          " --model zero-velocity --action walking --frames 3 --out -");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3);
 }

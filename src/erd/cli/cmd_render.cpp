@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <iostream>
 
-#include "erd/cli/comma_list.h"
 #include "erd/cli/cmd_predict.h"
+#include "erd/cli/comma_list.h"
 #include "erd/core/error.h"
 #include "erd/data/expmap_reader.h"
 #include "erd/data/motion.h"
@@ -20,13 +20,42 @@ namespace erd::cli {
 namespace {
 
 struct Row {
-  Frames frames;       // 25 fps, 99 dims
-  Index observed = 0;  // leading frames drawn in the prefix colours
-  std::string label;   // drawn in the row's top-left corner
+  Frames frames;                  // 25 fps, 99 dims
+  Index observed = 0;             // leading frames drawn in the prefix colours
+  std::string label;              // drawn in the row's top-left corner
+  const Frames* ghost = nullptr;  // --overlay: the ground truth drawn in grey in its tiles
 };
 
 constexpr render::Palette kObserved{{30, 130, 60}, {120, 190, 90}, {70, 120, 80}};
 constexpr render::Palette kFuture{{40, 90, 200}, {210, 50, 40}, {90, 90, 90}};
+constexpr render::Palette kGhost{{185, 185, 190}, {185, 185, 190}, {185, 185, 190}};
+
+// Joint positions of the frames `which` of a motion: root-relative (treadmill) or on the
+// integrated root trajectory from the motion's first frame. A 25 fps stream kept from 50 fps
+// data holds the increments of every other raw frame (protocol.md 1.3), so each increment
+// stands for `root_steps` raw steps and is scaled by it before integrating.
+std::vector<std::vector<Eigen::Vector3d>> poses_of(const Frames& frames,
+                                                   const std::vector<Index>& which, bool global,
+                                                   double root_steps) {
+  const auto& skeleton = kinematics::h36m_skeleton();
+  std::vector<std::vector<Eigen::Vector3d>> out;
+  if (!global) {
+    for (Index t : which)
+      out.push_back(kinematics::joint_positions_root_relative(skeleton, frames.row(t)));
+    return out;
+  }
+  Frames scaled = frames;
+  for (Index t = 0; t < scaled.rows(); ++t) {
+    for (Index d = 0; d < 6; ++d) scaled(t, d) *= static_cast<float>(root_steps);
+  }
+  const kinematics::RootTrajectory traj = kinematics::integrate_root(scaled);
+  for (Index t : which) {
+    out.push_back(kinematics::joint_positions(skeleton, frames.row(t),
+                                              traj.rotation[static_cast<std::size_t>(t)],
+                                              traj.position[static_cast<std::size_t>(t)]));
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -52,8 +81,15 @@ CLI::App* add_render(CLI::App& app, RenderFlags& f) {
   cmd->add_option("--size", f.size, "Tile width in pixels (height is 1.25x)")
       ->check(CLI::Range(32, 2000))
       ->capture_default_str();
+  cmd->add_option("--camera", f.camera,
+                  "treadmill (root-relative, the body in place), fixed (the root trajectory, one "
+                  "camera per row) or follow (the trajectory, the camera on the body)")
+      ->check(CLI::IsMember({"treadmill", "fixed", "follow"}))
+      ->capture_default_str();
+  cmd->add_flag("--overlay", f.overlay,
+                "--model: draw the ground truth in grey inside every model's tiles");
   cmd->add_option("--out", f.out,
-                  "PNG (a filmstrip) or GIF (an animation, rows side by side) to write")
+                  "PNG (a filmstrip), GIF or MP4 (an animation, rows side by side) to write")
       ->required();
   return cmd;
 }
@@ -61,7 +97,11 @@ CLI::App* add_render(CLI::App& app, RenderFlags& f) {
 int run_render(const RenderFlags& f, bool quiet) {
   ERD_CHECK(f.motions.empty() != f.model.empty(), ErrorKind::kInvalidArgument,
             "render: give --motion files or --model");
+  ERD_CHECK(!f.overlay || !f.model.empty(), ErrorKind::kInvalidArgument,
+            "render --overlay: draws the ground truth into model rows, so it needs --model");
   std::vector<Row> rows;
+  // Raw steps per drawn frame: the test windows are 50 fps data kept at 25 fps.
+  double root_steps = 2.0;
   if (!f.model.empty()) {
     const Index future = f.every * f.count;
     const Prefix prefix = load_prefix(f.prefix, future);
@@ -77,18 +117,20 @@ int run_render(const RenderFlags& f, bool quiet) {
       return all;
     };
     // The last observed frames, then the future: the tiles straddle the prediction start.
+    rows.reserve(1 + split_commas(f.model).size());  // ghosts point into rows[0]
     rows.push_back({joined(*prefix.truth), prefix.observed.rows(), "ground truth"});
     for (const std::string& model : split_commas(f.model)) {
-      const Frames predicted =
-          continue_and_write(model, prefix, prefix.truth->rows(), false, 1, "/dev/null",
-                             f.prefix.data);
+      const Frames predicted = continue_and_write(model, prefix, prefix.truth->rows(), false, 1,
+                                                  "/dev/null", f.prefix.data);
       rows.push_back({joined(predicted), prefix.observed.rows(),
-                      std::filesystem::path(model).stem().string()});
+                      std::filesystem::path(model).stem().string(),
+                      f.overlay ? &rows.front().frames : nullptr});
     }
   } else {
     const long step = std::lround(f.fps / 25.0);
     ERD_CHECK(step >= 1 && std::abs(f.fps - 25.0 * static_cast<double>(step)) < 1e-9,
               ErrorKind::kInvalidArgument, "--fps: ", f.fps, " is not a multiple of 25");
+    root_steps = static_cast<double>(step);
     for (const auto& file : f.motions) {
       const Frames raw = data::read_expmap_file(file, kinematics::kH36mDims);
       rows.push_back(
@@ -109,30 +151,52 @@ int run_render(const RenderFlags& f, bool quiet) {
     const Row& row = rows[r];
     // Tiles end just after the prefix when there is one, else start at the first frame.
     const Index first = row.observed > 0 ? std::max<Index>(0, row.observed - 2 * f.every) : f.start;
-    std::vector<std::vector<Eigen::Vector3d>> poses;
     std::vector<Index> which;
     for (Index k = 0; k < f.count; ++k) {
       const Index t = first + k * f.every;
       if (t >= row.frames.rows()) break;
-      poses.push_back(kinematics::joint_positions_root_relative(skeleton, row.frames.row(t)));
       which.push_back(t);
     }
+    const bool global = f.camera != "treadmill";
+    std::vector<std::vector<Eigen::Vector3d>> poses =
+        poses_of(row.frames, which, global, root_steps);
+    std::vector<std::vector<Eigen::Vector3d>> ghosts;
+    if (row.ghost) ghosts = poses_of(*row.ghost, which, global, root_steps);
     double lowest = 0.0;
-    for (const auto& p : poses) {
-      for (const auto& q : p) lowest = std::min(lowest, q.y());
+    for (const auto* set : {&poses, &ghosts}) {
+      for (const auto& p : *set) {
+        for (const auto& q : p) lowest = std::min(lowest, q.y());
+      }
     }
-    for (auto& p : poses) {
-      for (auto& q : p) q.y() -= lowest;  // stand on the floor
+    for (auto* set : {&poses, &ghosts}) {
+      for (auto& p : *set) {
+        for (auto& q : p) q.y() -= lowest;  // stand on the floor
+      }
     }
-    const render::Camera camera = renderer.camera_for(poses);
+    std::vector<std::vector<Eigen::Vector3d>> framed = poses;
+    framed.insert(framed.end(), ghosts.begin(), ghosts.end());
+    const render::Camera row_camera = renderer.camera_for(framed);
     for (std::size_t k = 0; k < poses.size(); ++k) {
       const bool observed = which[k] < row.observed;
-      const io::Image tile =
-          renderer.render(skeleton, poses[k], camera, observed ? kObserved : kFuture);
+      std::vector<render::Figure> figures;
+      figures.reserve(2);  // also keeps GCC 12 from a false -Wstringop-overflow on the push_backs
+      // The ghost first: where both are at the same place the prediction wins the z-test.
+      if (row.ghost && !observed) figures.push_back({&ghosts[k], kGhost});
+      figures.push_back({&poses[k], observed ? kObserved : kFuture});
+      // follow: a camera of the row's framing, moved to this tile's body.
+      render::Camera camera = row_camera;
+      if (f.camera == "follow") {
+        const render::Camera own = renderer.camera_for({poses[k]});
+        const Eigen::Vector3d shift(own.target.x() - row_camera.target.x(), 0.0,
+                                    own.target.z() - row_camera.target.z());
+        camera.eye += shift;
+        camera.target += shift;
+      }
+      const io::Image tile = renderer.render(skeleton, figures, camera);
       if (gif) {
         frames[k].paste(tile, static_cast<Index>(r) * tile_w, 0);
-        render::draw_text(frames[k], static_cast<Index>(r) * tile_w + 6, 6, row.label,
-                          {60, 60, 60}, 2);
+        render::draw_text(frames[k], static_cast<Index>(r) * tile_w + 6, 6, row.label, {60, 60, 60},
+                          2);
       } else {
         sheet.paste(tile, static_cast<Index>(k) * tile_w, static_cast<Index>(r) * tile_h);
       }

@@ -65,8 +65,16 @@ Camera SkeletonRenderer::camera_for(const std::vector<std::vector<Eigen::Vector3
 io::Image SkeletonRenderer::render(const kinematics::Skeleton& skeleton,
                                    const std::vector<Eigen::Vector3d>& joints, const Camera& camera,
                                    const Palette& palette) const {
-  ERD_CHECK(static_cast<Index>(joints.size()) == skeleton.size(), ErrorKind::kShape,
-            "renderer: ", joints.size(), " joint positions for a skeleton of ", skeleton.size());
+  return render(skeleton, std::vector<Figure>{{&joints, palette}}, camera);
+}
+
+io::Image SkeletonRenderer::render(const kinematics::Skeleton& skeleton,
+                                   const std::vector<Figure>& figures, const Camera& camera) const {
+  for (const Figure& fig : figures) {
+    ERD_CHECK(static_cast<Index>(fig.joints->size()) == skeleton.size(), ErrorKind::kShape,
+              "renderer: ", fig.joints->size(), " joint positions for a skeleton of ",
+              skeleton.size());
+  }
   const Index W = options_.width, H = options_.height;
   io::Image img(W, H, options_.background);
   std::vector<double> depth(static_cast<std::size_t>(W * H),
@@ -122,29 +130,33 @@ io::Image SkeletonRenderer::render(const kinematics::Skeleton& skeleton,
     }
   };
 
-  for (Index j = 1; j < skeleton.size(); ++j) {
-    const Index q = skeleton.joint(j).parent;
-    const Eigen::Vector3d& a = joints[static_cast<std::size_t>(q)];
-    const Eigen::Vector3d& b = joints[static_cast<std::size_t>(j)];
-    const double length = (b - a).norm();
-    if (length < 1.0) continue;
-    const kinematics::Side side = skeleton.joint(j).side;
-    const io::Rgb colour = side == kinematics::Side::kLeft    ? palette.left
-                           : side == kinematics::Side::kRight ? palette.right
-                                                              : palette.centre;
-    const double radius = options_.limb_radius_mm;
-    const int steps = std::max(2, static_cast<int>(length / (radius * 0.4)));
-    for (int s = 0; s <= steps; ++s)
-      sphere(a + (b - a) * (static_cast<double>(s) / steps), radius, colour);
-  }
-  // The head: a larger sphere over the top of the neck chain, if the skeleton has one.
-  if (const auto head = skeleton.find("Head")) {
-    for (Index j = 0; j < skeleton.size(); ++j) {
-      if (skeleton.joint(j).parent == *head) {
-        sphere(
-            (joints[static_cast<std::size_t>(*head)] + joints[static_cast<std::size_t>(j)]) / 2.0,
-            95.0, palette.centre);
-        break;
+  for (const Figure& fig : figures) {
+    const std::vector<Eigen::Vector3d>& joints = *fig.joints;
+    const Palette& palette = fig.palette;
+    for (Index j = 1; j < skeleton.size(); ++j) {
+      const Index q = skeleton.joint(j).parent;
+      const Eigen::Vector3d& a = joints[static_cast<std::size_t>(q)];
+      const Eigen::Vector3d& b = joints[static_cast<std::size_t>(j)];
+      const double length = (b - a).norm();
+      if (length < 1.0) continue;
+      const kinematics::Side side = skeleton.joint(j).side;
+      const io::Rgb colour = side == kinematics::Side::kLeft    ? palette.left
+                             : side == kinematics::Side::kRight ? palette.right
+                                                                : palette.centre;
+      const double radius = options_.limb_radius_mm;
+      const int steps = std::max(2, static_cast<int>(length / (radius * 0.4)));
+      for (int s = 0; s <= steps; ++s)
+        sphere(a + (b - a) * (static_cast<double>(s) / steps), radius, colour);
+    }
+    // The head: a larger sphere over the top of the neck chain, if the skeleton has one.
+    if (const auto head = skeleton.find("Head")) {
+      for (Index j = 0; j < skeleton.size(); ++j) {
+        if (skeleton.joint(j).parent == *head) {
+          sphere(
+              (joints[static_cast<std::size_t>(*head)] + joints[static_cast<std::size_t>(j)]) / 2.0,
+              95.0, palette.centre);
+          break;
+        }
       }
     }
   }

@@ -40,6 +40,13 @@ struct RenderOptions {
   bool ground = true;
 };
 
+// One body to draw: joint positions and its colours. Several figures share one z-buffer, so
+// an overlay of ground truth and prediction occludes correctly.
+struct Figure {
+  const std::vector<Eigen::Vector3d>* joints;
+  Palette palette;
+};
+
 class SkeletonRenderer {
  public:
   explicit SkeletonRenderer(RenderOptions options);
@@ -50,6 +57,8 @@ class SkeletonRenderer {
 
   io::Image render(const kinematics::Skeleton& skeleton, const std::vector<Eigen::Vector3d>& joints,
                    const Camera& camera, const Palette& palette = {}) const;
+  io::Image render(const kinematics::Skeleton& skeleton, const std::vector<Figure>& figures,
+                   const Camera& camera) const;
 
  private:
   RenderOptions options_;
