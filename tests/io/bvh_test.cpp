@@ -120,7 +120,8 @@ TEST(Bvh, SurvivesAdversarialInput) {
 
 TEST(Bvh, WritesBackAnyFiniteValueItReads) {
   // Found by fuzz_bvh: an offset of 3.3e57 was read but the writer's buffer refused it.
-  const auto fixture = std::filesystem::path(ERD_SOURCE_DIR) / "tests/fixtures/fuzz/bvh_huge_value.bvh";
+  const auto fixture =
+      std::filesystem::path(ERD_SOURCE_DIR) / "tests/fixtures/fuzz/bvh_huge_value.bvh";
   const Bvh b = read_bvh(fixture);
   const Bvh again = parse_bvh(format_bvh(b), "again.bvh");
   EXPECT_EQ(again.nodes[1].offset.x(), b.nodes[1].offset.x());
@@ -133,7 +134,10 @@ TEST(Bvh, WritesBackAnyFiniteValueItReads) {
   // Found by fuzz_bvh under UBSan: a 74-digit frame count was cast to an integer before the
   // check against the file size.
   EXPECT_TRUE(throws_error(
-      [] { read_bvh(std::filesystem::path(ERD_SOURCE_DIR) / "tests/fixtures/fuzz/bvh_huge_frame_count.bvh"); },
+      [] {
+        read_bvh(std::filesystem::path(ERD_SOURCE_DIR) /
+                 "tests/fixtures/fuzz/bvh_huge_frame_count.bvh");
+      },
       ErrorKind::kParse, "cannot fit in a file of"));
 }
 
@@ -269,6 +273,29 @@ TEST(BvhImport, CmuFileResampledTo25FpsExportsBackToTheSamePoses) {
     for (std::size_t j = 0; j < a.size(); ++j)
       EXPECT_LT((a[j] - b[j] - shift).norm(), 1e-3) << k << " " << j;
   }
+}
+
+}  // namespace
+}  // namespace erd::io
+
+namespace erd::io {
+namespace {
+
+// A 25 fps stream kept from 50 fps data carries every other raw increment: root_steps 2
+// makes the exported body travel twice as far, at its true speed; rotations are unchanged.
+TEST(BvhExport, RootStepsScaleTheIntegratedTrajectory) {
+  Frames f(5, 99, 0.0f);
+  for (Index t = 0; t < 5; ++t) {
+    f(t, 0) = 10.0f;  // 10 mm along x per raw step
+    f(t, 9) = -0.3f;  // a bent right knee
+  }
+  const Bvh one = h36m_to_bvh(f, {25.0, false, 1.0, 1.0});
+  const Bvh two = h36m_to_bvh(f, {25.0, false, 1.0, 2.0});
+  const Index last = (one.frames - 1) * one.channels;
+  EXPECT_NEAR(two.values[last] - two.values[0], 2.0 * (one.values[last] - one.values[0]), 1e-9);
+  EXPECT_GT(one.values[last] - one.values[0], 30.0);
+  for (Index c = 6; c < one.channels; ++c)
+    EXPECT_DOUBLE_EQ(one.values[last + c], two.values[last + c]);
 }
 
 }  // namespace

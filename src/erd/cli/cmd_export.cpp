@@ -29,6 +29,11 @@ CLI::App* add_export(CLI::App& app, ExportFlags& f) {
       ->capture_default_str();
   cmd->add_option("--scale", f.scale, "--motion: multiply lengths (0.001 for metres)")
       ->capture_default_str();
+  cmd->add_option("--root-steps", f.root_steps,
+                  "--motion: raw steps each root increment stands for (2 for 25 fps motion kept "
+                  "from 50 fps data, e.g. erd predict's text output)")
+      ->check(CLI::Range(0.001, 1000.0))
+      ->capture_default_str();
   cmd->add_flag("--no-lift", f.no_lift,
                 "--motion: keep the root height as integrated (no floor at y = 0)");
   return cmd;
@@ -39,7 +44,7 @@ int run_export(const ExportFlags& f, bool quiet) {
             "export: give --model or --motion");
   if (!f.motion.empty()) {
     const Frames frames = data::read_expmap_file(f.motion, kinematics::kH36mDims);
-    const io::Bvh bvh = io::h36m_to_bvh(frames, {f.fps, !f.no_lift, f.scale});
+    const io::Bvh bvh = io::h36m_to_bvh(frames, {f.fps, !f.no_lift, f.scale, f.root_steps});
     io::write_file_atomic(f.out, io::format_bvh(bvh));
     if (!quiet)
       std::cerr << "export: " << f.out << ", " << bvh.frames << " frames at " << f.fps << " fps\n";

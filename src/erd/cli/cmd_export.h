@@ -18,6 +18,7 @@ struct ExportFlags {
   double fps = 50.0;
   double scale = 1.0;
   bool no_lift = false;
+  double root_steps = 1.0;
   std::string out;
   bool half = false;
 };

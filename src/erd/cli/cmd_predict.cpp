@@ -54,9 +54,10 @@ Frames continue_and_write(const std::string& model, const Prefix& prefix, Index 
     NullProgress quiet;
     future = make_predictor(model, dataset, options, quiet).predict(prefix.observed, frames);
   }
-  // A .bvh name gets BVH (25 fps, the root trajectory from the predicted increments).
+  // A .bvh name gets BVH (25 fps, the root trajectory from the predicted increments, each
+  // standing for two raw 50 fps steps).
   const std::string text = out.ends_with(".bvh")
-                               ? io::format_bvh(io::h36m_to_bvh(future, {25.0, true, 1.0}))
+                               ? io::format_bvh(io::h36m_to_bvh(future, {25.0, true, 1.0, 2.0}))
                                : data::format_expmap_text(future);
   if (out == "-") {
     std::cout << text;

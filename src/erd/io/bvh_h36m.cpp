@@ -54,8 +54,9 @@ Bvh motion_to_bvh(const kinematics::Skeleton& skeleton, const Frames& frames,
   ERD_CHECK(frames.cols() == 3 + 3 * skeleton.size(), ErrorKind::kShape, "BVH export: frames have ",
             frames.cols(), " dims, the skeleton of ", skeleton.size(), " joints needs ",
             3 + 3 * skeleton.size());
-  ERD_CHECK(frames.rows() >= 1 && options.fps > 0 && options.scale > 0, ErrorKind::kInvalidArgument,
-            "BVH export: needs at least one frame, a positive rate and scale");
+  ERD_CHECK(frames.rows() >= 1 && options.fps > 0 && options.scale > 0 && options.root_steps > 0,
+            ErrorKind::kInvalidArgument,
+            "BVH export: needs at least one frame, a positive rate, scale and root steps");
   Bvh bvh;
   bvh.frames = frames.rows();
   bvh.frame_time = 1.0 / options.fps;
@@ -77,7 +78,13 @@ Bvh motion_to_bvh(const kinematics::Skeleton& skeleton, const Frames& frames,
     bvh.channels += static_cast<Index>(n.channels.size());
     bvh.nodes.push_back(std::move(n));
   }
-  const kinematics::RootTrajectory traj = kinematics::integrate_root(frames);
+  Frames increments = frames;
+  if (options.root_steps != 1.0) {
+    for (Index t = 0; t < increments.rows(); ++t) {
+      for (Index d = 0; d < 6; ++d) increments(t, d) *= static_cast<float>(options.root_steps);
+    }
+  }
+  const kinematics::RootTrajectory traj = kinematics::integrate_root(increments);
   double lift = 0.0;
   if (options.lift) {
     const Frames p = kinematics::global_joint_positions(skeleton, frames);

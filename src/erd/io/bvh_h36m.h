@@ -19,6 +19,10 @@ struct H36mBvhOptions {
   double fps = 50.0;   // rate of the frames (and of their root increments)
   bool lift = true;    // shift the root so the lowest joint over the clip is at y = 0
   double scale = 1.0;  // multiplies offsets and positions (0.001: metres)
+  // Raw steps each frame's root increment stands for: 2 for a 25 fps stream kept from 50 fps
+  // data (protocol.md 1.3), which is what every model trained on Human3.6M predicts; the
+  // increments are scaled by it before integrating, so the body travels at its true speed.
+  double root_steps = 1.0;
 };
 
 Bvh h36m_to_bvh(const Frames& frames, const H36mBvhOptions& options);
