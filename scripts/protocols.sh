@@ -21,5 +21,5 @@ for m in erd lstm3lr erd-gmm crbm; do
   fi
 done
 notes+=(--note "the GPDM is absent: a walking-only model whose MAP conditioning costs about 7 s per window (results/gpdm.md has it)")
-build/erd eval -q --model "$models" --actions all --protocol srnn8,w256,all --stride 10 \
+build/erd --threads 1 eval -q --model "$models" --actions all --protocol srnn8,w256,all --stride 10 \
   --metric euler,mpjpe "${notes[@]}" --results results --name protocols
