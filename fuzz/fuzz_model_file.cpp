@@ -1,42 +1,53 @@
 // The model files `erd eval`, `predict`, `generate` and `export` load (train/checkpoint.h,
-// crbm_training.h, gpdm_training.h): safetensors whose tensors and metadata come from the
-// input. Each loader either returns a model or throws a clean error; none may crash, read
-// out of bounds or allocate from an unchecked size.
-#include <unistd.h>
-
+// crbm_training.h, gpdm_training.h, mlp_training.h): safetensors whose tensors and metadata
+// come from the input. Each loader either returns a model or throws a clean error; none may
+// crash, read out of bounds or allocate from an unchecked size. The bytes are parsed once in
+// memory and handed to every loader (the file-reading entry points only add
+// io::read_safetensors, fuzzed by fuzz_safetensors), which keeps this target fast.
 #include <cstdint>
-#include <fstream>
 #include <string>
+#include <string_view>
 
+#include "erd/io/safetensors.h"
 #include "erd/train/checkpoint.h"
 #include "erd/train/crbm_training.h"
 #include "erd/train/gpdm_training.h"
+#include "erd/train/mlp_training.h"
 #include "fuzz/fuzz_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace erd;
-  static const std::string path = "/tmp/erd-fuzz-model-" + std::to_string(::getpid()) + ".safetensors";
-  {
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  const std::string source = "fuzz-model.safetensors";
+  io::Safetensors st;
+  try {
+    st = io::parse_safetensors(
+        std::string_view(reinterpret_cast<const char*>(data), size), source);
+  } catch (const Error& e) {
+    fuzz::expect_kind(e, {ErrorKind::kParse});
+    return 0;
   }
   const std::initializer_list<ErrorKind> clean = {ErrorKind::kParse, ErrorKind::kShape,
                                                   ErrorKind::kNotFound, ErrorKind::kInvalidArgument};
   try {
-    (void)train::load_model(path);
+    (void)train::load_model(st, source);
   } catch (const Error& e) {
     fuzz::expect_kind(e, clean);
   }
   try {
-    (void)train::load_crbm(path);
+    (void)train::load_crbm(st, source);
   } catch (const Error& e) {
     fuzz::expect_kind(e, clean);
   }
   try {
-    (void)train::load_gpdm(path);
+    (void)train::load_gpdm(st, source);
   } catch (const Error& e) {
     fuzz::expect_kind(e, {ErrorKind::kParse, ErrorKind::kShape, ErrorKind::kNotFound,
                           ErrorKind::kInvalidArgument, ErrorKind::kNumeric});
+  }
+  try {
+    (void)train::load_mlp(st, source);
+  } catch (const Error& e) {
+    fuzz::expect_kind(e, clean);
   }
   return 0;
 }

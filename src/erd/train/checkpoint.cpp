@@ -223,8 +223,10 @@ data::NormStats read_norm_tensors(const io::Safetensors& st, const std::string& 
 }
 
 LoadedModel load_model(const std::filesystem::path& path) {
-  const std::string source = path.string();
-  const io::Safetensors st = io::read_safetensors(path);
+  return load_model(io::read_safetensors(path), path.string());
+}
+
+LoadedModel load_model(const io::Safetensors& st, const std::string& source) {
   const auto config_json = st.meta("erd.config");
   ERD_CHECK(config_json.has_value(), ErrorKind::kParse, source,
             ": not an erd model file (no erd.config in the metadata)");

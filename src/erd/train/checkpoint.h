@@ -45,6 +45,8 @@ struct LoadedModel {
 };
 
 LoadedModel load_model(const std::filesystem::path& path);
+// The same from a file already parsed (the fuzzer, tools); `source` names it in errors.
+LoadedModel load_model(const io::Safetensors& st, const std::string& source);
 
 // The normalisation statistics every model file carries (norm.mean, norm.std,
 // norm.dims_to_use; formats.md 1.5), shared by the network, CRBM and GPDM files. Reading

@@ -53,8 +53,10 @@ void save_crbm(const std::filesystem::path& path, baselines::Crbm& model,
 }
 
 CrbmFile load_crbm(const std::filesystem::path& path) {
-  const std::string source = path.string();
-  const io::Safetensors st = io::read_safetensors(path);
+  return load_crbm(io::read_safetensors(path), path.string());
+}
+
+CrbmFile load_crbm(const io::Safetensors& st, const std::string& source) {
   ERD_CHECK(st.meta("erd.model") == std::optional<std::string>("crbm"), ErrorKind::kParse, source,
             ": not a CRBM model file");
   const io::JsonValue cfg =

@@ -11,9 +11,11 @@
 
 #include <filesystem>
 #include <memory>
+#include <string>
 
 #include "erd/baselines/crbm.h"
 #include "erd/data/normalization.h"
+#include "erd/io/safetensors.h"
 
 namespace erd::train {
 
@@ -27,5 +29,7 @@ struct CrbmFile {
 void save_crbm(const std::filesystem::path& path, baselines::Crbm& model,
                const data::NormStats& norm, Index epochs_done, std::uint64_t seed);
 CrbmFile load_crbm(const std::filesystem::path& path);
+// The same from a file already parsed (the fuzzer, tools); `source` names it in errors.
+CrbmFile load_crbm(const io::Safetensors& st, const std::string& source);
 
 }  // namespace erd::train

@@ -95,8 +95,10 @@ void save_gpdm(const std::filesystem::path& path, const baselines::Gpdm& model,
 }
 
 GpdmFile load_gpdm(const std::filesystem::path& path) {
-  const std::string source = path.string();
-  const io::Safetensors st = io::read_safetensors(path);
+  return load_gpdm(io::read_safetensors(path), path.string());
+}
+
+GpdmFile load_gpdm(const io::Safetensors& st, const std::string& source) {
   ERD_CHECK(st.meta("erd.model") == std::optional<std::string>("gpdm"), ErrorKind::kParse, source,
             ": not a GPDM model file");
   const io::JsonValue cfg =

@@ -25,6 +25,7 @@
 #include "erd/core/progress.h"
 #include "erd/data/h36m.h"
 #include "erd/data/normalization.h"
+#include "erd/io/safetensors.h"
 
 namespace erd::train {
 
@@ -55,6 +56,8 @@ void save_gpdm(const std::filesystem::path& path, const baselines::Gpdm& model,
                const baselines::GpdmFitState& fit, const data::NormStats& norm,
                const std::vector<std::string>& sequence_names);
 GpdmFile load_gpdm(const std::filesystem::path& path);
+// The same from a file already parsed (the fuzzer, tools); `source` names it in errors.
+GpdmFile load_gpdm(const io::Safetensors& st, const std::string& source);
 
 // A 99-dim continuation of 99-dim observed frames: the used dims through the GPDM, the
 // others at their training mean.

@@ -212,8 +212,10 @@ bool is_mlp_file(const std::filesystem::path& path) {
 }
 
 MlpFile load_mlp(const std::filesystem::path& path) {
-  const std::string source = path.string();
-  const io::Safetensors st = io::read_safetensors(path);
+  return load_mlp(io::read_safetensors(path), path.string());
+}
+
+MlpFile load_mlp(const io::Safetensors& st, const std::string& source) {
   ERD_CHECK(st.meta("erd.model") == std::optional<std::string>("mlp"), ErrorKind::kParse, source,
             ": not an MLP model file (erd.model is not \"mlp\")");
   const auto config_json = st.meta("erd.config");

@@ -22,6 +22,7 @@
 
 #include "erd/core/frames.h"
 #include "erd/data/normalization.h"
+#include "erd/io/safetensors.h"
 #include "erd/models/motion_mlp.h"
 #include "erd/nn/optim.h"
 
@@ -93,6 +94,8 @@ struct MlpFile {
   std::string provenance;
 };
 MlpFile load_mlp(const std::filesystem::path& path);
+// The same from a file already parsed (the fuzzer, tools); `source` names it in errors.
+MlpFile load_mlp(const io::Safetensors& st, const std::string& source);
 // Whether a safetensors file is an MLP model file (erd.model = "mlp").
 bool is_mlp_file(const std::filesystem::path& path);
 
