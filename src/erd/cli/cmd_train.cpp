@@ -257,6 +257,32 @@ void trim_log(const fs::path& path, long long last) {
   io::write_file_atomic(path, kept);
 }
 
+// A run folder's log.csv and validation.csv, opened by rank 0 only (elsewhere the streams
+// stay closed and writes to them are no-ops). A resumed run appends after trim_log has cut
+// the rows past its checkpoint; a new run starts both files with their headers.
+struct RunLogs {
+  std::ofstream log, validation;
+};
+RunLogs open_run_logs(const fs::path& out, bool resumed, long long iteration,
+                      const std::string& log_header) {
+  fs::create_directories(out);
+  RunLogs logs;
+  if (dist::rank() != 0) return logs;
+  const bool fresh = !resumed || !fs::exists(out / "log.csv");
+  if (!fresh) {
+    trim_log(out / "log.csv", iteration);
+    trim_log(out / "validation.csv", iteration);
+  }
+  const auto mode = fresh ? std::ios::trunc : std::ios::app;
+  logs.log.open(out / "log.csv", mode);
+  logs.validation.open(out / "validation.csv", mode);
+  if (fresh) {
+    logs.log << log_header << "\n";
+    logs.validation << "iteration,action,80,160,320,400,560,1000\n";
+  }
+  return logs;
+}
+
 std::string training_actions(const TrainFlags& f) {
   if (!f.actions.empty()) return f.actions;
   if (f.model == "mlp") return "all";
@@ -487,19 +513,10 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
               << "\n";
   }
   const bool lead = dist::rank() == 0;  // rank 0 alone writes (see run_train)
-  fs::create_directories(out);
-  const bool new_log = !resumed || !fs::exists(out / "log.csv");
-  std::ofstream log, val_log;
-  if (lead) {
-    if (!new_log) {
-      trim_log(out / "log.csv", trainer.iteration());
-      trim_log(out / "validation.csv", trainer.iteration());
-    }
-    log.open(out / "log.csv", new_log ? std::ios::trunc : std::ios::app);
-    if (new_log) log << "iteration,loss,grad_norm,lr,seconds\n";
-    val_log.open(out / "validation.csv", new_log ? std::ios::trunc : std::ios::app);
-    if (new_log) val_log << "iteration,action,80,160,320,400,560,1000\n";
-  }
+  RunLogs logs = open_run_logs(out, resumed.has_value(), trainer.iteration(),
+                               "iteration,loss,grad_norm,lr,seconds");
+  std::ofstream& log = logs.log;
+  std::ofstream& val_log = logs.validation;
   NullProgress silent;
   const eval::TestSet test = eval::load_test_set(dataset, spec.actions, silent);
   auto validate = [&](long long iteration) {
@@ -649,22 +666,12 @@ int run_train(const TrainFlags& f, bool quiet) {
               << "\n";
   }
 
-  // Under mpirun, rank 0 alone writes the logs and checkpoints and validates; the other
-  // ranks' streams stay closed (writes to them are no-ops).
+  // Under mpirun, rank 0 alone writes the logs and checkpoints and validates.
   const bool lead = dist::rank() == 0;
-  fs::create_directories(out);
-  const bool new_log = !fs::exists(out / "log.csv") || !resumed;
-  std::ofstream log, val_log;
-  if (lead) {
-    if (!new_log) {
-      trim_log(out / "log.csv", trainer.state().iteration);
-      trim_log(out / "validation.csv", trainer.state().iteration);
-    }
-    log.open(out / "log.csv", new_log ? std::ios::trunc : std::ios::app);
-    if (new_log) log << "iteration,loss,grad_norm,lr,noise,seconds\n";
-    val_log.open(out / "validation.csv", new_log ? std::ios::trunc : std::ios::app);
-    if (new_log) val_log << "iteration,action,80,160,320,400,560,1000\n";
-  }
+  RunLogs logs = open_run_logs(out, resumed.has_value(), trainer.state().iteration,
+                               "iteration,loss,grad_norm,lr,noise,seconds");
+  std::ofstream& log = logs.log;
+  std::ofstream& val_log = logs.validation;
 
   const bool tty = ::isatty(STDERR_FILENO) == 1;
   // Validation on the standard test windows of the training actions.

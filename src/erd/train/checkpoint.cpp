@@ -162,17 +162,14 @@ void save_model(const std::filesystem::path& path, const models::ErdModel& model
                   R"({"fps":25,"units":"mm","root":"h36m_delta6","exp_map_convention":"row"})"}};
   if (!extras.provenance.empty()) st.metadata.emplace_back("erd.provenance", extras.provenance);
   const nn::ParamStore& ps = model.params();
+  add_param_tensors(st, ps, extras.half);
+  // PyTorch's LSTM has two biases; erd keeps one, so the second is written as zeros.
   for (const auto& e : ps.entries()) {
-    std::vector<std::int64_t> shape(e.shape.begin(), e.shape.end());
-    const std::span<const float> values{ps.params().data() + e.offset,
-                                        static_cast<std::size_t>(e.size)};
-    st.tensors.push_back(extras.half ? io::Tensor::f16(e.name, shape, values)
-                                     : io::Tensor::f32(e.name, shape, values));
-    if (e.name.find("lstm.bias_ih_l") == 0) {
-      const std::vector<float> zeros(static_cast<std::size_t>(e.size), 0.0f);
-      st.tensors.push_back(extras.half ? io::Tensor::f16(lstm_bias_hh_name(e.name), shape, zeros)
-                                       : io::Tensor::f32(lstm_bias_hh_name(e.name), shape, zeros));
-    }
+    if (e.name.find("lstm.bias_ih_l") != 0) continue;
+    const std::vector<std::int64_t> shape(e.shape.begin(), e.shape.end());
+    const std::vector<float> zeros(static_cast<std::size_t>(e.size), 0.0f);
+    st.tensors.push_back(extras.half ? io::Tensor::f16(lstm_bias_hh_name(e.name), shape, zeros)
+                                     : io::Tensor::f32(lstm_bias_hh_name(e.name), shape, zeros));
   }
   add_norm_tensors(st, norm);
   if (const Trainer* tr = extras.trainer) {
@@ -195,6 +192,35 @@ void save_model(const std::filesystem::path& path, const models::ErdModel& model
     add_buffer("optim.adam_v", tr->adam().v);
   }
   io::write_safetensors(path, st);
+}
+
+void add_param_tensors(io::Safetensors& st, const nn::ParamStore& ps, bool half) {
+  for (const auto& e : ps.entries()) {
+    const std::vector<std::int64_t> shape(e.shape.begin(), e.shape.end());
+    const std::span<const float> values{ps.params().data() + e.offset,
+                                        static_cast<std::size_t>(e.size)};
+    st.tensors.push_back(half ? io::Tensor::f16(e.name, shape, values)
+                              : io::Tensor::f32(e.name, shape, values));
+  }
+}
+
+void read_param_tensors(const io::Safetensors& st, nn::ParamStore& ps, const std::string& source) {
+  for (Index h = 0; h < static_cast<Index>(ps.entries().size()); ++h) {
+    const auto& e = ps.entry(h);
+    const io::Tensor& t = st.at(e.name);
+    ERD_CHECK(t.shape == std::vector<std::int64_t>(e.shape.begin(), e.shape.end()),
+              ErrorKind::kShape, source, ": ", e.name,
+              " has the wrong shape for the configuration");
+    const std::vector<float> v = t.as_f32();
+    std::copy(v.begin(), v.end(), ps.param(h));
+  }
+}
+
+Index stored_float_values(const io::Safetensors& st) {
+  Index stored = 0;
+  for (const io::Tensor& t : st.tensors)
+    if (t.dtype == io::DType::kF32 || t.dtype == io::DType::kF16) stored += t.numel();
+  return stored;
 }
 
 void add_norm_tensors(io::Safetensors& st, const data::NormStats& norm) {
@@ -232,29 +258,22 @@ LoadedModel load_model(const io::Safetensors& st, const std::string& source) {
             ": not an erd model file (no erd.config in the metadata)");
   // The configuration is outside input: it may not ask for more parameters than the file
   // holds float values (checked before the model allocates anything).
-  Index stored = 0;
-  for (const io::Tensor& t : st.tensors)
-    if (t.dtype == io::DType::kF32 || t.dtype == io::DType::kF16) stored += t.numel();
   LoadedModel out;
   out.model = std::make_unique<models::ErdModel>(
-      config_from_json(*config_json, source + " erd.config"), stored);
+      config_from_json(*config_json, source + " erd.config"), stored_float_values(st));
   nn::ParamStore& ps = out.model->params();
+  read_param_tensors(st, ps, source);
+  // A PyTorch file's second LSTM bias is summed into erd's one.
   for (Index h = 0; h < static_cast<Index>(ps.entries().size()); ++h) {
     const auto& e = ps.entry(h);
-    const io::Tensor& t = st.at(e.name);
-    ERD_CHECK(t.shape == std::vector<std::int64_t>(e.shape.begin(), e.shape.end()),
-              ErrorKind::kShape, source, ": ", e.name,
-              " has the wrong shape for the configuration");
-    std::vector<float> v = t.as_f32();
-    if (e.name.find("lstm.bias_ih_l") == 0) {
-      if (const io::Tensor* hh = st.find(lstm_bias_hh_name(e.name))) {
-        const std::vector<float> b = hh->as_f32();
-        ERD_CHECK(b.size() == v.size(), ErrorKind::kShape, source, ": ", hh->name,
-                  " has the wrong size");
-        for (std::size_t k = 0; k < v.size(); ++k) v[k] += b[k];
-      }
+    if (e.name.find("lstm.bias_ih_l") != 0) continue;
+    if (const io::Tensor* hh = st.find(lstm_bias_hh_name(e.name))) {
+      const std::vector<float> b = hh->as_f32();
+      ERD_CHECK(static_cast<Index>(b.size()) == e.size, ErrorKind::kShape, source, ": ", hh->name,
+                " has the wrong size");
+      float* v = ps.param(h);
+      for (std::size_t k = 0; k < b.size(); ++k) v[k] += b[k];
     }
-    std::copy(v.begin(), v.end(), ps.param(h));
   }
   out.norm = read_norm_tensors(st, source);
   ERD_CHECK(static_cast<Index>(out.norm.used.size()) == out.model->config().input_dims,

@@ -21,6 +21,7 @@
 #include "erd/io/json.h"
 #include "erd/io/safetensors.h"
 #include "erd/models/erd.h"
+#include "erd/nn/param_store.h"
 #include "erd/train/trainer.h"
 
 namespace erd::train {
@@ -53,6 +54,14 @@ LoadedModel load_model(const io::Safetensors& st, const std::string& source);
 // checks that every used dim lies inside the frame and derives the ignored dims.
 void add_norm_tensors(io::Safetensors& st, const data::NormStats& norm);
 data::NormStats read_norm_tensors(const io::Safetensors& st, const std::string& source);
+
+// The parameters of every network file: one tensor per ParamStore entry under its name, F32
+// (or F16 for shipped models); reading checks each shape against the configuration.
+// stored_float_values counts the F32/F16 values a file holds, the bound a configuration read
+// from the same file may not exceed (checked before the model allocates).
+void add_param_tensors(io::Safetensors& st, const nn::ParamStore& ps, bool half);
+void read_param_tensors(const io::Safetensors& st, nn::ParamStore& ps, const std::string& source);
+Index stored_float_values(const io::Safetensors& st);
 
 // Reading the JSON forms of every model file: a required member and a non-negative integer,
 // each failing with kParse naming the file and the key.

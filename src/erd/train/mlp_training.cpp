@@ -181,14 +181,7 @@ void save_mlp(const std::filesystem::path& path, const models::MotionMlp& model,
                  {"erd.representation",
                   R"({"fps":25,"units":"radians","values":"raw exp map of norm.dims_to_use"})"}};
   if (!extras.provenance.empty()) st.metadata.emplace_back("erd.provenance", extras.provenance);
-  const nn::ParamStore& ps = model.params();
-  for (const auto& e : ps.entries()) {
-    const std::vector<std::int64_t> shape(e.shape.begin(), e.shape.end());
-    const std::span<const float> values{ps.params().data() + e.offset,
-                                        static_cast<std::size_t>(e.size)};
-    st.tensors.push_back(extras.half ? io::Tensor::f16(e.name, shape, values)
-                                     : io::Tensor::f32(e.name, shape, values));
-  }
+  add_param_tensors(st, model.params(), extras.half);
   add_norm_tensors(st, norm);
   if (const MlpTrainer* tr = extras.trainer) {
     st.metadata.emplace_back("erd.train_config", train_config_json(tr->config()));
@@ -220,22 +213,11 @@ MlpFile load_mlp(const io::Safetensors& st, const std::string& source) {
             ": not an MLP model file (erd.model is not \"mlp\")");
   const auto config_json = st.meta("erd.config");
   ERD_CHECK(config_json.has_value(), ErrorKind::kParse, source, ": no erd.config in the metadata");
-  Index stored = 0;
-  for (const io::Tensor& t : st.tensors)
-    if (t.dtype == io::DType::kF32 || t.dtype == io::DType::kF16) stored += t.numel();
   MlpFile out;
   out.model = std::make_unique<models::MotionMlp>(
-      model_config_from(*config_json, source + " erd.config"), stored);
+      model_config_from(*config_json, source + " erd.config"), stored_float_values(st));
   nn::ParamStore& ps = out.model->params();
-  for (Index h = 0; h < static_cast<Index>(ps.entries().size()); ++h) {
-    const auto& e = ps.entry(h);
-    const io::Tensor& t = st.at(e.name);
-    ERD_CHECK(t.shape == std::vector<std::int64_t>(e.shape.begin(), e.shape.end()),
-              ErrorKind::kShape, source, ": ", e.name,
-              " has the wrong shape for the configuration");
-    const std::vector<float> v = t.as_f32();
-    std::copy(v.begin(), v.end(), ps.param(h));
-  }
+  read_param_tensors(st, ps, source);
   out.norm = read_norm_tensors(st, source);
   ERD_CHECK(static_cast<Index>(out.norm.used.size()) == out.model->config().dims,
             ErrorKind::kParse, source, ": ", out.norm.used.size(),
