@@ -145,7 +145,9 @@ const float* MotionMlp::forward(const float* x, Index batch) {
 double MotionMlp::loss(const float* y) {
   const Index P = config_.predicted, D = config_.dims, B = batch_;
   zero(dpred_);
-  std::vector<double> e(static_cast<std::size_t>(P * B * D));
+  // Kept between calls: a fresh 1 MB buffer per step costs page faults on this machine.
+  std::vector<double>& e = err_;
+  e.resize(static_cast<std::size_t>(P * B * D));
   for (std::size_t i = 0; i < e.size(); ++i)
     e[i] = static_cast<double>(pred_[i]) - static_cast<double>(y[i]);
   // Adds w * r / |r| to the gradient rows named by `plus` (and minus, if any) for a residual r.

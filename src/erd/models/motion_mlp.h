@@ -79,10 +79,13 @@ class MotionMlp {
   std::vector<float> dct_, idct_;  // [observed, observed] and its first `predicted` rows of C^T
   Index batch_ = 0, capacity_ = 0;
   const float* x_ = nullptr;
-  // Activations, [observed, B, D] each: the DCT of x, the input FC's output h_0, each
-  // block's input (h_l for l < blocks, then h_blocks) and pre-norm value, the outer sum.
-  FloatBuffer xc_, h0_, sum_, y1_, pred_, dpred_, dy1_, dh_, dsum_, da_, dln_;
-  std::vector<FloatBuffer> h_, a_, y_ln_, mean_, rstd_;
+  // Activations and gradients, [observed, B, D] each unless noted: the DCT of x, the outer
+  // sum, the output FC's result, the prediction and its gradient ([predicted, B, D]), and
+  // the backward scratch. h_[0] is the input FC's output, h_[l] block l's input and
+  // h_[blocks] the last block's output; a_[l] is block l's pre-norm value.
+  FloatBuffer xc_, sum_, y1_, pred_, dpred_, dy1_, dh_, dsum_, da_;
+  std::vector<FloatBuffer> h_, a_, mean_, rstd_;
+  std::vector<double> err_;  // the loss's residuals, [predicted, B, D]
 };
 
 }  // namespace erd::models
