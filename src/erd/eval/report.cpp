@@ -96,6 +96,11 @@ std::vector<std::string> testable_actions(const std::vector<ModelResults>& resul
   return out;
 }
 
+// The ERD paper's Table 1 readings are of Euler errors on the standard windows only.
+bool table1_applies(const ReportOptions& o) {
+  return o.protocol.windows == WindowProtocol::kSrnn8 && o.protocol.metric == Metric::kEuler;
+}
+
 const ActionResult* find_walking(const ModelResults& m) {
   for (const auto& a : m.actions) {
     if (a.action == "walking" && a.testable()) return &a;
@@ -231,8 +236,7 @@ std::string report_markdown(const std::vector<ModelResults>& results,
   // The ERD paper's Table 1 form, for walking.
   io::Table t1{{"model", "measure"}, {}};
   for (int ms : kTable1HorizonsMs) t1.header.push_back(std::to_string(ms));
-  const bool standard = options.protocol.windows == WindowProtocol::kSrnn8 &&
-                        options.protocol.metric == Metric::kEuler;
+  const bool standard = table1_applies(options);
   for (const auto& m : results) {
     const ActionResult* walking = standard ? find_walking(m) : nullptr;
     if (!walking) continue;
@@ -319,8 +323,7 @@ std::string report_json(const std::vector<ModelResults>& results, const ReportOp
       means.push_back("    {\"model\": " + io::json_string(m.model) + ", \"testable_actions\": " +
                       std::to_string(mean.actions) + ", \"errors\": " + json_numbers(v) + "}");
     }
-    const bool standard = options.protocol.windows == WindowProtocol::kSrnn8 &&
-                          options.protocol.metric == Metric::kEuler;
+    const bool standard = table1_applies(options);
     if (const ActionResult* walking = standard ? find_walking(m) : nullptr) {
       std::string r = "    {\"model\": " + io::json_string(m.model);
       for (const Table1Measure measure : kTable1Measures) {
