@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <optional>
 #include <random>
 #include <string>
@@ -57,6 +58,11 @@ inline void write_text(const std::filesystem::path& p, const std::string& text) 
   std::ofstream(p, std::ios::binary) << text;
 }
 
+inline std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 // A raw 50 fps H3.6M-like sequence: 99 dims, a smooth periodic motion in the dims the
 // real data use, exactly 0 elsewhere, written with 7 decimals as in the release.
 inline std::string synthetic_h36m_text(Index frames, double phase) {
@@ -70,6 +76,39 @@ inline std::string synthetic_h36m_text(Index frames, double phase) {
       std::snprintf(buf, sizeof buf, "%.7f", v);
       out += buf;
       out += d == 98 ? '\n' : ',';
+    }
+  }
+  return out;
+}
+
+// A small BVH file: Hips (6 channels) with Spine, LeftLeg and RightLeg (3 each, End Sites),
+// 7 nodes, so 3 + 3 * 7 = 24 dims in the motion representation; a smooth walk-like motion
+// and a root moving along x. `joint` renames the spine (to make a different skeleton).
+inline std::string synthetic_bvh_text(Index frames, double phase, double frame_time = 1.0 / 30.0,
+                                      const std::string& joint = "Spine") {
+  std::string out =
+      "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0 0\n"
+      "\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+      "\tJOINT " + joint + "\n\t{\n\t\tOFFSET 0 10 0\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
+      "\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 10 0\n\t\t}\n\t}\n"
+      "\tJOINT LeftLeg\n\t{\n\t\tOFFSET 3 0 0\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
+      "\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 -15 0\n\t\t}\n\t}\n"
+      "\tJOINT RightLeg\n\t{\n\t\tOFFSET -3 0 0\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
+      "\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 -15 0\n\t\t}\n\t}\n}\nMOTION\n";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "Frames: %lld\nFrame Time: %.7f\n", static_cast<long long>(frames),
+                frame_time);
+  out += buf;
+  for (Index t = 0; t < frames; ++t) {
+    const double u = 0.15 * static_cast<double>(t) + phase;
+    const double v[15] = {0.5 * static_cast<double>(t), 20.0 + std::sin(2 * u), 0.0,
+                          2.0 * std::sin(u), 1.0, 5.0 * std::cos(u),
+                          3.0 * std::sin(u + 1), 4.0, 0.0,
+                          30.0 * std::sin(u), 0.0, 2.0 * std::cos(u),
+                          -30.0 * std::sin(u), 0.0, -2.0 * std::cos(u)};
+    for (int k = 0; k < 15; ++k) {
+      std::snprintf(buf, sizeof buf, "%.4f%c", v[k], k == 14 ? '\n' : ' ');
+      out += buf;
     }
   }
   return out;

@@ -25,10 +25,10 @@ erd_module(kinematics
   DEPS erd_core Eigen3::Eigen)
 erd_module(data
   SOURCES data/expmap_reader.cpp data/h36m.cpp data/normalization.cpp data/test_windows.cpp
-    data/expmap_writer.cpp data/training_set.cpp
+    data/expmap_writer.cpp data/streams.cpp data/training_set.cpp
   DEPS erd_core erd_kinematics PkgConfig::ZSTD)
 erd_module(io
-  SOURCES io/atomic_file.cpp io/bvh.cpp io/bvh_h36m.cpp io/bvh_motion.cpp io/gif.cpp io/half.cpp io/image.cpp io/json.cpp io/video.cpp
+  SOURCES io/atomic_file.cpp io/bvh.cpp io/bvh_h36m.cpp io/bvh_motion.cpp io/gif.cpp io/half.cpp io/image.cpp io/json.cpp io/motion_store.cpp io/video.cpp
     io/safetensors.cpp io/table.cpp
   DEPS erd_core erd_kinematics PkgConfig::PNG)
 erd_module(render
@@ -41,14 +41,14 @@ erd_module(models
   SOURCES models/erd.cpp models/motion_mlp.cpp
   DEPS erd_core erd_nn erd_kinematics)
 erd_module(train
-  SOURCES train/benchmark.cpp train/checkpoint.cpp train/data_parallel.cpp train/crbm_training.cpp train/gpdm_training.cpp train/mlp_training.cpp train/windows.cpp train/trainer.cpp
+  SOURCES train/benchmark.cpp train/checkpoint.cpp train/data_parallel.cpp train/crbm_training.cpp train/gpdm_training.cpp train/mlp_training.cpp train/corpus.cpp train/store_streams.cpp train/windows.cpp train/trainer.cpp
   DEPS erd_core erd_nn erd_models erd_baselines erd_data erd_io)
 erd_module(baselines
   SOURCES baselines/zero_velocity.cpp baselines/constant_velocity.cpp baselines/crbm.cpp baselines/gpdm.cpp baselines/ngram.cpp
   DEPS erd_core erd_nn erd_kinematics erd_data Eigen3::Eigen)
 
 add_executable(erd_cli
-  cli/main.cpp cli/cmd_bench.cpp cli/cmd_eval.cpp cli/cmd_export.cpp cli/cmd_generate.cpp cli/cmd_info.cpp
+  cli/main.cpp cli/cmd_bench.cpp cli/cmd_dataset.cpp cli/cmd_eval.cpp cli/cmd_export.cpp cli/cmd_generate.cpp cli/cmd_info.cpp
   cli/cmd_plot.cpp cli/comma_list.cpp cli/cmd_predict.cpp cli/cmd_render.cpp cli/cmd_train.cpp cli/prefix.cpp cli/predictors.cpp cli/progress.cpp
   cli/data_flags.cpp)
 set_target_properties(erd_cli PROPERTIES OUTPUT_NAME erd RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

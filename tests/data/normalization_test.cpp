@@ -25,6 +25,38 @@ TEST(NormStats, ArePopulationMeanAndStdWithTheStrictThreshold) {
   EXPECT_EQ(s.ignored, (std::vector<Index>{1, 3}));
 }
 
+TEST(NormStats, RunningMomentsAgreeWithTheTwoPassStatistics) {
+  // Sequences of different lengths and offsets far from zero, where E[x^2] - E[x]^2 would
+  // lose digits; one dim constant, so it must come out ignored in both.
+  std::vector<Frames> seqs;
+  for (Index s = 0; s < 5; ++s) {
+    Frames f(17 + 9 * s, 3);
+    for (Index t = 0; t < f.rows(); ++t) {
+      f(t, 0) = 1000.0f + std::sin(0.3f * static_cast<float>(t) + static_cast<float>(s));
+      f(t, 1) = 0.25f;
+      f(t, 2) = static_cast<float>(s) - 0.01f * static_cast<float>(t);
+    }
+    seqs.push_back(std::move(f));
+  }
+  std::vector<const Frames*> ptrs;
+  RunningMoments running;
+  for (const Frames& f : seqs) {
+    ptrs.push_back(&f);
+    running.add(f);
+  }
+  const NormStats exact = compute_norm_stats(ptrs);
+  const NormStats streamed = running.stats();
+  EXPECT_EQ(streamed.used, exact.used);
+  EXPECT_EQ(streamed.ignored, exact.ignored);
+  for (std::size_t d = 0; d < 3; ++d) {
+    EXPECT_NEAR(streamed.mean[d], exact.mean[d], 1e-12 * std::abs(exact.mean[d]) + 1e-14);
+    EXPECT_NEAR(streamed.std[d], exact.std[d], 1e-9 * exact.std[d]);
+  }
+  EXPECT_EQ(running.count(), 17 * 5 + 9 * 10);
+  Frames other(2, 4);
+  EXPECT_THROW(running.add(other), Error);
+}
+
 TEST(NormStats, NormalizeAndUnnormalizeRoundTrip) {
   Frames a(3, 2, std::vector<float>{1.0f, 7.0f, 2.0f, 7.0f, 4.0f, 7.0f});
   const Frames* seqs[] = {&a};

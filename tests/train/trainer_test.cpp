@@ -45,19 +45,20 @@ TrainConfig small_train() {
 
 TEST(Windows, FollowTheReferenceRule) {
   // n = 40, first 2, length 12, stride 5: starts 2, 7, 12, 17, 22 (22 + 12 + 1 < 40), not 27.
-  const auto w = make_windows(sine_streams(1, 40, 3), {12, 2, 5});
+  const auto w = make_windows(data::MemoryStreams(sine_streams(1, 40, 3)), {12, 2, 5});
   ASSERT_EQ(w.size(), 5u);
   EXPECT_EQ(w.back().start, 22);
 }
 
 TEST(Windows, BatchesAreNextFrameTargetsAndNoiseTouchesInputsOnly) {
   const auto streams = sine_streams(2, 40, 3);
+  const data::MemoryStreams source(streams);
   const WindowSpec spec{12, 2, 5};
-  const auto w = make_windows(streams, spec);
+  const auto w = make_windows(source, spec);
   const auto order = epoch_order(static_cast<Index>(w.size()), 1, 0);
   std::vector<float> x(12 * 2 * 3), y(x.size()), xn(x.size()), yn(x.size());
-  fill_batch(streams, w, order, 0, 2, spec, 0.0, 1, 0, x.data(), y.data());
-  fill_batch(streams, w, order, 0, 2, spec, 0.5, 1, 0, xn.data(), yn.data());
+  fill_batch(source, w, order, 0, 2, spec, 0.0, 1, 0, x.data(), y.data());
+  fill_batch(source, w, order, 0, 2, spec, 0.5, 1, 0, xn.data(), yn.data());
   const Window& first = w[order[0]];
   for (Index t = 0; t < 12; ++t) {
     EXPECT_EQ(x[(t * 2) * 3], streams[first.stream](first.start + t, 0));
@@ -170,7 +171,7 @@ TEST(Windows, TheReferenceRecipeGives822WindowsOnTheRealDataSet) {
     const data::Motion m = d.load(id);
     for (Index phase = 0; phase < 2; ++phase) streams.push_back(data::subsample(m, 2, phase).frames);
   }
-  EXPECT_EQ(make_windows(streams, WindowSpec{}).size(), 822u);
+  EXPECT_EQ(make_windows(data::MemoryStreams(std::move(streams)), WindowSpec{}).size(), 822u);
 }
 
 }  // namespace

@@ -25,6 +25,7 @@
 #include "erd/train/crbm_training.h"
 #include "erd/train/mlp_training.h"
 #include "erd/train/gpdm_training.h"
+#include "erd/train/store_streams.h"
 
 namespace erd::cli {
 namespace {
@@ -115,6 +116,9 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
   cmd->add_option("--actions", f.actions,
                   "Training actions, comma-separated, or all (default walking,eating,smoking; "
                   "walking for gpdm, as in the paper)");
+  cmd->add_option("--store", f.store,
+                  "Train on a data set made by erd dataset (read lazily) instead of Human3.6M; "
+                  "erd, erd-gmm, lstm3lr and mlp");
   cmd->add_option("--out", f.out, "Run folder for checkpoints and logs (default runs/<model>)");
   cmd->add_flag("--resume", f.resume, "Continue the run in --out from its last checkpoint");
   cmd->add_option("--iterations", f.iterations, "Training iterations (mini-batches)")
@@ -289,6 +293,74 @@ std::string training_actions(const TrainFlags& f) {
   return f.model == "gpdm" ? "walking" : "walking,eating,smoking";
 }
 
+// The training data of the networks: the Human3.6M files of the training actions (in
+// memory; validated on the subject-5 test windows of those actions), or a motion store
+// (read lazily, so memory does not grow with the corpus; validated on its held-out streams
+// when it is at 25 fps and has some).
+struct NetworkData {
+  data::NormStats norm;  // of the training frames
+  std::shared_ptr<const io::MotionStore> store;
+  std::optional<data::TrainingSet> set;  // Human3.6M
+  eval::TestSet validation;
+  Index streams = 0;
+  std::vector<std::string> notes;  // for the start-up line
+};
+
+NetworkData load_network_data(const TrainFlags& f, ProgressSink& progress) {
+  NetworkData d;
+  NullProgress silent;
+  if (!f.store.empty()) {
+    ERD_CHECK(f.actions.empty(), ErrorKind::kInvalidArgument,
+              "--actions selects Human3.6M actions; a --store trains on all its training streams");
+    d.store = std::make_shared<const io::MotionStore>(f.store);
+    d.norm = train::store_norm_stats(*d.store);
+    d.streams = static_cast<Index>(d.store->split(io::StoreSplit::kTrain).size());
+    if (d.store->split(io::StoreSplit::kTest).empty()) {
+      d.notes.push_back("no held-out streams, so no validation");
+    } else if (std::abs(d.store->info().fps - 25.0) > 1e-9) {
+      d.notes.push_back("validation needs a 25 fps data set, this one is at " +
+                        std::to_string(d.store->info().fps) + " fps");
+    } else {
+      std::vector<std::string> short_streams;
+      d.validation = eval::load_store_test_set(*d.store, 50, &short_streams);
+      if (!short_streams.empty())
+        d.notes.push_back(std::to_string(short_streams.size()) +
+                          " held-out streams shorter than 150 frames are not validated on");
+    }
+    return d;
+  }
+  const data::H36mDataset dataset(data::resolve_data_dir(f.data.data));
+  data::TrainingSetSpec spec;
+  spec.actions = data::parse_actions(training_actions(f));
+  d.set = data::build_training_set(dataset, spec, progress);
+  d.norm = d.set->norm;
+  d.streams = static_cast<Index>(d.set->streams.size());
+  if (!d.set->excluded.empty()) {
+    std::string names = "left out as test duplicates:";
+    for (const auto& n : d.set->excluded) names += " " + n;
+    d.notes.push_back(names);
+  }
+  d.validation = eval::load_test_set(dataset, spec.actions, silent);
+  return d;
+}
+
+// The training streams as a network reads them: `dims` of every frame, normalised with
+// d.norm (the ERD family) or raw (the MLP).
+std::shared_ptr<const data::Streams> network_streams(const NetworkData& d,
+                                                     const std::vector<Index>& dims,
+                                                     bool normalize) {
+  if (d.store) {
+    return std::make_shared<const train::StoreStreams>(
+        d.store, d.store->split(io::StoreSplit::kTrain), dims, normalize ? &d.norm : nullptr);
+  }
+  std::vector<Frames> out;
+  out.reserve(d.set->streams.size());
+  for (const Frames& s : d.set->streams) {
+    out.push_back(normalize ? data::normalize(s, d.norm) : train::select_dims(s, dims));
+  }
+  return std::make_shared<const data::MemoryStreams>(std::move(out));
+}
+
 // The CRBM: z-scored used dims of the training streams, CD-1 epochs, a checkpoint every
 // --checkpoint-every epochs (the file is also the model for erd eval).
 int run_crbm_train(const TrainFlags& f, bool quiet) {
@@ -445,16 +517,12 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
   tc.reverse = !f.mlp_no_reverse;
   tc.seed = f.seed;
 
-  const auto data_dir = data::resolve_data_dir(f.data.data);
-  const data::H36mDataset dataset(data_dir);
   StderrProgress progress(quiet);
-  data::TrainingSetSpec spec;
-  spec.actions = data::parse_actions(training_actions(f));
-  const data::TrainingSet set = data::build_training_set(dataset, spec, progress);
+  const NetworkData net_data = load_network_data(f, progress);
   // The file's statistics: the training mean for the dims it does not predict, and the
   // predicted dims as norm.used.
-  data::NormStats norm = set.norm;
-  norm.used = train::mlp_dims(set.norm);
+  data::NormStats norm = net_data.norm;
+  norm.used = train::mlp_dims(net_data.norm);
   norm.ignored.clear();
   for (Index d = 0; d < static_cast<Index>(norm.mean.size()); ++d) {
     if (std::find(norm.used.begin(), norm.used.end(), d) == norm.used.end())
@@ -496,19 +564,15 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
     Rng init = Rng(f.seed).split("init");
     model->init(init);
   }
-  std::vector<Frames> streams;
-  streams.reserve(set.streams.size());
-  for (const Frames& s : set.streams) streams.push_back(train::select_dims(s, norm.used));
-  train::MlpTrainer trainer(*model, std::move(streams), tc);
+  train::MlpTrainer trainer(*model, network_streams(net_data, norm.used, false), tc);
   if (resumed) trainer.restore(resumed->iteration, std::move(resumed->adam));
   if (!quiet) {
-    std::cerr << "train: mlp, " << model->params().size() << " parameters, " << set.streams.size()
+    std::cerr << "train: mlp, " << model->params().size() << " parameters, " << net_data.streams
               << " streams, " << trainer.windows() << " windows of "
               << mc.observed + mc.predicted << " frames, batch " << tc.batch << ", "
               << tc.iterations << " iterations";
     if (dist::size() > 1) std::cerr << ", " << dist::size() << " MPI ranks";
-    if (!set.excluded.empty()) std::cerr << "; left out as test duplicates:";
-    for (const auto& n : set.excluded) std::cerr << " " << n;
+    for (const auto& n : net_data.notes) std::cerr << "; " << n;
     std::cerr << (resumed ? "; resuming at iteration " + std::to_string(trainer.iteration()) : "")
               << "\n";
   }
@@ -518,14 +582,13 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
   std::ofstream& log = logs.log;
   std::ofstream& val_log = logs.validation;
   NullProgress silent;
-  const eval::TestSet test = eval::load_test_set(dataset, spec.actions, silent);
   auto validate = [&](long long iteration) {
     const eval::Predictor predict = [&](const Frames& observed, Index n_future) {
       return train::mlp_predict(*model, norm, observed, n_future);
     };
     std::vector<double> mean(data::kFutureFrames, 0.0);
     int n = 0;
-    for (const auto& r : eval::evaluate(predict, test, silent)) {
+    for (const auto& r : eval::evaluate(predict, net_data.validation, silent)) {
       if (!r.testable()) continue;
       val_log << iteration << "," << r.action;
       for (int ms : eval::kStandardHorizonsMs)
@@ -548,7 +611,8 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
   auto save = [&] {
     const std::string prov = io::to_json(
         io::JsonValue::object({{"seed", io::JsonValue::integer(static_cast<std::int64_t>(f.seed))},
-                               {"actions", io::JsonValue::string(training_actions(f))},
+                               {"actions", io::JsonValue::string(f.store.empty() ? training_actions(f) : "")},
+                               {"store", io::JsonValue::string(f.store)},
                                {"iteration", io::JsonValue::integer(trainer.iteration())}}));
     train::save_mlp(file, *model, norm, {&trainer, prov});
   };
@@ -584,10 +648,12 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
 }  // namespace
 
 int run_train(const TrainFlags& f, bool quiet) {
+  ERD_CHECK(f.store.empty() || (f.model != "crbm" && f.model != "gpdm"), ErrorKind::kInvalidArgument,
+            "--store: the ", f.model, " trains on Human3.6M only (its reference recipe); use erd, "
+            "erd-gmm, lstm3lr or mlp");
   if (f.model == "crbm") return run_crbm_train(f, quiet);
   if (f.model == "gpdm") return run_gpdm_train(f, quiet);
   if (f.model == "mlp") return run_mlp_train(f, quiet);
-  const std::vector<std::string> actions = data::parse_actions(training_actions(f));
   train::TrainConfig tc;
   tc.windows = {f.seq, 16, f.stride};
   tc.batch = f.batch;
@@ -606,14 +672,10 @@ int run_train(const TrainFlags& f, bool quiet) {
             " exists: pass --resume to continue that run, or choose another --out");
   ERD_CHECK(!f.resume || fs::exists(checkpoint), ErrorKind::kInvalidArgument,
             "--resume: ", checkpoint.string(), " does not exist");
-  const auto data_dir = data::resolve_data_dir(f.data.data);
-  const data::H36mDataset dataset(data_dir);
-
   StderrProgress progress(quiet);
-  data::TrainingSetSpec spec;
-  spec.actions = actions;
-  const data::TrainingSet set = data::build_training_set(dataset, spec, progress);
-  const Index dims = static_cast<Index>(set.norm.used.size());
+  const NetworkData net_data = load_network_data(f, progress);
+  const data::NormStats& norm = net_data.norm;
+  const Index dims = static_cast<Index>(norm.used.size());
 
   std::unique_ptr<models::ErdModel> model;
   std::optional<train::LoadedModel> resumed;
@@ -647,7 +709,7 @@ int run_train(const TrainFlags& f, bool quiet) {
     Rng init = Rng(f.seed).split("init");
     model->init(init);
   }
-  train::Trainer trainer(*model, data::normalized_streams(set), tc);
+  train::Trainer trainer(*model, network_streams(net_data, norm.used, true), tc);
   if (resumed) {
     trainer.sgd() = resumed->sgd;
     trainer.adam() = resumed->adam;
@@ -655,12 +717,11 @@ int run_train(const TrainFlags& f, bool quiet) {
   }
   if (!quiet) {
     std::cerr << "train: " << model->config().name << ", " << model->params().size()
-              << " parameters, " << set.streams.size() << " streams, " << trainer.windows()
+              << " parameters, " << net_data.streams << " streams, " << trainer.windows()
               << " windows of " << tc.windows.length << " frames, batch " << tc.batch << ", "
               << tc.iterations << " iterations";
     if (dist::size() > 1) std::cerr << ", " << dist::size() << " MPI ranks";
-    if (!set.excluded.empty()) std::cerr << "; left out as test duplicates:";
-    for (const auto& n : set.excluded) std::cerr << " " << n;
+    for (const auto& n : net_data.notes) std::cerr << "; " << n;
     std::cerr << (resumed ? "; resuming at iteration " + std::to_string(trainer.state().iteration)
                           : "")
               << "\n";
@@ -676,11 +737,10 @@ int run_train(const TrainFlags& f, bool quiet) {
   const bool tty = ::isatty(STDERR_FILENO) == 1;
   // Validation on the standard test windows of the training actions.
   NullProgress silent;
-  const eval::TestSet test = eval::load_test_set(dataset, actions, silent);
   auto validate = [&](long long iteration) {
-    const eval::Predictor predict = model_predictor(*model, set.norm);
+    const eval::Predictor predict = model_predictor(*model, norm);
     std::string summary;
-    for (const auto& r : eval::evaluate(predict, test, silent)) {
+    for (const auto& r : eval::evaluate(predict, net_data.validation, silent)) {
       if (!r.testable()) continue;
       val_log << iteration << "," << r.action;
       for (int ms : eval::kStandardHorizonsMs)
@@ -700,9 +760,10 @@ int run_train(const TrainFlags& f, bool quiet) {
   auto save = [&](const fs::path& path) {
     const std::string prov = io::to_json(
         io::JsonValue::object({{"seed", io::JsonValue::integer(static_cast<std::int64_t>(f.seed))},
-                               {"actions", io::JsonValue::string(training_actions(f))},
+                               {"actions", io::JsonValue::string(f.store.empty() ? training_actions(f) : "")},
+                               {"store", io::JsonValue::string(f.store)},
                                {"iteration", io::JsonValue::integer(trainer.state().iteration)}}));
-    train::save_model(path, *model, set.norm, {&trainer, prov});
+    train::save_model(path, *model, norm, {&trainer, prov});
   };
 
   const auto start = std::chrono::steady_clock::now();

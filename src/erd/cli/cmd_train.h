@@ -19,6 +19,7 @@ namespace erd::cli {
 struct TrainFlags {
   DataFlags data;
   std::string model = "erd";
+  std::string store;    // a motion store (erd dataset) instead of Human3.6M
   std::string actions;  // empty: walking,eating,smoking (the paper's), walking for gpdm
   std::string out;
   bool resume = false;

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "erd/cli/cmd_bench.h"
+#include "erd/cli/cmd_dataset.h"
 #include "erd/cli/cmd_eval.h"
 #include "erd/cli/cmd_export.h"
 #include "erd/cli/cmd_generate.h"
@@ -59,6 +60,7 @@ int main(int argc, char** argv) {
   erd::cli::ExportFlags export_flags;
   erd::cli::RenderFlags render;
   erd::cli::PlotFlags plot;
+  erd::cli::DatasetFlags dataset;
   CLI::App* info_cmd = erd::cli::add_info(app, info);
   CLI::App* eval_cmd = erd::cli::add_eval(app, eval);
   CLI::App* train_cmd = erd::cli::add_train(app, train);
@@ -68,8 +70,9 @@ int main(int argc, char** argv) {
   CLI::App* render_cmd = erd::cli::add_render(app, render);
   CLI::App* plot_cmd = erd::cli::add_plot(app, plot);
   CLI::App* bench_cmd = erd::cli::add_bench(app, bench);
+  CLI::App* dataset_cmd = erd::cli::add_dataset(app, dataset);
   for (CLI::App* sub : {info_cmd, eval_cmd, train_cmd, predict_cmd, generate_cmd, export_cmd,
-                        render_cmd, bench_cmd}) {
+                        render_cmd, bench_cmd, dataset_cmd}) {
     sub->fallthrough();
   }
 
@@ -93,6 +96,7 @@ int main(int argc, char** argv) {
     if (*export_cmd) return erd::cli::run_export(export_flags, quiet);
     if (*render_cmd) return erd::cli::run_render(render, quiet);
     if (*plot_cmd) return erd::cli::run_plot(plot, quiet);
+    if (*dataset_cmd) return erd::cli::run_dataset(dataset, quiet);
     return 2;
   } catch (const erd::Error& e) {
     std::cerr << "erd: error: " << e.what() << "\n";

@@ -40,18 +40,60 @@ NormStats compute_norm_stats(std::span<const Frames* const> sequences, double mi
       }
     }
   }
-  s.std.resize(static_cast<std::size_t>(dims));
-  for (Index d = 0; d < dims; ++d) {
-    const double sd = std::sqrt(ss[static_cast<std::size_t>(d)] / static_cast<double>(count));
-    if (sd < min_std) {
-      s.std[static_cast<std::size_t>(d)] = 1.0;
-      s.ignored.push_back(d);
+  std::vector<double> sd(static_cast<std::size_t>(dims));
+  for (Index d = 0; d < dims; ++d)
+    sd[static_cast<std::size_t>(d)] = std::sqrt(ss[static_cast<std::size_t>(d)] / static_cast<double>(count));
+  return norm_stats_from(std::move(s.mean), sd, min_std);
+}
+
+NormStats norm_stats_from(std::vector<double> mean, const std::vector<double>& std,
+                          double min_std) {
+  ERD_CHECK(mean.size() == std.size(), ErrorKind::kShape, "norm_stats_from: ", mean.size(),
+            " means, ", std.size(), " deviations");
+  NormStats s;
+  s.mean = std::move(mean);
+  s.std.resize(std.size());
+  for (std::size_t d = 0; d < std.size(); ++d) {
+    if (!(std[d] >= min_std)) {
+      s.std[d] = 1.0;
+      s.ignored.push_back(static_cast<Index>(d));
     } else {
-      s.std[static_cast<std::size_t>(d)] = sd;
-      s.used.push_back(d);
+      s.std[d] = std[d];
+      s.used.push_back(static_cast<Index>(d));
     }
   }
   return s;
+}
+
+void RunningMoments::add(const Frames& frames) {
+  const Index dims = frames.cols(), n = frames.rows();
+  if (count_ == 0 && mean_.empty()) {
+    mean_.assign(static_cast<std::size_t>(dims), 0.0);
+    m2_.assign(static_cast<std::size_t>(dims), 0.0);
+  }
+  ERD_CHECK(dims == static_cast<Index>(mean_.size()), ErrorKind::kShape, "RunningMoments: ", dims,
+            " dims, the first sequence had ", mean_.size());
+  if (n == 0) return;
+  for (Index d = 0; d < dims; ++d) {
+    double sum = 0.0;
+    for (Index t = 0; t < n; ++t) sum += frames(t, d);
+    const double m = sum / static_cast<double>(n);
+    double m2 = 0.0;
+    for (Index t = 0; t < n; ++t) m2 += (frames(t, d) - m) * (frames(t, d) - m);
+    const auto k = static_cast<std::size_t>(d);
+    const double na = static_cast<double>(count_), nb = static_cast<double>(n), nab = na + nb;
+    const double delta = m - mean_[k];
+    mean_[k] += delta * nb / nab;
+    m2_[k] += m2 + delta * delta * na * nb / nab;
+  }
+  count_ += n;
+}
+
+std::vector<double> RunningMoments::std() const {
+  ERD_CHECK(count_ > 0, ErrorKind::kInvalidArgument, "RunningMoments: no frames added");
+  std::vector<double> out(m2_.size());
+  for (std::size_t d = 0; d < m2_.size(); ++d) out[d] = std::sqrt(m2_[d] / static_cast<double>(count_));
+  return out;
 }
 
 Frames normalize(const Frames& frames, const NormStats& stats) {

@@ -25,6 +25,28 @@ struct NormStats {
 
 NormStats compute_norm_stats(std::span<const Frames* const> sequences, double min_std = kMinStd);
 
+// The statistics from per-dimension means and population standard deviations: dims with
+// std < min_std are ignored and get std 1.
+NormStats norm_stats_from(std::vector<double> mean, const std::vector<double>& std,
+                          double min_std = kMinStd);
+
+// Means and population variances accumulated one sequence at a time, for data sets
+// streamed from disk: each sequence in two passes (about its own mean), merged into the
+// total with Chan, Golub and LeVeque's pairwise update, all in double. Agrees with
+// compute_norm_stats to rounding (tested), without holding the sequences.
+class RunningMoments {
+ public:
+  void add(const Frames& frames);  // kShape when the dims differ from the first sequence's
+  Index count() const { return count_; }
+  const std::vector<double>& mean() const { return mean_; }
+  std::vector<double> std() const;  // population
+  NormStats stats(double min_std = kMinStd) const { return norm_stats_from(mean_, std(), min_std); }
+
+ private:
+  Index count_ = 0;
+  std::vector<double> mean_, m2_;  // m2: sum of squared deviations from the mean
+};
+
 // [T, D] -> [T, used]: (x - mean) / std on the used dims.
 Frames normalize(const Frames& frames, const NormStats& stats);
 // [T, used] -> [T, D]: ignored dims come back as the training mean (0 on Human3.6M).

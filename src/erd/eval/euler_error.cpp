@@ -9,15 +9,16 @@
 namespace erd::eval {
 
 std::vector<double> to_protocol_euler(const Frames& expmap) {
-  using kinematics::kH36mDims;
-  ERD_CHECK(expmap.cols() == kH36mDims, ErrorKind::kShape, "Euler error: frames have ",
-            expmap.cols(), " dims, expected ", kH36mDims);
-  std::vector<double> out(static_cast<std::size_t>(expmap.rows() * kH36mDims), 0.0);
+  // The Human3.6M layout, or any skeleton's in the same layout (io/bvh_motion.h).
+  const Index D = expmap.cols();
+  ERD_CHECK(D >= 6 && (D - 3) % 3 == 0, ErrorKind::kShape, "Euler error: frames have ", D,
+            " dims, expected 3 + 3 * joints (99 for Human3.6M)");
+  std::vector<double> out(static_cast<std::size_t>(expmap.rows() * D), 0.0);
   for (Index t = 0; t < expmap.rows(); ++t) {
     const auto row = expmap.row(t);
-    double* dst = out.data() + t * kH36mDims;
+    double* dst = out.data() + t * D;
     // Triple 0 is the root rotation: converted and zeroed in the reference, so skipped.
-    for (Index k = 1; k < kinematics::kH36mJoints; ++k) {
+    for (Index k = 1; k < (D - 3) / 3; ++k) {
       const Index d = kinematics::h36m_rotation_dim(k);
       const Eigen::Vector3d r(row[static_cast<std::size_t>(d)],
                               row[static_cast<std::size_t>(d + 1)],

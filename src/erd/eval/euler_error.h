@@ -18,7 +18,8 @@
 
 namespace erd::eval {
 
-// [T, 99] exp-map frames -> [T, 99] protocol Euler angles, dims 0-5 zeroed, row-major.
+// [T, 99] exp-map frames -> [T, 99] protocol Euler angles, dims 0-5 zeroed, row-major. Any
+// skeleton in the same layout (3 + 3 * joints dims, io/bvh_motion.h) is converted alike.
 std::vector<double> to_protocol_euler(const Frames& expmap);
 
 // e(t) for t = 0 .. T-1 of one window. gt and pred: [T, 99] exp-map frames.

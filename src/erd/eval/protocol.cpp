@@ -121,6 +121,32 @@ double ActionResult::mean_cumulative(Index frames) const {
   return s / static_cast<double>(window_errors.size());
 }
 
+TestSet load_store_test_set(const io::MotionStore& store, Index stride,
+                            std::vector<std::string>* left_out) {
+  ERD_CHECK(std::abs(store.info().fps - 1000.0 / kFrameMs) < 1e-9, ErrorKind::kInvalidArgument,
+            store.folder().string(), ": the test horizons are defined at 25 fps and this data set is at ",
+            store.info().fps, " fps (make it with erd dataset --fps 25)");
+  ERD_CHECK(stride >= 1, ErrorKind::kInvalidArgument, "store test: stride must be >= 1");
+  TestSet out;
+  out.protocol.windows = WindowProtocol::kAll;
+  out.protocol.stride = stride;
+  const Index span = data::kObservedFrames + data::kFutureFrames;
+  for (Index s : store.split(io::StoreSplit::kTest)) {
+    const io::StoreStream& st = store.streams()[static_cast<std::size_t>(s)];
+    if (st.frames < span) {
+      if (left_out != nullptr) left_out->push_back(st.name);
+      continue;
+    }
+    TestAction a;
+    a.action = st.name;
+    a.sequences[0] = store.load(s);
+    for (Index start = 0; start + span <= st.frames; start += stride)
+      a.windows.push_back({1, start});
+    out.actions.push_back(std::move(a));
+  }
+  return out;
+}
+
 double ActionResult::mean_cumulative_grid(Index grid_points) const {
   ERD_CHECK(testable(), ErrorKind::kInvalidArgument, action, ": not testable");
   ERD_CHECK(grid_points >= 1 && 2 * grid_points <= data::kFutureFrames, ErrorKind::kInvalidArgument,

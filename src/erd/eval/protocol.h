@@ -22,6 +22,7 @@
 #include "erd/data/h36m.h"
 #include "erd/data/test_windows.h"
 #include "erd/eval/predictor.h"
+#include "erd/io/motion_store.h"
 
 namespace erd::eval {
 
@@ -68,6 +69,14 @@ struct TestSet {
 
 TestSet load_test_set(const data::H36mDataset& dataset, const std::vector<std::string>& actions,
                       ProgressSink& progress, const TestProtocol& protocol = {});
+
+// The held-out streams of a motion store (io/motion_store.h) as a test set: one entry per
+// stream (named after it), windows of 50 observed and 100 future frames starting every
+// `stride` frames from frame 0; streams shorter than 150 frames are left out and listed in
+// `left_out`. The store must be at 25 fps (kInvalidArgument otherwise), the rate the
+// horizons are defined at. Its test streams are read into memory.
+TestSet load_store_test_set(const io::MotionStore& store, Index stride,
+                            std::vector<std::string>* left_out = nullptr);
 
 struct ActionResult {
   std::string action;

@@ -93,6 +93,12 @@ std::string_view json_kind_name(JsonValue::Kind kind);
 // Compact form: no whitespace, members in order, numbers as their token.
 std::string to_json(const JsonValue& value);
 
+// Reading the JSON forms erd writes (model configurations, data-set indexes): a required
+// member and a non-negative integer below 2^40, each failing with kParse naming the source
+// and the key.
+const JsonValue& json_member(const JsonValue& obj, std::string_view key, const std::string& source);
+std::int64_t json_index(const JsonValue& v, std::string_view key, const std::string& source);
+
 // The byte offset of the first byte that is not part of a well-formed UTF-8 sequence
 // (RFC 3629: no overlong forms, no surrogates, nothing above U+10FFFF); nullopt if all
 // of `text` is valid.

@@ -25,7 +25,7 @@ std::vector<models::DenseSpec> dense_from(const JsonValue& v, std::string_view k
   std::vector<models::DenseSpec> out;
   for (const auto& d : v.as_array()) {
     out.push_back(
-        {json_index(json_member(d, "size", source), "size", source), json_member(d, "relu", source).as_bool()});
+        {io::json_index(io::json_member(d, "size", source), "size", source), io::json_member(d, "relu", source).as_bool()});
   }
   (void)key;
   return out;
@@ -38,20 +38,6 @@ std::string lstm_bias_hh_name(const std::string& bias_ih) {
 }
 
 }  // namespace
-
-const JsonValue& json_member(const JsonValue& obj, std::string_view key,
-                             const std::string& source) {
-  const JsonValue* v = obj.find(key);
-  ERD_CHECK(v != nullptr, ErrorKind::kParse, source, ": configuration lacks \"", key, "\"");
-  return *v;
-}
-
-Index json_index(const JsonValue& v, std::string_view key, const std::string& source) {
-  const auto u = v.as_uint64();
-  ERD_CHECK(u.has_value() && *u < (1ull << 40), ErrorKind::kParse, source, ": \"", key,
-            "\" must be a non-negative integer");
-  return static_cast<Index>(*u);
-}
 
 std::string config_to_json(const models::ErdConfig& c) {
   JsonValue::Array lstm;
@@ -77,27 +63,27 @@ std::string config_to_json(const models::ErdConfig& c) {
 models::ErdConfig config_from_json(const std::string& json, const std::string& source) {
   const JsonValue v = io::parse_json(json, source);
   models::ErdConfig c;
-  c.name = json_member(v, "name", source).as_string();
-  c.input_dims = json_index(json_member(v, "input_dims", source), "input_dims", source);
-  c.encoder = dense_from(json_member(v, "encoder", source), "encoder", source);
+  c.name = io::json_member(v, "name", source).as_string();
+  c.input_dims = io::json_index(io::json_member(v, "input_dims", source), "input_dims", source);
+  c.encoder = dense_from(io::json_member(v, "encoder", source), "encoder", source);
   c.lstm.clear();
-  for (const auto& h : json_member(v, "lstm", source).as_array())
-    c.lstm.push_back(json_index(h, "lstm", source));
-  c.skip_input = json_member(v, "skip_input", source).as_bool();
-  c.skip_output = json_member(v, "skip_output", source).as_bool();
-  c.peepholes = json_member(v, "peepholes", source).as_bool();
-  c.decoder = dense_from(json_member(v, "decoder", source), "decoder", source);
-  const std::string output = json_member(v, "output", source).as_string();
+  for (const auto& h : io::json_member(v, "lstm", source).as_array())
+    c.lstm.push_back(io::json_index(h, "lstm", source));
+  c.skip_input = io::json_member(v, "skip_input", source).as_bool();
+  c.skip_output = io::json_member(v, "skip_output", source).as_bool();
+  c.peepholes = io::json_member(v, "peepholes", source).as_bool();
+  c.decoder = dense_from(io::json_member(v, "decoder", source), "decoder", source);
+  const std::string output = io::json_member(v, "output", source).as_string();
   ERD_CHECK(output == "gmm" || output == "euclidean", ErrorKind::kParse, source,
             ": unknown output \"", output, "\"");
   c.output = output == "gmm" ? models::OutputKind::kGmm : models::OutputKind::kEuclidean;
-  c.gmm.components = json_index(json_member(v, "gmm_components", source), "gmm_components", source);
-  c.gmm.variance_pad = json_member(v, "gmm_variance_pad", source).as_double();
-  c.init_scale = json_member(v, "init_scale", source).as_double();
-  c.recurrent_clip = json_member(v, "recurrent_clip", source).as_double();
+  c.gmm.components = io::json_index(io::json_member(v, "gmm_components", source), "gmm_components", source);
+  c.gmm.variance_pad = io::json_member(v, "gmm_variance_pad", source).as_double();
+  c.init_scale = io::json_member(v, "init_scale", source).as_double();
+  c.recurrent_clip = io::json_member(v, "recurrent_clip", source).as_double();
   // Files written before truncation existed trained with full BPTT.
   const JsonValue* truncate = v.find("bptt_truncate");
-  c.bptt_truncate = truncate ? json_index(*truncate, "bptt_truncate", source) : 0;
+  c.bptt_truncate = truncate ? io::json_index(*truncate, "bptt_truncate", source) : 0;
   return c;
 }
 
@@ -128,26 +114,26 @@ std::string train_config_to_json(const TrainConfig& t) {
 TrainConfig train_config_from_json(const std::string& json, const std::string& source) {
   const JsonValue v = io::parse_json(json, source);
   TrainConfig t;
-  t.windows.length = json_index(json_member(v, "window_length", source), "window_length", source);
-  t.windows.first = json_index(json_member(v, "window_first", source), "window_first", source);
-  t.windows.stride = json_index(json_member(v, "window_stride", source), "window_stride", source);
-  t.batch = json_index(json_member(v, "batch", source), "batch", source);
-  t.iterations = json_index(json_member(v, "iterations", source), "iterations", source);
-  t.optimizer = json_member(v, "optimizer", source).as_string();
-  t.momentum = json_member(v, "momentum", source).as_double();
-  t.lr.base = json_member(v, "lr", source).as_double();
+  t.windows.length = io::json_index(io::json_member(v, "window_length", source), "window_length", source);
+  t.windows.first = io::json_index(io::json_member(v, "window_first", source), "window_first", source);
+  t.windows.stride = io::json_index(io::json_member(v, "window_stride", source), "window_stride", source);
+  t.batch = io::json_index(io::json_member(v, "batch", source), "batch", source);
+  t.iterations = io::json_index(io::json_member(v, "iterations", source), "iterations", source);
+  t.optimizer = io::json_member(v, "optimizer", source).as_string();
+  t.momentum = io::json_member(v, "momentum", source).as_double();
+  t.lr.base = io::json_member(v, "lr", source).as_double();
   t.lr.boundaries.clear();
-  for (const auto& d : json_member(v, "lr_drops", source).as_array()) {
-    t.lr.boundaries.emplace_back(json_index(d.as_array().at(0), "lr_drops", source),
+  for (const auto& d : io::json_member(v, "lr_drops", source).as_array()) {
+    t.lr.boundaries.emplace_back(io::json_index(d.as_array().at(0), "lr_drops", source),
                                  d.as_array().at(1).as_double());
   }
-  t.clip = json_member(v, "clip", source).as_double();
+  t.clip = io::json_member(v, "clip", source).as_double();
   t.noise.clear();
-  for (const auto& n : json_member(v, "noise", source).as_array()) {
-    t.noise.emplace_back(json_index(n.as_array().at(0), "noise", source),
+  for (const auto& n : io::json_member(v, "noise", source).as_array()) {
+    t.noise.emplace_back(io::json_index(n.as_array().at(0), "noise", source),
                          n.as_array().at(1).as_double());
   }
-  t.seed = json_member(v, "seed", source).as_uint64().value_or(1);
+  t.seed = io::json_member(v, "seed", source).as_uint64().value_or(1);
   return t;
 }
 
@@ -288,13 +274,13 @@ LoadedModel load_model(const io::Safetensors& st, const std::string& source) {
     const JsonValue s = io::parse_json(*sj, source + " erd.train_state");
     TrainState state;
     state.iteration =
-        static_cast<long long>(json_member(s, "iteration", source).as_uint64().value_or(0));
-    state.epoch = static_cast<Index>(json_member(s, "epoch", source).as_uint64().value_or(0));
-    state.position = static_cast<Index>(json_member(s, "position", source).as_uint64().value_or(0));
-    state.epoch_lr = json_member(s, "epoch_lr", source).as_double();
-    state.epoch_noise = json_member(s, "epoch_noise", source).as_double();
+        static_cast<long long>(io::json_member(s, "iteration", source).as_uint64().value_or(0));
+    state.epoch = static_cast<Index>(io::json_member(s, "epoch", source).as_uint64().value_or(0));
+    state.position = static_cast<Index>(io::json_member(s, "position", source).as_uint64().value_or(0));
+    state.epoch_lr = io::json_member(s, "epoch_lr", source).as_double();
+    state.epoch_noise = io::json_member(s, "epoch_noise", source).as_double();
     out.train_state = state;
-    out.adam.t = static_cast<long long>(json_member(s, "adam_t", source).as_uint64().value_or(0));
+    out.adam.t = static_cast<long long>(io::json_member(s, "adam_t", source).as_uint64().value_or(0));
     auto buffer = [&](const char* name, FloatBuffer& b) {
       if (const io::Tensor* t = st.find(name)) {
         const std::vector<float> v = t->as_f32();

@@ -63,12 +63,6 @@ void add_param_tensors(io::Safetensors& st, const nn::ParamStore& ps, bool half)
 void read_param_tensors(const io::Safetensors& st, nn::ParamStore& ps, const std::string& source);
 Index stored_float_values(const io::Safetensors& st);
 
-// Reading the JSON forms of every model file: a required member and a non-negative integer,
-// each failing with kParse naming the file and the key.
-const io::JsonValue& json_member(const io::JsonValue& obj, std::string_view key,
-                                 const std::string& source);
-Index json_index(const io::JsonValue& v, std::string_view key, const std::string& source);
-
 // The JSON forms kept in the metadata (also used for the models/ sidecars).
 std::string config_to_json(const models::ErdConfig& config);
 models::ErdConfig config_from_json(const std::string& json, const std::string& source);

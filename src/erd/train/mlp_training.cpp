@@ -30,14 +30,14 @@ std::string model_config_json(const models::MotionMlpConfig& c) {
 models::MotionMlpConfig model_config_from(const std::string& json, const std::string& source) {
   const JsonValue v = io::parse_json(json, source);
   models::MotionMlpConfig c;
-  c.dims = json_index(json_member(v, "dims", source), "dims", source);
-  c.observed = json_index(json_member(v, "observed", source), "observed", source);
-  c.predicted = json_index(json_member(v, "predicted", source), "predicted", source);
-  c.blocks = json_index(json_member(v, "blocks", source), "blocks", source);
-  c.dct = json_member(v, "dct", source).as_bool();
-  c.layer_norm = json_member(v, "layer_norm", source).as_bool();
-  c.residual_output = json_member(v, "residual_output", source).as_bool();
-  c.velocity_weight = json_member(v, "velocity_weight", source).as_double();
+  c.dims = io::json_index(io::json_member(v, "dims", source), "dims", source);
+  c.observed = io::json_index(io::json_member(v, "observed", source), "observed", source);
+  c.predicted = io::json_index(io::json_member(v, "predicted", source), "predicted", source);
+  c.blocks = io::json_index(io::json_member(v, "blocks", source), "blocks", source);
+  c.dct = io::json_member(v, "dct", source).as_bool();
+  c.layer_norm = io::json_member(v, "layer_norm", source).as_bool();
+  c.residual_output = io::json_member(v, "residual_output", source).as_bool();
+  c.velocity_weight = io::json_member(v, "velocity_weight", source).as_double();
   return c;
 }
 
@@ -59,33 +59,32 @@ std::string train_config_json(const MlpTrainConfig& t) {
 MlpTrainConfig train_config_from(const std::string& json, const std::string& source) {
   const JsonValue v = io::parse_json(json, source);
   MlpTrainConfig t;
-  t.batch = json_index(json_member(v, "batch", source), "batch", source);
-  t.iterations = json_index(json_member(v, "iterations", source), "iterations", source);
-  t.lr.base = json_member(v, "lr", source).as_double();
+  t.batch = io::json_index(io::json_member(v, "batch", source), "batch", source);
+  t.iterations = io::json_index(io::json_member(v, "iterations", source), "iterations", source);
+  t.lr.base = io::json_member(v, "lr", source).as_double();
   t.lr.boundaries.clear();
-  for (const auto& d : json_member(v, "lr_drops", source).as_array()) {
-    t.lr.boundaries.emplace_back(json_index(d.as_array().at(0), "lr_drops", source),
+  for (const auto& d : io::json_member(v, "lr_drops", source).as_array()) {
+    t.lr.boundaries.emplace_back(io::json_index(d.as_array().at(0), "lr_drops", source),
                                  d.as_array().at(1).as_double());
   }
-  t.weight_decay = json_member(v, "weight_decay", source).as_double();
-  t.reverse = json_member(v, "reverse", source).as_bool();
-  t.seed = json_member(v, "seed", source).as_uint64().value_or(1);
+  t.weight_decay = io::json_member(v, "weight_decay", source).as_double();
+  t.reverse = io::json_member(v, "reverse", source).as_bool();
+  t.seed = io::json_member(v, "seed", source).as_uint64().value_or(1);
   return t;
 }
 
 }  // namespace
 
-MlpTrainer::MlpTrainer(models::MotionMlp& model, std::vector<Frames> streams,
+MlpTrainer::MlpTrainer(models::MotionMlp& model, std::shared_ptr<const data::Streams> streams,
                        MlpTrainConfig config)
     : model_(model), streams_(std::move(streams)), config_(std::move(config)) {
   const auto& c = model_.config();
   const Index span = c.observed + c.predicted;
   ERD_CHECK(config_.batch >= 1, ErrorKind::kInvalidArgument, "mlp training: batch ", config_.batch);
-  for (Index s = 0; s < static_cast<Index>(streams_.size()); ++s) {
-    const Frames& f = streams_[static_cast<std::size_t>(s)];
-    ERD_CHECK(f.cols() == c.dims, ErrorKind::kShape, "mlp training: stream ", s, " has ",
-              f.cols(), " dims, the model ", c.dims);
-    for (Index a = 0; a + span <= f.rows(); ++a) windows_.emplace_back(s, a);
+  ERD_CHECK(streams_->dims() == c.dims, ErrorKind::kShape, "mlp training: streams have ",
+            streams_->dims(), " dims, the model ", c.dims);
+  for (Index s = 0; s < streams_->count(); ++s) {
+    for (Index a = 0; a + span <= streams_->frames(s); ++a) windows_.emplace_back(s, a);
   }
   ERD_CHECK(!windows_.empty(), ErrorKind::kInvalidArgument,
             "mlp training: no stream is long enough for one window of ", span, " frames");
@@ -110,13 +109,13 @@ MlpStepReport MlpTrainer::step() {
     const bool reverse = config_.reverse && rng.uniform() < 0.5;
     if (b < shard.begin || b >= shard.begin + shard.count) continue;
     const Index col = b - shard.begin;
-    const Frames& f = streams_[static_cast<std::size_t>(s)];
+    rows_.resize(static_cast<std::size_t>(span * D));
+    streams_->read(s, a, span, rows_.data());
     for (Index k = 0; k < span; ++k) {
-      const Index frame = a + (reverse ? span - 1 - k : k);
+      const Index frame = reverse ? span - 1 - k : k;
       float* dst = k < T ? x_.data() + (k * shard.count + col) * D
                          : y_.data() + ((k - T) * shard.count + col) * D;
-      const auto row = f.row(frame);
-      std::copy(row.begin(), row.end(), dst);
+      std::copy_n(rows_.data() + frame * D, D, dst);
     }
   }
   model_.params().zero_grads();
@@ -229,8 +228,8 @@ MlpFile load_mlp(const io::Safetensors& st, const std::string& source) {
     ERD_CHECK(sj.has_value(), ErrorKind::kParse, source,
               ": erd.train_config without erd.train_state");
     const JsonValue s = io::parse_json(*sj, source + " erd.train_state");
-    out.iteration = json_index(json_member(s, "iteration", source), "iteration", source);
-    out.adam.t = json_index(json_member(s, "adam_t", source), "adam_t", source);
+    out.iteration = io::json_index(io::json_member(s, "iteration", source), "iteration", source);
+    out.adam.t = io::json_index(io::json_member(s, "adam_t", source), "adam_t", source);
     for (auto [name, buffer] :
          {std::pair{"optim.adam_m", &out.adam.m}, std::pair{"optim.adam_v", &out.adam.v}}) {
       if (const io::Tensor* t = st.find(name)) {

@@ -22,6 +22,7 @@
 
 #include "erd/core/frames.h"
 #include "erd/data/normalization.h"
+#include "erd/data/streams.h"
 #include "erd/io/safetensors.h"
 #include "erd/models/motion_mlp.h"
 #include "erd/nn/optim.h"
@@ -48,7 +49,11 @@ class MlpTrainer {
  public:
   // streams: [n, dims] raw values of the predicted dims; those shorter than one window are
   // skipped. Throws kInvalidArgument when no stream holds a window.
-  MlpTrainer(models::MotionMlp& model, std::vector<Frames> streams, MlpTrainConfig config);
+  MlpTrainer(models::MotionMlp& model, std::shared_ptr<const data::Streams> streams,
+             MlpTrainConfig config);
+  MlpTrainer(models::MotionMlp& model, std::vector<Frames> streams, MlpTrainConfig config)
+      : MlpTrainer(model, std::make_shared<const data::MemoryStreams>(std::move(streams)),
+                   std::move(config)) {}
   MlpStepReport step();
   bool done() const { return iteration_ >= config_.iterations; }
   long long iteration() const { return iteration_; }
@@ -60,12 +65,13 @@ class MlpTrainer {
 
  private:
   models::MotionMlp& model_;
-  std::vector<Frames> streams_;
+  std::shared_ptr<const data::Streams> streams_;
   MlpTrainConfig config_;
   std::vector<std::pair<Index, Index>> windows_;  // (stream, first frame)
   long long iteration_ = 0;
   nn::Adam adam_;
   FloatBuffer x_, y_;
+  std::vector<float> rows_;  // one window's frames as read
 };
 
 // The predicted dims of a training set's statistics: used dims without the root (0-5).

@@ -15,16 +15,17 @@ double noise_at(const TrainConfig& config, long long iteration) {
   return std;
 }
 
-Trainer::Trainer(models::ErdModel& model, std::vector<Frames> streams, TrainConfig config)
+Trainer::Trainer(models::ErdModel& model, std::shared_ptr<const data::Streams> streams,
+                 TrainConfig config)
     : model_(model), streams_(std::move(streams)), config_(std::move(config)) {
-  ERD_CHECK(!streams_.empty(), ErrorKind::kInvalidArgument, "train: no training sequences");
-  ERD_CHECK(streams_.front().cols() == model_.config().input_dims, ErrorKind::kShape,
-            "train: frames have ", streams_.front().cols(), " dims, the model expects ",
+  ERD_CHECK(streams_->count() > 0, ErrorKind::kInvalidArgument, "train: no training sequences");
+  ERD_CHECK(streams_->dims() == model_.config().input_dims, ErrorKind::kShape,
+            "train: frames have ", streams_->dims(), " dims, the model expects ",
             model_.config().input_dims);
   ERD_CHECK(config_.batch >= 1, ErrorKind::kInvalidArgument, "train: batch must be >= 1");
   ERD_CHECK(config_.optimizer == "sgd" || config_.optimizer == "adam", ErrorKind::kInvalidArgument,
             "train: optimizer must be sgd or adam, got ", config_.optimizer);
-  windows_ = make_windows(streams_, config_.windows);
+  windows_ = make_windows(*streams_, config_.windows);
   ERD_CHECK(!windows_.empty(), ErrorKind::kInvalidArgument,
             "train: no sequence is longer than a window of ",
             config_.windows.length + config_.windows.first + 1, " frames");
@@ -61,7 +62,7 @@ StepReport Trainer::step() {
   if (shard.count > 0) {
     x_.resize(static_cast<std::size_t>(L * shard.count * D));
     y_.resize(static_cast<std::size_t>(L * shard.count * D));
-    fill_batch(streams_, windows_, order_, state_.position + shard.begin, shard.count,
+    fill_batch(*streams_, windows_, order_, state_.position + shard.begin, shard.count,
                config_.windows, state_.epoch_noise, config_.seed, state_.epoch, x_.data(),
                y_.data());
     model_.forward(x_.data(), L, shard.count);

@@ -12,11 +12,13 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "erd/core/progress.h"
+#include "erd/data/streams.h"
 #include "erd/models/erd.h"
 #include "erd/nn/optim.h"
 #include "erd/train/windows.h"
@@ -58,7 +60,12 @@ struct StepReport {
 
 class Trainer {
  public:
-  Trainer(models::ErdModel& model, std::vector<Frames> streams, TrainConfig config);
+  // streams: [n, input_dims] normalised frames, in memory or read from a store.
+  Trainer(models::ErdModel& model, std::shared_ptr<const data::Streams> streams,
+          TrainConfig config);
+  Trainer(models::ErdModel& model, std::vector<Frames> streams, TrainConfig config)
+      : Trainer(model, std::make_shared<const data::MemoryStreams>(std::move(streams)),
+                std::move(config)) {}
 
   StepReport step();
   bool done() const { return state_.iteration >= config_.iterations; }
@@ -77,7 +84,7 @@ class Trainer {
   void start_epoch();
 
   models::ErdModel& model_;
-  std::vector<Frames> streams_;
+  std::shared_ptr<const data::Streams> streams_;
   TrainConfig config_;
   std::vector<Window> windows_;
   std::vector<Index> order_;

@@ -6,14 +6,13 @@
 
 namespace erd::train {
 
-std::vector<Window> make_windows(const std::vector<Frames>& streams, const WindowSpec& spec) {
+std::vector<Window> make_windows(const data::Streams& streams, const WindowSpec& spec) {
   ERD_CHECK(spec.length >= 1 && spec.stride >= 1 && spec.first >= 0, ErrorKind::kInvalidArgument,
             "windows: length and stride must be >= 1");
   std::vector<Window> out;
-  for (std::size_t s = 0; s < streams.size(); ++s) {
-    const Index n = streams[s].rows();
-    for (Index a = spec.first; a + spec.length + 1 < n; a += spec.stride)
-      out.push_back({static_cast<Index>(s), a});
+  for (Index s = 0; s < streams.count(); ++s) {
+    const Index n = streams.frames(s);
+    for (Index a = spec.first; a + spec.length + 1 < n; a += spec.stride) out.push_back({s, a});
   }
   return out;
 }
@@ -29,23 +28,24 @@ std::vector<Index> epoch_order(Index windows, std::uint64_t seed, Index epoch) {
   return order;
 }
 
-void fill_batch(const std::vector<Frames>& streams, const std::vector<Window>& windows,
+void fill_batch(const data::Streams& streams, const std::vector<Window>& windows,
                 const std::vector<Index>& order, Index begin, Index batch, const WindowSpec& spec,
                 double noise_std, std::uint64_t seed, Index epoch, float* x, float* y) {
   ERD_CHECK(begin >= 0 && begin + batch <= static_cast<Index>(order.size()),
             ErrorKind::kInvalidArgument, "fill_batch: windows [", begin, ", ", begin + batch,
             ") outside the epoch of ", order.size());
-  const Index D = streams.front().cols();
+  const Index D = streams.dims();
   const Index L = spec.length;
+  std::vector<float> rows(static_cast<std::size_t>((L + 1) * D));
   for (Index b = 0; b < batch; ++b) {
     const Window& w = windows[order[begin + b]];
-    const Frames& s = streams[w.stream];
+    streams.read(w.stream, w.start, L + 1, rows.data());
     // Noise of window (epoch, position in the shuffled order): independent of batch size.
     Rng rng =
         Rng(seed).split("noise").split(std::to_string(epoch) + "/" + std::to_string(begin + b));
     for (Index t = 0; t < L; ++t) {
-      const auto in = s.row(w.start + t);
-      const auto out = s.row(w.start + t + 1);
+      const float* in = rows.data() + t * D;
+      const float* out = in + D;
       float* xr = x + (t * batch + b) * D;
       float* yr = y + (t * batch + b) * D;
       const bool noisy = noise_std > 0.0 && rng.uniform() < 0.5;

@@ -16,6 +16,7 @@
 
 #include "erd/core/frames.h"
 #include "erd/core/rng.h"
+#include "erd/data/streams.h"
 
 namespace erd::train {
 
@@ -30,15 +31,16 @@ struct Window {
   Index start;
 };
 
-std::vector<Window> make_windows(const std::vector<Frames>& streams, const WindowSpec& spec);
+std::vector<Window> make_windows(const data::Streams& streams, const WindowSpec& spec);
 
 // One epoch's batch order: a permutation of the windows from Rng(seed).split("shuffle")
 // for this epoch.
 std::vector<Index> epoch_order(Index windows, std::uint64_t seed, Index epoch);
 
 // Fills x and y ([L, B, D], time-major) for windows order[begin .. begin + B), adding the
-// curriculum noise of this epoch with standard deviation noise_std (0: none).
-void fill_batch(const std::vector<Frames>& streams, const std::vector<Window>& windows,
+// curriculum noise of this epoch with standard deviation noise_std (0: none). Each window's
+// L + 1 rows are read from `streams` once (from disk for a store).
+void fill_batch(const data::Streams& streams, const std::vector<Window>& windows,
                 const std::vector<Index>& order, Index begin, Index batch, const WindowSpec& spec,
                 double noise_std, std::uint64_t seed, Index epoch, float* x, float* y);
 
