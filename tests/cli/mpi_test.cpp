@@ -116,6 +116,26 @@ TEST_F(MpiTraining, OneTwoAndThreeRanksTrainTheSameErdAndResumeAcrossCountsOnRea
   expect_same_training(one, resumed);
 }
 
+TEST_F(MpiTraining, TwoRanksTrainTheSameErdFromAStoreEachReadingItsShare) {
+  erd::testing::TempDir tmp;
+  for (int i = 0; i < 12; ++i)
+    erd::testing::write_text(tmp.path() / ("in/take_" + std::to_string(i) + ".bvh"),
+                             erd::testing::synthetic_bvh_text(120, 0.4 * i));
+  std::string log;
+  ASSERT_EQ(run(std::string(ERD_BINARY) + " -q dataset --in " + (tmp.path() / "in").string() +
+                    " --out " + (tmp.path() / "store").string(),
+                &log),
+            0)
+      << log;
+  const std::string args =
+      " --threads 1 train -q --model erd --encoder 16r --lstm 16 --decoder 16r --batch 6 "
+      "--seq 30 --stride 20 --checkpoint-every 5 --validate-every 0 --iterations 5 --store " +
+      (tmp.path() / "store").string() + " --out ";
+  ASSERT_EQ(run(mpirun(1) + args + (tmp.path() / "a").string(), &log), 0) << log;
+  ASSERT_EQ(run(mpirun(2) + args + (tmp.path() / "b").string(), &log), 0) << log;
+  expect_same_training(tmp.path() / "a", tmp.path() / "b");
+}
+
 TEST_F(MpiTraining, TwoRanksTrainTheSameMlpOnRealData) {
   ERD_REQUIRE_DATA(dir);
   erd::testing::TempDir tmp;
