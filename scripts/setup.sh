@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package that erd needs to build and test (clang-14 and its
-# runtime for the sanitizer and fuzzing build, ffmpeg for MP4, blender for the BVH
-# integration test); with --bench also what
+# runtime for the sanitizer and fuzzing build, ffmpeg for MP4, blender and three.js under
+# node for the BVH integration tests); with --bench also what
 # the side-by-side benchmarks run (PyTorch, GNU time). Idempotent: when everything is
 # present it does nothing (no apt-get update).
 set -euo pipefail
@@ -13,7 +13,7 @@ packages=(
   assimp-testmodels
   clang-14 libclang-rt-14-dev
   libopenmpi-dev openmpi-bin
-  ffmpeg blender
+  ffmpeg blender nodejs libjs-three
 )
 if [ "${1:-}" = "--bench" ]; then
   packages+=(python3-torch time)

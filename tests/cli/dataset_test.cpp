@@ -105,5 +105,58 @@ TEST(CliDataset, MemoryStaysBoundedAsTheCorpusGrowsTenfold) {
       << large_train.peak_kb << " KB for 3000";
 }
 
+// The whole path a user of their own BVH data takes: dataset, train, eval on the held-out
+// files, predict from a BVH file into BVH of the same skeleton.
+TEST(CliDataset, TrainEvalAndPredictOnABvhFolder) {
+  erd::testing::TempDir tmp;
+  for (int i = 0; i < 6; ++i) {
+    erd::testing::write_text(tmp.path() / ("in/take_" + std::to_string(i) + ".bvh"),
+                             erd::testing::synthetic_bvh_text(240, 0.5 * i));
+  }
+  const std::string erd = ERD_BINARY;
+  const std::string store = (tmp.path() / "store").string(), run = (tmp.path() / "run").string();
+  std::string log;
+  ASSERT_EQ(erd::testing::run_command(erd + " dataset --in " + (tmp.path() / "in").string() +
+                                          " --out " + store + " --fps 25 --test 'take_5.bvh'",
+                                      &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("5 training files (1000 frames), 1 held out (200 frames), 24 dims at 25 fps"),
+            std::string::npos)
+      << log;
+  ASSERT_EQ(erd::testing::run_command(
+                erd + " --threads 1 train -q --model erd --store " + store +
+                    " --encoder 16r --lstm 16 --decoder 16r --batch 4 --seq 40 --iterations 6 "
+                    "--checkpoint-every 3 --validate-every 3 --out " + run,
+                &log),
+            0)
+      << log;
+  // Validation ran on the held-out stream.
+  EXPECT_NE(erd::testing::read_text(tmp.path() / "run/validation.csv").find("6,take_5,"),
+            std::string::npos);
+  const std::string model = run + "/checkpoint.safetensors";
+  ASSERT_EQ(erd::testing::run_command(erd + " -q eval --format csv --stride 25 --store " + store +
+                                          " --model " + model + ",zero-velocity",
+                                      &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("take_5"), std::string::npos) << log;
+  EXPECT_NE(erd::testing::run_command(erd + " -q eval --store " + store + " --model 6-gram", &log),
+            0);
+  EXPECT_NE(log.find("cannot run on a --store"), std::string::npos) << log;
+  const auto out = tmp.path() / "pred.bvh";
+  ASSERT_EQ(erd::testing::run_command(erd + " -q predict --model " + model + " --input " +
+                                          (tmp.path() / "in/take_5.bvh").string() +
+                                          " --frames 30 --out " + out.string(),
+                                      &log),
+            0)
+      << log;
+  const std::string bvh = erd::testing::read_text(out);
+  EXPECT_NE(bvh.find("JOINT Spine"), std::string::npos);
+  EXPECT_NE(bvh.find("JOINT RightLeg"), std::string::npos);
+  EXPECT_NE(bvh.find("Frames: 30"), std::string::npos);
+  EXPECT_NE(bvh.find("Frame Time: 0.04"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace erd

@@ -60,6 +60,9 @@ CLI::App* add_eval(CLI::App& app, EvalFlags& flags) {
   cmd->add_option("--model", flags.models,
                   "Comma-separated models, or all: zero-velocity, constant-velocity, 6-gram")
       ->capture_default_str();
+  cmd->add_option("--store", flags.store,
+                  "Evaluate on the held-out streams of a data set made by erd dataset (25 fps), "
+                  "windows every --stride frames, instead of Human3.6M");
   cmd->add_option("--actions", flags.actions,
                   "Comma-separated actions, or all (15; untestable ones are listed as gaps)")
       ->capture_default_str();
@@ -168,10 +171,25 @@ int run_eval(const EvalFlags& flags, bool quiet) {
     window_protocols.push_back(eval::parse_window_protocol(p));
   std::vector<eval::Metric> metrics;
   for (const auto& m : split_commas(flags.metric)) metrics.push_back(eval::parse_metric(m));
-  const auto data_dir = data::resolve_data_dir(flags.data.data);
+  // A store replaces Human3.6M: its held-out streams are the test set, one entry each.
+  std::shared_ptr<const io::MotionStore> store;
+  std::optional<data::H36mDataset> dataset;
+  std::string data_source;
+  if (flags.store) {
+    store = std::make_shared<const io::MotionStore>(*flags.store);
+    window_protocols = {eval::WindowProtocol::kStore};
+    data_source = *flags.store;
+    ERD_CHECK(store->info().skeleton_bvh.empty() ||
+                  std::find(metrics.begin(), metrics.end(), eval::Metric::kMpjpe) == metrics.end(),
+              ErrorKind::kInvalidArgument,
+              "--metric mpjpe uses the Human3.6M skeleton; this data set has its own (use euler)");
+  } else {
+    const auto data_dir = data::resolve_data_dir(flags.data.data);
+    dataset.emplace(data_dir);
+    data_source = data_dir.string();
+  }
 
   StderrProgress progress(quiet);
-  const data::H36mDataset dataset(data_dir);
   std::vector<eval::Evaluation> evaluations;
   for (const auto windows : window_protocols) {
     // Predictors are made afresh for each window protocol: a stochastic one (the CRBM) draws
@@ -179,7 +197,7 @@ int run_eval(const EvalFlags& flags, bool quiet) {
     // which protocols ran before it. Notes are kept once.
     std::vector<Entry> entries;
     for (const auto& name : models) {
-      MadePredictor made = make_predictor(name, dataset, flags.predictor, progress);
+      MadePredictor made = make_predictor(name, dataset ? &*dataset : nullptr, flags.predictor, progress);
       for (const auto& note : made.notes) {
         if (std::find(options.notes.begin(), options.notes.end(), note) != options.notes.end())
           continue;
@@ -195,7 +213,7 @@ int run_eval(const EvalFlags& flags, bool quiet) {
       for (int s = 1; s <= flags.seeds; ++s) {
         PredictorOptions po = flags.predictor;
         po.seed = static_cast<std::uint64_t>(s);
-        MadePredictor seeded = make_predictor(name, dataset, po, progress);
+        MadePredictor seeded = make_predictor(name, dataset ? &*dataset : nullptr, po, progress);
         const std::string label = seeded.label + " seed " + std::to_string(s);
         entries.push_back({std::move(seeded), label, made.published_as, s});
       }
@@ -203,7 +221,16 @@ int run_eval(const EvalFlags& flags, bool quiet) {
     eval::TestProtocol protocol;
     protocol.windows = windows;
     protocol.stride = flags.stride;
-    const eval::TestSet test = eval::load_test_set(dataset, actions, progress, protocol);
+    std::vector<std::string> left_out;
+    const eval::TestSet test =
+        store ? eval::load_store_test_set(*store, flags.stride, &left_out)
+              : eval::load_test_set(*dataset, actions, progress, protocol);
+    if (!left_out.empty()) {
+      options.notes.push_back(std::to_string(left_out.size()) +
+                              " held-out streams are shorter than 150 frames and not scored");
+    }
+    ERD_CHECK(!test.actions.empty(), ErrorKind::kInvalidArgument, data_source,
+              ": no held-out stream of 150 frames or more to evaluate on");
     // Each window is predicted once and scored with every metric.
     std::vector<eval::Evaluation> evs;
     for (const auto metric : metrics) {
@@ -243,7 +270,7 @@ int run_eval(const EvalFlags& flags, bool quiet) {
   if (dist::rank() != 0) return 0;
   std::cout << render_all(flags.format, options) << std::flush;
   eval::ReportOptions with_provenance = options;
-  with_provenance.provenance = provenance(data_dir.string());
+  with_provenance.provenance = provenance(data_source);
   if (flags.out) io::write_file_atomic(*flags.out, render_all(flags.format, with_provenance));
   if (flags.results) {
     const std::filesystem::path dir(*flags.results);

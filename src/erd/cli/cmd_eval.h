@@ -18,6 +18,7 @@ namespace erd::cli {
 
 struct EvalFlags {
   DataFlags data;
+  std::optional<std::string> store;  // a data set of erd dataset: its held-out streams
   std::string models = "zero-velocity";
   std::string actions = "all";
   std::string horizons = "80,160,320,400,560,1000";

@@ -27,10 +27,17 @@ CLI::App* add_generate(CLI::App& app, GenerateFlags& f) {
 }
 
 int run_generate(const GenerateFlags& f, bool quiet) {
-  const Index frames = std::lround(f.seconds * 25.0);
-  const Prefix prefix = load_prefix(f.prefix, frames);
+  const double fps = model_fps(f.model);
+  const Index frames = std::lround(f.seconds * fps);
+  const Prefix prefix = load_prefix(f.prefix, frames, fps);
   const Frames motion = continue_and_write(f.model, prefix, frames, f.sample, f.seed, f.out, f.prefix.data);
   if (quiet) return 0;
+  if (prefix.skeleton) {
+    // The freeze and drift checks below compare with Human3.6M poses.
+    std::fprintf(stderr, "generate: %lld frames (%.1f s at %g fps) after %s\n",
+                 static_cast<long long>(frames), f.seconds, fps, prefix.description.c_str());
+    return 0;
+  }
   // The checks compare with real motion: the training data of the paper's three actions.
   const data::H36mDataset dataset(data::resolve_data_dir(f.prefix.data.data));
   NullProgress silent;

@@ -48,17 +48,26 @@ Frames continue_and_write(const std::string& model, const Prefix& prefix, Index 
             sample ? models::GmmDecode::kSample : models::GmmDecode::kMostProbableMean, &rng),
         loaded.norm);
   } else {
-    const data::H36mDataset dataset(data::resolve_data_dir(data.data));
+    // Only the 6-gram searches the Human3.6M files.
+    std::optional<data::H36mDataset> dataset;
+    if (model == "6-gram") dataset.emplace(data::resolve_data_dir(data.data));
     PredictorOptions options;
     options.seed = seed;
     NullProgress quiet;
-    future = make_predictor(model, dataset, options, quiet).predict(prefix.observed, frames);
+    future = make_predictor(model, dataset ? &*dataset : nullptr, options, quiet)
+                 .predict(prefix.observed, frames);
   }
-  // A .bvh name gets BVH (25 fps, the root trajectory from the predicted increments, each
-  // standing for two raw 50 fps steps).
-  const std::string text = out.ends_with(".bvh")
-                               ? io::format_bvh(io::h36m_to_bvh(future, {25.0, true, 1.0, 2.0}))
-                               : data::format_expmap_text(future);
+  // A .bvh name gets BVH: of the input's skeleton for a BVH input (at the model's rate, each
+  // root increment one step); otherwise of Human3.6M (25 fps, the root trajectory from the
+  // predicted increments, each standing for two raw 50 fps steps).
+  std::string text;
+  if (!out.ends_with(".bvh")) {
+    text = data::format_expmap_text(future);
+  } else if (prefix.skeleton) {
+    text = io::format_bvh(io::motion_to_bvh(*prefix.skeleton, future, {prefix.fps, true, 1.0, 1.0}));
+  } else {
+    text = io::format_bvh(io::h36m_to_bvh(future, {25.0, true, 1.0, 2.0}));
+  }
   if (out == "-") {
     std::cout << text;
   } else {
@@ -68,14 +77,14 @@ Frames continue_and_write(const std::string& model, const Prefix& prefix, Index 
 }
 
 int run_predict(const PredictFlags& f, bool quiet) {
-  const Prefix prefix = load_prefix(f.prefix, f.frames);
+  const Prefix prefix = load_prefix(f.prefix, f.frames, model_fps(f.model));
   const Frames future =
       continue_and_write(f.model, prefix, f.frames, f.sample, f.seed, f.out, f.prefix.data);
   if (!quiet) {
     std::cerr << "predict: " << f.frames << " frames after " << prefix.description << "\n";
     if (prefix.truth && prefix.truth->rows() == f.frames) {
       const auto e = eval::euler_frame_errors(*prefix.truth, future);
-      std::cerr << "Euler-angle error against the ground truth:";
+      std::cerr << "Euler-angle error against the ground truth:";  // 25 fps horizons
       for (int ms : eval::kStandardHorizonsMs) {
         if (eval::horizon_frame(ms) < f.frames)
           std::cerr << " " << ms << " ms " << e[eval::horizon_frame(ms)];

@@ -613,6 +613,7 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
         io::JsonValue::object({{"seed", io::JsonValue::integer(static_cast<std::int64_t>(f.seed))},
                                {"actions", io::JsonValue::string(f.store.empty() ? training_actions(f) : "")},
                                {"store", io::JsonValue::string(f.store)},
+                               {"fps", io::JsonValue::number(net_data.store ? net_data.store->info().fps : 25.0)},
                                {"iteration", io::JsonValue::integer(trainer.iteration())}}));
     train::save_mlp(file, *model, norm, {&trainer, prov});
   };
@@ -762,6 +763,7 @@ int run_train(const TrainFlags& f, bool quiet) {
         io::JsonValue::object({{"seed", io::JsonValue::integer(static_cast<std::int64_t>(f.seed))},
                                {"actions", io::JsonValue::string(f.store.empty() ? training_actions(f) : "")},
                                {"store", io::JsonValue::string(f.store)},
+                               {"fps", io::JsonValue::number(net_data.store ? net_data.store->info().fps : 25.0)},
                                {"iteration", io::JsonValue::integer(trainer.state().iteration)}}));
     train::save_model(path, *model, norm, {&trainer, prov});
   };

@@ -96,13 +96,17 @@ std::vector<std::string> parse_models(std::string_view list) {
   return out;
 }
 
-MadePredictor make_predictor(std::string_view name, const data::H36mDataset& dataset,
+MadePredictor make_predictor(std::string_view name, const data::H36mDataset* dataset,
                              const PredictorOptions& options, ProgressSink& progress) {
   if (name == "zero-velocity")
     return {baselines::zero_velocity_predict, "zero-velocity", "zero-velocity", {}};
   if (name == "constant-velocity")
     return {baselines::constant_velocity_predict, "constant-velocity", "", {}};
-  if (name == "6-gram") return make_ngram(dataset, options, progress);
+  if (name == "6-gram") {
+    ERD_CHECK(dataset != nullptr, ErrorKind::kInvalidArgument,
+              "the 6-gram searches the Human3.6M training files and cannot run on a --store");
+    return make_ngram(*dataset, options, progress);
+  }
   const std::optional<std::string> kind_of_file =
       name.ends_with(".safetensors") ? io::read_safetensors(std::string(name)).meta("erd.model")
                                      : std::nullopt;

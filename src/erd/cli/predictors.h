@@ -44,7 +44,9 @@ struct MadePredictor {
 // (ignored dims come back as the training mean). The model must outlive the predictor.
 eval::Predictor model_predictor(models::ErdModel& model, const data::NormStats& norm);
 
-MadePredictor make_predictor(std::string_view name, const data::H36mDataset& dataset,
+// dataset: the Human3.6M files the 6-gram searches; nullptr where there are none (a store),
+// and then asking for the 6-gram is kInvalidArgument.
+MadePredictor make_predictor(std::string_view name, const data::H36mDataset* dataset,
                              const PredictorOptions& options, ProgressSink& progress);
 
 }  // namespace erd::cli

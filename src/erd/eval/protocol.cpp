@@ -25,6 +25,8 @@ std::string window_protocol_name(WindowProtocol p) {
       return "w256";
     case WindowProtocol::kAll:
       return "all";
+    case WindowProtocol::kStore:
+      return "store";
   }
   return "?";
 }
@@ -61,6 +63,10 @@ std::string describe(const TestProtocol& p) {
       break;
     case WindowProtocol::kAll:
       out += ", every-window protocol (all): subject 5, every start " +
+             std::to_string(p.stride) + " frames apart";
+      break;
+    case WindowProtocol::kStore:
+      out += ", the held-out streams of a data set (erd dataset), every start " +
              std::to_string(p.stride) + " frames apart";
       break;
   }
@@ -109,6 +115,9 @@ TestSet load_test_set(const data::H36mDataset& dataset, const std::vector<std::s
       case WindowProtocol::kAll:
         t.windows = data::all_test_windows(t1, t2, protocol.stride);
         break;
+      case WindowProtocol::kStore:
+        throw Error(ErrorKind::kInvalidArgument,
+                    "load_test_set: the store protocol is load_store_test_set's");
     }
   }
   return out;
@@ -128,7 +137,7 @@ TestSet load_store_test_set(const io::MotionStore& store, Index stride,
             store.info().fps, " fps (make it with erd dataset --fps 25)");
   ERD_CHECK(stride >= 1, ErrorKind::kInvalidArgument, "store test: stride must be >= 1");
   TestSet out;
-  out.protocol.windows = WindowProtocol::kAll;
+  out.protocol.windows = WindowProtocol::kStore;
   out.protocol.stride = stride;
   const Index span = data::kObservedFrames + data::kFutureFrames;
   for (Index s : store.split(io::StoreSplit::kTest)) {

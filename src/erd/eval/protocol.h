@@ -36,12 +36,14 @@ inline constexpr std::array<int, 7> kTable1HorizonsMs = {80, 160, 240, 320, 400,
 // within the scored 100 frames.
 Index horizon_frame(int ms);
 
-enum class WindowProtocol { kSrnn8, kW256, kAll };
+// kStore: the held-out streams of a data set made by `erd dataset` (load_store_test_set);
+// chosen by `erd eval --store`, not by name.
+enum class WindowProtocol { kSrnn8, kW256, kAll, kStore };
 enum class Metric { kEuler, kMpjpe };
 
 struct TestProtocol {
   WindowProtocol windows = WindowProtocol::kSrnn8;
-  Index stride = 10;  // kAll: frames between consecutive starts
+  Index stride = 10;  // kAll, kStore: frames between consecutive starts
   Metric metric = Metric::kEuler;
 };
 

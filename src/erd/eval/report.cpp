@@ -344,7 +344,8 @@ std::string report_json(const std::vector<ModelResults>& results, const ReportOp
   out += "  \"provenance\": [" + join(prov, ", ") + "],\n";
   out += "  \"protocol\": " + io::json_string(window_protocol_name(options.protocol.windows)) +
          ",\n";
-  if (options.protocol.windows == WindowProtocol::kAll)
+  if (options.protocol.windows == WindowProtocol::kAll ||
+      options.protocol.windows == WindowProtocol::kStore)
     out += "  \"stride\": " + std::to_string(options.protocol.stride) + ",\n";
   out += "  \"metric\": " + io::json_string(metric_name(options.protocol.metric)) + ",\n";
   out += "  \"description\": " + io::json_string(describe(options.protocol)) + ",\n";
@@ -370,7 +371,8 @@ ReportOptions for_evaluation(const ReportOptions& options, const Evaluation& ev)
 
 std::string protocol_label(const TestProtocol& p) {
   std::string out = window_protocol_name(p.windows);
-  if (p.windows == WindowProtocol::kAll) out += " (stride " + std::to_string(p.stride) + ")";
+  if (p.windows == WindowProtocol::kAll || p.windows == WindowProtocol::kStore)
+    out += " (stride " + std::to_string(p.stride) + ")";
   return out + ", " + metric_name(p.metric);
 }
 
