@@ -147,6 +147,12 @@ int run_render(const RenderFlags& f, bool quiet) {
   std::vector<io::Image> frames(static_cast<std::size_t>(f.count),
                                 io::Image(tile_w * static_cast<Index>(rows.size()), tile_h));
   const auto& skeleton = kinematics::h36m_skeleton();
+  // Side by side (GIF, MP4), each label must fit its own column: the 2x font when every
+  // label fits, else the 1x font, a label cut to its column if even that is too wide.
+  const Index label_room = tile_w - 12;
+  Index label_scale = 2;
+  for (const Row& row : rows)
+    if (render::text_width(row.label, 2) > label_room) label_scale = 1;
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const Row& row = rows[r];
     // Tiles end just after the prefix when there is one, else start at the first frame.
@@ -195,8 +201,10 @@ int run_render(const RenderFlags& f, bool quiet) {
       const io::Image tile = renderer.render(skeleton, figures, camera);
       if (gif) {
         frames[k].paste(tile, static_cast<Index>(r) * tile_w, 0);
-        render::draw_text(frames[k], static_cast<Index>(r) * tile_w + 6, 6, row.label, {60, 60, 60},
-                          2);
+        std::string text = row.label;
+        while (text.size() > 1 && render::text_width(text, label_scale) > label_room) text.pop_back();
+        render::draw_text(frames[k], static_cast<Index>(r) * tile_w + 6, 6, text, {60, 60, 60},
+                          label_scale);
       } else {
         sheet.paste(tile, static_cast<Index>(k) * tile_w, static_cast<Index>(r) * tile_h);
       }
