@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include "erd/cli/cmd_predict.h"
 #include "erd/cli/comma_list.h"
@@ -13,6 +14,8 @@
 #include "erd/io/gif.h"
 #include "erd/io/video.h"
 #include "erd/kinematics/forward_kinematics.h"
+#include "erd/io/bvh.h"
+#include "erd/io/bvh_motion.h"
 #include "erd/render/font.h"
 #include "erd/render/skeleton_renderer.h"
 
@@ -20,11 +23,30 @@ namespace erd::cli {
 namespace {
 
 struct Row {
-  Frames frames;                  // 25 fps, 99 dims
+  Frames frames;                  // 25 fps, 99 dims (or a BVH file's skeleton's)
   Index observed = 0;             // leading frames drawn in the prefix colours
   std::string label;              // drawn in the row's top-left corner
   const Frames* ghost = nullptr;  // --overlay: the ground truth drawn in grey in its tiles
+  std::shared_ptr<const kinematics::Skeleton> skeleton;  // null: Human3.6M
+  double root_steps = 2.0;  // raw steps per drawn frame (the test windows: 50 fps kept at 25)
 };
+
+// A BVH file as a row: resampled to 25 fps and scaled so that its first pose is 1.7 m tall,
+// since the renderer's limb sizes and camera are in millimetres whatever the file's units.
+Row bvh_row(const std::string& file) {
+  const io::Bvh bvh = io::read_bvh(file);
+  const io::BvhMotion unit = io::bvh_to_motion(bvh, {25.0, 1.0});
+  double low = 0.0, high = 0.0;
+  for (const auto& q : kinematics::joint_positions_root_relative(unit.skeleton, unit.frames.row(0))) {
+    low = std::min(low, q.y());
+    high = std::max(high, q.y());
+  }
+  ERD_CHECK(high - low > 0, ErrorKind::kInvalidArgument, file, ": its first pose has no height");
+  io::BvhMotion m = io::bvh_to_motion(bvh, {25.0, 1700.0 / (high - low)});
+  Row row{std::move(m.frames), 0, std::filesystem::path(file).filename().string(), nullptr,
+          std::make_shared<const kinematics::Skeleton>(std::move(m.skeleton)), 1.0};
+  return row;
+}
 
 constexpr render::Palette kObserved{{30, 130, 60}, {120, 190, 90}, {70, 120, 80}};
 constexpr render::Palette kFuture{{40, 90, 200}, {210, 50, 40}, {90, 90, 90}};
@@ -34,10 +56,10 @@ constexpr render::Palette kGhost{{185, 185, 190}, {185, 185, 190}, {185, 185, 19
 // integrated root trajectory from the motion's first frame. A 25 fps stream kept from 50 fps
 // data holds the increments of every other raw frame (protocol.md 1.3), so each increment
 // stands for `root_steps` raw steps and is scaled by it before integrating.
-std::vector<std::vector<Eigen::Vector3d>> poses_of(const Frames& frames,
+std::vector<std::vector<Eigen::Vector3d>> poses_of(const kinematics::Skeleton& skeleton,
+                                                   const Frames& frames,
                                                    const std::vector<Index>& which, bool global,
                                                    double root_steps) {
-  const auto& skeleton = kinematics::h36m_skeleton();
   std::vector<std::vector<Eigen::Vector3d>> out;
   if (!global) {
     for (Index t : which)
@@ -62,7 +84,8 @@ std::vector<std::vector<Eigen::Vector3d>> poses_of(const Frames& frames,
 CLI::App* add_render(CLI::App& app, RenderFlags& f) {
   CLI::App* cmd = app.add_subcommand(
       "render", "Draw motion as a filmstrip PNG (one row per motion, or a model's Figure 2)");
-  cmd->add_option("--motion", f.motions, "Exp-map text files, one row each (repeat the flag)");
+  cmd->add_option("--motion", f.motions,
+                  "Exp-map text or BVH files (any skeleton), one row each (repeat the flag)");
   cmd->add_option("--fps", f.fps, "Frame rate of the --motion files (resampled to 25)")
       ->capture_default_str();
   cmd->add_option("--model", f.model,
@@ -100,8 +123,6 @@ int run_render(const RenderFlags& f, bool quiet) {
   ERD_CHECK(!f.overlay || !f.model.empty(), ErrorKind::kInvalidArgument,
             "render --overlay: draws the ground truth into model rows, so it needs --model");
   std::vector<Row> rows;
-  // Raw steps per drawn frame: the test windows are 50 fps data kept at 25 fps.
-  double root_steps = 2.0;
   if (!f.model.empty()) {
     const Index future = f.every * f.count;
     const Prefix prefix = load_prefix(f.prefix, future);
@@ -118,24 +139,29 @@ int run_render(const RenderFlags& f, bool quiet) {
     };
     // The last observed frames, then the future: the tiles straddle the prediction start.
     rows.reserve(1 + split_commas(f.model).size());  // ghosts point into rows[0]
-    rows.push_back({joined(*prefix.truth), prefix.observed.rows(), "ground truth"});
+    rows.push_back(
+        {joined(*prefix.truth), prefix.observed.rows(), "ground truth", nullptr, nullptr, 2.0});
     for (const std::string& model : split_commas(f.model)) {
       const Frames predicted = continue_and_write(model, prefix, prefix.truth->rows(), false, 1,
                                                   "/dev/null", f.prefix.data);
       rows.push_back({joined(predicted), prefix.observed.rows(),
                       std::filesystem::path(model).stem().string(),
-                      f.overlay ? &rows.front().frames : nullptr});
+                      f.overlay ? &rows.front().frames : nullptr, nullptr, 2.0});
     }
   } else {
     const long step = std::lround(f.fps / 25.0);
     ERD_CHECK(step >= 1 && std::abs(f.fps - 25.0 * static_cast<double>(step)) < 1e-9,
               ErrorKind::kInvalidArgument, "--fps: ", f.fps, " is not a multiple of 25");
-    root_steps = static_cast<double>(step);
     for (const auto& file : f.motions) {
+      if (file.ends_with(".bvh") || file.ends_with(".BVH")) {
+        rows.push_back(bvh_row(file));
+        continue;
+      }
       const Frames raw = data::read_expmap_file(file, kinematics::kH36mDims);
       rows.push_back(
           {data::subsample({raw, f.fps, &kinematics::h36m_skeleton(), file}, step).frames, 0,
-           std::filesystem::path(file).filename().string()});
+           std::filesystem::path(file).filename().string(), nullptr, nullptr,
+           static_cast<double>(step)});
     }
   }
   const Index tile_w = f.size, tile_h = f.size * 5 / 4;
@@ -146,7 +172,6 @@ int run_render(const RenderFlags& f, bool quiet) {
   io::Image sheet(tile_w * f.count, tile_h * static_cast<Index>(rows.size()));
   std::vector<io::Image> frames(static_cast<std::size_t>(f.count),
                                 io::Image(tile_w * static_cast<Index>(rows.size()), tile_h));
-  const auto& skeleton = kinematics::h36m_skeleton();
   // Side by side (GIF, MP4), each label must fit its own column: the 2x font when every
   // label fits, else the 1x font, a label cut to its column if even that is too wide.
   const Index label_room = tile_w - 12;
@@ -164,10 +189,12 @@ int run_render(const RenderFlags& f, bool quiet) {
       which.push_back(t);
     }
     const bool global = f.camera != "treadmill";
+    const kinematics::Skeleton& skeleton =
+        row.skeleton ? *row.skeleton : kinematics::h36m_skeleton();
     std::vector<std::vector<Eigen::Vector3d>> poses =
-        poses_of(row.frames, which, global, root_steps);
+        poses_of(skeleton, row.frames, which, global, row.root_steps);
     std::vector<std::vector<Eigen::Vector3d>> ghosts;
-    if (row.ghost) ghosts = poses_of(*row.ghost, which, global, root_steps);
+    if (row.ghost) ghosts = poses_of(skeleton, *row.ghost, which, global, row.root_steps);
     double lowest = 0.0;
     for (const auto* set : {&poses, &ghosts}) {
       for (const auto& p : *set) {
