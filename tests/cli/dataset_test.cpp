@@ -156,6 +156,16 @@ TEST(CliDataset, TrainEvalAndPredictOnABvhFolder) {
   EXPECT_NE(bvh.find("JOINT RightLeg"), std::string::npos);
   EXPECT_NE(bvh.find("Frames: 30"), std::string::npos);
   EXPECT_NE(bvh.find("Frame Time: 0.04"), std::string::npos);
+  // And it can be looked at: the input and the prediction, one filmstrip row each.
+  const auto png = tmp.path() / "pred.png";
+  ASSERT_EQ(erd::testing::run_command(erd + " -q render --motion " +
+                                          (tmp.path() / "in/take_5.bvh").string() + " --motion " +
+                                          out.string() + " --every 5 --count 4 --size 64 --out " +
+                                          png.string(),
+                                      &log),
+            0)
+      << log;
+  EXPECT_GT(std::filesystem::file_size(png), 1000u);
 }
 
 }  // namespace
