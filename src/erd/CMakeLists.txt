@@ -37,6 +37,9 @@ erd_module(render
 erd_module(eval
   SOURCES eval/euler_error.cpp eval/motion_stats.cpp eval/mpjpe.cpp eval/protocol.cpp eval/published.cpp eval/report.cpp
   DEPS erd_core erd_kinematics erd_data erd_io)
+erd_module(video
+  SOURCES video/camera.cpp video/person_renderer.cpp video/targets.cpp video/world.cpp
+  DEPS erd_core erd_kinematics erd_io Eigen3::Eigen)
 erd_module(models
   SOURCES models/erd.cpp models/motion_mlp.cpp
   DEPS erd_core erd_nn erd_kinematics)
@@ -48,11 +51,11 @@ erd_module(baselines
   DEPS erd_core erd_nn erd_kinematics erd_data Eigen3::Eigen)
 
 add_executable(erd_cli
-  cli/main.cpp cli/cmd_bench.cpp cli/cmd_dataset.cpp cli/cmd_eval.cpp cli/cmd_export.cpp cli/cmd_generate.cpp cli/cmd_info.cpp
+  cli/main.cpp cli/cmd_bench.cpp cli/cmd_dataset.cpp cli/cmd_video.cpp cli/cmd_eval.cpp cli/cmd_export.cpp cli/cmd_generate.cpp cli/cmd_info.cpp
   cli/cmd_plot.cpp cli/comma_list.cpp cli/cmd_predict.cpp cli/cmd_render.cpp cli/cmd_train.cpp cli/prefix.cpp cli/predictors.cpp cli/progress.cpp
   cli/data_flags.cpp)
 set_target_properties(erd_cli PROPERTIES OUTPUT_NAME erd RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_link_libraries(erd_cli PRIVATE erd_eval erd_baselines erd_train erd_render CLI11::CLI11)
+target_link_libraries(erd_cli PRIVATE erd_eval erd_baselines erd_train erd_render erd_video CLI11::CLI11)
 target_compile_definitions(erd_cli PRIVATE ERD_VERSION="${PROJECT_VERSION}")
 
 # The commit goes into every results file's provenance header; scripts/build.sh reconfigures

@@ -1,0 +1,65 @@
+#include "erd/video/targets.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "erd/core/error.h"
+
+namespace erd::video {
+
+PersonBox person_box(const std::vector<Eigen::Vector2d>& joints) {
+  ERD_CHECK(!joints.empty(), ErrorKind::kInvalidArgument, "person_box: no joints");
+  Eigen::Vector2d lo = joints.front(), hi = joints.front();
+  for (const auto& p : joints) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double side = 1.15 * std::max(hi.x() - lo.x(), hi.y() - lo.y());
+  const Eigen::Vector2d c = (lo + hi) / 2;
+  return {c.x() - side / 2, c.y() - side / 2, side};
+}
+
+PersonBox crop_of(const PersonBox& box) {
+  const double side = box.side * 4.0 / 3.0;
+  const Eigen::Vector2d c = box.centre();
+  return {c.x() - side / 2, c.y() - side / 2, side};
+}
+
+Eigen::Vector2d to_grid(const Eigen::Vector2d& p, const PersonBox& box, Index n) {
+  return (p - Eigen::Vector2d(box.x0, box.y0)) / box.side * static_cast<double>(n);
+}
+
+std::vector<float> heat_maps(const std::vector<Eigen::Vector2d>& joints, const PersonBox& box,
+                             Index n, double sigma) {
+  ERD_CHECK(n >= 1 && sigma > 0 && box.side > 0, ErrorKind::kInvalidArgument,
+            "heat_maps: need n >= 1, sigma > 0 and a box");
+  std::vector<float> out(joints.size() * static_cast<std::size_t>(n * n));
+  for (std::size_t k = 0; k < joints.size(); ++k) {
+    const Eigen::Vector2d g = to_grid(joints[k], box, n);
+    for (Index i = 0; i < n; ++i) {
+      for (Index j = 0; j < n; ++j) {
+        const double dx = static_cast<double>(j) + 0.5 - g.x(), dy = static_cast<double>(i) + 0.5 - g.y();
+        out[k * static_cast<std::size_t>(n * n) + static_cast<std::size_t>(i * n + j)] =
+            static_cast<float>(std::exp(-(dx * dx + dy * dy) / (2 * sigma * sigma)));
+      }
+    }
+  }
+  return out;
+}
+
+bool joint_visible(const std::vector<double>& depth, Index size, const Eigen::Vector2d& pixel,
+                   double joint_depth, Index skeleton_joint, double body_scale) {
+  const auto x = static_cast<Index>(std::floor(pixel.x())), y = static_cast<Index>(std::floor(pixel.y()));
+  if (x < 0 || y < 0 || x >= size || y >= size) return true;  // outside the crop: nothing hides it
+  // The local body radius around the joint: hips, shoulders and neck sit inside the torso.
+  double tau = 50;
+  switch (skeleton_joint) {
+    case 1: case 6: case 13: case 17: case 25: tau = 140; break;
+    case 15: tau = 95; break;
+    case 2: case 7: case 18: case 26: tau = 65; break;
+    default: break;
+  }
+  return depth[static_cast<std::size_t>(y * size + x)] >= joint_depth - tau * body_scale - 20.0;
+}
+
+}  // namespace erd::video

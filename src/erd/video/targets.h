@@ -1,0 +1,56 @@
+// File: video/targets.h
+//
+// What the video networks learn and are scored on (video.md 4.4, 5, 6): the 14 joints, the
+// person box (a square around their projections), the crop around it (the box enlarged by
+// 4/3, so the heat-map grid is its central 3/4), Gaussian heat maps on N x N grids over the
+// box, and joint visibility from the renderer's depth.
+//
+//   const PersonBox box = person_box(joints_2d);
+//   std::vector<float> maps = heat_maps(joints_2d, box, 12, 1.0);   // [14, 12, 12]
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "erd/core/types.h"
+
+namespace erd::video {
+
+// Head, neck, shoulders L/R, elbows L/R, wrists L/R, hips L/R, knees L/R, ankles L/R
+// (indices in the 32-joint skeleton, video.md 6).
+inline constexpr std::array<Index, 14> kVideoJoints = {15, 13, 17, 25, 18, 26, 19,
+                                                       27, 6,  1,  7,  2,  8,  3};
+inline constexpr Index kVideoJointCount = 14;
+// Positions in kVideoJoints of the PCK normaliser's joints: left hip (6), right shoulder (25).
+inline constexpr Index kLeftHipSlot = 8, kRightShoulderSlot = 3;
+
+struct PersonBox {
+  double x0 = 0, y0 = 0, side = 0;  // image pixels, square
+  Eigen::Vector2d centre() const { return {x0 + side / 2, y0 + side / 2}; }
+};
+
+// The square whose centre is the midpoint of the joints' extremes and whose side is 1.15 x
+// the larger of their width and height.
+PersonBox person_box(const std::vector<Eigen::Vector2d>& joints);
+// The crop rendered for a box: enlarged by 4/3 about its centre.
+PersonBox crop_of(const PersonBox& box);
+
+// Grid coordinates of a point: (p - box origin) / side * N, continuous.
+Eigen::Vector2d to_grid(const Eigen::Vector2d& p, const PersonBox& box, Index n);
+
+// [K, N, N] row-major: exp(-((j + 0.5 - gx)^2 + (i + 0.5 - gy)^2) / (2 sigma^2)) per joint,
+// peak at most 1, not normalised (video.md 5).
+std::vector<float> heat_maps(const std::vector<Eigen::Vector2d>& joints, const PersonBox& box,
+                             Index n, double sigma);
+
+// Visibility (video.md 5): visible when the body's depth at the joint's crop pixel is at least
+// the joint's depth minus its local body radius and 20 mm. depth: [size * size] from
+// render_person; joint_depth: camera z of the joint; pixel: its crop pixel; body_scale: how
+// much wider than the 4.2 table this body is (the look's radius scale, times its torso width
+// for the joints inside the torso).
+bool joint_visible(const std::vector<double>& depth, Index size, const Eigen::Vector2d& pixel,
+                   double joint_depth, Index skeleton_joint, double body_scale = 1.0);
+
+}  // namespace erd::video
