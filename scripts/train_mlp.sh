@@ -5,7 +5,8 @@
 # decay 1e-4; 20,000 iterations with the drop after 15,000 (siMLPe: 40,000 and 30,000).
 # All 15 actions of subjects 1, 6, 7, 8, 9, 11 (test duplicates left out), both 25 fps phases.
 # One thread (about 3 iterations per second alone, so about 2 hours), checkpoints every 500
-# iterations; run it again to resume. Exports models/mlp.safetensors (F16) and its logs.
+# iterations; run it again to resume. Exports models/mlp.safetensors (F16) and its logs, and
+# evaluates it into results/mlp.md.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -17,3 +18,8 @@ build/erd --threads 1 train --model mlp --iterations 20000 --lr-drops 15000:0.03
 build/erd export --half --model runs/mlp/checkpoint.safetensors --out models/mlp.safetensors
 cp runs/mlp/log.csv models/mlp.log.csv
 cp runs/mlp/validation.csv models/mlp.validation.csv
+# results/mlp.{md,csv,json}: the standard 8 and the 256 windows, Euler and MPJPE.
+build/erd --threads 1 eval --model models/mlp.safetensors,zero-velocity --actions all \
+  --protocol srnn8,w256 --metric euler,mpjpe --compare hisrepitself \
+  --note "mlp: the all-MLP model of scripts/train_mlp.sh (siMLPe-style, 131,712 parameters), the final iterate of 20,000; no model selection on these windows" \
+  --results results --name mlp

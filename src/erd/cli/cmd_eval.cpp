@@ -8,6 +8,7 @@
 #include "erd/cli/progress.h"
 #include "erd/core/dist.h"
 #include "erd/core/error.h"
+#include "erd/eval/published.h"
 #include "erd/eval/report.h"
 #include "erd/io/atomic_file.h"
 
@@ -110,6 +111,9 @@ CLI::App* add_eval(CLI::App& app, EvalFlags& flags) {
                   "Stochastic models (crbm): evaluate seeds 1..N, one row each, and their mean")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
+  cmd->add_option("--compare", flags.compare,
+                  "Published models (e.g. hisrepitself,ltd) whose per-action numbers of the same "
+                  "protocol are printed under every model's own");
   cmd->add_option("--note", flags.notes,
                   "A sentence printed with the tables (repeatable), e.g. what was left out and why");
   cmd->add_flag(
@@ -166,6 +170,13 @@ int run_eval(const EvalFlags& flags, bool quiet) {
   options.horizons_ms = parse_horizons(flags.horizons);
   options.decimals = flags.decimals;
   options.notes = flags.notes;
+  if (!flags.compare.empty()) options.compare = split_commas(flags.compare);
+  for (const auto& name : options.compare) {
+    const auto rows = eval::published_standard();
+    ERD_CHECK(std::any_of(rows.begin(), rows.end(), [&](const auto& r) { return r.model == name; }),
+              ErrorKind::kInvalidArgument, "--compare: no published numbers of \"", name,
+              "\" (see eval/published.cpp)");
+  }
   std::vector<eval::WindowProtocol> window_protocols;
   for (const auto& p : split_commas(flags.protocol))
     window_protocols.push_back(eval::parse_window_protocol(p));

@@ -33,6 +33,7 @@ struct EvalFlags {
   PredictorOptions predictor;
   int seeds = 1;
   std::vector<std::string> notes;
+  std::string compare;  // published models printed per action beside every model
 };
 
 CLI::App* add_eval(CLI::App& app, EvalFlags& flags);

@@ -186,6 +186,17 @@ std::string report_markdown(const std::vector<ModelResults>& results,
         if (!pub->note.empty())
           notes.push_back(m.model + ", " + a.action + ": " + std::string(pub->note));
       }
+      for (const auto& other : options.compare) {
+        if (other == m.published_as) continue;
+        const auto pub = published_for(options, other, a.action);
+        if (!pub) continue;
+        std::vector<std::string> row = {a.action, "published " + other};
+        for (int ms : options.horizons_ms) {
+          const auto v = published_at(*pub, ms);
+          row.push_back(v ? io::format_fixed(*v, 2) : "–");
+        }
+        table.rows.push_back(row);
+      }
     }
     const Mean mean = mean_over_testable(m);
     if (mean.actions > 0) {

@@ -26,6 +26,9 @@ struct ReportOptions {
   int decimals = 2;                     // Markdown only; CSV and JSON keep full precision
   std::vector<std::string> provenance;  // written first, as comments / a "provenance" field
   std::vector<std::string> notes;  // caveats about the data or the models, printed with the tables
+  // Published models (eval/published.h names, e.g. "hisrepitself") whose per-action numbers of
+  // the same protocol are printed under every model's own, in the Markdown tables.
+  std::vector<std::string> compare;
 };
 
 std::string report_markdown(const std::vector<ModelResults>& results, const ReportOptions& options);
