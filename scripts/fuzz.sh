@@ -12,9 +12,9 @@ build="$root/build-fuzz"
 seconds="${1:-20}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_expmap_text fuzz_expmap_zst fuzz_bvh fuzz_safetensors fuzz_json fuzz_model_file)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_expmap_text fuzz_expmap_zst fuzz_bvh fuzz_safetensors fuzz_json fuzz_store_index fuzz_model_file)
 declare -A dict=([fuzz_expmap_text]=expmap [fuzz_bvh]=bvh [fuzz_safetensors]=safetensors
-                 [fuzz_json]=json [fuzz_model_file]=safetensors)
+                 [fuzz_json]=json [fuzz_store_index]=json [fuzz_model_file]=safetensors)
 failed=0
 printf '%-18s %12s %8s %8s %s\n' target executions corpus cov result
 for t in "${targets[@]}"; do

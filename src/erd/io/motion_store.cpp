@@ -59,6 +59,82 @@ std::vector<double> numbers_from(const JsonValue& v, Index expected, const std::
 
 std::string split_name(StoreSplit split) { return split == StoreSplit::kTrain ? "train" : "test"; }
 
+Index StoreIndex::rows() const {
+  return streams.empty() ? 0 : streams.back().first_row + streams.back().frames;
+}
+
+std::string format_store_index(const StoreIndex& index) {
+  JsonValue::Array streams;
+  streams.reserve(index.streams.size());
+  for (const StoreStream& s : index.streams) {
+    streams.push_back(JsonValue::object({{"name", JsonValue::string(s.name)},
+                                         {"source", JsonValue::string(s.source)},
+                                         {"split", JsonValue::string(split_name(s.split))},
+                                         {"first_row", JsonValue::integer(s.first_row)},
+                                         {"frames", JsonValue::integer(s.frames)}}));
+  }
+  return to_json(JsonValue::object({
+             {"format", JsonValue::string(kStoreFormat)},
+             {"version", JsonValue::integer(kStoreVersion)},
+             {"fps", JsonValue::number(index.info.fps)},
+             {"dims", JsonValue::integer(index.info.dims)},
+             {"skeleton_bvh", JsonValue::string(index.info.skeleton_bvh)},
+             {"mean", numbers(index.mean)},
+             {"std", numbers(index.std)},
+             {"streams", JsonValue::array(std::move(streams))},
+         })) +
+         "\n";
+}
+
+StoreIndex parse_store_index(std::string_view text, const std::string& source) {
+  const JsonValue v = parse_json(text, source);
+  ERD_CHECK(v.is_object(), ErrorKind::kParse, source, ": expected a JSON object");
+  auto string_member = [&](const JsonValue& obj, std::string_view key) -> const std::string& {
+    const JsonValue& m = json_member(obj, key, source);
+    ERD_CHECK(m.is_string(), ErrorKind::kParse, source, ": \"", key, "\" must be a string");
+    return m.as_string();
+  };
+  StoreIndex out;
+  ERD_CHECK(string_member(v, "format") == kStoreFormat, ErrorKind::kParse, source,
+            ": \"format\" must be \"", kStoreFormat, "\"");
+  const Index version = json_index(json_member(v, "version", source), "version", source);
+  ERD_CHECK(version == kStoreVersion, ErrorKind::kParse, source, ": version ", version,
+            ", this erd reads version ", kStoreVersion);
+  const JsonValue& fps = json_member(v, "fps", source);
+  ERD_CHECK(fps.is_number() && fps.as_double() > 0 && fps.as_double() <= 1e6, ErrorKind::kParse,
+            source, ": \"fps\" must be a number in (0, 1e6]");
+  out.info.fps = fps.as_double();
+  out.info.dims = json_index(json_member(v, "dims", source), "dims", source);
+  ERD_CHECK(out.info.dims >= 1 && out.info.dims <= 100000, ErrorKind::kParse, source,
+            ": \"dims\" must be in 1 .. 100000");
+  out.info.skeleton_bvh = string_member(v, "skeleton_bvh");
+  out.mean = numbers_from(json_member(v, "mean", source), out.info.dims, source, "mean");
+  out.std = numbers_from(json_member(v, "std", source), out.info.dims, source, "std");
+  const JsonValue& list = json_member(v, "streams", source);
+  ERD_CHECK(list.is_array(), ErrorKind::kParse, source, ": \"streams\" must be an array");
+  Index rows = 0;
+  for (const JsonValue& s : list.as_array()) {
+    ERD_CHECK(s.is_object(), ErrorKind::kParse, source, ": each stream must be an object");
+    StoreStream st;
+    st.name = string_member(s, "name");
+    st.source = string_member(s, "source");
+    const std::string& split = string_member(s, "split");
+    ERD_CHECK(split == "train" || split == "test", ErrorKind::kParse, source, ": stream \"",
+              st.name, "\": split must be \"train\" or \"test\", got \"", split, "\"");
+    st.split = split == "train" ? StoreSplit::kTrain : StoreSplit::kTest;
+    st.first_row = json_index(json_member(s, "first_row", source), "first_row", source);
+    st.frames = json_index(json_member(s, "frames", source), "frames", source);
+    // Streams lie back to back in file order; anything else is a damaged index.
+    ERD_CHECK(st.first_row == rows, ErrorKind::kParse, source, ": stream \"", st.name,
+              "\" starts at row ", st.first_row, ", expected ", rows);
+    rows += st.frames;
+    ERD_CHECK(rows < (Index{1} << 40) / out.info.dims, ErrorKind::kParse, source,
+              ": the streams hold more values than a store can");
+    out.streams.push_back(std::move(st));
+  }
+  return out;
+}
+
 MotionStoreWriter::MotionStoreWriter(fs::path folder, StoreInfo info)
     : folder_(std::move(folder)), info_(std::move(info)) {
   ERD_CHECK(info_.dims >= 1 && info_.fps > 0, ErrorKind::kInvalidArgument,
@@ -108,26 +184,7 @@ void MotionStoreWriter::finish(const std::vector<double>& mean, const std::vecto
             ": close failed: ", std::strerror(errno));
   fd_ = -1;
   commit_file_atomic(folder_ / (std::string(kFramesFile) + ".tmp"), folder_ / kFramesFile);
-  JsonValue::Array streams;
-  streams.reserve(streams_.size());
-  for (const StoreStream& s : streams_) {
-    streams.push_back(JsonValue::object({{"name", JsonValue::string(s.name)},
-                                         {"source", JsonValue::string(s.source)},
-                                         {"split", JsonValue::string(split_name(s.split))},
-                                         {"first_row", JsonValue::integer(s.first_row)},
-                                         {"frames", JsonValue::integer(s.frames)}}));
-  }
-  const JsonValue index = JsonValue::object({
-      {"format", JsonValue::string(kStoreFormat)},
-      {"version", JsonValue::integer(kStoreVersion)},
-      {"fps", JsonValue::number(info_.fps)},
-      {"dims", JsonValue::integer(info_.dims)},
-      {"skeleton_bvh", JsonValue::string(info_.skeleton_bvh)},
-      {"mean", numbers(mean)},
-      {"std", numbers(std)},
-      {"streams", JsonValue::array(std::move(streams))},
-  });
-  write_file_atomic(folder_ / kIndexFile, to_json(index) + "\n");
+  write_file_atomic(folder_ / kIndexFile, format_store_index({info_, streams_, mean, std}));
   finished_ = true;
 }
 
@@ -139,42 +196,12 @@ MotionStore::MotionStore(const fs::path& folder) : folder_(folder) {
   std::ifstream in(index_path, std::ios::binary);
   ERD_CHECK(in.good(), ErrorKind::kIo, source, ": cannot open: ", std::strerror(errno));
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const JsonValue v = parse_json(text, source);
-  ERD_CHECK(v.is_object(), ErrorKind::kParse, source, ": expected a JSON object");
-  const JsonValue& format = json_member(v, "format", source);
-  ERD_CHECK(format.is_string() && format.as_string() == kStoreFormat, ErrorKind::kParse, source,
-            ": \"format\" must be \"", kStoreFormat, "\"");
-  const Index version = json_index(json_member(v, "version", source), "version", source);
-  ERD_CHECK(version == kStoreVersion, ErrorKind::kParse, source, ": version ", version,
-            ", this erd reads version ", kStoreVersion);
-  info_.fps = json_member(v, "fps", source).as_double();
-  ERD_CHECK(info_.fps > 0 && std::isfinite(info_.fps), ErrorKind::kParse, source,
-            ": \"fps\" must be positive");
-  info_.dims = json_index(json_member(v, "dims", source), "dims", source);
-  ERD_CHECK(info_.dims >= 1 && info_.dims <= 100000, ErrorKind::kParse, source,
-            ": \"dims\" must be in 1 .. 100000");
-  info_.skeleton_bvh = json_member(v, "skeleton_bvh", source).as_string();
-  mean_ = numbers_from(json_member(v, "mean", source), info_.dims, source, "mean");
-  std_ = numbers_from(json_member(v, "std", source), info_.dims, source, "std");
-  const JsonValue& list = json_member(v, "streams", source);
-  ERD_CHECK(list.is_array(), ErrorKind::kParse, source, ": \"streams\" must be an array");
-  Index rows = 0;
-  for (const JsonValue& s : list.as_array()) {
-    StoreStream out;
-    out.name = json_member(s, "name", source).as_string();
-    out.source = json_member(s, "source", source).as_string();
-    const std::string& split = json_member(s, "split", source).as_string();
-    ERD_CHECK(split == "train" || split == "test", ErrorKind::kParse, source, ": stream \"",
-              out.name, "\": split must be \"train\" or \"test\", got \"", split, "\"");
-    out.split = split == "train" ? StoreSplit::kTrain : StoreSplit::kTest;
-    out.first_row = json_index(json_member(s, "first_row", source), "first_row", source);
-    out.frames = json_index(json_member(s, "frames", source), "frames", source);
-    // Streams lie back to back in file order; anything else is a damaged index.
-    ERD_CHECK(out.first_row == rows, ErrorKind::kParse, source, ": stream \"", out.name,
-              "\" starts at row ", out.first_row, ", expected ", rows);
-    rows += out.frames;
-    streams_.push_back(std::move(out));
-  }
+  StoreIndex index = parse_store_index(text, source);
+  const Index rows = index.rows();
+  info_ = std::move(index.info);
+  streams_ = std::move(index.streams);
+  mean_ = std::move(index.mean);
+  std_ = std::move(index.std);
   const fs::path frames_path = folder / kFramesFile;
   std::error_code ec;
   const auto size = fs::file_size(frames_path, ec);

@@ -24,6 +24,7 @@
 #include <filesystem>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "erd/core/frames.h"
@@ -46,6 +47,19 @@ struct StoreStream {
   Index first_row = 0;  // in frames.f32
   Index frames = 0;
 };
+
+// index.json as a value: what parse_store_index reads and format_store_index writes. Parsing
+// checks everything the file can get wrong by itself (format, version, kinds, ranges, streams
+// back to back, statistics of `dims` finite numbers) and fails with kParse naming `source`;
+// the size of frames.f32 is MotionStore's check.
+struct StoreIndex {
+  StoreInfo info;
+  std::vector<StoreStream> streams;
+  std::vector<double> mean, std;
+  Index rows() const;  // total frames
+};
+StoreIndex parse_store_index(std::string_view text, const std::string& source);
+std::string format_store_index(const StoreIndex& index);
 
 class MotionStoreWriter {
  public:
