@@ -1,0 +1,171 @@
+#include "erd/nn/conv.h"
+
+#include <cstring>
+
+#include "erd/core/error.h"
+#include "erd/nn/gemm.h"
+
+namespace erd::nn {
+namespace {
+
+// col [C*K*K, Ho*Wo]: row (c, ki, kj), column (oy, ox) holds x[c, oy*s - p + ki, ox*s - p + kj]
+// (0 outside the image).
+template <typename T>
+void im2col(const T* x, const Conv2dShape& s, T* col) {
+  const Index Ho = s.Ho(), Wo = s.Wo();
+  for (Index c = 0; c < s.C; ++c) {
+    for (Index ki = 0; ki < s.K; ++ki) {
+      for (Index kj = 0; kj < s.K; ++kj) {
+        T* row = col + ((c * s.K + ki) * s.K + kj) * Ho * Wo;
+        for (Index oy = 0; oy < Ho; ++oy) {
+          const Index iy = oy * s.stride - s.pad + ki;
+          T* out = row + oy * Wo;
+          if (iy < 0 || iy >= s.H) {
+            std::memset(out, 0, sizeof(T) * static_cast<std::size_t>(Wo));
+            continue;
+          }
+          const T* in = x + (c * s.H + iy) * s.W;
+          for (Index ox = 0; ox < Wo; ++ox) {
+            const Index ix = ox * s.stride - s.pad + kj;
+            out[ox] = ix >= 0 && ix < s.W ? in[ix] : T(0);
+          }
+        }
+      }
+    }
+  }
+}
+
+// The adjoint of im2col: every column entry is added back to the pixel it came from.
+template <typename T>
+void col2im_add(const T* col, const Conv2dShape& s, T* dx) {
+  const Index Ho = s.Ho(), Wo = s.Wo();
+  for (Index c = 0; c < s.C; ++c) {
+    for (Index ki = 0; ki < s.K; ++ki) {
+      for (Index kj = 0; kj < s.K; ++kj) {
+        const T* row = col + ((c * s.K + ki) * s.K + kj) * Ho * Wo;
+        for (Index oy = 0; oy < Ho; ++oy) {
+          const Index iy = oy * s.stride - s.pad + ki;
+          if (iy < 0 || iy >= s.H) continue;
+          T* out = dx + (c * s.H + iy) * s.W;
+          for (Index ox = 0; ox < Wo; ++ox) {
+            const Index ix = ox * s.stride - s.pad + kj;
+            if (ix >= 0 && ix < s.W) out[ix] += row[oy * Wo + ox];
+          }
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void check_conv2d(const Conv2dShape& s) {
+  ERD_CHECK(s.N >= 1 && s.C >= 1 && s.H >= 1 && s.W >= 1 && s.O >= 1 && s.K >= 1 &&
+                s.stride >= 1 && s.pad >= 0 && s.H + 2 * s.pad >= s.K && s.W + 2 * s.pad >= s.K,
+            ErrorKind::kInvalidArgument, "conv2d: bad shape N ", s.N, " C ", s.C, " H ", s.H,
+            " W ", s.W, " O ", s.O, " K ", s.K, " stride ", s.stride, " pad ", s.pad);
+}
+
+Index conv2d_col_size(const Conv2dShape& s) {
+  check_conv2d(s);
+  return s.C * s.K * s.K * s.Ho() * s.Wo();
+}
+
+template <typename T>
+void conv2d_forward(const T* x, const T* w, const T* b, const Conv2dShape& s, T* col, T* y) {
+  check_conv2d(s);
+  const Index P = s.Ho() * s.Wo(), CKK = s.C * s.K * s.K;
+  for (Index n = 0; n < s.N; ++n) {
+    im2col(x + n * s.C * s.H * s.W, s, col);
+    T* yn = y + n * s.O * P;
+    // y_n [O, P] = W [O, CKK] * col [CKK, P]
+    gemm(false, false, s.O, P, CKK, T(1), w, CKK, col, P, T(0), yn, P);
+    if (b != nullptr) {
+      for (Index o = 0; o < s.O; ++o)
+        for (Index p = 0; p < P; ++p) yn[o * P + p] += b[o];
+    }
+  }
+}
+
+template <typename T>
+void conv2d_backward(const T* dy, const T* x, const T* w, const Conv2dShape& s, T* col, T* dx,
+                     T* dw, T* db) {
+  check_conv2d(s);
+  const Index P = s.Ho() * s.Wo(), CKK = s.C * s.K * s.K;
+  for (Index n = 0; n < s.N; ++n) {
+    const T* dyn = dy + n * s.O * P;
+    if (db != nullptr) {
+      for (Index o = 0; o < s.O; ++o)
+        for (Index p = 0; p < P; ++p) db[o] += dyn[o * P + p];
+    }
+    if (dw != nullptr) {
+      im2col(x + n * s.C * s.H * s.W, s, col);
+      // dW [O, CKK] += dy_n [O, P] * col^T [P, CKK]
+      gemm(false, true, s.O, CKK, P, T(1), dyn, P, col, P, T(1), dw, CKK);
+    }
+    if (dx != nullptr) {
+      // dcol [CKK, P] = W^T [CKK, O] * dy_n [O, P], then back onto the pixels.
+      gemm(true, false, CKK, P, s.O, T(1), w, CKK, dyn, P, T(0), col, P);
+      col2im_add(col, s, dx + n * s.C * s.H * s.W);
+    }
+  }
+}
+
+template <typename T>
+void max_pool2_forward(const T* x, Index N, Index C, Index H, Index W, T* y, std::int32_t* argmax) {
+  ERD_CHECK(H % 2 == 0 && W % 2 == 0 && H >= 2 && W >= 2, ErrorKind::kInvalidArgument,
+            "max_pool2: the image must have even sides, got ", H, "x", W);
+  const Index Ho = H / 2, Wo = W / 2;
+  for (Index nc = 0; nc < N * C; ++nc) {
+    const T* in = x + nc * H * W;
+    for (Index oy = 0; oy < Ho; ++oy) {
+      for (Index ox = 0; ox < Wo; ++ox) {
+        Index best = (2 * oy) * W + 2 * ox;
+        for (Index k : {(2 * oy) * W + 2 * ox + 1, (2 * oy + 1) * W + 2 * ox, (2 * oy + 1) * W + 2 * ox + 1})
+          if (in[k] > in[best]) best = k;
+        const Index o = nc * Ho * Wo + oy * Wo + ox;
+        y[o] = in[best];
+        argmax[o] = static_cast<std::int32_t>(best);
+      }
+    }
+  }
+}
+
+template <typename T>
+void max_pool2_backward(const T* dy, const std::int32_t* argmax, Index N, Index C, Index H, Index W,
+                        T* dx) {
+  const Index P = (H / 2) * (W / 2);
+  for (Index nc = 0; nc < N * C; ++nc)
+    for (Index p = 0; p < P; ++p) dx[nc * H * W + argmax[nc * P + p]] += dy[nc * P + p];
+}
+
+template <typename T>
+void upsample_nearest2x_forward(const T* x, Index N, Index C, Index H, Index W, T* y) {
+  for (Index nc = 0; nc < N * C; ++nc) {
+    for (Index i = 0; i < 2 * H; ++i)
+      for (Index j = 0; j < 2 * W; ++j) y[(nc * 2 * H + i) * 2 * W + j] = x[(nc * H + i / 2) * W + j / 2];
+  }
+}
+
+template <typename T>
+void upsample_nearest2x_backward(const T* dy, Index N, Index C, Index H, Index W, T* dx) {
+  for (Index nc = 0; nc < N * C; ++nc) {
+    for (Index i = 0; i < 2 * H; ++i)
+      for (Index j = 0; j < 2 * W; ++j) dx[(nc * H + i / 2) * W + j / 2] += dy[(nc * 2 * H + i) * 2 * W + j];
+  }
+}
+
+#define ERD_CONV_INSTANTIATE(T)                                                                  \
+  template void conv2d_forward<T>(const T*, const T*, const T*, const Conv2dShape&, T*, T*);   \
+  template void conv2d_backward<T>(const T*, const T*, const T*, const Conv2dShape&, T*, T*,   \
+                                   T*, T*);                                                     \
+  template void max_pool2_forward<T>(const T*, Index, Index, Index, Index, T*, std::int32_t*); \
+  template void max_pool2_backward<T>(const T*, const std::int32_t*, Index, Index, Index,      \
+                                      Index, T*);                                               \
+  template void upsample_nearest2x_forward<T>(const T*, Index, Index, Index, Index, T*);       \
+  template void upsample_nearest2x_backward<T>(const T*, Index, Index, Index, Index, T*);
+ERD_CONV_INSTANTIATE(float)
+ERD_CONV_INSTANTIATE(double)
+#undef ERD_CONV_INSTANTIATE
+
+}  // namespace erd::nn

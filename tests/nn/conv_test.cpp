@@ -1,0 +1,129 @@
+#include "erd/nn/conv.h"
+
+#include <gtest/gtest.h>
+
+#include "erd/core/error.h"
+#include "tests/nn/gradcheck.h"
+
+namespace erd::nn {
+namespace {
+
+using erd::testing::dot;
+using erd::testing::expect_gradient;
+using erd::testing::random_vector;
+
+// The definition, loop by loop: y[n,o,i,j] = b[o] + sum_{c,ki,kj} w[o,c,ki,kj] x[n,c,i*s-p+ki,j*s-p+kj].
+std::vector<double> conv_direct(const std::vector<double>& x, const std::vector<double>& w,
+                                const std::vector<double>& b, const Conv2dShape& s) {
+  std::vector<double> y(static_cast<std::size_t>(s.N * s.O * s.Ho() * s.Wo()));
+  for (Index n = 0; n < s.N; ++n)
+    for (Index o = 0; o < s.O; ++o)
+      for (Index i = 0; i < s.Ho(); ++i)
+        for (Index j = 0; j < s.Wo(); ++j) {
+          double v = b[o];
+          for (Index c = 0; c < s.C; ++c)
+            for (Index ki = 0; ki < s.K; ++ki)
+              for (Index kj = 0; kj < s.K; ++kj) {
+                const Index yy = i * s.stride - s.pad + ki, xx = j * s.stride - s.pad + kj;
+                if (yy < 0 || yy >= s.H || xx < 0 || xx >= s.W) continue;
+                v += w[((o * s.C + c) * s.K + ki) * s.K + kj] * x[((n * s.C + c) * s.H + yy) * s.W + xx];
+              }
+          y[((n * s.O + o) * s.Ho() + i) * s.Wo() + j] = v;
+        }
+  return y;
+}
+
+// Odd shapes: non-square images, strides 1 and 2, padding 0 to 2, kernels 1 to 5.
+const Conv2dShape kShapes[] = {{2, 3, 7, 6, 4, 3, 1, 1}, {1, 2, 9, 8, 3, 5, 2, 2},
+                               {3, 1, 5, 5, 2, 1, 1, 0}, {1, 4, 6, 7, 5, 3, 2, 0}};
+
+TEST(Conv2d, MatchesTheDirectSumOnOddShapes) {
+  std::mt19937 gen(1);
+  for (const Conv2dShape& s : kShapes) {
+    const auto x = random_vector(s.N * s.C * s.H * s.W, gen);
+    const auto w = random_vector(s.O * s.C * s.K * s.K, gen), b = random_vector(s.O, gen);
+    std::vector<double> col(static_cast<std::size_t>(conv2d_col_size(s)));
+    std::vector<double> y(static_cast<std::size_t>(s.N * s.O * s.Ho() * s.Wo()));
+    conv2d_forward(x.data(), w.data(), b.data(), s, col.data(), y.data());
+    const auto ref = conv_direct(x, w, b, s);
+    for (std::size_t i = 0; i < y.size(); ++i) ASSERT_NEAR(y[i], ref[i], 1e-12) << i;
+  }
+}
+
+TEST(Conv2d, GradientsMatchFiniteDifferences) {
+  for (unsigned seed : {1u, 2u}) {
+    std::mt19937 gen(seed);
+    for (const Conv2dShape& s : kShapes) {
+      auto x = random_vector(s.N * s.C * s.H * s.W, gen);
+      auto w = random_vector(s.O * s.C * s.K * s.K, gen), b = random_vector(s.O, gen);
+      const auto R = random_vector(s.N * s.O * s.Ho() * s.Wo(), gen);
+      std::vector<double> col(static_cast<std::size_t>(conv2d_col_size(s)));
+      auto loss = [&] {
+        std::vector<double> y(R.size());
+        conv2d_forward(x.data(), w.data(), b.data(), s, col.data(), y.data());
+        return dot(y, R);
+      };
+      std::vector<double> dx(x.size()), dw(w.size()), db(b.size());
+      conv2d_backward(R.data(), x.data(), w.data(), s, col.data(), dx.data(), dw.data(), db.data());
+      expect_gradient("dx", x, dx, loss);
+      expect_gradient("dw", w, dw, loss);
+      expect_gradient("db", b, db, loss);
+    }
+  }
+}
+
+TEST(Conv2d, RejectsAKernelLargerThanThePaddedImage) {
+  EXPECT_THROW(conv2d_col_size({1, 1, 2, 2, 1, 5, 1, 1}), Error);
+  EXPECT_EQ((Conv2dShape{1, 3, 128, 128, 32, 5, 2, 2}.Ho()), 64);  // conv1 of video.md 4.6
+  EXPECT_EQ((Conv2dShape{1, 64, 16, 16, 14, 5, 1, 0}.Ho()), 12);   // the fine conv6
+}
+
+TEST(MaxPool2, PicksTheFirstMaximumAndRoutesTheGradientThere) {
+  const std::vector<double> x = {1, 3, 2, 0,   //
+                                 3, 0, 5, 5,   //
+                                 -1, -2, 0, 0,  //
+                                 -3, -4, 0, 1};
+  std::vector<double> y(4);
+  std::vector<std::int32_t> arg(4);
+  max_pool2_forward(x.data(), 1, 1, 4, 4, y.data(), arg.data());
+  EXPECT_EQ(y, (std::vector<double>{3, 5, -1, 1}));
+  EXPECT_EQ(arg, (std::vector<std::int32_t>{1, 6, 8, 15}));  // ties: the first in row order
+  std::mt19937 gen(3);
+  auto xr = random_vector(2 * 3 * 6 * 4, gen);
+  const auto R = random_vector(2 * 3 * 3 * 2, gen);
+  auto loss = [&] {
+    std::vector<double> yy(R.size());
+    std::vector<std::int32_t> a(R.size());
+    max_pool2_forward(xr.data(), 2, 3, 6, 4, yy.data(), a.data());
+    return dot(yy, R);
+  };
+  std::vector<double> yy(R.size()), dx(xr.size());
+  std::vector<std::int32_t> a(R.size());
+  max_pool2_forward(xr.data(), 2, 3, 6, 4, yy.data(), a.data());
+  max_pool2_backward(R.data(), a.data(), 2, 3, 6, 4, dx.data());
+  expect_gradient("dx", xr, dx, loss);  // random values: no ties within eps
+}
+
+TEST(Upsample, RepeatsIntoBlocksAndSumsTheBlocksBack) {
+  const std::vector<double> x = {1, 2, 3, 4, 5, 6};  // [1, 1, 2, 3]
+  std::vector<double> y(24);
+  upsample_nearest2x_forward(x.data(), 1, 1, 2, 3, y.data());
+  EXPECT_EQ(y[0], 1);
+  EXPECT_EQ(y[1], 1);
+  EXPECT_EQ(y[6], 1);
+  EXPECT_EQ(y[23], 6);
+  std::mt19937 gen(5);
+  auto xr = random_vector(2 * 2 * 3 * 2, gen);
+  const auto R = random_vector(2 * 2 * 6 * 4, gen);
+  auto loss = [&] {
+    std::vector<double> yy(R.size());
+    upsample_nearest2x_forward(xr.data(), 2, 2, 3, 2, yy.data());
+    return dot(yy, R);
+  };
+  std::vector<double> dx(xr.size());
+  upsample_nearest2x_backward(R.data(), 2, 2, 3, 2, dx.data());
+  expect_gradient("dx", xr, dx, loss);
+}
+
+}  // namespace
+}  // namespace erd::nn
