@@ -41,7 +41,7 @@ erd_module(video
   SOURCES video/camera.cpp video/person_renderer.cpp video/targets.cpp video/world.cpp
   DEPS erd_core erd_kinematics erd_io Eigen3::Eigen)
 erd_module(models
-  SOURCES models/erd.cpp models/motion_mlp.cpp
+  SOURCES models/erd.cpp models/motion_mlp.cpp models/pose_cnn.cpp
   DEPS erd_core erd_nn erd_kinematics)
 erd_module(train
   SOURCES train/benchmark.cpp train/checkpoint.cpp train/data_parallel.cpp train/crbm_training.cpp train/gpdm_training.cpp train/mlp_training.cpp train/corpus.cpp train/store_streams.cpp train/windows.cpp train/trainer.cpp

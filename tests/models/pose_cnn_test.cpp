@@ -1,0 +1,74 @@
+#include "erd/models/pose_cnn.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "erd/core/error.h"
+
+namespace erd::models {
+namespace {
+
+TEST(PoseCnn, HasTheShapesOfTheVideoNotes) {
+  PoseCnn fine(PoseCnnConfig{});
+  EXPECT_EQ(fine.config().grid(), 12);
+  EXPECT_EQ(fine.config().features_side(), 16);
+  PoseCnn coarse(PoseCnnConfig{64, 14, {32, 64, 96, 96, 64}, 3});
+  EXPECT_EQ(coarse.config().grid(), 6);
+  // conv1 [32, 3, 5, 5] + 32, conv2 [64, 32, 5, 5] + 64, conv3-5 3x3, conv6 [14, 64, 5, 5] + 14.
+  const Index expected = 32 * 75 + 32 + 64 * 800 + 64 + 96 * 576 + 96 + 96 * 864 + 96 +
+                         64 * 864 + 64 + 14 * 64 * 25 + 14;
+  EXPECT_EQ(fine.params().size(), expected);
+  EXPECT_EQ(fine.params().entry(0).name, "conv1.weight");
+  EXPECT_THROW(PoseCnn(PoseCnnConfig{100, 14, {8, 8, 8, 8, 8}, 5}), Error);
+}
+
+// The whole two-scale detector: the analytic gradient along random directions of the
+// parameters equals central differences of the loss (float, so a directional check with a
+// stated tolerance; every op is also checked in double in tests/nn/conv_test.cpp).
+TEST(TwoScalePoseCnn, ParameterGradientsMatchDirectionalDifferences) {
+  TwoScalePoseCnn net(2, 48, {3, 4, 3, 3, 4});
+  ASSERT_EQ(net.grid(), 2);
+  Rng rng(7);
+  net.init(rng);
+  const Index N = 2;
+  std::mt19937 gen(3);
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  std::vector<float> fine(N * 3 * 48 * 48), coarse(N * 3 * 24 * 24), target(N * 2 * 2 * 2);
+  for (auto& v : fine) v = u(gen);
+  for (auto& v : coarse) v = u(gen);
+  for (auto& v : target) v = u(gen) + 0.5f;
+  auto loss_now = [&] {
+    net.forward(fine.data(), coarse.data(), N);
+    return net.loss(target.data());
+  };
+  for (PoseCnn* part : {&net.fine(), &net.coarse()}) {
+    for (unsigned trial = 0; trial < 3; ++trial) {
+      net.fine().params().zero_grads();
+      net.coarse().params().zero_grads();
+      loss_now();
+      net.backward();
+      auto p = part->params().params();
+      const auto g = part->params().grads();
+      std::vector<float> dir(p.size());
+      double analytic = 0.0;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        dir[i] = u(gen);
+        analytic += static_cast<double>(dir[i]) * g[i];
+      }
+      const std::vector<float> saved(p.begin(), p.end());
+      const float eps = 1e-3f;
+      for (std::size_t i = 0; i < p.size(); ++i) p[i] = saved[i] + eps * dir[i];
+      const double up = loss_now();
+      for (std::size_t i = 0; i < p.size(); ++i) p[i] = saved[i] - eps * dir[i];
+      const double down = loss_now();
+      std::copy(saved.begin(), saved.end(), p.begin());
+      const double numeric = (up - down) / (2.0 * eps);
+      EXPECT_NEAR(analytic, numeric, 2e-2 * std::abs(numeric) + 1e-4) << "trial " << trial;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace erd::models
