@@ -11,17 +11,19 @@ namespace erd::models {
 namespace {
 
 TEST(PoseCnn, HasTheShapesOfTheVideoNotes) {
-  PoseCnn fine(PoseCnnConfig{});
+  TwoScalePoseCnn pf;
+  const PoseCnn& fine = pf.fine();
   EXPECT_EQ(fine.config().grid(), 12);
   EXPECT_EQ(fine.config().features_side(), 16);
-  PoseCnn coarse(PoseCnnConfig{64, 14, {32, 64, 96, 96, 64}, 3});
-  EXPECT_EQ(coarse.config().grid(), 6);
+  EXPECT_EQ(pf.coarse().config().grid(), 6);
   // conv1 [32, 3, 5, 5] + 32, conv2 [64, 32, 5, 5] + 64, conv3-5 3x3, conv6 [14, 64, 5, 5] + 14.
   const Index expected = 32 * 75 + 32 + 64 * 800 + 64 + 96 * 576 + 96 + 96 * 864 + 96 +
                          64 * 864 + 64 + 14 * 64 * 25 + 14;
-  EXPECT_EQ(fine.params().size(), expected);
-  EXPECT_EQ(fine.params().entry(0).name, "conv1.weight");
-  EXPECT_THROW(PoseCnn(PoseCnnConfig{100, 14, {8, 8, 8, 8, 8}, 5}), Error);
+  EXPECT_EQ(fine.parameters(), expected);
+  EXPECT_EQ(pf.params().entry(0).name, "fine.conv1.weight");
+  EXPECT_EQ(pf.params().size(), expected + pf.coarse().parameters());
+  nn::ParamStore store;
+  EXPECT_THROW(PoseCnn(PoseCnnConfig{100, 14, {8, 8, 8, 8, 8}, 5}, "", store), Error);
 }
 
 // The whole two-scale detector: the analytic gradient along random directions of the
@@ -43,14 +45,13 @@ TEST(TwoScalePoseCnn, ParameterGradientsMatchDirectionalDifferences) {
     net.forward(fine.data(), coarse.data(), N);
     return net.loss(target.data());
   };
-  for (PoseCnn* part : {&net.fine(), &net.coarse()}) {
-    for (unsigned trial = 0; trial < 3; ++trial) {
-      net.fine().params().zero_grads();
-      net.coarse().params().zero_grads();
+  {
+    for (unsigned trial = 0; trial < 4; ++trial) {
+      net.params().zero_grads();
       loss_now();
       net.backward();
-      auto p = part->params().params();
-      const auto g = part->params().grads();
+      auto p = net.params().params();
+      const auto g = net.params().grads();
       std::vector<float> dir(p.size());
       double analytic = 0.0;
       for (std::size_t i = 0; i < p.size(); ++i) {

@@ -18,7 +18,8 @@ void relu_mask(std::vector<float>& d, const std::vector<float>& y) {
 
 }  // namespace
 
-PoseCnn::PoseCnn(PoseCnnConfig config, std::string prefix) : config_(config) {
+PoseCnn::PoseCnn(PoseCnnConfig config, std::string prefix, nn::ParamStore& store)
+    : config_(config), params_(store) {
   ERD_CHECK(config_.input >= 16 && config_.input % 8 == 0 && config_.joints >= 1 &&
                 config_.head_kernel >= 1 && config_.grid() >= 1,
             ErrorKind::kInvalidArgument, "pose cnn: input ", config_.input,
@@ -33,7 +34,12 @@ PoseCnn::PoseCnn(PoseCnnConfig config, std::string prefix) : config_(config) {
     b_[static_cast<std::size_t>(l)] = params_.add(name + ".bias", {out});
     in = out;
   }
-  params_.finalize();
+}
+
+Index PoseCnn::parameters() const {
+  Index n = 0;
+  for (std::size_t l = 0; l < 6; ++l) n += params_.entry(w_[l]).size + params_.entry(b_[l]).size;
+  return n;
 }
 
 void PoseCnn::init(Rng& rng) {
@@ -134,7 +140,9 @@ void PoseCnn::backward(const float* dmaps, const float* dfeatures) {
 }
 
 TwoScalePoseCnn::TwoScalePoseCnn(Index joints, Index input, std::array<Index, 5> channels)
-    : fine_({input, joints, channels, 5}, "fine."), coarse_({input / 2, joints, channels, 3}, "coarse.") {
+    : fine_({input, joints, channels, 5}, "fine.", params_),
+      coarse_({input / 2, joints, channels, 3}, "coarse.", params_) {
+  params_.finalize();
   ERD_CHECK(2 * coarse_.config().grid() == fine_.config().grid(), ErrorKind::kInvalidArgument,
             "two-scale pose cnn: the coarse grid ", coarse_.config().grid(),
             " is not half the fine grid ", fine_.config().grid());

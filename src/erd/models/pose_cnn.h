@@ -17,9 +17,9 @@
 // are sized on the first call with a batch and reused; backward accumulates parameter
 // gradients (+=), like every op of nn/.
 //
-//   PoseCnn fine(PoseCnnConfig{});            // 128 -> 12 x 12
-//   Rng rng(1); fine.init(rng);
-//   const float* maps = fine.forward(images, N);
+//   TwoScalePoseCnn pf;                                   // 128 and 64 -> 12 x 12
+//   Rng rng(1); pf.init(rng);
+//   const float* maps = pf.forward(fine_images, coarse_images, N);
 #pragma once
 
 #include <array>
@@ -43,13 +43,15 @@ struct PoseCnnConfig {
 
 class PoseCnn {
  public:
-  // `prefix` names the parameters ("fine." -> "fine.conv1.weight", PyTorch's nn.Conv2d layout).
-  explicit PoseCnn(PoseCnnConfig config, std::string prefix = "");
+  // Registers the parameters in `store` (the owner finalizes it before the first use), named
+  // with `prefix` ("fine." -> "fine.conv1.weight", PyTorch's nn.Conv2d layout).
+  PoseCnn(PoseCnnConfig config, std::string prefix, nn::ParamStore& store);
   const PoseCnnConfig& config() const { return config_; }
   nn::ParamStore& params() { return params_; }
   const nn::ParamStore& params() const { return params_; }
   // PyTorch's nn.Conv2d default: weights and biases U(-1/sqrt(fan_in), 1/sqrt(fan_in)).
   void init(Rng& rng);
+  Index parameters() const;  // of this scale
 
   // images [N, 3, S, S] -> maps [N, K, G, G], valid until the next call.
   const float* forward(const float* images, Index N);
@@ -66,7 +68,7 @@ class PoseCnn {
   nn::Conv2dShape layer(Index l, Index N) const;
 
   PoseCnnConfig config_;
-  nn::ParamStore params_;
+  nn::ParamStore& params_;
   std::array<Index, 6> w_{}, b_{};
   Index N_ = 0;
   const float* images_ = nullptr;
@@ -77,12 +79,14 @@ class PoseCnn {
   std::vector<float> col_;
 };
 
-// Fine (128 -> 12 x 12) and coarse (64 -> 6 x 6, upsampled) detectors summed, one parameter
-// store each ("fine.", "coarse.").
+// Fine (128 -> 12 x 12) and coarse (64 -> 6 x 6, upsampled) detectors summed, their
+// parameters in one store ("fine.*", "coarse.*") for the optimiser, clipping and files.
 class TwoScalePoseCnn {
  public:
   explicit TwoScalePoseCnn(Index joints = 14, Index input = 128,
                            std::array<Index, 5> channels = {32, 64, 96, 96, 64});
+  nn::ParamStore& params() { return params_; }
+  const nn::ParamStore& params() const { return params_; }
   PoseCnn& fine() { return fine_; }
   PoseCnn& coarse() { return coarse_; }
   void init(Rng& rng);
@@ -94,6 +98,7 @@ class TwoScalePoseCnn {
   Index grid() const { return fine_.config().grid(); }
 
  private:
+  nn::ParamStore params_;  // before fine_ and coarse_, which register in it
   PoseCnn fine_, coarse_;
   Index N_ = 0;
   std::vector<float> up_, maps_, dmaps_, dcoarse_;
