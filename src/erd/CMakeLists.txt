@@ -35,7 +35,7 @@ erd_module(render
   SOURCES render/font.cpp render/plot.cpp render/skeleton_renderer.cpp
   DEPS erd_core erd_kinematics erd_io)
 erd_module(eval
-  SOURCES eval/euler_error.cpp eval/motion_stats.cpp eval/mpjpe.cpp eval/protocol.cpp eval/published.cpp eval/report.cpp
+  SOURCES eval/euler_error.cpp eval/motion_stats.cpp eval/mpjpe.cpp eval/pck.cpp eval/protocol.cpp eval/published.cpp eval/report.cpp
   DEPS erd_core erd_kinematics erd_data erd_io)
 erd_module(video
   SOURCES video/camera.cpp video/person_renderer.cpp video/targets.cpp video/world.cpp
@@ -44,15 +44,15 @@ erd_module(models
   SOURCES models/erd.cpp models/motion_mlp.cpp models/pose_cnn.cpp
   DEPS erd_core erd_nn erd_kinematics)
 erd_module(train
-  SOURCES train/benchmark.cpp train/checkpoint.cpp train/data_parallel.cpp train/crbm_training.cpp train/gpdm_training.cpp train/mlp_training.cpp train/corpus.cpp train/store_streams.cpp train/windows.cpp train/trainer.cpp
-  DEPS erd_core erd_nn erd_models erd_baselines erd_data erd_io)
+  SOURCES train/benchmark.cpp train/checkpoint.cpp train/data_parallel.cpp train/crbm_training.cpp train/gpdm_training.cpp train/mlp_training.cpp train/corpus.cpp train/store_streams.cpp train/pose_training.cpp train/video_data.cpp train/windows.cpp train/trainer.cpp
+  DEPS erd_core erd_nn erd_models erd_baselines erd_data erd_io erd_video)
 erd_module(baselines
   SOURCES baselines/zero_velocity.cpp baselines/constant_velocity.cpp baselines/crbm.cpp baselines/gpdm.cpp baselines/ngram.cpp
   DEPS erd_core erd_nn erd_kinematics erd_data Eigen3::Eigen)
 
 add_executable(erd_cli
-  cli/main.cpp cli/cmd_bench.cpp cli/cmd_dataset.cpp cli/cmd_video.cpp cli/cmd_eval.cpp cli/cmd_export.cpp cli/cmd_generate.cpp cli/cmd_info.cpp
-  cli/cmd_plot.cpp cli/comma_list.cpp cli/cmd_predict.cpp cli/cmd_render.cpp cli/cmd_train.cpp cli/prefix.cpp cli/predictors.cpp cli/progress.cpp
+  cli/main.cpp cli/cmd_bench.cpp cli/cmd_dataset.cpp cli/cmd_video.cpp cli/cmd_video_train.cpp cli/cmd_eval.cpp cli/cmd_export.cpp cli/cmd_generate.cpp cli/cmd_info.cpp
+  cli/cmd_plot.cpp cli/comma_list.cpp cli/cmd_predict.cpp cli/cmd_render.cpp cli/cmd_train.cpp cli/prefix.cpp cli/predictors.cpp cli/progress.cpp cli/run_log.cpp
   cli/data_flags.cpp)
 set_target_properties(erd_cli PROPERTIES OUTPUT_NAME erd RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(erd_cli PRIVATE erd_eval erd_baselines erd_train erd_render erd_video CLI11::CLI11)

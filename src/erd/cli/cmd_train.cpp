@@ -14,6 +14,7 @@
 #include "erd/cli/comma_list.h"
 #include "erd/cli/predictors.h"
 #include "erd/cli/progress.h"
+#include "erd/cli/run_log.h"
 #include "erd/core/dist.h"
 #include "erd/core/error.h"
 #include "erd/data/expmap_reader.h"
@@ -234,31 +235,6 @@ void check_resumed_recipe(const TrainFlags& f, const std::vector<std::string>& c
             "--resume continues the recipe saved in the checkpoint, and ", names,
             " differ from it (only --iterations, --epochs, --gpdm-iterations, --checkpoint-every "
             "and --validate-every may change; start a new --out for a new recipe)");
-}
-
-// A resumed run's logs end where its checkpoint does: rows logged after the last checkpoint
-// (the kill came before the next one) would be logged again, and a row cut by the kill
-// would break the CSV. Keeps the header and the complete rows whose first cell is at most
-// `last`; rewrites the file atomically. A missing file is left missing.
-void trim_log(const fs::path& path, long long last) {
-  if (!fs::exists(path)) return;
-  const std::string text = data::read_text_file(path);
-  std::string kept;
-  std::size_t pos = 0;
-  bool header = true;
-  while (pos < text.size()) {
-    const std::size_t nl = text.find('\n', pos);
-    if (nl == std::string::npos) break;  // a cut last row
-    const std::string_view line(text.data() + pos, nl - pos);
-    long long first = 0;
-    const auto [end, ec] = std::from_chars(line.data(), line.data() + line.size(), first);
-    if (header || (ec == std::errc() && end < line.data() + line.size() && *end == ',' &&
-                   first <= last))
-      kept.append(line).push_back('\n');
-    header = false;
-    pos = nl + 1;
-  }
-  io::write_file_atomic(path, kept);
 }
 
 // A run folder's log.csv and validation.csv, opened by rank 0 only (elsewhere the streams

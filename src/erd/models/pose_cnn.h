@@ -89,6 +89,8 @@ class TwoScalePoseCnn {
   const nn::ParamStore& params() const { return params_; }
   PoseCnn& fine() { return fine_; }
   PoseCnn& coarse() { return coarse_; }
+  const PoseCnn& fine() const { return fine_; }
+  const PoseCnn& coarse() const { return coarse_; }
   void init(Rng& rng);
   // fine_images [N, 3, S, S], coarse_images [N, 3, S/2, S/2] -> maps [N, K, G, G].
   const float* forward(const float* fine_images, const float* coarse_images, Index N);

@@ -47,6 +47,22 @@ std::vector<float> heat_maps(const std::vector<Eigen::Vector2d>& joints, const P
   return out;
 }
 
+Eigen::Vector2d map_argmax(const float* map, Index n, const PersonBox& box) {
+  const Index best = std::max_element(map, map + n * n) - map;
+  const double cell = box.side / static_cast<double>(n);
+  return {box.x0 + (static_cast<double>(best % n) + 0.5) * cell,
+          box.y0 + (static_cast<double>(best / n) + 0.5) * cell};
+}
+
+Eigen::Vector2d cell_centre(const Eigen::Vector2d& p, const PersonBox& box, Index n) {
+  const Eigen::Vector2d g = to_grid(p, box, n);
+  const auto clamp = [n](double v) {
+    return std::clamp<double>(std::floor(v), 0.0, static_cast<double>(n - 1)) + 0.5;
+  };
+  const double cell = box.side / static_cast<double>(n);
+  return {box.x0 + clamp(g.x()) * cell, box.y0 + clamp(g.y()) * cell};
+}
+
 bool joint_visible(const std::vector<double>& depth, Index size, const Eigen::Vector2d& pixel,
                    double joint_depth, Index skeleton_joint, double body_scale) {
   const auto x = static_cast<Index>(std::floor(pixel.x())), y = static_cast<Index>(std::floor(pixel.y()));

@@ -45,6 +45,12 @@ Eigen::Vector2d to_grid(const Eigen::Vector2d& p, const PersonBox& box, Index n)
 std::vector<float> heat_maps(const std::vector<Eigen::Vector2d>& joints, const PersonBox& box,
                              Index n, double sigma);
 
+// The image pixel of a map's highest-scoring cell (its centre; the first maximum in row order),
+// the decoding of video.md 5. map: [n, n].
+Eigen::Vector2d map_argmax(const float* map, Index n, const PersonBox& box);
+// The centre of the cell a point falls in (clamped to the grid): the Oracle of video.md 1.5.
+Eigen::Vector2d cell_centre(const Eigen::Vector2d& p, const PersonBox& box, Index n);
+
 // Visibility (video.md 5): visible when the body's depth at the joint's crop pixel is at least
 // the joint's depth minus its local body radius and 20 mm. depth: [size * size] from
 // render_person; joint_depth: camera z of the joint; pixel: its crop pixel; body_scale: how

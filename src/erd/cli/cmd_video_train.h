@@ -1,0 +1,38 @@
+// File: cli/cmd_video_train.h
+//
+// `erd video-train`: trains the per-frame detector (PF, the two-scale CNN of models/pose_cnn.h)
+// on person crops rendered on the fly from the training subjects' mocap (train/video_data.h),
+// with checkpoints every --checkpoint-every iterations and --resume. The video ERD labeller
+// and forecaster will be further --task values.
+//
+//   erd video-train --task pf --iterations 6000 --out runs/pf
+#pragma once
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "erd/cli/data_flags.h"
+
+namespace erd::cli {
+
+struct VideoTrainFlags {
+  DataFlags data;
+  std::string task = "pf";
+  std::string actions = "all";
+  std::string out = "runs/pf";
+  bool resume = false;
+  long long iterations = 6000;
+  long long batch = 16;
+  double lr = 1e-3;
+  std::string lr_drops = "4500:0.1";
+  double jitter = 0.05;
+  long long input = 128;
+  unsigned long long seed = 1;
+  long long checkpoint_every = 250;
+};
+
+CLI::App* add_video_train(CLI::App& app, VideoTrainFlags& flags);
+int run_video_train(const VideoTrainFlags& flags, bool quiet);
+
+}  // namespace erd::cli

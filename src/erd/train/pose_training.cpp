@@ -1,0 +1,178 @@
+#include "erd/train/pose_training.h"
+
+#include <cmath>
+
+#include "erd/core/error.h"
+#include "erd/core/parallel.h"
+#include "erd/io/json.h"
+#include "erd/io/safetensors.h"
+#include "erd/train/checkpoint.h"
+
+namespace erd::train {
+namespace {
+
+using io::JsonValue;
+
+std::string model_config_json(const models::TwoScalePoseCnn& m) {
+  JsonValue::Array ch;
+  for (Index c : m.fine().config().channels) ch.push_back(JsonValue::integer(c));
+  return io::to_json(JsonValue::object({{"joints", JsonValue::integer(m.fine().config().joints)},
+                                        {"input", JsonValue::integer(m.fine().config().input)},
+                                        {"channels", JsonValue::array(std::move(ch))}}));
+}
+
+std::string train_config_json(const PoseTrainConfig& t) {
+  JsonValue::Array drops;
+  for (const auto& [it, f] : t.lr.boundaries)
+    drops.push_back(JsonValue::array({JsonValue::integer(it), JsonValue::number(f)}));
+  return io::to_json(JsonValue::object({{"batch", JsonValue::integer(t.batch)},
+                                        {"iterations", JsonValue::integer(t.iterations)},
+                                        {"lr", JsonValue::number(t.lr.base)},
+                                        {"lr_drops", JsonValue::array(std::move(drops))},
+                                        {"clip", JsonValue::number(t.clip)},
+                                        {"jitter", JsonValue::number(t.jitter)},
+                                        {"seed", JsonValue::integer(static_cast<std::int64_t>(t.seed))}}));
+}
+
+PoseTrainConfig train_config_from(const std::string& json, const std::string& source) {
+  const JsonValue v = io::parse_json(json, source);
+  PoseTrainConfig t;
+  t.batch = io::json_index(io::json_member(v, "batch", source), "batch", source);
+  t.iterations = io::json_index(io::json_member(v, "iterations", source), "iterations", source);
+  t.lr.base = io::json_member(v, "lr", source).as_double();
+  t.lr.boundaries.clear();
+  for (const auto& d : io::json_member(v, "lr_drops", source).as_array())
+    t.lr.boundaries.emplace_back(io::json_index(d.as_array().at(0), "lr_drops", source),
+                                 d.as_array().at(1).as_double());
+  t.clip = io::json_member(v, "clip", source).as_double();
+  t.jitter = io::json_member(v, "jitter", source).as_double();
+  t.seed = io::json_member(v, "seed", source).as_uint64().value_or(1);
+  return t;
+}
+
+}  // namespace
+
+PoseTrainer::PoseTrainer(models::TwoScalePoseCnn& model, const VideoData& data, PoseTrainConfig config)
+    : model_(model), data_(data), config_(std::move(config)) {
+  ERD_CHECK(config_.batch >= 1 && data_.sequences() > 0, ErrorKind::kInvalidArgument,
+            "pose training: needs a batch and sequences");
+  const Index S = model_.fine().config().input, K = model_.fine().config().joints, G = model_.grid();
+  fine_.assign(static_cast<std::size_t>(config_.batch * 3 * S * S), 0.0f);
+  coarse_.assign(fine_.size() / 4, 0.0f);
+  maps_.assign(static_cast<std::size_t>(config_.batch * K * G * G), 0.0f);
+}
+
+void PoseTrainer::restore(long long iteration, nn::Adam adam) {
+  iteration_ = iteration;
+  adam_ = std::move(adam);
+}
+
+PoseStepReport PoseTrainer::step() {
+  const Index B = config_.batch, S = model_.fine().config().input;
+  const Index K = model_.fine().config().joints, G = model_.grid();
+  struct Pick {
+    Index sequence, frame;
+    int camera;
+  };
+  std::vector<Pick> picks;
+  Rng rng = Rng(config_.seed, static_cast<std::uint64_t>(iteration_) + 1).split("pose-batch");
+  for (Index b = 0; b < B; ++b) {
+    const Index s = static_cast<Index>(rng.below(static_cast<std::uint64_t>(data_.sequences())));
+    const int camera = 1 + static_cast<int>(rng.below(4));
+    const Index t = static_cast<Index>(rng.below(static_cast<std::uint64_t>(data_.frames(s))));
+    picks.push_back({s, t, camera});
+  }
+  const RenderSpec spec{S, config_.jitter};
+  core::parallel_for(B, [&](Index b) {
+    const Pick& p = picks[static_cast<std::size_t>(b)];
+    data_.render(p.sequence, p.camera, p.frame, spec, fine_.data() + b * 3 * S * S,
+                 coarse_.data() + b * 3 * (S / 2) * (S / 2), maps_.data() + b * K * G * G);
+  });
+  auto& ps = model_.params();
+  ps.zero_grads();
+  model_.forward(fine_.data(), coarse_.data(), B);
+  const double loss = model_.loss(maps_.data());
+  model_.backward();
+  const double norm = nn::clip_global_norm(ps.grads(), config_.clip);
+  ERD_CHECK(std::isfinite(loss) && std::isfinite(norm), ErrorKind::kNumeric, "pose iteration ",
+            iteration_ + 1, ": the loss or the gradient is not finite");
+  const double lr = config_.lr.at(iteration_);
+  adam_.step(ps.params(), ps.grads(), lr);
+  ++iteration_;
+  return {iteration_, loss, norm, lr};
+}
+
+void save_pose_model(const std::filesystem::path& path, const models::TwoScalePoseCnn& model,
+                     const PoseFileExtras& extras) {
+  io::Safetensors st;
+  st.metadata = {{"format", "pt"},
+                 {"erd.format_version", "1"},
+                 {"erd.model", "pose-cnn"},
+                 {"erd.config", model_config_json(model)}};
+  if (!extras.provenance.empty()) st.metadata.emplace_back("erd.provenance", extras.provenance);
+  add_param_tensors(st, model.params(), extras.half);
+  if (const PoseTrainer* tr = extras.trainer) {
+    st.metadata.emplace_back("erd.train_config", train_config_json(tr->config()));
+    st.metadata.emplace_back(
+        "erd.train_state",
+        io::to_json(JsonValue::object({{"iteration", JsonValue::integer(tr->iteration())},
+                                       {"adam_t", JsonValue::integer(tr->adam().t)}})));
+    for (const auto& [name, buffer] :
+         {std::pair{"optim.adam_m", &tr->adam().m}, std::pair{"optim.adam_v", &tr->adam().v}}) {
+      if (!buffer->empty())
+        st.tensors.push_back(io::Tensor::f32(name, {static_cast<std::int64_t>(buffer->size())}, *buffer));
+    }
+  }
+  io::write_safetensors(path, st);
+}
+
+bool is_pose_model_file(const std::filesystem::path& path) {
+  return io::read_safetensors(path).meta("erd.model") == std::optional<std::string>("pose-cnn");
+}
+
+PoseFile load_pose_model(const std::filesystem::path& path) {
+  const io::Safetensors st = io::read_safetensors(path);
+  const std::string source = path.string();
+  ERD_CHECK(st.meta("erd.model") == std::optional<std::string>("pose-cnn"), ErrorKind::kParse,
+            source, ": not a pose model file (erd.model is not \"pose-cnn\")");
+  const auto cj = st.meta("erd.config");
+  ERD_CHECK(cj.has_value(), ErrorKind::kParse, source, ": no erd.config in the metadata");
+  const JsonValue c = io::parse_json(*cj, source + " erd.config");
+  const Index joints = io::json_index(io::json_member(c, "joints", source), "joints", source);
+  const Index input = io::json_index(io::json_member(c, "input", source), "input", source);
+  std::array<Index, 5> channels{};
+  const auto& ch = io::json_member(c, "channels", source).as_array();
+  ERD_CHECK(ch.size() == 5, ErrorKind::kParse, source, ": \"channels\" must list 5 layers");
+  for (std::size_t k = 0; k < 5; ++k) {
+    channels[k] = io::json_index(ch[k], "channels", source);
+    ERD_CHECK(channels[k] >= 1 && channels[k] <= 4096, ErrorKind::kParse, source,
+              ": channels must be in 1 .. 4096");
+  }
+  ERD_CHECK(joints >= 1 && joints <= 256 && input >= 16 && input <= 4096, ErrorKind::kParse, source,
+            ": joints or input out of range");
+  PoseFile out;
+  out.model = std::make_unique<models::TwoScalePoseCnn>(joints, input, channels);
+  ERD_CHECK(out.model->params().size() <= stored_float_values(st), ErrorKind::kParse, source,
+            ": the configuration needs more parameters than the file holds");
+  read_param_tensors(st, out.model->params(), source);
+  out.provenance = st.meta("erd.provenance").value_or("");
+  if (const auto tc = st.meta("erd.train_config")) {
+    out.train_config = train_config_from(*tc, source + " erd.train_config");
+    const auto sj = st.meta("erd.train_state");
+    ERD_CHECK(sj.has_value(), ErrorKind::kParse, source, ": erd.train_config without erd.train_state");
+    const JsonValue s = io::parse_json(*sj, source + " erd.train_state");
+    out.iteration = io::json_index(io::json_member(s, "iteration", source), "iteration", source);
+    out.adam.t = io::json_index(io::json_member(s, "adam_t", source), "adam_t", source);
+    for (auto [name, buffer] : {std::pair{"optim.adam_m", &out.adam.m}, std::pair{"optim.adam_v", &out.adam.v}}) {
+      if (const io::Tensor* t = st.find(name)) {
+        const std::vector<float> v = t->as_f32();
+        ERD_CHECK(static_cast<Index>(v.size()) == out.model->params().size(), ErrorKind::kShape,
+                  source, ": ", name, " has ", v.size(), " values, the model ", out.model->params().size());
+        buffer->assign(v.begin(), v.end());
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace erd::train

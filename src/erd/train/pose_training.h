@@ -1,0 +1,79 @@
+// File: train/pose_training.h
+//
+// Training the per-frame detector of the video tasks (models/pose_cnn.h) on crops rendered on
+// the fly (train/video_data.h), and its model file. Each step draws `batch` samples (a
+// sequence, one of the four cameras, a frame) from Rng(seed, iteration), renders them in
+// parallel with the box jittered, and takes one Adam step on the Euclidean heat-map loss,
+// after global-norm clipping, under a step learning-rate schedule. Everything random is a
+// function of (seed, iteration), so a resumed run continues exactly.
+//
+// The file is safetensors: the parameters of both scales under their names, the Adam buffers
+// in a checkpoint, the configurations and the iteration in metadata (erd.model = "pose-cnn").
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "erd/models/pose_cnn.h"
+#include "erd/nn/optim.h"
+#include "erd/train/video_data.h"
+
+namespace erd::train {
+
+struct PoseTrainConfig {
+  Index batch = 16;
+  long long iterations = 6000;
+  nn::StepSchedule lr{1e-3, {{4500, 0.1}}};
+  double clip = 25.0;
+  double jitter = 0.05;
+  std::uint64_t seed = 1;
+};
+
+struct PoseStepReport {
+  long long iteration;
+  double loss;
+  double grad_norm;
+  double lr;
+};
+
+class PoseTrainer {
+ public:
+  PoseTrainer(models::TwoScalePoseCnn& model, const VideoData& data, PoseTrainConfig config);
+  PoseStepReport step();
+  bool done() const { return iteration_ >= config_.iterations; }
+  long long iteration() const { return iteration_; }
+  const PoseTrainConfig& config() const { return config_; }
+  nn::Adam& adam() { return adam_; }
+  const nn::Adam& adam() const { return adam_; }
+  void restore(long long iteration, nn::Adam adam);
+
+ private:
+  models::TwoScalePoseCnn& model_;
+  const VideoData& data_;
+  PoseTrainConfig config_;
+  long long iteration_ = 0;
+  nn::Adam adam_;
+  std::vector<float> fine_, coarse_, maps_;
+};
+
+struct PoseFileExtras {
+  const PoseTrainer* trainer = nullptr;  // adds the Adam buffers and the training state
+  std::string provenance;
+  bool half = false;
+};
+void save_pose_model(const std::filesystem::path& path, const models::TwoScalePoseCnn& model,
+                     const PoseFileExtras& extras);
+
+struct PoseFile {
+  std::unique_ptr<models::TwoScalePoseCnn> model;
+  std::optional<PoseTrainConfig> train_config;
+  long long iteration = 0;
+  nn::Adam adam;
+  std::string provenance;
+};
+PoseFile load_pose_model(const std::filesystem::path& path);
+bool is_pose_model_file(const std::filesystem::path& path);
+
+}  // namespace erd::train

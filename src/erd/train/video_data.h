@@ -1,0 +1,67 @@
+// File: train/video_data.h
+//
+// The samples of the video tasks, rendered from the Human3.6M mocap on demand (video.md 4-5):
+// the sequences of the chosen subjects and actions are placed in the world once
+// (video/world.h) and kept at 25 fps; a sample (sequence, camera, frame) is then the person
+// crop at two scales and the 12 x 12 heat-map targets of the 14 joints, a pure function of
+// (sequence, camera, frame, seed), so nothing large is stored and any run can be repeated.
+// Training samples may jitter the person box (its centre by up to `jitter` of its side, its
+// side by 1 +- jitter), keyed like everything else by the seed.
+//
+//   VideoData train(dataset, data::standard_split().train, actions, seed, progress);
+//   VideoSample s = train.render(k, camera, t, {128, 0.05}, fine, coarse, maps);
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "erd/core/progress.h"
+#include "erd/data/h36m.h"
+#include "erd/video/person_renderer.h"
+#include "erd/video/targets.h"
+#include "erd/video/world.h"
+
+namespace erd::train {
+
+struct VideoSample {
+  std::vector<Eigen::Vector2d> joints;  // the 14 joints, image pixels
+  video::PersonBox box;
+  std::vector<bool> visible;
+  double normaliser = 0;  // 2-D distance of left hip and right shoulder, pixels (PCK)
+};
+
+struct RenderSpec {
+  Index size = 128;     // fine crop side; the coarse crop is its 2 x 2 average
+  double jitter = 0.0;  // box jitter (training); 0 at test time
+};
+
+class VideoData {
+ public:
+  VideoData(const data::H36mDataset& dataset, const std::vector<int>& subjects,
+            const std::vector<std::string>& actions, std::uint64_t seed, ProgressSink& progress);
+
+  Index sequences() const { return static_cast<Index>(sequences_.size()); }
+  Index frames(Index s) const;  // 25 fps
+  const std::string& name(Index s) const { return sequences_[static_cast<std::size_t>(s)].name; }
+  int subject(Index s) const { return sequences_[static_cast<std::size_t>(s)].subject; }
+  std::uint64_t seed() const { return seed_; }
+
+  // fine [3, S, S] and coarse [3, S/2, S/2] in [-0.5, 0.5] (RGB / 255 - 0.5), maps [14, 12, 12];
+  // any output may be nullptr. Thread-safe.
+  VideoSample render(Index s, int camera, Index frame, const RenderSpec& spec, float* fine,
+                     float* coarse, float* maps) const;
+
+ private:
+  struct Sequence {
+    std::string name;
+    int subject;
+    std::vector<std::vector<Eigen::Vector3d>> joints;  // [25 fps frames][32], world mm
+  };
+  std::vector<Sequence> sequences_;
+  std::uint64_t seed_;
+};
+
+}  // namespace erd::train
