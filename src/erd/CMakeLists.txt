@@ -51,7 +51,7 @@ erd_module(baselines
   DEPS erd_core erd_nn erd_kinematics erd_data Eigen3::Eigen)
 
 add_executable(erd_cli
-  cli/main.cpp cli/cmd_bench.cpp cli/cmd_dataset.cpp cli/cmd_video.cpp cli/cmd_video_train.cpp cli/cmd_eval.cpp cli/cmd_export.cpp cli/cmd_generate.cpp cli/cmd_info.cpp
+  cli/main.cpp cli/cmd_bench.cpp cli/cmd_dataset.cpp cli/cmd_video.cpp cli/cmd_video_eval.cpp cli/cmd_video_train.cpp cli/cmd_eval.cpp cli/cmd_export.cpp cli/cmd_generate.cpp cli/cmd_info.cpp
   cli/cmd_plot.cpp cli/comma_list.cpp cli/cmd_predict.cpp cli/cmd_render.cpp cli/cmd_train.cpp cli/prefix.cpp cli/predictors.cpp cli/progress.cpp cli/run_log.cpp
   cli/data_flags.cpp)
 set_target_properties(erd_cli PROPERTIES OUTPUT_NAME erd RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -16,6 +16,7 @@
 #include "erd/cli/cmd_render.h"
 #include "erd/cli/cmd_train.h"
 #include "erd/cli/cmd_video.h"
+#include "erd/cli/cmd_video_eval.h"
 #include "erd/cli/cmd_video_train.h"
 #include "erd/core/dist.h"
 #include "erd/core/error.h"
@@ -65,6 +66,7 @@ int main(int argc, char** argv) {
   erd::cli::DatasetFlags dataset;
   erd::cli::VideoRenderFlags video_render;
   erd::cli::VideoTrainFlags video_train;
+  erd::cli::VideoEvalFlags video_eval;
   CLI::App* info_cmd = erd::cli::add_info(app, info);
   CLI::App* eval_cmd = erd::cli::add_eval(app, eval);
   CLI::App* train_cmd = erd::cli::add_train(app, train);
@@ -77,8 +79,9 @@ int main(int argc, char** argv) {
   CLI::App* dataset_cmd = erd::cli::add_dataset(app, dataset);
   CLI::App* video_render_cmd = erd::cli::add_video_render(app, video_render);
   CLI::App* video_train_cmd = erd::cli::add_video_train(app, video_train);
+  CLI::App* video_eval_cmd = erd::cli::add_video_eval(app, video_eval);
   for (CLI::App* sub : {info_cmd, eval_cmd, train_cmd, predict_cmd, generate_cmd, export_cmd,
-                        render_cmd, bench_cmd, dataset_cmd, video_render_cmd, video_train_cmd}) {
+                        render_cmd, bench_cmd, dataset_cmd, video_render_cmd, video_train_cmd, video_eval_cmd}) {
     sub->fallthrough();
   }
 
@@ -105,6 +108,7 @@ int main(int argc, char** argv) {
     if (*dataset_cmd) return erd::cli::run_dataset(dataset, quiet);
     if (*video_render_cmd) return erd::cli::run_video_render(video_render, quiet);
     if (*video_train_cmd) return erd::cli::run_video_train(video_train, quiet);
+    if (*video_eval_cmd) return erd::cli::run_video_eval(video_eval, quiet);
     return 2;
   } catch (const erd::Error& e) {
     std::cerr << "erd: error: " << e.what() << "\n";

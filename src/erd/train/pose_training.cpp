@@ -82,7 +82,7 @@ PoseStepReport PoseTrainer::step() {
     const Index t = static_cast<Index>(rng.below(static_cast<std::uint64_t>(data_.frames(s))));
     picks.push_back({s, t, camera});
   }
-  const RenderSpec spec{S, config_.jitter};
+  const RenderSpec spec{S, config_.jitter, G};
   core::parallel_for(B, [&](Index b) {
     const Pick& p = picks[static_cast<std::size_t>(b)];
     data_.render(p.sequence, p.camera, p.frame, spec, fine_.data() + b * 3 * S * S,

@@ -89,7 +89,8 @@ VideoSample VideoData::render(Index s, int camera, Index frame, const RenderSpec
   if (fine != nullptr) to_planes(r.image, fine);
   if (coarse != nullptr) to_planes(video::downsample2(r.image), coarse);
   if (maps != nullptr) {
-    const std::vector<float> h = video::heat_maps(out.joints, out.box, 12, 1.0);
+    const std::vector<float> h =
+        video::heat_maps(out.joints, out.box, spec.grid, static_cast<double>(spec.grid) / 12.0);
     std::copy(h.begin(), h.end(), maps);
   }
   return out;

@@ -36,6 +36,7 @@ struct VideoSample {
 struct RenderSpec {
   Index size = 128;     // fine crop side; the coarse crop is its 2 x 2 average
   double jitter = 0.0;  // box jitter (training); 0 at test time
+  Index grid = 12;      // heat-map grid (sigma: one cell at 12 x 12, scaled alike)
 };
 
 class VideoData {
@@ -49,7 +50,7 @@ class VideoData {
   int subject(Index s) const { return sequences_[static_cast<std::size_t>(s)].subject; }
   std::uint64_t seed() const { return seed_; }
 
-  // fine [3, S, S] and coarse [3, S/2, S/2] in [-0.5, 0.5] (RGB / 255 - 0.5), maps [14, 12, 12];
+  // fine [3, S, S] and coarse [3, S/2, S/2] in [-0.5, 0.5] (RGB / 255 - 0.5), maps [14, G, G];
   // any output may be nullptr. Thread-safe.
   VideoSample render(Index s, int camera, Index frame, const RenderSpec& spec, float* fine,
                      float* coarse, float* maps) const;

@@ -1,0 +1,35 @@
+// File: cli/cmd_video_eval.h
+//
+// `erd video-eval`: the labelling curves of the video tasks (ERD paper Figure 4; video.md 1.5,
+// 6) on subject 5's rendered crops: PCK of a trained per-frame detector (PF) against the radius
+// normalised by the left-hip to right-shoulder distance, beside the Oracle (the true cell's
+// centre, the bound the 12 x 12 grid sets), for all joints and per joint group; Markdown with
+// PCK at 0.1, 0.2 and 0.3, and the whole curves as CSV.
+//
+//   erd video-eval --model runs/pf/checkpoint.safetensors --every 25 --results results --name video
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "erd/cli/data_flags.h"
+
+namespace erd::cli {
+
+struct VideoEvalFlags {
+  DataFlags data;
+  std::string model;  // a pose-cnn file; empty: the Oracle only
+  std::string actions = "all";
+  long long every = 25;  // 25 fps frames between scored frames
+  unsigned long long seed = 1;
+  long long batch = 32;
+  std::optional<std::string> results;
+  std::string name = "video";
+};
+
+CLI::App* add_video_eval(CLI::App& app, VideoEvalFlags& flags);
+int run_video_eval(const VideoEvalFlags& flags, bool quiet);
+
+}  // namespace erd::cli

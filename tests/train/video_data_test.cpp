@@ -1,0 +1,82 @@
+#include "erd/train/video_data.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "erd/train/pose_training.h"
+#include "tests/test_util.h"
+
+namespace erd::train {
+namespace {
+
+TEST(VideoData, EveryJointPeaksInTheCellItProjectsToOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  NullProgress quiet;
+  const VideoData d(data::H36mDataset(dir), {5}, {"walking"}, 3, quiet);
+  ASSERT_EQ(d.sequences(), 2);
+  std::vector<float> fine(3 * 64 * 64), coarse(3 * 32 * 32), maps(14 * 144);
+  for (int camera : {1, 4}) {
+    const VideoSample s = d.render(0, camera, 300, {64, 0.0, 12}, fine.data(), coarse.data(), maps.data());
+    ASSERT_EQ(s.joints.size(), 14u);
+    EXPECT_GT(s.normaliser, 10.0);
+    for (Index k = 0; k < 14; ++k) {
+      const Eigen::Vector2d peak = video::map_argmax(maps.data() + k * 144, 12, s.box);
+      EXPECT_EQ(peak, video::cell_centre(s.joints[static_cast<std::size_t>(k)], s.box, 12)) << k;
+    }
+    // Images in [-0.5, 0.5], and the same sample renders the same twice.
+    EXPECT_LE(*std::max_element(fine.begin(), fine.end()), 0.5f);
+    EXPECT_GE(*std::min_element(fine.begin(), fine.end()), -0.5f);
+    std::vector<float> again(fine.size());
+    d.render(0, camera, 300, {64, 0.0, 12}, again.data(), nullptr, nullptr);
+    EXPECT_EQ(again, fine);
+  }
+  // Jitter moves the box but keeps the targets on the joints.
+  const VideoSample j = d.render(1, 2, 10, {64, 0.05, 12}, nullptr, nullptr, maps.data());
+  const VideoSample n = d.render(1, 2, 10, {64, 0.0, 12}, nullptr, nullptr, nullptr);
+  EXPECT_NE(j.box.x0, n.box.x0);
+  EXPECT_EQ(video::map_argmax(maps.data(), 12, j.box), video::cell_centre(j.joints[0], j.box, 12));
+}
+
+TEST(PoseTrainer, AResumedRunContinuesExactlyOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  NullProgress quiet;
+  const VideoData d(data::H36mDataset(dir), {1}, {"walking"}, 1, quiet);
+  PoseTrainConfig c;
+  c.batch = 2;
+  c.iterations = 4;
+  auto fresh = [] {
+    auto m = std::make_unique<models::TwoScalePoseCnn>(14, 48, std::array<Index, 5>{4, 4, 4, 4, 4});
+    Rng init(5);
+    m->init(init);
+    return m;
+  };
+  auto a = fresh();
+  PoseTrainer ta(*a, d, c);
+  std::vector<double> losses;
+  while (!ta.done()) losses.push_back(ta.step().loss);
+  erd::testing::TempDir tmp;
+  auto b = fresh();
+  {
+    PoseTrainConfig half = c;
+    half.iterations = 2;
+    PoseTrainer tb(*b, d, half);
+    tb.step();
+    tb.step();
+    save_pose_model(tmp.path() / "ck.safetensors", *b, {&tb, "", false});
+  }
+  PoseFile f = load_pose_model(tmp.path() / "ck.safetensors");
+  ASSERT_TRUE(f.train_config.has_value());
+  EXPECT_EQ(f.iteration, 2);
+  PoseTrainConfig rest = *f.train_config;
+  rest.iterations = 4;
+  PoseTrainer tr(*f.model, d, rest);
+  tr.restore(f.iteration, std::move(f.adam));
+  EXPECT_EQ(tr.step().loss, losses[2]);
+  EXPECT_EQ(tr.step().loss, losses[3]);
+  const auto pa = a->params().params(), pb = f.model->params().params();
+  EXPECT_TRUE(std::equal(pa.begin(), pa.end(), pb.begin()));
+}
+
+}  // namespace
+}  // namespace erd::train
