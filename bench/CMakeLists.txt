@@ -14,3 +14,4 @@ target_compile_definitions(bench_erd PRIVATE ERD_BINARY="$<TARGET_FILE:erd_cli>"
 add_dependencies(bench_erd erd_cli)
 erd_bench(bench_render LIBS erd_render erd_data)
 erd_bench(bench_mlp LIBS erd_models)
+erd_bench(bench_pose_cnn LIBS erd_models)
