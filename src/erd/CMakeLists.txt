@@ -47,7 +47,7 @@ erd_module(train
   SOURCES train/benchmark.cpp train/checkpoint.cpp train/data_parallel.cpp train/crbm_training.cpp train/gpdm_training.cpp train/mlp_training.cpp train/corpus.cpp train/store_streams.cpp train/pose_training.cpp train/video_data.cpp train/windows.cpp train/trainer.cpp
   DEPS erd_core erd_nn erd_models erd_baselines erd_data erd_io erd_video)
 erd_module(baselines
-  SOURCES baselines/zero_velocity.cpp baselines/constant_velocity.cpp baselines/crbm.cpp baselines/gpdm.cpp baselines/ngram.cpp
+  SOURCES baselines/zero_velocity.cpp baselines/constant_velocity.cpp baselines/crbm.cpp baselines/gpdm.cpp baselines/ngram.cpp baselines/viterbi.cpp
   DEPS erd_core erd_nn erd_kinematics erd_data Eigen3::Eigen)
 
 add_executable(erd_cli
