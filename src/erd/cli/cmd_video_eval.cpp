@@ -2,6 +2,7 @@
 
 #include <iostream>
 
+#include "erd/baselines/viterbi.h"
 #include "erd/cli/progress.h"
 #include "erd/core/error.h"
 #include "erd/core/parallel.h"
@@ -35,8 +36,18 @@ CLI::App* add_video_eval(CLI::App& app, VideoEvalFlags& f) {
   add_data_flags(*cmd, f.data);
   cmd->add_option("--model", f.model, "A per-frame detector of erd video-train (else the Oracle only)");
   cmd->add_option("--actions", f.actions, "Test actions, or all")->capture_default_str();
-  cmd->add_option("--every", f.every, "25 fps frames between scored frames")
+  cmd->add_option("--subject", f.subject,
+                  "Subject scored: 5 for results; a training subject to tune --viterbi-lambda")
+      ->capture_default_str();
+  cmd->add_option("--clip", f.clip, "Consecutive 25 fps frames per clip")
+      ->check(CLI::Range(1LL, 10000LL))
+      ->capture_default_str();
+  cmd->add_option("--clip-every", f.clip_every, "25 fps frames between clip starts")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--viterbi-lambda", f.viterbi_lambda,
+                  "VITERBI's weight of the distance between consecutive cells (per cell)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--seed", f.seed, "Seed of the looks, rooms and noise of the test crops")
       ->capture_default_str();
@@ -50,49 +61,70 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
   const auto data_dir = data::resolve_data_dir(f.data.data);
   const data::H36mDataset dataset(data_dir);
   StderrProgress progress(quiet);
-  const train::VideoData test(dataset, {data::kTestSubject}, data::parse_actions(f.actions), f.seed,
-                              progress);
+  const train::VideoData test(dataset, {f.subject}, data::parse_actions(f.actions), f.seed, progress);
   std::optional<train::PoseFile> pf;
   if (!f.model.empty()) pf = train::load_pose_model(f.model);
-  struct Item {
-    Index sequence, frame;
+  struct Clip {
+    Index sequence, start;
     int camera;
   };
-  std::vector<Item> items;
+  std::vector<Clip> clips;
   for (Index s = 0; s < test.sequences(); ++s)
     for (int c = 1; c <= 4; ++c)
-      for (Index t = 0; t < test.frames(s); t += f.every) items.push_back({s, t, c});
-  eval::PckAccumulator model_acc, oracle_acc;
+      for (Index t = 0; t + f.clip <= test.frames(s); t += f.clip_every) clips.push_back({s, t, c});
+  ERD_CHECK(!clips.empty(), ErrorKind::kInvalidArgument, "video-eval: no sequence holds a clip of ",
+            f.clip, " frames");
+  eval::PckAccumulator model_acc, viterbi_acc, oracle_acc;
   const Index S = pf ? pf->model->fine().config().input : 128, K = video::kVideoJointCount;
-  const Index G = pf ? pf->model->grid() : 12;
-  std::vector<float> fine(static_cast<std::size_t>(f.batch * 3 * S * S)), coarse(fine.size() / 4);
-  std::vector<train::VideoSample> samples(static_cast<std::size_t>(f.batch));
-  progress.begin("scoring crops", static_cast<Index>(items.size()));
-  for (std::size_t first = 0; first < items.size(); first += static_cast<std::size_t>(f.batch)) {
-    const Index n = std::min<Index>(f.batch, static_cast<Index>(items.size() - first));
-    core::parallel_for(n, [&](Index b) {
-      const Item& it = items[first + static_cast<std::size_t>(b)];
+  const Index G = pf ? pf->model->grid() : 12, L = f.clip, GG = G * G;
+  std::vector<float> fine(static_cast<std::size_t>(L * 3 * S * S)), coarse(fine.size() / 4);
+  std::vector<float> clip_maps(static_cast<std::size_t>(L * K * GG)), joint_maps(static_cast<std::size_t>(L * GG));
+  std::vector<train::VideoSample> samples(static_cast<std::size_t>(L));
+  progress.begin("scoring clips", static_cast<Index>(clips.size()));
+  for (std::size_t i = 0; i < clips.size(); ++i) {
+    const Clip& clip = clips[i];
+    core::parallel_for(L, [&](Index b) {
       samples[static_cast<std::size_t>(b)] =
-          test.render(it.sequence, it.camera, it.frame, {S, 0.0, G}, pf ? fine.data() + b * 3 * S * S : nullptr,
+          test.render(clip.sequence, clip.camera, clip.start + b, {S, 0.0, G},
+                      pf ? fine.data() + b * 3 * S * S : nullptr,
                       pf ? coarse.data() + b * 3 * (S / 2) * (S / 2) : nullptr, nullptr);
     });
-    const float* maps = pf ? pf->model->forward(fine.data(), coarse.data(), n) : nullptr;
-    for (Index b = 0; b < n; ++b) {
-      const train::VideoSample& s = samples[static_cast<std::size_t>(b)];
-      for (Index k = 0; k < K; ++k) {
-        const Eigen::Vector2d truth = s.joints[static_cast<std::size_t>(k)];
-        oracle_acc.add(k, video::cell_centre(truth, s.box, G), truth, s.normaliser);
-        if (maps != nullptr)
-          model_acc.add(k, video::map_argmax(maps + (b * K + k) * G * G, G, s.box), truth, s.normaliser);
+    if (pf) {
+      for (Index first = 0; first < L; first += f.batch) {
+        const Index n = std::min<Index>(f.batch, L - first);
+        const float* maps = pf->model->forward(fine.data() + first * 3 * S * S,
+                                               coarse.data() + first * 3 * (S / 2) * (S / 2), n);
+        std::copy_n(maps, n * K * GG, clip_maps.begin() + first * K * GG);
       }
     }
-    progress.advance(static_cast<Index>(first) + n);
+    for (Index k = 0; k < K; ++k) {
+      std::vector<Index> path;
+      if (pf) {
+        for (Index t = 0; t < L; ++t)
+          std::copy_n(clip_maps.begin() + (t * K + k) * GG, GG, joint_maps.begin() + t * GG);
+        path = baselines::viterbi_cells(joint_maps.data(), L, G, f.viterbi_lambda);
+      }
+      for (Index t = 0; t < L; ++t) {
+        const train::VideoSample& s = samples[static_cast<std::size_t>(t)];
+        const Eigen::Vector2d truth = s.joints[static_cast<std::size_t>(k)];
+        oracle_acc.add(k, video::cell_centre(truth, s.box, G), truth, s.normaliser);
+        if (!pf) continue;
+        model_acc.add(k, video::map_argmax(joint_maps.data() + t * GG, G, s.box), truth, s.normaliser);
+        // The chosen cell as a one-hot map, decoded like the detector's.
+        std::vector<float> onehot(static_cast<std::size_t>(GG), 0.0f);
+        onehot[static_cast<std::size_t>(path[static_cast<std::size_t>(t)])] = 1.0f;
+        viterbi_acc.add(k, video::map_argmax(onehot.data(), G, s.box), truth, s.normaliser);
+      }
+    }
+    progress.advance(static_cast<Index>(i + 1));
   }
   progress.end();
+  const Index crops = static_cast<Index>(clips.size()) * L;
 
   const std::vector<double> radii = eval::pck_radii();
   const std::vector<std::pair<std::string, const eval::PckAccumulator*>> methods =
       pf ? std::vector<std::pair<std::string, const eval::PckAccumulator*>>{{"PF", &model_acc},
+                                                                           {"VITERBI", &viterbi_acc},
                                                                            {"Oracle", &oracle_acc}}
          : std::vector<std::pair<std::string, const eval::PckAccumulator*>>{{"Oracle", &oracle_acc}};
   io::Table md{{"method", "joints", "PCK@0.1", "PCK@0.2", "PCK@0.3"}, {}};
@@ -106,11 +138,12 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
         csv.rows.push_back({name, g.name, io::format_fixed(radii[r], 2), io::format_fixed(c[r], 5)});
     }
   }
-  std::string text = "# Video labelling: PCK on subject 5 (rendered crops)\n\n";
-  text += std::to_string(items.size()) + " crops (" + std::to_string(test.sequences()) +
-          " sequences, 4 cameras, every " + std::to_string(f.every) +
-          " frames at 25 fps, seed " + std::to_string(f.seed) +
-          "); radius normalised by the left-hip to right-shoulder distance; the predicted location "
+  std::string text = "# Video labelling: PCK on subject " + std::to_string(f.subject) +
+                     " (rendered crops)\n\n";
+  text += std::to_string(crops) + " crops (" + std::to_string(test.sequences()) +
+          " sequences x 4 cameras, clips of " + std::to_string(L) + " frames at 25 fps every " +
+          std::to_string(f.clip_every) + " frames, seed " + std::to_string(f.seed) +
+          "; VITERBI lambda " + io::format_fixed(f.viterbi_lambda, 3) + " per cell over each clip); radius normalised by the left-hip to right-shoulder distance; the predicted location "
           "is the centre of the highest cell of the 12 x 12 map; the Oracle scores the true cell's "
           "centre (the grid's bound).\n\n" +
           io::to_markdown(md);

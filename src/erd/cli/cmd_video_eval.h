@@ -6,7 +6,10 @@
 // centre, the bound the 12 x 12 grid sets), for all joints and per joint group; Markdown with
 // PCK at 0.1, 0.2 and 0.3, and the whole curves as CSV.
 //
-//   erd video-eval --model runs/pf/checkpoint.safetensors --every 25 --results results --name video
+//   erd video-eval --model runs/pf/checkpoint.safetensors --results results --name video
+//
+// The scored frames are clips of --clip consecutive 25 fps frames, one every --clip-every
+// frames of each sequence and camera; VITERBI smooths the PF's maps over each clip.
 #pragma once
 
 #include <optional>
@@ -22,7 +25,10 @@ struct VideoEvalFlags {
   DataFlags data;
   std::string model;  // a pose-cnn file; empty: the Oracle only
   std::string actions = "all";
-  long long every = 25;  // 25 fps frames between scored frames
+  int subject = 5;            // 5 reports; a training subject tunes --viterbi-lambda
+  long long clip = 50;        // consecutive 25 fps frames scored together (VITERBI's horizon)
+  long long clip_every = 500; // 25 fps frames between clip starts
+  double viterbi_lambda = 0.5;
   unsigned long long seed = 1;
   long long batch = 32;
   std::optional<std::string> results;
