@@ -40,6 +40,14 @@ TEST(CliVideo, RenderTrainResumeAndEvaluateOnRealData) {
   EXPECT_NE(log.find("| PF | all |"), std::string::npos) << log;
   EXPECT_NE(log.find("| VITERBI | ankles |"), std::string::npos) << log;
   EXPECT_NE(log.find("| Oracle | all |"), std::string::npos) << log;
+  ASSERT_EQ(erd::testing::run_command(erd + "-q video-eval --task forecast" + data + " --model " + run +
+                                          "/checkpoint.safetensors --actions walking --clip 5 "
+                                          "--clip-every 1000",
+                                      &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("| NM | all |"), std::string::npos) << log;
+  EXPECT_NE(log.find("| CV-exact | knees |"), std::string::npos) << log;
 }
 
 }  // namespace

@@ -34,6 +34,9 @@ CLI::App* add_video_eval(CLI::App& app, VideoEvalFlags& f) {
   CLI::App* cmd = app.add_subcommand(
       "video-eval", "PCK curves of the video labelling task on subject 5's rendered crops");
   add_data_flags(*cmd, f.data);
+  cmd->add_option("--task", f.task, "label (the frame seen) or forecast (400 ms ahead)")
+      ->check(CLI::IsMember({"label", "forecast"}))
+      ->capture_default_str();
   cmd->add_option("--model", f.model, "A per-frame detector of erd video-train (else the Oracle only)");
   cmd->add_option("--actions", f.actions, "Test actions, or all")->capture_default_str();
   cmd->add_option("--subject", f.subject,
@@ -64,6 +67,8 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
   const train::VideoData test(dataset, {f.subject}, data::parse_actions(f.actions), f.seed, progress);
   std::optional<train::PoseFile> pf;
   if (!f.model.empty()) pf = train::load_pose_model(f.model);
+  const bool forecast = f.task == "forecast";
+  constexpr Index kAhead = 10;  // 400 ms at 25 fps
   struct Clip {
     Index sequence, start;
     int camera;
@@ -71,10 +76,12 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
   std::vector<Clip> clips;
   for (Index s = 0; s < test.sequences(); ++s)
     for (int c = 1; c <= 4; ++c)
-      for (Index t = 0; t + f.clip <= test.frames(s); t += f.clip_every) clips.push_back({s, t, c});
+      for (Index t = forecast ? 1 : 0; t + f.clip + (forecast ? kAhead : 0) <= test.frames(s);
+           t += f.clip_every)
+        clips.push_back({s, t, c});
   ERD_CHECK(!clips.empty(), ErrorKind::kInvalidArgument, "video-eval: no sequence holds a clip of ",
             f.clip, " frames");
-  eval::PckAccumulator model_acc, viterbi_acc, oracle_acc;
+  eval::PckAccumulator model_acc, viterbi_acc, oracle_acc, nm_exact_acc, cv_exact_acc;
   const Index S = pf ? pf->model->fine().config().input : 128, K = video::kVideoJointCount;
   const Index G = pf ? pf->model->grid() : 12, L = f.clip, GG = G * G;
   std::vector<float> fine(static_cast<std::size_t>(L * 3 * S * S)), coarse(fine.size() / 4);
@@ -96,6 +103,29 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
                                                coarse.data() + first * 3 * (S / 2) * (S / 2), n);
         std::copy_n(maps, n * K * GG, clip_maps.begin() + first * K * GG);
       }
+    }
+    if (forecast) {
+      // Scored at t + 10 on the grid of the box at t; the truth's geometry only.
+      for (Index t = 0; t < L; ++t) {
+        const train::VideoSample& now = samples[static_cast<std::size_t>(t)];
+        const train::VideoSample before =
+            test.render(clip.sequence, clip.camera, clip.start + t - 1, {S, 0.0, G}, nullptr, nullptr, nullptr);
+        const train::VideoSample ahead =
+            test.render(clip.sequence, clip.camera, clip.start + t + kAhead, {S, 0.0, G}, nullptr, nullptr, nullptr);
+        for (Index k = 0; k < K; ++k) {
+          const auto kk = static_cast<std::size_t>(k);
+          const Eigen::Vector2d truth = ahead.joints[kk];
+          oracle_acc.add(k, video::cell_centre(truth, now.box, G), truth, ahead.normaliser);
+          nm_exact_acc.add(k, now.joints[kk], truth, ahead.normaliser);
+          cv_exact_acc.add(k, now.joints[kk] + static_cast<double>(kAhead) * (now.joints[kk] - before.joints[kk]),
+                           truth, ahead.normaliser);
+          if (pf)
+            model_acc.add(k, video::map_argmax(clip_maps.data() + (t * K + k) * GG, G, now.box), truth,
+                          ahead.normaliser);
+        }
+      }
+      progress.advance(static_cast<Index>(i + 1));
+      continue;
     }
     for (Index k = 0; k < K; ++k) {
       std::vector<Index> path;
@@ -122,11 +152,16 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
   const Index crops = static_cast<Index>(clips.size()) * L;
 
   const std::vector<double> radii = eval::pck_radii();
-  const std::vector<std::pair<std::string, const eval::PckAccumulator*>> methods =
-      pf ? std::vector<std::pair<std::string, const eval::PckAccumulator*>>{{"PF", &model_acc},
-                                                                           {"VITERBI", &viterbi_acc},
-                                                                           {"Oracle", &oracle_acc}}
-         : std::vector<std::pair<std::string, const eval::PckAccumulator*>>{{"Oracle", &oracle_acc}};
+  std::vector<std::pair<std::string, const eval::PckAccumulator*>> methods;
+  if (forecast) {
+    if (pf) methods.push_back({"NM", &model_acc});
+    methods.push_back({"NM-exact", &nm_exact_acc});
+    methods.push_back({"CV-exact", &cv_exact_acc});
+  } else if (pf) {
+    methods.push_back({"PF", &model_acc});
+    methods.push_back({"VITERBI", &viterbi_acc});
+  }
+  methods.push_back({"Oracle", &oracle_acc});
   io::Table md{{"method", "joints", "PCK@0.1", "PCK@0.2", "PCK@0.3"}, {}};
   io::Table csv{{"method", "joints", "radius", "pck"}, {}};
   for (const auto& [name, acc] : methods) {
@@ -138,12 +173,14 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
         csv.rows.push_back({name, g.name, io::format_fixed(radii[r], 2), io::format_fixed(c[r], 5)});
     }
   }
-  std::string text = "# Video labelling: PCK on subject " + std::to_string(f.subject) +
-                     " (rendered crops)\n\n";
+  std::string text = std::string(forecast ? "# Video forecasting (400 ms)" : "# Video labelling") +
+                     ": PCK on subject " + std::to_string(f.subject) + " (rendered crops)\n\n";
   text += std::to_string(crops) + " crops (" + std::to_string(test.sequences()) +
           " sequences x 4 cameras, clips of " + std::to_string(L) + " frames at 25 fps every " +
           std::to_string(f.clip_every) + " frames, seed " + std::to_string(f.seed) +
-          "; VITERBI lambda " + io::format_fixed(f.viterbi_lambda, 3) + " per cell over each clip); radius normalised by the left-hip to right-shoulder distance; the predicted location "
+          (forecast ? std::string("; scored 10 frames (400 ms) after each frame, on the grid of the box of the frame seen")
+                    : "; VITERBI lambda " + io::format_fixed(f.viterbi_lambda, 3) + " per cell over each clip") +
+          "); radius normalised by the left-hip to right-shoulder distance; the predicted location "
           "is the centre of the highest cell of the 12 x 12 map; the Oracle scores the true cell's "
           "centre (the grid's bound).\n\n" +
           io::to_markdown(md);

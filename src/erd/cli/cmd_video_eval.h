@@ -8,6 +8,11 @@
 //
 //   erd video-eval --model runs/pf/checkpoint.safetensors --results results --name video
 //
+// --task forecast scores the joints 400 ms (10 frames at 25 fps) after each frame, on the grid
+// of the box at the frame seen (video.md 4.4): NM (the PF's detection copied ahead), and two
+// bounds from the exact motion, NM-exact (the true joints at t) and CV-exact (constant
+// velocity from the true joints at t - 1 and t).
+//
 // The scored frames are clips of --clip consecutive 25 fps frames, one every --clip-every
 // frames of each sequence and camera; VITERBI smooths the PF's maps over each clip.
 #pragma once
@@ -23,6 +28,7 @@ namespace erd::cli {
 
 struct VideoEvalFlags {
   DataFlags data;
+  std::string task = "label";  // label: frame t; forecast: frame t + 10 (400 ms)
   std::string model;  // a pose-cnn file; empty: the Oracle only
   std::string actions = "all";
   int subject = 5;            // 5 reports; a training subject tunes --viterbi-lambda

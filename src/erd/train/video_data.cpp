@@ -76,6 +76,7 @@ VideoSample VideoData::render(Index s, int camera, Index frame, const RenderSpec
     out.box = {c.x() - side / 2, c.y() - side / 2, side};
   }
   out.normaliser = (out.joints[video::kLeftHipSlot] - out.joints[video::kRightShoulderSlot]).norm();
+  if (fine == nullptr && coarse == nullptr && maps == nullptr) return out;  // geometry only
   const video::PersonBox window = video::crop_of(out.box);
   const video::Camera crop = cam.crop(window.x0, window.y0, window.side, spec.size);
   const video::Look look = video::look_for(seed_, seq.name, camera);

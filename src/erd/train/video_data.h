@@ -51,7 +51,8 @@ class VideoData {
   std::uint64_t seed() const { return seed_; }
 
   // fine [3, S, S] and coarse [3, S/2, S/2] in [-0.5, 0.5] (RGB / 255 - 0.5), maps [14, G, G];
-  // any output may be nullptr. Thread-safe.
+  // any output may be nullptr; with all three nullptr nothing is rendered and only the geometry
+  // (joints, box, normaliser; no visibility) comes back. Thread-safe.
   VideoSample render(Index s, int camera, Index frame, const RenderSpec& spec, float* fine,
                      float* coarse, float* maps) const;
 
