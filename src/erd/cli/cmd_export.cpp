@@ -9,6 +9,7 @@
 #include "erd/io/bvh_h36m.h"
 #include "erd/kinematics/skeleton.h"
 #include "erd/train/checkpoint.h"
+#include "erd/train/pose_training.h"
 #include "erd/train/mlp_training.h"
 
 namespace erd::cli {
@@ -51,7 +52,11 @@ int run_export(const ExportFlags& f, bool quiet) {
     return 0;
   }
   Index parameters = 0;
-  if (train::is_mlp_file(f.model)) {
+  if (train::is_pose_model_file(f.model)) {
+    const train::PoseFile m = train::load_pose_model(f.model);
+    train::save_pose_model(f.out, *m.model, {nullptr, m.provenance, f.half});
+    parameters = m.model->params().size();
+  } else if (train::is_mlp_file(f.model)) {
     const train::MlpFile m = train::load_mlp(f.model);
     train::save_mlp(f.out, *m.model, m.norm, {nullptr, m.provenance, f.half});
     parameters = m.model->params().size();
