@@ -39,6 +39,56 @@ std::string lstm_bias_hh_name(const std::string& bias_ih) {
 
 }  // namespace
 
+void add_adam_tensors(io::Safetensors& st, const nn::Adam& adam) {
+  for (const auto& [name, buffer] : {std::pair{"optim.adam_m", &adam.m}, std::pair{"optim.adam_v", &adam.v}}) {
+    if (!buffer->empty())
+      st.tensors.push_back(io::Tensor::f32(name, {static_cast<std::int64_t>(buffer->size())}, *buffer));
+  }
+}
+
+void read_adam_tensors(const io::Safetensors& st, nn::Adam& adam, Index size, const std::string& source) {
+  for (auto [name, buffer] : {std::pair{"optim.adam_m", &adam.m}, std::pair{"optim.adam_v", &adam.v}}) {
+    if (const io::Tensor* t = st.find(name)) {
+      const std::vector<float> v = t->as_f32();
+      ERD_CHECK(static_cast<Index>(v.size()) == size, ErrorKind::kShape, source, ": ", name, " has ",
+                v.size(), " values, the model ", size);
+      buffer->assign(v.begin(), v.end());
+    }
+  }
+}
+
+void add_adam_train_state(io::Safetensors& st, long long iteration, const nn::Adam& adam) {
+  st.metadata.emplace_back(
+      "erd.train_state", io::to_json(JsonValue::object({{"iteration", JsonValue::integer(iteration)},
+                                                        {"adam_t", JsonValue::integer(adam.t)}})));
+  add_adam_tensors(st, adam);
+}
+
+long long read_adam_train_state(const io::Safetensors& st, nn::Adam& adam, Index size,
+                                const std::string& source) {
+  const auto sj = st.meta("erd.train_state");
+  ERD_CHECK(sj.has_value(), ErrorKind::kParse, source, ": erd.train_config without erd.train_state");
+  const JsonValue s = io::parse_json(*sj, source + " erd.train_state");
+  adam.t = io::json_index(io::json_member(s, "adam_t", source), "adam_t", source);
+  read_adam_tensors(st, adam, size, source);
+  return io::json_index(io::json_member(s, "iteration", source), "iteration", source);
+}
+
+JsonValue schedule_drops_json(const nn::StepSchedule& schedule) {
+  JsonValue::Array drops;
+  for (const auto& [it, f] : schedule.boundaries)
+    drops.push_back(JsonValue::array({JsonValue::integer(it), JsonValue::number(f)}));
+  return JsonValue::array(std::move(drops));
+}
+
+std::vector<std::pair<long long, double>> schedule_drops_from(const JsonValue& drops,
+                                                              const std::string& source) {
+  std::vector<std::pair<long long, double>> out;
+  for (const auto& d : drops.as_array())
+    out.emplace_back(io::json_index(d.as_array().at(0), "lr_drops", source), d.as_array().at(1).as_double());
+  return out;
+}
+
 std::string config_to_json(const models::ErdConfig& c) {
   JsonValue::Array lstm;
   for (Index h : c.lstm) lstm.push_back(JsonValue::integer(h));

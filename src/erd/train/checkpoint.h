@@ -21,6 +21,7 @@
 #include "erd/io/json.h"
 #include "erd/io/safetensors.h"
 #include "erd/models/erd.h"
+#include "erd/nn/optim.h"
 #include "erd/nn/param_store.h"
 #include "erd/train/trainer.h"
 
@@ -62,6 +63,20 @@ data::NormStats read_norm_tensors(const io::Safetensors& st, const std::string& 
 void add_param_tensors(io::Safetensors& st, const nn::ParamStore& ps, bool half);
 void read_param_tensors(const io::Safetensors& st, nn::ParamStore& ps, const std::string& source);
 Index stored_float_values(const io::Safetensors& st);
+
+// Pieces every trainer's file shares: the Adam buffers as F32 tensors optim.adam_m and
+// optim.adam_v (left out when empty; read back only when present, kShape unless each holds
+// `size` values), and a step schedule's drops as JSON [[iteration, factor], ...].
+void add_adam_tensors(io::Safetensors& st, const nn::Adam& adam);
+void read_adam_tensors(const io::Safetensors& st, nn::Adam& adam, Index size, const std::string& source);
+// The state of an Adam trainer that counts iterations (the MLP, the video detector):
+// erd.train_state {"iteration", "adam_t"} and the Adam buffers; reading needs erd.train_state.
+void add_adam_train_state(io::Safetensors& st, long long iteration, const nn::Adam& adam);
+long long read_adam_train_state(const io::Safetensors& st, nn::Adam& adam, Index size,
+                                const std::string& source);
+io::JsonValue schedule_drops_json(const nn::StepSchedule& schedule);
+std::vector<std::pair<long long, double>> schedule_drops_from(const io::JsonValue& drops,
+                                                              const std::string& source);
 
 // The JSON forms kept in the metadata (also used for the models/ sidecars).
 std::string config_to_json(const models::ErdConfig& config);

@@ -42,14 +42,11 @@ models::MotionMlpConfig model_config_from(const std::string& json, const std::st
 }
 
 std::string train_config_json(const MlpTrainConfig& t) {
-  JsonValue::Array drops;
-  for (const auto& [it, f] : t.lr.boundaries)
-    drops.push_back(JsonValue::array({JsonValue::integer(it), JsonValue::number(f)}));
   return io::to_json(JsonValue::object({
       {"batch", JsonValue::integer(t.batch)},
       {"iterations", JsonValue::integer(t.iterations)},
       {"lr", JsonValue::number(t.lr.base)},
-      {"lr_drops", JsonValue::array(std::move(drops))},
+      {"lr_drops", schedule_drops_json(t.lr)},
       {"weight_decay", JsonValue::number(t.weight_decay)},
       {"reverse", JsonValue::boolean(t.reverse)},
       {"seed", JsonValue::integer(static_cast<std::int64_t>(t.seed))},
@@ -62,11 +59,7 @@ MlpTrainConfig train_config_from(const std::string& json, const std::string& sou
   t.batch = io::json_index(io::json_member(v, "batch", source), "batch", source);
   t.iterations = io::json_index(io::json_member(v, "iterations", source), "iterations", source);
   t.lr.base = io::json_member(v, "lr", source).as_double();
-  t.lr.boundaries.clear();
-  for (const auto& d : io::json_member(v, "lr_drops", source).as_array()) {
-    t.lr.boundaries.emplace_back(io::json_index(d.as_array().at(0), "lr_drops", source),
-                                 d.as_array().at(1).as_double());
-  }
+  t.lr.boundaries = schedule_drops_from(io::json_member(v, "lr_drops", source), source);
   t.weight_decay = io::json_member(v, "weight_decay", source).as_double();
   t.reverse = io::json_member(v, "reverse", source).as_bool();
   t.seed = io::json_member(v, "seed", source).as_uint64().value_or(1);
@@ -184,17 +177,7 @@ void save_mlp(const std::filesystem::path& path, const models::MotionMlp& model,
   add_norm_tensors(st, norm);
   if (const MlpTrainer* tr = extras.trainer) {
     st.metadata.emplace_back("erd.train_config", train_config_json(tr->config()));
-    st.metadata.emplace_back(
-        "erd.train_state",
-        io::to_json(JsonValue::object({{"iteration", JsonValue::integer(tr->iteration())},
-                                       {"adam_t", JsonValue::integer(tr->adam().t)}})));
-    for (const auto& [name, buffer] :
-         {std::pair{"optim.adam_m", &tr->adam().m}, std::pair{"optim.adam_v", &tr->adam().v}}) {
-      if (!buffer->empty()) {
-        st.tensors.push_back(
-            io::Tensor::f32(name, {static_cast<std::int64_t>(buffer->size())}, *buffer));
-      }
-    }
+    add_adam_train_state(st, tr->iteration(), tr->adam());
   }
   io::write_safetensors(path, st);
 }
@@ -224,21 +207,7 @@ MlpFile load_mlp(const io::Safetensors& st, const std::string& source) {
   out.provenance = st.meta("erd.provenance").value_or("");
   if (const auto tc = st.meta("erd.train_config")) {
     out.train_config = train_config_from(*tc, source + " erd.train_config");
-    const auto sj = st.meta("erd.train_state");
-    ERD_CHECK(sj.has_value(), ErrorKind::kParse, source,
-              ": erd.train_config without erd.train_state");
-    const JsonValue s = io::parse_json(*sj, source + " erd.train_state");
-    out.iteration = io::json_index(io::json_member(s, "iteration", source), "iteration", source);
-    out.adam.t = io::json_index(io::json_member(s, "adam_t", source), "adam_t", source);
-    for (auto [name, buffer] :
-         {std::pair{"optim.adam_m", &out.adam.m}, std::pair{"optim.adam_v", &out.adam.v}}) {
-      if (const io::Tensor* t = st.find(name)) {
-        const std::vector<float> v = t->as_f32();
-        ERD_CHECK(static_cast<Index>(v.size()) == ps.size(), ErrorKind::kShape, source, ": ",
-                  name, " has ", v.size(), " values, the model ", ps.size());
-        buffer->assign(v.begin(), v.end());
-      }
-    }
+    out.iteration = read_adam_train_state(st, out.adam, ps.size(), source);
   }
   return out;
 }
