@@ -10,6 +10,7 @@
 #include "erd/kinematics/skeleton.h"
 #include "erd/train/checkpoint.h"
 #include "erd/train/pose_training.h"
+#include "erd/train/video_erd_training.h"
 #include "erd/train/mlp_training.h"
 
 namespace erd::cli {
@@ -55,6 +56,10 @@ int run_export(const ExportFlags& f, bool quiet) {
   if (train::is_pose_model_file(f.model)) {
     const train::PoseFile m = train::load_pose_model(f.model);
     train::save_pose_model(f.out, *m.model, {nullptr, m.provenance, f.half});
+    parameters = m.model->params().size();
+  } else if (train::is_video_erd_file(f.model)) {
+    const train::VideoErdFile m = train::load_video_erd(f.model);
+    train::save_video_erd(f.out, *m.model, {nullptr, m.ahead, m.provenance, f.half});
     parameters = m.model->params().size();
   } else if (train::is_mlp_file(f.model)) {
     const train::MlpFile m = train::load_mlp(f.model);

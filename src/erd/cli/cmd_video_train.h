@@ -2,10 +2,12 @@
 //
 // `erd video-train`: trains the per-frame detector (PF, the two-scale CNN of models/pose_cnn.h)
 // on person crops rendered on the fly from the training subjects' mocap (train/video_data.h),
-// with checkpoints every --checkpoint-every iterations and --resume. The video ERD labeller
-// and forecaster will be further --task values.
+// and the video ERD labeller and forecaster (models/video_erd.h, train/video_erd_training.h)
+// on clips, their encoder from a trained PF (--init) or random; checkpoints every
+// --checkpoint-every iterations and --resume.
 //
 //   erd video-train --task pf --iterations 6000 --out runs/pf
+//   erd video-train --task label --init models/pf.safetensors --clips 4 --out runs/label
 #pragma once
 
 #include <string>
@@ -30,6 +32,14 @@ struct VideoTrainFlags {
   long long input = 128;
   unsigned long long seed = 1;
   long long checkpoint_every = 250;
+  // The ERD tasks.
+  std::string init = "models/pf.safetensors";
+  long long clips = 4;
+  long long clip_steps = 25;
+  long long hidden = 256;
+  long long decoder = 512;
+  long long test_clips = 8;
+  long long validate_every = 100;
 };
 
 CLI::App* add_video_train(CLI::App& app, VideoTrainFlags& flags);

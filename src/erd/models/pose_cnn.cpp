@@ -26,7 +26,7 @@ PoseCnn::PoseCnn(PoseCnnConfig config, std::string prefix, nn::ParamStore& store
             " must be a multiple of 8 and leave a grid for a ", config_.head_kernel,
             "x", config_.head_kernel, " conv6");
   Index in = 3;
-  for (Index l = 0; l < 6; ++l) {
+  for (Index l = 0; l < config_.layers(); ++l) {
     const Index out = l < 5 ? config_.channels[static_cast<std::size_t>(l)] : config_.joints;
     const Index k = l == 5 ? config_.head_kernel : (l < 2 ? 5 : 3);
     const std::string name = prefix + "conv" + std::to_string(l + 1);
@@ -38,12 +38,12 @@ PoseCnn::PoseCnn(PoseCnnConfig config, std::string prefix, nn::ParamStore& store
 
 Index PoseCnn::parameters() const {
   Index n = 0;
-  for (std::size_t l = 0; l < 6; ++l) n += params_.entry(w_[l]).size + params_.entry(b_[l]).size;
+  for (std::size_t l = 0; l < static_cast<std::size_t>(config_.layers()); ++l) n += params_.entry(w_[l]).size + params_.entry(b_[l]).size;
   return n;
 }
 
 void PoseCnn::init(Rng& rng) {
-  for (std::size_t l = 0; l < 6; ++l) {
+  for (std::size_t l = 0; l < static_cast<std::size_t>(config_.layers()); ++l) {
     const auto& shape = params_.entry(w_[l]).shape;
     const double bound = 1.0 / std::sqrt(static_cast<double>(shape[1] * shape[2] * shape[3]));
     params_.init_uniform(w_[l], bound, rng);
@@ -68,7 +68,7 @@ void PoseCnn::size_buffers(Index N) {
   if (N == N_) return;
   N_ = N;
   Index col = 0;
-  for (Index l = 0; l < 6; ++l) {
+  for (Index l = 0; l < config_.layers(); ++l) {
     const nn::Conv2dShape s = layer(l, 1);  // the column buffer holds one image at a time
     col = std::max(col, nn::conv2d_col_size(s));
     const auto n = static_cast<std::size_t>(N * s.O * s.Ho() * s.Wo());
@@ -88,7 +88,7 @@ const float* PoseCnn::forward(const float* images, Index N) {
   ERD_CHECK(N >= 1, ErrorKind::kInvalidArgument, "pose cnn: empty batch");
   size_buffers(N);
   images_ = images;
-  for (Index l = 0; l < 6; ++l) {
+  for (Index l = 0; l < config_.layers(); ++l) {
     const auto k = static_cast<std::size_t>(l);
     const float* in = l == 0 ? images : (l == 1 ? p_[0].data() : (l == 2 ? p_[1].data() : a_[k - 1].data()));
     nn::Conv2dShape s = layer(l, N);
@@ -102,15 +102,21 @@ const float* PoseCnn::forward(const float* images, Index N) {
     nn::relu_forward(a_[k].data(), static_cast<Index>(a_[k].size()), a_[k].data());
     if (l < 2) nn::max_pool2_forward(a_[k].data(), N, s.O, s.Ho(), s.Wo(), p_[k].data(), argmax_[k].data());
   }
-  return a_[5].data();
+  return a_[static_cast<std::size_t>(config_.layers() - 1)].data();
 }
 
 void PoseCnn::backward(const float* dmaps, const float* dfeatures) {
   ERD_CHECK(N_ >= 1 && images_ != nullptr, ErrorKind::kInvalidArgument,
             "pose cnn: backward before forward");
   const Index N = N_;
-  std::copy_n(dmaps, da_[5].size(), da_[5].begin());
-  for (Index l = 5; l >= 0; --l) {
+  if (config_.maps) {
+    std::copy_n(dmaps, da_[5].size(), da_[5].begin());
+  } else {
+    ERD_CHECK(dfeatures != nullptr, ErrorKind::kInvalidArgument, "pose cnn encoder: backward needs dfeatures");
+    std::copy_n(dfeatures, da_[4].size(), da_[4].begin());
+    relu_mask(da_[4], a_[4]);
+  }
+  for (Index l = config_.layers() - 1; l >= 0; --l) {
     const auto k = static_cast<std::size_t>(l);
     nn::Conv2dShape s = layer(l, N);
     const Index in_size = s.C * s.H * s.W, out_size = s.O * s.Ho() * s.Wo();

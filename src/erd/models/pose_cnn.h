@@ -37,6 +37,8 @@ struct PoseCnnConfig {
   Index joints = 14;
   std::array<Index, 5> channels = {32, 64, 96, 96, 64};
   Index head_kernel = 5;  // conv6: 5 on 16 x 16 -> 12 x 12; 3 on 8 x 8 -> 6 x 6
+  bool maps = true;       // false: conv1-5 only, the encoder of the video ERD (no conv6)
+  Index layers() const { return maps ? 6 : 5; }
   Index features_side() const { return input / 8; }
   Index grid() const { return features_side() - head_kernel + 1; }
 };
@@ -53,12 +55,13 @@ class PoseCnn {
   void init(Rng& rng);
   Index parameters() const;  // of this scale
 
-  // images [N, 3, S, S] -> maps [N, K, G, G], valid until the next call.
+  // images [N, 3, S, S] -> maps [N, K, G, G] (without conv6: the features), valid until the
+  // next call.
   const float* forward(const float* images, Index N);
   // conv5's output [N, C5, S/8, S/8] of the last forward (after its ReLU).
   const float* features() const { return a_[4].data(); }
   // dmaps [N, K, G, G] (and optionally dfeatures, the gradient of a consumer of features())
-  // -> parameter gradients (+=).
+  // -> parameter gradients (+=). Without conv6, dmaps is ignored and dfeatures required.
   void backward(const float* dmaps, const float* dfeatures = nullptr);
 
   Index batch() const { return N_; }

@@ -14,11 +14,9 @@ namespace {
 using io::JsonValue;
 
 std::string model_config_json(const models::TwoScalePoseCnn& m) {
-  JsonValue::Array ch;
-  for (Index c : m.fine().config().channels) ch.push_back(JsonValue::integer(c));
   return io::to_json(JsonValue::object({{"joints", JsonValue::integer(m.fine().config().joints)},
                                         {"input", JsonValue::integer(m.fine().config().input)},
-                                        {"channels", JsonValue::array(std::move(ch))}}));
+                                        {"channels", conv_channels_json(m.fine().config().channels)}}));
 }
 
 std::string train_config_json(const PoseTrainConfig& t) {
@@ -126,14 +124,7 @@ PoseFile load_pose_model(const std::filesystem::path& path) {
   const JsonValue c = io::parse_json(*cj, source + " erd.config");
   const Index joints = io::json_index(io::json_member(c, "joints", source), "joints", source);
   const Index input = io::json_index(io::json_member(c, "input", source), "input", source);
-  std::array<Index, 5> channels{};
-  const auto& ch = io::json_member(c, "channels", source).as_array();
-  ERD_CHECK(ch.size() == 5, ErrorKind::kParse, source, ": \"channels\" must list 5 layers");
-  for (std::size_t k = 0; k < 5; ++k) {
-    channels[k] = io::json_index(ch[k], "channels", source);
-    ERD_CHECK(channels[k] >= 1 && channels[k] <= 4096, ErrorKind::kParse, source,
-              ": channels must be in 1 .. 4096");
-  }
+  const std::array<Index, 5> channels = conv_channels_from(io::json_member(c, "channels", source), source);
   ERD_CHECK(joints >= 1 && joints <= 256 && input >= 16 && input <= 4096, ErrorKind::kParse, source,
             ": joints or input out of range");
   PoseFile out;
@@ -147,6 +138,24 @@ PoseFile load_pose_model(const std::filesystem::path& path) {
     out.iteration = read_adam_train_state(st, out.adam, out.model->params().size(), source);
   }
   return out;
+}
+
+io::JsonValue conv_channels_json(const std::array<Index, 5>& channels) {
+  JsonValue::Array ch;
+  for (Index c : channels) ch.push_back(JsonValue::integer(c));
+  return JsonValue::array(std::move(ch));
+}
+
+std::array<Index, 5> conv_channels_from(const io::JsonValue& v, const std::string& source) {
+  std::array<Index, 5> channels{};
+  const auto& ch = v.as_array();
+  ERD_CHECK(ch.size() == 5, ErrorKind::kParse, source, ": \"channels\" must list 5 layers");
+  for (std::size_t k = 0; k < 5; ++k) {
+    channels[k] = io::json_index(ch[k], "channels", source);
+    ERD_CHECK(channels[k] >= 1 && channels[k] <= 4096, ErrorKind::kParse, source,
+              ": channels must be in 1 .. 4096");
+  }
+  return channels;
 }
 
 }  // namespace erd::train

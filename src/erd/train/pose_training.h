@@ -16,6 +16,7 @@
 #include <optional>
 #include <string>
 
+#include "erd/io/json.h"
 #include "erd/models/pose_cnn.h"
 #include "erd/nn/optim.h"
 #include "erd/train/video_data.h"
@@ -74,6 +75,11 @@ struct PoseFile {
   std::string provenance;
 };
 PoseFile load_pose_model(const std::filesystem::path& path);
+
+// The five conv layers' channels of a detector or an encoder configuration, as JSON and back
+// (bounded: 1 .. 4096 each), shared by the PF's and the video ERD's files.
+io::JsonValue conv_channels_json(const std::array<Index, 5>& channels);
+std::array<Index, 5> conv_channels_from(const io::JsonValue& v, const std::string& source);
 bool is_pose_model_file(const std::filesystem::path& path);
 
 }  // namespace erd::train

@@ -1,0 +1,155 @@
+#include "erd/models/video_erd.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "erd/core/error.h"
+#include "erd/nn/conv.h"
+#include "erd/nn/linear.h"
+#include "erd/nn/lstm.h"
+
+namespace erd::models {
+namespace {
+
+PoseCnnConfig encoder_config(const VideoErdConfig& c, Index input, Index head_kernel) {
+  PoseCnnConfig p{input, c.joints, c.channels, head_kernel};
+  p.maps = false;
+  return p;
+}
+
+}  // namespace
+
+VideoErd::VideoErd(VideoErdConfig config)
+    : config_(config),
+      fine_(encoder_config(config, config.input, 5), "fine.", params_),
+      coarse_(encoder_config(config, config.input / 2, 3), "coarse.", params_) {
+  ERD_CHECK(config_.input >= 64 && config_.input % 32 == 0 && config_.hidden >= 1 && config_.decoder >= 1,
+            ErrorKind::kInvalidArgument, "video erd: the input ", config_.input,
+            " must be a multiple of 32 (two poolings of the coarse features), sizes >= 1");
+  const Index H = config_.hidden, D = config_.lstm_input(), G = grid();
+  w_ih_ = params_.add("lstm.weight_ih_l0", {4 * H, D});
+  w_hh_ = params_.add("lstm.weight_hh_l0", {4 * H, H});
+  b_ = params_.add("lstm.bias_l0", {4 * H});
+  fc1_w_ = params_.add("decoder.0.weight", {config_.decoder, H});
+  fc1_b_ = params_.add("decoder.0.bias", {config_.decoder});
+  fc2_w_ = params_.add("decoder.2.weight", {config_.joints * G * G, config_.decoder});
+  fc2_b_ = params_.add("decoder.2.bias", {config_.joints * G * G});
+  params_.finalize();
+}
+
+void VideoErd::init(Rng& rng) {
+  Rng f = rng.split("fine"), c = rng.split("coarse"), l = rng.split("lstm"), d = rng.split("decoder");
+  fine_.init(f);
+  coarse_.init(c);
+  const double a = 1.0 / std::sqrt(static_cast<double>(config_.hidden));
+  for (Index h : {w_ih_, w_hh_, b_}) params_.init_uniform(h, a, l);
+  const double a1 = 1.0 / std::sqrt(static_cast<double>(config_.hidden));
+  const double a2 = 1.0 / std::sqrt(static_cast<double>(config_.decoder));
+  params_.init_uniform(fc1_w_, a1, d);
+  params_.init_uniform(fc1_b_, a1, d);
+  params_.init_uniform(fc2_w_, a2, d);
+  params_.init_uniform(fc2_b_, a2, d);
+}
+
+void VideoErd::copy_encoder(const TwoScalePoseCnn& pf) {
+  ERD_CHECK(pf.fine().config().input == config_.input && pf.fine().config().channels == config_.channels,
+            ErrorKind::kInvalidArgument, "video erd: the detector's input ", pf.fine().config().input,
+            " or channels differ from the ERD's encoder");
+  Index copied = 0;
+  for (const auto& e : params_.entries()) {
+    if (e.name.rfind("fine.conv", 0) != 0 && e.name.rfind("coarse.conv", 0) != 0) continue;
+    const auto src = pf.params().find(e.name);
+    ERD_CHECK(src.has_value() && pf.params().entry(*src).shape == e.shape, ErrorKind::kInvalidArgument,
+              "video erd: the detector has no tensor ", e.name, " of the encoder's shape");
+    std::copy_n(pf.params().param(*src), e.size, params_.params().data() + e.offset);
+    ++copied;
+  }
+  ERD_CHECK(copied == 20, ErrorKind::kInternal, "video erd: copied ", copied, " encoder tensors, not 20");
+}
+
+const float* VideoErd::forward(const float* fine_images, const float* coarse_images, Index steps, Index B) {
+  ERD_CHECK(steps >= 1 && B >= 1, ErrorKind::kInvalidArgument, "video erd: empty clip batch");
+  T_ = steps;
+  B_ = B;
+  const Index N = steps * B, C = config_.channels[4], S = config_.input / 8, s = S / 2;
+  const Index H = config_.hidden, D = config_.lstm_input(), G = grid(), K = config_.joints;
+  const auto n = [](Index v) { return static_cast<std::size_t>(v); };
+  const float* f5 = fine_.forward(fine_images, N);    // [N, C, S, S]
+  const float* c5 = coarse_.forward(coarse_images, N);  // [N, C, s, s]
+  pooled_fine_.resize(n(N * C * (S / 2) * (S / 2)));
+  pooled_coarse_.resize(n(N * C * (s / 2) * (s / 2)));
+  argmax_fine_.resize(pooled_fine_.size());
+  argmax_coarse_.resize(pooled_coarse_.size());
+  nn::max_pool2_forward(f5, N, C, S, S, pooled_fine_.data(), argmax_fine_.data());
+  nn::max_pool2_forward(c5, N, C, s, s, pooled_coarse_.data(), argmax_coarse_.data());
+  const Index pf = C * (S / 2) * (S / 2), pc = C * (s / 2) * (s / 2);
+  x_.resize(n(N * D));
+  for (Index i = 0; i < N; ++i) {
+    std::copy_n(pooled_fine_.begin() + i * pf, pf, x_.begin() + i * D);
+    std::copy_n(pooled_coarse_.begin() + i * pc, pc, x_.begin() + i * D + pf);
+  }
+  gates_.resize(n(N * 4 * H));
+  c_.resize(n(N * H));
+  tanh_c_.resize(c_.size());
+  h_.resize(c_.size());
+  nn::lstm_forward<float>(x_.data(), {params_.param(w_ih_), params_.param(w_hh_), params_.param(b_), nullptr},
+                          steps, B, D, H, nullptr, nullptr, {gates_.data(), c_.data(), tanh_c_.data(), h_.data()});
+  z_.resize(n(N * config_.decoder));
+  nn::linear_forward(h_.data(), params_.param(fc1_w_), params_.param(fc1_b_), N, H, config_.decoder, z_.data());
+  nn::relu_forward(z_.data(), static_cast<Index>(z_.size()), z_.data());
+  maps_.resize(n(N * K * G * G));
+  nn::linear_forward(z_.data(), params_.param(fc2_w_), params_.param(fc2_b_), N, config_.decoder, K * G * G,
+                     maps_.data());
+  return maps_.data();
+}
+
+double VideoErd::loss(const float* target) {
+  dmaps_.resize(maps_.size());
+  double s = 0.0;
+  const double inv = 1.0 / static_cast<double>(T_ * B_);
+  for (std::size_t i = 0; i < maps_.size(); ++i) {
+    const double e = static_cast<double>(maps_[i]) - target[i];
+    s += e * e;
+    dmaps_[i] = static_cast<float>(2.0 * e * inv);
+  }
+  return s * inv;
+}
+
+void VideoErd::backward() {
+  ERD_CHECK(T_ >= 1 && dmaps_.size() == maps_.size(), ErrorKind::kInvalidArgument,
+            "video erd: backward before forward and loss");
+  const Index N = T_ * B_, C = config_.channels[4], S = config_.input / 8, s = S / 2;
+  const Index H = config_.hidden, D = config_.lstm_input(), G = grid(), K = config_.joints;
+  const Index F = config_.decoder;
+  const auto n = [](Index v) { return static_cast<std::size_t>(v); };
+  dz_.assign(n(N * F), 0.0f);
+  nn::linear_backward(dmaps_.data(), z_.data(), params_.param(fc2_w_), N, F, K * G * G, dz_.data(),
+                      params_.grad(fc2_w_), params_.grad(fc2_b_));
+  for (std::size_t i = 0; i < dz_.size(); ++i)
+    if (!(z_[i] > 0.0f)) dz_[i] = 0.0f;
+  dh_.assign(n(N * H), 0.0f);
+  nn::linear_backward(dz_.data(), h_.data(), params_.param(fc1_w_), N, H, F, dh_.data(), params_.grad(fc1_w_),
+                      params_.grad(fc1_b_));
+  dx_.assign(n(N * D), 0.0f);
+  scratch_.resize(n(nn::lstm_scratch_size(T_, B_, H)));
+  nn::lstm_backward<float>(dh_.data(), x_.data(),
+                           {params_.param(w_ih_), params_.param(w_hh_), params_.param(b_), nullptr}, T_, B_, D,
+                           H, nullptr, nullptr, {gates_.data(), c_.data(), tanh_c_.data(), h_.data()}, 0.0f, 0,
+                           scratch_.data(),
+                           {params_.grad(w_ih_), params_.grad(w_hh_), params_.grad(b_), nullptr}, dx_.data());
+  const Index pf = C * (S / 2) * (S / 2), pc = C * (s / 2) * (s / 2);
+  dpooled_fine_.resize(pooled_fine_.size());
+  dpooled_coarse_.resize(pooled_coarse_.size());
+  for (Index i = 0; i < N; ++i) {
+    std::copy_n(dx_.begin() + i * D, pf, dpooled_fine_.begin() + i * pf);
+    std::copy_n(dx_.begin() + i * D + pf, pc, dpooled_coarse_.begin() + i * pc);
+  }
+  dfine_.assign(n(N * C * S * S), 0.0f);
+  dcoarse_.assign(n(N * C * s * s), 0.0f);
+  nn::max_pool2_backward(dpooled_fine_.data(), argmax_fine_.data(), N, C, S, S, dfine_.data());
+  nn::max_pool2_backward(dpooled_coarse_.data(), argmax_coarse_.data(), N, C, s, s, dcoarse_.data());
+  fine_.backward(nullptr, dfine_.data());
+  coarse_.backward(nullptr, dcoarse_.data());
+}
+
+}  // namespace erd::models

@@ -1,0 +1,80 @@
+// File: models/video_erd.h
+//
+// The ERD of the video tasks (paper section 3.2, video.md 1.3 and 4.6): the labeller (maps of
+// the frame seen) and the forecaster (maps 400 ms ahead) share this network and differ only in
+// their targets.
+//
+//   encoder  conv1-5 of the two-scale detector (PoseCnn without conv6), initialised from the
+//            trained PF or at random (the paper's Figure 3 compares the two)
+//   x_t      CONV5 features, not heat maps: fine 16x16xC and coarse 8x8xC, each max-pooled
+//            2 x 2, flattened and concatenated (D = 80 C = 5120 for C = 64)
+//   LSTM     one layer of `hidden` units over the clip, state reset per clip
+//   decoder  FC(decoder) -> ReLU -> FC(K * 12 * 12), the 12 x 12 heat maps (linear)
+//
+// Why one recurrent core reads both scales instead of one ERD per scale as the PF has: the
+// LSTM's input weights dominate the size (4 * hidden * D), and two of them would double a
+// model file we ship; the pooling before the LSTM is the CPU and size saving video.md 4.6
+// suggests (without it D = 20480). The whole network is trained jointly end to end on the
+// Euclidean heat-map loss, as the paper stresses.
+//
+// Clips are time-major: image n = t * B + b, maps [T * B, K, G, G], like nn/lstm.h.
+//
+//   VideoErd erd({});                       // 14 joints, 128 / 64 crops, 256 LSTM units
+//   erd.init(rng); erd.copy_encoder(pf);    // the paper's initialisation
+//   const float* maps = erd.forward(fine, coarse, T, B);
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "erd/core/rng.h"
+#include "erd/models/pose_cnn.h"
+#include "erd/nn/param_store.h"
+
+namespace erd::models {
+
+struct VideoErdConfig {
+  Index joints = 14;
+  Index input = 128;  // fine crop side; the coarse crop is half
+  std::array<Index, 5> channels = {32, 64, 96, 96, 64};
+  Index hidden = 256;   // LSTM units
+  Index decoder = 512;  // the first decoder layer
+  Index grid() const { return input / 8 - 4; }  // 12 for 128 (the PF's fine grid)
+  Index lstm_input() const { return channels[4] * ((input / 16) * (input / 16) + (input / 32) * (input / 32)); }
+};
+
+class VideoErd {
+ public:
+  explicit VideoErd(VideoErdConfig config);
+  const VideoErdConfig& config() const { return config_; }
+  nn::ParamStore& params() { return params_; }
+  const nn::ParamStore& params() const { return params_; }
+  Index grid() const { return config_.grid(); }
+
+  // Conv layers as PyTorch's default (PoseCnn::init), LSTM and decoder U(-1/sqrt(fan_in), ..)
+  // (PyTorch's nn.LSTM and nn.Linear defaults).
+  void init(Rng& rng);
+  // Copies conv1-5 of both scales from a trained detector (same input and channels).
+  void copy_encoder(const TwoScalePoseCnn& pf);
+
+  // fine [T*B, 3, S, S], coarse [T*B, 3, S/2, S/2] -> maps [T*B, K, G, G], valid until the
+  // next call.
+  const float* forward(const float* fine_images, const float* coarse_images, Index steps, Index B);
+  // Sum of squared differences over all maps, / (T * B) (per frame, like the PF's loss).
+  double loss(const float* target);
+  void backward();  // of loss(); parameter gradients (+=)
+
+ private:
+  VideoErdConfig config_;
+  nn::ParamStore params_;  // before the encoders, which register in it
+  PoseCnn fine_, coarse_;
+  Index w_ih_, w_hh_, b_, fc1_w_, fc1_b_, fc2_w_, fc2_b_;
+  Index T_ = 0, B_ = 0;
+  std::vector<float> pooled_fine_, pooled_coarse_, x_;
+  std::vector<std::int32_t> argmax_fine_, argmax_coarse_;
+  std::vector<float> gates_, c_, tanh_c_, h_, z_, maps_;
+  std::vector<float> dmaps_, dz_, dh_, dx_, dpooled_fine_, dpooled_coarse_, dfine_, dcoarse_, scratch_;
+};
+
+}  // namespace erd::models

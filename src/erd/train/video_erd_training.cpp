@@ -1,0 +1,209 @@
+#include "erd/train/video_erd_training.h"
+
+#include <cmath>
+
+#include "erd/core/error.h"
+#include "erd/core/parallel.h"
+#include "erd/io/json.h"
+#include "erd/io/safetensors.h"
+#include "erd/train/checkpoint.h"
+#include "erd/train/pose_training.h"
+
+namespace erd::train {
+namespace {
+
+using io::JsonValue;
+
+struct ClipPick {
+  Index sequence, start;
+  int camera;
+};
+
+// Renders clips time-major: frame t of clip b goes to slot t * B + b. The labeller's targets
+// are each frame's own maps; the forecaster's the maps `ahead` frames later on the frame's box.
+void render_clips(const VideoData& data, const std::vector<ClipPick>& picks, Index steps, Index ahead,
+                  const RenderSpec& spec, float* fine, float* coarse, float* maps) {
+  const Index B = static_cast<Index>(picks.size()), S = spec.size, K = video::kVideoJointCount;
+  const Index G = spec.grid;
+  core::parallel_for(B * steps, [&](Index n) {
+    const Index t = n / B, b = n % B;
+    const ClipPick& p = picks[static_cast<std::size_t>(b)];
+    float* m = maps + n * K * G * G;
+    const VideoSample now = data.render(p.sequence, p.camera, p.start + t, spec, fine + n * 3 * S * S,
+                                        coarse + n * 3 * (S / 2) * (S / 2), ahead == 0 ? m : nullptr);
+    if (ahead > 0) data.maps_on(p.sequence, p.camera, p.start + t + ahead, now.box, G, m);
+  });
+}
+
+std::string model_config_json(const models::VideoErd& m, Index ahead) {
+  const models::VideoErdConfig& c = m.config();
+  return io::to_json(JsonValue::object({{"joints", JsonValue::integer(c.joints)},
+                                        {"input", JsonValue::integer(c.input)},
+                                        {"channels", conv_channels_json(c.channels)},
+                                        {"hidden", JsonValue::integer(c.hidden)},
+                                        {"decoder", JsonValue::integer(c.decoder)},
+                                        {"ahead", JsonValue::integer(ahead)}}));
+}
+
+std::string train_config_json(const VideoErdTrainConfig& t) {
+  return io::to_json(JsonValue::object({{"batch", JsonValue::integer(t.batch)},
+                                        {"steps", JsonValue::integer(t.steps)},
+                                        {"ahead", JsonValue::integer(t.ahead)},
+                                        {"iterations", JsonValue::integer(t.iterations)},
+                                        {"lr", JsonValue::number(t.lr.base)},
+                                        {"lr_drops", schedule_drops_json(t.lr)},
+                                        {"clip", JsonValue::number(t.clip)},
+                                        {"jitter", JsonValue::number(t.jitter)},
+                                        {"seed", JsonValue::integer(static_cast<std::int64_t>(t.seed))},
+                                        {"init", JsonValue::string(t.init)}}));
+}
+
+VideoErdTrainConfig train_config_from(const std::string& json, const std::string& source) {
+  const JsonValue v = io::parse_json(json, source);
+  VideoErdTrainConfig t;
+  const auto index = [&](const char* name) { return io::json_index(io::json_member(v, name, source), name, source); };
+  t.batch = index("batch");
+  t.steps = index("steps");
+  t.ahead = index("ahead");
+  t.iterations = index("iterations");
+  t.lr.base = io::json_member(v, "lr", source).as_double();
+  t.lr.boundaries = schedule_drops_from(io::json_member(v, "lr_drops", source), source);
+  t.clip = io::json_member(v, "clip", source).as_double();
+  t.jitter = io::json_member(v, "jitter", source).as_double();
+  t.seed = io::json_member(v, "seed", source).as_uint64().value_or(1);
+  t.init = io::json_member(v, "init", source).as_string();
+  ERD_CHECK(t.batch >= 1 && t.steps >= 1 && t.ahead <= 1000, ErrorKind::kParse, source,
+            ": batch, steps or ahead out of range");
+  return t;
+}
+
+}  // namespace
+
+VideoClipSet fixed_clips(const VideoData& data, Index count, Index steps, Index ahead, Index input, Index grid) {
+  ERD_CHECK(count >= 1 && data.sequences() > 0, ErrorKind::kInvalidArgument, "fixed clips: nothing to draw");
+  std::vector<ClipPick> picks;
+  for (Index i = 0; i < count; ++i) {
+    const Index s = i * data.sequences() / count;
+    const Index room = data.frames(s) - steps - ahead;
+    ERD_CHECK(room >= 0, ErrorKind::kInvalidArgument, data.name(s), " is shorter than a clip of ", steps + ahead,
+              " frames");
+    picks.push_back({s, room * ((i * 7) % count) / count, 1 + static_cast<int>(i % 4)});
+  }
+  VideoClipSet set;
+  set.clips = count;
+  set.steps = steps;
+  const Index N = count * steps;
+  set.fine.resize(static_cast<std::size_t>(N * 3 * input * input));
+  set.coarse.resize(set.fine.size() / 4);
+  set.maps.resize(static_cast<std::size_t>(N * video::kVideoJointCount * grid * grid));
+  render_clips(data, picks, steps, ahead, {input, 0.0, grid}, set.fine.data(), set.coarse.data(), set.maps.data());
+  return set;
+}
+
+VideoErdTrainer::VideoErdTrainer(models::VideoErd& model, const VideoData& data, VideoErdTrainConfig config)
+    : model_(model), data_(data), config_(std::move(config)) {
+  ERD_CHECK(config_.batch >= 1 && config_.steps >= 1 && config_.ahead >= 0 && data_.sequences() > 0,
+            ErrorKind::kInvalidArgument, "video erd training: needs clips, steps and sequences");
+  for (Index s = 0; s < data_.sequences(); ++s)
+    ERD_CHECK(data_.frames(s) >= config_.steps + config_.ahead, ErrorKind::kInvalidArgument, data_.name(s),
+              " has ", data_.frames(s), " frames, fewer than a clip of ", config_.steps + config_.ahead);
+  const Index N = config_.batch * config_.steps, S = model_.config().input, G = model_.grid();
+  fine_.assign(static_cast<std::size_t>(N * 3 * S * S), 0.0f);
+  coarse_.assign(fine_.size() / 4, 0.0f);
+  maps_.assign(static_cast<std::size_t>(N * model_.config().joints * G * G), 0.0f);
+}
+
+void VideoErdTrainer::restore(long long iteration, nn::Adam adam) {
+  iteration_ = iteration;
+  adam_ = std::move(adam);
+}
+
+VideoErdStepReport VideoErdTrainer::step() {
+  const Index B = config_.batch, T = config_.steps;
+  std::vector<ClipPick> picks;
+  Rng rng = Rng(config_.seed, static_cast<std::uint64_t>(iteration_) + 1).split("video-erd-batch");
+  for (Index b = 0; b < B; ++b) {
+    const Index s = static_cast<Index>(rng.below(static_cast<std::uint64_t>(data_.sequences())));
+    const int camera = 1 + static_cast<int>(rng.below(4));
+    const auto room = static_cast<std::uint64_t>(data_.frames(s) - T - config_.ahead + 1);
+    picks.push_back({s, static_cast<Index>(rng.below(room)), camera});
+  }
+  RenderSpec spec{model_.config().input, config_.jitter, model_.grid()};
+  spec.smooth_jitter = true;
+  render_clips(data_, picks, T, config_.ahead, spec, fine_.data(), coarse_.data(), maps_.data());
+  auto& ps = model_.params();
+  ps.zero_grads();
+  model_.forward(fine_.data(), coarse_.data(), T, B);
+  const double loss = model_.loss(maps_.data());
+  model_.backward();
+  const double norm = nn::clip_global_norm(ps.grads(), config_.clip);
+  ERD_CHECK(std::isfinite(loss) && std::isfinite(norm), ErrorKind::kNumeric, "video erd iteration ",
+            iteration_ + 1, ": the loss or the gradient is not finite");
+  const double lr = config_.lr.at(iteration_);
+  adam_.step(ps.params(), ps.grads(), lr);
+  ++iteration_;
+  return {iteration_, loss, norm, lr};
+}
+
+double VideoErdTrainer::loss_on(const VideoClipSet& set) {
+  model_.forward(set.fine.data(), set.coarse.data(), set.steps, set.clips);
+  return model_.loss(set.maps.data());
+}
+
+void save_video_erd(const std::filesystem::path& path, const models::VideoErd& model,
+                    const VideoErdFileExtras& extras) {
+  io::Safetensors st;
+  const Index ahead = extras.trainer ? extras.trainer->config().ahead : extras.ahead;
+  st.metadata = {{"format", "pt"},
+                 {"erd.format_version", "1"},
+                 {"erd.model", "video-erd"},
+                 {"erd.config", model_config_json(model, ahead)}};
+  if (!extras.provenance.empty()) st.metadata.emplace_back("erd.provenance", extras.provenance);
+  add_param_tensors(st, model.params(), extras.half);
+  if (const VideoErdTrainer* tr = extras.trainer) {
+    st.metadata.emplace_back("erd.train_config", train_config_json(tr->config()));
+    add_adam_train_state(st, tr->iteration(), tr->adam());
+  }
+  io::write_safetensors(path, st);
+}
+
+bool is_video_erd_file(const std::filesystem::path& path) {
+  return io::read_safetensors(path).meta("erd.model") == std::optional<std::string>("video-erd");
+}
+
+VideoErdFile load_video_erd(const std::filesystem::path& path) {
+  const io::Safetensors st = io::read_safetensors(path);
+  const std::string source = path.string();
+  ERD_CHECK(st.meta("erd.model") == std::optional<std::string>("video-erd"), ErrorKind::kParse, source,
+            ": not a video ERD file (erd.model is not \"video-erd\")");
+  const auto cj = st.meta("erd.config");
+  ERD_CHECK(cj.has_value(), ErrorKind::kParse, source, ": no erd.config in the metadata");
+  const JsonValue c = io::parse_json(*cj, source + " erd.config");
+  const auto index = [&](const char* name) { return io::json_index(io::json_member(c, name, source), name, source); };
+  models::VideoErdConfig config;
+  config.joints = index("joints");
+  config.input = index("input");
+  config.channels = conv_channels_from(io::json_member(c, "channels", source), source);
+  config.hidden = index("hidden");
+  config.decoder = index("decoder");
+  VideoErdFile out;
+  out.ahead = index("ahead");
+  ERD_CHECK(config.joints >= 1 && config.joints <= 256 && config.input >= 64 && config.input <= 1024 &&
+                config.hidden >= 1 && config.hidden <= 65536 && config.decoder >= 1 && config.decoder <= 65536 &&
+                out.ahead <= 1000,
+            ErrorKind::kParse, source, ": joints, input, hidden, decoder or ahead out of range");
+  // Bound the allocation by what the file holds before building the model.
+  const Index H = config.hidden, D = config.lstm_input(), G = config.grid();
+  ERD_CHECK(4 * H * (D + H) + config.decoder * (H + config.joints * G * G) <= stored_float_values(st),
+            ErrorKind::kParse, source, ": the configuration needs more parameters than the file holds");
+  out.model = std::make_unique<models::VideoErd>(config);
+  read_param_tensors(st, out.model->params(), source);
+  out.provenance = st.meta("erd.provenance").value_or("");
+  if (const auto tc = st.meta("erd.train_config")) {
+    out.train_config = train_config_from(*tc, source + " erd.train_config");
+    out.iteration = read_adam_train_state(st, out.adam, out.model->params().size(), source);
+  }
+  return out;
+}
+
+}  // namespace erd::train

@@ -1,0 +1,97 @@
+// File: train/video_erd_training.h
+//
+// Training the video ERD (models/video_erd.h) as the labeller (targets: the maps of each frame
+// seen) or the forecaster (targets: the maps 400 ms = 10 frames at 25 fps ahead, drawn on the
+// box of the frame seen), on clips rendered on the fly (train/video_data.h). Each step draws
+// `batch` clips (a sequence, a camera, a start) from Rng(seed, iteration), renders their
+// `steps` frames at both scales in parallel, with the box drifting smoothly (a tracker's
+// jitter), and takes one Adam step on the Euclidean heat-map loss of every frame after
+// global-norm clipping. The encoder starts from a trained PF (the paper's setting) or at
+// random (its Figure 3). Everything random is a function of (seed, iteration): a resumed run
+// continues exactly.
+//
+// The model file is safetensors (erd.model = "video-erd") like the PF's: parameters, the
+// configuration, and in checkpoints the Adam buffers and the training state.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "erd/models/video_erd.h"
+#include "erd/nn/optim.h"
+#include "erd/train/video_data.h"
+
+namespace erd::train {
+
+struct VideoErdTrainConfig {
+  Index batch = 4;    // clips per step
+  Index steps = 25;   // 25 fps frames per clip (1 s), the LSTM's state reset per clip
+  Index ahead = 0;    // 0: labelling; 10: forecasting 400 ms
+  long long iterations = 1500;
+  nn::StepSchedule lr{3e-4, {{1200, 0.1}}};
+  double clip = 25.0;
+  double jitter = 0.05;
+  std::uint64_t seed = 1;
+  std::string init = "pf";  // how the encoder started: "pf" or "random" (recorded, Figure 3)
+};
+
+struct VideoErdStepReport {
+  long long iteration;
+  double loss;  // per frame
+  double grad_norm;
+  double lr;
+};
+
+// A fixed set of clips and their targets, for the test loss of Figure 3.
+struct VideoClipSet {
+  Index clips = 0, steps = 0;
+  std::vector<float> fine, coarse, maps;  // time-major [steps * clips, ...]
+};
+// `count` clips spread evenly over the sequences and cameras, without jitter.
+VideoClipSet fixed_clips(const VideoData& data, Index count, Index steps, Index ahead, Index input, Index grid);
+
+class VideoErdTrainer {
+ public:
+  VideoErdTrainer(models::VideoErd& model, const VideoData& data, VideoErdTrainConfig config);
+  VideoErdStepReport step();
+  bool done() const { return iteration_ >= config_.iterations; }
+  long long iteration() const { return iteration_; }
+  const VideoErdTrainConfig& config() const { return config_; }
+  const nn::Adam& adam() const { return adam_; }
+  void restore(long long iteration, nn::Adam adam);
+  // The loss per frame on a fixed clip set (no parameter change).
+  double loss_on(const VideoClipSet& set);
+
+ private:
+  models::VideoErd& model_;
+  const VideoData& data_;
+  VideoErdTrainConfig config_;
+  long long iteration_ = 0;
+  nn::Adam adam_;
+  std::vector<float> fine_, coarse_, maps_;
+};
+
+struct VideoErdFileExtras {
+  const VideoErdTrainer* trainer = nullptr;  // adds the Adam buffers and the training state
+  Index ahead = 0;                           // what the model predicts, when there is no trainer
+  std::string provenance;
+  bool half = false;
+};
+void save_video_erd(const std::filesystem::path& path, const models::VideoErd& model,
+                    const VideoErdFileExtras& extras);
+
+struct VideoErdFile {
+  std::unique_ptr<models::VideoErd> model;
+  std::optional<VideoErdTrainConfig> train_config;
+  Index ahead = 0;  // from the training configuration (labeller 0, forecaster 10)
+  long long iteration = 0;
+  nn::Adam adam;
+  std::string provenance;
+};
+VideoErdFile load_video_erd(const std::filesystem::path& path);
+bool is_video_erd_file(const std::filesystem::path& path);
+
+}  // namespace erd::train
