@@ -32,7 +32,7 @@ erd_module(io
     io/safetensors.cpp io/table.cpp
   DEPS erd_core erd_kinematics PkgConfig::PNG)
 erd_module(render
-  SOURCES render/font.cpp render/plot.cpp render/skeleton_renderer.cpp
+  SOURCES render/draw.cpp render/font.cpp render/plot.cpp render/skeleton_renderer.cpp
   DEPS erd_core erd_kinematics erd_io)
 erd_module(eval
   SOURCES eval/euler_error.cpp eval/motion_stats.cpp eval/mpjpe.cpp eval/pck.cpp eval/protocol.cpp eval/published.cpp eval/report.cpp
@@ -41,14 +41,16 @@ erd_module(video
   SOURCES video/camera.cpp video/person_renderer.cpp video/targets.cpp video/world.cpp
   DEPS erd_core erd_kinematics erd_io Eigen3::Eigen)
 erd_module(models
-  SOURCES models/erd.cpp models/motion_mlp.cpp models/pose_cnn.cpp
+  SOURCES models/erd.cpp models/motion_mlp.cpp models/pose_cnn.cpp models/video_erd.cpp
   DEPS erd_core erd_nn erd_kinematics)
 erd_module(train
-  SOURCES train/benchmark.cpp train/checkpoint.cpp train/data_parallel.cpp train/crbm_training.cpp train/gpdm_training.cpp train/mlp_training.cpp train/corpus.cpp train/store_streams.cpp train/pose_training.cpp train/video_data.cpp train/windows.cpp train/trainer.cpp
+  SOURCES train/benchmark.cpp train/checkpoint.cpp train/data_parallel.cpp train/crbm_training.cpp train/gpdm_training.cpp train/mlp_training.cpp train/corpus.cpp train/store_streams.cpp train/pose_training.cpp train/video_data.cpp train/video_erd_training.cpp train/windows.cpp train/trainer.cpp
   DEPS erd_core erd_nn erd_models erd_baselines erd_data erd_io erd_video)
 erd_module(baselines
-  SOURCES baselines/zero_velocity.cpp baselines/constant_velocity.cpp baselines/crbm.cpp baselines/gpdm.cpp baselines/ngram.cpp baselines/viterbi.cpp
+  SOURCES baselines/zero_velocity.cpp baselines/constant_velocity.cpp baselines/crbm.cpp baselines/gpdm.cpp baselines/ngram.cpp baselines/optical_flow.cpp baselines/viterbi.cpp
   DEPS erd_core erd_nn erd_kinematics erd_data Eigen3::Eigen)
+target_include_directories(erd_baselines SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
+target_link_libraries(erd_baselines PRIVATE ${OPENCV_LIBRARIES})
 
 add_executable(erd_cli
   cli/main.cpp cli/cmd_bench.cpp cli/cmd_dataset.cpp cli/cmd_video.cpp cli/cmd_video_eval.cpp cli/cmd_video_train.cpp cli/cmd_eval.cpp cli/cmd_export.cpp cli/cmd_generate.cpp cli/cmd_info.cpp

@@ -50,5 +50,67 @@ TEST(CliVideo, RenderTrainResumeAndEvaluateOnRealData) {
   EXPECT_NE(log.find("| CV-exact | knees |"), std::string::npos) << log;
 }
 
+TEST(CliVideo, VideoErdTrainsResumesExportsAndIsScoredOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  erd::testing::TempDir tmp;
+  const std::string erd = std::string(ERD_BINARY) + " --threads 1 ";
+  const std::string data = " --data " + dir.string() + " --actions walking";
+  std::string log;
+  const std::string pf = (tmp.path() / "pf").string();
+  ASSERT_EQ(erd::testing::run_command(erd + "-q video-train" + data + " --input 64 --batch 1 --iterations 1 --out " + pf,
+                                      &log),
+            0)
+      << log;
+  // The labeller starts from the detector; a tiny LSTM and decoder keep it fast.
+  const std::string label = (tmp.path() / "label").string();
+  const std::string train = erd + "-q video-train --task label" + data + " --init " + pf +
+                            "/checkpoint.safetensors --clips 1 --clip-steps 3 --hidden 8 --decoder 8 "
+                            "--test-clips 1 --validate-every 1 --checkpoint-every 1 --out " + label;
+  ASSERT_EQ(erd::testing::run_command(train + " --iterations 2", &log), 0) << log;
+  ASSERT_EQ(erd::testing::run_command(train + " --iterations 3 --resume", &log), 0) << log;
+  const std::string csv = erd::testing::read_text(tmp.path() / "label/test.csv");
+  EXPECT_NE(csv.find("\n3,"), std::string::npos) << csv;
+  EXPECT_EQ(csv.find("\n4,"), std::string::npos) << csv;
+  const std::string half = (tmp.path() / "label.safetensors").string();
+  ASSERT_EQ(erd::testing::run_command(erd + "export --half --model " + label + "/checkpoint.safetensors --out " + half,
+                                      &log),
+            0)
+      << log;
+  const std::string scored = erd + "-q video-eval" + data + " --model " + pf +
+                             "/checkpoint.safetensors --clip 4 --clip-every 1000";
+  ASSERT_EQ(erd::testing::run_command(scored + " --erd " + half + " --results " + tmp.path().string() + " --name lab",
+                                      &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("| ERD | all |"), std::string::npos) << log;
+  EXPECT_NE(log.find("| PF confused, ERD right |"), std::string::npos) << log;
+  // The PCK curves of the CSV as a picture (Figure 4).
+  const auto png = tmp.path() / "pck.png";
+  ASSERT_EQ(erd::testing::run_command(erd + "plot --pck " + (tmp.path() / "lab.csv").string() + " --joints knees --out " +
+                                          png.string(),
+                                      &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("plot: 4 curves"), std::string::npos) << log;  // PF, VITERBI, ERD, Oracle
+  EXPECT_GT(std::filesystem::file_size(png), 2000u);
+  // A labeller cannot be scored as a forecaster.
+  EXPECT_NE(erd::testing::run_command(scored + " --task forecast --erd " + half, &log), 0);
+  EXPECT_NE(log.find("needs a forecaster"), std::string::npos) << log;
+  // The forecaster from a random encoder, scored beside NM and OF.
+  const std::string forecast = (tmp.path() / "forecast").string();
+  ASSERT_EQ(erd::testing::run_command(erd + "-q video-train --task forecast --init random --input 64" + data +
+                                          " --clips 1 --clip-steps 2 --hidden 8 --decoder 8 --test-clips 1 "
+                                          "--iterations 1 --out " + forecast,
+                                      &log),
+            0)
+      << log;
+  ASSERT_EQ(erd::testing::run_command(scored + " --task forecast --erd " + forecast + "/checkpoint.safetensors", &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("| ERD | all |"), std::string::npos) << log;
+  EXPECT_NE(log.find("| OF | ankles |"), std::string::npos) << log;
+  EXPECT_NE(log.find("| OF-exact-flow | all |"), std::string::npos) << log;
+}
+
 }  // namespace
 }  // namespace erd

@@ -1,5 +1,6 @@
 #include "erd/cli/cmd_plot.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -108,6 +109,36 @@ render::LinePlot log_plot(const PlotFlags& f) {
     p.title = f.title.empty() ? (validation ? "validation, " + action : "training " + column) : f.title;
     p.series.push_back(std::move(s));
   }
+  const std::vector<std::string> names = split_commas(f.names);
+  ERD_CHECK(names.empty() || names.size() == p.series.size(), ErrorKind::kInvalidArgument, "--names: ",
+            names.size(), " names for ", p.series.size(), " logs");
+  for (std::size_t k = 0; k < names.size(); ++k) p.series[k].name = names[k];
+  return p;
+}
+
+// PCK curves of an `erd video-eval` CSV (method, joints, radius, pck): one curve per method
+// for one joint group, in percent against the normalised radius (the paper's Figures 4, 6).
+render::LinePlot pck_plot(const PlotFlags& f) {
+  const io::Table t = read_csv(f.pck);
+  const Index method_col = column_of(t, "method", f.pck), joints_col = column_of(t, "joints", f.pck);
+  const Index radius_col = column_of(t, "radius", f.pck), pck_col = column_of(t, "pck", f.pck);
+  const std::string joints = f.joints.empty() ? "all" : f.joints;
+  const std::vector<std::string> only = split_commas(f.methods);
+  render::LinePlot p{f.title.empty() ? "PCK, " + joints + " joints" : f.title,
+                     "radius / (left hip to right shoulder distance)", "joints within the radius (%)", {}, false};
+  for (const auto& row : t.rows) {
+    if (row[static_cast<std::size_t>(joints_col)] != joints) continue;
+    const std::string& method = row[static_cast<std::size_t>(method_col)];
+    if (!only.empty() && std::find(only.begin(), only.end(), method) == only.end()) continue;
+    if (p.series.empty() || p.series.back().name != method) {
+      // The exact-motion bounds and the Oracle are references, drawn dashed.
+      const bool reference = method == "Oracle" || method.ends_with("-exact");
+      p.series.push_back({method, {}, {}, reference});
+    }
+    p.series.back().x.push_back(cell_number(row[static_cast<std::size_t>(radius_col)], f.pck, "radius"));
+    p.series.back().y.push_back(100.0 * cell_number(row[static_cast<std::size_t>(pck_col)], f.pck, "pck"));
+  }
+  ERD_CHECK(!p.series.empty(), ErrorKind::kInvalidArgument, f.pck, ": no rows for the joints \"", joints, "\"");
   return p;
 }
 
@@ -117,6 +148,10 @@ CLI::App* add_plot(CLI::App& app, PlotFlags& f) {
   CLI::App* cmd = app.add_subcommand(
       "plot", "Draw error-versus-horizon curves of erd eval results, or training curves");
   cmd->add_option("--results", f.results, "An erd eval CSV (results/NAME.csv)");
+  cmd->add_option("--pck", f.pck, "An erd video-eval CSV: PCK curves, one per method");
+  cmd->add_option("--joints", f.joints, "--pck: the joint group (all, head, shoulders, ..., ankles)");
+  cmd->add_option("--methods", f.methods, "--pck: the methods to draw, comma-separated (default all)");
+  cmd->add_option("--names", f.names, "--log: the curves' names, comma-separated (default the run folders)");
   cmd->add_option("--log", f.logs, "erd train logs (run/log.csv or run/validation.csv), comma-separated");
   cmd->add_option("--column", f.column, "--log: the column to draw (default loss; 80 for validation.csv)");
   cmd->add_option("--action", f.action, "The action to draw (default: the first in the file)");
@@ -130,12 +165,12 @@ CLI::App* add_plot(CLI::App& app, PlotFlags& f) {
 }
 
 int run_plot(const PlotFlags& f, bool quiet) {
-  ERD_CHECK(f.results.empty() != f.logs.empty(), ErrorKind::kInvalidArgument,
-            "plot: give exactly one of --results and --log");
+  ERD_CHECK((f.results.empty() ? 0 : 1) + (f.logs.empty() ? 0 : 1) + (f.pck.empty() ? 0 : 1) == 1,
+            ErrorKind::kInvalidArgument, "plot: give exactly one of --results, --log and --pck");
   const std::string ext = fs::path(f.out).extension().string();
   ERD_CHECK(ext == ".svg" || ext == ".png", ErrorKind::kInvalidArgument, "--out ", f.out,
             ": expected a .svg or .png file");
-  const render::LinePlot p = f.results.empty() ? log_plot(f) : results_plot(f);
+  const render::LinePlot p = !f.results.empty() ? results_plot(f) : !f.logs.empty() ? log_plot(f) : pck_plot(f);
   if (ext == ".svg") {
     io::write_file_atomic(f.out, render::plot_svg(p, f.width, f.height));
   } else {

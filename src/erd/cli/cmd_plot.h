@@ -16,6 +16,10 @@ namespace erd::cli {
 struct PlotFlags {
   std::string results;    // an erd eval CSV
   std::string logs;       // comma-separated erd train logs
+  std::string names;      // --log: the curves' names
+  std::string pck;        // an erd video-eval CSV
+  std::string joints;     // --pck: the joint group (default all)
+  std::string methods;    // --pck: the methods drawn (default all)
   std::string column;     // --log: the column to draw (default loss, or 80 for validation.csv)
   std::string action;     // the action to draw (default: the first in the file)
   std::string published;  // comma-separated published model names (eval/published.h)

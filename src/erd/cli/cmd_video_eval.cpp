@@ -1,7 +1,11 @@
 #include "erd/cli/cmd_video_eval.h"
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <iostream>
 
+#include "erd/baselines/optical_flow.h"
 #include "erd/baselines/viterbi.h"
 #include "erd/cli/progress.h"
 #include "erd/core/error.h"
@@ -9,8 +13,12 @@
 #include "erd/data/h36m.h"
 #include "erd/eval/pck.h"
 #include "erd/io/atomic_file.h"
+#include "erd/io/image.h"
 #include "erd/io/table.h"
+#include "erd/render/draw.h"
+#include "erd/render/font.h"
 #include "erd/train/pose_training.h"
+#include "erd/train/video_erd_training.h"
 #include "erd/video/targets.h"
 
 namespace erd::cli {
@@ -28,6 +36,63 @@ const std::vector<Group>& groups() {
   return g;
 }
 
+// Left/right confusions (Figure 5): a limb joint whose prediction lies within 0.2 normalisers
+// of its partner's truth (the same joint of the other side) and not of its own.
+constexpr double kConfusionRadius = 0.2;
+Index partner(Index slot) { return slot < 2 ? -1 : (slot % 2 == 0 ? slot + 1 : slot - 1); }
+bool correct(const std::vector<Eigen::Vector2d>& predicted, const train::VideoSample& s, Index slot) {
+  const auto k = static_cast<std::size_t>(slot);
+  return (predicted[k] - s.joints[k]).norm() <= kConfusionRadius * s.normaliser;
+}
+bool confused(const std::vector<Eigen::Vector2d>& predicted, const train::VideoSample& s, Index slot) {
+  const Index m = partner(slot);
+  if (m < 0) return false;
+  return (predicted[static_cast<std::size_t>(slot)] - s.joints[static_cast<std::size_t>(m)]).norm() <=
+             kConfusionRadius * s.normaliser &&
+         !correct(predicted, s, slot);
+}
+struct Confusions {
+  Index hits = 0, limb_joints = 0;
+  void add(bool hit) {
+    hits += hit ? 1 : 0;
+    ++limb_joints;
+  }
+};
+
+// Figure 5's panels: a crop (planes in [-0.5, 0.5]) enlarged 2x with joints drawn as a stick
+// figure, left limbs blue and right limbs orange, so that a left/right confusion shows as
+// crossed colours.
+io::Image stick_panel(const float* planes, Index S, const video::PersonBox& box,
+                      const std::vector<Eigen::Vector2d>& joints, const std::string& label) {
+  constexpr Index kZoom = 2;
+  io::Image img(S * kZoom, S * kZoom);
+  for (Index y = 0; y < S * kZoom; ++y)
+    for (Index x = 0; x < S * kZoom; ++x) {
+      const Index i = (y / kZoom) * S + x / kZoom;
+      const auto channel = [&](Index c) {
+        return static_cast<std::uint8_t>(std::clamp(std::lround((planes[c * S * S + i] + 0.5) * 255.0), 0L, 255L));
+      };
+      img.at(x, y) = {channel(0), channel(1), channel(2)};
+    }
+  const video::PersonBox window = video::crop_of(box);
+  const auto at = [&](Index slot) {
+    return Eigen::Vector2d((joints[static_cast<std::size_t>(slot)] - Eigen::Vector2d(window.x0, window.y0)) *
+                           static_cast<double>(S * kZoom) / window.side);
+  };
+  const auto colour = [](Index slot) -> io::Rgb {
+    return slot < 2 ? io::Rgb{255, 255, 255} : slot % 2 == 0 ? io::Rgb{40, 110, 255} : io::Rgb{255, 140, 0};
+  };
+  static constexpr std::array<std::array<Index, 2>, 13> kBones = {
+      {{0, 1}, {1, 2}, {1, 3}, {2, 4}, {3, 5}, {4, 6}, {5, 7}, {1, 8}, {1, 9}, {8, 10}, {9, 11}, {10, 12}, {11, 13}}};
+  for (const auto& [a, b] : kBones) {
+    const Eigen::Vector2d p = at(a), q = at(b);
+    render::draw_line(img, p.x(), p.y(), q.x(), q.y(), colour(b), 3);
+  }
+  for (Index k = 0; k < static_cast<Index>(joints.size()); ++k) render::draw_disc(img, at(k).x(), at(k).y(), 4, colour(k));
+  render::draw_text(img, 6, 6, label, {255, 255, 255}, 2);
+  return img;
+}
+
 }  // namespace
 
 CLI::App* add_video_eval(CLI::App& app, VideoEvalFlags& f) {
@@ -38,6 +103,9 @@ CLI::App* add_video_eval(CLI::App& app, VideoEvalFlags& f) {
       ->check(CLI::IsMember({"label", "forecast"}))
       ->capture_default_str();
   cmd->add_option("--model", f.model, "A per-frame detector of erd video-train (else the Oracle only)");
+  cmd->add_option("--erd", f.erd, "A video ERD of erd video-train (a labeller, or a forecaster with --task forecast)");
+  cmd->add_option("--confusions", f.confusions,
+                  "With --model and --erd: a PNG of frames where the ERD fixes the PF's left/right confusions");
   cmd->add_option("--actions", f.actions, "Test actions, or all")->capture_default_str();
   cmd->add_option("--subject", f.subject,
                   "Subject scored: 5 for results; a training subject to tune --viterbi-lambda")
@@ -65,10 +133,20 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
   const data::H36mDataset dataset(data_dir);
   StderrProgress progress(quiet);
   const train::VideoData test(dataset, {f.subject}, data::parse_actions(f.actions), f.seed, progress);
-  std::optional<train::PoseFile> pf;
-  if (!f.model.empty()) pf = train::load_pose_model(f.model);
   const bool forecast = f.task == "forecast";
   constexpr Index kAhead = 10;  // 400 ms at 25 fps
+  std::optional<train::PoseFile> pf;
+  if (!f.model.empty()) pf = train::load_pose_model(f.model);
+  std::optional<train::VideoErdFile> erd;
+  if (!f.erd.empty()) {
+    erd = train::load_video_erd(f.erd);
+    ERD_CHECK(erd->ahead == (forecast ? kAhead : 0), ErrorKind::kInvalidArgument, f.erd, " predicts ", erd->ahead,
+              " frames ahead; --task ", f.task, " needs a ", forecast ? "forecaster (10)" : "labeller (0)");
+  }
+  const Index S = pf ? pf->model->fine().config().input : erd ? erd->model->config().input : 128;
+  const Index G = pf ? pf->model->grid() : erd ? erd->model->grid() : 12;
+  ERD_CHECK(!pf || !erd || (erd->model->config().input == S && erd->model->grid() == G), ErrorKind::kInvalidArgument,
+            f.erd, " reads ", erd ? erd->model->config().input : 0, " px crops, ", f.model, " ", S, " px");
   struct Clip {
     Index sequence, start;
     int camera;
@@ -81,69 +159,129 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
         clips.push_back({s, t, c});
   ERD_CHECK(!clips.empty(), ErrorKind::kInvalidArgument, "video-eval: no sequence holds a clip of ",
             f.clip, " frames");
-  eval::PckAccumulator model_acc, viterbi_acc, oracle_acc, nm_exact_acc, cv_exact_acc;
-  const Index S = pf ? pf->model->fine().config().input : 128, K = video::kVideoJointCount;
-  const Index G = pf ? pf->model->grid() : 12, L = f.clip, GG = G * G;
-  std::vector<float> fine(static_cast<std::size_t>(L * 3 * S * S)), coarse(fine.size() / 4);
-  std::vector<float> clip_maps(static_cast<std::size_t>(L * K * GG)), joint_maps(static_cast<std::size_t>(L * GG));
+  eval::PckAccumulator pf_acc, viterbi_acc, erd_acc, oracle_acc, nm_exact_acc, cv_exact_acc, of_acc,
+      of_continuous_acc, of_exact_acc;
+  Confusions pf_confused, viterbi_confused, erd_confused, erd_fixes, erd_adds;
+  const Index K = video::kVideoJointCount, L = f.clip, GG = G * G;
+  const bool images = pf || erd;
+  std::vector<float> fine(images ? static_cast<std::size_t>(L * 3 * S * S) : 0), coarse(fine.size() / 4);
+  std::vector<float> pf_maps(static_cast<std::size_t>(L * K * GG)), erd_maps(pf_maps.size());
+  std::vector<float> joint_maps(static_cast<std::size_t>(L * GG));
   std::vector<train::VideoSample> samples(static_cast<std::size_t>(L));
+  std::vector<Eigen::Vector2d> pf_at(static_cast<std::size_t>(K)), viterbi_at(pf_at), erd_at(pf_at);
+  std::vector<std::vector<Index>> paths(static_cast<std::size_t>(K));
+  std::vector<Eigen::Vector2d> of_at(static_cast<std::size_t>(L * K)), of_exact_at(of_at.size());
+  std::vector<io::Image> examples;  // Figure 5
+  std::vector<std::size_t> example_clips;
   progress.begin("scoring clips", static_cast<Index>(clips.size()));
   for (std::size_t i = 0; i < clips.size(); ++i) {
     const Clip& clip = clips[i];
     core::parallel_for(L, [&](Index b) {
       samples[static_cast<std::size_t>(b)] =
           test.render(clip.sequence, clip.camera, clip.start + b, {S, 0.0, G},
-                      pf ? fine.data() + b * 3 * S * S : nullptr,
-                      pf ? coarse.data() + b * 3 * (S / 2) * (S / 2) : nullptr, nullptr);
+                      images ? fine.data() + b * 3 * S * S : nullptr,
+                      images ? coarse.data() + b * 3 * (S / 2) * (S / 2) : nullptr, nullptr);
     });
     if (pf) {
       for (Index first = 0; first < L; first += f.batch) {
         const Index n = std::min<Index>(f.batch, L - first);
         const float* maps = pf->model->forward(fine.data() + first * 3 * S * S,
                                                coarse.data() + first * 3 * (S / 2) * (S / 2), n);
-        std::copy_n(maps, n * K * GG, clip_maps.begin() + first * K * GG);
+        std::copy_n(maps, n * K * GG, pf_maps.begin() + first * K * GG);
       }
     }
-    if (forecast) {
-      // Scored at t + 10 on the grid of the box at t; the truth's geometry only.
-      for (Index t = 0; t < L; ++t) {
+    // The ERD reads the clip causally from its first frame (state reset per clip, B = 1).
+    if (erd) std::copy_n(erd->model->forward(fine.data(), coarse.data(), L, 1), L * K * GG, erd_maps.begin());
+    if (pf && forecast) {
+      // OF (video.md 7.2): the flow at the PF's detection between frame t and frame t - 1
+      // rendered in t's window, extrapolated 10 frames; and the same with the exact motion of
+      // the joint (the oracle-flow check, which separates flow errors from the constant-velocity
+      // model's).
+      core::parallel_for(L, [&](Index t) {
         const train::VideoSample& now = samples[static_cast<std::size_t>(t)];
+        std::vector<float> before(static_cast<std::size_t>(3 * S * S));
+        train::RenderSpec spec{S, 0.0, G};
+        spec.box = now.box;
+        const train::VideoSample prev =
+            test.render(clip.sequence, clip.camera, clip.start + t - 1, spec, before.data(), nullptr, nullptr);
+        const baselines::FlowField flow(fine.data() + t * 3 * S * S, before.data(), S);
+        const video::PersonBox window = video::crop_of(now.box);
+        const double scale = static_cast<double>(S) / window.side;  // crop px per image px
+        for (Index k = 0; k < K; ++k) {
+          const auto kk = static_cast<std::size_t>(k), at = static_cast<std::size_t>(t * K + k);
+          const Eigen::Vector2d x = video::map_argmax(pf_maps.data() + (t * K + k) * GG, G, now.box);
+          const Eigen::Vector2d v =
+              flow.velocity_at((x - Eigen::Vector2d(window.x0, window.y0)) * scale) / scale;
+          of_at[at] = x + static_cast<double>(kAhead) * v;
+          of_exact_at[at] = x + static_cast<double>(kAhead) * (now.joints[kk] - prev.joints[kk]);
+        }
+      });
+    }
+    if (pf && !forecast) {
+      for (Index k = 0; k < K; ++k) {
+        for (Index t = 0; t < L; ++t)
+          std::copy_n(pf_maps.begin() + (t * K + k) * GG, GG, joint_maps.begin() + t * GG);
+        paths[static_cast<std::size_t>(k)] = baselines::viterbi_cells(joint_maps.data(), L, G, f.viterbi_lambda);
+      }
+    }
+    for (Index t = 0; t < L; ++t) {
+      const train::VideoSample& now = samples[static_cast<std::size_t>(t)];
+      // Forecasting scores frame t + 10 on the grid of the box at t.
+      const train::VideoSample scored =
+          forecast ? test.render(clip.sequence, clip.camera, clip.start + t + kAhead, {S, 0.0, G}, nullptr, nullptr,
+                                 nullptr)
+                   : now;
+      for (Index k = 0; k < K; ++k) {
+        const auto kk = static_cast<std::size_t>(k);
+        const Eigen::Vector2d truth = scored.joints[kk];
+        oracle_acc.add(k, video::cell_centre(truth, now.box, G), truth, scored.normaliser);
+        if (pf) pf_at[kk] = video::map_argmax(pf_maps.data() + (t * K + k) * GG, G, now.box);
+        if (pf && !forecast) viterbi_at[kk] = video::cell_pixel(paths[kk][static_cast<std::size_t>(t)], G, now.box);
+        if (erd) erd_at[kk] = video::map_argmax(erd_maps.data() + (t * K + k) * GG, G, now.box);
+        if (pf) pf_acc.add(k, pf_at[kk], truth, scored.normaliser);
+        if (pf && !forecast) viterbi_acc.add(k, viterbi_at[kk], truth, scored.normaliser);
+        if (erd) erd_acc.add(k, erd_at[kk], truth, scored.normaliser);
+      }
+      if (forecast) {
         const train::VideoSample before =
             test.render(clip.sequence, clip.camera, clip.start + t - 1, {S, 0.0, G}, nullptr, nullptr, nullptr);
-        const train::VideoSample ahead =
-            test.render(clip.sequence, clip.camera, clip.start + t + kAhead, {S, 0.0, G}, nullptr, nullptr, nullptr);
         for (Index k = 0; k < K; ++k) {
           const auto kk = static_cast<std::size_t>(k);
-          const Eigen::Vector2d truth = ahead.joints[kk];
-          oracle_acc.add(k, video::cell_centre(truth, now.box, G), truth, ahead.normaliser);
-          nm_exact_acc.add(k, now.joints[kk], truth, ahead.normaliser);
-          cv_exact_acc.add(k, now.joints[kk] + static_cast<double>(kAhead) * (now.joints[kk] - before.joints[kk]),
-                           truth, ahead.normaliser);
-          if (pf)
-            model_acc.add(k, video::map_argmax(clip_maps.data() + (t * K + k) * GG, G, now.box), truth,
-                          ahead.normaliser);
+          nm_exact_acc.add(k, now.joints[kk], scored.joints[kk], scored.normaliser);
+          if (pf) {
+            const Eigen::Vector2d of = of_at[static_cast<std::size_t>(t * K + k)];
+            of_acc.add(k, video::cell_centre(of, now.box, G), scored.joints[kk], scored.normaliser);
+            of_continuous_acc.add(k, of, scored.joints[kk], scored.normaliser);
+            of_exact_acc.add(k, of_exact_at[static_cast<std::size_t>(t * K + k)], scored.joints[kk],
+                             scored.normaliser);
+          }
+          cv_exact_acc.add(k,
+                           now.joints[kk] + static_cast<double>(kAhead) * (now.joints[kk] - before.joints[kk]),
+                           scored.joints[kk], scored.normaliser);
         }
       }
-      progress.advance(static_cast<Index>(i + 1));
-      continue;
-    }
-    for (Index k = 0; k < K; ++k) {
-      std::vector<Index> path;
-      if (pf) {
-        for (Index t = 0; t < L; ++t)
-          std::copy_n(clip_maps.begin() + (t * K + k) * GG, GG, joint_maps.begin() + t * GG);
-        path = baselines::viterbi_cells(joint_maps.data(), L, G, f.viterbi_lambda);
+      Index fixed_here = 0;
+      for (Index k = 0; k < K; ++k)
+        fixed_here += pf && erd && confused(pf_at, scored, k) && correct(erd_at, scored, k) ? 1 : 0;
+      // One example per clip, of a frame where the ERD fixes at least two of the PF's confusions.
+      if (!f.confusions.empty() && !forecast && fixed_here >= 2 && examples.size() < 6 &&
+          (example_clips.empty() || example_clips.back() != i)) {
+        const float* planes = fine.data() + t * 3 * S * S;
+        io::Image row(3 * 2 * S, 2 * S);
+        row.paste(stick_panel(planes, S, now.box, pf_at, "PF"), 0, 0);
+        row.paste(stick_panel(planes, S, now.box, erd_at, "ERD"), 2 * S, 0);
+        row.paste(stick_panel(planes, S, now.box, scored.joints, "truth"), 4 * S, 0);
+        examples.push_back(std::move(row));
+        example_clips.push_back(i);
       }
-      for (Index t = 0; t < L; ++t) {
-        const train::VideoSample& s = samples[static_cast<std::size_t>(t)];
-        const Eigen::Vector2d truth = s.joints[static_cast<std::size_t>(k)];
-        oracle_acc.add(k, video::cell_centre(truth, s.box, G), truth, s.normaliser);
-        if (!pf) continue;
-        model_acc.add(k, video::map_argmax(joint_maps.data() + t * GG, G, s.box), truth, s.normaliser);
-        // The chosen cell as a one-hot map, decoded like the detector's.
-        std::vector<float> onehot(static_cast<std::size_t>(GG), 0.0f);
-        onehot[static_cast<std::size_t>(path[static_cast<std::size_t>(t)])] = 1.0f;
-        viterbi_acc.add(k, video::map_argmax(onehot.data(), G, s.box), truth, s.normaliser);
+      for (Index k = 0; k < K; ++k) {
+        if (pf) pf_confused.add(confused(pf_at, scored, k));
+        if (pf && !forecast) viterbi_confused.add(confused(viterbi_at, scored, k));
+        if (erd) erd_confused.add(confused(erd_at, scored, k));
+        if (pf && erd) {
+          erd_fixes.add(confused(pf_at, scored, k) && correct(erd_at, scored, k));
+          erd_adds.add(confused(erd_at, scored, k) && correct(pf_at, scored, k));
+        }
       }
     }
     progress.advance(static_cast<Index>(i + 1));
@@ -154,12 +292,19 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
   const std::vector<double> radii = eval::pck_radii();
   std::vector<std::pair<std::string, const eval::PckAccumulator*>> methods;
   if (forecast) {
-    if (pf) methods.push_back({"NM", &model_acc});
+    if (erd) methods.push_back({"ERD", &erd_acc});
+    if (pf) {
+      methods.push_back({"NM", &pf_acc});
+      methods.push_back({"OF", &of_acc});
+      methods.push_back({"OF-continuous", &of_continuous_acc});
+      methods.push_back({"OF-exact-flow", &of_exact_acc});
+    }
     methods.push_back({"NM-exact", &nm_exact_acc});
     methods.push_back({"CV-exact", &cv_exact_acc});
-  } else if (pf) {
-    methods.push_back({"PF", &model_acc});
-    methods.push_back({"VITERBI", &viterbi_acc});
+  } else {
+    if (pf) methods.push_back({"PF", &pf_acc});
+    if (pf) methods.push_back({"VITERBI", &viterbi_acc});
+    if (erd) methods.push_back({"ERD", &erd_acc});
   }
   methods.push_back({"Oracle", &oracle_acc});
   io::Table md{{"method", "joints", "PCK@0.1", "PCK@0.2", "PCK@0.3"}, {}};
@@ -178,13 +323,42 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
   text += std::to_string(crops) + " crops (" + std::to_string(test.sequences()) +
           " sequences x 4 cameras, clips of " + std::to_string(L) + " frames at 25 fps every " +
           std::to_string(f.clip_every) + " frames, seed " + std::to_string(f.seed) +
-          (forecast ? std::string("; scored 10 frames (400 ms) after each frame, on the grid of the box of the frame seen")
+          (forecast ? std::string("; scored 10 frames (400 ms) after each frame, on the grid of the box of the frame seen; "
+                                "OF: Farneback flow at the PF's detection from the frame before, times 10, snapped "
+                                "to the cell (OF) or not (OF-continuous); OF-exact-flow: the same with the joint's "
+                                "exact motion")
                     : "; VITERBI lambda " + io::format_fixed(f.viterbi_lambda, 3) + " per cell over each clip") +
           "); radius normalised by the left-hip to right-shoulder distance; the predicted location "
           "is the centre of the highest cell of the 12 x 12 map; the Oracle scores the true cell's "
           "centre (the grid's bound).\n\n" +
           io::to_markdown(md);
+  if (!forecast && pf) {
+    // Figure 5 in numbers: how often each method puts a limb joint on the other side's limb.
+    io::Table lr{{"method", "left/right confusions", "% of limb joints"}, {}};
+    const auto row = [&](const std::string& name, const Confusions& c) {
+      lr.rows.push_back({name, std::to_string(c.hits),
+                         io::format_fixed(100.0 * static_cast<double>(c.hits) / static_cast<double>(c.limb_joints), 2)});
+    };
+    row("PF", pf_confused);
+    row("VITERBI", viterbi_confused);
+    if (erd) {
+      row("ERD", erd_confused);
+      row("PF confused, ERD right", erd_fixes);
+      row("ERD confused, PF right", erd_adds);
+    }
+    text += "\nLeft/right confusions (Figure 5): a limb joint (shoulder, elbow, wrist, hip, knee, ankle) "
+            "predicted within 0.2 of the other side's same joint and not within 0.2 of its own.\n\n" +
+            io::to_markdown(lr);
+  }
   std::cout << text;
+  if (!f.confusions.empty()) {
+    ERD_CHECK(!examples.empty(), ErrorKind::kInvalidArgument, "--confusions: no frame where the ERD fixes two of "
+              "the PF's left/right confusions (needs --model, --erd and --task label)");
+    io::Image sheet(examples.front().width(), examples.front().height() * static_cast<Index>(examples.size()));
+    for (std::size_t k = 0; k < examples.size(); ++k) sheet.paste(examples[k], 0, static_cast<Index>(k) * examples[k].height());
+    io::write_png(f.confusions, sheet);
+    if (!quiet) std::cerr << "wrote " << f.confusions << " (" << examples.size() << " examples)\n";
+  }
   if (f.results) {
     const std::filesystem::path dir(*f.results);
     std::string header;

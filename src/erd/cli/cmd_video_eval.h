@@ -9,9 +9,14 @@
 //   erd video-eval --model runs/pf/checkpoint.safetensors --results results --name video
 //
 // --task forecast scores the joints 400 ms (10 frames at 25 fps) after each frame, on the grid
-// of the box at the frame seen (video.md 4.4): NM (the PF's detection copied ahead), and two
+// of the box at the frame seen (video.md 4.4): NM (the PF's detection copied ahead), OF (the
+// optical flow at the detection extrapolated, baselines/optical_flow.h), and two
 // bounds from the exact motion, NM-exact (the true joints at t) and CV-exact (constant
 // velocity from the true joints at t - 1 and t).
+//
+// --erd adds the video ERD (labeller or forecaster), run causally over each clip from its
+// first frame, and in labelling the left/right confusions of PF, VITERBI and ERD (Figure 5;
+// --confusions draws frames where the ERD fixes them).
 //
 // The scored frames are clips of --clip consecutive 25 fps frames, one every --clip-every
 // frames of each sequence and camera; VITERBI smooths the PF's maps over each clip.
@@ -29,7 +34,9 @@ namespace erd::cli {
 struct VideoEvalFlags {
   DataFlags data;
   std::string task = "label";  // label: frame t; forecast: frame t + 10 (400 ms)
-  std::string model;  // a pose-cnn file; empty: the Oracle only
+  std::string model;  // a pose-cnn file (PF, VITERBI, NM)
+  std::string erd;    // a video-erd file
+  std::string confusions;  // a PNG of Figure 5's examples
   std::string actions = "all";
   int subject = 5;            // 5 reports; a training subject tunes --viterbi-lambda
   long long clip = 50;        // consecutive 25 fps frames scored together (VITERBI's horizon)

@@ -8,6 +8,7 @@
 
 #include "erd/core/error.h"
 #include "erd/io/table.h"
+#include "erd/render/draw.h"
 #include "erd/render/font.h"
 
 namespace erd::render {
@@ -125,27 +126,6 @@ std::string hex(io::Rgb c) {
   char buf[8];
   std::snprintf(buf, sizeof buf, "#%02x%02x%02x", c.r, c.g, c.b);
   return buf;
-}
-
-// Integer pixel lines, `thickness` pixels wide, optionally dashed (8 on, 6 off).
-void draw_line(io::Image& img, double x0, double y0, double x1, double y1, io::Rgb c,
-               Index thickness, bool dashed, double& dash_phase) {
-  const double len = std::hypot(x1 - x0, y1 - y0);
-  const Index steps = std::max<Index>(1, static_cast<Index>(std::ceil(len * 2)));
-  for (Index k = 0; k <= steps; ++k) {
-    const double t = static_cast<double>(k) / static_cast<double>(steps);
-    const double along = dash_phase + t * len;
-    if (dashed && std::fmod(along, 14.0) >= 8.0) continue;
-    const double x = x0 + t * (x1 - x0), y = y0 + t * (y1 - y0);
-    for (Index dy = 0; dy < thickness; ++dy) {
-      for (Index dx = 0; dx < thickness; ++dx) {
-        const Index px = static_cast<Index>(std::lround(x)) + dx - thickness / 2;
-        const Index py = static_cast<Index>(std::lround(y)) + dy - thickness / 2;
-        if (px >= 0 && py >= 0 && px < img.width() && py < img.height()) img.at(px, py) = c;
-      }
-    }
-  }
-  dash_phase += len;
 }
 
 }  // namespace

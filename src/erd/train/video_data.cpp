@@ -1,6 +1,8 @@
 #include "erd/train/video_data.h"
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 
 #include <atomic>
 
@@ -67,7 +69,19 @@ VideoSample VideoData::render(Index s, int camera, Index frame, const RenderSpec
   VideoSample out;
   for (Index j : video::kVideoJoints) out.joints.push_back(cam.project(joints[static_cast<std::size_t>(j)]));
   out.box = video::person_box(out.joints);
-  if (spec.jitter > 0) {
+  if (spec.box) {
+    out.box = *spec.box;
+  } else if (spec.jitter > 0 && spec.smooth_jitter) {
+    Rng rng = Rng(seed_).split("smooth-jitter/" + seq.name + "/" + std::to_string(camera));
+    double u[3];
+    for (double& v : u) {
+      const double period = rng.uniform(25.0, 75.0), phase = rng.uniform(0.0, 2.0 * std::numbers::pi);
+      v = std::sin(2.0 * std::numbers::pi * static_cast<double>(frame) / period + phase);
+    }
+    const double side = out.box.side * (1.0 + spec.jitter * u[0]);
+    const Eigen::Vector2d c = out.box.centre() + out.box.side * spec.jitter * Eigen::Vector2d(u[1], u[2]);
+    out.box = {c.x() - side / 2, c.y() - side / 2, side};
+  } else if (spec.jitter > 0) {
     Rng rng = Rng(seed_).split("jitter/" + seq.name + "/" + std::to_string(camera) + "/" +
                                std::to_string(frame));
     const double side = out.box.side * (1.0 + spec.jitter * rng.uniform(-1.0, 1.0));
@@ -95,6 +109,14 @@ VideoSample VideoData::render(Index s, int camera, Index frame, const RenderSpec
     std::copy(h.begin(), h.end(), maps);
   }
   return out;
+}
+
+void VideoData::maps_on(Index s, int camera, Index frame, const video::PersonBox& box, Index grid,
+                        float* maps) const {
+  VideoSample target = render(s, camera, frame, {128, 0.0, grid}, nullptr, nullptr, nullptr);
+  for (auto& p : target.joints) p = video::clamp_to_box(p, box);
+  const std::vector<float> h = video::heat_maps(target.joints, box, grid, static_cast<double>(grid) / 12.0);
+  std::copy(h.begin(), h.end(), maps);
 }
 
 }  // namespace erd::train

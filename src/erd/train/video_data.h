@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,12 @@ struct RenderSpec {
   Index size = 128;     // fine crop side; the coarse crop is its 2 x 2 average
   double jitter = 0.0;  // box jitter (training); 0 at test time
   Index grid = 12;      // heat-map grid (sigma: one cell at 12 x 12, scaled alike)
+  // Clips: the jitter varies smoothly in time like a tracker's drift (three sinusoids of
+  // periods 1-3 s per sequence and camera) instead of independently per frame.
+  bool smooth_jitter = false;
+  // Render in this box instead of the frame's own (no jitter): the optical-flow baseline needs
+  // the earlier frame in the window of the frame seen.
+  std::optional<video::PersonBox> box = std::nullopt;
 };
 
 class VideoData {
@@ -49,6 +56,10 @@ class VideoData {
   const std::string& name(Index s) const { return sequences_[static_cast<std::size_t>(s)].name; }
   int subject(Index s) const { return sequences_[static_cast<std::size_t>(s)].subject; }
   std::uint64_t seed() const { return seed_; }
+
+  // The heat maps [14, G, G] of `frame` drawn on another frame's box (forecasting: the target
+  // 400 ms ahead on the grid of the frame seen), joints outside it clamped to its border.
+  void maps_on(Index s, int camera, Index frame, const video::PersonBox& box, Index grid, float* maps) const;
 
   // fine [3, S, S] and coarse [3, S/2, S/2] in [-0.5, 0.5] (RGB / 255 - 0.5), maps [14, G, G];
   // any output may be nullptr; with all three nullptr nothing is rendered and only the geometry

@@ -47,11 +47,17 @@ std::vector<float> heat_maps(const std::vector<Eigen::Vector2d>& joints, const P
   return out;
 }
 
+Eigen::Vector2d clamp_to_box(const Eigen::Vector2d& p, const PersonBox& box) {
+  return {std::clamp(p.x(), box.x0, box.x0 + box.side), std::clamp(p.y(), box.y0, box.y0 + box.side)};
+}
+
+Eigen::Vector2d cell_pixel(Index cell, Index n, const PersonBox& box) {
+  const double side = box.side / static_cast<double>(n);
+  return {box.x0 + (static_cast<double>(cell % n) + 0.5) * side, box.y0 + (static_cast<double>(cell / n) + 0.5) * side};
+}
+
 Eigen::Vector2d map_argmax(const float* map, Index n, const PersonBox& box) {
-  const Index best = std::max_element(map, map + n * n) - map;
-  const double cell = box.side / static_cast<double>(n);
-  return {box.x0 + (static_cast<double>(best % n) + 0.5) * cell,
-          box.y0 + (static_cast<double>(best / n) + 0.5) * cell};
+  return cell_pixel(std::max_element(map, map + n * n) - map, n, box);
 }
 
 Eigen::Vector2d cell_centre(const Eigen::Vector2d& p, const PersonBox& box, Index n) {

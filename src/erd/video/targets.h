@@ -37,6 +37,10 @@ PersonBox person_box(const std::vector<Eigen::Vector2d>& joints);
 // The crop rendered for a box: enlarged by 4/3 about its centre.
 PersonBox crop_of(const PersonBox& box);
 
+// The point moved to the nearest point of the box (forecast targets that leave the box of the
+// frame seen are drawn at its border, video.md 4.4).
+Eigen::Vector2d clamp_to_box(const Eigen::Vector2d& p, const PersonBox& box);
+
 // Grid coordinates of a point: (p - box origin) / side * N, continuous.
 Eigen::Vector2d to_grid(const Eigen::Vector2d& p, const PersonBox& box, Index n);
 
@@ -48,6 +52,8 @@ std::vector<float> heat_maps(const std::vector<Eigen::Vector2d>& joints, const P
 // The image pixel of a map's highest-scoring cell (its centre; the first maximum in row order),
 // the decoding of video.md 5. map: [n, n].
 Eigen::Vector2d map_argmax(const float* map, Index n, const PersonBox& box);
+// The image pixel of the centre of cell `cell` (row-major) of an n x n grid over the box.
+Eigen::Vector2d cell_pixel(Index cell, Index n, const PersonBox& box);
 // The centre of the cell a point falls in (clamped to the grid): the Oracle of video.md 1.5.
 Eigen::Vector2d cell_centre(const Eigen::Vector2d& p, const PersonBox& box, Index n);
 
