@@ -1,5 +1,6 @@
 // The model files `erd eval`, `predict`, `generate` and `export` load (train/checkpoint.h,
-// crbm_training.h, gpdm_training.h, mlp_training.h): safetensors whose tensors and metadata
+// crbm_training.h, gpdm_training.h, mlp_training.h, and the video tasks' pose_training.h and
+// video_erd_training.h): safetensors whose tensors and metadata
 // come from the input. Each loader either returns a model or throws a clean error; none may
 // crash, read out of bounds or allocate from an unchecked size. The bytes are parsed once in
 // memory and handed to every loader (the file-reading entry points only add
@@ -13,6 +14,8 @@
 #include "erd/train/crbm_training.h"
 #include "erd/train/gpdm_training.h"
 #include "erd/train/mlp_training.h"
+#include "erd/train/pose_training.h"
+#include "erd/train/video_erd_training.h"
 #include "fuzz/fuzz_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -46,6 +49,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   try {
     (void)train::load_mlp(st, source);
+  } catch (const Error& e) {
+    fuzz::expect_kind(e, clean);
+  }
+  try {
+    (void)train::load_pose_model(st, source);
+  } catch (const Error& e) {
+    fuzz::expect_kind(e, clean);
+  }
+  try {
+    (void)train::load_video_erd(st, source);
   } catch (const Error& e) {
     fuzz::expect_kind(e, clean);
   }

@@ -115,8 +115,10 @@ bool is_pose_model_file(const std::filesystem::path& path) {
 }
 
 PoseFile load_pose_model(const std::filesystem::path& path) {
-  const io::Safetensors st = io::read_safetensors(path);
-  const std::string source = path.string();
+  return load_pose_model(io::read_safetensors(path), path.string());
+}
+
+PoseFile load_pose_model(const io::Safetensors& st, const std::string& source) {
   ERD_CHECK(st.meta("erd.model") == std::optional<std::string>("pose-cnn"), ErrorKind::kParse,
             source, ": not a pose model file (erd.model is not \"pose-cnn\")");
   const auto cj = st.meta("erd.config");
@@ -127,6 +129,9 @@ PoseFile load_pose_model(const std::filesystem::path& path) {
   const std::array<Index, 5> channels = conv_channels_from(io::json_member(c, "channels", source), source);
   ERD_CHECK(joints >= 1 && joints <= 256 && input >= 16 && input <= 4096, ErrorKind::kParse, source,
             ": joints or input out of range");
+  // Bound the allocation by what the file holds before building the model.
+  ERD_CHECK(two_scale_parameter_bound(joints, channels) <= 2 * stored_float_values(st), ErrorKind::kParse, source,
+            ": the configuration needs more parameters than the file holds");
   PoseFile out;
   out.model = std::make_unique<models::TwoScalePoseCnn>(joints, input, channels);
   ERD_CHECK(out.model->params().size() <= stored_float_values(st), ErrorKind::kParse, source,
@@ -138,6 +143,17 @@ PoseFile load_pose_model(const std::filesystem::path& path) {
     out.iteration = read_adam_train_state(st, out.adam, out.model->params().size(), source);
   }
   return out;
+}
+
+Index two_scale_parameter_bound(Index joints, const std::array<Index, 5>& channels) {
+  // The kernels of models/pose_cnn.h: 5 x 5 for conv1-2, 3 x 3 for conv3-5, conv6 at most 5 x 5.
+  Index n = 0, in = 3;
+  for (std::size_t l = 0; l < channels.size(); ++l) {
+    const Index k = l < 2 ? 5 : 3;
+    n += in * channels[l] * k * k + channels[l];
+    in = channels[l];
+  }
+  return 2 * (n + joints * in * 25 + joints);
 }
 
 io::JsonValue conv_channels_json(const std::array<Index, 5>& channels) {

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "erd/io/json.h"
+#include "erd/io/safetensors.h"
 #include "erd/models/pose_cnn.h"
 #include "erd/nn/optim.h"
 #include "erd/train/video_data.h"
@@ -74,7 +75,12 @@ struct PoseFile {
   nn::Adam adam;
   std::string provenance;
 };
+// An upper bound of the parameters of a two-scale detector (or of its encoders), computed
+// without allocating: the loaders check it against the file's size first.
+Index two_scale_parameter_bound(Index joints, const std::array<Index, 5>& channels);
 PoseFile load_pose_model(const std::filesystem::path& path);
+// The same from parsed bytes (the fuzzer's entry); `source` names them in errors.
+PoseFile load_pose_model(const io::Safetensors& st, const std::string& source);
 
 // The five conv layers' channels of a detector or an encoder configuration, as JSON and back
 // (bounded: 1 .. 4096 each), shared by the PF's and the video ERD's files.
