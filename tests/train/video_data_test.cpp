@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
+#include <set>
 
 #include "erd/train/pose_training.h"
+#include "erd/train/video_erd_training.h"
 #include "tests/test_util.h"
 
 namespace erd::train {
@@ -76,6 +79,41 @@ TEST(PoseTrainer, AResumedRunContinuesExactlyOnRealData) {
   EXPECT_EQ(tr.step().loss, losses[3]);
   const auto pa = a->params().params(), pb = f.model->params().params();
   EXPECT_TRUE(std::equal(pa.begin(), pa.end(), pb.begin()));
+}
+
+TEST(VideoErdTrainer, ASmallDataPoolCutsEveryClipFromItsFixedVideosOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  NullProgress quiet;
+  const VideoData d(data::H36mDataset(dir), {1}, {"walking", "eating"}, 1, quiet);
+  models::VideoErd model(models::VideoErdConfig{14, 64, {4, 4, 4, 4, 4}, 8, 8});
+  VideoErdTrainConfig c;
+  c.batch = 3;
+  c.steps = 10;
+  c.pool = 2;
+  c.pool_frames = 30;
+  const VideoErdTrainer pooled(model, d, c);
+  // Every clip lies inside one of two 30-frame videos: at most two (sequence, camera) pairs,
+  // and the starts of each pair within 30 - 10 frames of each other.
+  std::map<std::pair<Index, int>, std::pair<Index, Index>> spans;  // first and last start
+  for (long long it = 0; it < 40; ++it) {
+    for (const ClipPick& p : pooled.picks(it)) {
+      auto [at, fresh] = spans.try_emplace({p.sequence, p.camera}, p.start, p.start);
+      at->second = {std::min(at->second.first, p.start), std::max(at->second.second, p.start)};
+    }
+  }
+  EXPECT_LE(spans.size(), 2u);
+  for (const auto& [video, span] : spans) EXPECT_LE(span.second - span.first, 20) << video.first;
+  // Without a pool the clips come from anywhere: far more than two videos in 40 steps.
+  c.pool = 0;
+  const VideoErdTrainer anywhere(model, d, c);
+  std::set<std::pair<Index, int>> seen;
+  for (long long it = 0; it < 40; ++it)
+    for (const ClipPick& p : anywhere.picks(it)) seen.insert({p.sequence, p.camera});
+  EXPECT_GT(seen.size(), 4u);
+  // A video shorter than a clip is refused.
+  c.pool = 2;
+  c.pool_frames = 9;
+  EXPECT_THROW(VideoErdTrainer(model, d, c), Error);
 }
 
 }  // namespace

@@ -42,6 +42,13 @@ CLI::App* add_video_train(CLI::App& app, VideoTrainFlags& f) {
   cmd->add_option("--validate-every", f.validate_every, "ERD: iterations between test losses")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option("--pool", f.pool,
+                  "ERD: train on this many fixed videos only (the paper's FlicMotion run: 170), 0: all")
+      ->check(CLI::Range(0LL, 1000000LL))
+      ->capture_default_str();
+  cmd->add_option("--pool-frames", f.pool_frames, "ERD: frames of each --pool video")
+      ->check(CLI::Range(1LL, 100000LL))
+      ->capture_default_str();
   cmd->add_option("--actions", f.actions, "Training actions, or all")->capture_default_str();
   cmd->add_option("--out", f.out, "Run folder")->capture_default_str();
   cmd->add_flag("--resume", f.resume, "Continue the run in --out from its last checkpoint");
@@ -171,6 +178,8 @@ int run_erd(const VideoTrainFlags& f, const std::filesystem::path& out, bool qui
   tc.jitter = f.jitter;
   tc.seed = f.seed;
   tc.init = f.init == "random" ? "random" : "pf";
+  tc.pool = f.pool;
+  tc.pool_frames = f.pool_frames;
   std::unique_ptr<models::VideoErd> model;
   std::optional<train::VideoErdFile> resumed;
   if (f.resume) {
@@ -214,7 +223,11 @@ int run_erd(const VideoTrainFlags& f, const std::filesystem::path& out, bool qui
   if (!quiet) {
     std::cerr << "video-train: " << f.task << " ERD (encoder from " << tc.init << "), " << model->params().size()
               << " parameters, " << data.sequences() << " sequences x 4 cameras, " << tc.batch << " clips of "
-              << tc.steps << " frames, " << tc.iterations << " iterations"
+              << tc.steps << " frames"
+              << (tc.pool > 0 ? " cut from " + std::to_string(tc.pool) + " videos of " +
+                                    std::to_string(tc.pool_frames) + " frames"
+                              : std::string())
+              << ", " << tc.iterations << " iterations"
               << (resumed ? ", resuming at " + std::to_string(trainer.iteration()) : "") << "\n";
   }
   train_loop(

@@ -40,6 +40,8 @@ struct VideoTrainFlags {
   long long decoder = 512;
   long long test_clips = 8;
   long long validate_every = 100;
+  long long pool = 0;  // the small-data run: training clips cut from this many fixed videos
+  long long pool_frames = 50;
 };
 
 CLI::App* add_video_train(CLI::App& app, VideoTrainFlags& flags);

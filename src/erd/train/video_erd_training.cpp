@@ -14,11 +14,6 @@ namespace {
 
 using io::JsonValue;
 
-struct ClipPick {
-  Index sequence, start;
-  int camera;
-};
-
 // Renders clips time-major: frame t of clip b goes to slot t * B + b. The labeller's targets
 // are each frame's own maps; the forecaster's the maps `ahead` frames later on the frame's box.
 void render_clips(const VideoData& data, const std::vector<ClipPick>& picks, Index steps, Index ahead,
@@ -55,7 +50,9 @@ std::string train_config_json(const VideoErdTrainConfig& t) {
                                         {"clip", JsonValue::number(t.clip)},
                                         {"jitter", JsonValue::number(t.jitter)},
                                         {"seed", JsonValue::integer(static_cast<std::int64_t>(t.seed))},
-                                        {"init", JsonValue::string(t.init)}}));
+                                        {"init", JsonValue::string(t.init)},
+                                        {"pool", JsonValue::integer(t.pool)},
+                                        {"pool_frames", JsonValue::integer(t.pool_frames)}}));
 }
 
 VideoErdTrainConfig train_config_from(const std::string& json, const std::string& source) {
@@ -72,8 +69,13 @@ VideoErdTrainConfig train_config_from(const std::string& json, const std::string
   t.jitter = io::json_member(v, "jitter", source).as_double();
   t.seed = io::json_member(v, "seed", source).as_uint64().value_or(1);
   t.init = io::json_member(v, "init", source).as_string();
-  ERD_CHECK(t.batch >= 1 && t.steps >= 1 && t.ahead <= 1000, ErrorKind::kParse, source,
-            ": batch, steps or ahead out of range");
+  if (v.find("pool")) {  // files written before the small-data setting have neither
+    t.pool = index("pool");
+    t.pool_frames = index("pool_frames");
+  }
+  ERD_CHECK(t.batch >= 1 && t.steps >= 1 && t.ahead <= 1000 && t.pool <= 1000000 &&
+                (t.pool == 0 || t.pool_frames >= t.steps + t.ahead),
+            ErrorKind::kParse, source, ": batch, steps, ahead or pool out of range");
   return t;
 }
 
@@ -111,6 +113,20 @@ VideoErdTrainer::VideoErdTrainer(models::VideoErd& model, const VideoData& data,
   fine_.assign(static_cast<std::size_t>(N * 3 * S * S), 0.0f);
   coarse_.assign(fine_.size() / 4, 0.0f);
   maps_.assign(static_cast<std::size_t>(N * model_.config().joints * G * G), 0.0f);
+  if (config_.pool > 0) {
+    const Index F = config_.pool_frames;
+    ERD_CHECK(F >= config_.steps + config_.ahead, ErrorKind::kInvalidArgument, "video erd training: videos of ",
+              F, " frames cannot hold clips of ", config_.steps + config_.ahead);
+    Rng rng = Rng(config_.seed).split("video-erd-pool");
+    for (Index v = 0; v < config_.pool; ++v) {
+      const Index s = static_cast<Index>(rng.below(static_cast<std::uint64_t>(data_.sequences())));
+      ERD_CHECK(data_.frames(s) >= F, ErrorKind::kInvalidArgument, data_.name(s), " has ", data_.frames(s),
+                " frames, fewer than a video of ", F);
+      const int camera = 1 + static_cast<int>(rng.below(4));
+      const Index start = static_cast<Index>(rng.below(static_cast<std::uint64_t>(data_.frames(s) - F + 1)));
+      pool_.push_back({s, start, camera});
+    }
+  }
 }
 
 void VideoErdTrainer::restore(long long iteration, nn::Adam adam) {
@@ -118,19 +134,30 @@ void VideoErdTrainer::restore(long long iteration, nn::Adam adam) {
   adam_ = std::move(adam);
 }
 
-VideoErdStepReport VideoErdTrainer::step() {
+std::vector<ClipPick> VideoErdTrainer::picks(long long iteration) const {
   const Index B = config_.batch, T = config_.steps;
   std::vector<ClipPick> picks;
-  Rng rng = Rng(config_.seed, static_cast<std::uint64_t>(iteration_) + 1).split("video-erd-batch");
+  Rng rng = Rng(config_.seed, static_cast<std::uint64_t>(iteration) + 1).split("video-erd-batch");
   for (Index b = 0; b < B; ++b) {
+    if (!pool_.empty()) {  // a clip of one of the small-data videos
+      ClipPick p = pool_[static_cast<std::size_t>(rng.below(pool_.size()))];
+      p.start += static_cast<Index>(rng.below(static_cast<std::uint64_t>(config_.pool_frames - T - config_.ahead + 1)));
+      picks.push_back(p);
+      continue;
+    }
     const Index s = static_cast<Index>(rng.below(static_cast<std::uint64_t>(data_.sequences())));
     const int camera = 1 + static_cast<int>(rng.below(4));
     const auto room = static_cast<std::uint64_t>(data_.frames(s) - T - config_.ahead + 1);
     picks.push_back({s, static_cast<Index>(rng.below(room)), camera});
   }
+  return picks;
+}
+
+VideoErdStepReport VideoErdTrainer::step() {
+  const Index B = config_.batch, T = config_.steps;
   RenderSpec spec{model_.config().input, config_.jitter, model_.grid()};
   spec.smooth_jitter = true;
-  render_clips(data_, picks, T, config_.ahead, spec, fine_.data(), coarse_.data(), maps_.data());
+  render_clips(data_, picks(iteration_), T, config_.ahead, spec, fine_.data(), coarse_.data(), maps_.data());
   auto& ps = model_.params();
   ps.zero_grads();
   model_.forward(fine_.data(), coarse_.data(), T, B);
@@ -172,8 +199,10 @@ bool is_video_erd_file(const std::filesystem::path& path) {
 }
 
 VideoErdFile load_video_erd(const std::filesystem::path& path) {
-  const io::Safetensors st = io::read_safetensors(path);
-  const std::string source = path.string();
+  return load_video_erd(io::read_safetensors(path), path.string());
+}
+
+VideoErdFile load_video_erd(const io::Safetensors& st, const std::string& source) {
   ERD_CHECK(st.meta("erd.model") == std::optional<std::string>("video-erd"), ErrorKind::kParse, source,
             ": not a video ERD file (erd.model is not \"video-erd\")");
   const auto cj = st.meta("erd.config");
@@ -194,7 +223,8 @@ VideoErdFile load_video_erd(const std::filesystem::path& path) {
             ErrorKind::kParse, source, ": joints, input, hidden, decoder or ahead out of range");
   // Bound the allocation by what the file holds before building the model.
   const Index H = config.hidden, D = config.lstm_input(), G = config.grid();
-  ERD_CHECK(4 * H * (D + H) + config.decoder * (H + config.joints * G * G) <= stored_float_values(st),
+  ERD_CHECK(4 * H * (D + H) + config.decoder * (H + config.joints * G * G) <= stored_float_values(st) &&
+                two_scale_parameter_bound(config.joints, config.channels) <= 2 * stored_float_values(st),
             ErrorKind::kParse, source, ": the configuration needs more parameters than the file holds");
   out.model = std::make_unique<models::VideoErd>(config);
   read_param_tensors(st, out.model->params(), source);

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "erd/io/safetensors.h"
 #include "erd/models/video_erd.h"
 #include "erd/nn/optim.h"
 #include "erd/train/video_data.h"
@@ -36,6 +37,11 @@ struct VideoErdTrainConfig {
   double jitter = 0.05;
   std::uint64_t seed = 1;
   std::string init = "pf";  // how the encoder started: "pf" or "random" (recorded, Figure 3)
+  // The small-data setting (the paper's FlicMotion run: 170 videos of about 50 frames). With
+  // pool > 0 every training clip is cut from one of `pool` fixed videos of `pool_frames`
+  // frames (a sequence, a camera and a start drawn once from the seed); 0 draws anywhere.
+  Index pool = 0;
+  Index pool_frames = 50;
 };
 
 struct VideoErdStepReport {
@@ -53,10 +59,18 @@ struct VideoClipSet {
 // `count` clips spread evenly over the sequences and cameras, without jitter.
 VideoClipSet fixed_clips(const VideoData& data, Index count, Index steps, Index ahead, Index input, Index grid);
 
+// One training clip: frames start .. start + steps (+ ahead) of a sequence seen by a camera.
+struct ClipPick {
+  Index sequence, start;
+  int camera;
+};
+
 class VideoErdTrainer {
  public:
   VideoErdTrainer(models::VideoErd& model, const VideoData& data, VideoErdTrainConfig config);
   VideoErdStepReport step();
+  // The clips of step `iteration` (0-based), a function of the seed and the iteration alone.
+  std::vector<ClipPick> picks(long long iteration) const;
   bool done() const { return iteration_ >= config_.iterations; }
   long long iteration() const { return iteration_; }
   const VideoErdTrainConfig& config() const { return config_; }
@@ -72,6 +86,7 @@ class VideoErdTrainer {
   long long iteration_ = 0;
   nn::Adam adam_;
   std::vector<float> fine_, coarse_, maps_;
+  std::vector<ClipPick> pool_;  // the small-data videos (their first frames)
 };
 
 struct VideoErdFileExtras {
@@ -92,6 +107,8 @@ struct VideoErdFile {
   std::string provenance;
 };
 VideoErdFile load_video_erd(const std::filesystem::path& path);
+// The same from parsed bytes (the fuzzer's entry); `source` names them in errors.
+VideoErdFile load_video_erd(const io::Safetensors& st, const std::string& source);
 bool is_video_erd_file(const std::filesystem::path& path);
 
 }  // namespace erd::train
