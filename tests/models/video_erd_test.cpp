@@ -49,11 +49,19 @@ TEST(VideoErd, CopiesTheDetectorsEncoderAndNothingElse) {
 // The analytic gradient of the whole network (encoder, pooling, LSTM over time, decoder) along
 // random directions equals central differences of the loss (float, so a directional check
 // with a stated tolerance; the ops are checked in double in tests/nn/).
-TEST(VideoErd, ParameterGradientsMatchDirectionalDifferences) {
-  VideoErd net({2, 64, {4, 6, 6, 6, 6}, 5, 6});
+class VideoErdGradient : public ::testing::TestWithParam<bool> {};
+
+TEST_P(VideoErdGradient, ParameterGradientsMatchDirectionalDifferences) {
+  VideoErd net({2, 64, {4, 6, 6, 6, 6}, 5, 6, GetParam()});
   ASSERT_EQ(net.grid(), 4);
   Rng rng(7);
   net.init(rng);
+  // With the head the last decoder layer starts at zero; perturb it so that every path counts.
+  if (GetParam())
+    for (const char* name : {"decoder.2.weight", "decoder.2.bias"}) {
+      const auto& e = net.params().entry(*net.params().find(name));
+      for (Index i = 0; i < e.size; ++i) net.params().params()[static_cast<std::size_t>(e.offset + i)] = 0.1f * std::sin(1.0f + i);
+    }
   const Index T = 3, B = 2, N = T * B;
   std::mt19937 gen(3);
   std::uniform_real_distribution<float> u(-0.5f, 0.5f);
@@ -92,6 +100,35 @@ TEST(VideoErd, ParameterGradientsMatchDirectionalDifferences) {
   double s = 0;
   for (Index i = 0; i < e.size; ++i) s += std::abs(net.params().grads()[static_cast<std::size_t>(e.offset + i)]);
   EXPECT_GT(s, 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(WithAndWithoutTheHead, VideoErdGradient, ::testing::Bool());
+
+// With the head and the last decoder layer at zero, the ERD copied from a detector gives the
+// detector's maps exactly.
+TEST(VideoErd, WithTheHeadItStartsAsTheDetectorItWasCopiedFrom) {
+  TwoScalePoseCnn pf(2, 64, {4, 6, 6, 6, 6});
+  Rng a(1), b(2);
+  pf.init(a);
+  VideoErd erd({2, 64, {4, 6, 6, 6, 6}, 5, 6, true});
+  erd.init(b);
+  erd.copy_encoder(pf);
+  EXPECT_TRUE(erd.params().find("coarse.conv6.weight").has_value());
+  const Index T = 3, N = T * 2;
+  std::mt19937 gen(9);
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  std::vector<float> fine(N * 3 * 64 * 64), coarse(N * 3 * 32 * 32);
+  for (auto& v : fine) v = u(gen);
+  for (auto& v : coarse) v = u(gen);
+  const float* want = pf.forward(fine.data(), coarse.data(), N);
+  const std::vector<float> expected(want, want + N * 2 * 16);
+  const float* got = erd.forward(fine.data(), coarse.data(), T, 2);
+  for (Index i = 0; i < N * 2 * 16; ++i) ASSERT_EQ(got[i], expected[static_cast<std::size_t>(i)]) << i;
+  // Without the head the same copy gives other maps: the decoder makes them from the LSTM.
+  VideoErd plain({2, 64, {4, 6, 6, 6, 6}, 5, 6});
+  plain.init(b);
+  plain.copy_encoder(pf);
+  EXPECT_NE(plain.forward(fine.data(), coarse.data(), T, 2)[0], expected[0]);
 }
 
 // Causality: the maps of step t depend on the frames up to t only.

@@ -35,7 +35,8 @@ std::vector<double> conv_direct(const std::vector<double>& x, const std::vector<
 
 // Odd shapes: non-square images, strides 1 and 2, padding 0 to 2, kernels 1 to 5.
 const Conv2dShape kShapes[] = {{2, 3, 7, 6, 4, 3, 1, 1}, {1, 2, 9, 8, 3, 5, 2, 2},
-                               {3, 1, 5, 5, 2, 1, 1, 0}, {1, 4, 6, 7, 5, 3, 2, 0}};
+                               {3, 1, 5, 5, 2, 1, 1, 0}, {1, 4, 6, 7, 5, 3, 2, 0},
+                               {19, 2, 4, 5, 3, 3, 1, 1}};  // more images than one GEMM chunk (16)
 
 TEST(Conv2d, MatchesTheDirectSumOnOddShapes) {
   std::mt19937 gen(1);

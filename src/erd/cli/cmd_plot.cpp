@@ -125,7 +125,7 @@ render::LinePlot pck_plot(const PlotFlags& f) {
   const std::string joints = f.joints.empty() ? "all" : f.joints;
   const std::vector<std::string> only = split_commas(f.methods);
   render::LinePlot p{f.title.empty() ? "PCK, " + joints + " joints" : f.title,
-                     "radius / (left hip to right shoulder distance)", "joints within the radius (%)", {}, false};
+                     "radius / (left hip to right shoulder distance)", "joints within the radius (%)", {}, false, true};
   for (const auto& row : t.rows) {
     if (row[static_cast<std::size_t>(joints_col)] != joints) continue;
     const std::string& method = row[static_cast<std::size_t>(method_col)];

@@ -42,6 +42,9 @@ CLI::App* add_video_train(CLI::App& app, VideoTrainFlags& f) {
   cmd->add_option("--validate-every", f.validate_every, "ERD: iterations between test losses")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_flag("--head", f.head,
+               "ERD: add the detector's own conv6 maps to the decoder's, so that the LSTM learns a "
+               "correction of the per-frame maps (ours, not the paper's)");
   cmd->add_option("--pool", f.pool,
                   "ERD: train on this many fixed videos only (the paper's FlicMotion run: 170), 0: all")
       ->check(CLI::Range(0LL, 1000000LL))
@@ -195,6 +198,7 @@ int run_erd(const VideoTrainFlags& f, const std::filesystem::path& out, bool qui
     mc.input = f.input;
     mc.hidden = f.hidden;
     mc.decoder = f.decoder;
+    mc.head = f.head;
     std::optional<train::PoseFile> pf;
     if (f.init != "random") {
       pf = train::load_pose_model(f.init);
@@ -221,7 +225,7 @@ int run_erd(const VideoTrainFlags& f, const std::filesystem::path& out, bool qui
   std::ofstream test_log(out / "test.csv", f.resume ? std::ios::app : std::ios::trunc);
   if (!f.resume) test_log << "iteration,test_loss\n";
   if (!quiet) {
-    std::cerr << "video-train: " << f.task << " ERD (encoder from " << tc.init << "), " << model->params().size()
+    std::cerr << "video-train: " << f.task << " ERD (encoder from " << tc.init << (model->config().head ? ", with the per-frame head" : "") << "), " << model->params().size()
               << " parameters, " << data.sequences() << " sequences x 4 cameras, " << tc.batch << " clips of "
               << tc.steps << " frames"
               << (tc.pool > 0 ? " cut from " + std::to_string(tc.pool) + " videos of " +

@@ -38,6 +38,7 @@ struct VideoTrainFlags {
   long long clip_steps = 25;
   long long hidden = 256;
   long long decoder = 512;
+  bool head = false;  // the PF's conv6 maps added to the decoder's (ours)
   long long test_clips = 8;
   long long validate_every = 100;
   long long pool = 0;  // the small-data run: training clips cut from this many fixed videos

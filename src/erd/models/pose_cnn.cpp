@@ -69,8 +69,8 @@ void PoseCnn::size_buffers(Index N) {
   N_ = N;
   Index col = 0;
   for (Index l = 0; l < config_.layers(); ++l) {
-    const nn::Conv2dShape s = layer(l, 1);  // the column buffer holds one image at a time
-    col = std::max(col, nn::conv2d_col_size(s));
+    const nn::Conv2dShape s = layer(l, N);
+    col = std::max(col, nn::conv2d_col_size(s));  // one chunk of images at a time
     const auto n = static_cast<std::size_t>(N * s.O * s.Ho() * s.Wo());
     a_[static_cast<std::size_t>(l)].assign(n, 0.0f);
     da_[static_cast<std::size_t>(l)].assign(n, 0.0f);
@@ -91,13 +91,8 @@ const float* PoseCnn::forward(const float* images, Index N) {
   for (Index l = 0; l < config_.layers(); ++l) {
     const auto k = static_cast<std::size_t>(l);
     const float* in = l == 0 ? images : (l == 1 ? p_[0].data() : (l == 2 ? p_[1].data() : a_[k - 1].data()));
-    nn::Conv2dShape s = layer(l, N);
-    // The column buffer is per image: run the layer image by image.
-    const Index in_size = s.C * s.H * s.W, out_size = s.O * s.Ho() * s.Wo();
-    s.N = 1;
-    for (Index n = 0; n < N; ++n)
-      nn::conv2d_forward(in + n * in_size, params_.param(w_[k]), params_.param(b_[k]), s, col_.data(),
-                         a_[k].data() + n * out_size);
+    const nn::Conv2dShape s = layer(l, N);
+    nn::conv2d_forward(in, params_.param(w_[k]), params_.param(b_[k]), s, col_.data(), a_[k].data());
     if (l == 5) break;
     nn::relu_forward(a_[k].data(), static_cast<Index>(a_[k].size()), a_[k].data());
     if (l < 2) nn::max_pool2_forward(a_[k].data(), N, s.O, s.Ho(), s.Wo(), p_[k].data(), argmax_[k].data());
@@ -118,17 +113,13 @@ void PoseCnn::backward(const float* dmaps, const float* dfeatures) {
   }
   for (Index l = config_.layers() - 1; l >= 0; --l) {
     const auto k = static_cast<std::size_t>(l);
-    nn::Conv2dShape s = layer(l, N);
-    const Index in_size = s.C * s.H * s.W, out_size = s.O * s.Ho() * s.Wo();
+    const nn::Conv2dShape s = layer(l, N);
     const float* in = l == 0 ? images_ : (l == 1 ? p_[0].data() : (l == 2 ? p_[1].data() : a_[k - 1].data()));
     // Where this layer's input gradient goes: the pool before it, the layer before, or nowhere.
     std::vector<float>* din = l == 0 ? nullptr : (l == 1 ? &dp_[0] : (l == 2 ? &dp_[1] : &da_[k - 1]));
     if (din != nullptr) std::fill(din->begin(), din->end(), 0.0f);
-    s.N = 1;
-    for (Index n = 0; n < N; ++n)
-      nn::conv2d_backward(da_[k].data() + n * out_size, in + n * in_size, params_.param(w_[k]), s,
-                          col_.data(), din ? din->data() + n * in_size : nullptr,
-                          params_.grad(w_[k]), params_.grad(b_[k]));
+    nn::conv2d_backward(da_[k].data(), in, params_.param(w_[k]), s, col_.data(), din ? din->data() : nullptr,
+                        params_.grad(w_[k]), params_.grad(b_[k]));
     if (l == 0) break;
     const auto prev = k - 1;
     if (l == 1 || l == 2) {

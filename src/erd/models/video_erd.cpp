@@ -34,6 +34,13 @@ VideoErd::VideoErd(VideoErdConfig config)
   fc1_b_ = params_.add("decoder.0.bias", {config_.decoder});
   fc2_w_ = params_.add("decoder.2.weight", {config_.joints * G * G, config_.decoder});
   fc2_b_ = params_.add("decoder.2.bias", {config_.joints * G * G});
+  if (config_.head) {  // the PF's names, so that copy_encoder finds them
+    const Index C = config_.channels[4], K = config_.joints;
+    head_fine_w_ = params_.add("fine.conv6.weight", {K, C, 5, 5});
+    head_fine_b_ = params_.add("fine.conv6.bias", {K});
+    head_coarse_w_ = params_.add("coarse.conv6.weight", {K, C, 3, 3});
+    head_coarse_b_ = params_.add("coarse.conv6.bias", {K});
+  }
   params_.finalize();
 }
 
@@ -49,6 +56,16 @@ void VideoErd::init(Rng& rng) {
   params_.init_uniform(fc1_b_, a1, d);
   params_.init_uniform(fc2_w_, a2, d);
   params_.init_uniform(fc2_b_, a2, d);
+  if (config_.head) {
+    Rng h = rng.split("head");
+    const Index C = config_.channels[4];
+    params_.init_uniform(head_fine_w_, 1.0 / std::sqrt(static_cast<double>(C * 25)), h);
+    params_.init_uniform(head_fine_b_, 1.0 / std::sqrt(static_cast<double>(C * 25)), h);
+    params_.init_uniform(head_coarse_w_, 1.0 / std::sqrt(static_cast<double>(C * 9)), h);
+    params_.init_uniform(head_coarse_b_, 1.0 / std::sqrt(static_cast<double>(C * 9)), h);
+    // The correction starts at zero: the network starts as its per-frame maps.
+    for (Index t : {fc2_w_, fc2_b_}) std::fill_n(params_.param(t), params_.entry(t).size, 0.0f);
+  }
 }
 
 void VideoErd::copy_encoder(const TwoScalePoseCnn& pf) {
@@ -57,14 +74,16 @@ void VideoErd::copy_encoder(const TwoScalePoseCnn& pf) {
             " or channels differ from the ERD's encoder");
   Index copied = 0;
   for (const auto& e : params_.entries()) {
-    if (e.name.rfind("fine.conv", 0) != 0 && e.name.rfind("coarse.conv", 0) != 0) continue;
+    if (e.name.rfind("fine.conv", 0) != 0 && e.name.rfind("coarse.conv", 0) != 0) continue;  // conv1-6
     const auto src = pf.params().find(e.name);
     ERD_CHECK(src.has_value() && pf.params().entry(*src).shape == e.shape, ErrorKind::kInvalidArgument,
               "video erd: the detector has no tensor ", e.name, " of the encoder's shape");
     std::copy_n(pf.params().param(*src), e.size, params_.params().data() + e.offset);
     ++copied;
   }
-  ERD_CHECK(copied == 20, ErrorKind::kInternal, "video erd: copied ", copied, " encoder tensors, not 20");
+  const Index expected = config_.head ? 24 : 20;
+  ERD_CHECK(copied == expected, ErrorKind::kInternal, "video erd: copied ", copied, " encoder tensors, not ",
+            expected);
 }
 
 const float* VideoErd::forward(const float* fine_images, const float* coarse_images, Index steps, Index B) {
@@ -100,6 +119,22 @@ const float* VideoErd::forward(const float* fine_images, const float* coarse_ima
   maps_.resize(n(N * K * G * G));
   nn::linear_forward(z_.data(), params_.param(fc2_w_), params_.param(fc2_b_), N, config_.decoder, K * G * G,
                      maps_.data());
+  f5_ = f5;
+  c5_ = c5;
+  if (config_.head) {
+    const nn::Conv2dShape sf{N, C, S, S, K, 5, 1, 0}, sc{N, C, s, s, K, 3, 1, 0};
+    head_col_.resize(n(std::max(nn::conv2d_col_size(sf), nn::conv2d_col_size(sc))));
+    head_fine_.resize(maps_.size());
+    head_coarse_.resize(maps_.size() / 4);
+    head_up_.resize(maps_.size());
+    nn::conv2d_forward(f5, params_.param(head_fine_w_), params_.param(head_fine_b_), sf, head_col_.data(),
+                       head_fine_.data());
+    nn::conv2d_forward(c5, params_.param(head_coarse_w_), params_.param(head_coarse_b_), sc, head_col_.data(),
+                       head_coarse_.data());
+    nn::upsample_nearest2x_forward(head_coarse_.data(), N, K, G / 2, G / 2, head_up_.data());
+    // The per-frame maps summed as TwoScalePoseCnn does, then the correction.
+    for (std::size_t i = 0; i < maps_.size(); ++i) maps_[i] = (head_fine_[i] + head_up_[i]) + maps_[i];
+  }
   return maps_.data();
 }
 
@@ -148,6 +183,15 @@ void VideoErd::backward() {
   dcoarse_.assign(n(N * C * s * s), 0.0f);
   nn::max_pool2_backward(dpooled_fine_.data(), argmax_fine_.data(), N, C, S, S, dfine_.data());
   nn::max_pool2_backward(dpooled_coarse_.data(), argmax_coarse_.data(), N, C, s, s, dcoarse_.data());
+  if (config_.head) {
+    const nn::Conv2dShape sf{N, C, S, S, K, 5, 1, 0}, sc{N, C, s, s, K, 3, 1, 0};
+    nn::conv2d_backward(dmaps_.data(), f5_, params_.param(head_fine_w_), sf, head_col_.data(), dfine_.data(),
+                        params_.grad(head_fine_w_), params_.grad(head_fine_b_));
+    dhead_coarse_.assign(head_coarse_.size(), 0.0f);
+    nn::upsample_nearest2x_backward(dmaps_.data(), N, K, G / 2, G / 2, dhead_coarse_.data());
+    nn::conv2d_backward(dhead_coarse_.data(), c5_, params_.param(head_coarse_w_), sc, head_col_.data(),
+                        dcoarse_.data(), params_.grad(head_coarse_w_), params_.grad(head_coarse_b_));
+  }
   fine_.backward(nullptr, dfine_.data());
   coarse_.backward(nullptr, dcoarse_.data());
 }

@@ -10,6 +10,11 @@
 //            2 x 2, flattened and concatenated (D = 80 C = 5120 for C = 64)
 //   LSTM     one layer of `hidden` units over the clip, state reset per clip
 //   decoder  FC(decoder) -> ReLU -> FC(K * 12 * 12), the 12 x 12 heat maps (linear)
+//   head     (optional, ours, not the paper's) the detector's own conv6 of both scales on the
+//            CONV5 features, the coarse maps upsampled, added to the decoder's maps: the LSTM
+//            then learns a correction of the per-frame maps (for the forecaster, of "no
+//            motion") instead of the maps from scratch, and with the last decoder layer
+//            started at zero the network starts as the PF it was copied from
 //
 // Why one recurrent core reads both scales instead of one ERD per scale as the PF has: the
 // LSTM's input weights dominate the size (4 * hidden * D), and two of them would double a
@@ -40,6 +45,7 @@ struct VideoErdConfig {
   std::array<Index, 5> channels = {32, 64, 96, 96, 64};
   Index hidden = 256;   // LSTM units
   Index decoder = 512;  // the first decoder layer
+  bool head = false;    // the per-frame maps added to the decoder's (see above)
   Index grid() const { return input / 8 - 4; }  // 12 for 128 (the PF's fine grid)
   Index lstm_input() const { return channels[4] * ((input / 16) * (input / 16) + (input / 32) * (input / 32)); }
 };
@@ -55,7 +61,9 @@ class VideoErd {
   // Conv layers as PyTorch's default (PoseCnn::init), LSTM and decoder U(-1/sqrt(fan_in), ..)
   // (PyTorch's nn.LSTM and nn.Linear defaults).
   void init(Rng& rng);
-  // Copies conv1-5 of both scales from a trained detector (same input and channels).
+  // With the head, conv6 as PoseCnn::init and the last decoder layer zero.
+  // Copies conv1-5 of both scales (with the head also conv6) from a trained detector (same
+  // input and channels).
   void copy_encoder(const TwoScalePoseCnn& pf);
 
   // fine [T*B, 3, S, S], coarse [T*B, 3, S/2, S/2] -> maps [T*B, K, G, G], valid until the
@@ -70,7 +78,11 @@ class VideoErd {
   nn::ParamStore params_;  // before the encoders, which register in it
   PoseCnn fine_, coarse_;
   Index w_ih_, w_hh_, b_, fc1_w_, fc1_b_, fc2_w_, fc2_b_;
+  Index head_fine_w_ = -1, head_fine_b_ = -1, head_coarse_w_ = -1, head_coarse_b_ = -1;
   Index T_ = 0, B_ = 0;
+  const float* f5_ = nullptr;  // the encoders' CONV5 outputs of the last forward (the head's input)
+  const float* c5_ = nullptr;
+  std::vector<float> head_col_, head_fine_, head_coarse_, head_up_, dhead_coarse_;
   std::vector<float> pooled_fine_, pooled_coarse_, x_;
   std::vector<std::int32_t> argmax_fine_, argmax_coarse_;
   std::vector<float> gates_, c_, tanh_c_, h_, z_, maps_;

@@ -1,22 +1,29 @@
 #include "erd/nn/conv.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "erd/core/error.h"
+#include "erd/core/parallel.h"
 #include "erd/nn/gemm.h"
 
 namespace erd::nn {
 namespace {
 
-// col [C*K*K, Ho*Wo]: row (c, ki, kj), column (oy, ox) holds x[c, oy*s - p + ki, ox*s - p + kj]
-// (0 outside the image).
+// Images per GEMM: the patches of up to kChunk images side by side make one
+// [O, C*K*K] x [C*K*K, nb*Ho*Wo] product, large enough for both cores and the BLAS's blocking,
+// instead of nb thin ones (the 16 x 16 layers of the detector have only 256 columns per image).
+constexpr Index kChunk = 16;
+
+// Image j's block of col [C*K*K, ld]: row (c, ki, kj), column j*Ho*Wo + (oy, ox) holds
+// x[c, oy*s - p + ki, ox*s - p + kj] (0 outside the image).
 template <typename T>
-void im2col(const T* x, const Conv2dShape& s, T* col) {
+void im2col(const T* x, const Conv2dShape& s, Index ld, T* col) {
   const Index Ho = s.Ho(), Wo = s.Wo();
   for (Index c = 0; c < s.C; ++c) {
     for (Index ki = 0; ki < s.K; ++ki) {
       for (Index kj = 0; kj < s.K; ++kj) {
-        T* row = col + ((c * s.K + ki) * s.K + kj) * Ho * Wo;
+        T* row = col + ((c * s.K + ki) * s.K + kj) * ld;
         for (Index oy = 0; oy < Ho; ++oy) {
           const Index iy = oy * s.stride - s.pad + ki;
           T* out = row + oy * Wo;
@@ -35,14 +42,14 @@ void im2col(const T* x, const Conv2dShape& s, T* col) {
   }
 }
 
-// The adjoint of im2col: every column entry is added back to the pixel it came from.
+// The adjoint of im2col: every entry of image j's block is added back to the pixel it came from.
 template <typename T>
-void col2im_add(const T* col, const Conv2dShape& s, T* dx) {
+void col2im_add(const T* col, const Conv2dShape& s, Index ld, T* dx) {
   const Index Ho = s.Ho(), Wo = s.Wo();
   for (Index c = 0; c < s.C; ++c) {
     for (Index ki = 0; ki < s.K; ++ki) {
       for (Index kj = 0; kj < s.K; ++kj) {
-        const T* row = col + ((c * s.K + ki) * s.K + kj) * Ho * Wo;
+        const T* row = col + ((c * s.K + ki) * s.K + kj) * ld;
         for (Index oy = 0; oy < Ho; ++oy) {
           const Index iy = oy * s.stride - s.pad + ki;
           if (iy < 0 || iy >= s.H) continue;
@@ -68,21 +75,27 @@ void check_conv2d(const Conv2dShape& s) {
 
 Index conv2d_col_size(const Conv2dShape& s) {
   check_conv2d(s);
-  return s.C * s.K * s.K * s.Ho() * s.Wo();
+  // The patches of one chunk of images and the product's [O, nb*Ho*Wo] staging block.
+  return (s.C * s.K * s.K + s.O) * std::min(s.N, kChunk) * s.Ho() * s.Wo();
 }
 
 template <typename T>
 void conv2d_forward(const T* x, const T* w, const T* b, const Conv2dShape& s, T* col, T* y) {
   check_conv2d(s);
-  const Index P = s.Ho() * s.Wo(), CKK = s.C * s.K * s.K;
-  for (Index n = 0; n < s.N; ++n) {
-    im2col(x + n * s.C * s.H * s.W, s, col);
-    T* yn = y + n * s.O * P;
-    // y_n [O, P] = W [O, CKK] * col [CKK, P]
-    gemm(false, false, s.O, P, CKK, T(1), w, CKK, col, P, T(0), yn, P);
-    if (b != nullptr) {
-      for (Index o = 0; o < s.O; ++o)
-        for (Index p = 0; p < P; ++p) yn[o * P + p] += b[o];
+  const Index P = s.Ho() * s.Wo(), CKK = s.C * s.K * s.K, in_size = s.C * s.H * s.W;
+  for (Index n0 = 0; n0 < s.N; n0 += kChunk) {
+    const Index nb = std::min(kChunk, s.N - n0), ld = nb * P;
+    T* stage = col + CKK * ld;
+    core::parallel_for(nb, [&](Index j) { im2col(x + (n0 + j) * in_size, s, ld, col + j * P); });
+    // stage [O, nb*P] = W [O, CKK] * col [CKK, nb*P], then each image's block to y [n, O, P].
+    gemm(false, false, s.O, ld, CKK, T(1), w, CKK, col, ld, T(0), stage, ld);
+    for (Index j = 0; j < nb; ++j) {
+      T* yn = y + (n0 + j) * s.O * P;
+      for (Index o = 0; o < s.O; ++o) {
+        const T* from = stage + o * ld + j * P;
+        const T bias = b != nullptr ? b[o] : T(0);
+        for (Index p = 0; p < P; ++p) yn[o * P + p] = from[p] + bias;
+      }
     }
   }
 }
@@ -91,22 +104,28 @@ template <typename T>
 void conv2d_backward(const T* dy, const T* x, const T* w, const Conv2dShape& s, T* col, T* dx,
                      T* dw, T* db) {
   check_conv2d(s);
-  const Index P = s.Ho() * s.Wo(), CKK = s.C * s.K * s.K;
-  for (Index n = 0; n < s.N; ++n) {
-    const T* dyn = dy + n * s.O * P;
-    if (db != nullptr) {
-      for (Index o = 0; o < s.O; ++o)
-        for (Index p = 0; p < P; ++p) db[o] += dyn[o * P + p];
+  const Index P = s.Ho() * s.Wo(), CKK = s.C * s.K * s.K, in_size = s.C * s.H * s.W;
+  for (Index n0 = 0; n0 < s.N; n0 += kChunk) {
+    const Index nb = std::min(kChunk, s.N - n0), ld = nb * P;
+    T* stage = col + CKK * ld;
+    // The chunk's output gradient as one [O, nb*P] matrix, the layout of the forward product.
+    for (Index j = 0; j < nb; ++j) {
+      const T* dyn = dy + (n0 + j) * s.O * P;
+      for (Index o = 0; o < s.O; ++o) {
+        std::memcpy(stage + o * ld + j * P, dyn + o * P, sizeof(T) * static_cast<std::size_t>(P));
+        if (db != nullptr)
+          for (Index p = 0; p < P; ++p) db[o] += dyn[o * P + p];
+      }
     }
     if (dw != nullptr) {
-      im2col(x + n * s.C * s.H * s.W, s, col);
-      // dW [O, CKK] += dy_n [O, P] * col^T [P, CKK]
-      gemm(false, true, s.O, CKK, P, T(1), dyn, P, col, P, T(1), dw, CKK);
+      core::parallel_for(nb, [&](Index j) { im2col(x + (n0 + j) * in_size, s, ld, col + j * P); });
+      // dW [O, CKK] += dy [O, nb*P] * col^T [nb*P, CKK]
+      gemm(false, true, s.O, CKK, ld, T(1), stage, ld, col, ld, T(1), dw, CKK);
     }
     if (dx != nullptr) {
-      // dcol [CKK, P] = W^T [CKK, O] * dy_n [O, P], then back onto the pixels.
-      gemm(true, false, CKK, P, s.O, T(1), w, CKK, dyn, P, T(0), col, P);
-      col2im_add(col, s, dx + n * s.C * s.H * s.W);
+      // dcol [CKK, nb*P] = W^T [CKK, O] * dy [O, nb*P], then back onto each image's pixels.
+      gemm(true, false, CKK, ld, s.O, T(1), w, CKK, stage, ld, T(0), col, ld);
+      core::parallel_for(nb, [&](Index j) { col2im_add(col + j * P, s, ld, dx + (n0 + j) * in_size); });
     }
   }
 }

@@ -4,9 +4,10 @@
 // PyTorch's layouts so that weights and test dumps carry over unchanged: images NCHW, conv
 // weights [O, C, K, K] (nn.Conv2d), one bias per output channel.
 //
-// conv2d is im2col + one GEMM per image (nn/gemm.h): the K x K patches of an image become the
-// columns of a [C*K*K, Ho*Wo] matrix, so the convolution is W [O, C*K*K] times it. The caller
-// owns the column buffer (conv2d_col_size floats), sized once before the first step.
+// conv2d is im2col + GEMM (nn/gemm.h): the K x K patches of an image become the columns of a
+// [C*K*K, Ho*Wo] matrix, so the convolution is W [O, C*K*K] times it; the patches of up to 16
+// images sit side by side so that one GEMM serves them all. The caller owns the column buffer
+// (conv2d_col_size elements for the batch it passes), sized once before the first step.
 // max_pool2d keeps the argmax of every window for its backward; upsample_nearest2x repeats
 // each value into a 2x2 block (the coarse heat maps onto the fine grid). Backward functions
 // accumulate (+=) into every gradient they are given; nullptr skips one.

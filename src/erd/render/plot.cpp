@@ -180,7 +180,8 @@ std::string plot_svg(const LinePlot& plot, Index width, Index height) {
       points += (points.empty() ? "" : " ") + num(l.px(s.x[i])) + "," + num(l.py(s.y[i]));
     }
     flush();
-    const Index ly = l.top + 18 + static_cast<Index>(k) * 18;
+    const auto n = static_cast<Index>(plot.series.size()), row = static_cast<Index>(k);
+    const Index ly = plot.legend_below ? l.bottom - 10 - (n - 1 - row) * 18 : l.top + 18 + row * 18;
     const Index lx = l.right - 50 - 8 * legend_chars(plot);  // ~8 px a character at 13 px
     out += "<line x1=\"" + std::to_string(lx) + "\" y1=\"" + std::to_string(ly - 4) +
            "\" x2=\"" + std::to_string(lx + 30) + "\" y2=\"" + std::to_string(ly - 4) +
@@ -232,7 +233,8 @@ io::Image plot_image(const LinePlot& plot, Index width, Index height) {
       draw_line(img, l.px(s.x[i - 1]), l.py(s.y[i - 1]), l.px(s.x[i]), l.py(s.y[i]), c, 3,
                 s.dashed, phase);
     }
-    const Index ly = l.top + 14 + static_cast<Index>(k) * 22;
+    const auto n = static_cast<Index>(plot.series.size()), row = static_cast<Index>(k);
+    const Index ly = plot.legend_below ? l.bottom - 14 - (n - row) * 22 : l.top + 14 + row * 22;
     const Index lx = l.right - 60 - legend_chars(plot) * kCellWidth * 2;
     phase = 0.0;
     draw_line(img, lx, ly + 7, lx + 40, ly + 7, c, 3, s.dashed, phase);

@@ -37,7 +37,8 @@ std::string model_config_json(const models::VideoErd& m, Index ahead) {
                                         {"channels", conv_channels_json(c.channels)},
                                         {"hidden", JsonValue::integer(c.hidden)},
                                         {"decoder", JsonValue::integer(c.decoder)},
-                                        {"ahead", JsonValue::integer(ahead)}}));
+                                        {"ahead", JsonValue::integer(ahead)},
+                                        {"head", JsonValue::boolean(c.head)}}));
 }
 
 std::string train_config_json(const VideoErdTrainConfig& t) {
@@ -215,6 +216,10 @@ VideoErdFile load_video_erd(const io::Safetensors& st, const std::string& source
   config.channels = conv_channels_from(io::json_member(c, "channels", source), source);
   config.hidden = index("hidden");
   config.decoder = index("decoder");
+  if (const JsonValue* head = c.find("head")) {  // absent in files from before the option
+    ERD_CHECK(head->is_bool(), ErrorKind::kParse, source, ": erd.config head is not true or false");
+    config.head = head->as_bool();
+  }
   VideoErdFile out;
   out.ahead = index("ahead");
   ERD_CHECK(config.joints >= 1 && config.joints <= 256 && config.input >= 64 && config.input <= 1024 &&
