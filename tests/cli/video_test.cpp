@@ -93,12 +93,19 @@ TEST(CliVideo, VideoErdTrainsResumesExportsAndIsScoredOnRealData) {
       << log;
   EXPECT_NE(log.find("plot: 4 curves"), std::string::npos) << log;  // PF, VITERBI, ERD, Oracle
   EXPECT_GT(std::filesystem::file_size(png), 2000u);
+  // Several ERDs in one pass, under their own names; the names must match the files.
+  ASSERT_EQ(erd::testing::run_command(scored + " --erd " + half + "," + half + " --erd-names first,second", &log), 0)
+      << log;
+  EXPECT_NE(log.find("| second | all |"), std::string::npos) << log;
+  EXPECT_NE(log.find("| PF confused, first right |"), std::string::npos) << log;
+  EXPECT_NE(erd::testing::run_command(scored + " --erd " + half + " --erd-names a,b", &log), 0);
+  EXPECT_NE(log.find("2 names for 1 --erd files"), std::string::npos) << log;
   // A labeller cannot be scored as a forecaster.
   EXPECT_NE(erd::testing::run_command(scored + " --task forecast --erd " + half, &log), 0);
   EXPECT_NE(log.find("needs a forecaster"), std::string::npos) << log;
-  // The forecaster from a random encoder, scored beside NM and OF.
+  // The forecaster from a random encoder, with the per-frame head, scored beside NM and OF.
   const std::string forecast = (tmp.path() / "forecast").string();
-  ASSERT_EQ(erd::testing::run_command(erd + "-q video-train --task forecast --init random --input 64" + data +
+  ASSERT_EQ(erd::testing::run_command(erd + "-q video-train --task forecast --init random --head --input 64" + data +
                                           " --clips 1 --clip-steps 2 --hidden 8 --decoder 8 --test-clips 1 "
                                           "--iterations 1 --out " + forecast,
                                       &log),

@@ -7,6 +7,7 @@
 
 #include "erd/baselines/optical_flow.h"
 #include "erd/baselines/viterbi.h"
+#include "erd/cli/comma_list.h"
 #include "erd/cli/progress.h"
 #include "erd/core/error.h"
 #include "erd/core/parallel.h"
@@ -103,9 +104,11 @@ CLI::App* add_video_eval(CLI::App& app, VideoEvalFlags& f) {
       ->check(CLI::IsMember({"label", "forecast"}))
       ->capture_default_str();
   cmd->add_option("--model", f.model, "A per-frame detector of erd video-train (else the Oracle only)");
-  cmd->add_option("--erd", f.erd, "A video ERD of erd video-train (a labeller, or a forecaster with --task forecast)");
+  cmd->add_option("--erd", f.erd,
+                  "Video ERDs of erd video-train, comma-separated (labellers, or forecasters with --task forecast)");
+  cmd->add_option("--erd-names", f.erd_names, "Their method names, comma-separated (default ERD, ERD-2, ...)");
   cmd->add_option("--confusions", f.confusions,
-                  "With --model and --erd: a PNG of frames where the ERD fixes the PF's left/right confusions");
+                  "With --model and --erd: a PNG of frames where the (first) ERD fixes the PF's left/right confusions");
   cmd->add_option("--actions", f.actions, "Test actions, or all")->capture_default_str();
   cmd->add_option("--subject", f.subject,
                   "Subject scored: 5 for results; a training subject to tune --viterbi-lambda")
@@ -137,16 +140,36 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
   constexpr Index kAhead = 10;  // 400 ms at 25 fps
   std::optional<train::PoseFile> pf;
   if (!f.model.empty()) pf = train::load_pose_model(f.model);
-  std::optional<train::VideoErdFile> erd;
-  if (!f.erd.empty()) {
-    erd = train::load_video_erd(f.erd);
-    ERD_CHECK(erd->ahead == (forecast ? kAhead : 0), ErrorKind::kInvalidArgument, f.erd, " predicts ", erd->ahead,
-              " frames ahead; --task ", f.task, " needs a ", forecast ? "forecaster (10)" : "labeller (0)");
+  // Each ERD with its maps, detections and scores.
+  struct ErdRun {
+    std::string name, path;
+    train::VideoErdFile file;
+    std::vector<float> maps;
+    std::vector<Eigen::Vector2d> at;
+    eval::PckAccumulator acc;
+    Confusions confused, fixes, adds;
+  };
+  std::vector<ErdRun> erds;
+  const std::vector<std::string> erd_paths = split_commas(f.erd), erd_names = split_commas(f.erd_names);
+  ERD_CHECK(erd_names.empty() || erd_names.size() == erd_paths.size(), ErrorKind::kInvalidArgument, "--erd-names: ",
+            erd_names.size(), " names for ", erd_paths.size(), " --erd files");
+  for (std::size_t e = 0; e < erd_paths.size(); ++e) {
+    ErdRun run;
+    run.path = erd_paths[e];
+    run.name = !erd_names.empty() ? erd_names[e] : e == 0 ? "ERD" : "ERD-" + std::to_string(e + 1);
+    run.file = train::load_video_erd(run.path);
+    ERD_CHECK(run.file.ahead == (forecast ? kAhead : 0), ErrorKind::kInvalidArgument, run.path, " predicts ",
+              run.file.ahead, " frames ahead; --task ", f.task, " needs a ",
+              forecast ? "forecaster (10)" : "labeller (0)");
+    erds.push_back(std::move(run));
   }
-  const Index S = pf ? pf->model->fine().config().input : erd ? erd->model->config().input : 128;
-  const Index G = pf ? pf->model->grid() : erd ? erd->model->grid() : 12;
-  ERD_CHECK(!pf || !erd || (erd->model->config().input == S && erd->model->grid() == G), ErrorKind::kInvalidArgument,
-            f.erd, " reads ", erd ? erd->model->config().input : 0, " px crops, ", f.model, " ", S, " px");
+  const bool erd = !erds.empty();
+  const models::VideoErd* first_erd = erd ? erds.front().file.model.get() : nullptr;
+  const Index S = pf ? pf->model->fine().config().input : erd ? first_erd->config().input : 128;
+  const Index G = pf ? pf->model->grid() : erd ? first_erd->grid() : 12;
+  for (const ErdRun& r : erds)
+    ERD_CHECK(r.file.model->config().input == S && r.file.model->grid() == G, ErrorKind::kInvalidArgument, r.path,
+              " reads ", r.file.model->config().input, " px crops, not ", S, " px as the others");
   struct Clip {
     Index sequence, start;
     int camera;
@@ -159,16 +182,20 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
         clips.push_back({s, t, c});
   ERD_CHECK(!clips.empty(), ErrorKind::kInvalidArgument, "video-eval: no sequence holds a clip of ",
             f.clip, " frames");
-  eval::PckAccumulator pf_acc, viterbi_acc, erd_acc, oracle_acc, nm_exact_acc, cv_exact_acc, of_acc,
+  eval::PckAccumulator pf_acc, viterbi_acc, oracle_acc, nm_exact_acc, cv_exact_acc, of_acc,
       of_continuous_acc, of_exact_acc;
-  Confusions pf_confused, viterbi_confused, erd_confused, erd_fixes, erd_adds;
+  Confusions pf_confused, viterbi_confused;
   const Index K = video::kVideoJointCount, L = f.clip, GG = G * G;
   const bool images = pf || erd;
   std::vector<float> fine(images ? static_cast<std::size_t>(L * 3 * S * S) : 0), coarse(fine.size() / 4);
-  std::vector<float> pf_maps(static_cast<std::size_t>(L * K * GG)), erd_maps(pf_maps.size());
+  std::vector<float> pf_maps(static_cast<std::size_t>(L * K * GG));
+  for (ErdRun& r : erds) {
+    r.maps.resize(pf_maps.size());
+    r.at.resize(static_cast<std::size_t>(K));
+  }
   std::vector<float> joint_maps(static_cast<std::size_t>(L * GG));
   std::vector<train::VideoSample> samples(static_cast<std::size_t>(L));
-  std::vector<Eigen::Vector2d> pf_at(static_cast<std::size_t>(K)), viterbi_at(pf_at), erd_at(pf_at);
+  std::vector<Eigen::Vector2d> pf_at(static_cast<std::size_t>(K)), viterbi_at(pf_at);
   std::vector<std::vector<Index>> paths(static_cast<std::size_t>(K));
   std::vector<Eigen::Vector2d> of_at(static_cast<std::size_t>(L * K)), of_exact_at(of_at.size());
   std::vector<io::Image> examples;  // Figure 5
@@ -191,7 +218,7 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
       }
     }
     // The ERD reads the clip causally from its first frame (state reset per clip, B = 1).
-    if (erd) std::copy_n(erd->model->forward(fine.data(), coarse.data(), L, 1), L * K * GG, erd_maps.begin());
+    for (ErdRun& r : erds) std::copy_n(r.file.model->forward(fine.data(), coarse.data(), L, 1), L * K * GG, r.maps.begin());
     if (pf && forecast) {
       // OF (video.md 7.2): the flow at the PF's detection between frame t and frame t - 1
       // rendered in t's window, extrapolated 10 frames; and the same with the exact motion of
@@ -237,10 +264,10 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
         oracle_acc.add(k, video::cell_centre(truth, now.box, G), truth, scored.normaliser);
         if (pf) pf_at[kk] = video::map_argmax(pf_maps.data() + (t * K + k) * GG, G, now.box);
         if (pf && !forecast) viterbi_at[kk] = video::cell_pixel(paths[kk][static_cast<std::size_t>(t)], G, now.box);
-        if (erd) erd_at[kk] = video::map_argmax(erd_maps.data() + (t * K + k) * GG, G, now.box);
+        for (ErdRun& r : erds) r.at[kk] = video::map_argmax(r.maps.data() + (t * K + k) * GG, G, now.box);
         if (pf) pf_acc.add(k, pf_at[kk], truth, scored.normaliser);
         if (pf && !forecast) viterbi_acc.add(k, viterbi_at[kk], truth, scored.normaliser);
-        if (erd) erd_acc.add(k, erd_at[kk], truth, scored.normaliser);
+        for (ErdRun& r : erds) r.acc.add(k, r.at[kk], truth, scored.normaliser);
       }
       if (forecast) {
         const train::VideoSample before =
@@ -262,14 +289,14 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
       }
       Index fixed_here = 0;
       for (Index k = 0; k < K; ++k)
-        fixed_here += pf && erd && confused(pf_at, scored, k) && correct(erd_at, scored, k) ? 1 : 0;
+        fixed_here += pf && erd && confused(pf_at, scored, k) && correct(erds.front().at, scored, k) ? 1 : 0;
       // One example per clip, of a frame where the ERD fixes at least two of the PF's confusions.
       if (!f.confusions.empty() && !forecast && fixed_here >= 2 && examples.size() < 6 &&
           (example_clips.empty() || example_clips.back() != i)) {
         const float* planes = fine.data() + t * 3 * S * S;
         io::Image row(3 * 2 * S, 2 * S);
         row.paste(stick_panel(planes, S, now.box, pf_at, "PF"), 0, 0);
-        row.paste(stick_panel(planes, S, now.box, erd_at, "ERD"), 2 * S, 0);
+        row.paste(stick_panel(planes, S, now.box, erds.front().at, erds.front().name), 2 * S, 0);
         row.paste(stick_panel(planes, S, now.box, scored.joints, "truth"), 4 * S, 0);
         examples.push_back(std::move(row));
         example_clips.push_back(i);
@@ -277,10 +304,11 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
       for (Index k = 0; k < K; ++k) {
         if (pf) pf_confused.add(confused(pf_at, scored, k));
         if (pf && !forecast) viterbi_confused.add(confused(viterbi_at, scored, k));
-        if (erd) erd_confused.add(confused(erd_at, scored, k));
-        if (pf && erd) {
-          erd_fixes.add(confused(pf_at, scored, k) && correct(erd_at, scored, k));
-          erd_adds.add(confused(erd_at, scored, k) && correct(pf_at, scored, k));
+        for (ErdRun& r : erds) {
+          r.confused.add(confused(r.at, scored, k));
+          if (!pf) continue;
+          r.fixes.add(confused(pf_at, scored, k) && correct(r.at, scored, k));
+          r.adds.add(confused(r.at, scored, k) && correct(pf_at, scored, k));
         }
       }
     }
@@ -292,7 +320,7 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
   const std::vector<double> radii = eval::pck_radii();
   std::vector<std::pair<std::string, const eval::PckAccumulator*>> methods;
   if (forecast) {
-    if (erd) methods.push_back({"ERD", &erd_acc});
+    for (const ErdRun& r : erds) methods.push_back({r.name, &r.acc});
     if (pf) {
       methods.push_back({"NM", &pf_acc});
       methods.push_back({"OF", &of_acc});
@@ -304,7 +332,7 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
   } else {
     if (pf) methods.push_back({"PF", &pf_acc});
     if (pf) methods.push_back({"VITERBI", &viterbi_acc});
-    if (erd) methods.push_back({"ERD", &erd_acc});
+    for (const ErdRun& r : erds) methods.push_back({r.name, &r.acc});
   }
   methods.push_back({"Oracle", &oracle_acc});
   io::Table md{{"method", "joints", "PCK@0.1", "PCK@0.2", "PCK@0.3"}, {}};
@@ -341,10 +369,10 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
     };
     row("PF", pf_confused);
     row("VITERBI", viterbi_confused);
-    if (erd) {
-      row("ERD", erd_confused);
-      row("PF confused, ERD right", erd_fixes);
-      row("ERD confused, PF right", erd_adds);
+    for (const ErdRun& r : erds) {
+      row(r.name, r.confused);
+      row("PF confused, " + r.name + " right", r.fixes);
+      row(r.name + " confused, PF right", r.adds);
     }
     text += "\nLeft/right confusions (Figure 5): a limb joint (shoulder, elbow, wrist, hip, knee, ankle) "
             "predicted within 0.2 of the other side's same joint and not within 0.2 of its own.\n\n" +

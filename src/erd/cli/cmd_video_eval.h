@@ -14,9 +14,10 @@
 // bounds from the exact motion, NM-exact (the true joints at t) and CV-exact (constant
 // velocity from the true joints at t - 1 and t).
 //
-// --erd adds the video ERD (labeller or forecaster), run causally over each clip from its
-// first frame, and in labelling the left/right confusions of PF, VITERBI and ERD (Figure 5;
-// --confusions draws frames where the ERD fixes them).
+// --erd adds video ERDs (labellers or forecasters; several, comma-separated, named by
+// --erd-names), each run causally over each clip from its first frame, and in labelling the
+// left/right confusions of PF, VITERBI and each ERD (Figure 5; --confusions draws frames where
+// the first ERD fixes them).
 //
 // The scored frames are clips of --clip consecutive 25 fps frames, one every --clip-every
 // frames of each sequence and camera; VITERBI smooths the PF's maps over each clip.
@@ -35,7 +36,8 @@ struct VideoEvalFlags {
   DataFlags data;
   std::string task = "label";  // label: frame t; forecast: frame t + 10 (400 ms)
   std::string model;  // a pose-cnn file (PF, VITERBI, NM)
-  std::string erd;    // a video-erd file
+  std::string erd;    // video-erd files, comma-separated
+  std::string erd_names;  // their method names, comma-separated
   std::string confusions;  // a PNG of Figure 5's examples
   std::string actions = "all";
   int subject = 5;            // 5 reports; a training subject tunes --viterbi-lambda
