@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
-# The video tasks end to end (ERD paper section 4.2): trains the video ERD labeller and
-# forecaster from the shipped per-frame detector (models/pf.safetensors), a labeller from a
-# random encoder (Figure 3) and a labeller from 170 short videos (Figure 7), exports them to
-# models/ as F16, then scores everything on subject 5 into results/video_label.md,
-# video_label_small.md and video_forecast.md and draws the figures into docs/images/. A model
-# already in models/ is not trained again; each training resumes from runs/ when it was stopped.
+# The video tasks end to end (ERD paper section 4.2): trains from the shipped per-frame
+# detector (models/pf.safetensors) the paper's ERD labeller and forecaster, the same with the
+# detector's own conv6 maps added (--head, ours: the LSTM learns a correction of the per-frame
+# maps), a labeller from 170 short videos (Figure 7) and, for Figure 3's loss curves only, a
+# labeller from a random encoder; exports them to models/ as F16 (the random one is not
+# shipped), scores everything on subject 5 into results/video_label.md and
+# results/video_forecast.md and draws the figures into docs/images/. A model already in models/
+# is not trained again; each training resumes from runs/ when it was stopped.
 #
 # The recipe is shortened for a 2-core CPU: 500 Adam steps of 4 clips of 25 frames (50,000
-# crops; about 20-30 minutes per model on one core of an AVX-512 EPYC, two trainings side by
-# side).
+# crops; 20-25 minutes per model on one core of an AVX-512 EPYC, two trainings side by side).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -19,36 +20,42 @@ recipe=(--clips 4 --clip-steps 25 --iterations 500 --lr 1e-3 --lr-drops 400:0.1 
         --validate-every 50 --test-clips 8 --seed 1)
 train() {  # name, then video-train flags
   local name=$1; shift
-  [ -f "models/$name.safetensors" ] && return 0
+  [ -f "models/$name.log.csv" ] && return 0
   local resume=()
   [ -f "runs/$name/checkpoint.safetensors" ] && resume=(--resume)
   $erd --threads 1 video-train "$@" "${recipe[@]}" --out "runs/$name" "${resume[@]}"
-  $erd export --half --model "runs/$name/checkpoint.safetensors" --out "models/$name.safetensors"
+  [ "$name" = video-label-random ] ||
+    $erd export --half --model "runs/$name/checkpoint.safetensors" --out "models/$name.safetensors"
   cp "runs/$name/log.csv" "models/$name.log.csv"
   cp "runs/$name/test.csv" "models/$name.test.csv"
 }
-train video-label --task label --init models/pf.safetensors &
-train video-forecast --task forecast --init models/pf.safetensors &
+pf=(--init models/pf.safetensors)
+train video-label --task label "${pf[@]}" &
+train video-forecast --task forecast "${pf[@]}" &
 wait
+train video-label-head --task label "${pf[@]}" --head &
+train video-forecast-head --task forecast "${pf[@]}" --head &
+wait
+# The small-data run (the paper's FlicMotion experiment, Figure 7): the labeller trained on 170
+# fixed videos of 50 frames (8,500 frames instead of all of the training subjects).
+train video-label-small --task label "${pf[@]}" --pool 170 --pool-frames 50 &
 # Figure 3 needs only the first part of the curve: 200 steps from a random encoder.
 recipe=(--clips 4 --clip-steps 25 --iterations 200 --lr 1e-3 --checkpoint-every 50 --validate-every 50
         --test-clips 8 --seed 1)
-train video-label-random --task label --init random
-# The small-data run (the paper's FlicMotion experiment, Figure 7): the labeller trained on 170
-# fixed videos of 50 frames (8,500 frames instead of all of the training subjects), 500 steps.
-recipe=(--clips 4 --clip-steps 25 --iterations 500 --lr 1e-3 --lr-drops 400:0.1 --checkpoint-every 50
-        --validate-every 50 --test-clips 8 --seed 1)
-train video-label-small --task label --init models/pf.safetensors --pool 170 --pool-frames 50
+train video-label-random --task label --init random &
+wait
 
 eval=(--model models/pf.safetensors --clip 50 --clip-every 500 --results results)
-$erd --threads 2 video-eval "${eval[@]}" --viterbi-lambda 0.1 --erd models/video-label.safetensors \
-  --name video_label --confusions docs/images/video_confusions.png
-$erd --threads 2 video-eval "${eval[@]}" --viterbi-lambda 0.1 --erd models/video-label-small.safetensors \
-  --name video_label_small
-$erd --threads 2 video-eval --task forecast "${eval[@]}" --erd models/video-forecast.safetensors --name video_forecast
-$erd plot --pck results/video_label.csv --title "Labelling (Figure 4), all joints" --out docs/images/video_label_pck.png
-$erd plot --pck results/video_label_small.csv --title "Labelling after training on 170 videos (Figure 7)" \
-  --out docs/images/video_label_small_pck.png
+$erd --threads 2 video-eval --task label "${eval[@]}" --viterbi-lambda 0.1 \
+  --erd models/video-label.safetensors,models/video-label-head.safetensors,models/video-label-small.safetensors \
+  --erd-names "ERD,ERD+head,ERD-170-videos" --name video_label --confusions docs/images/video_confusions.png
+$erd --threads 2 video-eval --task forecast "${eval[@]}" \
+  --erd models/video-forecast.safetensors,models/video-forecast-head.safetensors --erd-names "ERD,ERD+head" \
+  --name video_forecast
+$erd plot --pck results/video_label.csv --methods PF,VITERBI,ERD,ERD+head,Oracle --title "Labelling (Figure 4), all joints" \
+  --out docs/images/video_label_pck.png
+$erd plot --pck results/video_label.csv --methods PF,VITERBI,ERD,ERD-170-videos,Oracle \
+  --title "Labelling after training on 170 videos (Figure 7)" --out docs/images/video_label_small_pck.png
 for joints in all ankles knees shoulders; do
   $erd plot --pck results/video_forecast.csv --joints "$joints" --title "Forecasting 400 ms (Figure 6), $joints" \
     --out "docs/images/video_forecast_$joints.png"
