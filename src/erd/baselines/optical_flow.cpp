@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 #include <opencv2/core.hpp>
 #include <opencv2/video/tracking.hpp>
@@ -26,7 +27,10 @@ cv::Mat gray_of(const float* planes, Index size) {
 
 FlowField::FlowField(const float* now, const float* before, Index size, const FarnebackParams& p) : size_(size) {
   ERD_CHECK(size >= 16, ErrorKind::kInvalidArgument, "optical flow: a crop of ", size, " px is too small");
-  cv::setNumThreads(1);  // the caller parallelises over crops
+  // The caller parallelises over crops, so OpenCV's own pool is turned off, once: setNumThreads
+  // rebuilds that pool and is not safe to call from several threads at a time.
+  static std::once_flag single_threaded;
+  std::call_once(single_threaded, [] { cv::setNumThreads(1); });
   cv::Mat flow;
   cv::calcOpticalFlowFarneback(gray_of(now, size), gray_of(before, size), flow, p.pyr_scale, p.levels, p.window,
                                p.iterations, p.poly_n, p.poly_sigma, 0);
