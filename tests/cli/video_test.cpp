@@ -3,6 +3,8 @@
 // Oracle.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "tests/test_util.h"
 
 namespace erd {
@@ -84,6 +86,15 @@ TEST(CliVideo, VideoErdTrainsResumesExportsAndIsScoredOnRealData) {
       << log;
   EXPECT_NE(log.find("| ERD | all |"), std::string::npos) << log;
   EXPECT_NE(log.find("| PF confused, ERD right |"), std::string::npos) << log;
+  {
+    // The confusion rates are over the 12 limb joints of every crop (not the head and neck).
+    const std::size_t crops_at = log.find(" crops ("), limbs_at = log.find(" limb joints scored");
+    ASSERT_NE(crops_at, std::string::npos);
+    ASSERT_NE(limbs_at, std::string::npos);
+    const long crops = std::stol(log.substr(log.rfind('\n', crops_at) + 1));
+    const long limbs = std::stol(log.substr(log.rfind(' ', limbs_at - 1) + 1));
+    EXPECT_EQ(limbs, 12 * crops) << log;
+  }
   // The PCK curves of the CSV as a picture (Figure 4).
   const auto png = tmp.path() / "pck.png";
   ASSERT_EQ(erd::testing::run_command(erd + "plot --pck " + (tmp.path() / "lab.csv").string() + " --joints knees --out " +

@@ -302,6 +302,7 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
         example_clips.push_back(i);
       }
       for (Index k = 0; k < K; ++k) {
+        if (partner(k) < 0) continue;  // the head and the neck have no other side
         if (pf) pf_confused.add(confused(pf_at, scored, k));
         if (pf && !forecast) viterbi_confused.add(confused(viterbi_at, scored, k));
         for (ErdRun& r : erds) {
@@ -375,8 +376,8 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
       row(r.name + " confused, PF right", r.adds);
     }
     text += "\nLeft/right confusions (Figure 5): a limb joint (shoulder, elbow, wrist, hip, knee, ankle) "
-            "predicted within 0.2 of the other side's same joint and not within 0.2 of its own.\n\n" +
-            io::to_markdown(lr);
+            "predicted within 0.2 of the other side's same joint and not within 0.2 of its own; " +
+            std::to_string(pf_confused.limb_joints) + " limb joints scored.\n\n" + io::to_markdown(lr);
   }
   std::cout << text;
   if (!f.confusions.empty()) {
