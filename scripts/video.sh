@@ -57,7 +57,8 @@ $erd plot --pck results/video_label.csv --methods PF,VITERBI,ERD,ERD+head,Oracle
 $erd plot --pck results/video_label.csv --methods PF,VITERBI,ERD,ERD-170-videos,Oracle \
   --title "Labelling after training on 170 videos (Figure 7)" --out docs/images/video_label_small_pck.png
 for joints in all ankles knees shoulders; do
-  $erd plot --pck results/video_forecast.csv --joints "$joints" --title "Forecasting 400 ms (Figure 6), $joints" \
+  $erd plot --pck results/video_forecast.csv --joints "$joints" --methods ERD,ERD+head,NM,OF,NM-exact,CV-exact,Oracle \
+    --title "Forecasting 400 ms (Figure 6), $joints" \
     --out "docs/images/video_forecast_$joints.png"
 done
 $erd plot --log models/video-label.test.csv,models/video-label-random.test.csv --column test_loss \

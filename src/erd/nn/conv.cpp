@@ -10,10 +10,19 @@
 namespace erd::nn {
 namespace {
 
-// Images per GEMM: the patches of up to kChunk images side by side make one
-// [O, C*K*K] x [C*K*K, nb*Ho*Wo] product, large enough for both cores and the BLAS's blocking,
-// instead of nb thin ones (the 16 x 16 layers of the detector have only 256 columns per image).
-constexpr Index kChunk = 16;
+// Images per GEMM: the patches of nb images side by side make one [O, C*K*K] x
+// [C*K*K, nb*Ho*Wo] product instead of nb thin ones (the 16 x 16 layers of the detector have
+// only 256 columns per image), as many as keep the column block within kColumnBudget elements:
+// a block far beyond the caches makes im2col and the GEMM memory-bound. Measured on the
+// detector (bench_pose_cnn, AVX-512 EPYC, images/s training / inference): 1 thread, one image
+// per GEMM 63 / 193, this budget 61 / 187, 16 images 49 / 149; 2 threads, one image 70 / 197,
+// this budget 71 / 226.
+constexpr Index kMaxChunk = 16;
+constexpr Index kColumnBudget = Index(1) << 20;
+Index chunk_of(const Conv2dShape& s) {
+  const Index per_image = s.C * s.K * s.K * s.Ho() * s.Wo();
+  return std::clamp<Index>(kColumnBudget / per_image, 1, std::min(s.N, kMaxChunk));
+}
 
 // Image j's block of col [C*K*K, ld]: row (c, ki, kj), column j*Ho*Wo + (oy, ox) holds
 // x[c, oy*s - p + ki, ox*s - p + kj] (0 outside the image).
@@ -76,15 +85,16 @@ void check_conv2d(const Conv2dShape& s) {
 Index conv2d_col_size(const Conv2dShape& s) {
   check_conv2d(s);
   // The patches of one chunk of images and the product's [O, nb*Ho*Wo] staging block.
-  return (s.C * s.K * s.K + s.O) * std::min(s.N, kChunk) * s.Ho() * s.Wo();
+  return (s.C * s.K * s.K + s.O) * chunk_of(s) * s.Ho() * s.Wo();
 }
 
 template <typename T>
 void conv2d_forward(const T* x, const T* w, const T* b, const Conv2dShape& s, T* col, T* y) {
   check_conv2d(s);
   const Index P = s.Ho() * s.Wo(), CKK = s.C * s.K * s.K, in_size = s.C * s.H * s.W;
-  for (Index n0 = 0; n0 < s.N; n0 += kChunk) {
-    const Index nb = std::min(kChunk, s.N - n0), ld = nb * P;
+  const Index chunk = chunk_of(s);
+  for (Index n0 = 0; n0 < s.N; n0 += chunk) {
+    const Index nb = std::min(chunk, s.N - n0), ld = nb * P;
     T* stage = col + CKK * ld;
     core::parallel_for(nb, [&](Index j) { im2col(x + (n0 + j) * in_size, s, ld, col + j * P); });
     // stage [O, nb*P] = W [O, CKK] * col [CKK, nb*P], then each image's block to y [n, O, P].
@@ -105,8 +115,9 @@ void conv2d_backward(const T* dy, const T* x, const T* w, const Conv2dShape& s, 
                      T* dw, T* db) {
   check_conv2d(s);
   const Index P = s.Ho() * s.Wo(), CKK = s.C * s.K * s.K, in_size = s.C * s.H * s.W;
-  for (Index n0 = 0; n0 < s.N; n0 += kChunk) {
-    const Index nb = std::min(kChunk, s.N - n0), ld = nb * P;
+  const Index chunk = chunk_of(s);
+  for (Index n0 = 0; n0 < s.N; n0 += chunk) {
+    const Index nb = std::min(chunk, s.N - n0), ld = nb * P;
     T* stage = col + CKK * ld;
     // The chunk's output gradient as one [O, nb*P] matrix, the layout of the forward product.
     for (Index j = 0; j < nb; ++j) {
