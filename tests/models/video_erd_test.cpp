@@ -6,6 +6,7 @@
 #include <random>
 
 #include "erd/core/error.h"
+#include "tests/nn/gradcheck.h"
 
 namespace erd::models {
 namespace {
@@ -73,28 +74,7 @@ TEST_P(VideoErdGradient, ParameterGradientsMatchDirectionalDifferences) {
     net.forward(fine.data(), coarse.data(), T, B);
     return net.loss(target.data());
   };
-  for (unsigned trial = 0; trial < 4; ++trial) {
-    net.params().zero_grads();
-    loss_now();
-    net.backward();
-    auto p = net.params().params();
-    const auto g = net.params().grads();
-    std::vector<float> dir(p.size());
-    double analytic = 0.0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      dir[i] = u(gen);
-      analytic += static_cast<double>(dir[i]) * g[i];
-    }
-    const std::vector<float> saved(p.begin(), p.end());
-    const float eps = 1e-3f;
-    for (std::size_t i = 0; i < p.size(); ++i) p[i] = saved[i] + eps * dir[i];
-    const double up = loss_now();
-    for (std::size_t i = 0; i < p.size(); ++i) p[i] = saved[i] - eps * dir[i];
-    const double down = loss_now();
-    std::copy(saved.begin(), saved.end(), p.begin());
-    const double numeric = (up - down) / (2.0 * eps);
-    EXPECT_NEAR(analytic, numeric, 2e-2 * std::abs(numeric) + 1e-4) << "trial " << trial;
-  }
+  erd::testing::expect_directional_gradients(net.params(), loss_now, [&] { net.backward(); }, gen);
   // The encoder's gradient is not zero: the loss reaches conv1 through the LSTM.
   const auto& e = net.params().entry(*net.params().find("fine.conv1.weight"));
   double s = 0;

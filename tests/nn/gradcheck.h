@@ -5,12 +5,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "erd/core/types.h"
+#include "erd/nn/param_store.h"
 
 namespace erd::testing {
 
@@ -54,6 +57,38 @@ inline double dot(const std::vector<double>& a, const std::vector<double>& b) {
   double s = 0;
   for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
   return s;
+}
+
+// For whole float models (the ops are checked in double above): the analytic gradient along
+// `trials` random directions of all parameters against central differences of the loss with
+// eps 1e-3, passing within rtol |numeric| + 1e-4. `loss()` runs forward and loss; `backward()`
+// adds the gradient of the last loss into params.grads().
+inline void expect_directional_gradients(nn::ParamStore& params, const std::function<double()>& loss,
+                                         const std::function<void()>& backward, std::mt19937& gen,
+                                         int trials = 4, double rtol = 2e-2) {
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  for (int trial = 0; trial < trials; ++trial) {
+    params.zero_grads();
+    loss();
+    backward();
+    auto p = params.params();
+    const auto g = params.grads();
+    std::vector<float> dir(p.size());
+    double analytic = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      dir[i] = u(gen);
+      analytic += static_cast<double>(dir[i]) * g[i];
+    }
+    const std::vector<float> saved(p.begin(), p.end());
+    const float eps = 1e-3f;
+    for (std::size_t i = 0; i < p.size(); ++i) p[i] = saved[i] + eps * dir[i];
+    const double up = loss();
+    for (std::size_t i = 0; i < p.size(); ++i) p[i] = saved[i] - eps * dir[i];
+    const double down = loss();
+    std::copy(saved.begin(), saved.end(), p.begin());
+    const double numeric = (up - down) / (2.0 * eps);
+    EXPECT_NEAR(analytic, numeric, rtol * std::abs(numeric) + 1e-4) << "trial " << trial;
+  }
 }
 
 }  // namespace erd::testing
