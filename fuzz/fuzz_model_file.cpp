@@ -31,36 +31,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   const std::initializer_list<ErrorKind> clean = {ErrorKind::kParse, ErrorKind::kShape,
                                                   ErrorKind::kNotFound, ErrorKind::kInvalidArgument};
-  try {
-    (void)train::load_model(st, source);
-  } catch (const Error& e) {
-    fuzz::expect_kind(e, clean);
-  }
-  try {
-    (void)train::load_crbm(st, source);
-  } catch (const Error& e) {
-    fuzz::expect_kind(e, clean);
-  }
-  try {
-    (void)train::load_gpdm(st, source);
-  } catch (const Error& e) {
-    fuzz::expect_kind(e, {ErrorKind::kParse, ErrorKind::kShape, ErrorKind::kNotFound,
-                          ErrorKind::kInvalidArgument, ErrorKind::kNumeric});
-  }
-  try {
-    (void)train::load_mlp(st, source);
-  } catch (const Error& e) {
-    fuzz::expect_kind(e, clean);
-  }
-  try {
-    (void)train::load_pose_model(st, source);
-  } catch (const Error& e) {
-    fuzz::expect_kind(e, clean);
-  }
-  try {
-    (void)train::load_video_erd(st, source);
-  } catch (const Error& e) {
-    fuzz::expect_kind(e, clean);
-  }
+  // Each loader returns a model or throws one of `kinds`.
+  const auto expect_clean = [&](const auto& load, std::initializer_list<ErrorKind> kinds) {
+    try {
+      (void)load();
+    } catch (const Error& e) {
+      fuzz::expect_kind(e, kinds);
+    }
+  };
+  expect_clean([&] { return train::load_model(st, source); }, clean);
+  expect_clean([&] { return train::load_crbm(st, source); }, clean);
+  // The GPDM's Cholesky factorisations may also find a matrix that is not positive definite.
+  expect_clean([&] { return train::load_gpdm(st, source); },
+               {ErrorKind::kParse, ErrorKind::kShape, ErrorKind::kNotFound, ErrorKind::kInvalidArgument,
+                ErrorKind::kNumeric});
+  expect_clean([&] { return train::load_mlp(st, source); }, clean);
+  expect_clean([&] { return train::load_pose_model(st, source); }, clean);
+  expect_clean([&] { return train::load_video_erd(st, source); }, clean);
   return 0;
 }
