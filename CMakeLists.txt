@@ -50,6 +50,8 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 find_package(CLI11 REQUIRED)
+# oneDNN (libdnnl-dev) for the float convolutions of the video networks (nn/conv_dnnl.h).
+find_package(dnnl CONFIG REQUIRED)
 # OpenCV's video module for the optical-flow baseline: Debian's -dev packages ship no CMake or
 # pkg-config file for it, so the header directory and the three libraries are found directly.
 find_path(OPENCV_INCLUDE_DIR opencv2/video/tracking.hpp PATHS /usr/include/opencv4 REQUIRED)

@@ -15,6 +15,7 @@
 #include "erd/core/parallel.h"
 #include "erd/core/rng.h"
 #include "erd/models/pose_cnn.h"
+#include "erd/nn/conv.h"
 #include "erd/nn/gemm.h"
 #include "erd/nn/optim.h"
 
@@ -54,6 +55,7 @@ int main(int argc, char** argv) {
     const erd::Index B = 16;
     erd::core::set_threads(threads);
     erd::nn::set_gemm_threads(threads);
+    erd::nn::set_conv_threads(threads);
     erd::models::TwoScalePoseCnn net;
     erd::Rng rng(1);
     net.init(rng);

@@ -9,7 +9,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libopenblas-dev libzstd-dev libcli11-dev libpng-dev
   libgtest-dev libgmock-dev
-  libopencv-video-dev
+  libopencv-video-dev libdnnl-dev
   zstd python3 python3-numpy
   assimp-testmodels
   clang-14 libclang-rt-14-dev

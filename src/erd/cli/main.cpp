@@ -21,6 +21,7 @@
 #include "erd/core/dist.h"
 #include "erd/core/error.h"
 #include "erd/core/parallel.h"
+#include "erd/nn/conv.h"
 #include "erd/nn/gemm.h"
 
 namespace {
@@ -95,6 +96,7 @@ int main(int argc, char** argv) {
   if (erd::dist::rank() != 0) quiet = true;
   erd::core::set_threads(threads);
   erd::nn::set_gemm_threads(erd::core::threads());
+  erd::nn::set_conv_threads(erd::core::threads());
   try {
     if (*info_cmd) return erd::cli::run_info(info, quiet);
     if (*eval_cmd) return erd::cli::run_eval(eval, quiet);

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cstring>
+#include <type_traits>
 
 #include "erd/core/error.h"
 #include "erd/core/parallel.h"
+#include "erd/nn/conv_dnnl.h"
 #include "erd/nn/gemm.h"
 
 namespace erd::nn {
@@ -75,11 +77,13 @@ void col2im_add(const T* col, const Conv2dShape& s, Index ld, T* dx) {
 
 }  // namespace
 
+void set_conv_threads(int n) { detail::dnnl_set_threads(n); }
+
 void check_conv2d(const Conv2dShape& s) {
-  ERD_CHECK(s.N >= 1 && s.C >= 1 && s.H >= 1 && s.W >= 1 && s.O >= 1 && s.K >= 1 &&
-                s.stride >= 1 && s.pad >= 0 && s.H + 2 * s.pad >= s.K && s.W + 2 * s.pad >= s.K,
-            ErrorKind::kInvalidArgument, "conv2d: bad shape N ", s.N, " C ", s.C, " H ", s.H,
-            " W ", s.W, " O ", s.O, " K ", s.K, " stride ", s.stride, " pad ", s.pad);
+  ERD_CHECK(s.N >= 1 && s.C >= 1 && s.H >= 1 && s.W >= 1 && s.O >= 1 && s.K >= 1 && s.stride >= 1 &&
+                s.pad >= 0 && s.H + 2 * s.pad >= s.K && s.W + 2 * s.pad >= s.K,
+            ErrorKind::kInvalidArgument, "conv2d: bad shape N ", s.N, " C ", s.C, " H ", s.H, " W ",
+            s.W, " O ", s.O, " K ", s.K, " stride ", s.stride, " pad ", s.pad);
 }
 
 Index conv2d_col_size(const Conv2dShape& s) {
@@ -91,6 +95,10 @@ Index conv2d_col_size(const Conv2dShape& s) {
 template <typename T>
 void conv2d_forward(const T* x, const T* w, const T* b, const Conv2dShape& s, T* col, T* y) {
   check_conv2d(s);
+  if constexpr (std::is_same_v<T, float>) {
+    detail::dnnl_conv2d_forward(x, w, b, s, y);
+    return;
+  }
   const Index P = s.Ho() * s.Wo(), CKK = s.C * s.K * s.K, in_size = s.C * s.H * s.W;
   const Index chunk = chunk_of(s);
   for (Index n0 = 0; n0 < s.N; n0 += chunk) {
@@ -114,6 +122,10 @@ template <typename T>
 void conv2d_backward(const T* dy, const T* x, const T* w, const Conv2dShape& s, T* col, T* dx,
                      T* dw, T* db) {
   check_conv2d(s);
+  if constexpr (std::is_same_v<T, float>) {
+    detail::dnnl_conv2d_backward(dy, x, w, s, dx, dw, db);
+    return;
+  }
   const Index P = s.Ho() * s.Wo(), CKK = s.C * s.K * s.K, in_size = s.C * s.H * s.W;
   const Index chunk = chunk_of(s);
   for (Index n0 = 0; n0 < s.N; n0 += chunk) {
@@ -136,7 +148,8 @@ void conv2d_backward(const T* dy, const T* x, const T* w, const Conv2dShape& s, 
     if (dx != nullptr) {
       // dcol [CKK, nb*P] = W^T [CKK, O] * dy [O, nb*P], then back onto each image's pixels.
       gemm(true, false, CKK, ld, s.O, T(1), w, CKK, stage, ld, T(0), col, ld);
-      core::parallel_for(nb, [&](Index j) { col2im_add(col + j * P, s, ld, dx + (n0 + j) * in_size); });
+      core::parallel_for(nb,
+                         [&](Index j) { col2im_add(col + j * P, s, ld, dx + (n0 + j) * in_size); });
     }
   }
 }
@@ -151,7 +164,8 @@ void max_pool2_forward(const T* x, Index N, Index C, Index H, Index W, T* y, std
     for (Index oy = 0; oy < Ho; ++oy) {
       for (Index ox = 0; ox < Wo; ++ox) {
         Index best = (2 * oy) * W + 2 * ox;
-        for (Index k : {(2 * oy) * W + 2 * ox + 1, (2 * oy + 1) * W + 2 * ox, (2 * oy + 1) * W + 2 * ox + 1})
+        for (Index k :
+             {(2 * oy) * W + 2 * ox + 1, (2 * oy + 1) * W + 2 * ox, (2 * oy + 1) * W + 2 * ox + 1})
           if (in[k] > in[best]) best = k;
         const Index o = nc * Ho * Wo + oy * Wo + ox;
         y[o] = in[best];
@@ -173,7 +187,8 @@ template <typename T>
 void upsample_nearest2x_forward(const T* x, Index N, Index C, Index H, Index W, T* y) {
   for (Index nc = 0; nc < N * C; ++nc) {
     for (Index i = 0; i < 2 * H; ++i)
-      for (Index j = 0; j < 2 * W; ++j) y[(nc * 2 * H + i) * 2 * W + j] = x[(nc * H + i / 2) * W + j / 2];
+      for (Index j = 0; j < 2 * W; ++j)
+        y[(nc * 2 * H + i) * 2 * W + j] = x[(nc * H + i / 2) * W + j / 2];
   }
 }
 
@@ -181,18 +196,19 @@ template <typename T>
 void upsample_nearest2x_backward(const T* dy, Index N, Index C, Index H, Index W, T* dx) {
   for (Index nc = 0; nc < N * C; ++nc) {
     for (Index i = 0; i < 2 * H; ++i)
-      for (Index j = 0; j < 2 * W; ++j) dx[(nc * H + i / 2) * W + j / 2] += dy[(nc * 2 * H + i) * 2 * W + j];
+      for (Index j = 0; j < 2 * W; ++j)
+        dx[(nc * H + i / 2) * W + j / 2] += dy[(nc * 2 * H + i) * 2 * W + j];
   }
 }
 
 #define ERD_CONV_INSTANTIATE(T)                                                                  \
-  template void conv2d_forward<T>(const T*, const T*, const T*, const Conv2dShape&, T*, T*);   \
-  template void conv2d_backward<T>(const T*, const T*, const T*, const Conv2dShape&, T*, T*,   \
-                                   T*, T*);                                                     \
-  template void max_pool2_forward<T>(const T*, Index, Index, Index, Index, T*, std::int32_t*); \
-  template void max_pool2_backward<T>(const T*, const std::int32_t*, Index, Index, Index,      \
-                                      Index, T*);                                               \
-  template void upsample_nearest2x_forward<T>(const T*, Index, Index, Index, Index, T*);       \
+  template void conv2d_forward<T>(const T*, const T*, const T*, const Conv2dShape&, T*, T*);     \
+  template void conv2d_backward<T>(const T*, const T*, const T*, const Conv2dShape&, T*, T*, T*, \
+                                   T*);                                                          \
+  template void max_pool2_forward<T>(const T*, Index, Index, Index, Index, T*, std::int32_t*);   \
+  template void max_pool2_backward<T>(const T*, const std::int32_t*, Index, Index, Index, Index, \
+                                      T*);                                                       \
+  template void upsample_nearest2x_forward<T>(const T*, Index, Index, Index, Index, T*);         \
   template void upsample_nearest2x_backward<T>(const T*, Index, Index, Index, Index, T*);
 ERD_CONV_INSTANTIATE(float)
 ERD_CONV_INSTANTIATE(double)

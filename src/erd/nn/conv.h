@@ -4,10 +4,12 @@
 // PyTorch's layouts so that weights and test dumps carry over unchanged: images NCHW, conv
 // weights [O, C, K, K] (nn.Conv2d), one bias per output channel.
 //
-// conv2d is im2col + GEMM (nn/gemm.h): the K x K patches of an image become the columns of a
-// [C*K*K, Ho*Wo] matrix, so the convolution is W [O, C*K*K] times it; the patches of up to 16
-// images sit side by side so that one GEMM serves them all. The caller owns the column buffer
-// (conv2d_col_size elements for the batch it passes), sized once before the first step.
+// conv2d in float runs on oneDNN's direct convolution kernels (nn/conv_dnnl.h, the speed the
+// detector needs). In double it is im2col + GEMM (nn/gemm.h), the path the gradient checks
+// run: the K x K patches of an image become the columns of a [C*K*K, Ho*Wo] matrix, so the
+// convolution is W [O, C*K*K] times it; the patches of up to 16 images sit side by side so
+// that one GEMM serves them all. The caller owns the column buffer (conv2d_col_size elements
+// for the batch it passes, unused in float), sized once before the first step.
 // max_pool2d keeps the argmax of every window for its backward; upsample_nearest2x repeats
 // each value into a 2x2 block (the coarse heat maps onto the fine grid). Backward functions
 // accumulate (+=) into every gradient they are given; nullptr skips one.
@@ -33,6 +35,8 @@ struct Conv2dShape {
 // Checks the shape (kInvalidArgument with the numbers otherwise).
 void check_conv2d(const Conv2dShape& s);
 Index conv2d_col_size(const Conv2dShape& s);  // C*K*K * Ho*Wo
+// The threads of the float convolution (oneDNN's OpenMP pool; --threads).
+void set_conv_threads(int n);
 
 // x [N, C, H, W], w [O, C, K, K], b [O] or nullptr -> y [N, O, Ho, Wo].
 template <typename T>
