@@ -177,6 +177,32 @@ TEST(MaxPool2, PicksTheFirstMaximumAndRoutesTheGradientThere) {
   expect_gradient("dx", xr, dx, loss);  // random values: no ties within eps
 }
 
+// The float pool runs four windows at a time (SSE2) with a scalar tail: on values from
+// {0, 1, 2} (ties everywhere, as after a ReLU) and widths of 1 to 11 windows it must pick the
+// same first maxima as the double (scalar) one.
+TEST(MaxPool2, FloatPicksTheSameFirstMaximaOnTies) {
+  std::mt19937 gen(11);
+  std::uniform_int_distribution<int> level(0, 2);
+  for (Index Wo = 1; Wo <= 11; ++Wo) {
+    const Index N = 2, C = 3, H = 6, W = 2 * Wo;
+    std::vector<double> x(static_cast<std::size_t>(N * C * H * W));
+    for (auto& v : x) v = level(gen);
+    const std::vector<float> xf(x.begin(), x.end());
+    std::vector<double> y(x.size() / 4);
+    std::vector<float> yf(y.size());
+    std::vector<std::int32_t> arg(y.size()), argf(y.size());
+    max_pool2_forward(x.data(), N, C, H, W, y.data(), arg.data());
+    max_pool2_forward(xf.data(), N, C, H, W, yf.data(), argf.data());
+    EXPECT_EQ(argf, arg) << "Wo " << Wo;
+    for (std::size_t i = 0; i < y.size(); ++i) EXPECT_EQ(yf[i], y[i]) << i;
+  }
+  const std::vector<float> x = {1, 3, 2, 0, 3, 0, 5, 5, -1, -2, 0, 0, -3, -4, 0, 1};
+  std::vector<float> y(4);
+  std::vector<std::int32_t> arg(4);
+  max_pool2_forward(x.data(), 1, 1, 4, 4, y.data(), arg.data());
+  EXPECT_EQ(arg, (std::vector<std::int32_t>{1, 6, 8, 15}));
+}
+
 TEST(Upsample, RepeatsIntoBlocksAndSumsTheBlocksBack) {
   const std::vector<double> x = {1, 2, 3, 4, 5, 6};  // [1, 1, 2, 3]
   std::vector<double> y(24);

@@ -12,8 +12,7 @@ namespace {
 // Zeroes dx where the layer's ReLU output was not positive (in place, after the
 // accumulation into it is complete).
 void relu_mask(std::vector<float>& d, const std::vector<float>& y) {
-  for (std::size_t i = 0; i < d.size(); ++i)
-    if (!(y[i] > 0.0f)) d[i] = 0.0f;
+  for (std::size_t i = 0; i < d.size(); ++i) d[i] = y[i] > 0.0f ? d[i] : 0.0f;  // a select: vectorises
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "erd/nn/conv.h"
 
+#include <emmintrin.h>
+
 #include <algorithm>
 #include <cstring>
 #include <type_traits>
@@ -73,6 +75,59 @@ void col2im_add(const T* col, const Conv2dShape& s, Index ld, T* dx) {
       }
     }
   }
+}
+
+// One output row of the 2x2 max pool from input rows r0 and r1: each window's first maximum in
+// row order (PyTorch's tie rule), i.e. the first maximum of each row's pair, the lower row's
+// only when strictly greater; argmax is the plane index row + offset.
+template <typename T>
+void pool_row_from(Index from, const T* r0, const T* r1, Index Wo, std::int32_t row, std::int32_t w,
+                   T* out, std::int32_t* arg) {
+  for (Index ox = from; ox < Wo; ++ox) {
+    const T a = r0[2 * ox], b = r0[2 * ox + 1], c = r1[2 * ox], d = r1[2 * ox + 1];
+    const T m0 = b > a ? b : a, m1 = d > c ? d : c;
+    out[ox] = m1 > m0 ? m1 : m0;
+    arg[ox] = row + 2 * static_cast<std::int32_t>(ox) + (m1 > m0 ? w + (d > c) : (b > a));
+  }
+}
+
+template <typename T>
+void pool_row(const T* r0, const T* r1, Index Wo, std::int32_t row, std::int32_t w, T* out,
+              std::int32_t* arg) {
+  pool_row_from<T>(0, r0, r1, Wo, row, w, out, arg);
+}
+
+// The same four outputs at a time in SSE2 (the baseline x86-64 ISA the build targets; GCC does
+// not vectorise the stride-2 selects by itself, and the pool after conv1 reads 8 MB a batch).
+template <>
+void pool_row<float>(const float* r0, const float* r1, Index Wo, std::int32_t row, std::int32_t w,
+                     float* out, std::int32_t* arg) {
+  auto select = [](__m128 mask, __m128 yes, __m128 no) {
+    return _mm_or_ps(_mm_and_ps(mask, yes), _mm_andnot_ps(mask, no));
+  };
+  const __m128i one = _mm_set1_epi32(1), lanes = _mm_set_epi32(6, 4, 2, 0);
+  const __m128i width = _mm_set1_epi32(w);
+  Index ox = 0;
+  for (; ox + 4 <= Wo; ox += 4) {
+    const __m128 top0 = _mm_loadu_ps(r0 + 2 * ox), top1 = _mm_loadu_ps(r0 + 2 * ox + 4);
+    const __m128 bot0 = _mm_loadu_ps(r1 + 2 * ox), bot1 = _mm_loadu_ps(r1 + 2 * ox + 4);
+    const __m128 a = _mm_shuffle_ps(top0, top1, _MM_SHUFFLE(2, 0, 2, 0));
+    const __m128 b = _mm_shuffle_ps(top0, top1, _MM_SHUFFLE(3, 1, 3, 1));
+    const __m128 c = _mm_shuffle_ps(bot0, bot1, _MM_SHUFFLE(2, 0, 2, 0));
+    const __m128 d = _mm_shuffle_ps(bot0, bot1, _MM_SHUFFLE(3, 1, 3, 1));
+    const __m128 gb = _mm_cmpgt_ps(b, a), gd = _mm_cmpgt_ps(d, c);
+    const __m128 m0 = select(gb, b, a), m1 = select(gd, d, c);
+    const __m128 lower = _mm_cmpgt_ps(m1, m0);
+    _mm_storeu_ps(out + ox, select(lower, m1, m0));
+    const __m128i i0 = _mm_and_si128(_mm_castps_si128(gb), one);
+    const __m128i i1 = _mm_add_epi32(_mm_and_si128(_mm_castps_si128(gd), one), width);
+    const __m128i pick = _mm_castps_si128(lower);
+    const __m128i off = _mm_or_si128(_mm_and_si128(pick, i1), _mm_andnot_si128(pick, i0));
+    const __m128i base =
+        _mm_add_epi32(_mm_set1_epi32(row + 2 * static_cast<std::int32_t>(ox)), lanes);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(arg + ox), _mm_add_epi32(base, off));
+  }
+  pool_row_from<float>(ox, r0, r1, Wo, row, w, out, arg);
 }
 
 }  // namespace
@@ -160,17 +215,10 @@ void max_pool2_forward(const T* x, Index N, Index C, Index H, Index W, T* y, std
             "max_pool2: the image must have even sides, got ", H, "x", W);
   const Index Ho = H / 2, Wo = W / 2;
   for (Index nc = 0; nc < N * C; ++nc) {
-    const T* in = x + nc * H * W;
     for (Index oy = 0; oy < Ho; ++oy) {
-      for (Index ox = 0; ox < Wo; ++ox) {
-        Index best = (2 * oy) * W + 2 * ox;
-        for (Index k :
-             {(2 * oy) * W + 2 * ox + 1, (2 * oy + 1) * W + 2 * ox, (2 * oy + 1) * W + 2 * ox + 1})
-          if (in[k] > in[best]) best = k;
-        const Index o = nc * Ho * Wo + oy * Wo + ox;
-        y[o] = in[best];
-        argmax[o] = static_cast<std::int32_t>(best);
-      }
+      const T* r0 = x + nc * H * W + 2 * oy * W;
+      pool_row(r0, r0 + W, Wo, static_cast<std::int32_t>(2 * oy * W), static_cast<std::int32_t>(W),
+               y + (nc * Ho + oy) * Wo, argmax + (nc * Ho + oy) * Wo);
     }
   }
 }

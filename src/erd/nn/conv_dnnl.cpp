@@ -67,6 +67,18 @@ class Operand {
   std::optional<dnnl::reorder> move_;
 };
 
+// The same sizes in the layout the primitive chooses.
+memory::desc any(const memory::desc& d) { return memory::desc(d.dims(), d.data_type(), Tag::any); }
+
+// Every primitive gets its scratch buffer from us, allocated once with the layer: left to
+// oneDNN, it is allocated and freed on every call (page faults and zeroing were a fifth of a
+// training step in bench_pose_cnn).
+dnnl::primitive_attr own_scratchpad() {
+  dnnl::primitive_attr attr;
+  attr.set_scratchpad_mode(dnnl::scratchpad_mode::user);
+  return attr;
+}
+
 struct Layer {
   explicit Layer(const Conv2dShape& s);
   void make_backward();
@@ -75,11 +87,13 @@ struct Layer {
   memory::dims strides, pad;
   dnnl::convolution_forward::primitive_desc fwd_pd;
   dnnl::convolution_forward fwd;
+  memory fwd_scratch;
   std::optional<Operand> fx, fw, fy;
   std::vector<float> zero_bias;
   // Made on the first backward call (inference never needs them).
   std::optional<dnnl::convolution_backward_data> bwd_data;
   std::optional<dnnl::convolution_backward_weights> bwd_weights;
+  memory data_scratch, weights_scratch;
   std::optional<Operand> dx_dy, dx_w, dx_dx, dw_x, dw_dy, dw_dw, dw_db;
 };
 
@@ -91,13 +105,13 @@ Layer::Layer(const Conv2dShape& s)
       strides{s.stride, s.stride},
       pad{s.pad, s.pad},
       zero_bias(static_cast<std::size_t>(s.O), 0.0f) {
-  auto any = [](const memory::desc& d) { return memory::desc(d.dims(), d.data_type(), Tag::any); };
   fwd_pd = dnnl::convolution_forward::primitive_desc(
       dnnl::convolution_forward::desc(dnnl::prop_kind::forward_training,
                                       dnnl::algorithm::convolution_direct, any(x), any(w), b,
                                       any(y), strides, pad, pad),
-      cpu());
+      own_scratchpad(), cpu());
   fwd = dnnl::convolution_forward(fwd_pd);
+  fwd_scratch = memory(fwd_pd.scratchpad_desc(), cpu());
   fx.emplace(x, fwd_pd.src_desc(), Operand::Way::kIn);
   fw.emplace(w, fwd_pd.weights_desc(), Operand::Way::kIn);
   fy.emplace(y, fwd_pd.dst_desc(), Operand::Way::kOut);
@@ -105,20 +119,21 @@ Layer::Layer(const Conv2dShape& s)
 
 void Layer::make_backward() {
   if (bwd_data) return;
-  auto any = [](const memory::desc& d) { return memory::desc(d.dims(), d.data_type(), Tag::any); };
   const dnnl::convolution_backward_data::primitive_desc data_pd(
       dnnl::convolution_backward_data::desc(dnnl::algorithm::convolution_direct, any(x), any(w),
                                             any(y), strides, pad, pad),
-      cpu(), fwd_pd);
+      own_scratchpad(), cpu(), fwd_pd);
   bwd_data.emplace(data_pd);
+  data_scratch = memory(data_pd.scratchpad_desc(), cpu());
   dx_dy.emplace(y, data_pd.diff_dst_desc(), Operand::Way::kIn);
   dx_w.emplace(w, data_pd.weights_desc(), Operand::Way::kIn);
   dx_dx.emplace(x, data_pd.diff_src_desc(), Operand::Way::kAddOut);
   const dnnl::convolution_backward_weights::primitive_desc weights_pd(
       dnnl::convolution_backward_weights::desc(dnnl::algorithm::convolution_direct, any(x), any(w),
                                                b, any(y), strides, pad, pad),
-      cpu(), fwd_pd);
+      own_scratchpad(), cpu(), fwd_pd);
   bwd_weights.emplace(weights_pd);
+  weights_scratch = memory(weights_pd.scratchpad_desc(), cpu());
   dw_x.emplace(x, weights_pd.src_desc(), Operand::Way::kIn);
   dw_dy.emplace(y, weights_pd.diff_dst_desc(), Operand::Way::kIn);
   dw_dw.emplace(w, weights_pd.diff_weights_desc(), Operand::Way::kAddOut);
@@ -170,7 +185,8 @@ void dnnl_conv2d_forward(const float* x, const float* w, const float* b, const C
     l.fwd.execute(c.stream, {{DNNL_ARG_SRC, l.fx->in(x, c.stream)},
                              {DNNL_ARG_WEIGHTS, l.fw->in(w, c.stream)},
                              {DNNL_ARG_BIAS, bias},
-                             {DNNL_ARG_DST, l.fy->out(y)}});
+                             {DNNL_ARG_DST, l.fy->out(y)},
+                             {DNNL_ARG_SCRATCHPAD, l.fwd_scratch}});
     l.fy->finish(c.stream);
     c.stream.wait();
   });
@@ -185,7 +201,8 @@ void dnnl_conv2d_backward(const float* dy, const float* x, const float* w, const
     if (dx != nullptr) {
       l.bwd_data->execute(c.stream, {{DNNL_ARG_DIFF_DST, l.dx_dy->in(dy, c.stream)},
                                      {DNNL_ARG_WEIGHTS, l.dx_w->in(w, c.stream)},
-                                     {DNNL_ARG_DIFF_SRC, l.dx_dx->out(dx)}});
+                                     {DNNL_ARG_DIFF_SRC, l.dx_dx->out(dx)},
+                                     {DNNL_ARG_SCRATCHPAD, l.data_scratch}});
       l.dx_dx->finish(c.stream);
     }
     if (dw != nullptr || db != nullptr) {
@@ -193,7 +210,8 @@ void dnnl_conv2d_backward(const float* dy, const float* x, const float* w, const
       l.bwd_weights->execute(c.stream, {{DNNL_ARG_SRC, l.dw_x->in(x, c.stream)},
                                         {DNNL_ARG_DIFF_DST, l.dw_dy->in(dy, c.stream)},
                                         {DNNL_ARG_DIFF_WEIGHTS, l.dw_dw->out(dw)},
-                                        {DNNL_ARG_DIFF_BIAS, l.dw_db->out(db)}});
+                                        {DNNL_ARG_DIFF_BIAS, l.dw_db->out(db)},
+                                        {DNNL_ARG_SCRATCHPAD, l.weights_scratch}});
       if (dw != nullptr) l.dw_dw->finish(c.stream);
       if (db != nullptr) l.dw_db->finish(c.stream);
     }
