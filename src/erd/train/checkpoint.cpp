@@ -24,8 +24,8 @@ std::vector<models::DenseSpec> dense_from(const JsonValue& v, std::string_view k
                                           const std::string& source) {
   std::vector<models::DenseSpec> out;
   for (const auto& d : v.as_array()) {
-    out.push_back(
-        {io::json_index(io::json_member(d, "size", source), "size", source), io::json_member(d, "relu", source).as_bool()});
+    out.push_back({io::json_index(io::json_member(d, "size", source), "size", source),
+                   io::json_member(d, "relu", source).as_bool()});
   }
   (void)key;
   return out;
@@ -40,18 +40,22 @@ std::string lstm_bias_hh_name(const std::string& bias_ih) {
 }  // namespace
 
 void add_adam_tensors(io::Safetensors& st, const nn::Adam& adam) {
-  for (const auto& [name, buffer] : {std::pair{"optim.adam_m", &adam.m}, std::pair{"optim.adam_v", &adam.v}}) {
+  for (const auto& [name, buffer] :
+       {std::pair{"optim.adam_m", &adam.m}, std::pair{"optim.adam_v", &adam.v}}) {
     if (!buffer->empty())
-      st.tensors.push_back(io::Tensor::f32(name, {static_cast<std::int64_t>(buffer->size())}, *buffer));
+      st.tensors.push_back(
+          io::Tensor::f32(name, {static_cast<std::int64_t>(buffer->size())}, *buffer));
   }
 }
 
-void read_adam_tensors(const io::Safetensors& st, nn::Adam& adam, Index size, const std::string& source) {
-  for (auto [name, buffer] : {std::pair{"optim.adam_m", &adam.m}, std::pair{"optim.adam_v", &adam.v}}) {
+void read_adam_tensors(const io::Safetensors& st, nn::Adam& adam, Index size,
+                       const std::string& source) {
+  for (auto [name, buffer] :
+       {std::pair{"optim.adam_m", &adam.m}, std::pair{"optim.adam_v", &adam.v}}) {
     if (const io::Tensor* t = st.find(name)) {
       const std::vector<float> v = t->as_f32();
-      ERD_CHECK(static_cast<Index>(v.size()) == size, ErrorKind::kShape, source, ": ", name, " has ",
-                v.size(), " values, the model ", size);
+      ERD_CHECK(static_cast<Index>(v.size()) == size, ErrorKind::kShape, source, ": ", name,
+                " has ", v.size(), " values, the model ", size);
       buffer->assign(v.begin(), v.end());
     }
   }
@@ -59,15 +63,17 @@ void read_adam_tensors(const io::Safetensors& st, nn::Adam& adam, Index size, co
 
 void add_adam_train_state(io::Safetensors& st, long long iteration, const nn::Adam& adam) {
   st.metadata.emplace_back(
-      "erd.train_state", io::to_json(JsonValue::object({{"iteration", JsonValue::integer(iteration)},
-                                                        {"adam_t", JsonValue::integer(adam.t)}})));
+      "erd.train_state",
+      io::to_json(JsonValue::object(
+          {{"iteration", JsonValue::integer(iteration)}, {"adam_t", JsonValue::integer(adam.t)}})));
   add_adam_tensors(st, adam);
 }
 
 long long read_adam_train_state(const io::Safetensors& st, nn::Adam& adam, Index size,
                                 const std::string& source) {
   const auto sj = st.meta("erd.train_state");
-  ERD_CHECK(sj.has_value(), ErrorKind::kParse, source, ": erd.train_config without erd.train_state");
+  ERD_CHECK(sj.has_value(), ErrorKind::kParse, source,
+            ": erd.train_config without erd.train_state");
   const JsonValue s = io::parse_json(*sj, source + " erd.train_state");
   adam.t = io::json_index(io::json_member(s, "adam_t", source), "adam_t", source);
   read_adam_tensors(st, adam, size, source);
@@ -85,7 +91,8 @@ std::vector<std::pair<long long, double>> schedule_drops_from(const JsonValue& d
                                                               const std::string& source) {
   std::vector<std::pair<long long, double>> out;
   for (const auto& d : drops.as_array())
-    out.emplace_back(io::json_index(d.as_array().at(0), "lr_drops", source), d.as_array().at(1).as_double());
+    out.emplace_back(io::json_index(d.as_array().at(0), "lr_drops", source),
+                     d.as_array().at(1).as_double());
   return out;
 }
 
@@ -127,7 +134,8 @@ models::ErdConfig config_from_json(const std::string& json, const std::string& s
   ERD_CHECK(output == "gmm" || output == "euclidean", ErrorKind::kParse, source,
             ": unknown output \"", output, "\"");
   c.output = output == "gmm" ? models::OutputKind::kGmm : models::OutputKind::kEuclidean;
-  c.gmm.components = io::json_index(io::json_member(v, "gmm_components", source), "gmm_components", source);
+  c.gmm.components =
+      io::json_index(io::json_member(v, "gmm_components", source), "gmm_components", source);
   c.gmm.variance_pad = io::json_member(v, "gmm_variance_pad", source).as_double();
   c.init_scale = io::json_member(v, "init_scale", source).as_double();
   c.recurrent_clip = io::json_member(v, "recurrent_clip", source).as_double();
@@ -164,9 +172,12 @@ std::string train_config_to_json(const TrainConfig& t) {
 TrainConfig train_config_from_json(const std::string& json, const std::string& source) {
   const JsonValue v = io::parse_json(json, source);
   TrainConfig t;
-  t.windows.length = io::json_index(io::json_member(v, "window_length", source), "window_length", source);
-  t.windows.first = io::json_index(io::json_member(v, "window_first", source), "window_first", source);
-  t.windows.stride = io::json_index(io::json_member(v, "window_stride", source), "window_stride", source);
+  t.windows.length =
+      io::json_index(io::json_member(v, "window_length", source), "window_length", source);
+  t.windows.first =
+      io::json_index(io::json_member(v, "window_first", source), "window_first", source);
+  t.windows.stride =
+      io::json_index(io::json_member(v, "window_stride", source), "window_stride", source);
   t.batch = io::json_index(io::json_member(v, "batch", source), "batch", source);
   t.iterations = io::json_index(io::json_member(v, "iterations", source), "iterations", source);
   t.optimizer = io::json_member(v, "optimizer", source).as_string();
@@ -187,15 +198,35 @@ TrainConfig train_config_from_json(const std::string& json, const std::string& s
   return t;
 }
 
-void save_model(const std::filesystem::path& path, const models::ErdModel& model,
-                const data::NormStats& norm, const CheckpointExtras& extras) {
+io::Safetensors model_file(std::string_view model, std::string config_json) {
   io::Safetensors st;
   st.metadata = {{"format", "pt"},
                  {"erd.format_version", "1"},
-                 {"erd.model", model.config().name},
-                 {"erd.config", config_to_json(model.config())},
-                 {"erd.representation",
-                  R"({"fps":25,"units":"mm","root":"h36m_delta6","exp_map_convention":"row"})"}};
+                 {"erd.model", std::string(model)},
+                 {"erd.config", std::move(config_json)}};
+  return st;
+}
+
+std::string model_config(const io::Safetensors& st, std::string_view model, std::string_view what,
+                         const std::string& source) {
+  ERD_CHECK(st.meta("erd.model") == std::optional<std::string>(std::string(model)),
+            ErrorKind::kParse, source, ": not ", what, " file (erd.model is not \"", model, "\")");
+  auto config = st.meta("erd.config");
+  ERD_CHECK(config.has_value(), ErrorKind::kParse, source, ": no erd.config in the metadata");
+  return std::move(*config);
+}
+
+bool is_model_file(const std::filesystem::path& path, std::string_view model) {
+  return io::read_safetensors(path).meta("erd.model") ==
+         std::optional<std::string>(std::string(model));
+}
+
+void save_model(const std::filesystem::path& path, const models::ErdModel& model,
+                const data::NormStats& norm, const CheckpointExtras& extras) {
+  io::Safetensors st = model_file(model.config().name, config_to_json(model.config()));
+  st.metadata.emplace_back(
+      "erd.representation",
+      R"({"fps":25,"units":"mm","root":"h36m_delta6","exp_map_convention":"row"})");
   if (!extras.provenance.empty()) st.metadata.emplace_back("erd.provenance", extras.provenance);
   const nn::ParamStore& ps = model.params();
   add_param_tensors(st, ps, extras.half);
@@ -273,8 +304,8 @@ data::NormStats read_norm_tensors(const io::Safetensors& st, const std::string& 
   norm.mean = st.at("norm.mean").as_f64();
   norm.std = st.at("norm.std").as_f64();
   for (std::int64_t d : st.at("norm.dims_to_use").as_i64()) {
-    ERD_CHECK(d >= 0 && d < static_cast<std::int64_t>(norm.mean.size()), ErrorKind::kParse,
-              source, ": norm.dims_to_use holds ", d, ", outside the frame");
+    ERD_CHECK(d >= 0 && d < static_cast<std::int64_t>(norm.mean.size()), ErrorKind::kParse, source,
+              ": norm.dims_to_use holds ", d, ", outside the frame");
     norm.used.push_back(d);
   }
   for (Index d = 0; d < static_cast<Index>(norm.mean.size()); ++d) {
@@ -326,11 +357,13 @@ LoadedModel load_model(const io::Safetensors& st, const std::string& source) {
     state.iteration =
         static_cast<long long>(io::json_member(s, "iteration", source).as_uint64().value_or(0));
     state.epoch = static_cast<Index>(io::json_member(s, "epoch", source).as_uint64().value_or(0));
-    state.position = static_cast<Index>(io::json_member(s, "position", source).as_uint64().value_or(0));
+    state.position =
+        static_cast<Index>(io::json_member(s, "position", source).as_uint64().value_or(0));
     state.epoch_lr = io::json_member(s, "epoch_lr", source).as_double();
     state.epoch_noise = io::json_member(s, "epoch_noise", source).as_double();
     out.train_state = state;
-    out.adam.t = static_cast<long long>(io::json_member(s, "adam_t", source).as_uint64().value_or(0));
+    out.adam.t =
+        static_cast<long long>(io::json_member(s, "adam_t", source).as_uint64().value_or(0));
     auto buffer = [&](const char* name, FloatBuffer& b) {
       if (const io::Tensor* t = st.find(name)) {
         const std::vector<float> v = t->as_f32();

@@ -27,6 +27,17 @@
 
 namespace erd::train {
 
+// The frame every erd model file shares (formats.md 1.5): the safetensors "format" tag, erd's
+// file-format version, erd.model (what the file holds: "erd", "crbm", "pose-cnn", ...) and
+// erd.config (its configuration as JSON); each model's writer adds the rest.
+io::Safetensors model_file(std::string_view model, std::string config_json);
+// The erd.config of a file that must hold `model`: kParse naming `what` ("a CRBM model") when
+// erd.model says otherwise, and when erd.config is missing.
+std::string model_config(const io::Safetensors& st, std::string_view model, std::string_view what,
+                         const std::string& source);
+// Whether the file at `path` says it holds `model` (reads and checks the whole file).
+bool is_model_file(const std::filesystem::path& path, std::string_view model);
+
 struct CheckpointExtras {
   const Trainer* trainer = nullptr;  // training state and optimiser buffers, if any
   std::string provenance;            // JSON text (command, commit, seed, ...), optional
@@ -68,7 +79,8 @@ Index stored_float_values(const io::Safetensors& st);
 // optim.adam_v (left out when empty; read back only when present, kShape unless each holds
 // `size` values), and a step schedule's drops as JSON [[iteration, factor], ...].
 void add_adam_tensors(io::Safetensors& st, const nn::Adam& adam);
-void read_adam_tensors(const io::Safetensors& st, nn::Adam& adam, Index size, const std::string& source);
+void read_adam_tensors(const io::Safetensors& st, nn::Adam& adam, Index size,
+                       const std::string& source);
 // The state of an Adam trainer that counts iterations (the MLP, the video detector):
 // erd.train_state {"iteration", "adam_t"} and the Adam buffers; reading needs erd.train_state.
 void add_adam_train_state(io::Safetensors& st, long long iteration, const nn::Adam& adam);

@@ -23,23 +23,19 @@ void save_crbm(const std::filesystem::path& path, baselines::Crbm& model,
                const data::NormStats& norm, Index epochs_done, std::uint64_t seed) {
   using io::JsonValue;
   const auto& c = model.config();
-  io::Safetensors st;
-  st.metadata = {
-      {"format", "pt"},
-      {"erd.format_version", "1"},
-      {"erd.model", "crbm"},
-      {"erd.config",
-       io::to_json(JsonValue::object({{"dims", JsonValue::integer(model.dims())},
-                                      {"hidden", JsonValue::integer(c.hidden)},
-                                      {"order", JsonValue::integer(c.order)},
-                                      {"learning_rate", JsonValue::number(c.learning_rate)},
-                                      {"weight_decay", JsonValue::number(c.weight_decay)},
-                                      {"momentum", JsonValue::number(c.momentum)},
-                                      {"batch", JsonValue::integer(c.batch)},
-                                      {"gibbs", JsonValue::integer(c.gibbs)}}))},
-      {"erd.train_state", io::to_json(JsonValue::object(
-                              {{"epochs", JsonValue::integer(epochs_done)},
-                               {"seed", JsonValue::integer(static_cast<std::int64_t>(seed))}}))}};
+  io::Safetensors st = model_file(
+      "crbm", io::to_json(JsonValue::object({{"dims", JsonValue::integer(model.dims())},
+                                             {"hidden", JsonValue::integer(c.hidden)},
+                                             {"order", JsonValue::integer(c.order)},
+                                             {"learning_rate", JsonValue::number(c.learning_rate)},
+                                             {"weight_decay", JsonValue::number(c.weight_decay)},
+                                             {"momentum", JsonValue::number(c.momentum)},
+                                             {"batch", JsonValue::integer(c.batch)},
+                                             {"gibbs", JsonValue::integer(c.gibbs)}})));
+  st.metadata.emplace_back("erd.train_state",
+                           io::to_json(JsonValue::object(
+                               {{"epochs", JsonValue::integer(epochs_done)},
+                                {"seed", JsonValue::integer(static_cast<std::int64_t>(seed))}})));
   const auto params = params_of(model);
   const auto incs = model.increments();
   for (std::size_t k = 0; k < params.size(); ++k) {
@@ -57,10 +53,8 @@ CrbmFile load_crbm(const std::filesystem::path& path) {
 }
 
 CrbmFile load_crbm(const io::Safetensors& st, const std::string& source) {
-  ERD_CHECK(st.meta("erd.model") == std::optional<std::string>("crbm"), ErrorKind::kParse, source,
-            ": not a CRBM model file");
   const io::JsonValue cfg =
-      io::parse_json(st.meta("erd.config").value_or("{}"), source + " erd.config");
+      io::parse_json(model_config(st, "crbm", "a CRBM model", source), source + " erd.config");
   auto get_int = [&](const char* key) {
     const io::JsonValue* v = cfg.find(key);
     ERD_CHECK(v && v->as_uint64(), ErrorKind::kParse, source, ": erd.config lacks integer \"", key,
@@ -86,8 +80,7 @@ CrbmFile load_crbm(const io::Safetensors& st, const std::string& source) {
   const std::int64_t w_size = st.at("crbm.W").numel();
   const auto dd = static_cast<double>(dims), hd = static_cast<double>(c.hidden),
              nd = static_cast<double>(c.order);
-  ERD_CHECK(dims > 0 && c.hidden > 0 && c.order > 0 &&
-                hd * dd == static_cast<double>(w_size) &&
+  ERD_CHECK(dims > 0 && c.hidden > 0 && c.order > 0 && hd * dd == static_cast<double>(w_size) &&
                 dd * nd * dd == static_cast<double>(st.at("crbm.A").numel()) &&
                 hd * nd * dd == static_cast<double>(st.at("crbm.B").numel()),
             ErrorKind::kShape, source, ": erd.config (dims ", dims, ", hidden ", c.hidden,

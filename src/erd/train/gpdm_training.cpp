@@ -31,9 +31,9 @@ GpdmSubset build_gpdm_subset(const data::H36mDataset& dataset, const GpdmSubsetS
   std::vector<Frames> crops;
   for (std::size_t k = 0; k < set.streams.size(); ++k) {
     const Frames& s = set.streams[k];
-    ERD_CHECK(s.rows() >= spec.start + spec.frames, ErrorKind::kInvalidArgument, "GPDM subset: ",
-              set.stream_names[k], " has ", s.rows(), " frames at 25 fps, fewer than start ",
-              spec.start, " + ", spec.frames);
+    ERD_CHECK(s.rows() >= spec.start + spec.frames, ErrorKind::kInvalidArgument,
+              "GPDM subset: ", set.stream_names[k], " has ", s.rows(),
+              " frames at 25 fps, fewer than start ", spec.start, " + ", spec.frames);
     crops.push_back(s.slice_rows(spec.start, spec.frames));
     out.names.push_back(set.stream_names[k] + " [" + std::to_string(spec.start) + ", " +
                         std::to_string(spec.start + spec.frames) + ")");
@@ -60,20 +60,16 @@ void save_gpdm(const std::filesystem::path& path, const baselines::Gpdm& model,
   const baselines::GpdmConfig& c = model.config();
   io::JsonValue::Array names;
   for (const auto& n : sequence_names) names.push_back(JsonValue::string(n));
-  io::Safetensors st;
-  st.metadata = {
-      {"format", "pt"},
-      {"erd.format_version", "1"},
-      {"erd.model", "gpdm"},
-      {"erd.config",
-       io::to_json(JsonValue::object({{"latent_dims", JsonValue::integer(c.latent_dims)},
-                                      {"second_order", JsonValue::boolean(c.second_order)},
-                                      {"balance", JsonValue::number(c.balance)},
-                                      {"w_variance", JsonValue::number(c.w_variance)},
-                                      {"outer_iterations", JsonValue::integer(c.outer_iterations)},
-                                      {"cycles", JsonValue::integer(c.cycles)},
-                                      {"map_restarts", JsonValue::integer(c.map_restarts)}}))},
-      {"erd.sequences", io::to_json(JsonValue::array(std::move(names)))}};
+  io::Safetensors st = model_file(
+      "gpdm",
+      io::to_json(JsonValue::object({{"latent_dims", JsonValue::integer(c.latent_dims)},
+                                     {"second_order", JsonValue::boolean(c.second_order)},
+                                     {"balance", JsonValue::number(c.balance)},
+                                     {"w_variance", JsonValue::number(c.w_variance)},
+                                     {"outer_iterations", JsonValue::integer(c.outer_iterations)},
+                                     {"cycles", JsonValue::integer(c.cycles)},
+                                     {"map_restarts", JsonValue::integer(c.map_restarts)}})));
+  st.metadata.emplace_back("erd.sequences", io::to_json(JsonValue::array(std::move(names))));
   st.tensors.push_back(io::Tensor::f64("gpdm.Y", shape({s.N, s.D}), s.Y));
   st.tensors.push_back(io::Tensor::f64("gpdm.X", shape({s.N, s.q}), s.X));
   st.tensors.push_back(io::Tensor::f64("gpdm.mean", shape({s.D}), model.mean()));
@@ -82,14 +78,14 @@ void save_gpdm(const std::filesystem::path& path, const baselines::Gpdm& model,
       "gpdm.log_theta", shape({3}), std::vector<double>(s.log_theta.begin(), s.log_theta.end())));
   st.tensors.push_back(io::Tensor::f64(
       "gpdm.log_alpha", shape({4}), std::vector<double>(s.log_alpha.begin(), s.log_alpha.end())));
-  st.tensors.push_back(io::Tensor::i64(
-      "gpdm.starts", shape({static_cast<Index>(s.starts.size())}),
-      std::vector<std::int64_t>(s.starts.begin(), s.starts.end())));
+  st.tensors.push_back(
+      io::Tensor::i64("gpdm.starts", shape({static_cast<Index>(s.starts.size())}),
+                      std::vector<std::int64_t>(s.starts.begin(), s.starts.end())));
   // The fit state as numbers, so that a resumed fit compares with the exact last value.
   st.tensors.push_back(io::Tensor::f64(
       "gpdm.fit_state", shape({4}),
-      std::vector<double>{static_cast<double>(fit.outer), static_cast<double>(fit.cycles), fit.last_value,
-       fit.settled ? 1.0 : 0.0}));
+      std::vector<double>{static_cast<double>(fit.outer), static_cast<double>(fit.cycles),
+                          fit.last_value, fit.settled ? 1.0 : 0.0}));
   add_norm_tensors(st, norm);
   io::write_safetensors(path, st);
 }
@@ -99,10 +95,8 @@ GpdmFile load_gpdm(const std::filesystem::path& path) {
 }
 
 GpdmFile load_gpdm(const io::Safetensors& st, const std::string& source) {
-  ERD_CHECK(st.meta("erd.model") == std::optional<std::string>("gpdm"), ErrorKind::kParse, source,
-            ": not a GPDM model file");
   const io::JsonValue cfg =
-      io::parse_json(st.meta("erd.config").value_or("{}"), source + " erd.config");
+      io::parse_json(model_config(st, "gpdm", "a GPDM model", source), source + " erd.config");
   auto get = [&](const char* key) -> const io::JsonValue& {
     const io::JsonValue* v = cfg.find(key);
     ERD_CHECK(v != nullptr, ErrorKind::kParse, source, ": erd.config lacks \"", key, "\"");
@@ -174,7 +168,8 @@ Frames gpdm_predict_frames(const GpdmFile& gpdm, const Frames& observed, Index n
   const auto D = static_cast<Index>(gpdm.norm.used.size());
   Frames used(observed.rows(), D);
   for (Index t = 0; t < observed.rows(); ++t)
-    for (Index d = 0; d < D; ++d) used(t, d) = observed(t, gpdm.norm.used[static_cast<std::size_t>(d)]);
+    for (Index d = 0; d < D; ++d)
+      used(t, d) = observed(t, gpdm.norm.used[static_cast<std::size_t>(d)]);
   const Frames pred = gpdm.model->predict(used, n_future, mode);
   Frames out(n_future, dims);
   for (Index t = 0; t < n_future; ++t) {

@@ -165,13 +165,10 @@ Frames mlp_predict(models::MotionMlp& model, const data::NormStats& norm, const 
 
 void save_mlp(const std::filesystem::path& path, const models::MotionMlp& model,
               const data::NormStats& norm, const MlpFileExtras& extras) {
-  io::Safetensors st;
-  st.metadata = {{"format", "pt"},
-                 {"erd.format_version", "1"},
-                 {"erd.model", "mlp"},
-                 {"erd.config", model_config_json(model.config())},
-                 {"erd.representation",
-                  R"({"fps":25,"units":"radians","values":"raw exp map of norm.dims_to_use"})"}};
+  io::Safetensors st = model_file("mlp", model_config_json(model.config()));
+  st.metadata.emplace_back(
+      "erd.representation",
+      R"({"fps":25,"units":"radians","values":"raw exp map of norm.dims_to_use"})");
   if (!extras.provenance.empty()) st.metadata.emplace_back("erd.provenance", extras.provenance);
   add_param_tensors(st, model.params(), extras.half);
   add_norm_tensors(st, norm);
@@ -182,27 +179,22 @@ void save_mlp(const std::filesystem::path& path, const models::MotionMlp& model,
   io::write_safetensors(path, st);
 }
 
-bool is_mlp_file(const std::filesystem::path& path) {
-  return io::read_safetensors(path).meta("erd.model") == std::optional<std::string>("mlp");
-}
+bool is_mlp_file(const std::filesystem::path& path) { return is_model_file(path, "mlp"); }
 
 MlpFile load_mlp(const std::filesystem::path& path) {
   return load_mlp(io::read_safetensors(path), path.string());
 }
 
 MlpFile load_mlp(const io::Safetensors& st, const std::string& source) {
-  ERD_CHECK(st.meta("erd.model") == std::optional<std::string>("mlp"), ErrorKind::kParse, source,
-            ": not an MLP model file (erd.model is not \"mlp\")");
-  const auto config_json = st.meta("erd.config");
-  ERD_CHECK(config_json.has_value(), ErrorKind::kParse, source, ": no erd.config in the metadata");
+  const std::string config_json = model_config(st, "mlp", "an MLP model", source);
   MlpFile out;
   out.model = std::make_unique<models::MotionMlp>(
-      model_config_from(*config_json, source + " erd.config"), stored_float_values(st));
+      model_config_from(config_json, source + " erd.config"), stored_float_values(st));
   nn::ParamStore& ps = out.model->params();
   read_param_tensors(st, ps, source);
   out.norm = read_norm_tensors(st, source);
-  ERD_CHECK(static_cast<Index>(out.norm.used.size()) == out.model->config().dims,
-            ErrorKind::kParse, source, ": ", out.norm.used.size(),
+  ERD_CHECK(static_cast<Index>(out.norm.used.size()) == out.model->config().dims, ErrorKind::kParse,
+            source, ": ", out.norm.used.size(),
             " predicted dims in norm.dims_to_use, the model expects ", out.model->config().dims);
   out.provenance = st.meta("erd.provenance").value_or("");
   if (const auto tc = st.meta("erd.train_config")) {

@@ -14,19 +14,21 @@ namespace {
 using io::JsonValue;
 
 std::string model_config_json(const models::TwoScalePoseCnn& m) {
-  return io::to_json(JsonValue::object({{"joints", JsonValue::integer(m.fine().config().joints)},
-                                        {"input", JsonValue::integer(m.fine().config().input)},
-                                        {"channels", conv_channels_json(m.fine().config().channels)}}));
+  return io::to_json(
+      JsonValue::object({{"joints", JsonValue::integer(m.fine().config().joints)},
+                         {"input", JsonValue::integer(m.fine().config().input)},
+                         {"channels", conv_channels_json(m.fine().config().channels)}}));
 }
 
 std::string train_config_json(const PoseTrainConfig& t) {
-  return io::to_json(JsonValue::object({{"batch", JsonValue::integer(t.batch)},
-                                        {"iterations", JsonValue::integer(t.iterations)},
-                                        {"lr", JsonValue::number(t.lr.base)},
-                                        {"lr_drops", schedule_drops_json(t.lr)},
-                                        {"clip", JsonValue::number(t.clip)},
-                                        {"jitter", JsonValue::number(t.jitter)},
-                                        {"seed", JsonValue::integer(static_cast<std::int64_t>(t.seed))}}));
+  return io::to_json(
+      JsonValue::object({{"batch", JsonValue::integer(t.batch)},
+                         {"iterations", JsonValue::integer(t.iterations)},
+                         {"lr", JsonValue::number(t.lr.base)},
+                         {"lr_drops", schedule_drops_json(t.lr)},
+                         {"clip", JsonValue::number(t.clip)},
+                         {"jitter", JsonValue::number(t.jitter)},
+                         {"seed", JsonValue::integer(static_cast<std::int64_t>(t.seed))}}));
 }
 
 PoseTrainConfig train_config_from(const std::string& json, const std::string& source) {
@@ -44,11 +46,13 @@ PoseTrainConfig train_config_from(const std::string& json, const std::string& so
 
 }  // namespace
 
-PoseTrainer::PoseTrainer(models::TwoScalePoseCnn& model, const VideoData& data, PoseTrainConfig config)
+PoseTrainer::PoseTrainer(models::TwoScalePoseCnn& model, const VideoData& data,
+                         PoseTrainConfig config)
     : model_(model), data_(data), config_(std::move(config)) {
   ERD_CHECK(config_.batch >= 1 && data_.sequences() > 0, ErrorKind::kInvalidArgument,
             "pose training: needs a batch and sequences");
-  const Index S = model_.fine().config().input, K = model_.fine().config().joints, G = model_.grid();
+  const Index S = model_.fine().config().input, K = model_.fine().config().joints,
+              G = model_.grid();
   fine_.assign(static_cast<std::size_t>(config_.batch * 3 * S * S), 0.0f);
   coarse_.assign(fine_.size() / 4, 0.0f);
   maps_.assign(static_cast<std::size_t>(config_.batch * K * G * G), 0.0f);
@@ -96,11 +100,7 @@ PoseStepReport PoseTrainer::step() {
 
 void save_pose_model(const std::filesystem::path& path, const models::TwoScalePoseCnn& model,
                      const PoseFileExtras& extras) {
-  io::Safetensors st;
-  st.metadata = {{"format", "pt"},
-                 {"erd.format_version", "1"},
-                 {"erd.model", "pose-cnn"},
-                 {"erd.config", model_config_json(model)}};
+  io::Safetensors st = model_file("pose-cnn", model_config_json(model));
   if (!extras.provenance.empty()) st.metadata.emplace_back("erd.provenance", extras.provenance);
   add_param_tensors(st, model.params(), extras.half);
   if (const PoseTrainer* tr = extras.trainer) {
@@ -111,7 +111,7 @@ void save_pose_model(const std::filesystem::path& path, const models::TwoScalePo
 }
 
 bool is_pose_model_file(const std::filesystem::path& path) {
-  return io::read_safetensors(path).meta("erd.model") == std::optional<std::string>("pose-cnn");
+  return is_model_file(path, "pose-cnn");
 }
 
 PoseFile load_pose_model(const std::filesystem::path& path) {
@@ -119,18 +119,17 @@ PoseFile load_pose_model(const std::filesystem::path& path) {
 }
 
 PoseFile load_pose_model(const io::Safetensors& st, const std::string& source) {
-  ERD_CHECK(st.meta("erd.model") == std::optional<std::string>("pose-cnn"), ErrorKind::kParse,
-            source, ": not a pose model file (erd.model is not \"pose-cnn\")");
-  const auto cj = st.meta("erd.config");
-  ERD_CHECK(cj.has_value(), ErrorKind::kParse, source, ": no erd.config in the metadata");
-  const JsonValue c = io::parse_json(*cj, source + " erd.config");
+  const JsonValue c =
+      io::parse_json(model_config(st, "pose-cnn", "a pose model", source), source + " erd.config");
   const Index joints = io::json_index(io::json_member(c, "joints", source), "joints", source);
   const Index input = io::json_index(io::json_member(c, "input", source), "input", source);
-  const std::array<Index, 5> channels = conv_channels_from(io::json_member(c, "channels", source), source);
+  const std::array<Index, 5> channels =
+      conv_channels_from(io::json_member(c, "channels", source), source);
   ERD_CHECK(joints >= 1 && joints <= 256 && input >= 16 && input <= 4096, ErrorKind::kParse, source,
             ": joints or input out of range");
   // Bound the allocation by what the file holds before building the model.
-  ERD_CHECK(two_scale_parameter_bound(joints, channels) <= 2 * stored_float_values(st), ErrorKind::kParse, source,
+  ERD_CHECK(two_scale_parameter_bound(joints, channels) <= 2 * stored_float_values(st),
+            ErrorKind::kParse, source,
             ": the configuration needs more parameters than the file holds");
   PoseFile out;
   out.model = std::make_unique<models::TwoScalePoseCnn>(joints, input, channels);

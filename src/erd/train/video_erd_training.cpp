@@ -16,16 +16,17 @@ using io::JsonValue;
 
 // Renders clips time-major: frame t of clip b goes to slot t * B + b. The labeller's targets
 // are each frame's own maps; the forecaster's the maps `ahead` frames later on the frame's box.
-void render_clips(const VideoData& data, const std::vector<ClipPick>& picks, Index steps, Index ahead,
-                  const RenderSpec& spec, float* fine, float* coarse, float* maps) {
+void render_clips(const VideoData& data, const std::vector<ClipPick>& picks, Index steps,
+                  Index ahead, const RenderSpec& spec, float* fine, float* coarse, float* maps) {
   const Index B = static_cast<Index>(picks.size()), S = spec.size, K = video::kVideoJointCount;
   const Index G = spec.grid;
   core::parallel_for(B * steps, [&](Index n) {
     const Index t = n / B, b = n % B;
     const ClipPick& p = picks[static_cast<std::size_t>(b)];
     float* m = maps + n * K * G * G;
-    const VideoSample now = data.render(p.sequence, p.camera, p.start + t, spec, fine + n * 3 * S * S,
-                                        coarse + n * 3 * (S / 2) * (S / 2), ahead == 0 ? m : nullptr);
+    const VideoSample now =
+        data.render(p.sequence, p.camera, p.start + t, spec, fine + n * 3 * S * S,
+                    coarse + n * 3 * (S / 2) * (S / 2), ahead == 0 ? m : nullptr);
     if (ahead > 0) data.maps_on(p.sequence, p.camera, p.start + t + ahead, now.box, G, m);
   });
 }
@@ -42,24 +43,27 @@ std::string model_config_json(const models::VideoErd& m, Index ahead) {
 }
 
 std::string train_config_json(const VideoErdTrainConfig& t) {
-  return io::to_json(JsonValue::object({{"batch", JsonValue::integer(t.batch)},
-                                        {"steps", JsonValue::integer(t.steps)},
-                                        {"ahead", JsonValue::integer(t.ahead)},
-                                        {"iterations", JsonValue::integer(t.iterations)},
-                                        {"lr", JsonValue::number(t.lr.base)},
-                                        {"lr_drops", schedule_drops_json(t.lr)},
-                                        {"clip", JsonValue::number(t.clip)},
-                                        {"jitter", JsonValue::number(t.jitter)},
-                                        {"seed", JsonValue::integer(static_cast<std::int64_t>(t.seed))},
-                                        {"init", JsonValue::string(t.init)},
-                                        {"pool", JsonValue::integer(t.pool)},
-                                        {"pool_frames", JsonValue::integer(t.pool_frames)}}));
+  return io::to_json(
+      JsonValue::object({{"batch", JsonValue::integer(t.batch)},
+                         {"steps", JsonValue::integer(t.steps)},
+                         {"ahead", JsonValue::integer(t.ahead)},
+                         {"iterations", JsonValue::integer(t.iterations)},
+                         {"lr", JsonValue::number(t.lr.base)},
+                         {"lr_drops", schedule_drops_json(t.lr)},
+                         {"clip", JsonValue::number(t.clip)},
+                         {"jitter", JsonValue::number(t.jitter)},
+                         {"seed", JsonValue::integer(static_cast<std::int64_t>(t.seed))},
+                         {"init", JsonValue::string(t.init)},
+                         {"pool", JsonValue::integer(t.pool)},
+                         {"pool_frames", JsonValue::integer(t.pool_frames)}}));
 }
 
 VideoErdTrainConfig train_config_from(const std::string& json, const std::string& source) {
   const JsonValue v = io::parse_json(json, source);
   VideoErdTrainConfig t;
-  const auto index = [&](const char* name) { return io::json_index(io::json_member(v, name, source), name, source); };
+  const auto index = [&](const char* name) {
+    return io::json_index(io::json_member(v, name, source), name, source);
+  };
   t.batch = index("batch");
   t.steps = index("steps");
   t.ahead = index("ahead");
@@ -82,14 +86,16 @@ VideoErdTrainConfig train_config_from(const std::string& json, const std::string
 
 }  // namespace
 
-VideoClipSet fixed_clips(const VideoData& data, Index count, Index steps, Index ahead, Index input, Index grid) {
-  ERD_CHECK(count >= 1 && data.sequences() > 0, ErrorKind::kInvalidArgument, "fixed clips: nothing to draw");
+VideoClipSet fixed_clips(const VideoData& data, Index count, Index steps, Index ahead, Index input,
+                         Index grid) {
+  ERD_CHECK(count >= 1 && data.sequences() > 0, ErrorKind::kInvalidArgument,
+            "fixed clips: nothing to draw");
   std::vector<ClipPick> picks;
   for (Index i = 0; i < count; ++i) {
     const Index s = i * data.sequences() / count;
     const Index room = data.frames(s) - steps - ahead;
-    ERD_CHECK(room >= 0, ErrorKind::kInvalidArgument, data.name(s), " is shorter than a clip of ", steps + ahead,
-              " frames");
+    ERD_CHECK(room >= 0, ErrorKind::kInvalidArgument, data.name(s), " is shorter than a clip of ",
+              steps + ahead, " frames");
     picks.push_back({s, room * ((i * 7) % count) / count, 1 + static_cast<int>(i % 4)});
   }
   VideoClipSet set;
@@ -99,32 +105,37 @@ VideoClipSet fixed_clips(const VideoData& data, Index count, Index steps, Index 
   set.fine.resize(static_cast<std::size_t>(N * 3 * input * input));
   set.coarse.resize(set.fine.size() / 4);
   set.maps.resize(static_cast<std::size_t>(N * video::kVideoJointCount * grid * grid));
-  render_clips(data, picks, steps, ahead, {input, 0.0, grid}, set.fine.data(), set.coarse.data(), set.maps.data());
+  render_clips(data, picks, steps, ahead, {input, 0.0, grid}, set.fine.data(), set.coarse.data(),
+               set.maps.data());
   return set;
 }
 
-VideoErdTrainer::VideoErdTrainer(models::VideoErd& model, const VideoData& data, VideoErdTrainConfig config)
+VideoErdTrainer::VideoErdTrainer(models::VideoErd& model, const VideoData& data,
+                                 VideoErdTrainConfig config)
     : model_(model), data_(data), config_(std::move(config)) {
   ERD_CHECK(config_.batch >= 1 && config_.steps >= 1 && config_.ahead >= 0 && data_.sequences() > 0,
             ErrorKind::kInvalidArgument, "video erd training: needs clips, steps and sequences");
   for (Index s = 0; s < data_.sequences(); ++s)
-    ERD_CHECK(data_.frames(s) >= config_.steps + config_.ahead, ErrorKind::kInvalidArgument, data_.name(s),
-              " has ", data_.frames(s), " frames, fewer than a clip of ", config_.steps + config_.ahead);
+    ERD_CHECK(data_.frames(s) >= config_.steps + config_.ahead, ErrorKind::kInvalidArgument,
+              data_.name(s), " has ", data_.frames(s), " frames, fewer than a clip of ",
+              config_.steps + config_.ahead);
   const Index N = config_.batch * config_.steps, S = model_.config().input, G = model_.grid();
   fine_.assign(static_cast<std::size_t>(N * 3 * S * S), 0.0f);
   coarse_.assign(fine_.size() / 4, 0.0f);
   maps_.assign(static_cast<std::size_t>(N * model_.config().joints * G * G), 0.0f);
   if (config_.pool > 0) {
     const Index F = config_.pool_frames;
-    ERD_CHECK(F >= config_.steps + config_.ahead, ErrorKind::kInvalidArgument, "video erd training: videos of ",
-              F, " frames cannot hold clips of ", config_.steps + config_.ahead);
+    ERD_CHECK(F >= config_.steps + config_.ahead, ErrorKind::kInvalidArgument,
+              "video erd training: videos of ", F, " frames cannot hold clips of ",
+              config_.steps + config_.ahead);
     Rng rng = Rng(config_.seed).split("video-erd-pool");
     for (Index v = 0; v < config_.pool; ++v) {
       const Index s = static_cast<Index>(rng.below(static_cast<std::uint64_t>(data_.sequences())));
-      ERD_CHECK(data_.frames(s) >= F, ErrorKind::kInvalidArgument, data_.name(s), " has ", data_.frames(s),
-                " frames, fewer than a video of ", F);
+      ERD_CHECK(data_.frames(s) >= F, ErrorKind::kInvalidArgument, data_.name(s), " has ",
+                data_.frames(s), " frames, fewer than a video of ", F);
       const int camera = 1 + static_cast<int>(rng.below(4));
-      const Index start = static_cast<Index>(rng.below(static_cast<std::uint64_t>(data_.frames(s) - F + 1)));
+      const Index start =
+          static_cast<Index>(rng.below(static_cast<std::uint64_t>(data_.frames(s) - F + 1)));
       pool_.push_back({s, start, camera});
     }
   }
@@ -142,7 +153,8 @@ std::vector<ClipPick> VideoErdTrainer::picks(long long iteration) const {
   for (Index b = 0; b < B; ++b) {
     if (!pool_.empty()) {  // a clip of one of the small-data videos
       ClipPick p = pool_[static_cast<std::size_t>(rng.below(pool_.size()))];
-      p.start += static_cast<Index>(rng.below(static_cast<std::uint64_t>(config_.pool_frames - T - config_.ahead + 1)));
+      p.start += static_cast<Index>(
+          rng.below(static_cast<std::uint64_t>(config_.pool_frames - T - config_.ahead + 1)));
       picks.push_back(p);
       continue;
     }
@@ -158,7 +170,8 @@ VideoErdStepReport VideoErdTrainer::step() {
   const Index B = config_.batch, T = config_.steps;
   RenderSpec spec{model_.config().input, config_.jitter, model_.grid()};
   spec.smooth_jitter = true;
-  render_clips(data_, picks(iteration_), T, config_.ahead, spec, fine_.data(), coarse_.data(), maps_.data());
+  render_clips(data_, picks(iteration_), T, config_.ahead, spec, fine_.data(), coarse_.data(),
+               maps_.data());
   auto& ps = model_.params();
   ps.zero_grads();
   model_.forward(fine_.data(), coarse_.data(), T, B);
@@ -180,12 +193,8 @@ double VideoErdTrainer::loss_on(const VideoClipSet& set) {
 
 void save_video_erd(const std::filesystem::path& path, const models::VideoErd& model,
                     const VideoErdFileExtras& extras) {
-  io::Safetensors st;
   const Index ahead = extras.trainer ? extras.trainer->config().ahead : extras.ahead;
-  st.metadata = {{"format", "pt"},
-                 {"erd.format_version", "1"},
-                 {"erd.model", "video-erd"},
-                 {"erd.config", model_config_json(model, ahead)}};
+  io::Safetensors st = model_file("video-erd", model_config_json(model, ahead));
   if (!extras.provenance.empty()) st.metadata.emplace_back("erd.provenance", extras.provenance);
   add_param_tensors(st, model.params(), extras.half);
   if (const VideoErdTrainer* tr = extras.trainer) {
@@ -196,7 +205,7 @@ void save_video_erd(const std::filesystem::path& path, const models::VideoErd& m
 }
 
 bool is_video_erd_file(const std::filesystem::path& path) {
-  return io::read_safetensors(path).meta("erd.model") == std::optional<std::string>("video-erd");
+  return is_model_file(path, "video-erd");
 }
 
 VideoErdFile load_video_erd(const std::filesystem::path& path) {
@@ -204,12 +213,11 @@ VideoErdFile load_video_erd(const std::filesystem::path& path) {
 }
 
 VideoErdFile load_video_erd(const io::Safetensors& st, const std::string& source) {
-  ERD_CHECK(st.meta("erd.model") == std::optional<std::string>("video-erd"), ErrorKind::kParse, source,
-            ": not a video ERD file (erd.model is not \"video-erd\")");
-  const auto cj = st.meta("erd.config");
-  ERD_CHECK(cj.has_value(), ErrorKind::kParse, source, ": no erd.config in the metadata");
-  const JsonValue c = io::parse_json(*cj, source + " erd.config");
-  const auto index = [&](const char* name) { return io::json_index(io::json_member(c, name, source), name, source); };
+  const JsonValue c =
+      io::parse_json(model_config(st, "video-erd", "a video ERD", source), source + " erd.config");
+  const auto index = [&](const char* name) {
+    return io::json_index(io::json_member(c, name, source), name, source);
+  };
   models::VideoErdConfig config;
   config.joints = index("joints");
   config.input = index("input");
@@ -222,15 +230,16 @@ VideoErdFile load_video_erd(const io::Safetensors& st, const std::string& source
   }
   VideoErdFile out;
   out.ahead = index("ahead");
-  ERD_CHECK(config.joints >= 1 && config.joints <= 256 && config.input >= 64 && config.input <= 1024 &&
-                config.hidden >= 1 && config.hidden <= 65536 && config.decoder >= 1 && config.decoder <= 65536 &&
-                out.ahead <= 1000,
+  ERD_CHECK(config.joints >= 1 && config.joints <= 256 && config.input >= 64 &&
+                config.input <= 1024 && config.hidden >= 1 && config.hidden <= 65536 &&
+                config.decoder >= 1 && config.decoder <= 65536 && out.ahead <= 1000,
             ErrorKind::kParse, source, ": joints, input, hidden, decoder or ahead out of range");
   // Bound the allocation by what the file holds before building the model.
   const Index H = config.hidden, D = config.lstm_input(), G = config.grid();
-  ERD_CHECK(4 * H * (D + H) + config.decoder * (H + config.joints * G * G) <= stored_float_values(st) &&
-                two_scale_parameter_bound(config.joints, config.channels) <= 2 * stored_float_values(st),
-            ErrorKind::kParse, source, ": the configuration needs more parameters than the file holds");
+  ERD_CHECK(
+      4 * H * (D + H) + config.decoder * (H + config.joints * G * G) <= stored_float_values(st) &&
+          two_scale_parameter_bound(config.joints, config.channels) <= 2 * stored_float_values(st),
+      ErrorKind::kParse, source, ": the configuration needs more parameters than the file holds");
   out.model = std::make_unique<models::VideoErd>(config);
   read_param_tensors(st, out.model->params(), source);
   out.provenance = st.meta("erd.provenance").value_or("");
