@@ -3,7 +3,8 @@
 # the SRNN recipe shortened for a 2-core CPU (protocol.md 7.5; what was changed is listed
 # below), then exports them to models/ as F16 and evaluates them into results/erd.md.
 # Each run checkpoints every 100 iterations into runs/<model>/ and resumes where it
-# stopped when this script is run again.
+# stopped when this script is run again. A model already in models/ is not trained again
+# (delete its file to retrain it); MODELS="lstm3lr erd-gmm" picks the networks.
 #
 # Changes from the reference recipe, and why:
 #   batch 32 instead of 100 windows (3x less work per iteration);
@@ -21,6 +22,7 @@ recipe=(--actions walking,eating,smoking --iterations 2000 --batch 32 --seq 150 
         --noise 0:1e-5,83:0.01,167:0.05,333:0.1,433:0.2,667:0.3,833:0.5,1100:0.7
         --checkpoint-every 100 --validate-every 100 --seed 1)
 for model in ${MODELS:-erd lstm3lr erd-gmm}; do
+  [ -f "models/$model.safetensors" ] && continue
   resume=()
   [ -f "runs/$model/checkpoint.safetensors" ] && resume=(--resume)
   build/erd train --model "$model" "${recipe[@]}" --out "runs/$model" "${resume[@]}"
@@ -30,20 +32,24 @@ for model in ${MODELS:-erd lstm3lr erd-gmm}; do
 done
 # The CRBM baseline with its authors' recipe (baselines.md 1.3): 150 hidden units, order 3,
 # 2000 epochs of CD-1 (about 25 minutes on 2 cores).
-resume=()
-[ -f runs/crbm/checkpoint.safetensors ] && resume=(--resume)
-build/erd train --model crbm --actions walking,eating,smoking --epochs 2000 --checkpoint-every 50 --seed 1 \
-  --out runs/crbm "${resume[@]}"
-cp runs/crbm/checkpoint.safetensors models/crbm.safetensors
-cp runs/crbm/log.csv models/crbm.log.csv
+if [ ! -f models/crbm.safetensors ]; then
+  resume=()
+  [ -f runs/crbm/checkpoint.safetensors ] && resume=(--resume)
+  build/erd train --model crbm --actions walking,eating,smoking --epochs 2000 --checkpoint-every 50 --seed 1 \
+    --out runs/crbm "${resume[@]}"
+  cp runs/crbm/log.csv models/crbm.log.csv
+  cp runs/crbm/checkpoint.safetensors models/crbm.safetensors
+fi
 # The GPDM baseline with its authors' recipe (baselines.md 2): 12 walking blocks of 100 frames,
 # 100 outer iterations of closed-form W + 10 SCG cycles (about 10 minutes on 2 quiet cores).
 # F64: the GP's Cholesky factors need double precision.
-resume=()
-[ -f runs/gpdm/checkpoint.safetensors ] && resume=(--resume)
-build/erd train --model gpdm --checkpoint-every 5 --out runs/gpdm "${resume[@]}"
-cp runs/gpdm/checkpoint.safetensors models/gpdm.safetensors
-cp runs/gpdm/log.csv models/gpdm.log.csv
+if [ ! -f models/gpdm.safetensors ]; then
+  resume=()
+  [ -f runs/gpdm/checkpoint.safetensors ] && resume=(--resume)
+  build/erd train --model gpdm --checkpoint-every 5 --out runs/gpdm "${resume[@]}"
+  cp runs/gpdm/log.csv models/gpdm.log.csv
+  cp runs/gpdm/checkpoint.safetensors models/gpdm.safetensors
+fi
 build/erd --threads 1 eval -q --model models/gpdm.safetensors,6-gram,zero-velocity --actions walking \
   --results results --name gpdm
 build/erd --threads 1 eval -q --gpdm-conditioning nearest --model models/gpdm.safetensors \
