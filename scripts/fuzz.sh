@@ -6,6 +6,7 @@
 # leak, a timeout or a broken invariant.
 #   bash scripts/fuzz.sh 20                  # the CI smoke run
 #   bash scripts/fuzz.sh 3600 fuzz_bvh       # a long run of one target
+#   FUZZ_RUNS=10000000 bash scripts/fuzz.sh 86400 fuzz_bvh   # 10 million executions (or a day)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$root/build-fuzz"
@@ -26,6 +27,7 @@ for t in "${targets[@]}"; do
   args=(-seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1
         -artifact_prefix="$build/crashes/$t-")
   [ -n "${dict[$t]:-}" ] && args+=(-dict="$root/fuzz/dict/${dict[$t]}.dict")
+  [ -n "${FUZZ_RUNS:-}" ] && args+=(-runs="$FUZZ_RUNS")
   log="$build/$t.log"
   result=ok
   # Runs from a scratch directory so that stray files land there, not in the checkout.
