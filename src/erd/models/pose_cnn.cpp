@@ -135,6 +135,18 @@ void PoseCnn::backward(const float* dmaps, const float* dfeatures) {
   }
 }
 
+void add_scales(const float* fine, const float* coarse, Index N, Index K, Index G, float* out) {
+  const Index g = G / 2;
+  for (Index m = 0; m < N * K; ++m) {
+    for (Index i = 0; i < G; ++i) {
+      const float* f = fine + (m * G + i) * G;
+      const float* c = coarse + (m * g + i / 2) * g;
+      float* o = out + (m * G + i) * G;
+      for (Index j = 0; j < G; ++j) o[j] = f[j] + c[j / 2];
+    }
+  }
+}
+
 TwoScalePoseCnn::TwoScalePoseCnn(Index joints, Index input, std::array<Index, 5> channels)
     : fine_({input, joints, channels, 5}, "fine.", params_),
       coarse_({input / 2, joints, channels, 3}, "coarse.", params_) {
@@ -152,13 +164,11 @@ void TwoScalePoseCnn::init(Rng& rng) {
 
 const float* TwoScalePoseCnn::forward(const float* fine_images, const float* coarse_images, Index N) {
   N_ = N;
-  const Index K = fine_.config().joints, G = grid(), g = coarse_.config().grid();
+  const Index K = fine_.config().joints, G = grid();
   const float* f = fine_.forward(fine_images, N);
   const float* c = coarse_.forward(coarse_images, N);
   maps_.resize(static_cast<std::size_t>(N * K * G * G));
-  up_.resize(maps_.size());
-  nn::upsample_nearest2x_forward(c, N, K, g, g, up_.data());
-  for (std::size_t i = 0; i < maps_.size(); ++i) maps_[i] = f[i] + up_[i];
+  add_scales(f, c, N, K, G, maps_.data());
   return maps_.data();
 }
 

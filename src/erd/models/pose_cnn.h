@@ -82,6 +82,11 @@ class PoseCnn {
   std::vector<float> col_;
 };
 
+// The two scales' sum (the paper's): out [N, K, G, G] = fine [N, K, G, G] + the coarse maps
+// [N, K, G/2, G/2] upsampled (nearest), G even. Its gradient: the fine maps get dout, the
+// coarse the 2 x 2 block sums of dout (nn::upsample_nearest2x_backward).
+void add_scales(const float* fine, const float* coarse, Index N, Index K, Index G, float* out);
+
 // Fine (128 -> 12 x 12) and coarse (64 -> 6 x 6, upsampled) detectors summed, their
 // parameters in one store ("fine.*", "coarse.*") for the optimiser, clipping and files.
 class TwoScalePoseCnn {
@@ -106,7 +111,7 @@ class TwoScalePoseCnn {
   nn::ParamStore params_;  // before fine_ and coarse_, which register in it
   PoseCnn fine_, coarse_;
   Index N_ = 0;
-  std::vector<float> up_, maps_, dmaps_, dcoarse_;
+  std::vector<float> maps_, dmaps_, dcoarse_;
 };
 
 }  // namespace erd::models

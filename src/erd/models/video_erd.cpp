@@ -11,9 +11,10 @@
 namespace erd::models {
 namespace {
 
+// conv1-5 of the detector's scale, and its conv6 (the maps) with the head.
 PoseCnnConfig encoder_config(const VideoErdConfig& c, Index input, Index head_kernel) {
   PoseCnnConfig p{input, c.joints, c.channels, head_kernel};
-  p.maps = false;
+  p.maps = c.head;
   return p;
 }
 
@@ -34,13 +35,6 @@ VideoErd::VideoErd(VideoErdConfig config)
   fc1_b_ = params_.add("decoder.0.bias", {config_.decoder});
   fc2_w_ = params_.add("decoder.2.weight", {config_.joints * G * G, config_.decoder});
   fc2_b_ = params_.add("decoder.2.bias", {config_.joints * G * G});
-  if (config_.head) {  // the PF's names, so that copy_encoder finds them
-    const Index C = config_.channels[4], K = config_.joints;
-    head_fine_w_ = params_.add("fine.conv6.weight", {K, C, 5, 5});
-    head_fine_b_ = params_.add("fine.conv6.bias", {K});
-    head_coarse_w_ = params_.add("coarse.conv6.weight", {K, C, 3, 3});
-    head_coarse_b_ = params_.add("coarse.conv6.bias", {K});
-  }
   params_.finalize();
 }
 
@@ -57,12 +51,6 @@ void VideoErd::init(Rng& rng) {
   params_.init_uniform(fc2_w_, a2, d);
   params_.init_uniform(fc2_b_, a2, d);
   if (config_.head) {
-    Rng h = rng.split("head");
-    const Index C = config_.channels[4];
-    params_.init_uniform(head_fine_w_, 1.0 / std::sqrt(static_cast<double>(C * 25)), h);
-    params_.init_uniform(head_fine_b_, 1.0 / std::sqrt(static_cast<double>(C * 25)), h);
-    params_.init_uniform(head_coarse_w_, 1.0 / std::sqrt(static_cast<double>(C * 9)), h);
-    params_.init_uniform(head_coarse_b_, 1.0 / std::sqrt(static_cast<double>(C * 9)), h);
     // The correction starts at zero: the network starts as its per-frame maps.
     for (Index t : {fc2_w_, fc2_b_}) std::fill_n(params_.param(t), params_.entry(t).size, 0.0f);
   }
@@ -93,8 +81,11 @@ const float* VideoErd::forward(const float* fine_images, const float* coarse_ima
   const Index N = steps * B, C = config_.channels[4], S = config_.input / 8, s = S / 2;
   const Index H = config_.hidden, D = config_.lstm_input(), G = grid(), K = config_.joints;
   const auto n = [](Index v) { return static_cast<std::size_t>(v); };
-  const float* f5 = fine_.forward(fine_images, N);    // [N, C, S, S]
-  const float* c5 = coarse_.forward(coarse_images, N);  // [N, C, s, s]
+  // Each scale's maps with the head (else its features), and its CONV5 features [N, C, S, S].
+  const float* fine_maps = fine_.forward(fine_images, N);
+  const float* coarse_maps = coarse_.forward(coarse_images, N);
+  const float* f5 = fine_.features();
+  const float* c5 = coarse_.features();
   pooled_fine_.resize(n(N * C * (S / 2) * (S / 2)));
   pooled_coarse_.resize(n(N * C * (s / 2) * (s / 2)));
   argmax_fine_.resize(pooled_fine_.size());
@@ -119,21 +110,11 @@ const float* VideoErd::forward(const float* fine_images, const float* coarse_ima
   maps_.resize(n(N * K * G * G));
   nn::linear_forward(z_.data(), params_.param(fc2_w_), params_.param(fc2_b_), N, config_.decoder, K * G * G,
                      maps_.data());
-  f5_ = f5;
-  c5_ = c5;
   if (config_.head) {
-    const nn::Conv2dShape sf{N, C, S, S, K, 5, 1, 0}, sc{N, C, s, s, K, 3, 1, 0};
-    head_col_.resize(n(std::max(nn::conv2d_col_size(sf), nn::conv2d_col_size(sc))));
-    head_fine_.resize(maps_.size());
-    head_coarse_.resize(maps_.size() / 4);
-    head_up_.resize(maps_.size());
-    nn::conv2d_forward(f5, params_.param(head_fine_w_), params_.param(head_fine_b_), sf, head_col_.data(),
-                       head_fine_.data());
-    nn::conv2d_forward(c5, params_.param(head_coarse_w_), params_.param(head_coarse_b_), sc, head_col_.data(),
-                       head_coarse_.data());
-    nn::upsample_nearest2x_forward(head_coarse_.data(), N, K, G / 2, G / 2, head_up_.data());
-    // The per-frame maps summed as TwoScalePoseCnn does, then the correction.
-    for (std::size_t i = 0; i < maps_.size(); ++i) maps_[i] = (head_fine_[i] + head_up_[i]) + maps_[i];
+    // The per-frame maps of the two scales (exactly TwoScalePoseCnn's), then the correction.
+    head_maps_.resize(maps_.size());
+    add_scales(fine_maps, coarse_maps, N, K, G, head_maps_.data());
+    for (std::size_t i = 0; i < maps_.size(); ++i) maps_[i] = head_maps_[i] + maps_[i];
   }
   return maps_.data();
 }
@@ -184,16 +165,15 @@ void VideoErd::backward() {
   nn::max_pool2_backward(dpooled_fine_.data(), argmax_fine_.data(), N, C, S, S, dfine_.data());
   nn::max_pool2_backward(dpooled_coarse_.data(), argmax_coarse_.data(), N, C, s, s, dcoarse_.data());
   if (config_.head) {
-    const nn::Conv2dShape sf{N, C, S, S, K, 5, 1, 0}, sc{N, C, s, s, K, 3, 1, 0};
-    nn::conv2d_backward(dmaps_.data(), f5_, params_.param(head_fine_w_), sf, head_col_.data(), dfine_.data(),
-                        params_.grad(head_fine_w_), params_.grad(head_fine_b_));
-    dhead_coarse_.assign(head_coarse_.size(), 0.0f);
+    // The maps' gradient reaches each scale's conv6 as the two-scale sum routes it.
+    dhead_coarse_.assign(n(N * K * (G / 2) * (G / 2)), 0.0f);
     nn::upsample_nearest2x_backward(dmaps_.data(), N, K, G / 2, G / 2, dhead_coarse_.data());
-    nn::conv2d_backward(dhead_coarse_.data(), c5_, params_.param(head_coarse_w_), sc, head_col_.data(),
-                        dcoarse_.data(), params_.grad(head_coarse_w_), params_.grad(head_coarse_b_));
+    fine_.backward(dmaps_.data(), dfine_.data());
+    coarse_.backward(dhead_coarse_.data(), dcoarse_.data());
+  } else {
+    fine_.backward(nullptr, dfine_.data());
+    coarse_.backward(nullptr, dcoarse_.data());
   }
-  fine_.backward(nullptr, dfine_.data());
-  coarse_.backward(nullptr, dcoarse_.data());
 }
 
 }  // namespace erd::models

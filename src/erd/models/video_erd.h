@@ -10,8 +10,9 @@
 //            2 x 2, flattened and concatenated (D = 80 C = 5120 for C = 64)
 //   LSTM     one layer of `hidden` units over the clip, state reset per clip
 //   decoder  FC(decoder) -> ReLU -> FC(K * 12 * 12), the 12 x 12 heat maps (linear)
-//   head     (optional, ours, not the paper's) the detector's own conv6 of both scales on the
-//            CONV5 features, the coarse maps upsampled, added to the decoder's maps: the LSTM
+//   head     (optional, ours, not the paper's) the encoders keep the detector's conv6 (each
+//            PoseCnn with its maps), summed over the scales as TwoScalePoseCnn does
+//            (add_scales) and added to the decoder's maps: the LSTM
 //            then learns a correction of the per-frame maps (for the forecaster, of "no
 //            motion") instead of the maps from scratch, and with the last decoder layer
 //            started at zero the network starts as the PF it was copied from
@@ -61,7 +62,7 @@ class VideoErd {
   // Conv layers as PyTorch's default (PoseCnn::init), LSTM and decoder U(-1/sqrt(fan_in), ..)
   // (PyTorch's nn.LSTM and nn.Linear defaults).
   void init(Rng& rng);
-  // With the head, conv6 as PoseCnn::init and the last decoder layer zero.
+  // With the head, the last decoder layer zero.
   // Copies conv1-5 of both scales (with the head also conv6) from a trained detector (same
   // input and channels).
   void copy_encoder(const TwoScalePoseCnn& pf);
@@ -78,11 +79,8 @@ class VideoErd {
   nn::ParamStore params_;  // before the encoders, which register in it
   PoseCnn fine_, coarse_;
   Index w_ih_, w_hh_, b_, fc1_w_, fc1_b_, fc2_w_, fc2_b_;
-  Index head_fine_w_ = -1, head_fine_b_ = -1, head_coarse_w_ = -1, head_coarse_b_ = -1;
   Index T_ = 0, B_ = 0;
-  const float* f5_ = nullptr;  // the encoders' CONV5 outputs of the last forward (the head's input)
-  const float* c5_ = nullptr;
-  std::vector<float> head_col_, head_fine_, head_coarse_, head_up_, dhead_coarse_;
+  std::vector<float> head_maps_, dhead_coarse_;  // with the head: the per-frame maps
   std::vector<float> pooled_fine_, pooled_coarse_, x_;
   std::vector<std::int32_t> argmax_fine_, argmax_coarse_;
   std::vector<float> gates_, c_, tanh_c_, h_, z_, maps_;
