@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package that erd needs to build and test (clang-14 and its
+# Installs every Debian 12 package that erd needs to build and test (oneDNN with the OpenCL
+# files its CMake package insists on, only recommended by libdnnl-dev; clang-14 and its
 # runtime for the sanitizer and fuzzing build, ffmpeg for MP4, blender and three.js under
 # node for the BVH integration tests); with --bench also what
 # the side-by-side benchmarks run (PyTorch, GNU time). Idempotent: when everything is
@@ -9,7 +10,8 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libopenblas-dev libzstd-dev libcli11-dev libpng-dev
   libgtest-dev libgmock-dev
-  libopencv-video-dev libdnnl-dev
+  libopencv-video-dev
+  libdnnl-dev ocl-icd-opencl-dev
   zstd python3 python3-numpy
   assimp-testmodels
   clang-14 libclang-rt-14-dev
