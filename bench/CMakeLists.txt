@@ -3,6 +3,7 @@ function(erd_bench name)
   cmake_parse_arguments(B "" "" "LIBS" ${ARGN})
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${B_LIBS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})  # bench/bench_util.h
   target_compile_definitions(${name} PRIVATE ERD_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
                              ERD_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 endfunction()

@@ -11,31 +11,15 @@
 
 #include <sys/wait.h>
 
+#include "bench/bench_util.h"
 #include "erd/core/parallel.h"
 #include "erd/nn/gemm.h"
 #include "erd/train/benchmark.h"
 
 namespace {
 
-std::string arg(int argc, char** argv, const std::string& name, const std::string& def) {
-  for (int i = 1; i + 1 < argc; ++i) {
-    if (argv[i] == name) return argv[i + 1];
-  }
-  return def;
-}
-
-double sgemm_peak_gflops() {
-  const erd::Index n = 2048;
-  std::vector<float> a(n * n, 1.0f), b(n * n, 0.5f), c(n * n);
-  double best = 0;
-  for (int r = 0; r < 4; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
-    erd::nn::gemm<float>(false, false, n, n, n, 1.0f, a.data(), n, b.data(), n, 0.0f, c.data(), n);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    best = std::max(best, 2.0 * n * n * n / s / 1e9);
-  }
-  return best;
-}
+using erd::bench::arg;
+using erd::bench::sgemm_peak_gflops;
 
 struct SideResult {
   double train_s = 0, gen_ms = 0;

@@ -21,26 +21,18 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_util.h"
 #include "erd/core/parallel.h"
 #include "erd/data/expmap_reader.h"
 #include "erd/data/h36m.h"
 
 namespace {
 
+using erd::bench::arg;
+using erd::bench::median;
+
 using erd::Index;
 namespace fs = std::filesystem;
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
-std::string arg(int argc, char** argv, const std::string& name, const std::string& def) {
-  for (int i = 1; i + 1 < argc; ++i) {
-    if (argv[i] == name) return argv[i + 1];
-  }
-  return def;
-}
 
 // Reads all files with the library reader on `threads` threads; returns seconds.
 double time_ours(const std::vector<fs::path>& files, int threads, std::vector<erd::Frames>* out) {

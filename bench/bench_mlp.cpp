@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_util.h"
 #include "erd/core/parallel.h"
 #include "erd/core/rng.h"
 #include "erd/models/motion_mlp.h"
@@ -19,17 +20,8 @@
 
 namespace {
 
-std::string arg(int argc, char** argv, const std::string& name, const std::string& def) {
-  for (int i = 1; i + 1 < argc; ++i) {
-    if (argv[i] == name) return argv[i + 1];
-  }
-  return def;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
+using erd::bench::arg;
+using erd::bench::median;
 
 struct TorchSide {
   double train_s = 0, infer_ms = 0;

@@ -2,7 +2,8 @@
 // crops, 5 conv layers each, 12 x 12 maps of 14 joints) against the same network in PyTorch
 // (bench/torch_pose_cnn.py), same thread count, in one invocation: a training step (forward,
 // Euclidean loss, backward, Adam) at batch 16 and batch-16 inference, as images per second.
-// Prints both sides, the ratios and erd's GFLOP/s of the training step.
+// Prints both sides, the ratios, erd's GFLOP/s and their fraction of the SGEMM peak measured
+// on the same threads (the convolutions run on oneDNN, not on that GEMM, so this is a yardstick).
 //
 //   build/bench/bench_pose_cnn [--steps 10] [--threads 1] [--python /usr/bin/python3]
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_util.h"
 #include "erd/core/parallel.h"
 #include "erd/core/rng.h"
 #include "erd/models/pose_cnn.h"
@@ -21,16 +23,9 @@
 
 namespace {
 
-std::string arg(int argc, char** argv, const std::string& name, const std::string& def) {
-  for (int i = 1; i + 1 < argc; ++i)
-    if (argv[i] == name) return argv[i + 1];
-  return def;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
+using erd::bench::arg;
+using erd::bench::median;
+using erd::bench::sgemm_peak_gflops;
 
 // Multiply-adds of one forward pass of one scale (2 FLOPs each).
 double forward_macs(const erd::models::PoseCnnConfig& c) {
@@ -104,11 +99,16 @@ int main(int argc, char** argv) {
                 "%s build, PyTorch %s\n",
                 static_cast<long long>(net.params().size()), static_cast<long long>(B), steps, threads,
                 ERD_BUILD_TYPE, version.c_str());
+    const double peak = sgemm_peak_gflops();
+    std::printf("SGEMM 2048^3 peak measured here: %.1f GFLOP/s\n", peak);
     std::printf("%-20s %14s %14s %8s\n", "case", "PyTorch", "erd", "x PyTorch");
-    std::printf("%-20s %10.1f im/s %10.1f im/s %7.2fx   (erd %.1f GFLOP/s)\n", "training step",
-                B / torch_train, B / ours_train, torch_train / ours_train, 3.0 * fwd / ours_train / 1e9);
-    std::printf("%-20s %10.1f im/s %10.1f im/s %7.2fx   (erd %.1f GFLOP/s)\n", "inference",
-                B / torch_infer, B / ours_infer, torch_infer / ours_infer, fwd / ours_infer / 1e9);
+    const double train_gflops = 3.0 * fwd / ours_train / 1e9, infer_gflops = fwd / ours_infer / 1e9;
+    std::printf("%-20s %10.1f im/s %10.1f im/s %7.2fx   (erd %.1f GFLOP/s, %.0f %% of SGEMM peak)\n",
+                "training step", B / torch_train, B / ours_train, torch_train / ours_train, train_gflops,
+                100.0 * train_gflops / peak);
+    std::printf("%-20s %10.1f im/s %10.1f im/s %7.2fx   (erd %.1f GFLOP/s, %.0f %% of SGEMM peak)\n",
+                "inference", B / torch_infer, B / ours_infer, torch_infer / ours_infer, infer_gflops,
+                100.0 * infer_gflops / peak);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_pose_cnn: %s\n", e.what());
