@@ -1,6 +1,8 @@
 // End-to-end tests of `erd train`: a killed-and-resumed run ends bitwise where an
 // uninterrupted one does, an existing run is never overwritten, and `erd eval` reads the
 // checkpoint. Tiny networks on the real data, a few iterations each.
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -19,9 +21,9 @@
 namespace erd {
 namespace {
 
-int run(const std::string& args, std::string* out = nullptr) {
-  const std::string cmd = std::string(ERD_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = ::popen(cmd.c_str(), "r");
+// Runs a shell command line; its exit status (-1 if killed), stdout and stderr in *out.
+int shell(const std::string& cmd, std::string* out = nullptr) {
+  FILE* pipe = ::popen((cmd + " 2>&1").c_str(), "r");
   std::array<char, 4096> buf{};
   std::string text;
   std::size_t n = 0;
@@ -29,6 +31,10 @@ int run(const std::string& args, std::string* out = nullptr) {
   const int status = ::pclose(pipe);
   if (out) *out = text;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+int run(const std::string& args, std::string* out = nullptr) {
+  return shell(std::string(ERD_BINARY) + " " + args, out);
 }
 
 const char* kTiny =
@@ -127,7 +133,8 @@ TEST(CliTrain, SurvivesSigkillAtRandomPointsAndEndsBitwiseEqualOnRealData) {
   const std::string args =
       " train -q --model erd --encoder 16r,16 --lstm 16,16 --decoder 16r,8r --batch 8 --seq 30 "
       "--stride 50 --checkpoint-every 1 --validate-every 0 --noise 0:0.1 --seed 5 --iterations 16"
-      " --data " + dir.string() + " --out ";
+      " --data " +
+      dir.string() + " --out ";
   const auto a = tmp.path() / "a", b = tmp.path() / "b";
   std::string log;
   ASSERT_EQ(run(args.substr(1) + a.string(), &log), 0) << log;
@@ -135,7 +142,8 @@ TEST(CliTrain, SurvivesSigkillAtRandomPointsAndEndsBitwiseEqualOnRealData) {
   // never happens.
   const std::string bin = std::string(ERD_BINARY);
   auto shell = [&](const std::string& prefix, bool resume) {
-    const std::string cmd = prefix + bin + args + b.string() + (resume ? " --resume" : "") + " 2>&1";
+    const std::string cmd =
+        prefix + bin + args + b.string() + (resume ? " --resume" : "") + " 2>&1";
     return std::system(cmd.c_str());
   };
   EXPECT_NE(shell("ERD_FAULT_KILL_IN_WRITE=3 ", false), 0);
@@ -150,8 +158,7 @@ TEST(CliTrain, SurvivesSigkillAtRandomPointsAndEndsBitwiseEqualOnRealData) {
   std::uniform_int_distribution<int> ms(50, 400);
   int kills = 0;
   for (int attempt = 0; attempt < 40; ++attempt) {
-    const int status =
-        shell("timeout -s KILL " + std::to_string(ms(gen) / 1000.0) + " ", true);
+    const int status = shell("timeout -s KILL " + std::to_string(ms(gen) / 1000.0) + " ", true);
     if (WIFEXITED(status) && WEXITSTATUS(status) == 0) break;
     ++kills;
   }
@@ -185,7 +192,8 @@ TEST(CliTrain, AnExplodingLossStopsWithTheLastGoodCheckpointOnRealData) {
   const std::string exploding =
       "train -q --model erd --encoder 16r,16 --lstm 16,16 --decoder 16r,8r --batch 8 --seq 30 "
       "--stride 50 --checkpoint-every 1 --validate-every 0 --noise 0:0.1 --seed 5 --lr 1e30 "
-      "--iterations 6" + data + " --out " + c.string();
+      "--iterations 6" +
+      data + " --out " + c.string();
   EXPECT_EQ(run(exploding, &log), 1) << log;
   EXPECT_NE(log.find("iteration 2: loss is not finite"), std::string::npos) << log;
   const io::Safetensors st = io::read_safetensors(c / "checkpoint.safetensors");
@@ -213,15 +221,12 @@ TEST(CliTrain, AFailedCheckpointWriteKeepsThePreviousOneOnRealData) {
   ASSERT_EQ(run(args + " --iterations 3", &log), 0) << log;
   const auto before = params_of(c / "checkpoint.safetensors");
   // Files may grow to 8 KiB only (the checkpoint is larger): the write fails with EFBIG.
-  const std::string limited = "bash -c 'ulimit -f 8; trap \"\" XFSZ; exec " +
-                              std::string(ERD_BINARY) + " " + args + " --iterations 6 --resume' 2>&1";
-  FILE* pipe = ::popen(limited.c_str(), "r");
-  std::array<char, 4096> buf{};
   std::string text;
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) text.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << text;
+  EXPECT_EQ(shell("bash -c 'ulimit -f 8; trap \"\" XFSZ; exec " + std::string(ERD_BINARY) + " " +
+                      args + " --iterations 6 --resume'",
+                  &text),
+            1)
+      << text;
   EXPECT_NE(text.find("checkpoint.safetensors: write failed: File too large"), std::string::npos)
       << text;
   EXPECT_EQ(params_of(c / "checkpoint.safetensors"), before);
@@ -229,10 +234,86 @@ TEST(CliTrain, AFailedCheckpointWriteKeepsThePreviousOneOnRealData) {
     EXPECT_FALSE(e.path().filename().string().starts_with(".checkpoint")) << e.path();
 }
 
+// A full disk (ENOSPC): the run folder is a 100 KiB tmpfs holding the checkpoint of iteration 3
+// with room for the logs but not for a second checkpoint beside it, mounted in a private
+// mount namespace (`unshare -rm`: no privileges needed where user namespaces are allowed,
+// skipped where they are not). The resumed run must fail naming the file, and leave the old
+// checkpoint whole and no temporary file.
+TEST(CliTrain, AFullDiskKeepsThePreviousCheckpointOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  if (shell("unshare -rm mount -t tmpfs tmpfs /tmp") != 0)
+    GTEST_SKIP() << "no private mount namespace here (unshare -rm)";
+  erd::testing::TempDir tmp;
+  const auto c = tmp.path() / "c", full = tmp.path() / "full";
+  std::filesystem::create_directories(full);
+  std::string log;
+  ASSERT_EQ(run(std::string(kTiny) + " --data " + dir.string() + " --out " + c.string() +
+                    " --iterations 3",
+                &log),
+            0)
+      << log;
+  const auto before = params_of(c / "checkpoint.safetensors");
+  // Inside the namespace: mount, copy the run in, resume, copy the outcome out (the mount
+  // disappears with the namespace).
+  const std::string script =
+      "mount -t tmpfs -o size=100k tmpfs " + full.string() + " && cp -a " + c.string() + "/. " +
+      full.string() + "/ && { " + ERD_BINARY + " " + kTiny + " --data " + dir.string() + " --out " +
+      full.string() + " --iterations 6 --resume; s=$?; cp " + full.string() +
+      "/checkpoint.safetensors " + tmp.path().string() + "/after.safetensors; ls -a " +
+      full.string() + " > " + tmp.path().string() + "/listing; exit $s; }";
+  std::string text;
+  EXPECT_EQ(shell("unshare -rm bash -c '" + script + "'", &text), 1) << text;
+  EXPECT_NE(text.find("checkpoint.safetensors: write failed: No space left on device"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(params_of(tmp.path() / "after.safetensors"), before);
+  std::ifstream listing(tmp.path() / "listing");
+  for (std::string name; std::getline(listing, name);)
+    EXPECT_FALSE(name.starts_with(".checkpoint")) << name;
+}
+
+// No permission: the run folder is not writable by the user running erd (as root, erd runs as
+// nobody through setpriv, since root writes anywhere). The resumed run must fail naming the
+// file it could not create and leave the checkpoint as it was.
+TEST(CliTrain, AnUnwritableRunFolderFailsCleanlyOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  erd::testing::TempDir tmp;
+  const auto c = tmp.path() / "c";
+  std::string log;
+  ASSERT_EQ(run(std::string(kTiny) + " --data " + dir.string() + " --out " + c.string() +
+                    " --iterations 3",
+                &log),
+            0)
+      << log;
+  const auto before = params_of(c / "checkpoint.safetensors");
+  namespace fs = std::filesystem;
+  std::string as_user;
+  if (::geteuid() == 0) {
+    if (shell("setpriv --reuid=65534 --regid=65534 --clear-groups test -r " + dir.string()) != 0)
+      GTEST_SKIP() << "nobody (setpriv) cannot read the data set";
+    as_user = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
+    fs::permissions(tmp.path(), fs::perms::owner_all | fs::perms::group_read |
+                                    fs::perms::group_exec | fs::perms::others_read |
+                                    fs::perms::others_exec);
+  } else {
+    fs::permissions(c, fs::perms::owner_write | fs::perms::group_write | fs::perms::others_write,
+                    fs::perm_options::remove);
+  }
+  std::string text;
+  const int status = shell(as_user + ERD_BINARY + " " + kTiny + " --data " + dir.string() +
+                               " --out " + c.string() + " --iterations 6 --resume",
+                           &text);
+  fs::permissions(c, fs::perms::owner_write, fs::perm_options::add);
+  EXPECT_EQ(status, 1) << text;
+  EXPECT_NE(text.find("cannot create: Permission denied"), std::string::npos) << text;
+  EXPECT_EQ(params_of(c / "checkpoint.safetensors"), before);
+}
+
 TEST(CliTrain, CrbmTrainsResumesAndEvaluatesOnRealData) {
   ERD_REQUIRE_DATA(dir);
   erd::testing::TempDir tmp;
-  const std::string common = " -q --model crbm --crbm-hidden 8 --actions walking --data " + dir.string() + " --out ";
+  const std::string common =
+      " -q --model crbm --crbm-hidden 8 --actions walking --data " + dir.string() + " --out ";
   const auto a = tmp.path() / "a", b = tmp.path() / "b";
   std::string log;
   ASSERT_EQ(run("train" + common + a.string() + " --epochs 2", &log), 0) << log;
@@ -240,16 +321,21 @@ TEST(CliTrain, CrbmTrainsResumesAndEvaluatesOnRealData) {
   ASSERT_EQ(run("train" + common + b.string() + " --epochs 2 --resume", &log), 0) << log;
   EXPECT_EQ(params_of(a / "checkpoint.safetensors"), params_of(b / "checkpoint.safetensors"));
   const std::string model = (a / "checkpoint.safetensors").string();
-  ASSERT_EQ(run("eval -q --format csv --actions walking --data " + dir.string() + " --model " + model, &log), 0) << log;
+  ASSERT_EQ(
+      run("eval -q --format csv --actions walking --data " + dir.string() + " --model " + model,
+          &log),
+      0)
+      << log;
   EXPECT_NE(log.find("crbm (" + model + "),walking,ok,"), std::string::npos) << log;
 }
 
 TEST(CliTrain, MlpTrainsResumesExportsAndPredictsOnRealData) {
   ERD_REQUIRE_DATA(dir);
   erd::testing::TempDir tmp;
-  const std::string common = " -q --model mlp --mlp-blocks 3 --batch 16 --actions walking "
-                             "--checkpoint-every 2 --validate-every 0 --data " +
-                             dir.string() + " --out ";
+  const std::string common =
+      " -q --model mlp --mlp-blocks 3 --batch 16 --actions walking "
+      "--checkpoint-every 2 --validate-every 0 --data " +
+      dir.string() + " --out ";
   const auto a = tmp.path() / "a", b = tmp.path() / "b";
   std::string log;
   ASSERT_EQ(run("--threads 1 train" + common + a.string() + " --iterations 5", &log), 0) << log;
@@ -262,14 +348,15 @@ TEST(CliTrain, MlpTrainsResumesExportsAndPredictsOnRealData) {
             2)
       << "a changed recipe is refused: " << log;
   const std::string half = (tmp.path() / "mlp16.safetensors").string();
-  ASSERT_EQ(run("export -q --half --model " + (a / "checkpoint.safetensors").string() + " --out " +
-                    half,
-                &log),
-            0)
+  ASSERT_EQ(
+      run("export -q --half --model " + (a / "checkpoint.safetensors").string() + " --out " + half,
+          &log),
+      0)
       << log;
-  ASSERT_EQ(run("eval -q --format csv --actions walking --data " + dir.string() + " --model " + half,
-                &log),
-            0)
+  ASSERT_EQ(
+      run("eval -q --format csv --actions walking --data " + dir.string() + " --model " + half,
+          &log),
+      0)
       << log;
   EXPECT_NE(log.find("mlp (" + half + "),walking,ok,"), std::string::npos) << log;
   const std::string bvh = (tmp.path() / "p.bvh").string();
@@ -293,22 +380,26 @@ TEST(CliTrain, GpdmFitsResumesAndEvaluatesOnRealData) {
   ERD_REQUIRE_DATA(dir);
   erd::testing::TempDir tmp;
   // 12 walking blocks of 10 frames: N = 120, a fraction of a second per outer iteration.
-  const std::string common =
-      " -q --model gpdm --gpdm-frames 10 --data " + dir.string() + " --out ";
+  const std::string common = " -q --model gpdm --gpdm-frames 10 --data " + dir.string() + " --out ";
   const auto a = tmp.path() / "a", b = tmp.path() / "b";
   std::string log;
-  ASSERT_EQ(run("--threads 1 train" + common + a.string() + " --gpdm-iterations 3", &log), 0) << log;
-  ASSERT_EQ(run("--threads 1 train" + common + b.string() + " --gpdm-iterations 1", &log), 0) << log;
-  ASSERT_EQ(run("--threads 1 train" + common + b.string() + " --gpdm-iterations 3 --resume", &log), 0) << log;
-  EXPECT_EQ(f64_tensors_of(a / "checkpoint.safetensors"), f64_tensors_of(b / "checkpoint.safetensors"));
+  ASSERT_EQ(run("--threads 1 train" + common + a.string() + " --gpdm-iterations 3", &log), 0)
+      << log;
+  ASSERT_EQ(run("--threads 1 train" + common + b.string() + " --gpdm-iterations 1", &log), 0)
+      << log;
+  ASSERT_EQ(run("--threads 1 train" + common + b.string() + " --gpdm-iterations 3 --resume", &log),
+            0)
+      << log;
+  EXPECT_EQ(f64_tensors_of(a / "checkpoint.safetensors"),
+            f64_tensors_of(b / "checkpoint.safetensors"));
   std::ifstream csv(a / "log.csv");
   std::string header;
   std::getline(csv, header);
   EXPECT_EQ(header, "outer,objective,scg_cycles,seconds");
   const std::string model = (a / "checkpoint.safetensors").string();
   for (const char* mode : {"map", "nearest"}) {
-    ASSERT_EQ(run("--threads 1 eval -q --format csv --actions walking --gpdm-conditioning " + std::string(mode) +
-                      " --data " + dir.string() + " --model " + model,
+    ASSERT_EQ(run("--threads 1 eval -q --format csv --actions walking --gpdm-conditioning " +
+                      std::string(mode) + " --data " + dir.string() + " --model " + model,
                   &log),
               0)
         << log;
