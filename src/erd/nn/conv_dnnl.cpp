@@ -70,9 +70,9 @@ class Operand {
 // The same sizes in the layout the primitive chooses.
 memory::desc any(const memory::desc& d) { return memory::desc(d.dims(), d.data_type(), Tag::any); }
 
-// Every primitive gets its scratch buffer from us, allocated once with the layer: left to
-// oneDNN, it is allocated and freed on every call (page faults and zeroing were a fifth of a
-// training step in bench_pose_cnn).
+// Every primitive gets its scratch buffer from us, allocated once with the layer, instead of
+// oneDNN allocating one per call (bench_pose_cnn measured the same speed either way; kept so
+// that a step allocates nothing).
 dnnl::primitive_attr own_scratchpad() {
   dnnl::primitive_attr attr;
   attr.set_scratchpad_mode(dnnl::scratchpad_mode::user);
