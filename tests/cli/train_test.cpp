@@ -42,6 +42,11 @@ const char* kTiny =
     "--stride 50 "
     "--checkpoint-every 3 --validate-every 0 --noise 0:0.1 --seed 5";
 
+// The tiny run's arguments on the data set `data`, into `out`.
+std::string tiny_args(const std::filesystem::path& data, const std::filesystem::path& out) {
+  return std::string(kTiny) + " --data " + data.string() + " --out " + out.string();
+}
+
 std::vector<std::vector<float>> params_of(const std::filesystem::path& file) {
   std::vector<std::vector<float>> out;
   for (const auto& t : io::read_safetensors(file).tensors) {
@@ -216,7 +221,7 @@ TEST(CliTrain, AFailedCheckpointWriteKeepsThePreviousOneOnRealData) {
   ERD_REQUIRE_DATA(dir);
   erd::testing::TempDir tmp;
   const auto c = tmp.path() / "c";
-  const std::string args = std::string(kTiny) + " --data " + dir.string() + " --out " + c.string();
+  const std::string args = tiny_args(dir, c);
   std::string log;
   ASSERT_EQ(run(args + " --iterations 3", &log), 0) << log;
   const auto before = params_of(c / "checkpoint.safetensors");
@@ -247,20 +252,16 @@ TEST(CliTrain, AFullDiskKeepsThePreviousCheckpointOnRealData) {
   const auto c = tmp.path() / "c", full = tmp.path() / "full";
   std::filesystem::create_directories(full);
   std::string log;
-  ASSERT_EQ(run(std::string(kTiny) + " --data " + dir.string() + " --out " + c.string() +
-                    " --iterations 3",
-                &log),
-            0)
-      << log;
+  ASSERT_EQ(run(tiny_args(dir, c) + " --iterations 3", &log), 0) << log;
   const auto before = params_of(c / "checkpoint.safetensors");
   // Inside the namespace: mount, copy the run in, resume, copy the outcome out (the mount
   // disappears with the namespace).
-  const std::string script =
-      "mount -t tmpfs -o size=100k tmpfs " + full.string() + " && cp -a " + c.string() + "/. " +
-      full.string() + "/ && { " + ERD_BINARY + " " + kTiny + " --data " + dir.string() + " --out " +
-      full.string() + " --iterations 6 --resume; s=$?; cp " + full.string() +
-      "/checkpoint.safetensors " + tmp.path().string() + "/after.safetensors; ls -a " +
-      full.string() + " > " + tmp.path().string() + "/listing; exit $s; }";
+  const std::string script = "mount -t tmpfs -o size=100k tmpfs " + full.string() + " && cp -a " +
+                             c.string() + "/. " + full.string() + "/ && { " + ERD_BINARY + " " +
+                             tiny_args(dir, full) + " --iterations 6 --resume; s=$?; cp " +
+                             full.string() + "/checkpoint.safetensors " + tmp.path().string() +
+                             "/after.safetensors; ls -a " + full.string() + " > " +
+                             tmp.path().string() + "/listing; exit $s; }";
   std::string text;
   EXPECT_EQ(shell("unshare -rm bash -c '" + script + "'", &text), 1) << text;
   EXPECT_NE(text.find("checkpoint.safetensors: write failed: No space left on device"),
@@ -280,11 +281,7 @@ TEST(CliTrain, AnUnwritableRunFolderFailsCleanlyOnRealData) {
   erd::testing::TempDir tmp;
   const auto c = tmp.path() / "c";
   std::string log;
-  ASSERT_EQ(run(std::string(kTiny) + " --data " + dir.string() + " --out " + c.string() +
-                    " --iterations 3",
-                &log),
-            0)
-      << log;
+  ASSERT_EQ(run(tiny_args(dir, c) + " --iterations 3", &log), 0) << log;
   const auto before = params_of(c / "checkpoint.safetensors");
   namespace fs = std::filesystem;
   std::string as_user;
@@ -300,9 +297,8 @@ TEST(CliTrain, AnUnwritableRunFolderFailsCleanlyOnRealData) {
                     fs::perm_options::remove);
   }
   std::string text;
-  const int status = shell(as_user + ERD_BINARY + " " + kTiny + " --data " + dir.string() +
-                               " --out " + c.string() + " --iterations 6 --resume",
-                           &text);
+  const int status =
+      shell(as_user + ERD_BINARY + " " + tiny_args(dir, c) + " --iterations 6 --resume", &text);
   fs::permissions(c, fs::perms::owner_write, fs::perm_options::add);
   EXPECT_EQ(status, 1) << text;
   EXPECT_NE(text.find("cannot create: Permission denied"), std::string::npos) << text;
