@@ -1,7 +1,7 @@
 // File: bench/bench_util.h
 //
 // What every benchmark program needs: its `--name value` flags, the median of timed runs, and
-// the machine's SGEMM peak (the yardstick for "fraction of peak": OpenBLAS on a 2048^3
+// the machine's SGEMM peak (the yardstick for "fraction of peak": nn::gemm on a 2048^3
 // product, best of 4, on the threads already set with nn::set_gemm_threads).
 #pragma once
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -59,3 +61,41 @@ TEST(Gemm, SingleRowProductsTakeTheVectorPathAndAgree) {
 
 }  // namespace
 }  // namespace erd::nn
+
+namespace erd::nn {
+namespace {
+
+// Few rows times a wide B^T goes through the transposed product (gemm.cpp); padded strides
+// check that it reads A and B and writes C by their leading dimensions, beta 0 that it does
+// not read what C held.
+TEST(Gemm, FewRowsTimesAWideTransposedBAgreeWithStrides) {
+  std::mt19937 gen(9);
+  std::uniform_real_distribution<float> u(-1, 1);
+  const Index M = 20, N = 2051, K = 9, lda = K + 3, ldb = K + 1, ldc = N + 5;
+  std::vector<float> A(M * lda), B(N * ldb);
+  for (auto& v : A) v = u(gen);
+  for (auto& v : B) v = u(gen);
+  for (float beta : {0.0f, 0.5f}) {
+    std::vector<float> C(M * ldc), R(M * ldc);
+    for (std::size_t k = 0; k < C.size(); ++k) C[k] = R[k] = u(gen);
+    if (beta == 0.0f) {
+      for (Index i = 0; i < M; ++i) std::fill_n(C.begin() + i * ldc, N, std::nanf(""));
+    }
+    gemm<float>(false, true, M, N, K, 1.5f, A.data(), lda, B.data(), ldb, beta, C.data(), ldc);
+    gemm_reference<float>(false, true, M, N, K, 1.5f, A.data(), lda, B.data(), ldb, beta, R.data(),
+                          ldc);
+    for (std::size_t k = 0; k < C.size(); ++k) ASSERT_NEAR(C[k], R[k], 1e-5) << beta << " " << k;
+  }
+}
+
+TEST(Gemm, FloatBetaZeroIgnoresWhatCHeldAndAnEmptySumScalesC) {
+  std::vector<float> A = {1, 2, 3, 4}, B = {3, 4, 5, 6}, C(4, std::nanf(""));
+  gemm<float>(false, false, 2, 2, 2, 1.0f, A.data(), 2, B.data(), 2, 0.0f, C.data(), 2);
+  EXPECT_EQ(C, (std::vector<float>{13, 16, 29, 36}));
+  gemm<float>(false, false, 2, 2, 0, 1.0f, A.data(), 2, B.data(), 2, 0.5f, C.data(), 2);
+  EXPECT_EQ(C, (std::vector<float>{6.5f, 8, 14.5f, 18}));
+}
+
+}  // namespace
+}  // namespace erd::nn
+

@@ -1,10 +1,14 @@
 #include "erd/nn/gemm.h"
 
 #include <cblas.h>
+#include <dnnl.h>
 
 #include <limits>
+#include <vector>
 
 #include "erd/core/error.h"
+
+extern "C" void omp_set_num_threads(int n);  // libgomp, the runtime Debian's oneDNN is built on
 
 namespace erd::nn {
 namespace {
@@ -14,6 +18,11 @@ int blas_int(Index v, const char* what) {
   ERD_CHECK(v >= 0 && v <= std::numeric_limits<int>::max(), ErrorKind::kShape, "gemm: ", what,
             " = ", v, " does not fit a BLAS int");
   return static_cast<int>(v);
+}
+
+void check_dnnl(dnnl_status_t status) {
+  ERD_CHECK(status == dnnl_success, ErrorKind::kInternal, "gemm: oneDNN's sgemm failed (status ",
+            static_cast<int>(status), ")");
 }
 
 }  // namespace
@@ -35,10 +44,35 @@ void gemm<float>(bool trans_a, bool trans_b, Index M, Index N, Index K, float al
     }
     return;
   }
-  cblas_sgemm(CblasRowMajor, trans_a ? CblasTrans : CblasNoTrans,
-              trans_b ? CblasTrans : CblasNoTrans, blas_int(M, "M"), blas_int(N, "N"),
-              blas_int(K, "K"), alpha, A, blas_int(lda, "lda"), B, blas_int(ldb, "ldb"), beta, C,
-              blas_int(ldc, "ldc"));
+  if (K == 0) {  // an empty sum: C = beta C, which oneDNN's sgemm skips (it leaves C as it was)
+    for (Index i = 0; i < M; ++i) {
+      float* c = C + i * ldc;
+      for (Index j = 0; j < N; ++j) c[j] = beta == 0.0f ? 0.0f : beta * c[j];
+    }
+    return;
+  }
+  // oneDNN's sgemm, not OpenBLAS's: Debian's OpenBLAS 0.3.21 does not know Zen 5 and runs its
+  // Cooperlake kernels there, at about half of oneDNN's speed on every shape the networks use
+  // (bench_gemm).
+  if (!trans_a && trans_b && M >= 16 && M <= 128 && N >= 2048) {
+    // A few rows times a wide B^T (an LSTM's recurrent step, B = 32 and 4 H = 4000): oneDNN's
+    // kernel for this shape runs at a third of its speed, the transposed product
+    // C^T = B A^T at full speed; the transpose back costs M N of the 2 M N K.
+    thread_local std::vector<float> ct;
+    ct.resize(static_cast<std::size_t>(M * N));
+    check_dnnl(dnnl_sgemm('N', 'T', N, M, K, alpha, B, ldb, A, lda, 0.0f, ct.data(), M));
+    for (Index i = 0; i < M; ++i) {
+      float* c = C + i * ldc;
+      if (beta == 0.0f) {
+        for (Index j = 0; j < N; ++j) c[j] = ct[static_cast<std::size_t>(j * M + i)];
+      } else {
+        for (Index j = 0; j < N; ++j) c[j] = beta * c[j] + ct[static_cast<std::size_t>(j * M + i)];
+      }
+    }
+    return;
+  }
+  check_dnnl(dnnl_sgemm(trans_a ? 'T' : 'N', trans_b ? 'T' : 'N', M, N, K, alpha, A, lda, B, ldb,
+                        beta, C, ldc));
 }
 
 template <>
@@ -74,6 +108,9 @@ template void gemm_reference<float>(bool, bool, Index, Index, Index, float, cons
 template void gemm_reference<double>(bool, bool, Index, Index, Index, double, const double*, Index,
                                      const double*, Index, double, double*, Index);
 
-void set_gemm_threads(int n) { openblas_set_num_threads(n); }
+void set_gemm_threads(int n) {
+  openblas_set_num_threads(n);  // double and matrix-vector products
+  omp_set_num_threads(n);       // oneDNN's sgemm
+}
 
 }  // namespace erd::nn

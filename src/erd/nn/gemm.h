@@ -3,7 +3,8 @@
 // The one door to BLAS: C = alpha * op(A) * op(B) + beta * C on row-major matrices, for
 // float (training) and double (gradient checks). Every matrix product of the network
 // core goes through here, so the BLAS path stays visible and measurable
-// (bench_gemm compares it with gemm_reference, the naive triple loop tests use).
+// (tests compare it with gemm_reference, a naive triple loop; bench_gemm times it against
+// OpenBLAS on the shapes the networks run).
 //
 //   // y[N, O] = x[N, I] * W^T with W stored [O, I] (PyTorch nn.Linear layout)
 //   gemm(false, true, N, O, I, 1.0f, x, I, W, I, 0.0f, y, O);
