@@ -1,12 +1,15 @@
 // bench_erd: erd's ERD and LSTM-3LR against PyTorch on this CPU, same shapes, same thread
 // count, in one invocation: a full training step (batch 16, 100 steps, 54 dims, SGD with
 // clipping) and a batch-1 generation step. Prints both sides, the ratio, the achieved
-// GFLOP/s and the fraction of the SGEMM peak measured here (2048^3), and peak memory.
+// GFLOP/s and the fraction of the SGEMM peak measured here (2048^3), and peak memory. Our
+// training step runs twice: on oneDNN's sgemm (the default) and on OpenBLAS's
+// (ERD_SGEMM=openblas), the BLAS PyTorch uses.
 //
 //   build/bench/bench_erd [--steps 5] [--threads 2] [--python /usr/bin/python3]
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <sys/wait.h>
@@ -58,23 +61,29 @@ int main(int argc, char** argv) {
     std::printf(
         "bench_erd: batch 16, 100 steps, 54 dims, %d timed steps (median), %d threads, %s build\n",
         steps, threads, ERD_BUILD_TYPE);
-    std::printf("SGEMM 2048^3 peak measured here: %.1f GFLOP/s\n", peak);
+    std::printf("SGEMM 2048^3 peak measured here (nn::gemm, oneDNN): %.1f GFLOP/s\n", peak);
     std::printf("%-9s %-12s %10s %10s %7s %9s %7s\n", "model", "case", "PyTorch", "erd", "ratio",
                 "GFLOP/s", "% peak");
     for (const std::string model : {"erd", "lstm3lr"}) {
       const auto config = model == "erd" ? erd::models::erd_paper_config(54)
                                          : erd::models::lstm3lr_paper_config(54);
       const double gflop = 3.0 * erd::train::forward_flops(config, 16 * 100) / 1e9;
-      const SideResult ours = run_side(std::string(ERD_BINARY) + " --threads " +
+      const std::string ours_command = std::string(ERD_BINARY) + " --threads " +
                                        std::to_string(threads) + " bench --model " + model +
-                                       " --batch 16 --seq 100 --steps " + std::to_string(steps));
+                                       " --batch 16 --seq 100 --steps " + std::to_string(steps);
+      const SideResult ours = run_side(ours_command);
+      // The same on OpenBLAS's sgemm, the BLAS PyTorch's products run on: what the core is
+      // worth without the faster BLAS.
+      const SideResult ours_openblas = run_side("ERD_SGEMM=openblas " + ours_command);
       const SideResult torch =
           run_side(python + " " + ERD_BENCH_DIR + "/torch_erd.py " + model + " 16 100 " +
                    std::to_string(steps) + " " + std::to_string(threads));
-      const double gflops = gflop / ours.train_s;
-      std::printf("%-9s %-12s %9.3fs %9.3fs %6.2fx %9.1f %6.1f%%\n", model.c_str(), "train step",
-                  torch.train_s, ours.train_s, torch.train_s / ours.train_s, gflops,
-                  100.0 * gflops / peak);
+      for (const auto& [what, side] : {std::pair{"train step", &ours}, {"  (OpenBLAS)", &ours_openblas}}) {
+        const double gflops = gflop / side->train_s;
+        std::printf("%-9s %-12s %9.3fs %9.3fs %6.2fx %9.1f %6.1f%%\n", model.c_str(), what,
+                    torch.train_s, side->train_s, torch.train_s / side->train_s, gflops,
+                    100.0 * gflops / peak);
+      }
       std::printf("%-9s %-12s %8.3fms %8.3fms %6.2fx\n", model.c_str(), "gen step", torch.gen_ms,
                   ours.gen_ms, torch.gen_ms / ours.gen_ms);
       std::printf("%-9s %-12s %8.0fMB %8.0fMB %6.2fx   (process peak RSS; PyTorch %s)\n",

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace erd::nn {
@@ -94,6 +96,25 @@ TEST(Gemm, FloatBetaZeroIgnoresWhatCHeldAndAnEmptySumScalesC) {
   EXPECT_EQ(C, (std::vector<float>{13, 16, 29, 36}));
   gemm<float>(false, false, 2, 2, 0, 1.0f, A.data(), 2, B.data(), 2, 0.5f, C.data(), 2);
   EXPECT_EQ(C, (std::vector<float>{6.5f, 8, 14.5f, 18}));
+}
+
+}  // namespace
+}  // namespace erd::nn
+
+namespace erd::nn {
+namespace {
+
+// The same products on OpenBLAS's sgemm (ERD_SGEMM is read once per process, so in a child).
+TEST(Gemm, TheOpenBlasBackendAgreesAndAnUnknownOneIsRefused) {
+  const auto child = [](const char* backend) {
+    std::string command = std::string("ERD_SGEMM=") + backend + " " +
+                          ::testing::internal::GetArgvs()[0] +
+                          " --gtest_filter='Gemm.*Agree*:Gemm.Float*' --gtest_brief=1 > /dev/null 2>&1";
+    return std::system(command.c_str());
+  };
+  if (std::getenv("ERD_SGEMM") != nullptr) GTEST_SKIP() << "already the child";
+  EXPECT_EQ(child("openblas"), 0);
+  EXPECT_NE(child("mkl"), 0);
 }
 
 }  // namespace

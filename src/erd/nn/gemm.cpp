@@ -3,7 +3,9 @@
 #include <cblas.h>
 #include <dnnl.h>
 
+#include <cstdlib>
 #include <limits>
+#include <string_view>
 #include <vector>
 
 #include "erd/core/error.h"
@@ -18,6 +20,23 @@ int blas_int(Index v, const char* what) {
   ERD_CHECK(v >= 0 && v <= std::numeric_limits<int>::max(), ErrorKind::kShape, "gemm: ", what,
             " = ", v, " does not fit a BLAS int");
   return static_cast<int>(v);
+}
+
+enum class SgemmBackend { kOneDnn, kOpenBlas };
+
+// ERD_SGEMM=openblas runs the float products on OpenBLAS's sgemm, the one PyTorch's CPU
+// matrix products use, so a benchmark can show what the BLAS alone is worth (bench_erd).
+SgemmBackend sgemm_backend() {
+  static const SgemmBackend backend = [] {
+    const char* v = std::getenv("ERD_SGEMM");
+    if (v == nullptr || std::string_view(v).empty() || std::string_view(v) == "onednn") {
+      return SgemmBackend::kOneDnn;
+    }
+    ERD_CHECK(std::string_view(v) == "openblas", ErrorKind::kInvalidArgument,
+              "environment variable ERD_SGEMM = '", v, "': expected onednn (the default) or openblas");
+    return SgemmBackend::kOpenBlas;
+  }();
+  return backend;
 }
 
 void check_dnnl(dnnl_status_t status) {
@@ -44,6 +63,16 @@ void gemm<float>(bool trans_a, bool trans_b, Index M, Index N, Index K, float al
     }
     return;
   }
+  // oneDNN's sgemm by default, not OpenBLAS's: Debian's OpenBLAS 0.3.21 does not know Zen 5 and
+  // runs its Cooperlake kernels there, at about half of oneDNN's speed on every shape the
+  // networks use (bench_gemm).
+  if (sgemm_backend() == SgemmBackend::kOpenBlas) {
+    cblas_sgemm(CblasRowMajor, trans_a ? CblasTrans : CblasNoTrans,
+                trans_b ? CblasTrans : CblasNoTrans, blas_int(M, "M"), blas_int(N, "N"),
+                blas_int(K, "K"), alpha, A, blas_int(lda, "lda"), B, blas_int(ldb, "ldb"), beta, C,
+                blas_int(ldc, "ldc"));
+    return;
+  }
   if (K == 0) {  // an empty sum: C = beta C, which oneDNN's sgemm skips (it leaves C as it was)
     for (Index i = 0; i < M; ++i) {
       float* c = C + i * ldc;
@@ -51,9 +80,6 @@ void gemm<float>(bool trans_a, bool trans_b, Index M, Index N, Index K, float al
     }
     return;
   }
-  // oneDNN's sgemm, not OpenBLAS's: Debian's OpenBLAS 0.3.21 does not know Zen 5 and runs its
-  // Cooperlake kernels there, at about half of oneDNN's speed on every shape the networks use
-  // (bench_gemm).
   if (!trans_a && trans_b && M >= 16 && M <= 128 && N >= 2048) {
     // A few rows times a wide B^T (an LSTM's recurrent step, B = 32 and 4 H = 4000): oneDNN's
     // kernel for this shape runs at a third of its speed, the transposed product

@@ -4,7 +4,9 @@
 // float (training) and double (gradient checks). Every matrix product of the network
 // core goes through here, so the BLAS path stays visible and measurable
 // (tests compare it with gemm_reference, a naive triple loop; bench_gemm times it against
-// OpenBLAS on the shapes the networks run).
+// OpenBLAS on the shapes the networks run). Float runs on oneDNN's sgemm (twice OpenBLAS's
+// speed on Zen 5), single rows on OpenBLAS's sgemv, double on OpenBLAS's dgemm; the
+// environment variable ERD_SGEMM=openblas puts float on OpenBLAS's sgemm too.
 //
 //   // y[N, O] = x[N, I] * W^T with W stored [O, I] (PyTorch nn.Linear layout)
 //   gemm(false, true, N, O, I, 1.0f, x, I, W, I, 0.0f, y, O);
@@ -23,7 +25,8 @@ template <typename T>
 void gemm_reference(bool trans_a, bool trans_b, Index M, Index N, Index K, T alpha, const T* A,
                     Index lda, const T* B, Index ldb, T beta, T* C, Index ldc);
 
-// Threads BLAS may use; set once at start-up with core::set_threads.
+// Threads BLAS may use (OpenBLAS's and oneDNN's OpenMP threads); set once at start-up with
+// core::set_threads, from the thread that will call gemm.
 void set_gemm_threads(int n);
 
 }  // namespace erd::nn
