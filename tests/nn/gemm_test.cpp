@@ -120,3 +120,30 @@ TEST(Gemm, TheOpenBlasBackendAgreesAndAnUnknownOneIsRefused) {
 }  // namespace
 }  // namespace erd::nn
 
+namespace erd::nn {
+namespace {
+
+// `--threads` must not change results (docs/cli.md): the weight-gradient shape of a decoder
+// (a long sum over batch x time) and a recurrent step, bit for bit on one and two threads.
+TEST(Gemm, ResultsDoNotDependOnTheThreadCount) {
+  std::mt19937 gen(10);
+  std::uniform_real_distribution<float> u(-1, 1);
+  struct Shape { bool ta, tb; Index M, N, K; };
+  for (const Shape s : {Shape{true, false, 54, 100, 4800}, Shape{false, true, 32, 4000, 200},
+                        Shape{false, false, 300, 200, 100}}) {
+    std::vector<float> A(s.M * s.K), B(s.K * s.N), C1(s.M * s.N, 0.25f), C2(C1);
+    for (auto& v : A) v = u(gen);
+    for (auto& v : B) v = u(gen);
+    const Index lda = s.ta ? s.M : s.K, ldb = s.tb ? s.K : s.N;
+    set_gemm_threads(1);
+    gemm<float>(s.ta, s.tb, s.M, s.N, s.K, 1.0f, A.data(), lda, B.data(), ldb, 1.0f, C1.data(), s.N);
+    set_gemm_threads(2);
+    gemm<float>(s.ta, s.tb, s.M, s.N, s.K, 1.0f, A.data(), lda, B.data(), ldb, 1.0f, C2.data(), s.N);
+    EXPECT_EQ(C1, C2) << s.M << " x " << s.N << " x " << s.K;
+  }
+  set_gemm_threads(1);
+}
+
+}  // namespace
+}  // namespace erd::nn
+
