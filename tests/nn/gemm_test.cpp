@@ -36,12 +36,6 @@ TEST(Gemm, BetaZeroIgnoresWhatCHeld) {
   EXPECT_EQ(C[0], 11.0);
 }
 
-}  // namespace
-}  // namespace erd::nn
-
-namespace erd::nn {
-namespace {
-
 TEST(Gemm, SingleRowProductsTakeTheVectorPathAndAgree) {
   std::mt19937 gen(8);
   std::uniform_real_distribution<float> u(-1, 1);
@@ -60,12 +54,6 @@ TEST(Gemm, SingleRowProductsTakeTheVectorPathAndAgree) {
     }
   }
 }
-
-}  // namespace
-}  // namespace erd::nn
-
-namespace erd::nn {
-namespace {
 
 // Few rows times a wide B^T goes through the transposed product (gemm.cpp); padded strides
 // check that it reads A and B and writes C by their leading dimensions, beta 0 that it does
@@ -98,12 +86,6 @@ TEST(Gemm, FloatBetaZeroIgnoresWhatCHeldAndAnEmptySumScalesC) {
   EXPECT_EQ(C, (std::vector<float>{6.5f, 8, 14.5f, 18}));
 }
 
-}  // namespace
-}  // namespace erd::nn
-
-namespace erd::nn {
-namespace {
-
 // The same products on OpenBLAS's sgemm (ERD_SGEMM is read once per process, so in a child).
 TEST(Gemm, TheOpenBlasBackendAgreesAndAnUnknownOneIsRefused) {
   const auto child = [](const char* backend) {
@@ -116,12 +98,6 @@ TEST(Gemm, TheOpenBlasBackendAgreesAndAnUnknownOneIsRefused) {
   EXPECT_EQ(child("openblas"), 0);
   EXPECT_NE(child("mkl"), 0);
 }
-
-}  // namespace
-}  // namespace erd::nn
-
-namespace erd::nn {
-namespace {
 
 // `--threads` must not change results (docs/cli.md): the weight-gradient shape of a decoder
 // (a long sum over batch x time) and a recurrent step, bit for bit on one and two threads.
