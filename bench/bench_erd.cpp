@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
       const SideResult ours = run_side(ours_command);
       // The same on OpenBLAS's sgemm, the BLAS PyTorch's products run on: what the core is
       // worth without the faster BLAS.
-      const SideResult ours_openblas = run_side("ERD_SGEMM=openblas " + ours_command);
+      const SideResult ours_openblas = run_side("env ERD_SGEMM=openblas " + ours_command);
       const SideResult torch =
           run_side(python + " " + ERD_BENCH_DIR + "/torch_erd.py " + model + " 16 100 " +
                    std::to_string(steps) + " " + std::to_string(threads));
