@@ -20,6 +20,15 @@ option(ERD_FUZZ "Build the libFuzzer targets (clang; with ASan and UBSan)" OFF)
 # (Debian: libopenmpi-dev openmpi-bin); without it erd runs as one process.
 option(ERD_WITH_MPI "Build with MPI if it is found" ON)
 
+# ccache when installed (scripts/setup.sh installs it): CI builds a fresh clone three times
+# (Release, ASan + UBSan, TSan); with paths taken relative to the source tree and the working
+# directory left out of the hash, a clone at another path reuses the objects of the last one.
+find_program(ERD_CCACHE ccache)
+if(ERD_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}
+                                  CCACHE_NOHASHDIR=1 ${ERD_CCACHE})
+endif()
+
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 # GCC 12 at -O3 reports -Wrestrict on plain std::string concatenation inside libstdc++
 # (GCC bug 105329, fixed in GCC 13): a false positive, so it is not allowed to fail the build.
@@ -50,7 +59,8 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 find_package(CLI11 REQUIRED)
-# oneDNN (libdnnl-dev) for the float convolutions of the video networks (nn/conv_dnnl.h).
+# oneDNN (libdnnl-dev) for the float convolutions of the video networks (nn/conv_dnnl.h) and
+# the float matrix products (nn/gemm.h).
 find_package(dnnl CONFIG REQUIRED)
 # OpenCV's video module for the optical-flow baseline: Debian's -dev packages ship no CMake or
 # pkg-config file for it, so the header directory and the three libraries are found directly.

@@ -2,12 +2,13 @@
 # Installs every Debian 12 package that erd needs to build and test (oneDNN with the OpenCL
 # files its CMake package insists on, only recommended by libdnnl-dev; clang-14 and its
 # runtime for the sanitizer and fuzzing build, ffmpeg for MP4, blender and three.js under
-# node for the BVH integration tests); with --bench also what
+# node for the BVH integration tests, ccache so that CI's three builds of a fresh clone reuse
+# the objects of the last one); with --bench also what
 # the side-by-side benchmarks run (PyTorch, GNU time). Idempotent: when everything is
 # present it does nothing (no apt-get update).
 set -euo pipefail
 packages=(
-  build-essential cmake pkg-config
+  build-essential cmake pkg-config ccache
   libeigen3-dev libopenblas-dev libzstd-dev libcli11-dev libpng-dev
   libgtest-dev libgmock-dev
   libopencv-video-dev
