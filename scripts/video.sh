@@ -3,10 +3,11 @@
 # detector (models/pf.safetensors) the paper's ERD labeller and forecaster, the same with the
 # detector's own conv6 maps added (--head, ours: the LSTM learns a correction of the per-frame
 # maps), a labeller from 170 short videos (Figure 7) and, for Figure 3's loss curves only, a
-# labeller from a random encoder; exports them to models/ as F16 (the random one is not
-# shipped), scores everything on subject 5 into results/video_label.md and
-# results/video_forecast.md and draws the figures into docs/images/. A model already in models/
-# is not trained again; each training resumes from runs/ when it was stopped.
+# labeller from a random encoder; exports them to models/ as F16, scores everything on
+# subject 5 into results/video_label.md and results/video_forecast.md and draws the figures
+# into docs/images/. A model already in models/ is not trained again (shipped: the detector
+# and the two --head models; the others are trained again); each training resumes from runs/
+# when it was stopped.
 #
 # The recipe is shortened for a 2-core CPU: 500 Adam steps of 4 clips of 25 frames (50,000
 # crops; 20-25 minutes per model on one core of an AVX-512 EPYC, two trainings side by side).
@@ -20,7 +21,14 @@ recipe=(--clips 4 --clip-steps 25 --iterations 500 --lr 1e-3 --lr-drops 400:0.1 
         --validate-every 50 --test-clips 8 --seed 1)
 train() {  # name, then video-train flags
   local name=$1; shift
-  [ -f "models/$name.log.csv" ] && return 0
+  # Done when the model is in models/ (the random labeller, never shipped: when its log is).
+  # The paper's labeller and forecaster and the 170-video labeller are not shipped (models/
+  # has a 150 MB budget), so a run of this script trains them again.
+  if [ "$name" = video-label-random ]; then
+    [ -f "models/$name.log.csv" ] && return 0
+  else
+    [ -f "models/$name.safetensors" ] && return 0
+  fi
   local resume=()
   [ -f "runs/$name/checkpoint.safetensors" ] && resume=(--resume)
   $erd --threads 1 video-train "$@" "${recipe[@]}" --out "runs/$name" "${resume[@]}"
