@@ -55,6 +55,36 @@ std::vector<std::vector<float>> params_of(const std::filesystem::path& file) {
   return out;
 }
 
+// A trained ERD and LSTM-3LR are printed beside the published numbers of their kind (Martinez
+// et al.'s re-evaluation; the LSTM-3LR's are filed as "lstm-3lr") and, on walking, beside the
+// ERD paper's Table 1 row.
+TEST(CliTrain, TrainedErdAndLstm3lrAreShownBesideTheirPublishedNumbers) {
+  ERD_REQUIRE_DATA(dir);
+  erd::testing::TempDir tmp;
+  const std::string data = " --data " + dir.string();
+  struct Kind { const char* model; const char* layers; const char* published_80ms; const char* table1; };
+  for (const Kind k : {Kind{"erd", " --encoder 8r --lstm 8 --decoder 8r", "| walking | published | 0.93 |",
+                            "ERD paper Table 1 (ERD)"},
+                       Kind{"lstm3lr", " --lstm 8,8", "| walking | published | 0.77 |",
+                            "ERD paper Table 1 (LSTM-3LR)"}}) {
+    const auto out = tmp.path() / k.model;
+    std::string log;
+    ASSERT_EQ(run(std::string("train -q --model ") + k.model + k.layers +
+                      " --batch 4 --seq 30 --stride 50 --iterations 1 --validate-every 0 --seed 5" +
+                      data + " --out " + out.string(),
+                  &log),
+              0)
+        << log;
+    ASSERT_EQ(run("eval -q --actions walking" + data + " --model " +
+                      (out / "checkpoint.safetensors").string(),
+                  &log),
+              0)
+        << log;
+    EXPECT_NE(log.find(k.published_80ms), std::string::npos) << k.model << "\n" << log;
+    EXPECT_NE(log.find(k.table1), std::string::npos) << k.model << "\n" << log;
+  }
+}
+
 TEST(CliTrain, ResumedRunEndsBitwiseWhereAnUninterruptedOneDoesOnRealData) {
   ERD_REQUIRE_DATA(dir);
   erd::testing::TempDir tmp;

@@ -160,9 +160,10 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset* dat
   if (name.ends_with(".safetensors")) {
     auto loaded = std::make_shared<train::LoadedModel>(train::load_model(std::string(name)));
     eval::Predictor inner = model_predictor(*loaded->model, loaded->norm);
-    // Published ERD and LSTM-3LR numbers are of the reference's Euclidean models.
+    // Published ERD and LSTM-3LR numbers are of the reference's Euclidean models, filed under
+    // the names eval/published.cpp gives them ("lstm-3lr", as the literature writes it).
     const std::string kind = loaded->model->config().name;
-    const std::string published = kind == "erd" || kind == "lstm3lr" ? kind : "";
+    const std::string published = kind == "erd" ? "erd" : kind == "lstm3lr" ? "lstm-3lr" : "";
     return {[loaded, inner](const Frames& observed, Index n_future) {
               return inner(observed, n_future);
             },
