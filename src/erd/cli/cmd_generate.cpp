@@ -38,10 +38,16 @@ int run_generate(const GenerateFlags& f, bool quiet) {
                  static_cast<long long>(frames), f.seconds, fps, prefix.description.c_str());
     return 0;
   }
-  // The checks compare with real motion: the training data of the paper's three actions.
+  // The checks compare with real motion of the same kind: a test window's own action in the
+  // training subjects (smoking moves far less than walking, so one mean for all would call a
+  // good smoking synthesis frozen), and the paper's three actions for a prefix from a file.
   const data::H36mDataset dataset(data::resolve_data_dir(f.prefix.data.data));
   NullProgress silent;
-  const data::TrainingSet train_set = data::build_training_set(dataset, {}, silent);
+  data::TrainingSetSpec spec;
+  if (!f.prefix.input) spec.actions = {f.prefix.action};
+  std::string reference;
+  for (const auto& a : spec.actions) reference += (reference.empty() ? "" : ", ") + a;
+  const data::TrainingSet train_set = data::build_training_set(dataset, spec, silent);
   const Index tail = std::min<Index>(50, frames);
   const Frames last = motion.slice_rows(frames - tail, tail);
   double data_speed = 0.0;
@@ -52,12 +58,10 @@ int run_generate(const GenerateFlags& f, bool quiet) {
   std::fprintf(
       stderr,
       "generate: %lld frames (%.1f s) after %s\n"
-      "  mean joint speed over the last %.1f s: %.1f mm/s (training data of walking, eating, "
-      "smoking: "
-      "%.1f mm/s)\n"
+      "  mean joint speed over the last %.1f s: %.1f mm/s (training data of %s: %.1f mm/s)\n"
       "  distance to the nearest training pose over the last %.1f s: %.1f mm (mean per-joint)\n",
       static_cast<long long>(frames), f.seconds, prefix.description.c_str(), tail / 25.0, speed,
-      data_speed, tail / 25.0, distance);
+      reference.c_str(), data_speed, tail / 25.0, distance);
   return 0;
 }
 
