@@ -160,15 +160,25 @@ TEST_F(MpiTraining, ShardedEvaluationPrintsWhatOneProcessPrintsOnRealData) {
                 &log),
             0)
       << log;
+  // A tiny ERD: networks predict kEvalBatch windows at a time, and ranks get whole groups.
+  ASSERT_EQ(run(std::string(ERD_BINARY) +
+                    " --threads 1 train -q --model erd --encoder 16r --lstm 16 --decoder 16r "
+                    "--batch 4 --seq 30 --iterations 2 --validate-every 0 --actions walking "
+                    "--data " + dir.string() + " --out " + (tmp.path() / "erd").string(),
+                &log),
+            0)
+      << log;
   const std::string args = " --threads 1 eval -q --actions walking,eating --protocol srnn8,w256 "
                            "--metric euler,mpjpe --format csv --data " + dir.string() +
                            " --model zero-velocity,6-gram," +
-                           (tmp.path() / "crbm" / "checkpoint.safetensors").string();
+                           (tmp.path() / "crbm" / "checkpoint.safetensors").string() + "," +
+                           (tmp.path() / "erd" / "checkpoint.safetensors").string();
   std::string one, two;
   ASSERT_EQ(run(mpirun(1) + args, &one), 0) << one;
   ASSERT_EQ(run(mpirun(2) + args, &two), 0) << two;
   EXPECT_EQ(one, two);
   EXPECT_NE(one.find("w256,10,mpjpe,crbm"), std::string::npos) << one;
+  EXPECT_NE(one.find("w256,10,mpjpe,erd"), std::string::npos) << one;
 }
 
 }  // namespace

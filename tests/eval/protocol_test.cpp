@@ -114,6 +114,49 @@ TEST(Protocol, SelectsTheWindowsAndTheMetric) {
   EXPECT_GT(mean80, 0.0);
 }
 
+TEST(Protocol, ABatchPredictorGetsTheWindowsInGroupsAndScoresTheSame) {
+  erd::testing::TempDir tmp;
+  for (int sub = 1; sub <= 2; ++sub) {
+    erd::testing::write_text(tmp.path() / ("S5/walking_" + std::to_string(sub) + ".txt"),
+                             erd::testing::synthetic_h36m_text(400, sub));
+  }
+  const data::H36mDataset d(tmp.path());
+  NullProgress quiet;
+  TestProtocol p;
+  p.windows = WindowProtocol::kW256;
+  const TestSet test = load_test_set(d, {"walking"}, quiet, p);
+  std::vector<std::size_t> sizes;
+  const BatchPredictor batch = [&sizes](std::span<const Frames> observed, Index n) {
+    sizes.push_back(observed.size());
+    std::vector<Frames> out;
+    for (const Frames& o : observed) out.push_back(baselines::zero_velocity_predict(o, n));
+    return out;
+  };
+  const Metric metrics[] = {Metric::kEuler, Metric::kMpjpe};
+  const auto one = evaluate_metrics(baselines::zero_velocity_predict, test, metrics, quiet);
+  const auto grouped =
+      evaluate_metrics(baselines::zero_velocity_predict, test, metrics, quiet, batch);
+  // 256 windows in 8 groups of kEvalBatch, in window order.
+  EXPECT_EQ(sizes, std::vector<std::size_t>(256 / kEvalBatch, kEvalBatch));
+  for (std::size_t m = 0; m < 2; ++m) {
+    ASSERT_EQ(grouped[m][0].window_errors.size(), 256u);
+    EXPECT_EQ(grouped[m][0].window_errors, one[m][0].window_errors);
+    EXPECT_EQ(grouped[m][0].mean_errors, one[m][0].mean_errors);
+  }
+  // A batch predictor that drops a window is refused, naming the action.
+  const BatchPredictor lossy = [](std::span<const Frames> observed, Index n) {
+    return std::vector<Frames>(observed.size() - 1, Frames(n, observed[0].cols()));
+  };
+  try {
+    evaluate_metrics(baselines::zero_velocity_predict, test, metrics, quiet, lossy);
+    ADD_FAILURE() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("walking: the predictor returned 31 predictions for 32"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Protocol, NamesParseBackAndBadNamesAreRefused) {
   for (const auto w : {WindowProtocol::kSrnn8, WindowProtocol::kW256, WindowProtocol::kAll})
     EXPECT_EQ(parse_window_protocol(window_protocol_name(w)), w);

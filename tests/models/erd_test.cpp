@@ -172,5 +172,44 @@ TEST(ErdModel, GmmSamplingIsSeededAndMostProbableMeanIsDeterministic) {
   EXPECT_THROW(model.generate(prefix, 5, GmmDecode::kSample, nullptr), Error);
 }
 
+TEST(ErdModel, BatchedGenerationEqualsOnePrefixAtATime) {
+  // generate_batch runs B prefixes as one [T, B, D] batch; every prediction must be the one
+  // generate() gives for that prefix alone (up to the order of float sums), for the
+  // Euclidean, GMM (most probable mean and seeded sampling) and LSTM-3LR forms.
+  for (const ErdConfig& c :
+       {tiny(OutputKind::kEuclidean), tiny(OutputKind::kGmm), tiny_lstm3lr()}) {
+    ErdModel model(c);
+    Rng rng(10);
+    model.init(rng);
+    const Index n = 6, future = 7, D = c.input_dims, B = 3;
+    std::vector<Frames> prefixes;
+    for (Index b = 0; b < B; ++b)
+      prefixes.emplace_back(n, D, random_floats(n * D, 20 + static_cast<unsigned>(b)));
+    const std::vector<Frames> together = model.generate_batch(prefixes, future);
+    ASSERT_EQ(together.size(), static_cast<std::size_t>(B));
+    for (Index b = 0; b < B; ++b) {
+      const Frames alone = model.generate(prefixes[b], future);
+      for (Index f = 0; f < future; ++f)
+        for (Index d = 0; d < D; ++d)
+          EXPECT_NEAR(together[b](f, d), alone(f, d), 1e-5) << c.name << " prefix " << b;
+    }
+    if (c.output != OutputKind::kGmm) continue;
+    std::vector<Rng> seeds = {Rng(1), Rng(2), Rng(3)};
+    std::vector<Rng*> rngs = {&seeds[0], &seeds[1], &seeds[2]};
+    const auto sampled = model.generate_batch(prefixes, future, GmmDecode::kSample, rngs);
+    for (Index b = 0; b < B; ++b) {
+      Rng own(static_cast<std::uint64_t>(b + 1));
+      const Frames alone = model.generate(prefixes[b], future, GmmDecode::kSample, &own);
+      for (Index f = 0; f < future; ++f)
+        for (Index d = 0; d < D; ++d) EXPECT_NEAR(sampled[b](f, d), alone(f, d), 1e-4);
+    }
+    EXPECT_THROW(model.generate_batch(prefixes, future, GmmDecode::kSample), Error);
+  }
+  // Prefixes of one batch must have one length.
+  ErdModel model(tiny(OutputKind::kEuclidean));
+  const std::vector<Frames> mixed = {Frames(3, 4), Frames(4, 4)};
+  EXPECT_THROW(model.generate_batch(mixed, 2), Error);
+}
+
 }  // namespace
 }  // namespace erd::models

@@ -251,7 +251,7 @@ int run_eval(const EvalFlags& flags, bool quiet) {
     }
     std::vector<std::vector<eval::ModelResults>> seeds(metrics.size());
     for (const auto& e : entries) {
-      auto per_metric = eval::evaluate_metrics(e.made.predict, test, metrics, progress);
+      auto per_metric = eval::evaluate_metrics(e.made.predict, test, metrics, progress, e.made.predict_batch);
       for (std::size_t m = 0; m < metrics.size(); ++m) {
         evs[m].results.push_back(
             {e.label, e.seed_of > 0 ? "" : e.published_as, std::move(per_metric[m])});

@@ -73,6 +73,17 @@ eval::Predictor model_predictor(models::ErdModel& model, const data::NormStats& 
   };
 }
 
+eval::BatchPredictor model_batch_predictor(models::ErdModel& model, const data::NormStats& norm) {
+  return [&model, &norm](std::span<const Frames> observed, Index n_future) {
+    std::vector<Frames> in;
+    in.reserve(observed.size());
+    for (const Frames& o : observed) in.push_back(data::normalize(o, norm));
+    std::vector<Frames> out = model.generate_batch(in, n_future);
+    for (Frames& f : out) f = data::unnormalize(f, norm);
+    return out;
+  };
+}
+
 std::vector<std::string> predictor_names() {
   return {"zero-velocity", "constant-velocity", "6-gram"};
 }
@@ -160,6 +171,7 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset* dat
   if (name.ends_with(".safetensors")) {
     auto loaded = std::make_shared<train::LoadedModel>(train::load_model(std::string(name)));
     eval::Predictor inner = model_predictor(*loaded->model, loaded->norm);
+    eval::BatchPredictor inner_batch = model_batch_predictor(*loaded->model, loaded->norm);
     // Published ERD and LSTM-3LR numbers are of the reference's Euclidean models, filed under
     // the names eval/published.cpp gives them ("lstm-3lr", as the literature writes it).
     const std::string kind = loaded->model->config().name;
@@ -169,7 +181,11 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset* dat
             },
             kind + " (" + std::string(name) + ")",
             published,
-            {}};
+            {},
+            false,
+            [loaded, inner_batch](std::span<const Frames> observed, Index n_future) {
+              return inner_batch(observed, n_future);
+            }};
   }
   throw Error(ErrorKind::kInvalidArgument, "unknown model \"" + std::string(name) + "\"");
 }

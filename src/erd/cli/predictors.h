@@ -39,10 +39,12 @@ struct MadePredictor {
   std::string published_as;        // the name of its published numbers (eval/published.h), or empty
   std::vector<std::string> notes;  // what a reader of the results must know (data excluded, ...)
   bool stochastic = false;         // its predictions depend on PredictorOptions::seed
+  eval::BatchPredictor predict_batch = {};  // networks: many windows at once (or empty)
 };
 // A trained network as a predictor: normalise the observed frames, generate, un-normalise
 // (ignored dims come back as the training mean). The model must outlive the predictor.
 eval::Predictor model_predictor(models::ErdModel& model, const data::NormStats& norm);
+eval::BatchPredictor model_batch_predictor(models::ErdModel& model, const data::NormStats& norm);
 
 // dataset: the Human3.6M files the 6-gram searches; nullptr where there are none (a store),
 // and then asking for the 6-gram is kInvalidArgument.

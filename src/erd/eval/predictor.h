@@ -9,11 +9,19 @@
 #pragma once
 
 #include <functional>
+#include <span>
+#include <vector>
 
 #include "erd/core/frames.h"
 
 namespace erd::eval {
 
 using Predictor = std::function<Frames(const Frames& observed, Index n_future)>;
+
+// Optional beside a Predictor, for models that predict many windows faster together (a
+// network turns one matrix-vector product per window and step into one GEMM): the
+// predictions of all `observed` (of one length), each the Predictor's up to float rounding.
+using BatchPredictor =
+    std::function<std::vector<Frames>(std::span<const Frames> observed, Index n_future)>;
 
 }  // namespace erd::eval

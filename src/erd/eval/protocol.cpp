@@ -172,14 +172,16 @@ double ActionResult::mean_cumulative_grid(Index grid_points) const {
 namespace {
 
 // Each window is predicted once and scored with every metric: results[m] for metrics[m].
-// With first_window >= 0 the windows are numbered from it across the whole test and this
-// process scores only those of its rank (number % ranks); the others keep zero errors for
-// the allreduce of evaluate_metrics, and the means are left to it.
+// Windows go in groups of `unit` (kEvalBatch with a batch predictor, else 1). With
+// first_group >= 0 the groups are numbered from it across the whole test and this process
+// scores only those of its rank (number % ranks); the others keep zero errors for the
+// allreduce of evaluate_metrics, and the means are left to it.
 std::vector<ActionResult> evaluate_action_metrics(const Predictor& predictor,
+                                                  const BatchPredictor& batch,
                                                   const TestAction& action,
                                                   std::span<const Metric> metrics,
                                                   const std::function<void()>& on_window,
-                                                  Index first_window = -1) {
+                                                  Index first_group = -1) {
   std::vector<ActionResult> rs(metrics.size());
   for (auto& r : rs) {
     r.action = action.action;
@@ -187,31 +189,51 @@ std::vector<ActionResult> evaluate_action_metrics(const Predictor& predictor,
   }
   if (!action.testable()) return rs;
   for (auto& r : rs) r.mean_errors.assign(data::kFutureFrames, 0.0);
-  for (std::size_t i = 0; i < action.windows.size(); ++i) {
-    const data::TestWindow& w = action.windows[i];
-    if (first_window >= 0 &&
-        (first_window + static_cast<Index>(i)) % dist::size() != dist::rank()) {
-      for (auto& r : rs) r.window_errors.emplace_back(data::kFutureFrames, 0.0);
+  const auto n = static_cast<Index>(action.windows.size());
+  const Index unit = batch ? kEvalBatch : 1;
+  for (Index first = 0; first < n; first += unit) {
+    const Index count = std::min(unit, n - first);
+    if (first_group >= 0 && (first_group + first / unit) % dist::size() != dist::rank()) {
+      for (Index i = 0; i < count; ++i)
+        for (auto& r : rs) r.window_errors.emplace_back(data::kFutureFrames, 0.0);
       continue;
     }
-    const Frames& seq = action.sequences[w.subaction - 1];
-    const Frames observed = seq.slice_rows(w.start, data::kObservedFrames);
-    const Frames truth = seq.slice_rows(w.start + data::kObservedFrames, data::kFutureFrames);
-    const Frames predicted = predictor(observed, data::kFutureFrames);
-    ERD_CHECK(predicted.rows() == data::kFutureFrames && predicted.cols() == truth.cols(),
-              ErrorKind::kShape, action.action, ": the predictor returned ", predicted.rows(), "x",
-              predicted.cols(), " frames, expected ", data::kFutureFrames, "x", truth.cols());
-    for (float v : predicted.values()) {
-      ERD_CHECK(std::isfinite(v), ErrorKind::kNumeric, action.action,
-                ": the predictor returned a non-finite value (window start ", w.start, ")");
+    std::vector<Frames> observed, truth;
+    for (Index i = first; i < first + count; ++i) {
+      const data::TestWindow& w = action.windows[static_cast<std::size_t>(i)];
+      const Frames& seq = action.sequences[w.subaction - 1];
+      observed.push_back(seq.slice_rows(w.start, data::kObservedFrames));
+      truth.push_back(seq.slice_rows(w.start + data::kObservedFrames, data::kFutureFrames));
     }
-    for (std::size_t m = 0; m < metrics.size(); ++m) {
-      ActionResult& r = rs[m];
-      r.window_errors.push_back(metrics[m] == Metric::kEuler ? euler_frame_errors(truth, predicted)
-                                                             : mpjpe_frame_errors(truth, predicted));
-      for (Index t = 0; t < data::kFutureFrames; ++t) r.mean_errors[t] += r.window_errors.back()[t];
+    std::vector<Frames> predicted;
+    if (batch) {
+      predicted = batch(observed, data::kFutureFrames);
+    } else {
+      predicted.push_back(predictor(observed.front(), data::kFutureFrames));
     }
-    if (on_window) on_window();
+    ERD_CHECK(static_cast<Index>(predicted.size()) == count, ErrorKind::kShape, action.action,
+              ": the predictor returned ", predicted.size(), " predictions for ", count,
+              " windows");
+    for (Index i = 0; i < count; ++i) {
+      const Frames& p = predicted[static_cast<std::size_t>(i)];
+      const Frames& t = truth[static_cast<std::size_t>(i)];
+      ERD_CHECK(p.rows() == data::kFutureFrames && p.cols() == t.cols(), ErrorKind::kShape,
+                action.action, ": the predictor returned ", p.rows(), "x", p.cols(),
+                " frames, expected ", data::kFutureFrames, "x", t.cols());
+      for (float v : p.values()) {
+        ERD_CHECK(std::isfinite(v), ErrorKind::kNumeric, action.action,
+                  ": the predictor returned a non-finite value (window start ",
+                  action.windows[static_cast<std::size_t>(first + i)].start, ")");
+      }
+      for (std::size_t m = 0; m < metrics.size(); ++m) {
+        ActionResult& r = rs[m];
+        r.window_errors.push_back(metrics[m] == Metric::kEuler ? euler_frame_errors(t, p)
+                                                               : mpjpe_frame_errors(t, p));
+        for (Index f = 0; f < data::kFutureFrames; ++f)
+          r.mean_errors[f] += r.window_errors.back()[f];
+      }
+      if (on_window) on_window();
+    }
   }
   for (auto& r : rs) {
     for (double& e : r.mean_errors) e /= static_cast<double>(action.windows.size());
@@ -224,24 +246,33 @@ std::vector<ActionResult> evaluate_action_metrics(const Predictor& predictor,
 ActionResult evaluate_action(const Predictor& predictor, const TestAction& action, Metric metric,
                              const std::function<void()>& on_window) {
   const Metric one[] = {metric};
-  return std::move(evaluate_action_metrics(predictor, action, one, on_window).front());
+  return std::move(evaluate_action_metrics(predictor, {}, action, one, on_window).front());
 }
 
 std::vector<std::vector<ActionResult>> evaluate_metrics(const Predictor& predictor,
                                                         const TestSet& test,
                                                         std::span<const Metric> metrics,
-                                                        ProgressSink& progress) {
+                                                        ProgressSink& progress,
+                                                        const BatchPredictor& batch) {
   std::vector<std::vector<ActionResult>> out(metrics.size());
-  Index total = 0;
-  for (const auto& a : test.actions) total += static_cast<Index>(a.windows.size());
   const Index ranks = dist::size();
-  progress.begin("evaluating", (total + ranks - 1 - dist::rank()) / ranks);
+  const Index unit = batch ? kEvalBatch : 1;
+  // The windows this rank scores: groups of `unit` numbered across the test, dealt round-robin.
+  Index mine = 0, group = 0;
+  for (const auto& a : test.actions) {
+    for (Index first = 0; first < static_cast<Index>(a.windows.size()); first += unit, ++group) {
+      if (group % ranks == dist::rank())
+        mine += std::min(unit, static_cast<Index>(a.windows.size()) - first);
+    }
+  }
+  progress.begin("evaluating", mine);
   Index done = 0;
   const auto tick = [&] { progress.advance(++done); };
-  Index first = 0;
+  Index first_group = 0;
   for (const auto& a : test.actions) {
-    auto rs = evaluate_action_metrics(predictor, a, metrics, tick, ranks > 1 ? first : -1);
-    first += static_cast<Index>(a.windows.size());
+    auto rs = evaluate_action_metrics(predictor, batch, a, metrics, tick,
+                                      ranks > 1 ? first_group : -1);
+    first_group += (static_cast<Index>(a.windows.size()) + unit - 1) / unit;
     for (std::size_t m = 0; m < metrics.size(); ++m) out[m].push_back(std::move(rs[m]));
   }
   progress.end();

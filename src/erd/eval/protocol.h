@@ -100,10 +100,14 @@ ActionResult evaluate_action(const Predictor& predictor, const TestAction& actio
 std::vector<ActionResult> evaluate(const Predictor& predictor, const TestSet& test,
                                    ProgressSink& progress);
 // One prediction per window scored with every metric (test.protocol.metric is ignored):
-// result[m][a] for metrics[m] and test.actions[a].
+// result[m][a] for metrics[m] and test.actions[a]. With a `batch` predictor the windows of
+// an action are predicted kEvalBatch at a time (and handed to MPI ranks in those groups, so
+// the numbers do not depend on the number of ranks).
+inline constexpr Index kEvalBatch = 32;
 std::vector<std::vector<ActionResult>> evaluate_metrics(const Predictor& predictor,
                                                         const TestSet& test,
                                                         std::span<const Metric> metrics,
-                                                        ProgressSink& progress);
+                                                        ProgressSink& progress,
+                                                        const BatchPredictor& batch = {});
 
 }  // namespace erd::eval

@@ -309,45 +309,77 @@ void ErdModel::backward() {
 }
 
 Frames ErdModel::generate(const Frames& prefix, Index n_future, GmmDecode decode, Rng* rng) {
+  Rng* rngs[] = {rng};
+  return std::move(
+      generate_batch({&prefix, 1}, n_future, decode, rng ? std::span<Rng*>(rngs) : std::span<Rng*>())
+          .front());
+}
+
+std::vector<Frames> ErdModel::generate_batch(std::span<const Frames> prefixes, Index n_future,
+                                             GmmDecode decode, std::span<Rng*> rngs) {
   const Index D = config_.input_dims;
-  ERD_CHECK(prefix.cols() == D && prefix.rows() >= 1, ErrorKind::kShape, "ERD generate: prefix is ",
-            prefix.rows(), "x", prefix.cols(), ", expected at least 1 frame of ", D, " dims");
-  ERD_CHECK(config_.output != OutputKind::kGmm || decode != GmmDecode::kSample || rng != nullptr,
-            ErrorKind::kInvalidArgument, "ERD generate: sampling needs an Rng");
+  const auto B = static_cast<Index>(prefixes.size());
+  ERD_CHECK(B >= 1, ErrorKind::kShape, "ERD generate: no prefix");
+  const Index T = prefixes[0].rows();
+  for (const Frames& p : prefixes) {
+    ERD_CHECK(p.cols() == D && p.rows() >= 1 && p.rows() == T, ErrorKind::kShape,
+              "ERD generate: prefix is ", p.rows(), "x", p.cols(), ", expected ", T > 0 ? T : 1,
+              " frames (the same for every prefix of a batch) of ", D, " dims");
+  }
+  const bool sample = config_.output == OutputKind::kGmm && decode == GmmDecode::kSample;
+  ERD_CHECK(!sample || static_cast<Index>(rngs.size()) == B, ErrorKind::kInvalidArgument,
+            "ERD generate: sampling needs one Rng per prefix");
   h0_.resize(lstm_.size());
   c0_.resize(lstm_.size());
   std::vector<double> normals(static_cast<std::size_t>(D));
-  Frames out(n_future, D);
-  std::vector<float> frame(static_cast<std::size_t>(D));
-  auto next_frame = [&](const float* y) {
-    if (config_.output == OutputKind::kEuclidean) {
-      std::copy(y, y + D, frame.begin());
-    } else if (decode == GmmDecode::kMostProbableMean) {
-      nn::gmm_most_probable_mean(y, D, config_.gmm, frame.data());
-    } else {
-      for (auto& z : normals) z = rng->normal();
-      nn::gmm_sample(y, D, config_.gmm, rng->uniform(), normals.data(), frame.data());
+  std::vector<Frames> out(static_cast<std::size_t>(B), Frames(n_future, D));
+  // The network's input, [T, B, D]: time-major like training batches.
+  std::vector<float> x(static_cast<std::size_t>(T * B * D));
+  for (Index t = 0; t < T; ++t) {
+    for (Index b = 0; b < B; ++b) {
+      const auto row = prefixes[static_cast<std::size_t>(b)].row(t);
+      std::copy(row.begin(), row.end(), x.begin() + (t * B + b) * D);
+    }
+  }
+  // Turns the outputs of one step ([B, output_dims()]) into the next frames, x = [B, D].
+  auto next_frames = [&](const float* y) {
+    for (Index b = 0; b < B; ++b) {
+      const float* yb = y + b * output_dims();
+      float* frame = x.data() + b * D;
+      if (config_.output == OutputKind::kEuclidean) {
+        std::copy(yb, yb + D, frame);
+      } else if (!sample) {
+        nn::gmm_most_probable_mean(yb, D, config_.gmm, frame);
+      } else {
+        Rng& rng = *rngs[static_cast<std::size_t>(b)];
+        for (auto& z : normals) z = rng.normal();
+        nn::gmm_sample(yb, D, config_.gmm, rng.uniform(), normals.data(), frame);
+      }
     }
   };
   // Carrying the state gives the same outputs as the reference's re-run from zero state over
   // the whole growing sequence (protocol.md 7.6), at a fraction of the cost.
-  auto keep_state = [&](Index last_row) {
+  auto keep_state = [&](Index last_step) {
     for (std::size_t k = 0; k < lstm_.size(); ++k) {
       const Lstm& l = lstm_[k];
-      h0_[k].assign(l.h.begin() + last_row * l.hidden, l.h.begin() + (last_row + 1) * l.hidden);
-      c0_[k].assign(l.c.begin() + last_row * l.hidden, l.c.begin() + (last_row + 1) * l.hidden);
+      const Index first = last_step * B * l.hidden, last = (last_step + 1) * B * l.hidden;
+      h0_[k].assign(l.h.begin() + first, l.h.begin() + last);
+      c0_[k].assign(l.c.begin() + first, l.c.begin() + last);
     }
   };
   use_state_ = false;
-  const float* y = forward(prefix.values().data(), prefix.rows(), 1);
-  next_frame(y + (prefix.rows() - 1) * output_dims());
-  keep_state(prefix.rows() - 1);
+  const float* y = forward(x.data(), T, B);
+  keep_state(T - 1);
+  next_frames(y + (T - 1) * B * output_dims());  // overwrites x's first B rows, now unused
   for (Index f = 0; f < n_future; ++f) {
-    std::copy(frame.begin(), frame.end(), out.row(f).begin());
+    for (Index b = 0; b < B; ++b) {
+      std::copy(x.begin() + b * D, x.begin() + (b + 1) * D,
+                out[static_cast<std::size_t>(b)].row(f).begin());
+    }
     if (f + 1 == n_future) break;
     use_state_ = true;
-    y = forward(frame.data(), 1, 1);
-    next_frame(y);
+    y = forward(x.data(), 1, B);
+    next_frames(y);
     keep_state(0);
   }
   use_state_ = false;

@@ -21,6 +21,7 @@
 #pragma once
 
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -87,6 +88,13 @@ class ErdModel {
   // input for n_future frames; returns them [n_future, D]. `rng` is needed for kSample.
   Frames generate(const Frames& prefix, Index n_future,
                   GmmDecode decode = GmmDecode::kMostProbableMean, Rng* rng = nullptr);
+  // The same for B prefixes of one length at once: each layer and step is one GEMM of B rows
+  // instead of B matrix-vector products that each read all the weights (3-5x faster per
+  // prefix on a 1000-unit LSTM). A prediction equals generate()'s up to float rounding
+  // (the products sum in another order). kSample needs rngs, one per prefix.
+  std::vector<Frames> generate_batch(std::span<const Frames> prefixes, Index n_future,
+                                     GmmDecode decode = GmmDecode::kMostProbableMean,
+                                     std::span<Rng*> rngs = {});
 
  private:
   struct Dense {
