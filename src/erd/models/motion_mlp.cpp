@@ -7,6 +7,7 @@
 #include "erd/core/error.h"
 #include "erd/nn/dct.h"
 #include "erd/nn/gemm.h"
+#include "erd/nn/lane_sum.h"
 #include "erd/nn/layer_norm.h"
 #include "erd/nn/linear.h"
 
@@ -214,9 +215,9 @@ void MotionMlp::backward() {
                     params_.grad(w_t_[l]), T);
     float* db = params_.grad(b_t_[l]);
     for (Index t = 0; t < T; ++t) {
-      double s = 0.0;
-      for (Index i = 0; i < N; ++i) s += da[t * N + i];
-      db[t] += static_cast<float>(s);
+      const float* row = da + t * N;
+      db[t] += static_cast<float>(
+          nn::lane_sum<double>(N, [row](Index i) { return static_cast<double>(row[i]); }));
     }
     nn::gemm<float>(true, false, T, N, T, 1.0f, params_.param(w_t_[l]), T, da, N, 1.0f,
                     dh_.data(), N);

@@ -2,54 +2,55 @@
 
 #include <cmath>
 
+#include "erd/nn/lane_sum.h"
+
 namespace erd::nn {
+
+// Rows are short (the all-MLP normalises 48 values) and there are many of them (50 frames x
+// 256 windows x 48 blocks a step), so the row sums decide the speed: lane_sum vectorises them.
 
 template <typename T>
 void layer_norm_forward(const T* x, const T* gamma, const T* beta, Index N, Index D, T* y, T* mean,
                         T* rstd, double eps) {
+  const T inv_d = T(1) / static_cast<T>(D);
   for (Index n = 0; n < N; ++n) {
     const T* xr = x + n * D;
-    double m = 0.0;
-    for (Index d = 0; d < D; ++d) m += xr[d];
-    m /= static_cast<double>(D);
-    double v = 0.0;
-    for (Index d = 0; d < D; ++d) v += (xr[d] - m) * (xr[d] - m);
-    const double r = 1.0 / std::sqrt(v / static_cast<double>(D) + eps);
-    mean[n] = static_cast<T>(m);
-    rstd[n] = static_cast<T>(r);
+    const T m = lane_sum<T>(D, [xr](Index d) { return xr[d]; }) * inv_d;
+    // Two passes (mean, then the centred squares): no cancellation for rows far from 0.
+    const T v = lane_sum<T>(D, [xr, m](Index d) { return (xr[d] - m) * (xr[d] - m); }) * inv_d;
+    const T r = T(1) / std::sqrt(v + static_cast<T>(eps));
+    mean[n] = m;
+    rstd[n] = r;
     T* yr = y + n * D;
-    for (Index d = 0; d < D; ++d)
-      yr[d] = static_cast<T>((xr[d] - m) * r) * gamma[d] + beta[d];
+    for (Index d = 0; d < D; ++d) yr[d] = (xr[d] - m) * r * gamma[d] + beta[d];
   }
 }
 
 template <typename T>
 void layer_norm_backward(const T* dy, const T* x, const T* gamma, const T* mean, const T* rstd,
                          Index N, Index D, T* dx, T* dgamma, T* dbeta) {
+  const T inv_d = T(1) / static_cast<T>(D);
   for (Index n = 0; n < N; ++n) {
     const T* xr = x + n * D;
     const T* gr = dy + n * D;
-    const double m = mean[n];
-    const double r = rstd[n];
-    // With xhat = (x - m) r and g = dy * gamma:
-    //   dx = r (g - mean(g) - xhat mean(g xhat)).
-    double sum_g = 0.0, sum_gx = 0.0;
-    for (Index d = 0; d < D; ++d) {
-      const double xhat = (xr[d] - m) * r;
-      const double g = static_cast<double>(gr[d]) * gamma[d];
-      sum_g += g;
-      sum_gx += g * xhat;
-      if (dgamma) dgamma[d] += static_cast<T>(gr[d] * xhat);
-      if (dbeta) dbeta[d] += gr[d];
+    const T m = mean[n];
+    const T r = rstd[n];
+    if (dgamma) {
+      for (Index d = 0; d < D; ++d) dgamma[d] += gr[d] * ((xr[d] - m) * r);
+    }
+    if (dbeta) {
+      for (Index d = 0; d < D; ++d) dbeta[d] += gr[d];
     }
     if (!dx) continue;
-    const double mg = sum_g / static_cast<double>(D);
-    const double mgx = sum_gx / static_cast<double>(D);
+    // With xhat = (x - m) r and g = dy * gamma:
+    //   dx = r (g - mean(g) - xhat mean(g xhat)).
+    const T mg = lane_sum<T>(D, [gr, gamma](Index d) { return gr[d] * gamma[d]; }) * inv_d;
+    const T mgx = lane_sum<T>(D, [gr, gamma, xr, m, r](Index d) {
+                    return gr[d] * gamma[d] * ((xr[d] - m) * r);
+                  }) *
+                  inv_d;
     T* dr = dx + n * D;
-    for (Index d = 0; d < D; ++d) {
-      const double xhat = (xr[d] - m) * r;
-      dr[d] += static_cast<T>(r * (static_cast<double>(gr[d]) * gamma[d] - mg - xhat * mgx));
-    }
+    for (Index d = 0; d < D; ++d) dr[d] += r * (gr[d] * gamma[d] - mg - (xr[d] - m) * r * mgx);
   }
 }
 
