@@ -420,6 +420,27 @@ TEST(CliTrain, GpdmFitsResumesAndEvaluatesOnRealData) {
       << log;
   EXPECT_EQ(f64_tensors_of(a / "checkpoint.safetensors"),
             f64_tensors_of(b / "checkpoint.safetensors"));
+  // The balanced GPDM weights the dynamics term: another fit, saved in the file, kept on
+  // resume (a different weight is refused).
+  const auto c = tmp.path() / "c", d = tmp.path() / "d";
+  ASSERT_EQ(run("--threads 1 train" + common + c.string() + " --gpdm-iterations 1 --gpdm-balance 18",
+                &log),
+            0)
+      << log;
+  ASSERT_EQ(run("--threads 1 train" + common + d.string() + " --gpdm-iterations 1", &log), 0) << log;
+  EXPECT_NE(io::read_safetensors(c / "checkpoint.safetensors").meta("erd.config")->find(
+                "\"balance\":18"),
+            std::string::npos);
+  EXPECT_NE(f64_tensors_of(c / "checkpoint.safetensors"),
+            f64_tensors_of(d / "checkpoint.safetensors"));
+  EXPECT_NE(run("--threads 1 train" + common + c.string() +
+                    " --gpdm-iterations 2 --gpdm-balance 1 --resume",
+                &log),
+            0);
+  EXPECT_NE(log.find("--gpdm-balance"), std::string::npos) << log;
+  ASSERT_EQ(run("--threads 1 train" + common + c.string() + " --gpdm-iterations 2 --resume", &log),
+            0)
+      << log;
   std::ifstream csv(a / "log.csv");
   std::string header;
   std::getline(csv, header);

@@ -172,6 +172,11 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
                   "gpdm: outer iterations (closed-form W, then 10 SCG cycles)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option("--gpdm-balance", f.gpdm_balance,
+                  "gpdm: weight of the dynamics term; 1 is the reference's default, the balanced "
+                  "GPDM of Wang et al. (PAMI 2008) uses D / q (18 for the 54 used dims and q = 3)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--mlp-blocks", f.mlp_blocks, "mlp: temporal-FC blocks")
       ->check(CLI::Range(0LL, 1000LL))
       ->capture_default_str();
@@ -206,6 +211,7 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
         "--momentum", "--clip", "--noise", "--encoder", "--lstm", "--decoder", "--bptt-truncate",
         "--gmm-components",
         "--gmm-pad", "--seed", "--crbm-hidden", "--crbm-order", "--gpdm-frames", "--gpdm-start",
+        "--gpdm-balance",
         "--mlp-blocks", "--mlp-observed", "--mlp-predicted", "--mlp-no-dct", "--mlp-no-norm",
         "--mlp-no-residual", "--mlp-no-reverse", "--mlp-velocity-weight", "--weight-decay",
         // Not part of the recipe, but --model mlp must know whether it was given (its
@@ -414,6 +420,7 @@ int run_gpdm_train(const TrainFlags& f, bool quiet) {
     const baselines::GpdmState& s = state.model->state();
     std::vector<std::string> changed;
     if (s.N != static_cast<Index>(s.starts.size()) * f.gpdm_frames) changed.push_back("--gpdm-frames");
+    if (state.model->config().balance != f.gpdm_balance) changed.push_back("--gpdm-balance");
     check_resumed_recipe(f, changed);
     state.model->set_outer_iterations(f.gpdm_iterations);
   } else {
@@ -426,6 +433,7 @@ int run_gpdm_train(const TrainFlags& f, bool quiet) {
     train::GpdmSubset subset = train::build_gpdm_subset(dataset, spec, progress);
     baselines::GpdmConfig config;
     config.outer_iterations = f.gpdm_iterations;
+    config.balance = f.gpdm_balance;
     state.model = std::make_unique<baselines::Gpdm>(subset.sequences, config);
     state.fit.cycles = config.cycles;
     state.norm = std::move(subset.norm);
@@ -438,7 +446,8 @@ int run_gpdm_train(const TrainFlags& f, bool quiet) {
   const baselines::GpdmState& s = state.model->state();
   if (!quiet) {
     std::cerr << "train: gpdm, " << s.N << " frames in " << s.starts.size() << " sequences, "
-              << s.D << " dims, latent " << s.q << ", up to "
+              << s.D << " dims, latent " << s.q << ", dynamics weight "
+              << state.model->config().balance << ", up to "
               << state.model->config().outer_iterations << " outer iterations"
               << (f.resume ? ", resuming after " + std::to_string(state.fit.outer) : "") << "\n";
   }

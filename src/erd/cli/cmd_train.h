@@ -46,6 +46,7 @@ struct TrainFlags {
   long long gpdm_frames = 100;      // --model gpdm: frames per walking stream (baselines.md 2.11)
   long long gpdm_start = 16;        // first frame of each block
   long long gpdm_iterations = 100;  // outer iterations (W update + 10 SCG cycles each)
+  double gpdm_balance = 1.0;        // weight of the dynamics term (the balanced GPDM: D / q)
   // --model mlp (models/motion_mlp.h); where --batch, --iterations, --lr and --lr-drops are
   // not given, siMLPe's recipe: batch 256, 40000 iterations, 3e-4 then 1e-5 after 30000.
   long long mlp_blocks = 48;
