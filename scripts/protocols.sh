@@ -21,5 +21,13 @@ for m in erd lstm3lr erd-gmm crbm mlp; do
   fi
 done
 notes+=(--note "the GPDM is absent: a walking-only model whose MAP conditioning costs about 7 s per window (results/gpdm.md has it)")
-build/erd --threads 1 eval -q --model "$models" --actions all --protocol srnn8,w256,all --stride 10 \
+# The windows are shared out over ERD_RANKS MPI processes (default 2) when Open MPI is
+# installed; the numbers do not depend on the count (tests/cli/mpi_test.cpp).
+ranks="${ERD_RANKS:-2}"
+erd=(build/erd)
+if [ "$ranks" -gt 1 ] && command -v mpirun > /dev/null; then
+  erd=(env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun -np "$ranks"
+       --oversubscribe build/erd)
+fi
+"${erd[@]}" --threads 1 eval -q --model "$models" --actions all --protocol srnn8,w256,all --stride 10 \
   --metric euler,mpjpe "${notes[@]}" --results results --name protocols
