@@ -50,9 +50,23 @@ if [ ! -f models/gpdm.safetensors ]; then
   cp runs/gpdm/log.csv models/gpdm.log.csv
   cp runs/gpdm/checkpoint.safetensors models/gpdm.safetensors
 fi
+# The balanced GPDM (Wang et al. 2008, section 3.3): the same fit with the dynamics term
+# weighted by D / q = 54 / 3, which the authors propose for smoother latent trajectories
+# (about 6 minutes on one core).
+if [ ! -f models/gpdm-balanced.safetensors ]; then
+  resume=()
+  [ -f runs/gpdm-balanced/checkpoint.safetensors ] && resume=(--resume)
+  build/erd --threads 1 train --model gpdm --gpdm-balance 18 --checkpoint-every 5 \
+    --out runs/gpdm-balanced "${resume[@]}"
+  cp runs/gpdm-balanced/log.csv models/gpdm-balanced.log.csv
+  cp runs/gpdm-balanced/checkpoint.safetensors models/gpdm-balanced.safetensors
+fi
 build/erd --threads 1 eval -q --model models/gpdm.safetensors,6-gram,zero-velocity --actions walking \
   --results results --name gpdm
 build/erd --threads 1 eval -q --gpdm-conditioning nearest --model models/gpdm.safetensors \
   --actions walking --results results --name gpdm_nearest
+build/erd --threads 1 eval -q --model models/gpdm-balanced.safetensors,models/gpdm.safetensors \
+  --actions walking --results results --name gpdm_balanced \
+  --note "gpdm-balanced: the dynamics term weighted by D/q = 18 (--gpdm-balance 18), otherwise the reference recipe of models/gpdm.safetensors"
 build/erd eval --model models/erd.safetensors,models/lstm3lr.safetensors,models/erd-gmm.safetensors,models/crbm.safetensors,zero-velocity \
   --actions walking,eating,smoking --results results --name erd
