@@ -141,6 +141,7 @@ TEST(CliTrain, ResumedRunEndsBitwiseWhereAnUninterruptedOneDoesOnRealData) {
   EXPECT_NE(log.find("mean joint speed over the last 2.0 s"), std::string::npos) << log;
   // The default prefix is a walking test window: its speed is compared with walking's.
   EXPECT_NE(log.find("(training data of walking:"), std::string::npos) << log;
+  EXPECT_NE(log.find("mean joint acceleration over the last 2.0 s"), std::string::npos) << log;
   EXPECT_NE(log.find("distance to the nearest training pose"), std::string::npos) << log;
 
   // A .bvh output is BVH; export --motion turns exp-map text into BVH too.

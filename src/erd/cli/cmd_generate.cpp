@@ -50,18 +50,24 @@ int run_generate(const GenerateFlags& f, bool quiet) {
   const data::TrainingSet train_set = data::build_training_set(dataset, spec, silent);
   const Index tail = std::min<Index>(50, frames);
   const Frames last = motion.slice_rows(frames - tail, tail);
-  double data_speed = 0.0;
-  for (const auto& s : train_set.streams) data_speed += eval::mean_joint_speed(s, 25.0);
+  double data_speed = 0.0, data_accel = 0.0;
+  for (const auto& s : train_set.streams) {
+    data_speed += eval::mean_joint_speed(s, 25.0);
+    data_accel += eval::mean_joint_acceleration(s, 25.0);
+  }
   data_speed /= static_cast<double>(train_set.streams.size());
+  data_accel /= static_cast<double>(train_set.streams.size());
   const double speed = tail >= 2 ? eval::mean_joint_speed(last, 25.0) : 0.0;
+  const double accel = tail >= 3 ? eval::mean_joint_acceleration(last, 25.0) : 0.0;
   const double distance = eval::nearest_pose_distance(last, train_set.streams, 5);
   std::fprintf(
       stderr,
       "generate: %lld frames (%.1f s) after %s\n"
       "  mean joint speed over the last %.1f s: %.1f mm/s (training data of %s: %.1f mm/s)\n"
+      "  mean joint acceleration over the last %.1f s: %.0f mm/s^2 (training data: %.0f mm/s^2)\n"
       "  distance to the nearest training pose over the last %.1f s: %.1f mm (mean per-joint)\n",
       static_cast<long long>(frames), f.seconds, prefix.description.c_str(), tail / 25.0, speed,
-      reference.c_str(), data_speed, tail / 25.0, distance);
+      reference.c_str(), data_speed, tail / 25.0, accel, data_accel, tail / 25.0, distance);
   return 0;
 }
 

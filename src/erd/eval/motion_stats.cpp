@@ -42,6 +42,26 @@ double mean_joint_speed(const Frames& expmap, double fps) {
   return sum / static_cast<double>((expmap.rows() - 1) * J) * fps;
 }
 
+double mean_joint_acceleration(const Frames& expmap, double fps) {
+  ERD_CHECK(expmap.rows() >= 3, ErrorKind::kInvalidArgument,
+            "mean_joint_acceleration: needs 3 frames or more");
+  const std::vector<double> p = positions(expmap);
+  const Index J = kinematics::kH36mJoints, W = 3 * J;
+  double sum = 0.0;
+  for (Index t = 1; t + 1 < expmap.rows(); ++t) {
+    for (Index j = 0; j < J; ++j) {
+      double sq = 0.0;
+      for (Index c = 0; c < 3; ++c) {
+        const Index k = 3 * j + c;
+        const double a = p[(t + 1) * W + k] - 2.0 * p[t * W + k] + p[(t - 1) * W + k];
+        sq += a * a;
+      }
+      sum += std::sqrt(sq);
+    }
+  }
+  return sum / static_cast<double>((expmap.rows() - 2) * J) * fps * fps;
+}
+
 double nearest_pose_distance(const Frames& query, const std::vector<Frames>& database,
                              Index stride) {
   ERD_CHECK(stride >= 1 && query.rows() >= 1, ErrorKind::kInvalidArgument,
