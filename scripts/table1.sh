@@ -16,5 +16,8 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 bash scripts/setup.sh
 bash scripts/build.sh
-build/erd eval -q --model models/erd.safetensors,models/lstm3lr.safetensors,models/crbm.safetensors,6-gram,models/gpdm.safetensors \
+# The balanced GPDM (--gpdm-balance 18, scripts/train_models.sh) is a row of its own when present.
+extra=""
+[ -f models/gpdm-balanced.safetensors ] && extra=",models/gpdm-balanced.safetensors"
+build/erd eval -q --model models/erd.safetensors,models/lstm3lr.safetensors,models/crbm.safetensors,6-gram,models/gpdm.safetensors$extra \
   --seeds 10 --actions walking --results results --name table1
