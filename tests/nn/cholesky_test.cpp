@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "erd/nn/gemm.h"
 #include "tests/test_util.h"
 
 namespace erd::nn {
@@ -66,6 +67,28 @@ TEST(Cholesky, SolvesInvertsAndGivesTheLogDeterminant) {
         EXPECT_EQ(inv[i * n + j], inv[j * n + i]);
       }
   }
+}
+
+// OpenBLAS's parallel potrf blocks by the thread count; the factor, solves and inverse must
+// be the same bits on one and two threads (docs/cli.md: --threads changes no result).
+TEST(Cholesky, ResultsDoNotDependOnTheThreadCount) {
+  const Index n = 600;
+  const std::vector<double> K = random_spd(n, 3);
+  std::vector<double> b(static_cast<std::size_t>(n * 2));
+  for (std::size_t i = 0; i < b.size(); ++i) b[i] = std::cos(0.1 * static_cast<double>(i));
+  std::vector<double> b1 = b, b2 = b, inv1, inv2;
+  set_gemm_threads(1);
+  const Cholesky c1 = cholesky(K, n, "K");
+  c1.solve(b1, 2);
+  c1.inverse(inv1);
+  set_gemm_threads(2);
+  const Cholesky c2 = cholesky(K, n, "K");
+  c2.solve(b2, 2);
+  c2.inverse(inv2);
+  set_gemm_threads(1);
+  EXPECT_EQ(c1.log_det(), c2.log_det());
+  EXPECT_EQ(b1, b2);
+  EXPECT_EQ(inv1, inv2);
 }
 
 TEST(Cholesky, ASemidefiniteMatrixGetsJitter) {

@@ -120,6 +120,27 @@ TEST(Gemm, ResultsDoNotDependOnTheThreadCount) {
   set_gemm_threads(1);
 }
 
+// The same for double (the GPDM's kernels, K^-1 products and prefix rows), which OpenBLAS
+// would compute differently on two threads if gemm let it (nn/blas_threads.h).
+TEST(Gemm, DoubleResultsDoNotDependOnTheThreadCount) {
+  std::mt19937 gen(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  struct Shape { bool ta, tb; Index M, N, K; };
+  for (const Shape s : {Shape{false, true, 1200, 1200, 6}, Shape{false, false, 50, 54, 1200},
+                        Shape{true, false, 1200, 3, 1200}, Shape{false, false, 1, 1200, 1200}}) {
+    std::vector<double> A(s.M * s.K), B(s.K * s.N), C1(s.M * s.N, 0.25), C2(C1);
+    for (auto& v : A) v = u(gen);
+    for (auto& v : B) v = u(gen);
+    const Index lda = s.ta ? s.M : s.K, ldb = s.tb ? s.K : s.N;
+    set_gemm_threads(1);
+    gemm<double>(s.ta, s.tb, s.M, s.N, s.K, 1.0, A.data(), lda, B.data(), ldb, 1.0, C1.data(), s.N);
+    set_gemm_threads(2);
+    gemm<double>(s.ta, s.tb, s.M, s.N, s.K, 1.0, A.data(), lda, B.data(), ldb, 1.0, C2.data(), s.N);
+    EXPECT_EQ(C1, C2) << s.M << " x " << s.N << " x " << s.K;
+  }
+  set_gemm_threads(1);
+}
+
 }  // namespace
 }  // namespace erd::nn
 

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "erd/core/error.h"
+#include "erd/nn/blas_threads.h"
 
 // LAPACK's Fortran entry points as OpenBLAS exports them (Debian ships no LAPACKE header
 // for OpenBLAS; these two signatures are all we need).
@@ -51,7 +52,10 @@ void Cholesky::factor(std::span<const double> K, Index n, std::string_view what)
     factor_.assign(K.begin(), K.end());
     for (Index i = 0; i < n; ++i) factor_[static_cast<std::size_t>(i * n + i)] += jitter;
     int info = 0;
-    dpotrf_(&kUpper, &ni, factor_.data(), &ni, &info);
+    {
+      const OneBlasThread one;
+      dpotrf_(&kUpper, &ni, factor_.data(), &ni, &info);
+    }
     ERD_CHECK(info >= 0, ErrorKind::kInternal, "cholesky(", what, "): dpotrf argument ", -info,
               " is invalid");
     if (info == 0) {
@@ -80,6 +84,7 @@ void Cholesky::solve(std::span<double> b, Index n_rhs) const {
   if (n_ == 0 || n_rhs == 0) return;
   const int ni = lapack_int(n_), ri = lapack_int(n_rhs);
   // K^-1 b = L^-T (L^-1 b).
+  const OneBlasThread one;
   cblas_dtrsm(CblasRowMajor, CblasLeft, CblasLower, CblasNoTrans, CblasNonUnit, ni, ri, 1.0,
               factor_.data(), ni, b.data(), ri);
   cblas_dtrsm(CblasRowMajor, CblasLeft, CblasLower, CblasTrans, CblasNonUnit, ni, ri, 1.0,
@@ -90,7 +95,10 @@ void Cholesky::inverse(std::vector<double>& inv) const {
   inv.assign(factor_.begin(), factor_.end());
   const int ni = lapack_int(n_);
   int info = 0;
-  if (n_ > 0) dpotri_(&kUpper, &ni, inv.data(), &ni, &info);
+  if (n_ > 0) {
+    const OneBlasThread one;
+    dpotri_(&kUpper, &ni, inv.data(), &ni, &info);
+  }
   ERD_CHECK(info == 0, ErrorKind::kNumeric, "Cholesky::inverse: dpotri returned ", info);
   for (Index i = 0; i < n_; ++i)
     for (Index j = i + 1; j < n_; ++j)

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "erd/core/error.h"
+#include "erd/nn/blas_threads.h"
 
 extern "C" void omp_set_num_threads(int n);  // libgomp, the runtime Debian's oneDNN is built on
 
@@ -106,6 +107,7 @@ void gemm<double>(bool trans_a, bool trans_b, Index M, Index N, Index K, double 
                   const double* A, Index lda, const double* B, Index ldb, double beta, double* C,
                   Index ldc) {
   if (M == 0 || N == 0) return;
+  const OneBlasThread one;
   cblas_dgemm(CblasRowMajor, trans_a ? CblasTrans : CblasNoTrans,
               trans_b ? CblasTrans : CblasNoTrans, blas_int(M, "M"), blas_int(N, "N"),
               blas_int(K, "K"), alpha, A, blas_int(lda, "lda"), B, blas_int(ldb, "ldb"), beta, C,
@@ -135,7 +137,7 @@ template void gemm_reference<double>(bool, bool, Index, Index, Index, double, co
                                      const double*, Index, double, double*, Index);
 
 void set_gemm_threads(int n) {
-  openblas_set_num_threads(n);  // double and matrix-vector products
+  openblas_set_num_threads(n);  // float matrix-vector products (double runs on one, blas_threads.h)
   omp_set_num_threads(n);       // oneDNN's sgemm
 }
 
