@@ -15,6 +15,15 @@
 namespace erd::eval {
 namespace {
 
+// Subject 5's two walking files, synthetic, 400 raw frames each: a testable action.
+data::H36mDataset walking_test_data(const erd::testing::TempDir& tmp) {
+  for (int sub = 1; sub <= 2; ++sub) {
+    erd::testing::write_text(tmp.path() / ("S5/walking_" + std::to_string(sub) + ".txt"),
+                             erd::testing::synthetic_h36m_text(400, sub));
+  }
+  return data::H36mDataset(tmp.path());
+}
+
 TEST(Horizons, MapMillisecondsToFutureFrames) {
   EXPECT_EQ(horizon_frame(80), 1);
   EXPECT_EQ(horizon_frame(160), 3);
@@ -59,11 +68,7 @@ TEST(Protocol, UntestableActionIsANamedGap) {
 
 TEST(Protocol, RejectsAPredictorThatReturnsTheWrongShape) {
   erd::testing::TempDir tmp;
-  for (int sub = 1; sub <= 2; ++sub) {
-    erd::testing::write_text(tmp.path() / ("S5/walking_" + std::to_string(sub) + ".txt"),
-                             erd::testing::synthetic_h36m_text(400, sub));
-  }
-  const data::H36mDataset d(tmp.path());
+  const data::H36mDataset d = walking_test_data(tmp);
   NullProgress quiet;
   const TestSet test = load_test_set(d, {"walking"}, quiet);
   ASSERT_TRUE(test.actions[0].testable());
@@ -77,11 +82,7 @@ TEST(Protocol, RejectsAPredictorThatReturnsTheWrongShape) {
 
 TEST(Protocol, SelectsTheWindowsAndTheMetric) {
   erd::testing::TempDir tmp;
-  for (int sub = 1; sub <= 2; ++sub) {
-    erd::testing::write_text(tmp.path() / ("S5/walking_" + std::to_string(sub) + ".txt"),
-                             erd::testing::synthetic_h36m_text(400, sub));
-  }
-  const data::H36mDataset d(tmp.path());
+  const data::H36mDataset d = walking_test_data(tmp);
   NullProgress quiet;
   const TestSet srnn = load_test_set(d, {"walking"}, quiet);
   TestProtocol p;
@@ -116,11 +117,7 @@ TEST(Protocol, SelectsTheWindowsAndTheMetric) {
 
 TEST(Protocol, ABatchPredictorGetsTheWindowsInGroupsAndScoresTheSame) {
   erd::testing::TempDir tmp;
-  for (int sub = 1; sub <= 2; ++sub) {
-    erd::testing::write_text(tmp.path() / ("S5/walking_" + std::to_string(sub) + ".txt"),
-                             erd::testing::synthetic_h36m_text(400, sub));
-  }
-  const data::H36mDataset d(tmp.path());
+  const data::H36mDataset d = walking_test_data(tmp);
   NullProgress quiet;
   TestProtocol p;
   p.windows = WindowProtocol::kW256;

@@ -99,46 +99,44 @@ TEST(Gemm, TheOpenBlasBackendAgreesAndAnUnknownOneIsRefused) {
   EXPECT_NE(child("mkl"), 0);
 }
 
-// `--threads` must not change results (docs/cli.md): the weight-gradient shape of a decoder
-// (a long sum over batch x time) and a recurrent step, bit for bit on one and two threads.
-TEST(Gemm, ResultsDoNotDependOnTheThreadCount) {
-  std::mt19937 gen(10);
-  std::uniform_real_distribution<float> u(-1, 1);
-  struct Shape { bool ta, tb; Index M, N, K; };
-  for (const Shape s : {Shape{true, false, 54, 100, 4800}, Shape{false, true, 32, 4000, 200},
-                        Shape{false, false, 300, 200, 100}}) {
-    std::vector<float> A(s.M * s.K), B(s.K * s.N), C1(s.M * s.N, 0.25f), C2(C1);
+struct ThreadShape {
+  bool ta, tb;
+  Index M, N, K;
+};
+
+// `--threads` must not change results (docs/cli.md): each product bit for bit on one and two
+// threads, C = A B + C from a non-zero C.
+template <typename T>
+void expect_thread_independent(std::initializer_list<ThreadShape> shapes, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<T> u(-1, 1);
+  for (const ThreadShape s : shapes) {
+    std::vector<T> A(s.M * s.K), B(s.K * s.N), C1(s.M * s.N, T(0.25)), C2(C1);
     for (auto& v : A) v = u(gen);
     for (auto& v : B) v = u(gen);
     const Index lda = s.ta ? s.M : s.K, ldb = s.tb ? s.K : s.N;
     set_gemm_threads(1);
-    gemm<float>(s.ta, s.tb, s.M, s.N, s.K, 1.0f, A.data(), lda, B.data(), ldb, 1.0f, C1.data(), s.N);
+    gemm<T>(s.ta, s.tb, s.M, s.N, s.K, T(1), A.data(), lda, B.data(), ldb, T(1), C1.data(), s.N);
     set_gemm_threads(2);
-    gemm<float>(s.ta, s.tb, s.M, s.N, s.K, 1.0f, A.data(), lda, B.data(), ldb, 1.0f, C2.data(), s.N);
+    gemm<T>(s.ta, s.tb, s.M, s.N, s.K, T(1), A.data(), lda, B.data(), ldb, T(1), C2.data(), s.N);
     EXPECT_EQ(C1, C2) << s.M << " x " << s.N << " x " << s.K;
   }
   set_gemm_threads(1);
 }
 
+// The weight-gradient shape of a decoder (a long sum over batch x time) and a recurrent step.
+TEST(Gemm, ResultsDoNotDependOnTheThreadCount) {
+  expect_thread_independent<float>({{true, false, 54, 100, 4800}, {false, true, 32, 4000, 200},
+                                    {false, false, 300, 200, 100}},
+                                   10);
+}
+
 // The same for double (the GPDM's kernels, K^-1 products and prefix rows), which OpenBLAS
 // would compute differently on two threads if gemm let it (nn/blas_threads.h).
 TEST(Gemm, DoubleResultsDoNotDependOnTheThreadCount) {
-  std::mt19937 gen(11);
-  std::uniform_real_distribution<double> u(-1, 1);
-  struct Shape { bool ta, tb; Index M, N, K; };
-  for (const Shape s : {Shape{false, true, 1200, 1200, 6}, Shape{false, false, 50, 54, 1200},
-                        Shape{true, false, 1200, 3, 1200}, Shape{false, false, 1, 1200, 1200}}) {
-    std::vector<double> A(s.M * s.K), B(s.K * s.N), C1(s.M * s.N, 0.25), C2(C1);
-    for (auto& v : A) v = u(gen);
-    for (auto& v : B) v = u(gen);
-    const Index lda = s.ta ? s.M : s.K, ldb = s.tb ? s.K : s.N;
-    set_gemm_threads(1);
-    gemm<double>(s.ta, s.tb, s.M, s.N, s.K, 1.0, A.data(), lda, B.data(), ldb, 1.0, C1.data(), s.N);
-    set_gemm_threads(2);
-    gemm<double>(s.ta, s.tb, s.M, s.N, s.K, 1.0, A.data(), lda, B.data(), ldb, 1.0, C2.data(), s.N);
-    EXPECT_EQ(C1, C2) << s.M << " x " << s.N << " x " << s.K;
-  }
-  set_gemm_threads(1);
+  expect_thread_independent<double>({{false, true, 1200, 1200, 6}, {false, false, 50, 54, 1200},
+                                     {true, false, 1200, 3, 1200}, {false, false, 1, 1200, 1200}},
+                                    11);
 }
 
 }  // namespace
