@@ -85,6 +85,30 @@ TEST(CliTrain, TrainedErdAndLstm3lrAreShownBesideTheirPublishedNumbers) {
   }
 }
 
+// A network's results say which evaluated actions it never trained on (its file records its
+// training actions), and say nothing when it trained on all it is scored on.
+TEST(CliTrain, EvalNotesTheActionsANetworkNeverTrainedOnOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  erd::testing::TempDir tmp;
+  const std::string data = " --data " + dir.string();
+  const auto out = tmp.path() / "walking-only";
+  std::string log;
+  ASSERT_EQ(run("train -q --model erd --encoder 8r --lstm 8 --decoder 8r --actions walking --batch 4 "
+                "--seq 30 --stride 50 --iterations 1 --validate-every 0 --seed 5" +
+                    data + " --out " + out.string(),
+                &log),
+            0)
+      << log;
+  const std::string model = " --model " + (out / "checkpoint.safetensors").string();
+  ASSERT_EQ(run("eval -q --actions walking,eating,smoking" + data + model, &log), 0) << log;
+  EXPECT_NE(log.find("was trained on walking only; its rows of eating, smoking, and the means that "
+                     "include them, are of actions it never saw"),
+            std::string::npos)
+      << log;
+  ASSERT_EQ(run("eval -q --actions walking" + data + model, &log), 0) << log;
+  EXPECT_EQ(log.find("never saw"), std::string::npos) << log;
+}
+
 TEST(CliTrain, ResumedRunEndsBitwiseWhereAnUninterruptedOneDoesOnRealData) {
   ERD_REQUIRE_DATA(dir);
   erd::testing::TempDir tmp;

@@ -201,6 +201,11 @@ int run_eval(const EvalFlags& flags, bool quiet) {
   }
 
   StderrProgress progress(quiet);
+  const auto add_note = [&](const std::string& note) {
+    if (std::find(options.notes.begin(), options.notes.end(), note) != options.notes.end()) return;
+    if (!quiet) std::cerr << "note: " << note << "\n";
+    options.notes.push_back(note);
+  };
   std::vector<eval::Evaluation> evaluations;
   for (const auto windows : window_protocols) {
     // Predictors are made afresh for each window protocol: a stochastic one (the CRBM) draws
@@ -209,12 +214,7 @@ int run_eval(const EvalFlags& flags, bool quiet) {
     std::vector<Entry> entries;
     for (const auto& name : models) {
       MadePredictor made = make_predictor(name, dataset ? &*dataset : nullptr, flags.predictor, progress);
-      for (const auto& note : made.notes) {
-        if (std::find(options.notes.begin(), options.notes.end(), note) != options.notes.end())
-          continue;
-        if (!quiet) std::cerr << "note: " << note << "\n";
-        options.notes.push_back(note);
-      }
+      for (const auto& note : made.notes) add_note(note);
       if (!made.stochastic || flags.seeds <= 1) {
         const std::string label = made.label;
         const std::string published_as = made.published_as;
@@ -242,6 +242,17 @@ int run_eval(const EvalFlags& flags, bool quiet) {
     }
     ERD_CHECK(!test.actions.empty(), ErrorKind::kInvalidArgument, data_source,
               ": no held-out stream of 150 frames or more to evaluate on");
+    // Human3.6M actions a network never trained on are scored like the others (the ERD
+    // family's 11-action means are mostly such actions); the results say so.
+    if (!store) {
+      std::vector<std::string> scored;
+      for (const auto& a : test.actions) {
+        if (a.testable()) scored.push_back(a.action);
+      }
+      for (const auto& e : entries) {
+        if (auto note = unseen_actions_note(e.made, scored)) add_note(*note);
+      }
+    }
     // Each window is predicted once and scored with every metric.
     std::vector<eval::Evaluation> evs;
     for (const auto metric : metrics) {

@@ -8,6 +8,7 @@
 #include "erd/baselines/zero_velocity.h"
 #include "erd/core/error.h"
 #include "erd/data/training_set.h"
+#include "erd/io/json.h"
 #include "erd/io/safetensors.h"
 #include "erd/train/checkpoint.h"
 #include "erd/train/crbm_training.h"
@@ -82,6 +83,35 @@ eval::BatchPredictor model_batch_predictor(models::ErdModel& model, const data::
     for (Frames& f : out) f = data::unnormalize(f, norm);
     return out;
   };
+}
+
+std::vector<std::string> trained_actions(const std::string& provenance, const std::string& source) {
+  if (provenance.empty()) return {};
+  const io::JsonValue v = io::parse_json(provenance, source + " (erd.provenance)");
+  const io::JsonValue* actions = v.find("actions");
+  // A model trained on a --store records "": its actions are not Human3.6M's.
+  if (actions == nullptr || !actions->is_string() || actions->as_string().empty()) return {};
+  std::vector<std::string> out = data::parse_actions(actions->as_string());
+  if (out.size() == data::parse_actions("all").size()) out.clear();
+  return out;
+}
+
+std::optional<std::string> unseen_actions_note(const MadePredictor& made,
+                                               const std::vector<std::string>& evaluated) {
+  if (made.trained_on.empty()) return std::nullopt;
+  std::vector<std::string> unseen;
+  for (const auto& a : evaluated) {
+    if (std::find(made.trained_on.begin(), made.trained_on.end(), a) == made.trained_on.end())
+      unseen.push_back(a);
+  }
+  if (unseen.empty()) return std::nullopt;
+  const auto join = [](const std::vector<std::string>& names) {
+    std::string s;
+    for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+    return s;
+  };
+  return made.label + " was trained on " + join(made.trained_on) + " only; its rows of " +
+         join(unseen) + ", and the means that include them, are of actions it never saw";
 }
 
 std::vector<std::string> predictor_names() {
@@ -166,7 +196,10 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset* dat
             },
             "mlp (" + std::string(name) + ")",
             "",
-            {}};
+            {},
+            false,
+            {},
+            trained_actions(mlp->provenance, std::string(name))};
   }
   if (name.ends_with(".safetensors")) {
     auto loaded = std::make_shared<train::LoadedModel>(train::load_model(std::string(name)));
@@ -185,7 +218,8 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset* dat
             false,
             [loaded, inner_batch](std::span<const Frames> observed, Index n_future) {
               return inner_batch(observed, n_future);
-            }};
+            },
+            trained_actions(loaded->provenance, std::string(name))};
   }
   throw Error(ErrorKind::kInvalidArgument, "unknown model \"" + std::string(name) + "\"");
 }

@@ -4,6 +4,7 @@
 // the evaluation code never sees the concrete type.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -40,7 +41,16 @@ struct MadePredictor {
   std::vector<std::string> notes;  // what a reader of the results must know (data excluded, ...)
   bool stochastic = false;         // its predictions depend on PredictorOptions::seed
   eval::BatchPredictor predict_batch = {};  // networks: many windows at once (or empty)
+  // The actions it was trained on, where the file records them and they are not all 15
+  // (empty otherwise): erd eval notes the evaluated actions it never saw.
+  std::vector<std::string> trained_on = {};
 };
+// The actions of a model file's erd.provenance ("actions"), empty when it records none or
+// all 15; `source` names the file in errors.
+std::vector<std::string> trained_actions(const std::string& provenance, const std::string& source);
+// The note erd eval adds when `evaluated` holds actions outside made.trained_on, or nullopt.
+std::optional<std::string> unseen_actions_note(const MadePredictor& made,
+                                               const std::vector<std::string>& evaluated);
 // A trained network as a predictor: normalise the observed frames, generate, un-normalise
 // (ignored dims come back as the training mean). The model must outlive the predictor.
 eval::Predictor model_predictor(models::ErdModel& model, const data::NormStats& norm);
