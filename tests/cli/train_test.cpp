@@ -109,6 +109,36 @@ TEST(CliTrain, EvalNotesTheActionsANetworkNeverTrainedOnOnRealData) {
   EXPECT_EQ(log.find("never saw"), std::string::npos) << log;
 }
 
+// erd info --model tells a checkpoint (resumable, F32) from a shipped model (F16, no
+// training state), and refuses a file that is not an erd model, naming it.
+TEST(CliTrain, InfoDescribesACheckpointAndTheModelExportedFromItOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  erd::testing::TempDir tmp;
+  const auto out = tmp.path() / "run";
+  std::string log;
+  ASSERT_EQ(run("train -q --model erd --encoder 8r --lstm 8 --decoder 8r --actions walking --batch 4 "
+                "--seq 30 --stride 50 --iterations 1 --validate-every 0 --seed 5 --data " +
+                    dir.string() + " --out " + out.string(),
+                &log),
+            0)
+      << log;
+  const std::string checkpoint = (out / "checkpoint.safetensors").string();
+  ASSERT_EQ(run("info --model " + checkpoint, &log), 0) << log;
+  for (const char* line : {"model: erd\n", "(F32 ", "training state: yes", "trained on: walking\n",
+                           "provenance: {"}) {
+    EXPECT_NE(log.find(line), std::string::npos) << line << "\n" << log;
+  }
+  const std::string half = (tmp.path() / "half.safetensors").string();
+  ASSERT_EQ(run("export -q --half --model " + checkpoint + " --out " + half, &log), 0) << log;
+  ASSERT_EQ(run("info --model " + half, &log), 0) << log;
+  EXPECT_NE(log.find("(F16 "), std::string::npos) << log;
+  EXPECT_NE(log.find("training state: none"), std::string::npos) << log;
+  const auto text = tmp.path() / "notes.safetensors";
+  std::ofstream(text) << "not a model";
+  EXPECT_EQ(run("info --model " + text.string(), &log), 1) << log;
+  EXPECT_NE(log.find(text.string()), std::string::npos) << log;
+}
+
 TEST(CliTrain, ResumedRunEndsBitwiseWhereAnUninterruptedOneDoesOnRealData) {
   ERD_REQUIRE_DATA(dir);
   erd::testing::TempDir tmp;

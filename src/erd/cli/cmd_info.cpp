@@ -1,11 +1,16 @@
 #include "erd/cli/cmd_info.h"
 
+#include <filesystem>
 #include <iostream>
+#include <map>
 
+#include "erd/cli/predictors.h"
 #include "erd/cli/progress.h"
+#include "erd/core/error.h"
 #include "erd/data/h36m.h"
 #include "erd/data/normalization.h"
 #include "erd/data/test_windows.h"
+#include "erd/io/safetensors.h"
 
 namespace erd::cli {
 namespace {
@@ -22,16 +27,79 @@ std::string ranges(const std::vector<Index>& dims) {
   return out;
 }
 
+// 17348054 -> "17,348,054".
+std::string thousands(std::int64_t n) {
+  std::string digits = std::to_string(n);
+  for (int i = static_cast<int>(digits.size()) - 3; i > 0; i -= 3)
+    digits.insert(static_cast<std::size_t>(i), ",");
+  return digits;
+}
+
+// Every erd file keeps its statistics under norm.* and its optimiser buffers under optim.*;
+// all other tensors are the model's own values (weights; a GPDM's latents and kernel). A file
+// with erd.train_state (a GPDM: gpdm.fit_state) is one that training can resume.
+int run_model_info(const std::string& path) {
+  const io::Safetensors st = io::read_safetensors(path);
+  const std::optional<std::string> kind = st.meta("erd.model");
+  ERD_CHECK(kind.has_value(), ErrorKind::kInvalidArgument, path,
+            ": not an erd model file (no erd.model in its metadata)");
+  std::int64_t values = 0, optimiser = 0;
+  std::size_t value_tensors = 0;
+  std::map<std::string, std::int64_t> by_dtype;
+  for (const auto& t : st.tensors) {
+    if (t.name.starts_with("norm.")) continue;
+    if (t.name.starts_with("optim.")) {
+      optimiser += t.numel();
+      continue;
+    }
+    values += t.numel();
+    ++value_tensors;
+    by_dtype[std::string(io::dtype_name(t.dtype))] += t.numel();
+  }
+  std::string storage;
+  for (const auto& [dtype, n] : by_dtype)
+    storage += (storage.empty() ? "" : ", ") + dtype + " " + thousands(n);
+  const auto bytes = static_cast<std::int64_t>(std::filesystem::file_size(path));
+  std::cout << "file: " << path << " (" << thousands(bytes) << " bytes)\n"
+            << "model: " << *kind << "\n"
+            << "values: " << thousands(values) << " in " << value_tensors << " tensors (" << storage
+            << ")\n"
+            << "normalisation statistics: " << (st.find("norm.mean") ? "yes" : "none") << "\n"
+            << "training state: "
+            << (st.meta("erd.train_state") || st.find("gpdm.fit_state")
+                    ? "yes (erd train --resume continues it)" +
+                          (optimiser > 0 ? ", optimiser buffers " + thousands(optimiser) + " values"
+                                         : std::string())
+                    : std::string("none (a shipped model: erd train --resume cannot continue it)"))
+            << "\n";
+  if (const auto prov = st.meta("erd.provenance")) {
+    const auto actions = trained_actions(*prov, path);
+    if (!actions.empty()) {
+      std::string list;
+      for (const auto& a : actions) list += (list.empty() ? "" : ", ") + a;
+      std::cout << "trained on: " << list << "\n";
+    }
+  }
+  for (const auto& [key, value] : st.metadata) {
+    if (key.starts_with("erd.") && key != "erd.model")
+      std::cout << key.substr(4) << ": " << value << "\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 CLI::App* add_info(CLI::App& app, InfoFlags& flags) {
   CLI::App* cmd =
       app.add_subcommand("info", "Show what the Human3.6M data set holds and what is missing");
   add_data_flags(*cmd, flags.data);
+  cmd->add_option("--model", flags.model,
+                  "Describe this model or checkpoint file (*.safetensors) instead of the data");
   return cmd;
 }
 
 int run_info(const InfoFlags& flags, bool quiet) {
+  if (flags.model) return run_model_info(*flags.model);
   const auto dir = data::resolve_data_dir(flags.data.data);
   const data::H36mDataset dataset(dir);
   const std::vector<std::string> actions = data::parse_actions("all");
