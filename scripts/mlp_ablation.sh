@@ -9,17 +9,26 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 [ "${ERD_SKIP_BUILD:-0}" = 1 ] || { bash scripts/setup.sh; bash scripts/build.sh; }
-declare -A variants=(
-  [base]=""
-  [no-dct]="--mlp-no-dct"
-  [no-residual]="--mlp-no-residual"
-  [no-norm]="--mlp-no-norm"
-  [no-reverse]="--mlp-no-reverse"
-  [no-velocity-loss]="--mlp-velocity-weight 0"
-  [observe-25]="--mlp-observed 25"
-  [three-actions]="--actions walking,eating,smoking"
-)
-order=(base no-dct no-residual no-norm no-reverse no-velocity-loss observe-25 three-actions)
+# One line per variant: name | what it changes on the erd train command line | what that
+# means (the summary's words).
+variant_table='
+base||the shipped recipe (DCT, layer norm, residual output, time reversal, velocity loss, 50 observed frames, all 15 actions)
+no-dct|--mlp-no-dct|no DCT: the blocks mix raw frames
+no-residual|--mlp-no-residual|no residual output: the network predicts the poses, not their change from the last observed frame
+no-norm|--mlp-no-norm|no layer norm in the blocks
+no-reverse|--mlp-no-reverse|no time-reversed training windows
+no-velocity-loss|--mlp-velocity-weight 0|pose loss only (no velocity term)
+observe-25|--mlp-observed 25|25 observed frames instead of 50
+three-actions|--actions walking,eating,smoking|trained on walking, eating and smoking only
+'
+order=()
+declare -A variants what
+while IFS='|' read -r name flags meaning; do
+  [ -n "$name" ] || continue
+  order+=("$name")
+  variants[$name]=$flags
+  what[$name]=$meaning
+done <<< "$variant_table"
 run() {
   local name=$1 out="runs/mlp-ablation/$1" resume=()
   [ -f "$out/checkpoint.safetensors" ] && resume=(--resume)
@@ -39,16 +48,6 @@ build/erd --threads 1 eval --model "$models" --actions all --protocol w256 --com
   --results results --name mlp_ablation
 # One line per variant: the mean over the 11 testable actions (as in each section of
 # results/mlp_ablation.md) and its difference from the base recipe.
-declare -A what=(
-  [base]="the shipped recipe (DCT, layer norm, residual output, time reversal, velocity loss, 50 observed frames, all 15 actions)"
-  [no-dct]="no DCT: the blocks mix raw frames"
-  [no-residual]="no residual output: the network predicts the poses, not their change from the last observed frame"
-  [no-norm]="no layer norm in the blocks"
-  [no-reverse]="no time-reversed training windows"
-  [no-velocity-loss]="pose loss only (no velocity term)"
-  [observe-25]="25 observed frames instead of 50"
-  [three-actions]="trained on walking, eating and smoking only"
-)
 {
   echo "<!-- command: bash scripts/mlp_ablation.sh (from results/mlp_ablation.csv) -->"
   echo "<!-- commit: $(sed -n 's/^# commit: //p' results/mlp_ablation.csv) -->"
