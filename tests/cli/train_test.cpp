@@ -85,21 +85,23 @@ TEST(CliTrain, TrainedErdAndLstm3lrAreShownBesideTheirPublishedNumbers) {
   }
 }
 
+// One iteration of a tiny ERD trained on walking alone, on the data set `data`, into `out`.
+std::string walking_only_erd(const std::filesystem::path& data, const std::filesystem::path& out) {
+  return "train -q --model erd --encoder 8r --lstm 8 --decoder 8r --actions walking --batch 4 "
+         "--seq 30 --stride 50 --iterations 1 --validate-every 0 --seed 5 --data " +
+         data.string() + " --out " + out.string();
+}
+
 // A network's results say which evaluated actions it never trained on (its file records its
 // training actions), and say nothing when it trained on all it is scored on.
 TEST(CliTrain, EvalNotesTheActionsANetworkNeverTrainedOnOnRealData) {
   ERD_REQUIRE_DATA(dir);
   erd::testing::TempDir tmp;
   const std::string data = " --data " + dir.string();
-  const auto out = tmp.path() / "walking-only";
   std::string log;
-  ASSERT_EQ(run("train -q --model erd --encoder 8r --lstm 8 --decoder 8r --actions walking --batch 4 "
-                "--seq 30 --stride 50 --iterations 1 --validate-every 0 --seed 5" +
-                    data + " --out " + out.string(),
-                &log),
-            0)
-      << log;
-  const std::string model = " --model " + (out / "checkpoint.safetensors").string();
+  ASSERT_EQ(run(walking_only_erd(dir, tmp.path() / "walking-only"), &log), 0) << log;
+  const std::string model =
+      " --model " + (tmp.path() / "walking-only" / "checkpoint.safetensors").string();
   ASSERT_EQ(run("eval -q --actions walking,eating,smoking" + data + model, &log), 0) << log;
   EXPECT_NE(log.find("was trained on walking only; its rows of eating, smoking, and the means that "
                      "include them, are of actions it never saw"),
@@ -116,12 +118,7 @@ TEST(CliTrain, InfoDescribesACheckpointAndTheModelExportedFromItOnRealData) {
   erd::testing::TempDir tmp;
   const auto out = tmp.path() / "run";
   std::string log;
-  ASSERT_EQ(run("train -q --model erd --encoder 8r --lstm 8 --decoder 8r --actions walking --batch 4 "
-                "--seq 30 --stride 50 --iterations 1 --validate-every 0 --seed 5 --data " +
-                    dir.string() + " --out " + out.string(),
-                &log),
-            0)
-      << log;
+  ASSERT_EQ(run(walking_only_erd(dir, out), &log), 0) << log;
   const std::string checkpoint = (out / "checkpoint.safetensors").string();
   ASSERT_EQ(run("info --model " + checkpoint, &log), 0) << log;
   for (const char* line : {"model: erd\n", "(F32 ", "training state: yes", "trained on: walking\n",

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <map>
 
+#include "erd/cli/comma_list.h"
 #include "erd/cli/predictors.h"
 #include "erd/cli/progress.h"
 #include "erd/core/error.h"
@@ -74,11 +75,7 @@ int run_model_info(const std::string& path) {
             << "\n";
   if (const auto prov = st.meta("erd.provenance")) {
     const auto actions = trained_actions(*prov, path);
-    if (!actions.empty()) {
-      std::string list;
-      for (const auto& a : actions) list += (list.empty() ? "" : ", ") + a;
-      std::cout << "trained on: " << list << "\n";
-    }
+    if (!actions.empty()) std::cout << "trained on: " << join_commas(actions) << "\n";
   }
   for (const auto& [key, value] : st.metadata) {
     if (key.starts_with("erd.") && key != "erd.model")

@@ -15,4 +15,10 @@ std::vector<std::string> split_commas(std::string_view list) {
   return out;
 }
 
+std::string join_commas(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
 }  // namespace erd::cli

@@ -1,7 +1,7 @@
 // File: cli/comma_list.h
 //
 // The comma-separated values of a flag ("--model a,b,c", "--lstm 1000,1000"), empty items
-// dropped.
+// dropped; and names joined for a message ("walking, eating, smoking").
 #pragma once
 
 #include <string_view>
@@ -11,5 +11,6 @@
 namespace erd::cli {
 
 std::vector<std::string> split_commas(std::string_view list);
+std::string join_commas(const std::vector<std::string>& names);  // ", " between them
 
 }  // namespace erd::cli

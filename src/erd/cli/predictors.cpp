@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "erd/baselines/constant_velocity.h"
+#include "erd/cli/comma_list.h"
 #include "erd/baselines/ngram.h"
 #include "erd/baselines/zero_velocity.h"
 #include "erd/core/error.h"
@@ -47,11 +48,9 @@ MadePredictor make_ngram(const data::H36mDataset& dataset, const PredictorOption
   data::TrainingSet set = data::build_training_set(dataset, spec, progress);
   std::vector<std::string> notes;
   if (!set.excluded.empty()) {
-    std::string names;
-    for (const auto& n : set.excluded) names += (names.empty() ? "" : ", ") + n;
     notes.push_back(
         "6-gram: training files identical to subject-5 test files were left out of the database: " +
-        names + " (--keep-test-duplicates keeps them)");
+        join_commas(set.excluded) + " (--keep-test-duplicates keeps them)");
   }
   const auto features = baselines::ngram_feature_dims(set.norm);
   auto ngram = std::make_shared<baselines::NGram>(std::move(set.streams), features,
@@ -105,13 +104,8 @@ std::optional<std::string> unseen_actions_note(const MadePredictor& made,
       unseen.push_back(a);
   }
   if (unseen.empty()) return std::nullopt;
-  const auto join = [](const std::vector<std::string>& names) {
-    std::string s;
-    for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
-    return s;
-  };
-  return made.label + " was trained on " + join(made.trained_on) + " only; its rows of " +
-         join(unseen) + ", and the means that include them, are of actions it never saw";
+  return made.label + " was trained on " + join_commas(made.trained_on) + " only; its rows of " +
+         join_commas(unseen) + ", and the means that include them, are of actions it never saw";
 }
 
 std::vector<std::string> predictor_names() {
