@@ -407,6 +407,14 @@ TEST(CliTrain, CrbmTrainsResumesAndEvaluatesOnRealData) {
       0)
       << log;
   EXPECT_NE(log.find("crbm (" + model + "),walking,ok,"), std::string::npos) << log;
+  // The file records its training actions: eval names the evaluated ones it never saw.
+  ASSERT_EQ(run("eval -q --actions walking,eating --data " + dir.string() + " --model " + model,
+                &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("crbm (" + model + ") was trained on walking only; its rows of eating,"),
+            std::string::npos)
+      << log;
 }
 
 TEST(CliTrain, MlpTrainsResumesExportsAndPredictsOnRealData) {
@@ -498,6 +506,9 @@ TEST(CliTrain, GpdmFitsResumesAndEvaluatesOnRealData) {
   std::getline(csv, header);
   EXPECT_EQ(header, "outer,objective,scg_cycles,seconds");
   const std::string model = (a / "checkpoint.safetensors").string();
+  // Its actions come from the names of its training sequences.
+  ASSERT_EQ(run("info --model " + model, &log), 0) << log;
+  EXPECT_NE(log.find("trained on: walking\n"), std::string::npos) << log;
   for (const char* mode : {"map", "nearest"}) {
     ASSERT_EQ(run("--threads 1 eval -q --format csv --actions walking --gpdm-conditioning " +
                       std::string(mode) + " --data " + dir.string() + " --model " + model,

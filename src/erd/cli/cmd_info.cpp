@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "erd/cli/comma_list.h"
 #include "erd/cli/predictors.h"
@@ -11,6 +13,7 @@
 #include "erd/data/h36m.h"
 #include "erd/data/normalization.h"
 #include "erd/data/test_windows.h"
+#include "erd/io/json.h"
 #include "erd/io/safetensors.h"
 
 namespace erd::cli {
@@ -73,10 +76,19 @@ int run_model_info(const std::string& path) {
                                          : std::string())
                     : std::string("none (a shipped model: erd train --resume cannot continue it)"))
             << "\n";
+  // The networks and the CRBM record their actions in erd.provenance; a GPDM names its
+  // training sequences.
+  std::vector<std::string> actions;
   if (const auto prov = st.meta("erd.provenance")) {
-    const auto actions = trained_actions(*prov, path);
-    if (!actions.empty()) std::cout << "trained on: " << join_commas(actions) << "\n";
+    actions = trained_actions(*prov, path);
+  } else if (const auto seqs = st.meta("erd.sequences")) {
+    const io::JsonValue parsed = io::parse_json(*seqs, path + " (erd.sequences)");
+    std::vector<std::string> names;
+    for (const auto& n : parsed.as_array())
+      if (n.is_string()) names.push_back(n.as_string());
+    actions = actions_of_sequences(names);
   }
+  if (!actions.empty()) std::cout << "trained on: " << join_commas(actions) << "\n";
   for (const auto& [key, value] : st.metadata) {
     if (key.starts_with("erd.") && key != "erd.model")
       std::cout << key.substr(4) << ": " << value << "\n";

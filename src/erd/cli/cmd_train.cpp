@@ -275,6 +275,19 @@ std::string training_actions(const TrainFlags& f) {
   return f.model == "gpdm" ? "walking" : "walking,eating,smoking";
 }
 
+// The erd.provenance of a model trained here (erd eval reads its "actions" to name the
+// evaluated actions a model never saw). `step` names what `done` counts: "iteration" for the
+// networks, "epoch" for the CRBM. A --store model records "" as its actions.
+std::string training_provenance(const TrainFlags& f, double fps, const char* step, long long done) {
+  using io::JsonValue;
+  return io::to_json(
+      JsonValue::object({{"seed", JsonValue::integer(static_cast<std::int64_t>(f.seed))},
+                         {"actions", JsonValue::string(f.store.empty() ? training_actions(f) : "")},
+                         {"store", JsonValue::string(f.store)},
+                         {"fps", JsonValue::number(fps)},
+                         {step, JsonValue::integer(done)}}));
+}
+
 // The training data of the networks: the Human3.6M files of the training actions (in
 // memory; validated on the subject-5 test windows of those actions), or a motion store
 // (read lazily, so memory does not grow with the corpus; validated on its held-out streams
@@ -399,7 +412,8 @@ int run_crbm_train(const TrainFlags& f, bool quiet) {
     progress.advance(e);
     if (e % f.checkpoint_every == 0 || e == f.epochs) {
       log.flush();
-      train::save_crbm(file, *state.model, state.norm, e, state.seed);
+      train::save_crbm(file, *state.model, state.norm, e, state.seed,
+                       training_provenance(f, 25.0, "epoch", e));
     }
   }
   progress.end();
@@ -594,13 +608,9 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
     }
   };
   auto save = [&] {
-    const std::string prov = io::to_json(
-        io::JsonValue::object({{"seed", io::JsonValue::integer(static_cast<std::int64_t>(f.seed))},
-                               {"actions", io::JsonValue::string(f.store.empty() ? training_actions(f) : "")},
-                               {"store", io::JsonValue::string(f.store)},
-                               {"fps", io::JsonValue::number(net_data.store ? net_data.store->info().fps : 25.0)},
-                               {"iteration", io::JsonValue::integer(trainer.iteration())}}));
-    train::save_mlp(file, *model, norm, {&trainer, prov});
+    const double fps = net_data.store ? net_data.store->info().fps : 25.0;
+    train::save_mlp(file, *model, norm,
+                    {&trainer, training_provenance(f, fps, "iteration", trainer.iteration())});
   };
   const auto start = std::chrono::steady_clock::now();
   const long long first = trainer.iteration();
@@ -744,13 +754,9 @@ int run_train(const TrainFlags& f, bool quiet) {
     }
   };
   auto save = [&](const fs::path& path) {
-    const std::string prov = io::to_json(
-        io::JsonValue::object({{"seed", io::JsonValue::integer(static_cast<std::int64_t>(f.seed))},
-                               {"actions", io::JsonValue::string(f.store.empty() ? training_actions(f) : "")},
-                               {"store", io::JsonValue::string(f.store)},
-                               {"fps", io::JsonValue::number(net_data.store ? net_data.store->info().fps : 25.0)},
-                               {"iteration", io::JsonValue::integer(trainer.state().iteration)}}));
-    train::save_model(path, *model, norm, {&trainer, prov});
+    const double fps = net_data.store ? net_data.store->info().fps : 25.0;
+    train::save_model(path, *model, norm,
+                      {&trainer, training_provenance(f, fps, "iteration", trainer.state().iteration)});
   };
 
   const auto start = std::chrono::steady_clock::now();

@@ -95,6 +95,22 @@ std::vector<std::string> trained_actions(const std::string& provenance, const st
   return out;
 }
 
+std::vector<std::string> actions_of_sequences(const std::vector<std::string>& names) {
+  std::vector<std::string> out;
+  for (const std::string& n : names) {
+    // "S1/walking_1 (even) [16, 116)": the action is between the slash and the last
+    // underscore of the first word.
+    const std::string file = n.substr(0, n.find(' '));
+    const std::size_t slash = file.find('/'), underscore = file.rfind('_');
+    if (slash == std::string::npos || underscore == std::string::npos || underscore <= slash + 1)
+      continue;
+    const std::string action = file.substr(slash + 1, underscore - slash - 1);
+    if (std::find(out.begin(), out.end(), action) == out.end()) out.push_back(action);
+  }
+  if (out.size() == data::parse_actions("all").size()) out.clear();
+  return out;
+}
+
 std::optional<std::string> unseen_actions_note(const MadePredictor& made,
                                                const std::vector<std::string>& evaluated) {
   if (made.trained_on.empty()) return std::nullopt;
@@ -165,7 +181,10 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset* dat
                    "(baselines.md 2.10 mode A); --gpdm-conditioning nearest uses the nearest "
                    "training frames instead"
                  : "GPDM: the observed frames get the latent points of their nearest training "
-                   "frames (baselines.md 2.10 mode B)"}};
+                   "frames (baselines.md 2.10 mode B)"},
+            false,
+            {},
+            actions_of_sequences(gpdm->sequence_names)};
   }
   if (kind_of_file == std::optional<std::string>("crbm")) {
     // Stochastic: each call's stream is keyed by its observed frames, so a window gets the
@@ -181,7 +200,9 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset* dat
             "crbm (" + std::string(name) + ")",
             "crbm",
             {},
-            true};
+            true,
+            {},
+            trained_actions(crbm->provenance, std::string(name))};
   }
   if (kind_of_file == std::optional<std::string>("mlp")) {
     auto mlp = std::make_shared<train::MlpFile>(train::load_mlp(std::string(name)));

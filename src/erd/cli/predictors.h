@@ -48,6 +48,9 @@ struct MadePredictor {
 // The actions of a model file's erd.provenance ("actions"), empty when it records none or
 // all 15; `source` names the file in errors.
 std::vector<std::string> trained_actions(const std::string& provenance, const std::string& source);
+// The actions of a GPDM's training sequences ("S1/walking_1 (even) [16, 116)", ...), in first
+// appearance order; empty when they are all 15.
+std::vector<std::string> actions_of_sequences(const std::vector<std::string>& names);
 // The note erd eval adds when `evaluated` holds actions outside made.trained_on, or nullopt.
 std::optional<std::string> unseen_actions_note(const MadePredictor& made,
                                                const std::vector<std::string>& evaluated);

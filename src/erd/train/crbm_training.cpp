@@ -20,7 +20,8 @@ std::vector<std::vector<float>*> params_of(baselines::Crbm& m) {
 }  // namespace
 
 void save_crbm(const std::filesystem::path& path, baselines::Crbm& model,
-               const data::NormStats& norm, Index epochs_done, std::uint64_t seed) {
+               const data::NormStats& norm, Index epochs_done, std::uint64_t seed,
+               const std::string& provenance) {
   using io::JsonValue;
   const auto& c = model.config();
   io::Safetensors st = model_file(
@@ -36,6 +37,7 @@ void save_crbm(const std::filesystem::path& path, baselines::Crbm& model,
                            io::to_json(JsonValue::object(
                                {{"epochs", JsonValue::integer(epochs_done)},
                                 {"seed", JsonValue::integer(static_cast<std::int64_t>(seed))}})));
+  if (!provenance.empty()) st.metadata.emplace_back("erd.provenance", provenance);
   const auto params = params_of(model);
   const auto incs = model.increments();
   for (std::size_t k = 0; k < params.size(); ++k) {
@@ -107,6 +109,7 @@ CrbmFile load_crbm(const io::Safetensors& st, const std::string& source) {
   if (const io::JsonValue* e = state.find("epochs"); e && e->as_uint64())
     out.epochs_done = static_cast<Index>(*e->as_uint64());
   if (const io::JsonValue* s = state.find("seed"); s && s->as_uint64()) out.seed = *s->as_uint64();
+  out.provenance = st.meta("erd.provenance").value_or("");
   return out;
 }
 

@@ -24,10 +24,13 @@ struct CrbmFile {
   data::NormStats norm;
   Index epochs_done = 0;
   std::uint64_t seed = 1;
+  std::string provenance;  // erd.provenance JSON (the training actions); "" in older files
 };
 
+// `provenance`: JSON text stored as erd.provenance, optional.
 void save_crbm(const std::filesystem::path& path, baselines::Crbm& model,
-               const data::NormStats& norm, Index epochs_done, std::uint64_t seed);
+               const data::NormStats& norm, Index epochs_done, std::uint64_t seed,
+               const std::string& provenance = "");
 CrbmFile load_crbm(const std::filesystem::path& path);
 // The same from a file already parsed (the fuzzer, tools); `source` names it in errors.
 CrbmFile load_crbm(const io::Safetensors& st, const std::string& source);
