@@ -6,26 +6,34 @@
 # stopped when this script is run again. A model already in models/ is not trained again
 # (delete its file to retrain it); MODELS="lstm3lr erd-gmm" picks the networks.
 #
-# Changes from the reference recipe, and why:
-#   batch 32 instead of 100 windows (3x less work per iteration);
+# The ERD runs the reference's schedule (protocol.md 7.5) at a third of its batch: 5000
+# iterations (the released SRNN models are iteration 4500 or 5000), the learning rate x0.1
+# after 1500 and 4500, the noise curriculum at the reference's iterations (std 0.7 from
+# 3300); at about 1.4 s an iteration on 2 threads it takes about 2 hours.
+# The LSTM-3LR and ERD-GMM still ship from the older, shorter recipe; its changes from the
+# reference, and why:
 #   2000 iterations instead of 15,000, with the learning rate x0.1 after 1500;
 #   the noise curriculum compressed 3x in iterations (it reaches std 0.7 at 1100 instead
 #   of 3300), so the model sees the whole curriculum.
-# At about 3.3 s per iteration (ERD, 2 threads) a model takes about 2 hours.
+# Both use batch 32 instead of 100 windows (3x less work per iteration).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 bash scripts/setup.sh
 bash scripts/build.sh
-recipe=(--actions walking,eating,smoking --iterations 2000 --batch 32 --seq 150 --lr 1e-3
-        --lr-drops 1500:0.1,4000:0.1
-        --noise 0:1e-5,83:0.01,167:0.05,333:0.1,433:0.2,667:0.3,833:0.5,1100:0.7
+common=(--actions walking,eating,smoking --batch 32 --seq 150 --lr 1e-3
         --checkpoint-every 100 --validate-every 100 --seed 1)
+reference=(--iterations 5000 --lr-drops 1500:0.1,4500:0.1
+           --noise 0:1e-5,250:0.01,500:0.05,1000:0.1,1300:0.2,2000:0.3,2500:0.5,3300:0.7)
+short=(--iterations 2000 --lr-drops 1500:0.1,4000:0.1
+       --noise 0:1e-5,83:0.01,167:0.05,333:0.1,433:0.2,667:0.3,833:0.5,1100:0.7)
 for model in ${MODELS:-erd lstm3lr erd-gmm}; do
   [ -f "models/$model.safetensors" ] && continue
   resume=()
   [ -f "runs/$model/checkpoint.safetensors" ] && resume=(--resume)
-  build/erd train --model "$model" "${recipe[@]}" --out "runs/$model" "${resume[@]}"
+  schedule=("${short[@]}")
+  [ "$model" = erd ] && schedule=("${reference[@]}")
+  build/erd --threads 2 train --model "$model" "${common[@]}" "${schedule[@]}" --out "runs/$model" "${resume[@]}"
   build/erd export --half --model "runs/$model/checkpoint.safetensors" --out "models/$model.safetensors"
   cp "runs/$model/log.csv" "models/$model.log.csv"
   cp "runs/$model/validation.csv" "models/$model.validation.csv"
