@@ -454,6 +454,34 @@ TEST(CliTrain, MlpTrainsResumesExportsAndPredictsOnRealData) {
             0)
       << log;
   EXPECT_EQ(io::read_bvh(bvh).frames, 30);
+
+  // An ensemble of a and b (the same parameters: b is a resumed) predicts exactly what a
+  // does; with c (another seed) it predicts something else. Non-MLP members are refused.
+  const auto c = tmp.path() / "c";
+  ASSERT_EQ(run("--threads 1 train" + common + c.string() + " --iterations 3 --seed 2", &log), 0)
+      << log;
+  const std::string ab = (tmp.path() / "ab.safetensors").string();
+  const std::string ac = (tmp.path() / "ac.safetensors").string();
+  const std::string ckpt_a = (a / "checkpoint.safetensors").string();
+  ASSERT_EQ(run("export -q --model " + ckpt_a + "," + (b / "checkpoint.safetensors").string() +
+                    " --out " + ab, &log), 0) << log;
+  ASSERT_EQ(run("export -q --half --model " + ckpt_a + "," + (c / "checkpoint.safetensors").string() +
+                    " --out " + ac, &log), 0) << log;
+  const std::string predict = "predict -q --action walking --frames 25 --out - --data " + dir.string();
+  std::string single, same, mixed;
+  ASSERT_EQ(run(predict + " --model " + ckpt_a, &single), 0) << single;
+  ASSERT_EQ(run(predict + " --model " + ab, &same), 0) << same;
+  ASSERT_EQ(run(predict + " --model " + ac, &mixed), 0) << mixed;
+  EXPECT_EQ(same, single);
+  EXPECT_NE(mixed, single);
+  ASSERT_EQ(run("info --model " + ac, &log), 0) << log;
+  EXPECT_NE(log.find("ensemble"), std::string::npos) << log;
+  ASSERT_EQ(run("eval -q --format md --actions walking --data " + dir.string() + " --model " + ac,
+                &log), 0) << log;
+  EXPECT_NE(log.find("mlp (" + ac + ")"), std::string::npos) << log;
+  EXPECT_NE(log.find("an ensemble of 2 models"), std::string::npos) << log;
+  EXPECT_EQ(run("export -q --model " + ckpt_a + "," + half + "," + ac + " --out " + ab, &log), 2)
+      << "an ensemble file is not a member: " << log;
 }
 
 std::vector<std::vector<double>> f64_tensors_of(const std::filesystem::path& file) {

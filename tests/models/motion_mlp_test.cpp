@@ -1,5 +1,6 @@
 #include "erd/models/motion_mlp.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -102,6 +103,47 @@ TEST(MotionMlp, GeneratesLongFuturesPassByPass) {
   second_in.insert(second_in.end(), f.values().begin(), f.values().begin() + 3 * c.dims);
   const float* second = m.forward(second_in.data(), 1);
   for (Index i = 0; i < 3 * c.dims; ++i) EXPECT_FLOAT_EQ(f.values()[3 * c.dims + i], second[i]);
+}
+
+TEST(MotionMlp, EnsembleRollsOutTheMeanOfItsMembers) {
+  const MotionMlpConfig c = tiny();
+  MotionMlp a(c), b(c);
+  Rng rng(3);
+  for (float& p : a.params().params()) p = static_cast<float>(rng.uniform(-0.3, 0.3));
+  for (float& p : b.params().params()) p = static_cast<float>(rng.uniform(-0.3, 0.3));
+  const auto x = random_values(static_cast<std::size_t>(8 * c.dims), rng, 1.0);
+  const Frames obs(8, c.dims, x);
+  MotionMlp* both[] = {&a, &b};
+  const Frames f = generate_mean(both, obs, 7);  // passes of 3, 3 and 1 frames
+  ASSERT_EQ(f.rows(), 7);
+  auto mean_of_passes = [&](const float* in, Index i) {
+    const float pa = a.forward(in, 1)[i];
+    return 0.5 * (pa + b.forward(in, 1)[i]);
+  };
+  // The first pass: the members' mean on the last 6 observed frames.
+  for (Index i = 0; i < 3 * c.dims; ++i)
+    EXPECT_NEAR(f.values()[i], mean_of_passes(x.data() + 2 * c.dims, i), 1e-6);
+  // The second pass: both members continue from the mean, not from their own predictions.
+  std::vector<float> second_in(x.begin() + 5 * c.dims, x.end());
+  second_in.insert(second_in.end(), f.values().begin(), f.values().begin() + 3 * c.dims);
+  for (Index i = 0; i < 3 * c.dims; ++i)
+    EXPECT_NEAR(f.values()[3 * c.dims + i], mean_of_passes(second_in.data(), i), 1e-6);
+  // Members differ, so the mean is neither of them; one member is generate() itself.
+  EXPECT_NE(f.values()[0], a.generate(obs, 7).values()[0]);
+  MotionMlp* one[] = {&a};
+  const Frames single = generate_mean(one, obs, 7);
+  const Frames direct = a.generate(obs, 7);
+  EXPECT_TRUE(std::equal(single.values().begin(), single.values().end(), direct.values().begin()));
+}
+
+TEST(MotionMlp, EnsembleRefusesMembersOfDifferentShapes) {
+  MotionMlpConfig other = tiny();
+  other.predicted = 2;
+  MotionMlp a(tiny()), b(other);
+  MotionMlp* both[] = {&a, &b};
+  const Frames obs(8, tiny().dims);
+  EXPECT_THROW(generate_mean(both, obs, 4), Error);
+  EXPECT_THROW(generate_mean(std::span<MotionMlp* const>(), obs, 4), Error);
 }
 
 TEST(MotionMlp, RefusesBadConfigurations) {

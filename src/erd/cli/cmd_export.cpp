@@ -2,7 +2,9 @@
 
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
+#include "erd/cli/comma_list.h"
 #include "erd/core/error.h"
 #include "erd/data/expmap_reader.h"
 #include "erd/io/atomic_file.h"
@@ -15,11 +17,60 @@
 
 namespace erd::cli {
 
+namespace {
+
+// Several MLP files -> one ensemble file. The members must share the configuration and the
+// statistics (the same data set); the provenance lists each member's file and its own, and
+// keeps their training actions when they agree, so erd eval still notes unseen actions.
+Index export_mlp_ensemble(const std::vector<std::string>& files, const std::string& out,
+                          bool half) {
+  std::vector<train::MlpFile> loaded;
+  std::vector<const models::MotionMlp*> members;
+  io::JsonValue::Array sources;
+  std::optional<std::string> actions;
+  bool same_actions = true;
+  for (const std::string& file : files) {
+    ERD_CHECK(train::is_mlp_file(file), ErrorKind::kInvalidArgument, "export: ", file,
+              " is not an MLP model file; only MLP files make an ensemble");
+    loaded.push_back(train::load_mlp(file));
+    const train::MlpFile& m = loaded.back();
+    ERD_CHECK(m.models.size() == 1, ErrorKind::kInvalidArgument, "export: ", file,
+              " is an ensemble file already; give its members' files instead");
+    const data::NormStats& first = loaded.front().norm;
+    ERD_CHECK(m.norm.mean == first.mean && m.norm.std == first.std && m.norm.used == first.used,
+              ErrorKind::kInvalidArgument, "export: ", file,
+              " was trained with other normalisation statistics than ", files.front(),
+              " (another data set); an ensemble's members must share them");
+    members.push_back(&m.model());
+    io::JsonValue provenance;
+    std::optional<std::string> member_actions;
+    if (!m.provenance.empty()) {
+      provenance = io::parse_json(m.provenance, file + " (erd.provenance)");
+      if (const io::JsonValue* a = provenance.find("actions"); a != nullptr && a->is_string())
+        member_actions = a->as_string();
+    }
+    if (&m == &loaded.front()) actions = member_actions;
+    same_actions = same_actions && member_actions == actions;
+    sources.push_back(io::JsonValue::object(
+        {{"file", io::JsonValue::string(file)}, {"provenance", std::move(provenance)}}));
+  }
+  io::JsonValue::Object fields;
+  if (same_actions && actions) fields.emplace_back("actions", io::JsonValue::string(*actions));
+  fields.emplace_back("ensemble_of", io::JsonValue::array(std::move(sources)));
+  train::save_mlp_ensemble(out, members, loaded.front().norm,
+                           io::to_json(io::JsonValue::object(std::move(fields))), half);
+  return static_cast<Index>(members.size()) * members.front()->params().size();
+}
+
+}  // namespace
+
 CLI::App* add_export(CLI::App& app, ExportFlags& f) {
   CLI::App* cmd = app.add_subcommand(
       "export", "Write a model file from a checkpoint (no training state; --half for F16)");
-  auto* model =
-      cmd->add_option("--model", f.model, "Checkpoint or model file (.safetensors) to export");
+  auto* model = cmd->add_option(
+      "--model", f.model,
+      "Checkpoint or model file (.safetensors) to export; several MLP files, comma-separated, "
+      "make one ensemble file (their predictions averaged pass by pass)");
   auto* motion =
       cmd->add_option("--motion", f.motion, "Exp-map text file (99 values a line) to write as BVH");
   model->excludes(motion);
@@ -53,7 +104,9 @@ int run_export(const ExportFlags& f, bool quiet) {
     return 0;
   }
   Index parameters = 0;
-  if (train::is_pose_model_file(f.model)) {
+  if (f.model.find(',') != std::string::npos) {
+    parameters = export_mlp_ensemble(split_commas(f.model), f.out, f.half);
+  } else if (train::is_pose_model_file(f.model)) {
     const train::PoseFile m = train::load_pose_model(f.model);
     train::save_pose_model(f.out, *m.model, {nullptr, m.provenance, f.half});
     parameters = m.model->params().size();
@@ -63,8 +116,10 @@ int run_export(const ExportFlags& f, bool quiet) {
     parameters = m.model->params().size();
   } else if (train::is_mlp_file(f.model)) {
     const train::MlpFile m = train::load_mlp(f.model);
-    train::save_mlp(f.out, *m.model, m.norm, {nullptr, m.provenance, f.half});
-    parameters = m.model->params().size();
+    ERD_CHECK(m.models.size() == 1, ErrorKind::kInvalidArgument, f.model,
+              " is an ensemble file already; export its members' files together instead");
+    train::save_mlp(f.out, m.model(), m.norm, {nullptr, m.provenance, f.half});
+    parameters = m.model().params().size();
   } else {
     const train::LoadedModel m = train::load_model(f.model);
     train::save_model(f.out, *m.model, m.norm, {nullptr, m.provenance, f.half});

@@ -543,7 +543,7 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
     if (saved.weight_decay != tc.weight_decay) changed.push_back("--weight-decay");
     if (saved.reverse != tc.reverse) changed.push_back("--mlp-no-reverse");
     if (saved.seed != tc.seed) changed.push_back("--seed");
-    const auto& m = resumed->model->config();
+    const auto& m = resumed->model().config();
     if (m.blocks != mc.blocks) changed.push_back("--mlp-blocks");
     if (m.observed != mc.observed) changed.push_back("--mlp-observed");
     if (m.predicted != mc.predicted) changed.push_back("--mlp-predicted");
@@ -554,7 +554,7 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
     check_resumed_recipe(f, changed);
     ERD_CHECK(resumed->norm.used == norm.used, ErrorKind::kInvalidArgument, file.string(),
               ": its predicted dims differ from this data set's");
-    model = std::move(resumed->model);
+    model = std::move(resumed->models.front());
     const long long iterations = tc.iterations;
     tc = saved;
     tc.iterations = iterations;  // a resumed run may be extended

@@ -206,12 +206,19 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset* dat
   }
   if (kind_of_file == std::optional<std::string>("mlp")) {
     auto mlp = std::make_shared<train::MlpFile>(train::load_mlp(std::string(name)));
-    return {[mlp](const Frames& observed, Index n_future) {
-              return train::mlp_predict(*mlp->model, mlp->norm, observed, n_future);
+    const std::size_t n = mlp->models.size();
+    std::vector<std::string> notes;
+    if (n > 1) {
+      notes.push_back("mlp (" + std::string(name) + "): an ensemble of " + std::to_string(n) +
+                      " models; each pass of " + std::to_string(mlp->model().config().predicted) +
+                      " frames is their mean, fed back to all of them");
+    }
+    return {[mlp, members = mlp->members()](const Frames& observed, Index n_future) {
+              return train::mlp_predict(members, mlp->norm, observed, n_future);
             },
             "mlp (" + std::string(name) + ")",
             "",
-            {},
+            std::move(notes),
             false,
             {},
             trained_actions(mlp->provenance, std::string(name))};

@@ -228,19 +228,43 @@ void MotionMlp::backward() {
 }
 
 Frames MotionMlp::generate(const Frames& observed, Index n_future) {
-  const Index T = config_.observed, P = config_.predicted, D = config_.dims;
+  MotionMlp* self = this;
+  return generate_mean(std::span<MotionMlp* const>(&self, 1), observed, n_future);
+}
+
+Frames generate_mean(std::span<MotionMlp* const> members, const Frames& observed, Index n_future) {
+  ERD_CHECK(!members.empty(), ErrorKind::kInvalidArgument, "motion MLP: an ensemble of no models");
+  const MotionMlpConfig& c = members.front()->config();
+  const Index T = c.observed, P = c.predicted, D = c.dims;
+  for (const MotionMlp* m : members) {
+    const MotionMlpConfig& o = m->config();
+    ERD_CHECK(o.dims == D && o.observed == T && o.predicted == P, ErrorKind::kInvalidArgument,
+              "motion MLP ensemble: members of different shapes (dims ", o.dims, " vs ", D,
+              ", observed ", o.observed, " vs ", T, ", predicted ", o.predicted, " vs ", P, ")");
+  }
   ERD_CHECK(observed.cols() == D && observed.rows() >= T, ErrorKind::kShape,
             "motion MLP: observed frames are ", observed.rows(), "x", observed.cols(),
             ", expected at least ", T, "x", D);
   std::vector<float> window(observed.values().end() - T * D, observed.values().end());
+  std::vector<float> mean(static_cast<std::size_t>(P * D));
+  const float scale = 1.0f / static_cast<float>(members.size());
   Frames out(n_future, D);
   for (Index done = 0; done < n_future; done += P) {
-    const float* pred = forward(window.data(), 1);
+    if (members.size() == 1) {
+      const float* pred = members.front()->forward(window.data(), 1);
+      std::copy(pred, pred + P * D, mean.begin());
+    } else {
+      std::fill(mean.begin(), mean.end(), 0.0f);
+      for (MotionMlp* m : members) {
+        const float* pred = m->forward(window.data(), 1);
+        for (Index i = 0; i < P * D; ++i) mean[i] += scale * pred[i];
+      }
+    }
     const Index take = std::min(P, n_future - done);
-    std::copy(pred, pred + take * D, out.values().begin() + done * D);
+    std::copy(mean.begin(), mean.begin() + take * D, out.values().begin() + done * D);
     // Slide the window: drop the oldest P frames, append the P predicted ones.
     std::copy(window.begin() + P * D, window.end(), window.begin());
-    std::copy(pred, pred + P * D, window.end() - P * D);
+    std::copy(mean.begin(), mean.end(), window.end() - P * D);
   }
   return out;
 }

@@ -21,6 +21,7 @@
 //   m.forward(x, B); double loss = m.loss(y); m.backward();
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -87,5 +88,12 @@ class MotionMlp {
   std::vector<FloatBuffer> h_, a_, mean_, rstd_;
   std::vector<double> err_;  // the loss's residuals, [predicted, B, D]
 };
+
+// An ensemble of models of one shape (dims, observed, predicted) rolled out as one model:
+// each pass averages the members' `predicted` frames and feeds the mean back to all of
+// them, so every member continues from the same history. One member is generate() itself.
+// Averaging independently trained models (different seeds) removes the part of the error
+// that comes from the seed, largest at the long horizons where the members disagree most.
+Frames generate_mean(std::span<MotionMlp* const> members, const Frames& observed, Index n_future);
 
 }  // namespace erd::models

@@ -261,22 +261,29 @@ void save_model(const std::filesystem::path& path, const models::ErdModel& model
   io::write_safetensors(path, st);
 }
 
-void add_param_tensors(io::Safetensors& st, const nn::ParamStore& ps, bool half) {
+void add_param_tensors(io::Safetensors& st, const nn::ParamStore& ps, bool half,
+                       std::string_view prefix) {
   for (const auto& e : ps.entries()) {
     const std::vector<std::int64_t> shape(e.shape.begin(), e.shape.end());
     const std::span<const float> values{ps.params().data() + e.offset,
                                         static_cast<std::size_t>(e.size)};
-    st.tensors.push_back(half ? io::Tensor::f16(e.name, shape, values)
-                              : io::Tensor::f32(e.name, shape, values));
+    const std::string name = std::string(prefix) + e.name;
+    st.tensors.push_back(half ? io::Tensor::f16(name, shape, values)
+                              : io::Tensor::f32(name, shape, values));
   }
 }
 
-void read_param_tensors(const io::Safetensors& st, nn::ParamStore& ps, const std::string& source) {
+void read_param_tensors(const io::Safetensors& st, nn::ParamStore& ps, const std::string& source,
+                        std::string_view prefix) {
   for (Index h = 0; h < static_cast<Index>(ps.entries().size()); ++h) {
     const auto& e = ps.entry(h);
-    const io::Tensor& t = st.at(e.name);
+    const std::string name = std::string(prefix) + e.name;
+    const io::Tensor* found = st.find(name);
+    ERD_CHECK(found != nullptr, ErrorKind::kNotFound, source, ": no tensor named ", name,
+              ", which the configuration needs");
+    const io::Tensor& t = *found;
     ERD_CHECK(t.shape == std::vector<std::int64_t>(e.shape.begin(), e.shape.end()),
-              ErrorKind::kShape, source, ": ", e.name,
+              ErrorKind::kShape, source, ": ", name,
               " has the wrong shape for the configuration");
     const std::vector<float> v = t.as_f32();
     std::copy(v.begin(), v.end(), ps.param(h));

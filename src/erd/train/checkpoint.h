@@ -71,8 +71,11 @@ data::NormStats read_norm_tensors(const io::Safetensors& st, const std::string& 
 // (or F16 for shipped models); reading checks each shape against the configuration.
 // stored_float_values counts the F32/F16 values a file holds, the bound a configuration read
 // from the same file may not exceed (checked before the model allocates).
-void add_param_tensors(io::Safetensors& st, const nn::ParamStore& ps, bool half);
-void read_param_tensors(const io::Safetensors& st, nn::ParamStore& ps, const std::string& source);
+// `prefix` goes before every name (an ensemble's "member0.", ...).
+void add_param_tensors(io::Safetensors& st, const nn::ParamStore& ps, bool half,
+                       std::string_view prefix = "");
+void read_param_tensors(const io::Safetensors& st, nn::ParamStore& ps, const std::string& source,
+                        std::string_view prefix = "");
 Index stored_float_values(const io::Safetensors& st);
 
 // Pieces every trainer's file shares: the Adam buffers as F32 tensors optim.adam_m and

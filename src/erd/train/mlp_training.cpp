@@ -153,7 +153,13 @@ Frames select_dims(const Frames& frames, const std::vector<Index>& dims) {
 
 Frames mlp_predict(models::MotionMlp& model, const data::NormStats& norm, const Frames& observed,
                    Index n_future) {
-  const Frames future = model.generate(select_dims(observed, norm.used), n_future);
+  models::MotionMlp* one = &model;
+  return mlp_predict(std::span<models::MotionMlp* const>(&one, 1), norm, observed, n_future);
+}
+
+Frames mlp_predict(std::span<models::MotionMlp* const> members, const data::NormStats& norm,
+                   const Frames& observed, Index n_future) {
+  const Frames future = models::generate_mean(members, select_dims(observed, norm.used), n_future);
   Frames out(n_future, static_cast<Index>(norm.mean.size()));
   for (Index t = 0; t < n_future; ++t) {
     for (Index d = 0; d < out.cols(); ++d) out(t, d) = static_cast<float>(norm.mean[d]);
@@ -179,6 +185,35 @@ void save_mlp(const std::filesystem::path& path, const models::MotionMlp& model,
   io::write_safetensors(path, st);
 }
 
+void save_mlp_ensemble(const std::filesystem::path& path,
+                       std::span<const models::MotionMlp* const> members,
+                       const data::NormStats& norm, const std::string& provenance, bool half) {
+  ERD_CHECK(members.size() >= 2 && members.size() <= kMaxEnsemble, ErrorKind::kInvalidArgument,
+            "an MLP ensemble needs 2 to ", kMaxEnsemble, " models, got ", members.size());
+  const std::string config_json = model_config_json(members.front()->config());
+  for (std::size_t k = 1; k < members.size(); ++k) {
+    ERD_CHECK(model_config_json(members[k]->config()) == config_json, ErrorKind::kInvalidArgument,
+              "MLP ensemble: model ", k + 1, " has another configuration than model 1 (",
+              model_config_json(members[k]->config()), " vs ", config_json, ")");
+  }
+  io::Safetensors st = model_file("mlp", config_json);
+  st.metadata.emplace_back(
+      "erd.representation",
+      R"({"fps":25,"units":"radians","values":"raw exp map of norm.dims_to_use"})");
+  st.metadata.emplace_back("erd.ensemble", std::to_string(members.size()));
+  if (!provenance.empty()) st.metadata.emplace_back("erd.provenance", provenance);
+  for (std::size_t k = 0; k < members.size(); ++k)
+    add_param_tensors(st, members[k]->params(), half, "member" + std::to_string(k) + ".");
+  add_norm_tensors(st, norm);
+  io::write_safetensors(path, st);
+}
+
+std::vector<models::MotionMlp*> MlpFile::members() const {
+  std::vector<models::MotionMlp*> out;
+  for (const auto& m : models) out.push_back(m.get());
+  return out;
+}
+
 bool is_mlp_file(const std::filesystem::path& path) { return is_model_file(path, "mlp"); }
 
 MlpFile load_mlp(const std::filesystem::path& path) {
@@ -187,19 +222,37 @@ MlpFile load_mlp(const std::filesystem::path& path) {
 
 MlpFile load_mlp(const io::Safetensors& st, const std::string& source) {
   const std::string config_json = model_config(st, "mlp", "an MLP model", source);
+  const models::MotionMlpConfig config = model_config_from(config_json, source + " erd.config");
+  std::size_t n = 1;
+  const std::optional<std::string> ensemble = st.meta("erd.ensemble");
+  if (ensemble) {
+    const std::string what = source + " erd.ensemble";
+    n = static_cast<std::size_t>(io::json_index(io::parse_json(*ensemble, what), "erd.ensemble", what));
+    ERD_CHECK(n >= 2 && n <= kMaxEnsemble, ErrorKind::kParse, source, ": erd.ensemble is ", n,
+              ", expected 2 to ", kMaxEnsemble, " members");
+    ERD_CHECK(!st.meta("erd.train_config"), ErrorKind::kParse, source,
+              ": an ensemble file holds no training state, but it has erd.train_config");
+  }
   MlpFile out;
-  out.model = std::make_unique<models::MotionMlp>(
-      model_config_from(config_json, source + " erd.config"), stored_float_values(st));
-  nn::ParamStore& ps = out.model->params();
-  read_param_tensors(st, ps, source);
+  // Each member may hold at most its share of the file's values (checked before allocating).
+  const Index bound = stored_float_values(st) / static_cast<Index>(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    try {
+      out.models.push_back(std::make_unique<models::MotionMlp>(config, bound));
+    } catch (const Error& e) {
+      throw Error(e.kind(), source + ": " + e.what());  // a bad configuration names the file
+    }
+    read_param_tensors(st, out.models.back()->params(), source,
+                       ensemble ? "member" + std::to_string(k) + "." : std::string());
+  }
   out.norm = read_norm_tensors(st, source);
-  ERD_CHECK(static_cast<Index>(out.norm.used.size()) == out.model->config().dims, ErrorKind::kParse,
-            source, ": ", out.norm.used.size(),
-            " predicted dims in norm.dims_to_use, the model expects ", out.model->config().dims);
+  ERD_CHECK(static_cast<Index>(out.norm.used.size()) == config.dims, ErrorKind::kParse, source,
+            ": ", out.norm.used.size(), " predicted dims in norm.dims_to_use, the model expects ",
+            config.dims);
   out.provenance = st.meta("erd.provenance").value_or("");
   if (const auto tc = st.meta("erd.train_config")) {
     out.train_config = train_config_from(*tc, source + " erd.train_config");
-    out.iteration = read_adam_train_state(st, out.adam, ps.size(), source);
+    out.iteration = read_adam_train_state(st, out.adam, out.model().params().size(), source);
   }
   return out;
 }

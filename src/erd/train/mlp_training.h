@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -82,6 +83,9 @@ Frames select_dims(const Frames& frames, const std::vector<Index>& dims);
 // does not predict (norm.ignored, the root among them) set to the training mean.
 Frames mlp_predict(models::MotionMlp& model, const data::NormStats& norm, const Frames& observed,
                    Index n_future);
+// The same for an ensemble (models::generate_mean); one member is the call above.
+Frames mlp_predict(std::span<models::MotionMlp* const> members, const data::NormStats& norm,
+                   const Frames& observed, Index n_future);
 
 struct MlpFileExtras {
   const MlpTrainer* trainer = nullptr;  // adds the Adam buffers and the training state
@@ -91,8 +95,20 @@ struct MlpFileExtras {
 void save_mlp(const std::filesystem::path& path, const models::MotionMlp& model,
               const data::NormStats& norm, const MlpFileExtras& extras);
 
+inline constexpr std::size_t kMaxEnsemble = 16;
+// An ensemble file (erd.ensemble = N >= 2) holds N models of one configuration, each
+// member's parameters under "member<k>." before their names, one set of statistics, no
+// training state; erd export --model a,b,... writes one (save_mlp_ensemble).
+void save_mlp_ensemble(const std::filesystem::path& path,
+                       std::span<const models::MotionMlp* const> members,
+                       const data::NormStats& norm, const std::string& provenance, bool half);
+
 struct MlpFile {
-  std::unique_ptr<models::MotionMlp> model;
+  // One model, or the members of an ensemble file in their order.
+  std::vector<std::unique_ptr<models::MotionMlp>> models;
+  models::MotionMlp& model() { return *models.front(); }
+  const models::MotionMlp& model() const { return *models.front(); }
+  std::vector<models::MotionMlp*> members() const;
   data::NormStats norm;
   std::optional<MlpTrainConfig> train_config;
   long long iteration = 0;

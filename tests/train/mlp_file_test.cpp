@@ -1,0 +1,107 @@
+// The MLP model file: single models and ensembles (erd.ensemble) written and read back,
+// and what a reader refuses.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "erd/core/error.h"
+#include "erd/io/safetensors.h"
+#include "erd/train/mlp_training.h"
+#include "tests/test_util.h"
+
+namespace erd::train {
+namespace {
+
+using erd::testing::TempDir;
+
+models::MotionMlpConfig tiny() {
+  models::MotionMlpConfig c;
+  c.dims = 3;
+  c.observed = 6;
+  c.predicted = 3;
+  c.blocks = 2;
+  return c;
+}
+
+data::NormStats norm_of(Index dims) {
+  data::NormStats n;
+  n.mean = {0.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.1, 0.2, 0.3};
+  n.std = std::vector<double>(n.mean.size(), 1.0);
+  for (Index d = 0; d < dims; ++d) n.used.push_back(6 + d);
+  for (Index d = 0; d < 6; ++d) n.ignored.push_back(d);
+  return n;
+}
+
+std::unique_ptr<models::MotionMlp> random_model(std::uint64_t seed) {
+  auto m = std::make_unique<models::MotionMlp>(tiny());
+  Rng rng(seed);
+  for (float& p : m->params().params()) p = static_cast<float>(rng.uniform(-0.3, 0.3));
+  return m;
+}
+
+TEST(MlpFile, EnsembleRoundTripsItsMembersInOrder) {
+  TempDir tmp;
+  const auto a = random_model(1), b = random_model(2), c = random_model(3);
+  const models::MotionMlp* members[] = {a.get(), b.get(), c.get()};
+  const auto path = tmp.path() / "ensemble.safetensors";
+  save_mlp_ensemble(path, members, norm_of(3), R"({"actions":"all"})", false);
+  const MlpFile f = load_mlp(path);
+  ASSERT_EQ(f.models.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const std::span<const float> want = members[k]->params().params();
+    const std::span<const float> got = f.models[k]->params().params();
+    EXPECT_TRUE(std::equal(want.begin(), want.end(), got.begin(), got.end())) << "member " << k;
+  }
+  EXPECT_FALSE(f.train_config.has_value());
+  EXPECT_EQ(f.provenance, R"({"actions":"all"})");
+  EXPECT_EQ(io::read_safetensors(path).meta("erd.ensemble"), std::optional<std::string>("3"));
+  // Its prediction: the members' mean pass by pass on the predicted dims, the training mean
+  // in the others.
+  Frames observed(8, 9);
+  for (Index t = 0; t < 8; ++t)
+    for (Index d = 0; d < 9; ++d) observed(t, d) = 0.1f * static_cast<float>(t + d);
+  const Frames got = mlp_predict(f.members(), f.norm, observed, 5);
+  const Frames want =
+      models::generate_mean(f.members(), select_dims(observed, f.norm.used), 5);
+  ASSERT_EQ(got.rows(), 5);
+  ASSERT_EQ(got.cols(), 9);
+  for (Index t = 0; t < 5; ++t) {
+    EXPECT_FLOAT_EQ(got(t, 0), 0.5f);
+    for (Index k = 0; k < 3; ++k) EXPECT_FLOAT_EQ(got(t, 6 + k), want(t, k));
+  }
+}
+
+TEST(MlpFile, EnsembleRefusesDifferentConfigurationsAndBadCounts) {
+  TempDir tmp;
+  const auto a = random_model(1);
+  models::MotionMlpConfig other = tiny();
+  other.blocks = 1;
+  const models::MotionMlp b(other);
+  const models::MotionMlp* mixed[] = {a.get(), &b};
+  EXPECT_THROW(save_mlp_ensemble(tmp.path() / "x.safetensors", mixed, norm_of(3), "", false),
+               Error);
+  const models::MotionMlp* alone[] = {a.get()};
+  EXPECT_THROW(save_mlp_ensemble(tmp.path() / "x.safetensors", alone, norm_of(3), "", false),
+               Error);
+  // A file that claims more members than it holds, or a single one, is refused by name.
+  const auto c = random_model(2);
+  const models::MotionMlp* two[] = {a.get(), c.get()};
+  const auto path = tmp.path() / "two.safetensors";
+  save_mlp_ensemble(path, two, norm_of(3), "", true);
+  io::Safetensors st = io::read_safetensors(path);
+  for (const char* count : {"3", "1", "x"}) {
+    io::Safetensors bad = st;
+    for (auto& [k, v] : bad.metadata)
+      if (k == "erd.ensemble") v = count;
+    try {
+      load_mlp(bad, "bad.safetensors");
+      ADD_FAILURE() << "erd.ensemble = " << count << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("bad.safetensors"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(load_mlp(st, "two.safetensors").models.size(), 2u);
+}
+
+}  // namespace
+}  // namespace erd::train
