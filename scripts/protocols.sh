@@ -13,11 +13,11 @@ cd "$root"
 [ "${ERD_SKIP_BUILD:-0}" = 1 ] || { bash scripts/setup.sh; bash scripts/build.sh; }
 models=zero-velocity,constant-velocity,6-gram
 notes=()
-for m in erd lstm3lr erd-gmm crbm mlp; do
+for m in erd lstm3lr erd-gmm crbm mlp mlp-ensemble; do
   if [ -f "models/$m.safetensors" ]; then
     models+=",models/$m.safetensors"
   else
-    notes+=(--note "models/$m.safetensors is not trained yet (scripts/train_models.sh, scripts/train_mlp.sh), so it is absent")
+    notes+=(--note "models/$m.safetensors is not trained yet (scripts/train_models.sh, scripts/train_mlp.sh, scripts/train_mlp_ensemble.sh), so it is absent")
   fi
 done
 notes+=(--note "the GPDM is absent: a walking-only model whose MAP conditioning costs about 7 s per window (results/gpdm.md has it)")

@@ -29,7 +29,8 @@ for seed in 2 3; do
 done
 build/erd export --half --model models/mlp.safetensors,runs/mlp-seed2/checkpoint.safetensors,runs/mlp-seed3/checkpoint.safetensors \
   --out models/mlp-ensemble.safetensors
-build/erd --threads 1 eval --model models/mlp-ensemble.safetensors,models/mlp.safetensors \
+# Beside the ensemble: each member alone (the seed-to-seed spread the averaging removes).
+build/erd --threads 1 eval --model models/mlp-ensemble.safetensors,models/mlp.safetensors,runs/mlp-seed2/checkpoint.safetensors,runs/mlp-seed3/checkpoint.safetensors \
   --actions all --protocol srnn8,w256 --metric euler,mpjpe --compare hisrepitself \
-  --note "mlp-ensemble: models/mlp.safetensors (seed 1) and two more of its recipe (seeds 2 and 3), each the final iterate of 20,000, averaged pass by pass; no model selection on these windows" \
+  --note "mlp-ensemble: models/mlp.safetensors (seed 1) and two more of its recipe (seeds 2 and 3, runs/mlp-seed2 and runs/mlp-seed3, F32 checkpoints, not shipped: the ensemble file holds them), each the final iterate of 20,000, averaged pass by pass; no model selection on these windows" \
   --results results --name mlp_ensemble
