@@ -6,13 +6,12 @@
 # stopped when this script is run again. A model already in models/ is not trained again
 # (delete its file to retrain it); MODELS="lstm3lr erd-gmm" picks the networks.
 #
-# The ERD and the LSTM-3LR run the reference's schedule (protocol.md 7.5) at a third of its
-# batch: 5000 iterations (the released SRNN models are iteration 4500 or 5000), the learning
-# rate x0.1 after 1500 and 4500, the noise curriculum at the reference's iterations (std 0.7
-# from 3300); at about 1.4 s (ERD) and 1.7 s (LSTM-3LR) an iteration on 2 threads each takes
-# 2 to 2.5 hours.
-# The ERD-GMM still ships from the older, shorter recipe; its changes from the reference,
-# and why:
+# The ERD runs the reference's schedule (protocol.md 7.5) at a third of its batch: 5000
+# iterations (the released SRNN models are iteration 4500 or 5000), the learning rate x0.1
+# after 1500 and 4500, the noise curriculum at the reference's iterations (std 0.7 from
+# 3300); at about 1.4 s an iteration on 2 threads it takes about 2 hours.
+# The LSTM-3LR and ERD-GMM still ship from the older, shorter recipe; its changes from the
+# reference, and why:
 #   2000 iterations instead of 15,000, with the learning rate x0.1 after 1500;
 #   the noise curriculum compressed 3x in iterations (it reaches std 0.7 at 1100 instead
 #   of 3300), so the model sees the whole curriculum.
@@ -33,7 +32,7 @@ for model in ${MODELS:-erd lstm3lr erd-gmm}; do
   resume=()
   [ -f "runs/$model/checkpoint.safetensors" ] && resume=(--resume)
   schedule=("${short[@]}")
-  [ "$model" = erd ] || [ "$model" = lstm3lr ] && schedule=("${reference[@]}")
+  [ "$model" = erd ] && schedule=("${reference[@]}")
   build/erd --threads 2 train --model "$model" "${common[@]}" "${schedule[@]}" --out "runs/$model" "${resume[@]}"
   build/erd export --half --model "runs/$model/checkpoint.safetensors" --out "models/$model.safetensors"
   cp "runs/$model/log.csv" "models/$model.log.csv"
