@@ -66,6 +66,17 @@ MlpTrainConfig train_config_from(const std::string& json, const std::string& sou
   return t;
 }
 
+// The metadata every MLP file carries, single model or ensemble: the model kind and
+// configuration, what the values are, and where the file came from.
+io::Safetensors mlp_file_frame(const std::string& config_json, const std::string& provenance) {
+  io::Safetensors st = model_file("mlp", config_json);
+  st.metadata.emplace_back(
+      "erd.representation",
+      R"({"fps":25,"units":"radians","values":"raw exp map of norm.dims_to_use"})");
+  if (!provenance.empty()) st.metadata.emplace_back("erd.provenance", provenance);
+  return st;
+}
+
 }  // namespace
 
 MlpTrainer::MlpTrainer(models::MotionMlp& model, std::shared_ptr<const data::Streams> streams,
@@ -171,11 +182,7 @@ Frames mlp_predict(std::span<models::MotionMlp* const> members, const data::Norm
 
 void save_mlp(const std::filesystem::path& path, const models::MotionMlp& model,
               const data::NormStats& norm, const MlpFileExtras& extras) {
-  io::Safetensors st = model_file("mlp", model_config_json(model.config()));
-  st.metadata.emplace_back(
-      "erd.representation",
-      R"({"fps":25,"units":"radians","values":"raw exp map of norm.dims_to_use"})");
-  if (!extras.provenance.empty()) st.metadata.emplace_back("erd.provenance", extras.provenance);
+  io::Safetensors st = mlp_file_frame(model_config_json(model.config()), extras.provenance);
   add_param_tensors(st, model.params(), extras.half);
   add_norm_tensors(st, norm);
   if (const MlpTrainer* tr = extras.trainer) {
@@ -196,12 +203,8 @@ void save_mlp_ensemble(const std::filesystem::path& path,
               "MLP ensemble: model ", k + 1, " has another configuration than model 1 (",
               model_config_json(members[k]->config()), " vs ", config_json, ")");
   }
-  io::Safetensors st = model_file("mlp", config_json);
-  st.metadata.emplace_back(
-      "erd.representation",
-      R"({"fps":25,"units":"radians","values":"raw exp map of norm.dims_to_use"})");
+  io::Safetensors st = mlp_file_frame(config_json, provenance);
   st.metadata.emplace_back("erd.ensemble", std::to_string(members.size()));
-  if (!provenance.empty()) st.metadata.emplace_back("erd.provenance", provenance);
   for (std::size_t k = 0; k < members.size(); ++k)
     add_param_tensors(st, members[k]->params(), half, "member" + std::to_string(k) + ".");
   add_norm_tensors(st, norm);
