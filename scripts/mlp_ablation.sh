@@ -29,10 +29,12 @@ three-actions|--actions walking,eating,smoking|trained on walking, eating and sm
 '
 schedule=${1:-short}
 case "$schedule" in
-  short) iterations=5000 drop=4000 validate=0 runs=runs/mlp-ablation result=mlp_ablation
-         protocols=w256 keep='' ;;
-  full) iterations=20000 drop=15000 validate=2000 runs=runs/mlp-ablation-full
-        result=mlp_ablation_full protocols=srnn8,w256 keep=' base no-reverse no-velocity-loss ' ;;
+  short) iterations=5000 drop=4000 runs=runs/mlp-ablation result=mlp_ablation protocols=w256
+         keep='' train=(--model mlp --iterations "$iterations" --lr-drops "$drop:0.0333333333333"
+                        --checkpoint-every 500 --validate-every 0) ;;
+  full) source scripts/mlp_recipe.sh
+        iterations=20000 drop=15000 runs=runs/mlp-ablation-full result=mlp_ablation_full
+        protocols=srnn8,w256 keep=' base no-reverse no-velocity-loss ' train=("${mlp_recipe[@]}") ;;
   *) echo "usage: $0 [short|full]" >&2; exit 2 ;;
 esac
 order=()
@@ -56,9 +58,8 @@ run() {
   [ -f "$out/done" ] && return 0
   [ -f "$out/checkpoint.safetensors" ] && resume=(--resume)
   # shellcheck disable=SC2086
-  build/erd --threads 1 -q train --model mlp --iterations "$iterations" \
-    --lr-drops "$drop:0.0333333333333" --checkpoint-every 500 --validate-every "$validate" \
-    ${variants[$name]} --out "$out" "${resume[@]}" && touch "$out/done"
+  build/erd --threads 1 -q train "${train[@]}" ${variants[$name]} --out "$out" "${resume[@]}" \
+    && touch "$out/done"
 }
 for ((i = 0; i < ${#order[@]}; i += 2)); do
   run "${order[i]}" &

@@ -11,10 +11,10 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 [ "${ERD_SKIP_BUILD:-0}" = 1 ] || { bash scripts/setup.sh; bash scripts/build.sh; }
+source scripts/mlp_recipe.sh
 resume=()
 [ -f runs/mlp/checkpoint.safetensors ] && resume=(--resume)
-build/erd --threads 1 train --model mlp --iterations 20000 --lr-drops 15000:0.0333333333333 \
-  --checkpoint-every 500 --validate-every 2000 --out runs/mlp "${resume[@]}"
+build/erd --threads 1 train "${mlp_recipe[@]}" --out runs/mlp "${resume[@]}"
 build/erd export --half --model runs/mlp/checkpoint.safetensors --out models/mlp.safetensors
 cp runs/mlp/log.csv models/mlp.log.csv
 cp runs/mlp/validation.csv models/mlp.validation.csv

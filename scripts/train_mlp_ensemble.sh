@@ -10,13 +10,13 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 [ "${ERD_SKIP_BUILD:-0}" = 1 ] || { bash scripts/setup.sh; bash scripts/build.sh; }
 [ -f models/mlp.safetensors ] || ERD_SKIP_BUILD=1 bash scripts/train_mlp.sh
+source scripts/mlp_recipe.sh
 mkdir -p runs
 train_seed() {
   local seed=$1 out=runs/mlp-seed$1 resume=()
   [ -f "$out/done" ] && return 0
   [ -f "$out/checkpoint.safetensors" ] && resume=(--resume)
-  build/erd -q --threads 1 train --model mlp --iterations 20000 --lr-drops 15000:0.0333333333333 \
-    --checkpoint-every 500 --validate-every 2000 --seed "$seed" --out "$out" "${resume[@]}" \
+  build/erd -q --threads 1 train "${mlp_recipe[@]}" --seed "$seed" --out "$out" "${resume[@]}" \
     > "$out.out" 2>&1 && touch "$out/done"
 }
 seeds=(2 3 4 5)

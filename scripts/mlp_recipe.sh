@@ -1,0 +1,9 @@
+# shellcheck shell=bash
+# The shipped all-MLP model's training schedule (models/mlp.json), sourced by every script that
+# trains one with it (train_mlp.sh, train_mlp_ensemble.sh, mlp_ablation.sh full), so that the
+# ensemble's members and the full ablation's variants differ from models/mlp.safetensors only
+# in what they say: 20,000 iterations of Adam, lr x1/30 after 15,000, a checkpoint every 500,
+# monitoring every 2000.
+# shellcheck disable=SC2034  # used by the scripts that source this file
+mlp_recipe=(--model mlp --iterations 20000 --lr-drops 15000:0.0333333333333
+            --checkpoint-every 500 --validate-every 2000)
