@@ -482,6 +482,30 @@ TEST(CliTrain, MlpTrainsResumesExportsAndPredictsOnRealData) {
   EXPECT_NE(log.find("an ensemble of 2 models"), std::string::npos) << log;
   EXPECT_EQ(run("export -q --model " + ckpt_a + "," + half + "," + ac + " --out " + ab, &log), 2)
       << "an ensemble file is not a member: " << log;
+
+  // A fine-tune: --init starts a new run (fresh optimiser, iteration 0) from a model file's
+  // parameters, an F16 export included, here with two rollout passes per window. The
+  // configuration is the file's (3 blocks, never given here); a conflicting flag and an
+  // ensemble are refused, and the run resumes like any other.
+  const auto d = tmp.path() / "d";
+  const std::string tune = "--threads 1 train -q --model mlp --batch 16 --actions walking "
+                           "--checkpoint-every 1 --validate-every 0 --lr 1e-5 --mlp-rollout 2 "
+                           "--data " + dir.string() + " --init ";
+  ASSERT_EQ(run(tune + half + " --iterations 2 --out " + d.string(), &log), 0) << log;
+  ASSERT_EQ(run(tune + half + " --iterations 3 --resume --out " + d.string(), &log), 0) << log;
+  const io::Safetensors tuned = io::read_safetensors(d / "checkpoint.safetensors");
+  const std::string recipe = tuned.meta("erd.train_config").value_or("");
+  EXPECT_NE(recipe.find("\"rollout\":2"), std::string::npos) << recipe;
+  EXPECT_NE(recipe.find("\"init\":\"" + half + "\""), std::string::npos) << recipe;
+  EXPECT_NE(tuned.meta("erd.config").value_or("").find("\"blocks\":3"), std::string::npos);
+  EXPECT_NE(params_of(d / "checkpoint.safetensors"), params_of(a / "checkpoint.safetensors"));
+  EXPECT_EQ(run(tune + half + " --mlp-blocks 4 --iterations 2 --out " + (tmp.path() / "e").string(),
+                &log),
+            2)
+      << log;
+  EXPECT_NE(log.find("--mlp-blocks"), std::string::npos) << log;
+  EXPECT_EQ(run(tune + ac + " --iterations 2 --out " + (tmp.path() / "f").string(), &log), 2)
+      << "an ensemble is not a starting point: " << log;
 }
 
 std::vector<std::vector<double>> f64_tensors_of(const std::filesystem::path& file) {

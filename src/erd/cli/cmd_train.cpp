@@ -197,6 +197,13 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
                   "mlp: weight of the velocity term of the loss")
       ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
+  cmd->add_option("--mlp-rollout", f.mlp_rollout,
+                  "mlp: passes per training window, each fed the earlier passes' predictions")
+      ->check(CLI::Range(1, 8))
+      ->capture_default_str();
+  cmd->add_option("--init", f.init,
+                  "mlp: start from this model file's parameters (a fine-tune: fresh optimiser, "
+                  "iteration 0; the model configuration is the file's)");
   cmd->add_option("--weight-decay", f.weight_decay, "mlp: L2 weight decay added to the gradient")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
@@ -213,7 +220,8 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
         "--gmm-pad", "--seed", "--crbm-hidden", "--crbm-order", "--gpdm-frames", "--gpdm-start",
         "--gpdm-balance",
         "--mlp-blocks", "--mlp-observed", "--mlp-predicted", "--mlp-no-dct", "--mlp-no-norm",
-        "--mlp-no-residual", "--mlp-no-reverse", "--mlp-velocity-weight", "--weight-decay",
+        "--mlp-no-residual", "--mlp-no-reverse", "--mlp-velocity-weight", "--mlp-rollout",
+        "--init", "--weight-decay",
         // Not part of the recipe, but --model mlp must know whether it was given (its
         // default differs); check_resumed_recipe never lists it as changed.
         "--iterations"}) {
@@ -488,6 +496,20 @@ int run_gpdm_train(const TrainFlags& f, bool quiet) {
   return 0;
 }
 
+// The --mlp-* flags whose model-configuration values differ between `saved` and `asked`.
+std::vector<std::string> model_config_changes(const models::MotionMlpConfig& saved,
+                                              const models::MotionMlpConfig& asked) {
+  std::vector<std::string> changed;
+  if (saved.blocks != asked.blocks) changed.push_back("--mlp-blocks");
+  if (saved.observed != asked.observed) changed.push_back("--mlp-observed");
+  if (saved.predicted != asked.predicted) changed.push_back("--mlp-predicted");
+  if (saved.dct != asked.dct) changed.push_back("--mlp-no-dct");
+  if (saved.layer_norm != asked.layer_norm) changed.push_back("--mlp-no-norm");
+  if (saved.residual_output != asked.residual_output) changed.push_back("--mlp-no-residual");
+  if (saved.velocity_weight != asked.velocity_weight) changed.push_back("--mlp-velocity-weight");
+  return changed;
+}
+
 // The all-MLP model: raw predicted dims of the training streams of all actions by default,
 // Adam steps on random windows, validation on the standard test windows.
 int run_mlp_train(const TrainFlags& f, bool quiet) {
@@ -515,6 +537,8 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
   tc.weight_decay = f.weight_decay;
   tc.reverse = !f.mlp_no_reverse;
   tc.seed = f.seed;
+  tc.rollout = f.mlp_rollout;
+  tc.init = f.init;
 
   StderrProgress progress(quiet);
   const NetworkData net_data = load_network_data(f, progress);
@@ -543,14 +567,9 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
     if (saved.weight_decay != tc.weight_decay) changed.push_back("--weight-decay");
     if (saved.reverse != tc.reverse) changed.push_back("--mlp-no-reverse");
     if (saved.seed != tc.seed) changed.push_back("--seed");
-    const auto& m = resumed->model().config();
-    if (m.blocks != mc.blocks) changed.push_back("--mlp-blocks");
-    if (m.observed != mc.observed) changed.push_back("--mlp-observed");
-    if (m.predicted != mc.predicted) changed.push_back("--mlp-predicted");
-    if (m.dct != mc.dct) changed.push_back("--mlp-no-dct");
-    if (m.layer_norm != mc.layer_norm) changed.push_back("--mlp-no-norm");
-    if (m.residual_output != mc.residual_output) changed.push_back("--mlp-no-residual");
-    if (m.velocity_weight != mc.velocity_weight) changed.push_back("--mlp-velocity-weight");
+    if (saved.rollout != tc.rollout) changed.push_back("--mlp-rollout");
+    if (saved.init != tc.init) changed.push_back("--init");
+    for (auto& n : model_config_changes(resumed->model().config(), mc)) changed.push_back(n);
     check_resumed_recipe(f, changed);
     ERD_CHECK(resumed->norm.used == norm.used, ErrorKind::kInvalidArgument, file.string(),
               ": its predicted dims differ from this data set's");
@@ -558,6 +577,19 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
     const long long iterations = tc.iterations;
     tc = saved;
     tc.iterations = iterations;  // a resumed run may be extended
+  } else if (!f.init.empty()) {
+    train::MlpFile start = train::load_mlp(f.init);
+    ERD_CHECK(start.models.size() == 1, ErrorKind::kInvalidArgument, "--init ", f.init,
+              ": an ensemble of ", start.models.size(), " models; give one member's file");
+    std::string names;
+    for (const auto& n : model_config_changes(start.model().config(), mc))
+      if (given(f, n)) names += (names.empty() ? "" : ", ") + n;
+    ERD_CHECK(names.empty(), ErrorKind::kInvalidArgument, "--init ", f.init,
+              ": the model configuration is the file's, and ", names, " differ from it");
+    ERD_CHECK(start.norm.used == norm.used, ErrorKind::kInvalidArgument, "--init ", f.init,
+              ": its predicted dims differ from this data set's");
+    model = std::move(start.models.front());
+    mc = model->config();
   } else {
     model = std::make_unique<models::MotionMlp>(mc);
     Rng init = Rng(f.seed).split("init");
@@ -568,7 +600,7 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
   if (!quiet) {
     std::cerr << "train: mlp, " << model->params().size() << " parameters, " << net_data.streams
               << " streams, " << trainer.windows() << " windows of "
-              << mc.observed + mc.predicted << " frames, batch " << tc.batch << ", "
+              << train::mlp_window_frames(mc, tc) << " frames, batch " << tc.batch << ", "
               << tc.iterations << " iterations";
     if (dist::size() > 1) std::cerr << ", " << dist::size() << " MPI ranks";
     for (const auto& n : net_data.notes) std::cerr << "; " << n;

@@ -42,7 +42,7 @@ models::MotionMlpConfig model_config_from(const std::string& json, const std::st
 }
 
 std::string train_config_json(const MlpTrainConfig& t) {
-  return io::to_json(JsonValue::object({
+  JsonValue::Object members({
       {"batch", JsonValue::integer(t.batch)},
       {"iterations", JsonValue::integer(t.iterations)},
       {"lr", JsonValue::number(t.lr.base)},
@@ -50,7 +50,10 @@ std::string train_config_json(const MlpTrainConfig& t) {
       {"weight_decay", JsonValue::number(t.weight_decay)},
       {"reverse", JsonValue::boolean(t.reverse)},
       {"seed", JsonValue::integer(static_cast<std::int64_t>(t.seed))},
-  }));
+      {"rollout", JsonValue::integer(t.rollout)},
+  });
+  if (!t.init.empty()) members.emplace_back("init", JsonValue::string(t.init));
+  return io::to_json(JsonValue::object(std::move(members)));
 }
 
 MlpTrainConfig train_config_from(const std::string& json, const std::string& source) {
@@ -63,6 +66,11 @@ MlpTrainConfig train_config_from(const std::string& json, const std::string& sou
   t.weight_decay = io::json_member(v, "weight_decay", source).as_double();
   t.reverse = io::json_member(v, "reverse", source).as_bool();
   t.seed = io::json_member(v, "seed", source).as_uint64().value_or(1);
+  // Checkpoints written before the rollout option trained one pass per window.
+  if (const JsonValue* r = v.find("rollout")) t.rollout = io::json_index(*r, "rollout", source);
+  ERD_CHECK(t.rollout >= 1, ErrorKind::kParse, source, ": rollout is ", t.rollout,
+            ", expected >= 1");
+  if (const JsonValue* i = v.find("init")) t.init = i->as_string();
   return t;
 }
 
@@ -83,7 +91,9 @@ MlpTrainer::MlpTrainer(models::MotionMlp& model, std::shared_ptr<const data::Str
                        MlpTrainConfig config)
     : model_(model), streams_(std::move(streams)), config_(std::move(config)) {
   const auto& c = model_.config();
-  const Index span = c.observed + c.predicted;
+  ERD_CHECK(config_.rollout >= 1, ErrorKind::kInvalidArgument, "mlp training: rollout ",
+            config_.rollout, ", expected >= 1");
+  const Index span = mlp_window_frames(c, config_);
   ERD_CHECK(config_.batch >= 1, ErrorKind::kInvalidArgument, "mlp training: batch ", config_.batch);
   ERD_CHECK(streams_->dims() == c.dims, ErrorKind::kShape, "mlp training: streams have ",
             streams_->dims(), " dims, the model ", c.dims);
@@ -92,8 +102,12 @@ MlpTrainer::MlpTrainer(models::MotionMlp& model, std::shared_ptr<const data::Str
   }
   ERD_CHECK(!windows_.empty(), ErrorKind::kInvalidArgument,
             "mlp training: no stream is long enough for one window of ", span, " frames");
-  x_.assign(static_cast<std::size_t>(c.observed * config_.batch * c.dims), 0.0f);
-  y_.assign(static_cast<std::size_t>(c.predicted * config_.batch * c.dims), 0.0f);
+  seq_.assign(static_cast<std::size_t>(span * config_.batch * c.dims), 0.0f);
+  y_.assign(static_cast<std::size_t>((span - c.observed) * config_.batch * c.dims), 0.0f);
+}
+
+Index mlp_window_frames(const models::MotionMlpConfig& model, const MlpTrainConfig& train) {
+  return model.observed + train.rollout * model.predicted;
 }
 
 void MlpTrainer::restore(long long iteration, nn::Adam adam) {
@@ -103,7 +117,8 @@ void MlpTrainer::restore(long long iteration, nn::Adam adam) {
 
 MlpStepReport MlpTrainer::step() {
   const auto& c = model_.config();
-  const Index B = config_.batch, D = c.dims, T = c.observed, span = c.observed + c.predicted;
+  const Index B = config_.batch, D = c.dims, T = c.observed, P = c.predicted;
+  const Index span = mlp_window_frames(c, config_);
   // Every rank draws the whole batch from the same stream and keeps its share of it
   // (train/data_parallel.h), laid out [T, share, D].
   const Shard shard = shard_of(B);
@@ -117,7 +132,7 @@ MlpStepReport MlpTrainer::step() {
     streams_->read(s, a, span, rows_.data());
     for (Index k = 0; k < span; ++k) {
       const Index frame = reverse ? span - 1 - k : k;
-      float* dst = k < T ? x_.data() + (k * shard.count + col) * D
+      float* dst = k < T ? seq_.data() + (k * shard.count + col) * D
                          : y_.data() + ((k - T) * shard.count + col) * D;
       std::copy_n(rows_.data() + frame * D, D, dst);
     }
@@ -125,9 +140,19 @@ MlpStepReport MlpTrainer::step() {
   model_.params().zero_grads();
   double local_loss = 0.0;
   if (shard.count > 0) {
-    model_.forward(x_.data(), shard.count);
-    local_loss = model_.loss(y_.data());
-    model_.backward();
+    const Index frame = shard.count * D;  // values per time step
+    for (Index pass = 0; pass < config_.rollout; ++pass) {
+      const float* pred = model_.forward(seq_.data() + pass * P * frame, shard.count);
+      local_loss += model_.loss(y_.data() + pass * P * frame);
+      model_.backward();
+      if (pass + 1 < config_.rollout)
+        std::copy_n(pred, P * frame, seq_.data() + (T + pass * P) * frame);
+    }
+    if (config_.rollout > 1) {
+      const double inv = 1.0 / static_cast<double>(config_.rollout);
+      local_loss *= inv;
+      for (float& g : model_.params().grads()) g *= static_cast<float>(inv);
+    }
   }
   const double loss = reduce_step(model_.params().grads(), local_loss, shard.count, B);
   ERD_CHECK(std::isfinite(loss), ErrorKind::kNumeric, "mlp training: the loss is ", loss,

@@ -9,6 +9,13 @@
 // weight_decay) under a step learning-rate schedule. Everything random is a function of
 // (seed, iteration), so a resumed run continues exactly.
 //
+// rollout > 1 trains on the model's own predictions the way evaluation uses them: a window
+// holds observed + rollout * predicted frames, and pass k observes the last `observed` frames
+// of the window's first `observed` frames followed by passes 1..k-1's predictions, scored
+// against the next `predicted` true frames. The predictions fed back are held fixed (no
+// gradient flows through them into the earlier passes), and the step's loss and gradient are
+// the mean over the passes. rollout = 1 is the plain one-pass step.
+//
 // The file is safetensors: the parameters under their names, norm.* (norm.dims_to_use are
 // the predicted dims; the mean fills the dims the model does not predict), the Adam buffers
 // in a checkpoint, the configurations and the iteration in metadata.
@@ -37,6 +44,10 @@ struct MlpTrainConfig {
   double weight_decay = 1e-4;
   bool reverse = true;
   std::uint64_t seed = 1;
+  Index rollout = 1;  // passes per training window (see above)
+  // The model file whose parameters the run started from (a fine-tune), or empty for the
+  // model's own initialisation. Recorded, not read, by the trainer.
+  std::string init;
 };
 
 struct MlpStepReport {
@@ -71,9 +82,15 @@ class MlpTrainer {
   std::vector<std::pair<Index, Index>> windows_;  // (stream, first frame)
   long long iteration_ = 0;
   nn::Adam adam_;
-  FloatBuffer x_, y_;
+  // seq_: [observed + rollout * predicted, share, D], the observed frames followed by each
+  // pass's prediction, so pass k's input is the contiguous run starting at frame
+  // (k - 1) * predicted; y_: [rollout * predicted, share, D], the true future.
+  FloatBuffer seq_, y_;
   std::vector<float> rows_;  // one window's frames as read
 };
+
+// The frames one training window spans: observed + rollout * predicted.
+Index mlp_window_frames(const models::MotionMlpConfig& model, const MlpTrainConfig& train);
 
 // The predicted dims of a training set's statistics: used dims without the root (0-5).
 std::vector<Index> mlp_dims(const data::NormStats& norm);
