@@ -30,7 +30,7 @@ trap 'rm -rf "$tmp"' EXIT
     model="models/${spec%% *}.safetensors"
     [ -f "$model" ] || continue
     extra=()
-    [ "$spec" != "${spec%% *}" ] && extra=(${spec#* })
+    [ "$spec" != "${spec%% *}" ] && read -r -a extra <<< "${spec#* }"
     actions=(walking eating smoking)
     [[ $spec == gpdm* ]] && actions=(walking)  # the GPDM models walking only
     for action in "${actions[@]}"; do
@@ -39,7 +39,7 @@ trap 'rm -rf "$tmp"' EXIT
       speed=$(sed -n 's/.*last 2.0 s: \([0-9.]*\) mm\/s (training data.*: \([0-9.]*\) mm\/s).*/\1 \2/p' "$tmp/log")
       accel=$(sed -n 's/.*acceleration over the last 2.0 s: \([0-9.]*\) mm\/s^2 (training data: \([0-9.]*\) mm\/s^2).*/\1 \2/p' "$tmp/log")
       dist=$(sed -n 's/.*nearest training pose over the last 2.0 s: \([0-9.]*\) mm.*/\1/p' "$tmp/log")
-      [ -n "$speed" ] && [ -n "$accel" ] && [ -n "$dist" ] || { echo "generate_checks.sh: unexpected output:" >&2; cat "$tmp/log" >&2; exit 1; }
+      if [ -z "$speed" ] || [ -z "$accel" ] || [ -z "$dist" ]; then echo "generate_checks.sh: unexpected output:" >&2; cat "$tmp/log" >&2; exit 1; fi
       read -r s d <<< "$speed"
       read -r a da <<< "$accel"
       echo "| ${spec/ --sample/ (sampled, seed 1)} | $action | $s | $d | $a | $da | $dist |"
