@@ -83,7 +83,9 @@ csv=results/$result.csv
     echo "## The all-MLP model's ablation: mean Euler error over the 11 testable actions, $protocol"
     echo
     echo "Every variant: $iterations iterations (lr 3e-4, x1/30 after $drop), batch 256, seed 1, one run each;"
-    echo "the shipped model trains 20,000. Differences of 0.01 are within what another seed could give."
+    if [ "$schedule" = full ]; then budget="the shipped model's own schedule."
+    else budget="the shipped model trains 20,000."; fi
+    echo "$budget Differences of 0.01 are within what another seed could give."
     echo "Each line is the mean of that variant's 11 per-action rows in results/$result.md."
     echo
     echo "| variant | what changed | 80 | 160 | 320 | 400 | 560 | 1000 | 400 ms vs base | 1000 ms vs base |"
