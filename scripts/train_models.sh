@@ -10,8 +10,11 @@
 # iterations (the released SRNN models are iteration 4500 or 5000), the learning rate x0.1
 # after 1500 and 4500, the noise curriculum at the reference's iterations (std 0.7 from
 # 3300); at about 1.4 s an iteration on 2 threads it takes about 2 hours.
-# The LSTM-3LR and ERD-GMM still ship from the older, shorter recipe; its changes from the
-# reference, and why:
+# The LSTM-3LR and ERD-GMM still ship from the older, shorter recipe. The LSTM-3LR was
+# also trained with the reference schedule (5000 iterations, results/lstm3lr_schedules.md):
+# better on walking and eating from 160 ms on, worse on all of smoking (1.48 against 1.36
+# at 80 ms), 10 of 18 cells at or below the published ones against the shorter recipe's 13,
+# so the shorter one stays. Its changes from the reference, and why:
 #   2000 iterations instead of 15,000, with the learning rate x0.1 after 1500;
 #   the noise curriculum compressed 3x in iterations (it reaches std 0.7 at 1100 instead
 #   of 3300), so the model sees the whole curriculum.
