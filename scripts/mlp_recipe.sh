@@ -7,3 +7,8 @@
 # shellcheck disable=SC2034  # used by the scripts that source this file
 mlp_recipe=(--model mlp --iterations 20000 --lr-drops 15000:0.0333333333333
             --checkpoint-every 500 --validate-every 2000)
+# The ensemble members' fine-tune (train_mlp_ensemble.sh): from a trained member (--init),
+# 3000 more iterations with two passes per window, the second fed the first's prediction
+# (--mlp-rollout 2), fresh Adam at lr 3e-5, x1/3 after 1500.
+mlp_rollout_tune=(--model mlp --iterations 3000 --lr 3e-5 --lr-drops 1500:0.333333333333
+                  --mlp-rollout 2 --checkpoint-every 250 --validate-every 1000)

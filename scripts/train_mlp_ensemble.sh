@@ -1,10 +1,16 @@
 #!/usr/bin/env bash
-# An ensemble of five all-MLP models (issue 9): the shipped models/mlp.safetensors (seed 1,
-# scripts/train_mlp.sh) and four more with the same recipe and seeds 2 to 5, trained two at a
-# time side by side on one thread each (about 1.1-1.3 hours a pair on 2 free cores),
-# checkpointing every 500 iterations; run it again to resume. Exports
-# models/mlp-ensemble.safetensors (F16; the five models' predictions averaged pass by pass,
-# models::generate_mean) and evaluates it beside each member into results/mlp_ensemble.md.
+# An ensemble of five all-MLP models (issue 9), in two stages:
+#   1. the shipped models/mlp.safetensors (seed 1, scripts/train_mlp.sh) and four more with
+#      the same recipe and seeds 2 to 5 (runs/mlp-seed<k>), trained two at a time side by side
+#      on one thread each (about 1.1-1.3 hours a pair on 2 free cores);
+#   2. each of the five fine-tuned with two rollout passes per training window
+#      (mlp_rollout_tune in scripts/mlp_recipe.sh; runs/mlp-rollout-seed<k>, about 20 minutes
+#      a pair): a pass fed its own prediction, as the 1000 ms forecast is made (three passes).
+# Both stages checkpoint (every 500 and 250 iterations); run the script again to resume.
+# Exports models/mlp-ensemble.safetensors (F16; the five fine-tuned models' predictions
+# averaged pass by pass, models::generate_mean) and, for comparison, the ensemble of the five
+# before the fine-tune (runs/mlp-ensemble-plain.safetensors), and evaluates both beside every
+# member into results/mlp_ensemble.md.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -25,16 +31,42 @@ for ((i = 0; i < ${#seeds[@]}; i += 2)); do
   train_seed "${seeds[i + 1]}" &
   wait
 done
-members=models/mlp.safetensors
+tune_seed() {
+  local seed=$1 out=runs/mlp-rollout-seed$1 init=runs/mlp-seed$1/checkpoint.safetensors resume=()
+  # Seed 1 starts from the shipped F16 file (scripts/train_mlp.sh keeps no run folder here).
+  [ "$seed" = 1 ] && init=models/mlp.safetensors
+  [ -f "$out/done" ] && return 0
+  [ -f "$out/checkpoint.safetensors" ] && resume=(--resume)
+  build/erd -q --threads 1 train "${mlp_rollout_tune[@]}" --init "$init" --seed "$seed" \
+    --out "$out" "${resume[@]}" > "$out.out" 2>&1 && touch "$out/done"
+}
+plain=models/mlp.safetensors
 for seed in "${seeds[@]}"; do
   [ -f "runs/mlp-seed$seed/done" ] || { echo "runs/mlp-seed$seed did not finish" >&2; exit 1; }
   cp "runs/mlp-seed$seed/log.csv" "models/mlp-seed$seed.log.csv"
   cp "runs/mlp-seed$seed/validation.csv" "models/mlp-seed$seed.validation.csv"
-  members+=",runs/mlp-seed$seed/checkpoint.safetensors"
+  plain+=",runs/mlp-seed$seed/checkpoint.safetensors"
 done
-build/erd export --half --model "$members" --out models/mlp-ensemble.safetensors
-# Beside the ensemble: each member alone (the seed-to-seed spread the averaging removes).
-build/erd --threads 1 eval --model "models/mlp-ensemble.safetensors,$members" \
+all=(1 "${seeds[@]}")
+for ((i = 0; i < ${#all[@]}; i += 2)); do
+  tune_seed "${all[i]}" &
+  [ -z "${all[i + 1]:-}" ] || tune_seed "${all[i + 1]}" &
+  wait
+done
+tuned=""
+for seed in "${all[@]}"; do
+  out=runs/mlp-rollout-seed$seed
+  [ -f "$out/done" ] || { echo "$out did not finish (see $out.out)" >&2; exit 1; }
+  cp "$out/log.csv" "models/mlp-rollout-seed$seed.log.csv"
+  cp "$out/validation.csv" "models/mlp-rollout-seed$seed.validation.csv"
+  tuned+="${tuned:+,}$out/checkpoint.safetensors"
+done
+build/erd export --half --model "$tuned" --out models/mlp-ensemble.safetensors
+build/erd export --half --model "$plain" --out runs/mlp-ensemble-plain.safetensors
+# Beside the ensemble: the ensemble before the fine-tune and every member alone, fine-tuned
+# and not (what the rollout passes buy, and the seed-to-seed spread the averaging removes).
+build/erd --threads 1 eval \
+  --model "models/mlp-ensemble.safetensors,runs/mlp-ensemble-plain.safetensors,$tuned,$plain" \
   --actions all --protocol srnn8,w256 --metric euler,mpjpe --compare hisrepitself \
-  --note "mlp-ensemble: models/mlp.safetensors (seed 1) and four more of its recipe (seeds 2 to 5, runs/mlp-seed2 to runs/mlp-seed5, F32 checkpoints, not shipped: the ensemble file holds them), each the final iterate of 20,000, averaged pass by pass; no model selection on these windows" \
+  --note "mlp-ensemble: five all-MLP models, each models/mlp.safetensors's recipe with seeds 1 to 5 (20,000 iterations; runs/mlp-seed2 to runs/mlp-seed5 are F32 checkpoints, not shipped) fine-tuned 3000 iterations with two rollout passes per window (runs/mlp-rollout-seed1 to 5), averaged pass by pass; runs/mlp-ensemble-plain is the same five before the fine-tune. The fine-tune was adopted after one seed's comparison on these windows (seed 2 against 3000 more plain iterations); otherwise no model selection on them" \
   --results results --name mlp_ensemble
