@@ -18,48 +18,53 @@ cd "$root"
 [ -f models/mlp.safetensors ] || ERD_SKIP_BUILD=1 bash scripts/train_mlp.sh
 source scripts/mlp_recipe.sh
 mkdir -p runs
-train_seed() {
-  local seed=$1 out=runs/mlp-seed$1 resume=()
+# One resumable training into the run folder $1 (the rest: erd train's flags); a done file
+# marks a finished run, which is not trained again.
+train_run() {
+  local out=$1 resume=()
+  shift
   [ -f "$out/done" ] && return 0
   [ -f "$out/checkpoint.safetensors" ] && resume=(--resume)
-  build/erd -q --threads 1 train "${mlp_recipe[@]}" --seed "$seed" --out "$out" "${resume[@]}" \
-    > "$out.out" 2>&1 && touch "$out/done"
+  build/erd -q --threads 1 train "$@" --out "$out" "${resume[@]}" > "$out.out" 2>&1 \
+    && touch "$out/done"
+}
+# Runs function $1 on each of the remaining arguments, two at a time side by side.
+in_pairs() {
+  local fn=$1
+  shift
+  while [ $# -gt 0 ]; do
+    "$fn" "$1" &
+    [ $# -lt 2 ] || "$fn" "$2" &
+    wait
+    shift $(($# < 2 ? $# : 2))
+  done
+}
+# A finished run's logs beside the models, as models/$2.{log,validation}.csv.
+keep_logs() {
+  [ -f "$1/done" ] || { echo "$1 did not finish (see $1.out)" >&2; exit 1; }
+  cp "$1/log.csv" "models/$2.log.csv"
+  cp "$1/validation.csv" "models/$2.validation.csv"
+}
+train_seed() { train_run "runs/mlp-seed$1" "${mlp_recipe[@]}" --seed "$1"; }
+tune_seed() {
+  local init=runs/mlp-seed$1/checkpoint.safetensors
+  # Seed 1 starts from the shipped F16 file (scripts/train_mlp.sh keeps no run folder here).
+  [ "$1" = 1 ] && init=models/mlp.safetensors
+  train_run "runs/mlp-rollout-seed$1" "${mlp_rollout_tune[@]}" --init "$init" --seed "$1"
 }
 seeds=(2 3 4 5)
-for ((i = 0; i < ${#seeds[@]}; i += 2)); do
-  train_seed "${seeds[i]}" &
-  train_seed "${seeds[i + 1]}" &
-  wait
-done
-tune_seed() {
-  local seed=$1 out=runs/mlp-rollout-seed$1 init=runs/mlp-seed$1/checkpoint.safetensors resume=()
-  # Seed 1 starts from the shipped F16 file (scripts/train_mlp.sh keeps no run folder here).
-  [ "$seed" = 1 ] && init=models/mlp.safetensors
-  [ -f "$out/done" ] && return 0
-  [ -f "$out/checkpoint.safetensors" ] && resume=(--resume)
-  build/erd -q --threads 1 train "${mlp_rollout_tune[@]}" --init "$init" --seed "$seed" \
-    --out "$out" "${resume[@]}" > "$out.out" 2>&1 && touch "$out/done"
-}
+in_pairs train_seed "${seeds[@]}"
 plain=models/mlp.safetensors
 for seed in "${seeds[@]}"; do
-  [ -f "runs/mlp-seed$seed/done" ] || { echo "runs/mlp-seed$seed did not finish" >&2; exit 1; }
-  cp "runs/mlp-seed$seed/log.csv" "models/mlp-seed$seed.log.csv"
-  cp "runs/mlp-seed$seed/validation.csv" "models/mlp-seed$seed.validation.csv"
+  keep_logs "runs/mlp-seed$seed" "mlp-seed$seed"
   plain+=",runs/mlp-seed$seed/checkpoint.safetensors"
 done
 all=(1 "${seeds[@]}")
-for ((i = 0; i < ${#all[@]}; i += 2)); do
-  tune_seed "${all[i]}" &
-  [ -z "${all[i + 1]:-}" ] || tune_seed "${all[i + 1]}" &
-  wait
-done
+in_pairs tune_seed "${all[@]}"
 tuned=""
 for seed in "${all[@]}"; do
-  out=runs/mlp-rollout-seed$seed
-  [ -f "$out/done" ] || { echo "$out did not finish (see $out.out)" >&2; exit 1; }
-  cp "$out/log.csv" "models/mlp-rollout-seed$seed.log.csv"
-  cp "$out/validation.csv" "models/mlp-rollout-seed$seed.validation.csv"
-  tuned+="${tuned:+,}$out/checkpoint.safetensors"
+  keep_logs "runs/mlp-rollout-seed$seed" "mlp-rollout-seed$seed"
+  tuned+="${tuned:+,}runs/mlp-rollout-seed$seed/checkpoint.safetensors"
 done
 build/erd export --half --model "$tuned" --out models/mlp-ensemble.safetensors
 build/erd export --half --model "$plain" --out runs/mlp-ensemble-plain.safetensors
