@@ -480,8 +480,23 @@ TEST(CliTrain, MlpTrainsResumesExportsAndPredictsOnRealData) {
                 &log), 0) << log;
   EXPECT_NE(log.find("mlp (" + ac + ")"), std::string::npos) << log;
   EXPECT_NE(log.find("an ensemble of 2 models"), std::string::npos) << log;
-  EXPECT_EQ(run("export -q --model " + ckpt_a + "," + half + "," + ac + " --out " + ab, &log), 2)
-      << "an ensemble file is not a member: " << log;
+  // An ensemble file among the files gives all its members: ac + b at F16 is a, c, b at F16.
+  const std::string ac_b = (tmp.path() / "ac_b.safetensors").string();
+  const std::string acb = (tmp.path() / "acb.safetensors").string();
+  const std::string ckpt_b = (b / "checkpoint.safetensors").string();
+  const std::string ckpt_c = (c / "checkpoint.safetensors").string();
+  ASSERT_EQ(run("export -q --half --model " + ac + "," + ckpt_b + " --out " + ac_b, &log), 0)
+      << log;
+  ASSERT_EQ(run("export -q --half --model " + ckpt_a + "," + ckpt_c + "," + ckpt_b + " --out " +
+                    acb, &log), 0) << log;
+  std::string grown, direct;
+  ASSERT_EQ(run(predict + " --model " + ac_b, &grown), 0) << grown;
+  ASSERT_EQ(run(predict + " --model " + acb, &direct), 0) << direct;
+  EXPECT_EQ(grown, direct);
+  EXPECT_NE(grown, mixed) << "b's predictions must count";
+  ASSERT_EQ(run("eval -q --format md --actions walking --data " + dir.string() + " --model " +
+                    ac_b, &log), 0) << log;
+  EXPECT_NE(log.find("an ensemble of 3 models"), std::string::npos) << log;
 
   // A fine-tune: --init starts a new run (fresh optimiser, iteration 0) from a model file's
   // parameters, an F16 export included, here with two rollout passes per window. The

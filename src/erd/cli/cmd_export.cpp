@@ -20,8 +20,10 @@ namespace erd::cli {
 namespace {
 
 // Several MLP files -> one ensemble file. The members must share the configuration and the
-// statistics (the same data set); the provenance lists each member's file and its own, and
-// keeps their training actions when they agree, so erd eval still notes unseen actions.
+// statistics (the same data set); the provenance lists each file and its own, and keeps their
+// training actions when they agree, so erd eval still notes unseen actions. An ensemble file
+// among them gives all its members in its order (an ensemble grows without the members'
+// checkpoints: an F16 member read back and written as F16 again keeps its bits).
 Index export_mlp_ensemble(const std::vector<std::string>& files, const std::string& out,
                           bool half) {
   std::vector<train::MlpFile> loaded;
@@ -34,14 +36,12 @@ Index export_mlp_ensemble(const std::vector<std::string>& files, const std::stri
               " is not an MLP model file; only MLP files make an ensemble");
     loaded.push_back(train::load_mlp(file));
     const train::MlpFile& m = loaded.back();
-    ERD_CHECK(m.models.size() == 1, ErrorKind::kInvalidArgument, "export: ", file,
-              " is an ensemble file already; give its members' files instead");
     const data::NormStats& first = loaded.front().norm;
     ERD_CHECK(m.norm.mean == first.mean && m.norm.std == first.std && m.norm.used == first.used,
               ErrorKind::kInvalidArgument, "export: ", file,
               " was trained with other normalisation statistics than ", files.front(),
               " (another data set); an ensemble's members must share them");
-    members.push_back(&m.model());
+    for (const models::MotionMlp* member : m.members()) members.push_back(member);
     io::JsonValue provenance;
     std::optional<std::string> member_actions;
     if (!m.provenance.empty()) {
@@ -70,7 +70,8 @@ CLI::App* add_export(CLI::App& app, ExportFlags& f) {
   auto* model = cmd->add_option(
       "--model", f.model,
       "Checkpoint or model file (.safetensors) to export; several MLP files, comma-separated, "
-      "make one ensemble file (their predictions averaged pass by pass)");
+      "make one ensemble file (their predictions averaged pass by pass; an ensemble file among "
+      "them gives all its members)");
   auto* motion =
       cmd->add_option("--motion", f.motion, "Exp-map text file (99 values a line) to write as BVH");
   model->excludes(motion);
