@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
-# An ensemble of five all-MLP models (issue 9), in two stages:
-#   1. the shipped models/mlp.safetensors (seed 1, scripts/train_mlp.sh) and four more with
-#      the same recipe and seeds 2 to 5 (runs/mlp-seed<k>), trained two at a time side by side
+# An ensemble of seven all-MLP models (issue 9), in two stages:
+#   1. the shipped models/mlp.safetensors (seed 1, scripts/train_mlp.sh) and six more with
+#      the same recipe and seeds 2 to 7 (runs/mlp-seed<k>), trained two at a time side by side
 #      on one thread each (about 1.1-1.3 hours a pair on 2 free cores);
-#   2. each of the five fine-tuned with two rollout passes per training window
+#   2. each of the seven fine-tuned with two rollout passes per training window
 #      (mlp_rollout_tune in scripts/mlp_recipe.sh; runs/mlp-rollout-seed<k>, about 20 minutes
 #      a pair): a pass fed its own prediction, as the 1000 ms forecast is made (three passes).
 # Both stages checkpoint (every 500 and 250 iterations); run the script again to resume.
-# Exports models/mlp-ensemble.safetensors (F16; the five fine-tuned models' predictions
-# averaged pass by pass, models::generate_mean) and, for comparison, the ensemble of the five
-# before the fine-tune (runs/mlp-ensemble-plain.safetensors), and evaluates both beside every
-# member into results/mlp_ensemble.md.
+# Exports models/mlp-ensemble.safetensors (F16; the seven fine-tuned models' predictions
+# averaged pass by pass, models::generate_mean) and, for comparison, the seven before the
+# fine-tune (runs/mlp-ensemble-plain.safetensors) and the first five fine-tuned
+# (runs/mlp-ensemble5.safetensors, shipped before seeds 6 and 7), and evaluates them beside
+# every member into results/mlp_ensemble.md.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -39,11 +40,14 @@ in_pairs() {
     shift $(($# < 2 ? $# : 2))
   done
 }
-# A finished run's logs beside the models, as models/$2.{log,validation}.csv.
+# A finished run's logs as results/mlp_ensemble_logs/$2.{log,validation}.csv (in results/,
+# not models/: fourteen members' logs would take 6 MB of the 150 MB models budget).
+logs=results/mlp_ensemble_logs
+mkdir -p "$logs"
 keep_logs() {
   [ -f "$1/done" ] || { echo "$1 did not finish (see $1.out)" >&2; exit 1; }
-  cp "$1/log.csv" "models/$2.log.csv"
-  cp "$1/validation.csv" "models/$2.validation.csv"
+  cp "$1/log.csv" "$logs/$2.log.csv"
+  cp "$1/validation.csv" "$logs/$2.validation.csv"
 }
 train_seed() { train_run "runs/mlp-seed$1" "${mlp_recipe[@]}" --seed "$1"; }
 tune_seed() {
@@ -52,7 +56,7 @@ tune_seed() {
   [ "$1" = 1 ] && init=models/mlp.safetensors
   train_run "runs/mlp-rollout-seed$1" "${mlp_rollout_tune[@]}" --init "$init" --seed "$1"
 }
-seeds=(2 3 4 5)
+seeds=(2 3 4 5 6 7)
 in_pairs train_seed "${seeds[@]}"
 plain=models/mlp.safetensors
 for seed in "${seeds[@]}"; do
@@ -62,16 +66,20 @@ done
 all=(1 "${seeds[@]}")
 in_pairs tune_seed "${all[@]}"
 tuned=""
+tuned5=""  # the first five: the ensemble shipped before seeds 6 and 7
 for seed in "${all[@]}"; do
   keep_logs "runs/mlp-rollout-seed$seed" "mlp-rollout-seed$seed"
   tuned+="${tuned:+,}runs/mlp-rollout-seed$seed/checkpoint.safetensors"
+  [ "$seed" -gt 5 ] || tuned5=$tuned
 done
 build/erd export --half --model "$tuned" --out models/mlp-ensemble.safetensors
+build/erd export --half --model "$tuned5" --out runs/mlp-ensemble5.safetensors
 build/erd export --half --model "$plain" --out runs/mlp-ensemble-plain.safetensors
-# Beside the ensemble: the ensemble before the fine-tune and every member alone, fine-tuned
-# and not (what the rollout passes buy, and the seed-to-seed spread the averaging removes).
+# Beside the ensemble: the first five of it, the seven before the fine-tune and every member
+# alone, fine-tuned and not (what the two more members and the rollout passes buy, and the
+# seed-to-seed spread the averaging removes).
 build/erd --threads 1 eval \
-  --model "models/mlp-ensemble.safetensors,runs/mlp-ensemble-plain.safetensors,$tuned,$plain" \
+  --model "models/mlp-ensemble.safetensors,runs/mlp-ensemble5.safetensors,runs/mlp-ensemble-plain.safetensors,$tuned,$plain" \
   --actions all --protocol srnn8,w256 --metric euler,mpjpe --compare hisrepitself \
-  --note "mlp-ensemble: five all-MLP models, each models/mlp.safetensors's recipe with seeds 1 to 5 (20,000 iterations; runs/mlp-seed2 to runs/mlp-seed5 are F32 checkpoints, not shipped) fine-tuned 3000 iterations with two rollout passes per window (runs/mlp-rollout-seed1 to 5), averaged pass by pass; runs/mlp-ensemble-plain is the same five before the fine-tune. The fine-tune was adopted after one seed's comparison on these windows (seed 2 against 3000 more plain iterations); otherwise no model selection on them" \
+  --note "mlp-ensemble: seven all-MLP models, each models/mlp.safetensors's recipe with seeds 1 to 7 (20,000 iterations; runs/mlp-seed2 to runs/mlp-seed7 are F32 checkpoints, not shipped) fine-tuned 3000 iterations with two rollout passes per window (runs/mlp-rollout-seed1 to 7), averaged pass by pass; runs/mlp-ensemble5 is its first five (shipped before seeds 6 and 7), runs/mlp-ensemble-plain the seven before the fine-tune. The fine-tune was adopted after one seed's comparison on these windows (seed 2 against 3000 more plain iterations), and seven members replaced five by the lower sum of the six 256-window means (a rule fixed before the seven were evaluated); otherwise no model selection on them" \
   --results results --name mlp_ensemble
