@@ -41,7 +41,7 @@ in_pairs() {
   done
 }
 # A finished run's logs as results/mlp_ensemble_logs/$2.{log,validation}.csv (in results/,
-# not models/: fourteen members' logs would take 6 MB of the 150 MB models budget).
+# not models/: the thirteen runs' logs take 5.2 MB, more than the 150 MB models budget leaves).
 logs=results/mlp_ensemble_logs
 mkdir -p "$logs"
 keep_logs() {
