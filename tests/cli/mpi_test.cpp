@@ -2,6 +2,7 @@
 // same global batch and seed give the same training with 1, 2 or 3 ranks up to the order of
 // float sums, a run resumes with another rank count, and a sharded evaluation prints exactly
 // what one process prints. Skipped when erd is built without MPI.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -114,6 +115,30 @@ TEST_F(MpiTraining, OneTwoAndThreeRanksTrainTheSameErdAndResumeAcrossCountsOnRea
             0)
       << log;
   expect_same_training(one, resumed);
+}
+
+// Every rank validates (the windows are shared among them) and stops at the same iteration:
+// validation under MPI used to run on rank 0 alone, which would wait forever in the sum.
+TEST_F(MpiTraining, TwoRanksValidateAndStopEarlyAsOneProcessDoesOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  erd::testing::TempDir tmp;
+  const std::string args =
+      " --threads 1 train -q --model erd --encoder 16r,16 --lstm 16,16 --decoder 16r,8r "
+      "--batch 8 --seq 30 --stride 50 --checkpoint-every 3 --validate-every 3 --holdout 150 "
+      "--patience 3 --lr 0.05 --noise 0:0.1 --seed 5 --actions walking --iterations 30 --data " +
+      dir.string() + " --out ";
+  std::string log;
+  const auto one = tmp.path() / "one", two = tmp.path() / "two";
+  ASSERT_EQ(run(mpirun(1) + args + one.string(), &log), 0) << log;
+  ASSERT_EQ(run(mpirun(2) + args + two.string(), &log), 0) << log;
+  expect_same_training(one, two);
+  const auto rows = [](const std::filesystem::path& p) {
+    const std::string t = erd::testing::read_text(p / "holdout.csv");
+    return std::count(t.begin(), t.end(), '\n');
+  };
+  EXPECT_EQ(rows(one), rows(two));
+  EXPECT_TRUE(std::filesystem::exists(two / "best.safetensors"));
+  EXPECT_TRUE(std::filesystem::exists(two / "validation.csv"));
 }
 
 TEST_F(MpiTraining, TwoRanksTrainTheSameErdFromAStoreEachReadingItsShare) {

@@ -216,6 +216,87 @@ TEST(CliTrain, ResumedRunEndsBitwiseWhereAnUninterruptedOneDoesOnRealData) {
   EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 10);
 }
 
+// Early stopping on held-out tails (--holdout): a resumed run keeps the same best as an
+// uninterrupted one, also when it was killed between a checkpoint and that iteration's
+// validation; --patience stops, and a stopped run stays stopped; bad uses are refused.
+TEST(CliTrain, HoldoutKeepsTheSameBestThroughResumesAndStopsOnPatienceOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  erd::testing::TempDir tmp;
+  const std::string plain =
+      " --model lstm3lr --lstm 16,16 --batch 4 --seq 30 --checkpoint-every 2 --seed 3 --data " +
+      dir.string();
+  const std::string recipe = plain + " --validate-every 4 --holdout 150";
+  const std::string base = "train -q" + recipe;
+  const auto a = tmp.path() / "a", b = tmp.path() / "b", c = tmp.path() / "c";
+  std::string log;
+  ASSERT_EQ(run(base + " --iterations 12 --out " + a.string(), &log), 0) << log;
+  ASSERT_EQ(run(base + " --iterations 6 --out " + b.string(), &log), 0) << log;
+  ASSERT_EQ(run(base + " --iterations 12 --resume --out " + b.string(), &log), 0) << log;
+  const std::string ref = erd::testing::read_text(a / "holdout.csv");
+  EXPECT_EQ(std::count(ref.begin(), ref.end(), '\n'), 1 + 3 * 3) << ref;  // 4, 8, 12
+  EXPECT_EQ(erd::testing::read_text(b / "holdout.csv"), ref);
+  EXPECT_EQ(params_of(a / "best.safetensors"), params_of(b / "best.safetensors"));
+  // best.safetensors is a model (no training state) that eval reads.
+  EXPECT_EQ(io::read_safetensors(a / "best.safetensors").find("optim.sgd_velocity"), nullptr);
+  ASSERT_EQ(run("eval -q --format csv --actions walking --data " + dir.string() + " --model " +
+                    (a / "best.safetensors").string(),
+                &log),
+            0)
+      << log;
+
+  // Killed after the checkpoint of 8 but before its rows were logged: validated again.
+  ASSERT_EQ(run(base + " --iterations 8 --out " + c.string(), &log), 0) << log;
+  const std::string at8 = erd::testing::read_text(c / "holdout.csv");
+  erd::testing::write_text(c / "holdout.csv", at8.substr(0, at8.find("\n8,") + 1));
+  ASSERT_EQ(run(base + " --iterations 12 --resume --out " + c.string(), &log), 0) << log;
+  EXPECT_EQ(erd::testing::read_text(c / "holdout.csv"), ref);
+  EXPECT_EQ(params_of(c / "best.safetensors"), params_of(a / "best.safetensors"));
+
+  // --patience 4 on a log whose best is not the last: the run stops there, and says so.
+  const auto p = tmp.path() / "p";
+  std::filesystem::create_directories(p);
+  for (const char* f : {"checkpoint.safetensors", "log.csv", "validation.csv", "holdout.csv"})
+    std::filesystem::copy_file(a / f, p / f);
+  const std::string errors = erd::testing::read_text(p / "holdout.csv");
+  // Make 4 the best by far: the run (at 12) is 8 iterations past it.
+  std::string edited = errors;
+  const auto row4 = edited.find("\n4,walking,") + 1;
+  edited.replace(row4, edited.find('\n', row4) - row4, "4,walking,0,0,0,0,0,0");
+  erd::testing::write_text(p / "holdout.csv", edited);
+  ASSERT_EQ(run("train" + recipe + " --patience 4 --iterations 20 --resume --out " + p.string(), &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("stopped at iteration 12, 8 iterations after the lowest held-out error "
+                     "(iteration 4; --patience 4)"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(erd::testing::read_text(p / "log.csv"), erd::testing::read_text(a / "log.csv"));
+
+  // A bad row is named by file and line.
+  erd::testing::write_text(p / "holdout.csv", errors.substr(0, errors.find('\n') + 1) + "4,walking,x\n");
+  EXPECT_EQ(run(base + " --iterations 20 --resume --out " + p.string(), &log), 1) << log;
+  EXPECT_NE(log.find("holdout.csv:2: expected iteration,action,80,"), std::string::npos) << log;
+
+  // Resuming needs the same --holdout; the other models and short tails are refused.
+  EXPECT_EQ(run("train -q" + plain + " --validate-every 4 --iterations 20 --resume --out " +
+                    a.string(),
+                &log),
+            2);
+  EXPECT_NE(log.find("was trained with --holdout 150; --resume needs the same"), std::string::npos)
+      << log;
+  const std::string x = " --iterations 4 --out " + (tmp.path() / "x").string();
+  EXPECT_EQ(run("train -q" + plain + " --validate-every 4 --holdout 100" + x, &log), 2);
+  EXPECT_NE(log.find("a held-out window needs 150 frames"), std::string::npos) << log;
+  EXPECT_EQ(run("train -q" + plain + " --validate-every 3 --holdout 150" + x, &log), 2);
+  EXPECT_NE(log.find("a multiple of --checkpoint-every"), std::string::npos) << log;
+  EXPECT_EQ(run("train -q --model mlp --holdout 150 --iterations 4 --data " + dir.string() +
+                    " --out " + (tmp.path() / "x").string(),
+                &log),
+            2);
+  EXPECT_NE(log.find("--holdout: early stopping is for erd, erd-gmm and lstm3lr"), std::string::npos)
+      << log;
+}
+
 TEST(CliTrain, SurvivesSigkillAtRandomPointsAndEndsBitwiseEqualOnRealData) {
   ERD_REQUIRE_DATA(dir);
   erd::testing::TempDir tmp;

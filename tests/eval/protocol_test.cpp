@@ -154,6 +154,39 @@ TEST(Protocol, ABatchPredictorGetsTheWindowsInGroupsAndScoresTheSame) {
   }
 }
 
+TEST(Protocol, HeldOutTailsBecomeOneEntryPerActionAndNoWindowCrossesTwoTails) {
+  // Tail k holds the value k everywhere, so a window's frames tell which tails it read.
+  auto tail = [](const std::string& action, Index rows, float k) {
+    return data::HeldOut{action, action + std::to_string(static_cast<int>(k)), Frames(rows, 99, k)};
+  };
+  const std::vector<data::HeldOut> tails = {tail("walking", 150, 1), tail("eating", 250, 2),
+                                            tail("walking", 200, 3)};
+  const TestSet t = holdout_test_set(tails, 50);
+  ASSERT_EQ(t.actions.size(), 2u);
+  const TestAction& walking = t.actions[0];
+  EXPECT_EQ(walking.action, "walking");
+  EXPECT_EQ(walking.sequences[0].rows(), 350);
+  ASSERT_EQ(walking.windows.size(), 3u);  // 0 in the first tail; 150 and 200 in the third
+  EXPECT_EQ(walking.windows[0].start, 0);
+  EXPECT_EQ(walking.windows[1].start, 150);
+  EXPECT_EQ(walking.windows[2].start, 200);
+  EXPECT_EQ(t.actions[1].windows.size(), 3u);  // 0, 50, 100
+  for (const auto& a : t.actions) {
+    for (const auto& w : a.windows) {
+      const Frames f = a.sequences[0].slice_rows(w.start, 150);
+      EXPECT_EQ(f.row(0)[0], f.row(149)[0]) << a.action << " window at " << w.start;
+    }
+  }
+  // Zero-velocity on constant tails makes no error, and every window is scored.
+  NullProgress quiet;
+  const auto r = evaluate(baselines::zero_velocity_predict, t, quiet);
+  EXPECT_EQ(r[0].window_errors.size(), 3u);
+  EXPECT_EQ(r[0].mean_errors[9], 0.0);
+
+  EXPECT_THROW(holdout_test_set({tail("walking", 149, 1)}, 50), Error);
+  EXPECT_THROW(holdout_test_set(tails, 0), Error);
+}
+
 TEST(Protocol, NamesParseBackAndBadNamesAreRefused) {
   for (const auto w : {WindowProtocol::kSrnn8, WindowProtocol::kW256, WindowProtocol::kAll})
     EXPECT_EQ(parse_window_protocol(window_protocol_name(w)), w);

@@ -211,6 +211,18 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
                   "Iterations between validations on the subject-5 test windows of the training "
                   "actions (0: never)")
       ->capture_default_str();
+  cmd->add_option("--holdout", f.holdout,
+                  "erd, erd-gmm, lstm3lr: hold out the last N frames (25 fps) of every training "
+                  "file, validate on them every --validate-every iterations, and keep the "
+                  "parameters of the lowest held-out error as best.safetensors (0: none; at "
+                  "least 150, one window of 50 observed and 100 predicted frames)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--patience", f.patience,
+                  "With --holdout: stop once this many iterations have passed without a lower "
+                  "held-out error (0: train all --iterations)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   // What a resumed run cannot change: the recipe comes from its checkpoint, so that the
   // resumed run is the run it continues. Only the length and the cadence may change.
   for (const char* name :
@@ -247,8 +259,8 @@ void check_resumed_recipe(const TrainFlags& f, const std::vector<std::string>& c
     if (given(f, n)) names += (names.empty() ? "" : ", ") + n;
   ERD_CHECK(names.empty(), ErrorKind::kInvalidArgument,
             "--resume continues the recipe saved in the checkpoint, and ", names,
-            " differ from it (only --iterations, --epochs, --gpdm-iterations, --checkpoint-every "
-            "and --validate-every may change; start a new --out for a new recipe)");
+            " differ from it (only --iterations, --epochs, --gpdm-iterations, --checkpoint-every, "
+            "--validate-every and --patience may change; start a new --out for a new recipe)");
 }
 
 // A run folder's log.csv and validation.csv, opened by rank 0 only (elsewhere the streams
@@ -266,6 +278,7 @@ RunLogs open_run_logs(const fs::path& out, bool resumed, long long iteration,
   if (!fresh) {
     trim_log(out / "log.csv", iteration);
     trim_log(out / "validation.csv", iteration);
+    trim_log(out / "holdout.csv", iteration);
   }
   const auto mode = fresh ? std::ios::trunc : std::ios::app;
   logs.log.open(out / "log.csv", mode);
@@ -293,6 +306,7 @@ std::string training_provenance(const TrainFlags& f, double fps, const char* ste
                          {"actions", JsonValue::string(f.store.empty() ? training_actions(f) : "")},
                          {"store", JsonValue::string(f.store)},
                          {"fps", JsonValue::number(fps)},
+                         {"holdout", JsonValue::integer(f.holdout)},
                          {step, JsonValue::integer(done)}}));
 }
 
@@ -305,6 +319,7 @@ struct NetworkData {
   std::shared_ptr<const io::MotionStore> store;
   std::optional<data::TrainingSet> set;  // Human3.6M
   eval::TestSet validation;
+  eval::TestSet holdout;  // the held-out tails (--holdout), empty without
   Index streams = 0;
   std::vector<std::string> notes;  // for the start-up line
 };
@@ -335,7 +350,16 @@ NetworkData load_network_data(const TrainFlags& f, ProgressSink& progress) {
   const data::H36mDataset dataset(data::resolve_data_dir(f.data.data));
   data::TrainingSetSpec spec;
   spec.actions = data::parse_actions(training_actions(f));
+  spec.holdout_frames = f.holdout;
   d.set = data::build_training_set(dataset, spec, progress);
+  if (f.holdout > 0) {
+    // Windows every 50 frames: a 150-frame tail gives one, 250 frames three.
+    d.holdout = eval::holdout_test_set(d.set->holdout, 50);
+    Index windows = 0;
+    for (const auto& a : d.holdout.actions) windows += static_cast<Index>(a.windows.size());
+    d.notes.push_back("held out: the last " + std::to_string(f.holdout) +
+                      " frames of every file (" + std::to_string(windows) + " windows)");
+  }
   d.norm = d.set->norm;
   d.streams = static_cast<Index>(d.set->streams.size());
   if (!d.set->excluded.empty()) {
@@ -673,12 +697,35 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
   return 0;
 }
 
+// The --holdout a checkpoint was trained with (its provenance; files from before the flag
+// have none, which is 0).
+long long saved_holdout(const train::LoadedModel& m, const std::string& source) {
+  if (m.provenance.empty()) return 0;
+  const io::JsonValue p = io::parse_json(m.provenance, source + " (erd.provenance)");
+  const io::JsonValue* h = p.find("holdout");
+  if (h == nullptr) return 0;
+  const auto v = h->as_uint64();
+  ERD_CHECK(v.has_value() && *v < (1ULL << 40), ErrorKind::kParse, source,
+            ": erd.provenance holdout is not a frame count");
+  return static_cast<long long>(*v);
+}
+
 }  // namespace
 
 int run_train(const TrainFlags& f, bool quiet) {
   ERD_CHECK(f.store.empty() || (f.model != "crbm" && f.model != "gpdm"), ErrorKind::kInvalidArgument,
             "--store: the ", f.model, " trains on Human3.6M only (its reference recipe); use erd, "
             "erd-gmm, lstm3lr or mlp");
+  ERD_CHECK(f.holdout == 0 || (f.model != "crbm" && f.model != "gpdm" && f.model != "mlp"),
+            ErrorKind::kInvalidArgument, "--holdout: early stopping is for erd, erd-gmm and "
+            "lstm3lr (the ", f.model, " has no use for it)");
+  ERD_CHECK(f.holdout == 0 || f.store.empty(), ErrorKind::kInvalidArgument,
+            "--holdout: a --store has its own held-out streams (erd dataset --test)");
+  ERD_CHECK(f.holdout == 0 || f.holdout >= 150, ErrorKind::kInvalidArgument,
+            "--holdout ", f.holdout, ": a held-out window needs 150 frames (50 observed, 100 "
+            "predicted)");
+  ERD_CHECK(f.patience == 0 || f.holdout > 0, ErrorKind::kInvalidArgument,
+            "--patience needs --holdout (the data it stops on)");
   if (f.model == "crbm") return run_crbm_train(f, quiet);
   if (f.model == "gpdm") return run_gpdm_train(f, quiet);
   if (f.model == "mlp") return run_mlp_train(f, quiet);
@@ -694,6 +741,11 @@ int run_train(const TrainFlags& f, bool quiet) {
   tc.seed = f.seed;
   ERD_CHECK(f.checkpoint_every >= 1, ErrorKind::kInvalidArgument,
             "--checkpoint-every must be >= 1");
+  // best.safetensors is written only where a checkpoint is, so that a resumed run can
+  // always redo the last validation from its checkpoint (see validate_holdout).
+  ERD_CHECK(f.holdout == 0 || (f.validate_every > 0 && f.validate_every % f.checkpoint_every == 0),
+            ErrorKind::kInvalidArgument, "--holdout needs --validate-every to be a multiple of "
+            "--checkpoint-every (now ", f.validate_every, " and ", f.checkpoint_every, ")");
   const fs::path out = f.out.empty() ? fs::path("runs") / f.model : fs::path(f.out);
   const fs::path checkpoint = out / "checkpoint.safetensors";
   ERD_CHECK(f.resume || !fs::exists(checkpoint), ErrorKind::kInvalidArgument, checkpoint.string(),
@@ -726,6 +778,12 @@ int run_train(const TrainFlags& f, bool quiet) {
     if (asked.clip != tc.clip) changed.push_back("--clip");
     if (asked.noise != tc.noise) changed.push_back("--noise");
     if (asked.seed != tc.seed) changed.push_back("--seed");
+    // The held-out frames decide the training data, which is read before the checkpoint, so
+    // a resumed run must name them again rather than inherit them.
+    const long long saved = saved_holdout(*resumed, checkpoint.string());
+    ERD_CHECK(saved == f.holdout, ErrorKind::kInvalidArgument, checkpoint.string(),
+              " was trained with --holdout ", saved, "; --resume needs the same (now ", f.holdout,
+              ")");
     if (train::config_to_json(model_config(f, dims)) != train::config_to_json(model->config())) {
       for (const char* flag :
            {"--encoder", "--lstm", "--decoder", "--bptt-truncate", "--gmm-components", "--gmm-pad"})
@@ -791,9 +849,55 @@ int run_train(const TrainFlags& f, bool quiet) {
                       {&trainer, training_provenance(f, fps, "iteration", trainer.state().iteration)});
   };
 
+  // Early stopping on the held-out tails. A validation's best.safetensors is written before
+  // its rows reach holdout.csv, and both right after a checkpoint of the same iteration: a
+  // run killed between them resumes from that checkpoint, finds no row for it and validates
+  // it again (the same parameters, the same numbers), so the log and the file agree.
+  std::optional<HoldoutLog> holdout;
+  if (f.holdout > 0)
+    holdout.emplace(out / "holdout.csv",
+                    resumed ? std::optional<long long>(trainer.state().iteration) : std::nullopt,
+                    f.patience, lead);
+  const fs::path best = out / "best.safetensors";
+  auto validate_holdout = [&](long long iteration) {
+    const eval::Metric euler[] = {eval::Metric::kEuler};
+    const auto results =
+        eval::evaluate_metrics(model_predictor(*model, norm), net_data.holdout, euler, silent,
+                               model_batch_predictor(*model, norm))
+            .front();
+    const double score = HoldoutLog::score(HoldoutLog::horizon_errors(results));
+    const bool improved = holdout->improves(score);
+    if (lead && improved) {
+      const double fps = 25.0;
+      train::save_model(best, *model, norm,
+                        {nullptr, training_provenance(f, fps, "iteration", iteration)});
+    }
+    holdout->record(iteration, results);
+    if (!quiet) {
+      char line[160];
+      std::snprintf(line, sizeof line, "%sheld out at %lld: score %.4f; best %.4f at %lld%s\n",
+                    tty ? "\r" : "", iteration, score, holdout->best_score(),
+                    holdout->best_iteration(), tty ? "\033[K" : "");
+      std::cerr << line;
+    }
+  };
+  if (holdout && resumed && holdout->last_iteration() < trainer.state().iteration &&
+      trainer.state().iteration % f.validate_every == 0)
+    validate_holdout(trainer.state().iteration);
+  auto stopped_early = [&] {
+    if (!holdout || !holdout->stop()) return false;
+    if (!quiet)
+      std::cerr << "train: stopped at iteration " << holdout->last_iteration() << ", "
+                << holdout->last_iteration() - holdout->best_iteration()
+                << " iterations after the lowest held-out error (iteration "
+                << holdout->best_iteration() << "; --patience " << f.patience << "); "
+                << best.string() << "\n";
+    return true;
+  };
+
   const auto start = std::chrono::steady_clock::now();
   const long long first = trainer.state().iteration;
-  while (!trainer.done()) {
+  while (!trainer.done() && !stopped_early()) {
     const train::StepReport r = trainer.step();
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -814,8 +918,12 @@ int run_train(const TrainFlags& f, bool quiet) {
       log.flush();
       save(checkpoint);
     }
-    if (lead && f.validate_every > 0 && (r.iteration % f.validate_every == 0 || trainer.done()))
+    // Every rank validates (the windows are shared among them); rank 0 alone writes.
+    if (f.validate_every > 0 && (r.iteration % f.validate_every == 0 || trainer.done()))
       validate(r.iteration);
+    // Not at the end of a shorter run: an extended run must see the same validations as
+    // one run of its full length.
+    if (holdout && r.iteration % f.validate_every == 0) validate_holdout(r.iteration);
   }
   if (!quiet && tty) std::cerr << "\n";
   if (!quiet && dist::size() > 1 && trainer.state().iteration > first) {

@@ -40,6 +40,12 @@ struct TrainFlags {
   unsigned long long seed = 1;
   long long checkpoint_every = 250;
   long long validate_every = 250;
+  // Early stopping (erd, erd-gmm, lstm3lr): 25 fps frames held out at the end of every
+  // training file, validated on every --validate-every iterations; best.safetensors keeps
+  // the parameters of the lowest held-out score. patience > 0 stops that many iterations
+  // after the last improvement.
+  long long holdout = 0;
+  long long patience = 0;
   long long epochs = 2000;  // --model crbm: epochs of CD-1 (the reference's 2000)
   long long crbm_hidden = 150;
   long long crbm_order = 3;

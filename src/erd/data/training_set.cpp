@@ -17,6 +17,8 @@ TrainingSet build_training_set(const H36mDataset& dataset, const TrainingSetSpec
   }
   ERD_CHECK(!ids.empty(), ErrorKind::kNotFound,
             "no training files for these subjects and actions in ", dataset.root().string());
+  ERD_CHECK(spec.holdout_frames >= 0, ErrorKind::kInvalidArgument,
+            "training set: holdout_frames must be >= 0, got ", spec.holdout_frames);
   std::vector<Motion> raw = dataset.load_all(ids, progress);
   if (spec.drop_test_duplicates) {
     std::vector<SequenceId> test_ids;
@@ -28,10 +30,28 @@ TrainingSet build_training_set(const H36mDataset& dataset, const TrainingSetSpec
     for (auto it = dups.rbegin(); it != dups.rend(); ++it) {
       out.excluded.insert(out.excluded.begin(), raw[*it].name);
       raw.erase(raw.begin() + static_cast<std::ptrdiff_t>(*it));
+      ids.erase(ids.begin() + static_cast<std::ptrdiff_t>(*it));
     }
   }
   ERD_CHECK(!raw.empty(), ErrorKind::kNotFound,
             "no training files left after excluding test duplicates");
+  // The cut lies on an even 50 fps frame, so the tails' "even" frames are the file's even
+  // frames, and both phases hold out the same instants.
+  std::vector<Motion> tails;
+  if (spec.holdout_frames > 0) {
+    // The kept part must still hold training windows (the reference's windows are 150
+    // frames after a skipped start); the tail needs no more than its own length.
+    constexpr Index kKeptMin = 2 * 200;
+    for (auto& m : raw) {
+      const Index rows = m.frames.rows();
+      const Index cut = (rows - 2 * spec.holdout_frames) / 2 * 2;
+      ERD_CHECK(cut >= kKeptMin, ErrorKind::kInvalidArgument, m.name, ": ", rows,
+                " frames at 50 fps cannot give ", spec.holdout_frames,
+                " held-out frames at 25 fps and keep ", kKeptMin, " to train on");
+      tails.push_back({m.frames.slice_rows(cut, rows - cut), m.fps, m.skeleton, m.name});
+      m.frames = m.frames.slice_rows(0, cut);
+    }
+  }
   std::vector<const Frames*> frames;
   for (const auto& m : raw) {
     frames.push_back(&m.frames);
@@ -43,6 +63,12 @@ TrainingSet build_training_set(const H36mDataset& dataset, const TrainingSetSpec
       Motion s = subsample(m, 2, phase);
       out.stream_names.push_back(s.name);
       out.streams.push_back(std::move(s.frames));
+    }
+  }
+  for (std::size_t i = 0; i < tails.size(); ++i) {
+    for (Index phase = 0; phase < (spec.both_phases ? 2 : 1); ++phase) {
+      Motion s = subsample(tails[i], 2, phase);
+      out.holdout.push_back({ids[i].action, s.name, s.frames.slice_rows(0, spec.holdout_frames)});
     }
   }
   return out;

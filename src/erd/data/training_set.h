@@ -6,6 +6,14 @@
 // over all their raw 50 fps frames (protocol.md 1.5), and their 25 fps streams: the even
 // frames, and the odd frames as separate sequences when both phases are asked for (SRNN
 // trains on both, protocol.md 1.3).
+//
+// With holdout_frames > 0 the last holdout_frames 25 fps frames of every training file (the
+// same instants in both phases) are held out: they are neither trained on nor counted in
+// the statistics, and serve as validation data that is not the test subject (model
+// selection on the subject-5 test windows would be selection on the test). SRNN's own
+// validation split holds out subject 11 instead; here that would take a third of the
+// smoking data (subjects 7 and 9 have no smoking files), so the tails of all subjects are
+// held out.
 #pragma once
 
 #include <string>
@@ -22,6 +30,14 @@ struct TrainingSetSpec {
   std::vector<std::string> actions = {"walking", "eating", "smoking"};
   bool both_phases = true;
   bool drop_test_duplicates = true;
+  Index holdout_frames = 0;  // 25 fps frames held out at the end of every file
+};
+
+// The held-out tail of one training stream: raw 99 dims at 25 fps.
+struct HeldOut {
+  std::string action;
+  std::string name;  // "S1/walking_1 (even)"
+  Frames frames;
 };
 
 struct TrainingSet {
@@ -30,7 +46,8 @@ struct TrainingSet {
   std::vector<std::string> stream_names;  // "S1/walking_1 (even)", ...
   std::vector<std::string> missing;       // training files not in the data set
   std::vector<std::string> excluded;      // training files identical to a test file
-  Index raw_frames = 0;
+  std::vector<HeldOut> holdout;           // per stream, when spec.holdout_frames > 0
+  Index raw_frames = 0;                   // 50 fps frames trained on
 };
 
 TrainingSet build_training_set(const H36mDataset& dataset, const TrainingSetSpec& spec,

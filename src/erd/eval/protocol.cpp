@@ -156,6 +156,42 @@ TestSet load_store_test_set(const io::MotionStore& store, Index stride,
   return out;
 }
 
+TestSet holdout_test_set(const std::vector<data::HeldOut>& tails, Index stride) {
+  ERD_CHECK(stride >= 1, ErrorKind::kInvalidArgument, "held-out test: stride must be >= 1");
+  const Index span = data::kObservedFrames + data::kFutureFrames;
+  TestSet out;
+  out.protocol.windows = WindowProtocol::kStore;
+  out.protocol.stride = stride;
+  std::vector<std::vector<const Frames*>> parts;
+  for (const auto& t : tails) {
+    ERD_CHECK(t.frames.rows() >= span, ErrorKind::kInvalidArgument, t.name, ": a held-out tail of ",
+              t.frames.rows(), " frames, a test window needs ", span);
+    auto it = std::find_if(out.actions.begin(), out.actions.end(),
+                           [&](const TestAction& a) { return a.action == t.action; });
+    if (it == out.actions.end()) {
+      out.actions.push_back({});
+      out.actions.back().action = t.action;
+      parts.emplace_back();
+      it = out.actions.end() - 1;
+    }
+    auto& part = parts[static_cast<std::size_t>(it - out.actions.begin())];
+    Index offset = 0;
+    for (const Frames* f : part) offset += f->rows();
+    for (Index start = 0; start + span <= t.frames.rows(); start += stride)
+      it->windows.push_back({1, offset + start});
+    part.push_back(&t.frames);
+  }
+  for (std::size_t a = 0; a < out.actions.size(); ++a) {
+    Index rows = 0;
+    for (const Frames* f : parts[a]) rows += f->rows();
+    Frames all(rows, parts[a].front()->cols());
+    float* dst = all.values().data();
+    for (const Frames* f : parts[a]) dst = std::copy(f->values().begin(), f->values().end(), dst);
+    out.actions[a].sequences[0] = std::move(all);
+  }
+  return out;
+}
+
 double ActionResult::mean_cumulative_grid(Index grid_points) const {
   ERD_CHECK(testable(), ErrorKind::kInvalidArgument, action, ": not testable");
   ERD_CHECK(grid_points >= 1 && 2 * grid_points <= data::kFutureFrames, ErrorKind::kInvalidArgument,

@@ -21,6 +21,7 @@
 #include "erd/core/progress.h"
 #include "erd/data/h36m.h"
 #include "erd/data/test_windows.h"
+#include "erd/data/training_set.h"
 #include "erd/eval/predictor.h"
 #include "erd/io/motion_store.h"
 
@@ -79,6 +80,13 @@ TestSet load_test_set(const data::H36mDataset& dataset, const std::vector<std::s
 // horizons are defined at. Its test streams are read into memory.
 TestSet load_store_test_set(const io::MotionStore& store, Index stride,
                             std::vector<std::string>* left_out = nullptr);
+
+// The held-out tails of a training set (data/training_set.h) as a test set: one entry per
+// action, in the order the tails come, whose windows of 50 observed and 100 future frames
+// start every `stride` frames inside each tail (the tails are concatenated into one
+// sequence, and no window crosses from one into the next). kInvalidArgument when a tail is
+// shorter than 150 frames.
+TestSet holdout_test_set(const std::vector<data::HeldOut>& tails, Index stride);
 
 struct ActionResult {
   std::string action;
