@@ -689,7 +689,8 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
       log.flush();
       save();
     }
-    if (lead && f.validate_every > 0 && (r.iteration % f.validate_every == 0 || trainer.done()))
+    // Every rank validates (the windows are shared among them); rank 0 alone writes.
+    if (f.validate_every > 0 && (r.iteration % f.validate_every == 0 || trainer.done()))
       validate(r.iteration);
   }
   progress.end();
