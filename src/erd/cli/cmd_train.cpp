@@ -824,10 +824,17 @@ int run_train(const TrainFlags& f, bool quiet) {
   const bool tty = ::isatty(STDERR_FILENO) == 1;
   // Validation on the standard test windows of the training actions.
   NullProgress silent;
+  // The windows of an action go through the network together (one GEMM a step, not one
+  // matrix-vector product a window): the same numbers up to float rounding.
+  auto evaluate = [&](const eval::TestSet& test) {
+    const eval::Metric euler[] = {eval::Metric::kEuler};
+    return eval::evaluate_metrics(model_predictor(*model, norm), test, euler, silent,
+                                  model_batch_predictor(*model, norm))
+        .front();
+  };
   auto validate = [&](long long iteration) {
-    const eval::Predictor predict = model_predictor(*model, norm);
     std::string summary;
-    for (const auto& r : eval::evaluate(predict, net_data.validation, silent)) {
+    for (const auto& r : evaluate(net_data.validation)) {
       if (!r.testable()) continue;
       val_log << iteration << "," << r.action;
       for (int ms : eval::kStandardHorizonsMs)
@@ -861,11 +868,7 @@ int run_train(const TrainFlags& f, bool quiet) {
                     f.patience, lead);
   const fs::path best = out / "best.safetensors";
   auto validate_holdout = [&](long long iteration) {
-    const eval::Metric euler[] = {eval::Metric::kEuler};
-    const auto results =
-        eval::evaluate_metrics(model_predictor(*model, norm), net_data.holdout, euler, silent,
-                               model_batch_predictor(*model, norm))
-            .front();
+    const auto results = evaluate(net_data.holdout);
     const double score = HoldoutLog::score(HoldoutLog::horizon_errors(results));
     const bool improved = holdout->improves(score);
     if (lead && improved) {
