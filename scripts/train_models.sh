@@ -10,15 +10,18 @@
 # iterations (the released SRNN models are iteration 4500 or 5000), the learning rate x0.1
 # after 1500 and 4500, the noise curriculum at the reference's iterations (std 0.7 from
 # 3300); at about 1.4 s an iteration on 2 threads it takes about 2 hours.
-# The LSTM-3LR and ERD-GMM still ship from the older, shorter recipe. The LSTM-3LR was
-# also trained with the reference schedule (5000 iterations, results/lstm3lr_schedules.md):
-# better on walking and eating from 160 ms on, worse on all of smoking (1.48 against 1.36
-# at 80 ms), 10 of 18 cells at or below the published ones against the shorter recipe's 13,
-# so the shorter one stays. Its changes from the reference, and why:
+# The LSTM-3LR runs the same reference schedule with early stopping (erd train --holdout):
+# the last 150 frames of every training file are held out, validated every 100 iterations,
+# and the parameters of the lowest held-out error (best.safetensors) are shipped; training
+# stops 1000 iterations after it (at 3600 of 5000 here, about 1.65 hours on 2 threads).
+# Selection is on training subjects' data, never on the subject-5 test windows. Without it
+# (the final iterate of the same schedule, results/lstm3lr_schedules.md) the LSTM-3LR was
+# worse on all of smoking, because the noise at std 0.5-0.7 blurs its short-term forecasts.
+# The ERD-GMM still ships from the older, shorter recipe:
 #   2000 iterations instead of 15,000, with the learning rate x0.1 after 1500;
 #   the noise curriculum compressed 3x in iterations (it reaches std 0.7 at 1100 instead
 #   of 3300), so the model sees the whole curriculum.
-# Both use batch 32 instead of 100 windows (3x less work per iteration).
+# All use batch 32 instead of 100 windows (3x less work per iteration).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -36,10 +39,16 @@ for model in ${MODELS:-erd lstm3lr erd-gmm}; do
   [ -f "runs/$model/checkpoint.safetensors" ] && resume=(--resume)
   schedule=("${short[@]}")
   [ "$model" = erd ] && schedule=("${reference[@]}")
+  shipped=checkpoint
+  if [ "$model" = lstm3lr ]; then
+    schedule=("${reference[@]}" --holdout 150 --patience 1000)
+    shipped=best
+  fi
   build/erd --threads 2 train --model "$model" "${common[@]}" "${schedule[@]}" --out "runs/$model" "${resume[@]}"
-  build/erd export --half --model "runs/$model/checkpoint.safetensors" --out "models/$model.safetensors"
+  build/erd export --half --model "runs/$model/$shipped.safetensors" --out "models/$model.safetensors"
   cp "runs/$model/log.csv" "models/$model.log.csv"
   cp "runs/$model/validation.csv" "models/$model.validation.csv"
+  if [ -f "runs/$model/holdout.csv" ]; then cp "runs/$model/holdout.csv" "models/$model.holdout.csv"; fi
 done
 # The CRBM baseline with its authors' recipe (baselines.md 1.3): 150 hidden units, order 3,
 # 2000 epochs of CD-1 (about 25 minutes on 2 cores).
