@@ -851,8 +851,8 @@ int run_train(const TrainFlags& f, bool quiet) {
                 << " (80/160/400 ms):" << summary << (tty ? "\033[K\n" : "\n");
     }
   };
+  const double fps = net_data.store ? net_data.store->info().fps : 25.0;
   auto save = [&](const fs::path& path) {
-    const double fps = net_data.store ? net_data.store->info().fps : 25.0;
     train::save_model(path, *model, norm,
                       {&trainer, training_provenance(f, fps, "iteration", trainer.state().iteration)});
   };
@@ -868,15 +868,12 @@ int run_train(const TrainFlags& f, bool quiet) {
                     f.patience, lead);
   const fs::path best = out / "best.safetensors";
   auto validate_holdout = [&](long long iteration) {
-    const auto results = evaluate(net_data.holdout);
-    const double score = HoldoutLog::score(HoldoutLog::horizon_errors(results));
-    const bool improved = holdout->improves(score);
-    if (lead && improved) {
-      const double fps = 25.0;
+    const HoldoutLog::Validation validation = HoldoutLog::measure(evaluate(net_data.holdout));
+    const double score = validation.score;
+    if (lead && holdout->improves(score))
       train::save_model(best, *model, norm,
                         {nullptr, training_provenance(f, fps, "iteration", iteration)});
-    }
-    holdout->record(iteration, results);
+    holdout->record(iteration, validation);
     if (!quiet) {
       char line[160];
       std::snprintf(line, sizeof line, "%sheld out at %lld: score %.4f; best %.4f at %lld%s\n",

@@ -115,24 +115,22 @@ HoldoutLog::HoldoutLog(const std::filesystem::path& path, std::optional<long lon
   if (fresh) out_ << kHoldoutHeader << "\n";
 }
 
-std::vector<std::vector<double>> HoldoutLog::horizon_errors(
-    const std::vector<eval::ActionResult>& results) {
-  std::vector<std::vector<double>> out;
+HoldoutLog::Validation HoldoutLog::measure(const std::vector<eval::ActionResult>& results) {
+  Validation v;
   for (const auto& r : results) {
     if (!r.testable()) continue;
-    std::vector<double>& e = out.emplace_back();
+    v.actions.push_back(r.action);
+    std::vector<double>& e = v.errors.emplace_back();
     for (int ms : eval::kStandardHorizonsMs) e.push_back(r.mean_errors[eval::horizon_frame(ms)]);
   }
-  return out;
+  v.score = score(v.errors);
+  return v;
 }
 
-void HoldoutLog::record(long long iteration, const std::vector<eval::ActionResult>& results) {
-  const auto errors = horizon_errors(results);
-  std::size_t a = 0;
-  for (const auto& r : results) {
-    if (!r.testable()) continue;
-    out_ << iteration << "," << r.action;
-    for (double v : errors[a++]) {
+void HoldoutLog::record(long long iteration, const Validation& validation) {
+  for (std::size_t a = 0; a < validation.actions.size(); ++a) {
+    out_ << iteration << "," << validation.actions[a];
+    for (double v : validation.errors[a]) {
       char cell[32];
       std::snprintf(cell, sizeof cell, ",%.17g", v);
       out_ << cell;
@@ -141,7 +139,7 @@ void HoldoutLog::record(long long iteration, const std::vector<eval::ActionResul
   }
   out_.flush();
   ERD_CHECK(!out_.is_open() || out_.good(), ErrorKind::kIo, "holdout log: a write failed");
-  note(iteration, score(errors));
+  note(iteration, validation.score);
 }
 
 }  // namespace erd::cli

@@ -7,12 +7,15 @@
 // holdout.csv is the log of early stopping on held-out data (erd train --holdout): every
 // validation's errors at the six standard horizons, one row per action, written with 17
 // significant digits so that a resumed run reads back exactly the scores it had computed.
+// It lives here, not in train/, because it joins the two halves that only the CLI may join
+// (style.md 2.1): the trainer's run folder and eval's per-action results.
 #pragma once
 
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "erd/eval/protocol.h"
@@ -34,14 +37,19 @@ class HoldoutLog {
   // the other ranks keep the same state to stop at the same iteration.
   HoldoutLog(const std::filesystem::path& path, std::optional<long long> resume_at,
              long long patience, bool write);
-  // The errors at the six standard horizons of the testable results, and their score.
-  static std::vector<std::vector<double>> horizon_errors(
-      const std::vector<eval::ActionResult>& results);
+  // One validation: the errors at the six standard horizons of each testable action, and
+  // their score.
+  struct Validation {
+    std::vector<std::string> actions;
+    std::vector<std::vector<double>> errors;
+    double score = 0.0;
+  };
+  static Validation measure(const std::vector<eval::ActionResult>& results);
   static double score(const std::vector<std::vector<double>>& horizon_errors);
   // Whether a validation of this score would be the best so far (ties keep the earlier).
   bool improves(double s) const { return s < best_score_; }
   // Logs one validation (its rows reach the disk before this returns).
-  void record(long long iteration, const std::vector<eval::ActionResult>& results);
+  void record(long long iteration, const Validation& validation);
   long long last_iteration() const { return last_; }
   bool stop() const { return patience_ > 0 && last_ >= 0 && last_ - best_iteration_ >= patience_; }
   long long best_iteration() const { return best_iteration_; }
