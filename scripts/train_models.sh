@@ -6,28 +6,27 @@
 # stopped when this script is run again. A model already in models/ is not trained again
 # (delete its file to retrain it); MODELS="lstm3lr erd-gmm" picks the networks.
 #
-# The ERD runs the reference's schedule (protocol.md 7.5) at a third of its batch: 5000
-# iterations (the released SRNN models are iteration 4500 or 5000), the learning rate x0.1
-# after 1500 and 4500, the noise curriculum at the reference's iterations (std 0.7 from
-# 3300); at about 1.4 s an iteration on 2 threads it takes about 2 hours.
-# The LSTM-3LR runs the same reference schedule with early stopping (erd train --holdout):
-# the last 150 frames of every training file are held out, validated every 100 iterations,
-# and the parameters of the lowest held-out error (best.safetensors) are shipped; training
-# stops 1000 iterations after it (at 3600 of 5000 here, about 1.65 hours on 2 threads).
+# The ERD and the LSTM-3LR run the reference's schedule (protocol.md 7.5: 5000 iterations,
+# as the released SRNN models' 4500 or 5000; the learning rate x0.1 after 1500 and 4500; the
+# noise curriculum at the reference's iterations, std 0.7 from 3300) with early stopping
+# (erd train --holdout): the last 150 frames of every training file are held out, validated
+# every 100 iterations, and the parameters of the lowest held-out error (best.safetensors)
+# are shipped; training stops 1000 iterations after it. The ERD runs at the reference's
+# batch of 100 windows (about 3.8 s an iteration on 2 threads; stopped at 4500 here,
+# about 4.7 hours), the LSTM-3LR at a third of it, 32 (stopped at 3600, about 1.65 hours).
 # Selection is on training subjects' data, never on the subject-5 test windows. Without it
 # (the final iterate of the same schedule, results/lstm3lr_schedules.md) the LSTM-3LR was
 # worse on all of smoking, because the noise at std 0.5-0.7 blurs its short-term forecasts.
-# The ERD-GMM still ships from the older, shorter recipe:
+# The ERD-GMM still ships from the older, shorter recipe at batch 32:
 #   2000 iterations instead of 15,000, with the learning rate x0.1 after 1500;
 #   the noise curriculum compressed 3x in iterations (it reaches std 0.7 at 1100 instead
 #   of 3300), so the model sees the whole curriculum.
-# All use batch 32 instead of 100 windows (3x less work per iteration).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 bash scripts/setup.sh
 bash scripts/build.sh
-common=(--actions walking,eating,smoking --batch 32 --seq 150 --lr 1e-3
+common=(--actions walking,eating,smoking --seq 150 --lr 1e-3
         --checkpoint-every 100 --validate-every 100 --seed 1)
 reference=(--iterations 5000 --lr-drops 1500:0.1,4500:0.1
            --noise 0:1e-5,250:0.01,500:0.05,1000:0.1,1300:0.2,2000:0.3,2500:0.5,3300:0.7)
@@ -37,13 +36,12 @@ for model in ${MODELS:-erd lstm3lr erd-gmm}; do
   [ -f "models/$model.safetensors" ] && continue
   resume=()
   [ -f "runs/$model/checkpoint.safetensors" ] && resume=(--resume)
-  schedule=("${short[@]}")
-  [ "$model" = erd ] && schedule=("${reference[@]}")
+  schedule=("${short[@]}" --batch 32)
   shipped=checkpoint
-  if [ "$model" = lstm3lr ]; then
-    schedule=("${reference[@]}" --holdout 150 --patience 1000)
-    shipped=best
-  fi
+  case "$model" in
+    erd) schedule=("${reference[@]}" --holdout 150 --patience 1000 --batch 100); shipped=best ;;
+    lstm3lr) schedule=("${reference[@]}" --holdout 150 --patience 1000 --batch 32); shipped=best ;;
+  esac
   build/erd --threads 2 train --model "$model" "${common[@]}" "${schedule[@]}" --out "runs/$model" "${resume[@]}"
   build/erd export --half --model "runs/$model/$shipped.safetensors" --out "models/$model.safetensors"
   cp "runs/$model/log.csv" "models/$model.log.csv"
