@@ -30,6 +30,7 @@ common=(--actions walking,eating,smoking --seq 150 --lr 1e-3
         --checkpoint-every 100 --validate-every 100 --seed 1)
 reference=(--iterations 5000 --lr-drops 1500:0.1,4500:0.1
            --noise 0:1e-5,250:0.01,500:0.05,1000:0.1,1300:0.2,2000:0.3,2500:0.5,3300:0.7)
+early=(--holdout 150 --patience 1000)  # early stopping on held-out tails; ship best.safetensors
 short=(--iterations 2000 --lr-drops 1500:0.1,4000:0.1
        --noise 0:1e-5,83:0.01,167:0.05,333:0.1,433:0.2,667:0.3,833:0.5,1100:0.7)
 for model in ${MODELS:-erd lstm3lr erd-gmm}; do
@@ -39,8 +40,8 @@ for model in ${MODELS:-erd lstm3lr erd-gmm}; do
   schedule=("${short[@]}" --batch 32)
   shipped=checkpoint
   case "$model" in
-    erd) schedule=("${reference[@]}" --holdout 150 --patience 1000 --batch 100); shipped=best ;;
-    lstm3lr) schedule=("${reference[@]}" --holdout 150 --patience 1000 --batch 32); shipped=best ;;
+    erd) schedule=("${reference[@]}" "${early[@]}" --batch 100); shipped=best ;;
+    lstm3lr) schedule=("${reference[@]}" "${early[@]}" --batch 32); shipped=best ;;
   esac
   build/erd --threads 2 train --model "$model" "${common[@]}" "${schedule[@]}" --out "runs/$model" "${resume[@]}"
   build/erd export --half --model "runs/$model/$shipped.safetensors" --out "models/$model.safetensors"
