@@ -48,6 +48,41 @@ std::optional<PublishedRow> published_for(const ReportOptions& o, std::string_vi
   return find_published(model, action, window_protocol_name(o.protocol.windows));
 }
 
+// Our cells against a published model's, at two decimals (the published numbers'
+// precision, and what the tables show): a target such as "at least as good at every
+// horizon" is read off these counts instead of by eye. Cells marked as misprints, horizons
+// without a published value and untestable actions are not counted.
+struct Tally {
+  int lower = 0, equal = 0, higher = 0;
+  int cells() const { return lower + equal + higher; }
+};
+
+Tally tally_against(const ModelResults& m, const ReportOptions& o, std::string_view published) {
+  Tally t;
+  for (const auto& a : m.actions) {
+    if (!a.testable()) continue;
+    const auto pub = published_for(o, published, a.action);
+    if (!pub) continue;
+    for (int ms : o.horizons_ms) {
+      const auto v = published_at(*pub, ms);
+      if (!v || (pub->misprint >= 0 && kStandardHorizonsMs[pub->misprint] == ms)) continue;
+      // The rounded forms as printed, compared in hundredths.
+      const long ours =
+          std::lround(std::stod(io::format_fixed(a.mean_errors[horizon_frame(ms)], 2)) * 100);
+      const long theirs = std::lround(*v * 100);
+      (ours < theirs ? t.lower : ours == theirs ? t.equal : t.higher) += 1;
+    }
+  }
+  return t;
+}
+
+std::string tally_sentence(const Tally& t, std::string_view published) {
+  return "Against the published " + std::string(published) + " at two decimals: lower in " +
+         std::to_string(t.lower) + ", equal in " + std::to_string(t.equal) + ", higher in " +
+         std::to_string(t.higher) + " of " + std::to_string(t.cells()) + " cells (at or below in " +
+         std::to_string(t.lower + t.equal) + ").";
+}
+
 // Means of every published model of this protocol over exactly the actions we could test,
 // at the horizons where all of them have a value (so they sit beside our "mean of N").
 struct PublishedMean {
@@ -219,6 +254,14 @@ std::string report_markdown(const std::vector<ModelResults>& results,
     if (auto pub = published_for(options, m.published_as, "walking")) {
       out += "Published values: " + std::string(pub->source) + ".\n\n";
     }
+    std::vector<std::string> against;
+    if (!m.published_as.empty()) against.push_back(m.published_as);
+    for (const auto& other : options.compare)
+      if (other != m.published_as) against.push_back(other);
+    for (const auto& name : against) {
+      const Tally t = tally_against(m, options, name);
+      if (t.cells() > 0) out += tally_sentence(t, name) + "\n\n";
+    }
     if (!gaps.empty())
       out += "Not testable here (a subject-5 file is missing): " + join(gaps, "; ") + ".\n\n";
   }
@@ -239,8 +282,8 @@ std::string report_markdown(const std::vector<ModelResults>& results,
            "), mean over the same " + std::to_string(tested.size()) +
            " actions\n\nMeans of the published per-action values (each rounded to 2 decimals "
            "by its source) over exactly the actions tested above, where every one of them has a "
-           "value; they sit beside the \"mean of " + std::to_string(tested.size()) +
-           " testable actions\" rows.\n\n";
+           "value; they sit beside the \"mean of " +
+           std::to_string(tested.size()) + " testable actions\" rows.\n\n";
     out += io::to_markdown(pt) + "\n";
   }
 
@@ -353,8 +396,8 @@ std::string report_json(const std::vector<ModelResults>& results, const ReportOp
   for (int ms : kTable1HorizonsMs) t1h.push_back(std::to_string(ms));
   std::string out = "{\n";
   out += "  \"provenance\": [" + join(prov, ", ") + "],\n";
-  out += "  \"protocol\": " + io::json_string(window_protocol_name(options.protocol.windows)) +
-         ",\n";
+  out +=
+      "  \"protocol\": " + io::json_string(window_protocol_name(options.protocol.windows)) + ",\n";
   if (options.protocol.windows == WindowProtocol::kAll ||
       options.protocol.windows == WindowProtocol::kStore)
     out += "  \"stride\": " + std::to_string(options.protocol.stride) + ",\n";
@@ -402,15 +445,16 @@ std::string report_markdown_many(const std::vector<Evaluation>& evaluations,
     for (const auto& m : ev.results) {
       const Mean mean = mean_over_testable(m);
       if (mean.actions == 0) continue;
-      std::vector<std::string> row = {m.model, "ours, " + std::to_string(mean.actions) + " actions"};
+      std::vector<std::string> row = {m.model,
+                                      "ours, " + std::to_string(mean.actions) + " actions"};
       for (int ms : o.horizons_ms)
         row.push_back(io::format_fixed(mean.errors[horizon_frame(ms)], o.decimals));
       table.rows.push_back(row);
     }
     const std::vector<std::string> tested = testable_actions(ev.results);
     for (const auto& m : published_means(tested, o)) {
-      std::vector<std::string> row = {m.model, "published, same " + std::to_string(tested.size()) +
-                                                   " actions"};
+      std::vector<std::string> row = {
+          m.model, "published, same " + std::to_string(tested.size()) + " actions"};
       for (double v : m.values) row.push_back(std::isnan(v) ? "–" : io::format_fixed(v, 2));
       table.rows.push_back(row);
     }
@@ -467,7 +511,8 @@ std::string report_json_many(const std::vector<Evaluation>& evaluations,
   std::vector<std::string> prov;
   for (const auto& p : options.provenance) prov.push_back(io::json_string(p));
   std::vector<std::string> parts;
-  for (const auto& ev : evaluations) parts.push_back(report_json(ev.results, for_evaluation(options, ev)));
+  for (const auto& ev : evaluations)
+    parts.push_back(report_json(ev.results, for_evaluation(options, ev)));
   return "{\n  \"provenance\": [" + join(prov, ", ") + "],\n  \"evaluations\": [\n" +
          join(parts, ",\n") + "]\n}\n";
 }
