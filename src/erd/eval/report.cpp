@@ -24,6 +24,11 @@ std::optional<double> published_at(const PublishedRow& row, int ms) {
   return std::nullopt;
 }
 
+// Whether the published cell at `ms` is one its source is known to have misprinted.
+bool is_misprint(const PublishedRow& row, int ms) {
+  return row.misprint >= 0 && kStandardHorizonsMs[row.misprint] == ms;
+}
+
 struct Mean {
   Index actions = 0;
   std::vector<double> errors;  // [100]
@@ -65,7 +70,7 @@ Tally tally_against(const ModelResults& m, const ReportOptions& o, std::string_v
     if (!pub) continue;
     for (int ms : o.horizons_ms) {
       const auto v = published_at(*pub, ms);
-      if (!v || (pub->misprint >= 0 && kStandardHorizonsMs[pub->misprint] == ms)) continue;
+      if (!v || is_misprint(*pub, ms)) continue;
       // The rounded forms as printed, compared in hundredths.
       const long ours =
           std::lround(std::stod(io::format_fixed(a.mean_errors[horizon_frame(ms)], 2)) * 100);
@@ -107,7 +112,7 @@ std::vector<PublishedMean> published_means(const std::vector<std::string>& actio
       for (const auto& a : actions) {
         const auto row = published_for(o, model, a);
         const auto v = row ? published_at(*row, ms) : std::nullopt;
-        if (!v || (row->misprint >= 0 && kStandardHorizonsMs[row->misprint] == ms)) {
+        if (!v || is_misprint(*row, ms)) {
           complete = false;
           break;
         }
@@ -214,7 +219,7 @@ std::string report_markdown(const std::vector<ModelResults>& results,
         std::vector<std::string> row = {a.action, "published"};
         for (int ms : options.horizons_ms) {
           const auto v = published_at(*pub, ms);
-          const bool misprint = pub->misprint >= 0 && kStandardHorizonsMs[pub->misprint] == ms;
+          const bool misprint = is_misprint(*pub, ms);
           row.push_back(v ? io::format_fixed(*v, 2) + (misprint ? " (misprint)" : "") : "–");
         }
         table.rows.push_back(row);
