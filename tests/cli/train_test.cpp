@@ -297,6 +297,119 @@ TEST(CliTrain, HoldoutKeepsTheSameBestThroughResumesAndStopsOnPatienceOnRealData
       << log;
 }
 
+// The numbers after the first `skip` comma-separated cells of a CSV line.
+std::vector<double> csv_numbers(const std::string& line, int skip) {
+  std::vector<double> out;
+  std::size_t pos = 0;
+  for (int cell = 0; pos != std::string::npos; ++cell) {
+    const std::size_t comma = line.find(',', pos);
+    if (cell >= skip) out.push_back(std::stod(line.substr(pos, comma - pos)));
+    pos = comma == std::string::npos ? comma : comma + 1;
+  }
+  return out;
+}
+
+// The line of `text` that holds `needle` first (empty if none).
+std::string line_with(const std::string& text, const std::string& needle) {
+  const std::size_t at = text.find(needle);
+  if (at == std::string::npos) return "";
+  const std::size_t newline = text.rfind('\n', at);
+  const std::size_t start = newline == std::string::npos ? 0 : newline + 1;
+  return text.substr(start, text.find('\n', start) - start);
+}
+
+// --keep-every leaves a model file of every N-th iteration; erd eval --holdout scores one on
+// the very windows erd train validated it on (the same numbers as holdout.csv), and erd
+// export --average makes one network of their mean parameters.
+TEST(CliTrain, SnapshotsAreScoredOnTheHeldOutTailsAndAveragedOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  erd::testing::TempDir tmp;
+  const std::string data = " --data " + dir.string();
+  const auto a = tmp.path() / "a";
+  std::string log;
+  ASSERT_EQ(run("train -q --model lstm3lr --lstm 16,16 --batch 4 --seq 30 --checkpoint-every 2 "
+                "--seed 3 --validate-every 4 --holdout 150 --keep-every 4 --iterations 8 "
+                "--actions walking,eating" + data + " --out " + a.string(),
+                &log),
+            0)
+      << log;
+  for (const char* f : {"snapshot-4.safetensors", "snapshot-8.safetensors"})
+    EXPECT_TRUE(std::filesystem::exists(a / f)) << f;
+  EXPECT_FALSE(std::filesystem::exists(a / "snapshot-2.safetensors"));
+  // The last snapshot holds the parameters of the last checkpoint (and no training state).
+  const auto exported = tmp.path() / "exported.safetensors";
+  ASSERT_EQ(run("export -q --model " + (a / "checkpoint.safetensors").string() + " --out " +
+                    exported.string(),
+                &log),
+            0)
+      << log;
+  const auto s4 = params_of(a / "snapshot-4.safetensors"), s8 = params_of(a / "snapshot-8.safetensors");
+  EXPECT_EQ(s8, params_of(exported));
+  EXPECT_EQ(io::read_safetensors(a / "snapshot-8.safetensors").find("optim.sgd_velocity"), nullptr);
+
+  const std::string holdout = erd::testing::read_text(a / "holdout.csv");
+  ASSERT_EQ(run("eval -q --holdout 150 --format csv --actions walking,eating" + data +
+                    " --model " + (a / "snapshot-4.safetensors").string(),
+                &log),
+            0)
+      << log;
+  for (const std::string action : {"walking", "eating"}) {
+    const std::string row = line_with(log, "," + action + ",ok,");
+    const std::vector<double> got = csv_numbers(row, 3);
+    const std::vector<double> want = csv_numbers(line_with(holdout, "\n4," + action + ","), 2);
+    ASSERT_EQ(got.size(), 6u) << row;
+    ASSERT_EQ(want.size(), 6u) << holdout;
+    for (std::size_t h = 0; h < 6; ++h) EXPECT_NEAR(got[h], want[h], 1e-12) << action << " " << h;
+  }
+  ASSERT_EQ(run("eval -q --holdout 150 --actions walking" + data + " --model " +
+                    (a / "snapshot-4.safetensors").string(),
+                &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("the held-out tails of the training files (erd train --holdout; not subject "
+                     "5), every start 50 frames apart"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(log.find("published"), std::string::npos) << log;  // published rows are subject 5's
+
+  const auto avg = tmp.path() / "avg.safetensors";
+  ASSERT_EQ(run("export -q --average --model " + (a / "snapshot-4.safetensors").string() + "," +
+                    (a / "snapshot-8.safetensors").string() + " --out " + avg.string(),
+                &log),
+            0)
+      << log;
+  const auto mean = params_of(avg);
+  ASSERT_EQ(mean.size(), s4.size());
+  bool differs = false;
+  for (std::size_t t = 0; t < mean.size(); ++t) {
+    ASSERT_EQ(mean[t].size(), s4[t].size());
+    for (std::size_t i = 0; i < mean[t].size(); ++i) {
+      const double m = (static_cast<double>(s4[t][i]) + s8[t][i]) / 2.0;
+      EXPECT_NEAR(mean[t][i], m, 1e-7 * (1.0 + std::abs(m)));
+      differs = differs || s4[t][i] != s8[t][i];
+    }
+  }
+  EXPECT_TRUE(differs);  // the two snapshots are not the same parameters
+  ASSERT_EQ(run("info --model " + avg.string(), &log), 0) << log;
+  EXPECT_NE(log.find("\"average_of\":[{\"file\":"), std::string::npos) << log;
+  EXPECT_NE(log.find("trained on: walking, eating"), std::string::npos) << log;
+
+  // Misuse is named.
+  EXPECT_EQ(run("export -q --average --model " + (a / "snapshot-4.safetensors").string() +
+                    " --out " + avg.string(),
+                &log),
+            2);
+  EXPECT_NE(log.find("give two or more comma-separated --model files"), std::string::npos) << log;
+  EXPECT_EQ(run("eval -q --holdout 150 --protocol w256 --actions walking" + data, &log), 2);
+  EXPECT_NE(log.find("--holdout chooses its own windows"), std::string::npos) << log;
+  EXPECT_EQ(run("train -q --model mlp --keep-every 4 --iterations 4" + data + " --out " +
+                    (tmp.path() / "x").string(),
+                &log),
+            2);
+  EXPECT_NE(log.find("--keep-every: snapshots are for erd, erd-gmm and lstm3lr"), std::string::npos)
+      << log;
+}
+
 TEST(CliTrain, SurvivesSigkillAtRandomPointsAndEndsBitwiseEqualOnRealData) {
   ERD_REQUIRE_DATA(dir);
   erd::testing::TempDir tmp;

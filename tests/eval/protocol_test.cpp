@@ -162,6 +162,8 @@ TEST(Protocol, HeldOutTailsBecomeOneEntryPerActionAndNoWindowCrossesTwoTails) {
   const std::vector<data::HeldOut> tails = {tail("walking", 150, 1), tail("eating", 250, 2),
                                             tail("walking", 200, 3)};
   const TestSet t = holdout_test_set(tails, 50);
+  EXPECT_EQ(t.protocol.windows, WindowProtocol::kHoldout);
+  EXPECT_EQ(t.protocol.stride, 50);
   ASSERT_EQ(t.actions.size(), 2u);
   const TestAction& walking = t.actions[0];
   EXPECT_EQ(walking.action, "walking");

@@ -8,6 +8,7 @@
 #include "erd/cli/progress.h"
 #include "erd/core/dist.h"
 #include "erd/core/error.h"
+#include "erd/data/training_set.h"
 #include "erd/eval/published.h"
 #include "erd/eval/report.h"
 #include "erd/io/atomic_file.h"
@@ -64,6 +65,11 @@ CLI::App* add_eval(CLI::App& app, EvalFlags& flags) {
   cmd->add_option("--store", flags.store,
                   "Evaluate on the held-out streams of a data set made by erd dataset (25 fps), "
                   "windows every --stride frames, instead of Human3.6M");
+  cmd->add_option("--holdout", flags.holdout,
+                  "Evaluate on the last N frames of every training file of --actions instead of "
+                  "subject 5: the held-out tails of erd train --holdout N, windows every 50 "
+                  "frames as there (model selection without the test subject)")
+      ->check(CLI::Range(150, 1000000));
   cmd->add_option("--actions", flags.actions,
                   "Comma-separated actions, or all (15; untestable ones are listed as gaps)")
       ->capture_default_str();
@@ -160,6 +166,19 @@ eval::ModelResults mean_of_seeds(const std::vector<eval::ModelResults>& seeds, s
   return mean;
 }
 
+// The held-out tails of erd train --holdout: the same training files (test duplicates left
+// out unless kept), the same last frames, windows every 50 frames as erd train makes them.
+eval::TestSet holdout_windows(const data::H36mDataset& dataset,
+                              const std::vector<std::string>& actions, const EvalFlags& flags,
+                              ProgressSink& progress) {
+  data::TrainingSetSpec spec;
+  spec.actions = actions;
+  spec.drop_test_duplicates = !flags.predictor.keep_test_duplicates;
+  spec.holdout_frames = flags.holdout;
+  return eval::holdout_test_set(data::build_training_set(dataset, spec, progress).holdout,
+                                eval::kHoldoutStride);
+}
+
 }  // namespace
 
 int run_eval(const EvalFlags& flags, bool quiet) {
@@ -180,6 +199,11 @@ int run_eval(const EvalFlags& flags, bool quiet) {
   std::vector<eval::WindowProtocol> window_protocols;
   for (const auto& p : split_commas(flags.protocol))
     window_protocols.push_back(eval::parse_window_protocol(p));
+  ERD_CHECK(flags.holdout == 0 || (!flags.store && flags.protocol == "srnn8"),
+            ErrorKind::kInvalidArgument,
+            "--holdout chooses its own windows (the training files' tails); it goes with neither "
+            "--store nor --protocol");
+  if (flags.holdout > 0) window_protocols = {eval::WindowProtocol::kHoldout};
   std::vector<eval::Metric> metrics;
   for (const auto& m : split_commas(flags.metric)) metrics.push_back(eval::parse_metric(m));
   // A store replaces Human3.6M: its held-out streams are the test set, one entry each.
@@ -231,11 +255,12 @@ int run_eval(const EvalFlags& flags, bool quiet) {
     }
     eval::TestProtocol protocol;
     protocol.windows = windows;
-    protocol.stride = flags.stride;
+    protocol.stride = flags.holdout ? eval::kHoldoutStride : flags.stride;
     std::vector<std::string> left_out;
     const eval::TestSet test =
-        store ? eval::load_store_test_set(*store, flags.stride, &left_out)
-              : eval::load_test_set(*dataset, actions, progress, protocol);
+        store            ? eval::load_store_test_set(*store, flags.stride, &left_out)
+        : flags.holdout  ? holdout_windows(*dataset, actions, flags, progress)
+                         : eval::load_test_set(*dataset, actions, progress, protocol);
     if (!left_out.empty()) {
       options.notes.push_back(std::to_string(left_out.size()) +
                               " held-out streams are shorter than 150 frames and not scored");

@@ -1,8 +1,9 @@
 // File: cli/cmd_eval.h
 //
 // `erd eval`: models/baselines x actions x horizons on a Human3.6M test protocol (the
-// standard 8 windows by default; --protocol w256|all, --metric euler|mpjpe), the table to
-// stdout (md, csv or json), optionally files under a results folder.
+// standard 8 windows by default; --protocol w256|all, --metric euler|mpjpe; or the held-out
+// tails of the training files, --holdout, the data erd train selects its best model on), the
+// table to stdout (md, csv or json), optionally files under a results folder.
 #pragma once
 
 #include <optional>
@@ -19,6 +20,7 @@ namespace erd::cli {
 struct EvalFlags {
   DataFlags data;
   std::optional<std::string> store;  // a data set of erd dataset: its held-out streams
+  int holdout = 0;  // > 0: the last `holdout` frames of the training files (erd train --holdout)
   std::string models = "zero-velocity";
   std::string actions = "all";
   std::string horizons = "80,160,320,400,560,1000";

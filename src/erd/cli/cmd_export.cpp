@@ -19,18 +19,41 @@ namespace erd::cli {
 
 namespace {
 
+// The provenance of a file made from several: each file with its own provenance under `key`,
+// and their training actions when they all agree, so erd eval still notes unseen actions.
+std::string combined_provenance(const std::vector<std::string>& files,
+                                const std::vector<std::string>& provenances, const char* key) {
+  io::JsonValue::Array sources;
+  std::optional<std::string> actions;
+  bool same_actions = true;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    io::JsonValue provenance;
+    std::optional<std::string> own;
+    if (!provenances[i].empty()) {
+      provenance = io::parse_json(provenances[i], files[i] + " (erd.provenance)");
+      if (const io::JsonValue* a = provenance.find("actions"); a != nullptr && a->is_string())
+        own = a->as_string();
+    }
+    if (i == 0) actions = own;
+    same_actions = same_actions && own == actions;
+    sources.push_back(io::JsonValue::object(
+        {{"file", io::JsonValue::string(files[i])}, {"provenance", std::move(provenance)}}));
+  }
+  io::JsonValue::Object fields;
+  if (same_actions && actions) fields.emplace_back("actions", io::JsonValue::string(*actions));
+  fields.emplace_back(key, io::JsonValue::array(std::move(sources)));
+  return io::to_json(io::JsonValue::object(std::move(fields)));
+}
+
 // Several MLP files -> one ensemble file. The members must share the configuration and the
-// statistics (the same data set); the provenance lists each file and its own, and keeps their
-// training actions when they agree, so erd eval still notes unseen actions. An ensemble file
-// among them gives all its members in its order (an ensemble grows without the members'
-// checkpoints: an F16 member read back and written as F16 again keeps its bits).
+// statistics (the same data set). An ensemble file among them gives all its members in its
+// order (an ensemble grows without the members' checkpoints: an F16 member read back and
+// written as F16 again keeps its bits).
 Index export_mlp_ensemble(const std::vector<std::string>& files, const std::string& out,
                           bool half) {
   std::vector<train::MlpFile> loaded;
   std::vector<const models::MotionMlp*> members;
-  io::JsonValue::Array sources;
-  std::optional<std::string> actions;
-  bool same_actions = true;
+  std::vector<std::string> provenances;
   for (const std::string& file : files) {
     ERD_CHECK(train::is_mlp_file(file), ErrorKind::kInvalidArgument, "export: ", file,
               " is not an MLP model file; only MLP files make an ensemble");
@@ -42,24 +65,52 @@ Index export_mlp_ensemble(const std::vector<std::string>& files, const std::stri
               " was trained with other normalisation statistics than ", files.front(),
               " (another data set); an ensemble's members must share them");
     for (const models::MotionMlp* member : m.members()) members.push_back(member);
-    io::JsonValue provenance;
-    std::optional<std::string> member_actions;
-    if (!m.provenance.empty()) {
-      provenance = io::parse_json(m.provenance, file + " (erd.provenance)");
-      if (const io::JsonValue* a = provenance.find("actions"); a != nullptr && a->is_string())
-        member_actions = a->as_string();
-    }
-    if (&m == &loaded.front()) actions = member_actions;
-    same_actions = same_actions && member_actions == actions;
-    sources.push_back(io::JsonValue::object(
-        {{"file", io::JsonValue::string(file)}, {"provenance", std::move(provenance)}}));
+    provenances.push_back(m.provenance);
   }
-  io::JsonValue::Object fields;
-  if (same_actions && actions) fields.emplace_back("actions", io::JsonValue::string(*actions));
-  fields.emplace_back("ensemble_of", io::JsonValue::array(std::move(sources)));
   train::save_mlp_ensemble(out, members, loaded.front().norm,
-                           io::to_json(io::JsonValue::object(std::move(fields))), half);
+                           combined_provenance(files, provenances, "ensemble_of"), half);
   return static_cast<Index>(members.size()) * members.front()->params().size();
+}
+
+// Several ERD, ERD-GMM or LSTM-3LR files -> one of the same kind whose parameters are their
+// mean (snapshots of one run's low-learning-rate phase averaged, as in stochastic weight
+// averaging: one network, not an ensemble). The files must share the configuration and the
+// statistics; the sum is kept in double so the order of the files does not matter beyond
+// float rounding of the result.
+Index export_average(const std::vector<std::string>& files, const std::string& out, bool half) {
+  ERD_CHECK(files.size() >= 2, ErrorKind::kInvalidArgument,
+            "export --average: give two or more comma-separated --model files");
+  std::optional<train::LoadedModel> first;
+  std::vector<double> sum;
+  std::vector<std::string> provenances;
+  for (const std::string& file : files) {
+    ERD_CHECK(!train::is_mlp_file(file), ErrorKind::kInvalidArgument, "export --average: ", file,
+              " is an MLP file (MLP files make an ensemble, without --average)");
+    train::LoadedModel m = train::load_model(file);
+    provenances.push_back(m.provenance);
+    if (!first) {
+      sum.assign(m.model->params().params().begin(), m.model->params().params().end());
+      first = std::move(m);
+      continue;
+    }
+    ERD_CHECK(train::config_to_json(m.model->config()) ==
+                  train::config_to_json(first->model->config()),
+              ErrorKind::kInvalidArgument, "export --average: ", file,
+              " has another configuration than ", files.front(), "; averaged files must share it");
+    ERD_CHECK(m.norm.mean == first->norm.mean && m.norm.std == first->norm.std &&
+                  m.norm.used == first->norm.used,
+              ErrorKind::kInvalidArgument, "export --average: ", file,
+              " was trained with other normalisation statistics than ", files.front(),
+              " (another data set); averaged files must share them");
+    const std::span<const float> p = m.model->params().params();
+    for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += p[i];
+  }
+  const std::span<float> mean = first->model->params().params();
+  for (std::size_t i = 0; i < sum.size(); ++i)
+    mean[i] = static_cast<float>(sum[i] / static_cast<double>(files.size()));
+  train::save_model(out, *first->model, first->norm,
+                    {nullptr, combined_provenance(files, provenances, "average_of"), half});
+  return first->model->params().size();
 }
 
 }  // namespace
@@ -71,13 +122,16 @@ CLI::App* add_export(CLI::App& app, ExportFlags& f) {
       "--model", f.model,
       "Checkpoint or model file (.safetensors) to export; several MLP files, comma-separated, "
       "make one ensemble file (their predictions averaged pass by pass; an ensemble file among "
-      "them gives all its members)");
+      "them gives all its members); with --average, several ERD / LSTM-3LR files make one");
   auto* motion =
       cmd->add_option("--motion", f.motion, "Exp-map text file (99 values a line) to write as BVH");
   model->excludes(motion);
   cmd->add_option("--out", f.out, "File to write (.safetensors for --model, .bvh for --motion)")
       ->required();
   cmd->add_flag("--half", f.half, "--model: store the parameters as F16");
+  cmd->add_flag("--average", f.average,
+                "--model: average the parameters of the comma-separated ERD-family files (e.g. "
+                "snapshots of erd train --keep-every) into one network");
   cmd->add_option("--fps", f.fps,
                   "--motion: frame rate of the file (the release: 50; erd predict writes 25)")
       ->capture_default_str();
@@ -105,7 +159,11 @@ int run_export(const ExportFlags& f, bool quiet) {
     return 0;
   }
   Index parameters = 0;
-  if (f.model.find(',') != std::string::npos) {
+  ERD_CHECK(!f.average || f.model.find(',') != std::string::npos, ErrorKind::kInvalidArgument,
+            "export --average: give two or more comma-separated --model files");
+  if (f.average) {
+    parameters = export_average(split_commas(f.model), f.out, f.half);
+  } else if (f.model.find(',') != std::string::npos) {
     parameters = export_mlp_ensemble(split_commas(f.model), f.out, f.half);
   } else if (train::is_pose_model_file(f.model)) {
     const train::PoseFile m = train::load_pose_model(f.model);

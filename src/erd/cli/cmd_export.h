@@ -2,7 +2,8 @@
 //
 // `erd export`: turns a training checkpoint into a model file to ship or share (the
 // parameters, optionally as F16, the normalisation statistics and the configuration,
-// without the optimiser buffers and training state); or, with --motion, writes Human3.6M
+// without the optimiser buffers and training state); several MLP files make an ensemble,
+// several ERD-family files with --average one network of their mean parameters; or, with --motion, writes Human3.6M
 // exp-map text as BVH that Blender, three.js and assimp import (io/bvh_h36m.h).
 #pragma once
 
@@ -21,6 +22,7 @@ struct ExportFlags {
   double root_steps = 1.0;
   std::string out;
   bool half = false;
+  bool average = false;  // comma-separated ERD-family files -> their mean parameters
 };
 
 CLI::App* add_export(CLI::App& app, ExportFlags& flags);

@@ -218,6 +218,12 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
                   "least 150, one window of 50 observed and 100 predicted frames)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--keep-every", f.keep_every,
+                  "erd, erd-gmm, lstm3lr: also keep the parameters of every N-th iteration as "
+                  "snapshot-<iteration>.safetensors in the run folder, a model file each (for "
+                  "erd export --average; 0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--patience", f.patience,
                   "With --holdout: stop once this many iterations have passed without a lower "
                   "held-out error (0: train all --iterations)")
@@ -260,7 +266,8 @@ void check_resumed_recipe(const TrainFlags& f, const std::vector<std::string>& c
   ERD_CHECK(names.empty(), ErrorKind::kInvalidArgument,
             "--resume continues the recipe saved in the checkpoint, and ", names,
             " differ from it (only --iterations, --epochs, --gpdm-iterations, --checkpoint-every, "
-            "--validate-every and --patience may change; start a new --out for a new recipe)");
+            "--validate-every, --keep-every and --patience may change; start a new --out for a "
+            "new recipe)");
 }
 
 // A run folder's log.csv and validation.csv, opened by rank 0 only (elsewhere the streams
@@ -353,8 +360,7 @@ NetworkData load_network_data(const TrainFlags& f, ProgressSink& progress) {
   spec.holdout_frames = f.holdout;
   d.set = data::build_training_set(dataset, spec, progress);
   if (f.holdout > 0) {
-    // Windows every 50 frames: a 150-frame tail gives one, 250 frames three.
-    d.holdout = eval::holdout_test_set(d.set->holdout, 50);
+    d.holdout = eval::holdout_test_set(d.set->holdout, eval::kHoldoutStride);
     Index windows = 0;
     for (const auto& a : d.holdout.actions) windows += static_cast<Index>(a.windows.size());
     d.notes.push_back("held out: the last " + std::to_string(f.holdout) +
@@ -727,6 +733,9 @@ int run_train(const TrainFlags& f, bool quiet) {
             "predicted)");
   ERD_CHECK(f.patience == 0 || f.holdout > 0, ErrorKind::kInvalidArgument,
             "--patience needs --holdout (the data it stops on)");
+  ERD_CHECK(f.keep_every == 0 || (f.model != "crbm" && f.model != "gpdm" && f.model != "mlp"),
+            ErrorKind::kInvalidArgument, "--keep-every: snapshots are for erd, erd-gmm and "
+            "lstm3lr (the ", f.model, " writes its checkpoints only)");
   if (f.model == "crbm") return run_crbm_train(f, quiet);
   if (f.model == "gpdm") return run_gpdm_train(f, quiet);
   if (f.model == "mlp") return run_mlp_train(f, quiet);
@@ -918,6 +927,11 @@ int run_train(const TrainFlags& f, bool quiet) {
     if (lead && (r.iteration % f.checkpoint_every == 0 || trainer.done())) {
       log.flush();
       save(checkpoint);
+    }
+    // A snapshot past the checkpoint a killed run resumes from is written again, the same.
+    if (lead && f.keep_every > 0 && r.iteration % f.keep_every == 0) {
+      train::save_model(out / ("snapshot-" + std::to_string(r.iteration) + ".safetensors"), *model,
+                        norm, {nullptr, training_provenance(f, fps, "iteration", r.iteration)});
     }
     // Every rank validates (the windows are shared among them); rank 0 alone writes.
     if (f.validate_every > 0 && (r.iteration % f.validate_every == 0 || trainer.done()))

@@ -39,6 +39,9 @@ struct TrainFlags {
   double gmm_pad = 1e-4;
   unsigned long long seed = 1;
   long long checkpoint_every = 250;
+  // > 0: also keep the parameters of every keep_every-th iteration as snapshot-<i>.safetensors
+  // (the ERD family; erd export --average makes one network of several).
+  long long keep_every = 0;
   long long validate_every = 250;
   // Early stopping (erd, erd-gmm, lstm3lr): 25 fps frames held out at the end of every
   // training file, validated on every --validate-every iterations; best.safetensors keeps

@@ -27,6 +27,8 @@ std::string window_protocol_name(WindowProtocol p) {
       return "all";
     case WindowProtocol::kStore:
       return "store";
+    case WindowProtocol::kHoldout:
+      return "holdout";
   }
   return "?";
 }
@@ -68,6 +70,10 @@ std::string describe(const TestProtocol& p) {
     case WindowProtocol::kStore:
       out += ", the held-out streams of a data set (erd dataset), every start " +
              std::to_string(p.stride) + " frames apart";
+      break;
+    case WindowProtocol::kHoldout:
+      out += ", the held-out tails of the training files (erd train --holdout; not subject 5), "
+             "every start " + std::to_string(p.stride) + " frames apart inside each tail";
       break;
   }
   return out + ", 50 observed frames at 25 fps.";
@@ -116,8 +122,10 @@ TestSet load_test_set(const data::H36mDataset& dataset, const std::vector<std::s
         t.windows = data::all_test_windows(t1, t2, protocol.stride);
         break;
       case WindowProtocol::kStore:
+      case WindowProtocol::kHoldout:
         throw Error(ErrorKind::kInvalidArgument,
-                    "load_test_set: the store protocol is load_store_test_set's");
+                    "load_test_set: the " + window_protocol_name(protocol.windows) +
+                        " protocol is load_store_test_set's or holdout_test_set's");
     }
   }
   return out;
@@ -160,7 +168,7 @@ TestSet holdout_test_set(const std::vector<data::HeldOut>& tails, Index stride) 
   ERD_CHECK(stride >= 1, ErrorKind::kInvalidArgument, "held-out test: stride must be >= 1");
   const Index span = data::kObservedFrames + data::kFutureFrames;
   TestSet out;
-  out.protocol.windows = WindowProtocol::kStore;
+  out.protocol.windows = WindowProtocol::kHoldout;
   out.protocol.stride = stride;
   std::vector<std::vector<const Frames*>> parts;
   for (const auto& t : tails) {

@@ -38,13 +38,14 @@ inline constexpr std::array<int, 7> kTable1HorizonsMs = {80, 160, 240, 320, 400,
 Index horizon_frame(int ms);
 
 // kStore: the held-out streams of a data set made by `erd dataset` (load_store_test_set);
-// chosen by `erd eval --store`, not by name.
-enum class WindowProtocol { kSrnn8, kW256, kAll, kStore };
+// chosen by `erd eval --store`, not by name. kHoldout: the held-out tails of the Human3.6M
+// training files (holdout_test_set; erd train --holdout, erd eval --holdout).
+enum class WindowProtocol { kSrnn8, kW256, kAll, kStore, kHoldout };
 enum class Metric { kEuler, kMpjpe };
 
 struct TestProtocol {
   WindowProtocol windows = WindowProtocol::kSrnn8;
-  Index stride = 10;  // kAll, kStore: frames between consecutive starts
+  Index stride = 10;  // kAll, kStore, kHoldout: frames between consecutive starts
   Metric metric = Metric::kEuler;
 };
 
@@ -87,6 +88,9 @@ TestSet load_store_test_set(const io::MotionStore& store, Index stride,
 // sequence, and no window crosses from one into the next). kInvalidArgument when a tail is
 // shorter than 150 frames.
 TestSet holdout_test_set(const std::vector<data::HeldOut>& tails, Index stride);
+// The stride erd train validates its held-out tails with (and erd eval --holdout scores them
+// with): a 150-frame tail gives one window, 250 frames three.
+inline constexpr Index kHoldoutStride = 50;
 
 struct ActionResult {
   std::string action;

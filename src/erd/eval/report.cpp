@@ -404,7 +404,8 @@ std::string report_json(const std::vector<ModelResults>& results, const ReportOp
   out +=
       "  \"protocol\": " + io::json_string(window_protocol_name(options.protocol.windows)) + ",\n";
   if (options.protocol.windows == WindowProtocol::kAll ||
-      options.protocol.windows == WindowProtocol::kStore)
+      options.protocol.windows == WindowProtocol::kStore ||
+      options.protocol.windows == WindowProtocol::kHoldout)
     out += "  \"stride\": " + std::to_string(options.protocol.stride) + ",\n";
   out += "  \"metric\": " + io::json_string(metric_name(options.protocol.metric)) + ",\n";
   out += "  \"description\": " + io::json_string(describe(options.protocol)) + ",\n";
@@ -430,7 +431,8 @@ ReportOptions for_evaluation(const ReportOptions& options, const Evaluation& ev)
 
 std::string protocol_label(const TestProtocol& p) {
   std::string out = window_protocol_name(p.windows);
-  if (p.windows == WindowProtocol::kAll || p.windows == WindowProtocol::kStore)
+  if (p.windows == WindowProtocol::kAll || p.windows == WindowProtocol::kStore ||
+      p.windows == WindowProtocol::kHoldout)
     out += " (stride " + std::to_string(p.stride) + ")";
   return out + ", " + metric_name(p.metric);
 }
