@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Snapshot averaging for an ERD-family run (issue 3): every run of consecutive snapshots
-# (erd train --keep-every) of RUN of at least MIN snapshots is averaged (erd export --average)
+# (erd train --keep-every) of RUN from iteration FROM on, of at least MIN snapshots, is averaged
+# (erd export --average)
 # and scored on the held-out tails the run selected its best.safetensors on (erd eval
 # --holdout), never on the test subject. Prints one CSV row per candidate (single snapshots
 # too, for reference): first,last,snapshots,score, where score is erd train's held-out score
@@ -8,17 +9,22 @@
 # average of MIN or more snapshots is kept as RUN/average-best.safetensors (F32; its
 # provenance lists the snapshots) and named on stderr.
 #
-#   bash scripts/average_snapshots.sh runs/erd-b100-ho-s2 150 walking,eating,smoking 2 > swa.csv
+#   bash scripts/average_snapshots.sh runs/erd-b100-ho-s2 150 walking,eating,smoking 2 3200 > swa.csv
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
-run="${1:?usage: average_snapshots.sh RUN HOLDOUT ACTIONS [MIN]}"
+run="${1:?usage: average_snapshots.sh RUN HOLDOUT ACTIONS [MIN [FROM]]}"
 holdout="${2:?holdout frames, as the run was trained with}"
 actions="${3:?actions, as the run was trained with}"
 min="${4:-2}"
+from="${5:-0}"
 erd="${ERD:-build/erd}"
 threads="${ERD_THREADS:-2}"
-mapfile -t snaps < <(ls "$run"/snapshot-*.safetensors 2>/dev/null | sort -V)
+iteration() { local f="${1##*/snapshot-}"; echo "${f%.safetensors}"; }
+snaps=()
+while read -r f; do
+  [ "$(iteration "$f")" -ge "$from" ] && snaps+=("$f")
+done < <(ls "$run"/snapshot-*.safetensors 2>/dev/null | sort -V)
 [ "${#snaps[@]}" -ge "$min" ] || { echo "$run: fewer than $min snapshots" >&2; exit 1; }
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
@@ -30,7 +36,6 @@ score() {
       s = 0; for (i = 4; i <= NF; ++i) s += $i; total += s / (NF - 3); n++ }
       END { if (n == 0) exit 1; printf "%.6f\n", total / n }'
 }
-iteration() { local f="${1##*/snapshot-}"; echo "${f%.safetensors}"; }
 
 echo "first,last,snapshots,score"
 best_score="" best_file=""

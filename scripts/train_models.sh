@@ -12,8 +12,11 @@
 # (erd train --holdout): the last 150 frames of every training file are held out, validated
 # every 100 iterations, and the parameters of the lowest held-out error (best.safetensors)
 # are shipped; training stops 1000 iterations after it. The ERD runs at the reference's
-# batch of 100 windows (about 3.8 s an iteration on 2 threads; stopped at 4500 here,
-# about 4.7 hours), the LSTM-3LR at a third of it, 32 (stopped at 3600, about 1.65 hours).
+# batch of 100 windows (about 3.8 s an iteration on 2 threads; with seed 2 stopped at 3500,
+# about 3.7 hours) and keeps a snapshot every 100 iterations: the average of consecutive
+# snapshots with the lowest held-out score (scripts/average_snapshots.sh; 3200-3400) is
+# shipped instead of its best single iterate (results/erd_swa.md). The LSTM-3LR runs at a
+# third of the batch, 32 (stopped at 3600, about 1.65 hours), and ships its best iterate.
 # Selection is on training subjects' data, never on the subject-5 test windows. Without it
 # (the final iterate of the same schedule, results/lstm3lr_schedules.md) the LSTM-3LR was
 # worse on all of smoking, because the noise at std 0.5-0.7 blurs its short-term forecasts.
@@ -27,7 +30,7 @@ cd "$root"
 bash scripts/setup.sh
 bash scripts/build.sh
 common=(--actions walking,eating,smoking --seq 150 --lr 1e-3
-        --checkpoint-every 100 --validate-every 100 --seed 1)
+        --checkpoint-every 100 --validate-every 100)
 reference=(--iterations 5000 --lr-drops 1500:0.1,4500:0.1
            --noise 0:1e-5,250:0.01,500:0.05,1000:0.1,1300:0.2,2000:0.3,2500:0.5,3300:0.7)
 early=(--holdout 150 --patience 1000)  # early stopping on held-out tails; ship best.safetensors
@@ -37,13 +40,19 @@ for model in ${MODELS:-erd lstm3lr erd-gmm}; do
   [ -f "models/$model.safetensors" ] && continue
   resume=()
   [ -f "runs/$model/checkpoint.safetensors" ] && resume=(--resume)
-  schedule=("${short[@]}" --batch 32)
+  schedule=("${short[@]}" --batch 32 --seed 1)
   shipped=checkpoint
   case "$model" in
-    erd) schedule=("${reference[@]}" "${early[@]}" --batch 100); shipped=best ;;
-    lstm3lr) schedule=("${reference[@]}" "${early[@]}" --batch 32); shipped=best ;;
+    erd) schedule=("${reference[@]}" "${early[@]}" --batch 100 --keep-every 100 --seed 2)
+         shipped=average-best ;;
+    lstm3lr) schedule=("${reference[@]}" "${early[@]}" --batch 32 --seed 1); shipped=best ;;
   esac
   build/erd --threads 2 train --model "$model" "${common[@]}" "${schedule[@]}" --out "runs/$model" "${resume[@]}"
+  if [ "$shipped" = average-best ]; then
+    # From 3200 on: the snapshots of the shipped run began there (results/erd_swa.md).
+    bash scripts/average_snapshots.sh "runs/$model" 150 walking,eating,smoking 2 3200 \
+      > "models/$model.averages.csv"
+  fi
   build/erd export --half --model "runs/$model/$shipped.safetensors" --out "models/$model.safetensors"
   cp "runs/$model/log.csv" "models/$model.log.csv"
   cp "runs/$model/validation.csv" "models/$model.validation.csv"
