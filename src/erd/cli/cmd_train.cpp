@@ -202,8 +202,10 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
       ->check(CLI::Range(1, 8))
       ->capture_default_str();
   cmd->add_option("--init", f.init,
-                  "mlp: start from this model file's parameters (a fine-tune: fresh optimiser, "
-                  "iteration 0; the model configuration is the file's)");
+                  "erd, erd-gmm, lstm3lr, mlp: start from this model file's parameters (a "
+                  "fine-tune: fresh optimiser, iteration 0; the model configuration is the "
+                  "file's, and so, for the ERD family, are the normalisation statistics and "
+                  "--holdout)");
   cmd->add_option("--weight-decay", f.weight_decay, "mlp: L2 weight decay added to the gradient")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
@@ -705,16 +707,59 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
 }
 
 // The --holdout a checkpoint was trained with (its provenance; files from before the flag
-// have none, which is 0).
-long long saved_holdout(const train::LoadedModel& m, const std::string& source) {
-  if (m.provenance.empty()) return 0;
-  const io::JsonValue p = io::parse_json(m.provenance, source + " (erd.provenance)");
+// have none, which is 0). An average (erd export --average) has that of the files it
+// averages, which must agree.
+long long holdout_of(const io::JsonValue& p, const std::string& source) {
+  if (const io::JsonValue* sources = p.find("average_of"); sources != nullptr) {
+    std::optional<long long> shared;
+    for (const io::JsonValue& s : sources->as_array()) {
+      const io::JsonValue* own = s.find("provenance");
+      const long long h = own != nullptr && own->is_object() ? holdout_of(*own, source) : 0;
+      ERD_CHECK(!shared || *shared == h, ErrorKind::kInvalidArgument, source,
+                ": an average of files trained with different --holdout (", *shared, " and ", h,
+                ")");
+      shared = h;
+    }
+    return shared.value_or(0);
+  }
   const io::JsonValue* h = p.find("holdout");
   if (h == nullptr) return 0;
   const auto v = h->as_uint64();
   ERD_CHECK(v.has_value() && *v < (1ULL << 40), ErrorKind::kParse, source,
             ": erd.provenance holdout is not a frame count");
   return static_cast<long long>(*v);
+}
+
+long long saved_holdout(const train::LoadedModel& m, const std::string& source) {
+  if (m.provenance.empty()) return 0;
+  return holdout_of(io::parse_json(m.provenance, source + " (erd.provenance)"), source);
+}
+
+// A fine-tune of the ERD family starts from `start`, a model file: its configuration (flags
+// that name another are refused) and its normalisation statistics, which replace the ones
+// of this run's data, since the network was trained on inputs scaled by them. It must have
+// held out the same tails as this run, or the held-out score would be measured on frames
+// the network was trained on.
+void start_fine_tune(const TrainFlags& f, const train::LoadedModel& start, NetworkData& data) {
+  const models::ErdConfig& c = start.model->config();
+  ERD_CHECK(c.name == f.model, ErrorKind::kInvalidArgument, "--init ", f.init, " is an ", c.name,
+            " and this run's --model is ", f.model);
+  ERD_CHECK(start.norm.used == data.norm.used, ErrorKind::kInvalidArgument, "--init ", f.init,
+            ": its model reads other dims than this data set's");
+  const std::string wanted = train::config_to_json(model_config(f, c.input_dims));
+  std::string names;
+  if (wanted != train::config_to_json(c)) {
+    for (const char* flag :
+         {"--encoder", "--lstm", "--decoder", "--bptt-truncate", "--gmm-components", "--gmm-pad"})
+      if (given(f, flag)) names += (names.empty() ? "" : ", ") + std::string(flag);
+  }
+  ERD_CHECK(names.empty(), ErrorKind::kInvalidArgument, "--init ", f.init,
+            ": the model configuration is the file's, and ", names, " differ from it");
+  const long long holdout = saved_holdout(start, f.init);
+  ERD_CHECK(holdout == f.holdout, ErrorKind::kInvalidArgument, "--init ", f.init,
+            " was trained with --holdout ", holdout, "; a fine-tune of it needs the same (now ",
+            f.holdout, ")");
+  data.norm = start.norm;
 }
 
 }  // namespace
@@ -749,6 +794,7 @@ int run_train(const TrainFlags& f, bool quiet) {
   tc.clip = f.clip;
   tc.noise = parse_schedule(f.noise, "--noise");
   tc.seed = f.seed;
+  tc.init = f.init;
   ERD_CHECK(f.checkpoint_every >= 1, ErrorKind::kInvalidArgument,
             "--checkpoint-every must be >= 1");
   // best.safetensors is written only where a checkpoint is, so that a resumed run can
@@ -763,7 +809,12 @@ int run_train(const TrainFlags& f, bool quiet) {
   ERD_CHECK(!f.resume || fs::exists(checkpoint), ErrorKind::kInvalidArgument,
             "--resume: ", checkpoint.string(), " does not exist");
   StderrProgress progress(quiet);
-  const NetworkData net_data = load_network_data(f, progress);
+  NetworkData net_data = load_network_data(f, progress);
+  std::optional<train::LoadedModel> fine_tune;
+  if (!f.resume && !f.init.empty()) {
+    fine_tune = train::load_model(f.init);
+    start_fine_tune(f, *fine_tune, net_data);
+  }
   const data::NormStats& norm = net_data.norm;
   const Index dims = static_cast<Index>(norm.used.size());
 
@@ -788,6 +839,7 @@ int run_train(const TrainFlags& f, bool quiet) {
     if (asked.clip != tc.clip) changed.push_back("--clip");
     if (asked.noise != tc.noise) changed.push_back("--noise");
     if (asked.seed != tc.seed) changed.push_back("--seed");
+    if (asked.init != tc.init) changed.push_back("--init");
     // The held-out frames decide the training data, which is read before the checkpoint, so
     // a resumed run must name them again rather than inherit them.
     const long long saved = saved_holdout(*resumed, checkpoint.string());
@@ -800,6 +852,8 @@ int run_train(const TrainFlags& f, bool quiet) {
         changed.push_back(flag);
     }
     check_resumed_recipe(f, changed);
+  } else if (fine_tune) {
+    model = std::move(fine_tune->model);
   } else {
     model = std::make_unique<models::ErdModel>(model_config(f, dims));
     Rng init = Rng(f.seed).split("init");

@@ -153,7 +153,7 @@ std::string train_config_to_json(const TrainConfig& t) {
   JsonValue::Array noise;
   for (const auto& [it, s] : t.noise)
     noise.push_back(JsonValue::array({JsonValue::integer(it), JsonValue::number(s)}));
-  return io::to_json(JsonValue::object({
+  JsonValue::Object members = {
       {"window_length", JsonValue::integer(t.windows.length)},
       {"window_first", JsonValue::integer(t.windows.first)},
       {"window_stride", JsonValue::integer(t.windows.stride)},
@@ -166,7 +166,10 @@ std::string train_config_to_json(const TrainConfig& t) {
       {"clip", JsonValue::number(t.clip)},
       {"noise", JsonValue::array(std::move(noise))},
       {"seed", JsonValue::integer(static_cast<std::int64_t>(t.seed))},
-  }));
+  };
+  // Only a fine-tune names its start, so that the files of earlier runs read the same.
+  if (!t.init.empty()) members.emplace_back("init", JsonValue::string(t.init));
+  return io::to_json(JsonValue::object(std::move(members)));
 }
 
 TrainConfig train_config_from_json(const std::string& json, const std::string& source) {
@@ -195,6 +198,7 @@ TrainConfig train_config_from_json(const std::string& json, const std::string& s
                          n.as_array().at(1).as_double());
   }
   t.seed = io::json_member(v, "seed", source).as_uint64().value_or(1);
+  if (const JsonValue* i = v.find("init")) t.init = i->as_string();
   return t;
 }
 

@@ -38,6 +38,9 @@ struct TrainConfig {
                                                      {1000, 0.1}, {1300, 0.2}, {2000, 0.3},
                                                      {2500, 0.5}, {3300, 0.7}};
   std::uint64_t seed = 1;
+  // The model file a fine-tune started from (erd train --init; its parameters at iteration
+  // 0, a fresh optimiser); empty for a random initialisation.
+  std::string init;
 };
 
 double noise_at(const TrainConfig& config, long long iteration);
