@@ -410,6 +410,88 @@ TEST(CliTrain, SnapshotsAreScoredOnTheHeldOutTailsAndAveragedOnRealData) {
       << log;
 }
 
+// A fine-tune (--init) of the ERD family starts from the file exactly: at learning rate 0 its
+// parameters stay the file's and its first held-out row is the file's own (the same statistics
+// and tails), an average's --holdout is its snapshots', and misuse is named.
+TEST(CliTrain, AFineTuneStartsFromTheFileItsStatisticsAndItsHeldOutTailsOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  erd::testing::TempDir tmp;
+  const std::string data = " --data " + dir.string() + " --actions walking,eating";
+  const std::string base = "train -q --model lstm3lr --lstm 16,16 --batch 4 --seq 30 "
+                           "--checkpoint-every 2 --validate-every 4 --holdout 150";
+  const auto a = tmp.path() / "a";
+  std::string log;
+  ASSERT_EQ(run(base + " --seed 3 --keep-every 4 --iterations 8" + data + " --out " + a.string(),
+                &log),
+            0)
+      << log;
+  const std::string s4 = (a / "snapshot-4.safetensors").string();
+  const std::string tune = "train -q --model lstm3lr --batch 4 --seq 30 --checkpoint-every 1 "
+                           "--validate-every 1 --holdout 150 --seed 9" + data + " --init ";
+
+  // Learning rate 0: the parameters and the held-out scores are the file's.
+  const auto b = tmp.path() / "b";
+  ASSERT_EQ(run(tune + s4 + " --lr 0 --iterations 1 --out " + b.string(), &log), 0) << log;
+  const io::Safetensors start = io::read_safetensors(s4);
+  const io::Safetensors tuned = io::read_safetensors(b / "checkpoint.safetensors");
+  for (const io::Tensor& t : start.tensors) {
+    ASSERT_NE(tuned.find(t.name), nullptr) << t.name;
+    EXPECT_EQ(tuned.at(t.name).bytes, t.bytes) << t.name;
+  }
+  const std::string held = erd::testing::read_text(a / "holdout.csv");
+  const std::string tuned_held = erd::testing::read_text(b / "holdout.csv");
+  for (const std::string action : {"walking", "eating"}) {
+    const std::vector<double> want = csv_numbers(line_with(held, "\n4," + action + ","), 2);
+    const std::vector<double> got = csv_numbers(line_with(tuned_held, "\n1," + action + ","), 2);
+    ASSERT_EQ(want.size(), 6u) << held;
+    EXPECT_EQ(got, want) << tuned_held;
+  }
+  const std::string recipe = tuned.meta("erd.train_config").value_or("");
+  EXPECT_NE(recipe.find("\"init\":\"" + s4 + "\""), std::string::npos) << recipe;
+
+  // A learning rate moves them, and the fine-tune resumes like any run.
+  const auto c = tmp.path() / "c";
+  ASSERT_EQ(run(tune + s4 + " --lr 1e-3 --iterations 1 --out " + c.string(), &log), 0) << log;
+  ASSERT_EQ(run(tune + s4 + " --lr 1e-3 --iterations 2 --resume --out " + c.string(), &log), 0)
+      << log;
+  EXPECT_NE(params_of(c / "checkpoint.safetensors"), params_of(s4));
+  EXPECT_EQ(run(tune + (a / "snapshot-8.safetensors").string() +
+                    " --lr 1e-3 --iterations 3 --resume --out " + c.string(),
+                &log),
+            2);
+  EXPECT_NE(log.find("--init differ"), std::string::npos) << log;
+
+  // An average carries its snapshots' --holdout.
+  const auto avg = tmp.path() / "avg.safetensors";
+  ASSERT_EQ(run("export -q --average --half --model " + s4 + "," +
+                    (a / "snapshot-8.safetensors").string() + " --out " + avg.string(),
+                &log),
+            0)
+      << log;
+  ASSERT_EQ(run(tune + avg.string() + " --iterations 1 --out " + (tmp.path() / "d").string(),
+                &log),
+            0)
+      << log;
+
+  // Misuse is named.
+  const std::string other = " --iterations 1 --out " + (tmp.path() / "e").string();
+  EXPECT_EQ(run(tune + s4 + " --lstm 8,8" + other, &log), 2);
+  EXPECT_NE(log.find("the model configuration is the file's, and --lstm differ"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(run("train -q --model erd --checkpoint-every 1 --validate-every 1 --holdout 150" +
+                    data + " --init " + s4 + other,
+                &log),
+            2);
+  EXPECT_NE(log.find("is an lstm3lr and this run's --model is erd"), std::string::npos) << log;
+  EXPECT_EQ(run("train -q --model lstm3lr --validate-every 0" + data + " --init " + s4 + other,
+                &log),
+            2);
+  EXPECT_NE(log.find("was trained with --holdout 150; a fine-tune of it needs the same (now 0)"),
+            std::string::npos)
+      << log;
+}
+
 TEST(CliTrain, SurvivesSigkillAtRandomPointsAndEndsBitwiseEqualOnRealData) {
   ERD_REQUIRE_DATA(dir);
   erd::testing::TempDir tmp;
