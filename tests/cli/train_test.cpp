@@ -361,7 +361,7 @@ TEST(CliTrain, SnapshotsAreScoredOnTheHeldOutTailsAndAveragedOnRealData) {
     ASSERT_EQ(want.size(), 6u) << holdout;
     for (std::size_t h = 0; h < 6; ++h) EXPECT_NEAR(got[h], want[h], 1e-12) << action << " " << h;
   }
-  ASSERT_EQ(run("eval -q --holdout 150 --actions walking" + data + " --model " +
+  ASSERT_EQ(run("eval -q --holdout 150 --actions walking,eating" + data + " --model " +
                     (a / "snapshot-4.safetensors").string(),
                 &log),
             0)
@@ -370,6 +370,13 @@ TEST(CliTrain, SnapshotsAreScoredOnTheHeldOutTailsAndAveragedOnRealData) {
                      "5), every start 50 frames apart"),
             std::string::npos)
       << log;
+  // The score erd train logged for iteration 4, the mean of the 2 x 6 numbers, is named.
+  double score = 0.0;
+  for (const std::string action : {"walking", "eating"})
+    for (double e : csv_numbers(line_with(holdout, "\n4," + action + ","), 2)) score += e / 12.0;
+  char named[64];
+  std::snprintf(named, sizeof named, ": held-out score %.4f (erd train's", score);
+  EXPECT_NE(log.find(named), std::string::npos) << named << "\n" << log;
   EXPECT_EQ(log.find("published"), std::string::npos) << log;  // published rows are subject 5's
 
   const auto avg = tmp.path() / "avg.safetensors";

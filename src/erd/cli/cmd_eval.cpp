@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdio>
 #include <iostream>
 
 #include "erd/cli/comma_list.h"
 #include "erd/cli/progress.h"
+#include "erd/cli/run_log.h"
 #include "erd/core/dist.h"
 #include "erd/core/error.h"
 #include "erd/data/training_set.h"
@@ -288,6 +290,15 @@ int run_eval(const EvalFlags& flags, bool quiet) {
     std::vector<std::vector<eval::ModelResults>> seeds(metrics.size());
     for (const auto& e : entries) {
       auto per_metric = eval::evaluate_metrics(e.made.predict, test, metrics, progress, e.made.predict_batch);
+      // The one number erd train selects on, so that a model file can be ranked against the
+      // run's holdout.csv without adding up the table.
+      for (std::size_t m = 0; flags.holdout > 0 && m < metrics.size(); ++m) {
+        if (metrics[m] != eval::Metric::kEuler) continue;
+        char line[64];
+        std::snprintf(line, sizeof line, "%.4f", HoldoutLog::measure(per_metric[m]).score);
+        add_note(e.label + ": held-out score " + line + " (erd train's: the mean over the "
+                 "actions of their mean Euler error at the six horizons)");
+      }
       for (std::size_t m = 0; m < metrics.size(); ++m) {
         evs[m].results.push_back(
             {e.label, e.seed_of > 0 ? "" : e.published_as, std::move(per_metric[m])});
