@@ -261,10 +261,16 @@ bool given(const TrainFlags& f, std::string_view flag) {
 // A resumed run continues the recipe saved in its checkpoint, so that it is the run it
 // continues: a recipe flag of this command that disagrees with it is a usage error, never
 // silently ignored. `changed` lists the flags whose values differ from the saved ones.
-void check_resumed_recipe(const TrainFlags& f, const std::vector<std::string>& changed) {
+// The flags of `changed` that this command was given, comma-separated ("" if none).
+std::string given_among(const TrainFlags& f, const std::vector<std::string>& changed) {
   std::string names;
   for (const auto& n : changed)
     if (given(f, n)) names += (names.empty() ? "" : ", ") + n;
+  return names;
+}
+
+void check_resumed_recipe(const TrainFlags& f, const std::vector<std::string>& changed) {
+  const std::string names = given_among(f, changed);
   ERD_CHECK(names.empty(), ErrorKind::kInvalidArgument,
             "--resume continues the recipe saved in the checkpoint, and ", names,
             " differ from it (only --iterations, --epochs, --gpdm-iterations, --checkpoint-every, "
@@ -613,9 +619,7 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
     train::MlpFile start = train::load_mlp(f.init);
     ERD_CHECK(start.models.size() == 1, ErrorKind::kInvalidArgument, "--init ", f.init,
               ": an ensemble of ", start.models.size(), " models; give one member's file");
-    std::string names;
-    for (const auto& n : model_config_changes(start.model().config(), mc))
-      if (given(f, n)) names += (names.empty() ? "" : ", ") + n;
+    const std::string names = given_among(f, model_config_changes(start.model().config(), mc));
     ERD_CHECK(names.empty(), ErrorKind::kInvalidArgument, "--init ", f.init,
               ": the model configuration is the file's, and ", names, " differ from it");
     ERD_CHECK(start.norm.used == norm.used, ErrorKind::kInvalidArgument, "--init ", f.init,
@@ -735,6 +739,14 @@ long long saved_holdout(const train::LoadedModel& m, const std::string& source) 
   return holdout_of(io::parse_json(m.provenance, source + " (erd.provenance)"), source);
 }
 
+// The architecture flags, all of them when `config` (a file's) is not what this command's
+// flags make: one JSON comparison cannot say which flag differs, so callers name those given.
+std::vector<std::string> architecture_changes(const TrainFlags& f, const models::ErdConfig& config) {
+  if (train::config_to_json(model_config(f, config.input_dims)) == train::config_to_json(config))
+    return {};
+  return {"--encoder", "--lstm", "--decoder", "--bptt-truncate", "--gmm-components", "--gmm-pad"};
+}
+
 // A fine-tune of the ERD family starts from `start`, a model file: its configuration (flags
 // that name another are refused) and its normalisation statistics, which replace the ones
 // of this run's data, since the network was trained on inputs scaled by them. It must have
@@ -746,13 +758,7 @@ void start_fine_tune(const TrainFlags& f, const train::LoadedModel& start, Netwo
             " and this run's --model is ", f.model);
   ERD_CHECK(start.norm.used == data.norm.used, ErrorKind::kInvalidArgument, "--init ", f.init,
             ": its model reads other dims than this data set's");
-  const std::string wanted = train::config_to_json(model_config(f, c.input_dims));
-  std::string names;
-  if (wanted != train::config_to_json(c)) {
-    for (const char* flag :
-         {"--encoder", "--lstm", "--decoder", "--bptt-truncate", "--gmm-components", "--gmm-pad"})
-      if (given(f, flag)) names += (names.empty() ? "" : ", ") + std::string(flag);
-  }
+  const std::string names = given_among(f, architecture_changes(f, c));
   ERD_CHECK(names.empty(), ErrorKind::kInvalidArgument, "--init ", f.init,
             ": the model configuration is the file's, and ", names, " differ from it");
   const long long holdout = saved_holdout(start, f.init);
@@ -846,11 +852,7 @@ int run_train(const TrainFlags& f, bool quiet) {
     ERD_CHECK(saved == f.holdout, ErrorKind::kInvalidArgument, checkpoint.string(),
               " was trained with --holdout ", saved, "; --resume needs the same (now ", f.holdout,
               ")");
-    if (train::config_to_json(model_config(f, dims)) != train::config_to_json(model->config())) {
-      for (const char* flag :
-           {"--encoder", "--lstm", "--decoder", "--bptt-truncate", "--gmm-components", "--gmm-pad"})
-        changed.push_back(flag);
-    }
+    for (auto& flag : architecture_changes(f, model->config())) changed.push_back(std::move(flag));
     check_resumed_recipe(f, changed);
   } else if (fine_tune) {
     model = std::move(fine_tune->model);
