@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -122,6 +123,44 @@ TEST(Cli, EvalUnderSeveralProtocolsAndMetricsSummarisesThemAll) {
   const CliRun bad = run("eval --protocol w128");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("protocol \"w128\""), std::string::npos) << bad.err;
+}
+
+TEST(Cli, EvalPerJointSplitsTheErrorOverTheJoints) {
+  TinyData data;
+  const std::string base =
+      "eval " + data.flag() + " --model zero-velocity --actions walking --horizons 80 -q";
+  const CliRun r = run(base + " --per-joint --format csv");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line, "model,action,joint,horizon_ms,rms,share");
+  double shares = 0.0, all_rms = -1.0;
+  int joints = 0;
+  while (std::getline(lines, line)) {
+    const auto last = line.rfind(','), before = line.rfind(',', last - 1);
+    const double rms = std::stod(line.substr(before + 1, last - before - 1));
+    if (line.find(",all joints,") != std::string::npos) {
+      all_rms = rms;
+    } else {
+      shares += std::stod(line.substr(last + 1));
+      ++joints;
+    }
+  }
+  EXPECT_GT(joints, 0) << r.out;
+  EXPECT_NEAR(shares, 1.0, 1e-9) << r.out;
+  // The RMS over the windows is at least their mean, the number of the action table.
+  const CliRun table = run(base + " --format csv");
+  ASSERT_EQ(table.code, 0) << table.err;
+  const double mean = std::stod(table.out.substr(table.out.rfind(',') + 1));
+  EXPECT_GE(all_rms, mean - 1e-12) << r.out << table.out;
+  EXPECT_LT(all_rms, 2.0 * mean) << r.out << table.out;
+  const CliRun md = run(base + " --per-joint");
+  EXPECT_NE(md.out.find("## zero-velocity, walking: per joint"), std::string::npos) << md.out;
+  EXPECT_NE(md.out.find("| RightLeg |"), std::string::npos) << md.out;
+  const CliRun mpjpe = run(base + " --per-joint --metric mpjpe");
+  EXPECT_EQ(mpjpe.code, 2);
+  EXPECT_NE(mpjpe.err.find("--per-joint splits the Euler error"), std::string::npos) << mpjpe.err;
 }
 
 TEST(Cli, UsageErrorsExitTwoWithAClearMessage) {

@@ -211,6 +211,14 @@ TEST_F(MpiTraining, ShardedEvaluationPrintsWhatOneProcessPrintsOnRealData) {
   EXPECT_EQ(one, two);
   EXPECT_NE(one.find("w256,10,mpjpe,crbm"), std::string::npos) << one;
   EXPECT_NE(one.find("w256,10,mpjpe,erd"), std::string::npos) << one;
+  // The per-joint split sums over windows scored on different ranks: the same bits too.
+  const std::string joints = " --threads 1 eval -q --actions walking --protocol w256 --per-joint "
+                             "--format csv --data " + dir.string() + " --model zero-velocity," +
+                             (tmp.path() / "erd" / "checkpoint.safetensors").string();
+  ASSERT_EQ(run(mpirun(1) + joints, &one), 0) << one;
+  ASSERT_EQ(run(mpirun(3) + joints, &two), 0) << two;
+  EXPECT_EQ(one, two);
+  EXPECT_NE(one.find("erd"), std::string::npos) << one;
 }
 
 }  // namespace

@@ -52,6 +52,39 @@ TEST(EulerError, IgnoresTheRootDims) {
   for (double e : euler_frame_errors(gt, pred)) EXPECT_EQ(e, 0.0);
 }
 
+TEST(EulerError, SplitsOverTheJointsTheSquaredErrorOfEachFrame) {
+  // Joint 2 (the right knee, dims 9-11) off by 0.2 and joint 14 (the head, dims 45-47) by 0.1
+  // in its x angle: their squared errors are 0.04 and 0.01, everything else 0, and e(t)^2 is
+  // their sum.
+  Frames moving = knee_ramp(10, 0.01);
+  Frames shifted = knee_ramp(10, 0.01, 0.2);
+  for (Index t = 0; t < 10; ++t) {
+    moving(t, 45) = static_cast<float>(0.02 * static_cast<double>(t));
+    shifted(t, 45) = moving(t, 45) + 0.1f;
+  }
+  const EulerErrors e = euler_errors(moving, shifted);
+  ASSERT_EQ(e.joints, kinematics::kH36mJoints);
+  ASSERT_EQ(kinematics::h36m_skeleton().joint(14).name, "Head");
+  ASSERT_EQ(e.joint_sq.size(), 10u * 32u);
+  for (Index t = 0; t < 10; ++t) {
+    double sum = 0.0;
+    for (Index j = 0; j < e.joints; ++j) {
+      const double v = e.joint_sq[static_cast<std::size_t>(t * e.joints + j)];
+      sum += v;
+      if (j == 2) {
+        EXPECT_NEAR(v, 0.04, 1e-6) << t;
+      } else if (j == 14) {
+        EXPECT_NEAR(v, 0.01, 1e-6) << t;
+      } else {
+        EXPECT_EQ(v, 0.0) << t << " " << j;
+      }
+    }
+    EXPECT_NEAR(sum, e.frame[static_cast<std::size_t>(t)] * e.frame[static_cast<std::size_t>(t)],
+                1e-12);
+  }
+  EXPECT_EQ(e.frame, euler_frame_errors(moving, shifted));
+}
+
 TEST(CumulativeError, OfAConstantErrorGrowsWithTheSquareRootOfTheHorizon) {
   // baselines.md 4.4 unit check: per-frame error e everywhere gives CUM(h) = e sqrt(t(h)).
   const std::vector<double> e(100, 0.7);

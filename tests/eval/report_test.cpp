@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "erd/core/error.h"
 #include "erd/data/test_windows.h"
 
 namespace erd::eval {
@@ -56,6 +57,37 @@ TEST(Report, CountsOurCellsAgainstThePublishedOnesAtTwoDecimals) {
       << compared;
   EXPECT_EQ(report_markdown({one_action("ours", "", 0.5)}, {}).find("Against the published"),
             std::string::npos);
+}
+
+TEST(Report, SplitsTheErrorOverTheJointsWithSharesThatAddUpToOne) {
+  // Two windows; at every frame the squared errors of joint 2 add up to 0.25 over them and
+  // those of joint 5 to 0.75: RMS sqrt(0.125) and sqrt(0.375), shares 0.25 and 0.75.
+  ModelResults m = one_action("ours", "", 0.5);
+  ActionResult& a = m.actions.front();
+  a.window_errors.resize(2);
+  a.joints = 32;
+  a.joint_sq_sums.assign(static_cast<std::size_t>(data::kFutureFrames * 32), 0.0);
+  for (Index t = 0; t < data::kFutureFrames; ++t) {
+    a.joint_sq_sums[static_cast<std::size_t>(t * 32 + 2)] = 0.25;
+    a.joint_sq_sums[static_cast<std::size_t>(t * 32 + 5)] = 0.75;
+  }
+  std::vector<std::string> names;
+  for (int j = 0; j < 32; ++j) names.push_back("j" + std::to_string(j));
+  ReportOptions o;
+  o.horizons_ms = {80, 1000};
+  const std::string md = report_joints_markdown({m}, o, names);
+  EXPECT_NE(md.find("| j2 | 0.35 (25%) | 0.35 (25%) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| j5 | 0.61 (75%) | 0.61 (75%) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| all joints | 0.71 (100%) | 0.71 (100%) |"), std::string::npos) << md;
+  // Joints never compared (all zero) get no row.
+  EXPECT_EQ(md.find("| j3 |"), std::string::npos) << md;
+  const std::string csv = report_joints_csv({m}, o, names);
+  EXPECT_NE(csv.find("model,action,joint,horizon_ms,rms,share\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("ours,walking,j5,1000,0.6123724356957945,0.75\n"), std::string::npos) << csv;
+  EXPECT_NE(report_joints_json({m}, o, names).find("\"joint\": \"j2\""), std::string::npos);
+  // Results without the split (an MPJPE evaluation) are refused, not printed as zeros.
+  m.actions.front().joint_sq_sums.clear();
+  EXPECT_THROW(report_joints_markdown({m}, o, names), Error);
 }
 
 }  // namespace

@@ -14,6 +14,8 @@
 #include "erd/eval/published.h"
 #include "erd/eval/report.h"
 #include "erd/io/atomic_file.h"
+#include "erd/io/bvh_motion.h"
+#include "erd/kinematics/skeleton.h"
 
 namespace erd::cli {
 namespace {
@@ -124,6 +126,9 @@ CLI::App* add_eval(CLI::App& app, EvalFlags& flags) {
                   "protocol are printed under every model's own");
   cmd->add_option("--note", flags.notes,
                   "A sentence printed with the tables (repeatable), e.g. what was left out and why");
+  cmd->add_flag("--per-joint", flags.per_joint,
+                "Instead of the action table: every joint's share of the Euler error, per model, "
+                "action and horizon (its RMS over the windows and its share of the squared error)");
   cmd->add_flag(
       "--keep-test-duplicates", flags.predictor.keep_test_duplicates,
       "Keep training files that are identical to subject-5 test files (S8 smoking, S6 posing, "
@@ -156,6 +161,8 @@ eval::ModelResults mean_of_seeds(const std::vector<eval::ModelResults>& seeds, s
           m.window_errors[w][t] += r.window_errors[w][t];
       }
       for (std::size_t t = 0; t < m.mean_errors.size(); ++t) m.mean_errors[t] += r.mean_errors[t];
+      for (std::size_t k = 0; k < m.joint_sq_sums.size(); ++k)
+        m.joint_sq_sums[k] += r.joint_sq_sums[k];
     }
   }
   const double n = static_cast<double>(seeds.size());
@@ -164,6 +171,7 @@ eval::ModelResults mean_of_seeds(const std::vector<eval::ModelResults>& seeds, s
       for (double& e : w) e /= n;
     }
     for (double& e : a.mean_errors) e /= n;
+    for (double& s : a.joint_sq_sums) s /= n;
   }
   return mean;
 }
@@ -208,6 +216,11 @@ int run_eval(const EvalFlags& flags, bool quiet) {
   if (flags.holdout > 0) window_protocols = {eval::WindowProtocol::kHoldout};
   std::vector<eval::Metric> metrics;
   for (const auto& m : split_commas(flags.metric)) metrics.push_back(eval::parse_metric(m));
+  ERD_CHECK(!flags.per_joint || (metrics == std::vector{eval::Metric::kEuler} &&
+                                 window_protocols.size() == 1),
+            ErrorKind::kInvalidArgument,
+            "--per-joint splits the Euler error of one protocol: it goes with --metric euler and "
+            "one --protocol");
   // A store replaces Human3.6M: its held-out streams are the test set, one entry each.
   std::shared_ptr<const io::MotionStore> store;
   std::optional<data::H36mDataset> dataset;
@@ -316,7 +329,25 @@ int run_eval(const EvalFlags& flags, bool quiet) {
     for (auto& ev : evs) evaluations.push_back(std::move(ev));
   }
 
+  // Joint names of the evaluated skeleton: Human3.6M's, or a store's own.
+  std::vector<std::string> joint_names;
+  if (flags.per_joint) {
+    const kinematics::Skeleton skeleton =
+        store && !store->info().skeleton_bvh.empty()
+            ? io::bvh_to_motion(io::parse_bvh(store->info().skeleton_bvh, *flags.store), {})
+                  .skeleton
+            : kinematics::h36m_skeleton();
+    for (const auto& j : skeleton.joints()) joint_names.push_back(j.name);
+  }
   const auto render_all = [&](const std::string& format, const eval::ReportOptions& o) {
+    if (flags.per_joint) {
+      eval::ReportOptions one = o;
+      one.protocol = evaluations.front().protocol;
+      const auto& r = evaluations.front().results;
+      if (format == "md") return eval::report_joints_markdown(r, one, joint_names);
+      if (format == "csv") return eval::report_joints_csv(r, one, joint_names);
+      return eval::report_joints_json(r, one, joint_names);
+    }
     if (evaluations.size() == 1) {
       eval::ReportOptions one = o;
       one.protocol = evaluations.front().protocol;

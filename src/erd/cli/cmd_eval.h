@@ -36,6 +36,7 @@ struct EvalFlags {
   int seeds = 1;
   std::vector<std::string> notes;
   std::string compare;  // published models printed per action beside every model
+  bool per_joint = false;  // the Euler error split over the joints instead of the action table
 };
 
 CLI::App* add_eval(CLI::App& app, EvalFlags& flags);

@@ -33,7 +33,7 @@ std::vector<double> to_protocol_euler(const Frames& expmap) {
   return out;
 }
 
-std::vector<double> euler_frame_errors(const Frames& gt, const Frames& pred) {
+EulerErrors euler_errors(const Frames& gt, const Frames& pred) {
   ERD_CHECK(gt.rows() == pred.rows() && gt.cols() == pred.cols(), ErrorKind::kShape,
             "Euler error: prediction is ", pred.rows(), "x", pred.cols(), ", ground truth ",
             gt.rows(), "x", gt.cols());
@@ -56,17 +56,26 @@ std::vector<double> euler_frame_errors(const Frames& gt, const Frames& pred) {
     }
     if (std::sqrt(var / static_cast<double>(T)) > 1e-4) dims.push_back(d);
   }
-  std::vector<double> e(static_cast<std::size_t>(T));
+  EulerErrors out;
+  out.joints = (D - 3) / 3;
+  out.frame.assign(static_cast<std::size_t>(T), 0.0);
+  out.joint_sq.assign(static_cast<std::size_t>(T * out.joints), 0.0);
   for (Index t = 0; t < T; ++t) {
     double s = 0.0;
     for (Index d : dims) {
       const double x =
           g[static_cast<std::size_t>(t * D + d)] - p[static_cast<std::size_t>(t * D + d)];
       s += x * x;
+      // Dims 0-5 are zero in the ground truth (std 0) and never compared: d >= 6 here.
+      out.joint_sq[static_cast<std::size_t>(t * out.joints + (d - 3) / 3)] += x * x;
     }
-    e[static_cast<std::size_t>(t)] = std::sqrt(s);
+    out.frame[static_cast<std::size_t>(t)] = std::sqrt(s);
   }
-  return e;
+  return out;
+}
+
+std::vector<double> euler_frame_errors(const Frames& gt, const Frames& pred) {
+  return euler_errors(gt, pred).frame;
 }
 
 double cumulative_error(std::span<const double> frame_errors, Index frames) {

@@ -25,6 +25,17 @@ std::vector<double> to_protocol_euler(const Frames& expmap);
 // e(t) for t = 0 .. T-1 of one window. gt and pred: [T, 99] exp-map frames.
 std::vector<double> euler_frame_errors(const Frames& gt, const Frames& pred);
 
+// e(t) and its split over the joints, for erd eval --per-joint: joint_sq[t * joints + j] is
+// the sum of the squared angle differences of joint j's compared dims at frame t (joint j's
+// Euler angles are dims 3j+3 .. 3j+5; joints = (D - 3) / 3), so e(t)^2 is their sum over j.
+// Joint 0's dims (the root rotation) and dims 0-2 are never compared: its share is 0.
+struct EulerErrors {
+  std::vector<double> frame;     // [T] e(t)
+  std::vector<double> joint_sq;  // [T * joints]
+  Index joints = 0;
+};
+EulerErrors euler_errors(const Frames& gt, const Frames& pred);
+
 // sqrt(sum of e(t)^2 for t < frames): the Table 1 reading for a horizon of `frames` frames.
 double cumulative_error(std::span<const double> frame_errors, Index frames);
 

@@ -215,6 +215,11 @@ double ActionResult::mean_cumulative_grid(Index grid_points) const {
 
 namespace {
 
+// The per-joint squared errors are added as multiples of 2^-28 rad^2: such sums are exact
+// (below 2^25), so they do not depend on the order of the windows, and a sharded evaluation
+// (MPI: partial sums per rank) prints the bits one process prints.
+double on_sum_grid(double v) { return std::ldexp(std::round(std::ldexp(v, 28)), -28); }
+
 // Each window is predicted once and scored with every metric: results[m] for metrics[m].
 // Windows go in groups of `unit` (kEvalBatch with a batch predictor, else 1). With
 // first_group >= 0 the groups are numbered from it across the whole test and this process
@@ -232,7 +237,13 @@ std::vector<ActionResult> evaluate_action_metrics(const Predictor& predictor,
     r.missing = action.missing;
   }
   if (!action.testable()) return rs;
-  for (auto& r : rs) r.mean_errors.assign(data::kFutureFrames, 0.0);
+  for (std::size_t m = 0; m < metrics.size(); ++m) {
+    rs[m].mean_errors.assign(data::kFutureFrames, 0.0);
+    if (metrics[m] != Metric::kEuler) continue;
+    // Sized before any window is scored: under MPI a rank may score none of this action's.
+    rs[m].joints = (action.sequences[0].cols() - 3) / 3;
+    rs[m].joint_sq_sums.assign(static_cast<std::size_t>(data::kFutureFrames * rs[m].joints), 0.0);
+  }
   const auto n = static_cast<Index>(action.windows.size());
   const Index unit = batch ? kEvalBatch : 1;
   for (Index first = 0; first < n; first += unit) {
@@ -271,8 +282,14 @@ std::vector<ActionResult> evaluate_action_metrics(const Predictor& predictor,
       }
       for (std::size_t m = 0; m < metrics.size(); ++m) {
         ActionResult& r = rs[m];
-        r.window_errors.push_back(metrics[m] == Metric::kEuler ? euler_frame_errors(t, p)
-                                                               : mpjpe_frame_errors(t, p));
+        if (metrics[m] == Metric::kEuler) {
+          EulerErrors e = euler_errors(t, p);
+          for (std::size_t k = 0; k < e.joint_sq.size(); ++k)
+            r.joint_sq_sums[k] += on_sum_grid(e.joint_sq[k]);
+          r.window_errors.push_back(std::move(e.frame));
+        } else {
+          r.window_errors.push_back(mpjpe_frame_errors(t, p));
+        }
         for (Index f = 0; f < data::kFutureFrames; ++f)
           r.mean_errors[f] += r.window_errors.back()[f];
       }
@@ -327,6 +344,7 @@ std::vector<std::vector<ActionResult>> evaluate_metrics(const Predictor& predict
     for (const auto& per_metric : out) {
       for (const auto& r : per_metric) {
         for (const auto& w : r.window_errors) flat.insert(flat.end(), w.begin(), w.end());
+        flat.insert(flat.end(), r.joint_sq_sums.begin(), r.joint_sq_sums.end());
       }
     }
     dist::allreduce_sum(std::span<double>(flat));
@@ -342,6 +360,7 @@ std::vector<std::vector<ActionResult>> evaluate_metrics(const Predictor& predict
           }
         }
         for (double& e : r.mean_errors) e /= static_cast<double>(r.window_errors.size());
+        for (double& s : r.joint_sq_sums) s = flat[k++];
       }
     }
   }

@@ -97,6 +97,10 @@ struct ActionResult {
   std::vector<std::string> missing;                // non-empty: a gap, no errors
   std::vector<std::vector<double>> window_errors;  // [windows][100] e_i(t)
   std::vector<double> mean_errors;                 // [100] E(t), mean over windows
+  // Euler metric only (empty for MPJPE): the sum over the windows of EulerErrors::joint_sq
+  // (eval/euler_error.h), [100 * joints], the split of e_i(t)^2 over the joints.
+  std::vector<double> joint_sq_sums;
+  Index joints = 0;
   bool testable() const { return missing.empty(); }
   // Mean over windows of the cumulative error up to `frames` frames (Table 1 reading).
   double mean_cumulative(Index frames) const;

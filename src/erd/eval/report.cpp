@@ -4,6 +4,7 @@
 #include <cmath>
 #include <optional>
 
+#include "erd/core/error.h"
 #include "erd/eval/published.h"
 #include "erd/io/table.h"
 
@@ -418,6 +419,128 @@ std::string report_json(const std::vector<ModelResults>& results, const ReportOp
   out += "  \"table1_walking\": {\"horizons_ms\": [" + join(t1h, ", ") + "], \"rows\": [\n" +
          join(table1, ",\n") + "\n  ]}\n}\n";
   return out;
+}
+
+namespace {
+
+// One row of a per-joint table: a joint (or all of them) at every requested horizon.
+struct JointRow {
+  std::string joint;
+  std::vector<double> rms, share;
+};
+
+// The joints compared at some requested horizon, in joint order, then "all joints".
+std::vector<JointRow> joint_rows(const ActionResult& a, const ReportOptions& o,
+                                 const std::vector<std::string>& names) {
+  ERD_CHECK(!a.joint_sq_sums.empty() && static_cast<Index>(names.size()) == a.joints,
+            ErrorKind::kInvalidArgument, a.action, ": no per-joint Euler errors (", names.size(),
+            " joint names for ", a.joints, " joints)");
+  const auto windows = static_cast<double>(a.window_errors.size());
+  const auto sq = [&](int ms, Index j) {
+    return a.joint_sq_sums[static_cast<std::size_t>(horizon_frame(ms) * a.joints + j)];
+  };
+  JointRow all{"all joints", {}, {}};
+  std::vector<double> totals;
+  for (int ms : o.horizons_ms) {
+    double total = 0.0;
+    for (Index j = 0; j < a.joints; ++j) total += sq(ms, j);
+    totals.push_back(total);
+    all.rms.push_back(std::sqrt(total / windows));
+    all.share.push_back(1.0);
+  }
+  std::vector<JointRow> rows;
+  for (Index j = 0; j < a.joints; ++j) {
+    JointRow r{names[static_cast<std::size_t>(j)], {}, {}};
+    bool compared = false;
+    for (std::size_t h = 0; h < o.horizons_ms.size(); ++h) {
+      const double v = sq(o.horizons_ms[h], j);
+      compared = compared || v > 0.0;
+      r.rms.push_back(std::sqrt(v / windows));
+      r.share.push_back(totals[h] > 0.0 ? v / totals[h] : 0.0);
+    }
+    if (compared) rows.push_back(std::move(r));
+  }
+  rows.push_back(std::move(all));
+  return rows;
+}
+
+}  // namespace
+
+std::string report_joints_markdown(const std::vector<ModelResults>& results,
+                                   const ReportOptions& options,
+                                   const std::vector<std::string>& joint_names) {
+  std::string out;
+  for (const auto& line : options.provenance) out += "<!-- " + line + " -->\n";
+  if (!options.provenance.empty()) out += "\n";
+  std::vector<std::string> header = {"joint"};
+  for (int ms : options.horizons_ms) header.push_back(std::to_string(ms));
+  for (const auto& m : results) {
+    for (const auto& a : m.actions) {
+      if (!a.testable()) continue;
+      io::Table table{header, {}};
+      for (const auto& r : joint_rows(a, options, joint_names)) {
+        std::vector<std::string> row = {r.joint};
+        for (std::size_t h = 0; h < r.rms.size(); ++h) {
+          row.push_back(io::format_fixed(r.rms[h], options.decimals) + " (" +
+                        io::format_fixed(100.0 * r.share[h], 0) + "%)");
+        }
+        table.rows.push_back(std::move(row));
+      }
+      out += "## " + m.model + ", " + a.action + ": per joint\n\n" + describe(options.protocol) +
+             " Each joint's RMS Euler-angle error over the " +
+             std::to_string(a.window_errors.size()) +
+             " windows (radians) and, in brackets, its share of the mean squared error; "
+             "\"all joints\" is the RMS of the per-window error.\n\n" +
+             io::to_markdown(table) + "\n";
+    }
+  }
+  for (const auto& n : options.notes) out += "Note: " + n + ".\n\n";
+  return out;
+}
+
+std::string report_joints_csv(const std::vector<ModelResults>& results,
+                              const ReportOptions& options,
+                              const std::vector<std::string>& joint_names) {
+  std::string out;
+  for (const auto& line : options.provenance) out += "# " + line + "\n";
+  io::Table table{{"model", "action", "joint", "horizon_ms", "rms", "share"}, {}};
+  for (const auto& m : results) {
+    for (const auto& a : m.actions) {
+      if (!a.testable()) continue;
+      for (const auto& r : joint_rows(a, options, joint_names)) {
+        for (std::size_t h = 0; h < r.rms.size(); ++h) {
+          table.rows.push_back({m.model, a.action, r.joint, std::to_string(options.horizons_ms[h]),
+                                io::format_shortest(r.rms[h]), io::format_shortest(r.share[h])});
+        }
+      }
+    }
+  }
+  return out + io::to_csv(table);
+}
+
+std::string report_joints_json(const std::vector<ModelResults>& results,
+                               const ReportOptions& options,
+                               const std::vector<std::string>& joint_names) {
+  std::vector<std::string> prov, horizons, notes, rows;
+  for (const auto& p : options.provenance) prov.push_back(io::json_string(p));
+  for (int ms : options.horizons_ms) horizons.push_back(std::to_string(ms));
+  for (const auto& n : options.notes) notes.push_back(io::json_string(n));
+  for (const auto& m : results) {
+    for (const auto& a : m.actions) {
+      if (!a.testable()) continue;
+      for (const auto& r : joint_rows(a, options, joint_names)) {
+        rows.push_back("    {\"model\": " + io::json_string(m.model) +
+                       ", \"action\": " + io::json_string(a.action) +
+                       ", \"joint\": " + io::json_string(r.joint) + ", \"rms\": " +
+                       json_numbers(r.rms) + ", \"share\": " + json_numbers(r.share) + "}");
+      }
+    }
+  }
+  return "{\n  \"provenance\": [" + join(prov, ", ") + "],\n  \"protocol\": " +
+         io::json_string(window_protocol_name(options.protocol.windows)) +
+         ",\n  \"description\": " + io::json_string(describe(options.protocol)) +
+         ",\n  \"horizons_ms\": [" + join(horizons, ", ") + "],\n  \"notes\": [" +
+         join(notes, ", ") + "],\n  \"joints\": [\n" + join(rows, ",\n") + "\n  ]\n}\n";
 }
 
 namespace {

@@ -35,6 +35,21 @@ std::string report_markdown(const std::vector<ModelResults>& results, const Repo
 std::string report_csv(const std::vector<ModelResults>& results, const ReportOptions& options);
 std::string report_json(const std::vector<ModelResults>& results, const ReportOptions& options);
 
+// The Euler error split over the joints (erd eval --per-joint), Euler results only: for every
+// model and testable action, each compared joint's RMS angle error over the windows at every
+// horizon, sqrt(mean_i |joint j's differences|^2), and its share of the mean of e_i(t)^2; the
+// shares of a horizon add up to 1, and the "all joints" row is the RMS of e_i(t) (at least the
+// mean error of the main table). joint_names[j] names joint j (Euler angles in dims 3j+3..3j+5).
+std::string report_joints_markdown(const std::vector<ModelResults>& results,
+                                   const ReportOptions& options,
+                                   const std::vector<std::string>& joint_names);
+std::string report_joints_csv(const std::vector<ModelResults>& results,
+                              const ReportOptions& options,
+                              const std::vector<std::string>& joint_names);
+std::string report_joints_json(const std::vector<ModelResults>& results,
+                               const ReportOptions& options,
+                               const std::vector<std::string>& joint_names);
+
 // Several protocols or metrics in one report: a summary first (per protocol and metric, each
 // model's mean over the testable actions beside the published means of the same protocol),
 // then each one's full report. options.protocol is ignored (each Evaluation has its own).
