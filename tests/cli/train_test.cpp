@@ -468,6 +468,19 @@ TEST(CliTrain, AFineTuneStartsFromTheFileItsStatisticsAndItsHeldOutTailsOnRealDa
             2);
   EXPECT_NE(log.find("--init differ"), std::string::npos) << log;
 
+  // A posture jitter is part of the recipe: saved in the checkpoint, fixed for a resume.
+  const auto j = tmp.path() / "j";
+  ASSERT_EQ(run(tune + s4 + " --posture-jitter 0.5 --iterations 1 --out " + j.string(), &log), 0)
+      << log;
+  const std::string jittered =
+      io::read_safetensors(j / "checkpoint.safetensors").meta("erd.train_config").value_or("");
+  EXPECT_NE(jittered.find("\"posture_jitter\":0.5"), std::string::npos) << jittered;
+  EXPECT_EQ(recipe.find("posture_jitter"), std::string::npos) << recipe;
+  EXPECT_EQ(run(tune + s4 + " --posture-jitter 0.2 --iterations 2 --resume --out " + j.string(),
+                &log),
+            2);
+  EXPECT_NE(log.find("--posture-jitter differ"), std::string::npos) << log;
+
   // An average carries its snapshots' --holdout.
   const auto avg = tmp.path() / "avg.safetensors";
   ASSERT_EQ(run("export -q --average --half --model " + s4 + "," +
@@ -491,6 +504,8 @@ TEST(CliTrain, AFineTuneStartsFromTheFileItsStatisticsAndItsHeldOutTailsOnRealDa
                 &log),
             2);
   EXPECT_NE(log.find("is an lstm3lr and this run's --model is erd"), std::string::npos) << log;
+  EXPECT_EQ(run("train -q --model crbm --posture-jitter 0.5" + data + other, &log), 2);
+  EXPECT_NE(log.find("--posture-jitter: for erd, erd-gmm and lstm3lr"), std::string::npos) << log;
   EXPECT_EQ(run("train -q --model lstm3lr --validate-every 0" + data + " --init " + s4 + other,
                 &log),
             2);

@@ -57,8 +57,8 @@ TEST(Windows, BatchesAreNextFrameTargetsAndNoiseTouchesInputsOnly) {
   const auto w = make_windows(source, spec);
   const auto order = epoch_order(static_cast<Index>(w.size()), 1, 0);
   std::vector<float> x(12 * 2 * 3), y(x.size()), xn(x.size()), yn(x.size());
-  fill_batch(source, w, order, 0, 2, spec, 0.0, 1, 0, x.data(), y.data());
-  fill_batch(source, w, order, 0, 2, spec, 0.5, 1, 0, xn.data(), yn.data());
+  fill_batch(source, w, order, 0, 2, spec, 0.0, 0.0, 1, 0, x.data(), y.data());
+  fill_batch(source, w, order, 0, 2, spec, 0.5, 0.0, 1, 0, xn.data(), yn.data());
   const Window& first = w[order[0]];
   for (Index t = 0; t < 12; ++t) {
     EXPECT_EQ(x[(t * 2) * 3], streams[first.stream](first.start + t, 0));
@@ -69,6 +69,34 @@ TEST(Windows, BatchesAreNextFrameTargetsAndNoiseTouchesInputsOnly) {
   for (Index r = 0; r < 24; ++r) noisy_frames += x[r * 3] != xn[r * 3];
   EXPECT_GT(noisy_frames, 4);   // about half of 24
   EXPECT_LT(noisy_frames, 20);
+}
+
+TEST(Windows, PostureJitterShiftsAWholeWindowAndLeavesTheNoiseAsItWas) {
+  const auto streams = sine_streams(2, 40, 3);
+  const data::MemoryStreams source(streams);
+  const WindowSpec spec{12, 2, 5};
+  const auto w = make_windows(source, spec);
+  const auto order = epoch_order(static_cast<Index>(w.size()), 1, 0);
+  const Index L = 12, B = 2, D = 3;
+  std::vector<float> x(L * B * D), y(x.size()), xj(x.size()), yj(x.size());
+  fill_batch(source, w, order, 0, B, spec, 0.5, 0.0, 1, 0, x.data(), y.data());
+  fill_batch(source, w, order, 0, B, spec, 0.5, 0.3, 1, 0, xj.data(), yj.data());
+  std::vector<float> offsets;
+  for (Index b = 0; b < B; ++b) {
+    for (Index d = 0; d < D; ++d) {
+      const float offset = yj[b * D + d] - y[b * D + d];
+      EXPECT_NE(offset, 0.0f);
+      offsets.push_back(offset);
+      for (Index t = 0; t < L; ++t) {
+        const Index r = (t * B + b) * D + d;
+        // The same offset on every frame, inputs and targets, on top of the same noise.
+        EXPECT_NEAR(yj[r] - y[r], offset, 1e-6);
+        EXPECT_NEAR(xj[r] - x[r], offset, 1e-6);
+      }
+    }
+  }
+  // One draw per window and dim, not one per batch.
+  EXPECT_NE(offsets[0], offsets[D]);
 }
 
 TEST(Windows, EpochOrderIsAPermutationThatChangesWithTheEpoch) {

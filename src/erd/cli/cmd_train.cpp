@@ -138,6 +138,12 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
   cmd->add_option("--clip", f.clip, "Global gradient-norm clip")->capture_default_str();
   cmd->add_option("--noise", f.noise, "ITERATION:STD,...: the denoising curriculum on the inputs")
       ->capture_default_str();
+  cmd->add_option("--posture-jitter", f.posture_jitter,
+                  "erd, erd-gmm, lstm3lr: add one N(0, STD^2) offset per window and dim "
+                  "(normalised units) to all its frames, inputs and targets, as if from a "
+                  "subject of another posture (ours, not the paper's; 0: none)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
   cmd->add_option("--encoder", f.encoder, "Encoder sizes, e.g. 500r,500 (r: ReLU), or none");
   cmd->add_option("--lstm", f.lstm, "LSTM sizes, e.g. 1000,1000");
   cmd->add_option("--decoder", f.decoder, "Decoder sizes, e.g. 500r,100r, or none");
@@ -235,7 +241,7 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
   // resumed run is the run it continues. Only the length and the cadence may change.
   for (const char* name :
        {"--actions", "--batch", "--seq", "--stride", "--optimizer", "--lr", "--lr-drops",
-        "--momentum", "--clip", "--noise", "--encoder", "--lstm", "--decoder", "--bptt-truncate",
+        "--momentum", "--clip", "--noise", "--posture-jitter", "--encoder", "--lstm", "--decoder", "--bptt-truncate",
         "--gmm-components",
         "--gmm-pad", "--seed", "--crbm-hidden", "--crbm-order", "--gpdm-frames", "--gpdm-start",
         "--gpdm-balance",
@@ -787,6 +793,9 @@ int run_train(const TrainFlags& f, bool quiet) {
   ERD_CHECK(f.keep_every == 0 || (f.model != "crbm" && f.model != "gpdm" && f.model != "mlp"),
             ErrorKind::kInvalidArgument, "--keep-every: snapshots are for erd, erd-gmm and "
             "lstm3lr (the ", f.model, " writes its checkpoints only)");
+  ERD_CHECK(f.posture_jitter == 0.0 || (f.model != "crbm" && f.model != "gpdm" && f.model != "mlp"),
+            ErrorKind::kInvalidArgument, "--posture-jitter: for erd, erd-gmm and lstm3lr (the ",
+            f.model, " trains without it)");
   if (f.model == "crbm") return run_crbm_train(f, quiet);
   if (f.model == "gpdm") return run_gpdm_train(f, quiet);
   if (f.model == "mlp") return run_mlp_train(f, quiet);
@@ -799,6 +808,7 @@ int run_train(const TrainFlags& f, bool quiet) {
   tc.lr = {f.lr, parse_schedule(f.lr_drops, "--lr-drops")};
   tc.clip = f.clip;
   tc.noise = parse_schedule(f.noise, "--noise");
+  tc.posture_jitter = f.posture_jitter;
   tc.seed = f.seed;
   tc.init = f.init;
   ERD_CHECK(f.checkpoint_every >= 1, ErrorKind::kInvalidArgument,
@@ -844,6 +854,7 @@ int run_train(const TrainFlags& f, bool quiet) {
     if (asked.lr.boundaries != tc.lr.boundaries) changed.push_back("--lr-drops");
     if (asked.clip != tc.clip) changed.push_back("--clip");
     if (asked.noise != tc.noise) changed.push_back("--noise");
+    if (asked.posture_jitter != tc.posture_jitter) changed.push_back("--posture-jitter");
     if (asked.seed != tc.seed) changed.push_back("--seed");
     if (asked.init != tc.init) changed.push_back("--init");
     // The held-out frames decide the training data, which is read before the checkpoint, so
@@ -873,6 +884,7 @@ int run_train(const TrainFlags& f, bool quiet) {
               << " windows of " << tc.windows.length << " frames, batch " << tc.batch << ", "
               << tc.iterations << " iterations";
     if (dist::size() > 1) std::cerr << ", " << dist::size() << " MPI ranks";
+    if (tc.posture_jitter > 0.0) std::cerr << ", posture jitter " << tc.posture_jitter;
     for (const auto& n : net_data.notes) std::cerr << "; " << n;
     std::cerr << (resumed ? "; resuming at iteration " + std::to_string(trainer.state().iteration)
                           : "")

@@ -169,6 +169,10 @@ std::string train_config_to_json(const TrainConfig& t) {
   };
   // Only a fine-tune names its start, so that the files of earlier runs read the same.
   if (!t.init.empty()) members.emplace_back("init", JsonValue::string(t.init));
+  // Likewise the posture jitter: files without it trained without it.
+  if (t.posture_jitter > 0.0) {
+    members.emplace_back("posture_jitter", JsonValue::number(t.posture_jitter));
+  }
   return io::to_json(JsonValue::object(std::move(members)));
 }
 
@@ -199,6 +203,7 @@ TrainConfig train_config_from_json(const std::string& json, const std::string& s
   }
   t.seed = io::json_member(v, "seed", source).as_uint64().value_or(1);
   if (const JsonValue* i = v.find("init")) t.init = i->as_string();
+  if (const JsonValue* j = v.find("posture_jitter")) t.posture_jitter = j->as_double();
   return t;
 }
 
@@ -287,8 +292,7 @@ void read_param_tensors(const io::Safetensors& st, nn::ParamStore& ps, const std
               ", which the configuration needs");
     const io::Tensor& t = *found;
     ERD_CHECK(t.shape == std::vector<std::int64_t>(e.shape.begin(), e.shape.end()),
-              ErrorKind::kShape, source, ": ", name,
-              " has the wrong shape for the configuration");
+              ErrorKind::kShape, source, ": ", name, " has the wrong shape for the configuration");
     const std::vector<float> v = t.as_f32();
     std::copy(v.begin(), v.end(), ps.param(h));
   }

@@ -63,8 +63,8 @@ StepReport Trainer::step() {
     x_.resize(static_cast<std::size_t>(L * shard.count * D));
     y_.resize(static_cast<std::size_t>(L * shard.count * D));
     fill_batch(*streams_, windows_, order_, state_.position + shard.begin, shard.count,
-               config_.windows, state_.epoch_noise, config_.seed, state_.epoch, x_.data(),
-               y_.data());
+               config_.windows, state_.epoch_noise, config_.posture_jitter, config_.seed,
+               state_.epoch, x_.data(), y_.data());
     model_.forward(x_.data(), L, shard.count);
     local_loss = model_.loss(y_.data());
     model_.backward();

@@ -37,6 +37,8 @@ struct TrainConfig {
   std::vector<std::pair<long long, double>> noise = {{0, 1e-5},   {250, 0.01}, {500, 0.05},
                                                      {1000, 0.1}, {1300, 0.2}, {2000, 0.3},
                                                      {2500, 0.5}, {3300, 0.7}};
+  // Std of the posture jitter in normalised units (train/windows.h); 0, the reference: none.
+  double posture_jitter = 0.0;
   std::uint64_t seed = 1;
   // The model file a fine-tune started from (erd train --init; its parameters at iteration
   // 0, a fresh optimiser); empty for a random initialisation.

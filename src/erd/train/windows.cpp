@@ -30,7 +30,8 @@ std::vector<Index> epoch_order(Index windows, std::uint64_t seed, Index epoch) {
 
 void fill_batch(const data::Streams& streams, const std::vector<Window>& windows,
                 const std::vector<Index>& order, Index begin, Index batch, const WindowSpec& spec,
-                double noise_std, std::uint64_t seed, Index epoch, float* x, float* y) {
+                double noise_std, double posture_std, std::uint64_t seed, Index epoch, float* x,
+                float* y) {
   ERD_CHECK(begin >= 0 && begin + batch <= static_cast<Index>(order.size()),
             ErrorKind::kInvalidArgument, "fill_batch: windows [", begin, ", ", begin + batch,
             ") outside the epoch of ", order.size());
@@ -40,6 +41,15 @@ void fill_batch(const data::Streams& streams, const std::vector<Window>& windows
   for (Index b = 0; b < batch; ++b) {
     const Window& w = windows[order[begin + b]];
     streams.read(w.stream, w.start, L + 1, rows.data());
+    if (posture_std > 0.0) {
+      // A stream of its own, so that the curriculum noise is the same with and without it.
+      Rng jitter =
+          Rng(seed).split("posture").split(std::to_string(epoch) + "/" + std::to_string(begin + b));
+      for (Index d = 0; d < D; ++d) {
+        const auto offset = static_cast<float>(posture_std * jitter.normal());
+        for (Index t = 0; t <= L; ++t) rows[static_cast<std::size_t>(t * D + d)] += offset;
+      }
+    }
     // Noise of window (epoch, position in the shuffled order): independent of batch size.
     Rng rng =
         Rng(seed).split("noise").split(std::to_string(epoch) + "/" + std::to_string(begin + b));

@@ -8,6 +8,12 @@
 // curriculum adds N(0, std^2) to every dim of a randomly chosen half of the input frames
 // (a fair coin per frame and window), fresh each epoch; targets stay clean.
 //
+// Posture jitter (ours, not the reference's; off by default): one offset per window and dim,
+// N(0, std^2) in normalised units, added to all its frames, inputs and targets alike. It
+// simulates a subject whose resting posture the network has not seen: a network trained on
+// six subjects otherwise learns their mean posture and pulls an unseen subject's first
+// predicted frame towards it (results/erd_posture_pull.md).
+//
 // Everything random is a function of (seed, epoch), so a resumed run rebuilds exactly the
 // batches an uninterrupted one would have seen.
 #pragma once
@@ -38,10 +44,12 @@ std::vector<Window> make_windows(const data::Streams& streams, const WindowSpec&
 std::vector<Index> epoch_order(Index windows, std::uint64_t seed, Index epoch);
 
 // Fills x and y ([L, B, D], time-major) for windows order[begin .. begin + B), adding the
-// curriculum noise of this epoch with standard deviation noise_std (0: none). Each window's
-// L + 1 rows are read from `streams` once (from disk for a store).
+// curriculum noise of this epoch with standard deviation noise_std (0: none) and the posture
+// jitter posture_std (0: none). Each window's L + 1 rows are read from `streams` once (from
+// disk for a store).
 void fill_batch(const data::Streams& streams, const std::vector<Window>& windows,
                 const std::vector<Index>& order, Index begin, Index batch, const WindowSpec& spec,
-                double noise_std, std::uint64_t seed, Index epoch, float* x, float* y);
+                double noise_std, double posture_std, std::uint64_t seed, Index epoch, float* x,
+                float* y);
 
 }  // namespace erd::train
