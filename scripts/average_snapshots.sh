@@ -7,14 +7,19 @@
 # too, for reference): first,last,snapshots,score, where score is erd train's held-out score
 # (the mean over the actions of the mean over the six standard horizons). The lowest-scoring
 # average of MIN or more snapshots is kept as RUN/average-best.safetensors (F32; its
-# provenance lists the snapshots) and named on stderr.
+# provenance lists the snapshots) and named on stderr. HOLDOUT is the run's --holdout frame
+# count, or subject:S for a run trained with --holdout-subject S.
 #
 #   bash scripts/average_snapshots.sh runs/erd-b100-ho-s2 150 walking,eating,smoking 2 3200 > swa.csv
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 run="${1:?usage: average_snapshots.sh RUN HOLDOUT ACTIONS [MIN [FROM]]}"
-holdout="${2:?holdout frames, as the run was trained with}"
+holdout="${2:?held-out frames or subject:S, as the run was trained with}"
+case "$holdout" in
+  subject:*) held=(--holdout-subject "${holdout#subject:}") ;;
+  *) held=(--holdout "$holdout") ;;
+esac
 actions="${3:?actions, as the run was trained with}"
 min="${4:-2}"
 from="${5:-0}"
@@ -31,7 +36,7 @@ trap 'rm -rf "$tmp"' EXIT
 
 # erd train's held-out score of one model file, from the stable CSV form of erd eval.
 score() {
-  "$erd" --threads "$threads" eval -q --holdout "$holdout" --actions "$actions" --model "$1" \
+  "$erd" --threads "$threads" eval -q "${held[@]}" --actions "$actions" --model "$1" \
     --format csv | awk -F, 'NR > 1 && $3 == "ok" {
       s = 0; for (i = 4; i <= NF; ++i) s += $i; total += s / (NF - 3); n++ }
       END { if (n == 0) exit 1; printf "%.6f\n", total / n }'

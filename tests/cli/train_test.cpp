@@ -366,8 +366,9 @@ TEST(CliTrain, SnapshotsAreScoredOnTheHeldOutTailsAndAveragedOnRealData) {
                 &log),
             0)
       << log;
-  EXPECT_NE(log.find("the held-out tails of the training files (erd train --holdout; not subject "
-                     "5), every start 50 frames apart"),
+  EXPECT_NE(log.find("the held-out data of the training set (erd train --holdout: the tails of "
+                     "the training files, or --holdout-subject: all files of one subject; not "
+                     "subject 5), every start 50 frames apart"),
             std::string::npos)
       << log;
   // The score erd train logged for iteration 4, the mean of the 2 x 6 numbers, is named.
@@ -415,6 +416,75 @@ TEST(CliTrain, SnapshotsAreScoredOnTheHeldOutTailsAndAveragedOnRealData) {
             2);
   EXPECT_NE(log.find("--keep-every: snapshots are for erd, erd-gmm and lstm3lr"), std::string::npos)
       << log;
+}
+
+// --holdout-subject: a training subject held out whole is validated on as the tails are, erd
+// eval --holdout-subject scores a model on the same windows, and the choice is part of the run.
+TEST(CliTrain, AHeldOutSubjectIsValidatedOnAndScoredByEvalOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  erd::testing::TempDir tmp;
+  const std::string data = " --data " + dir.string() + " --actions walking,eating";
+  const auto a = tmp.path() / "a";
+  const std::string base = "train -q --model lstm3lr --lstm 16,16 --batch 4 --seq 30 "
+                           "--checkpoint-every 2 --seed 3 --validate-every 2 --keep-every 2";
+  std::string log;
+  ASSERT_EQ(run(base + " --holdout-subject 9 --iterations 2" + data + " --out " + a.string(), &log),
+            0)
+      << log;
+  const std::string holdout = erd::testing::read_text(a / "holdout.csv");
+  const std::string provenance =
+      io::read_safetensors(a / "snapshot-2.safetensors").meta("erd.provenance").value_or("");
+  EXPECT_NE(provenance.find("\"holdout_subject\":9"), std::string::npos) << provenance;
+  ASSERT_EQ(run("eval -q --holdout-subject 9 --format csv" + data + " --model " +
+                    (a / "snapshot-2.safetensors").string(),
+                &log),
+            0)
+      << log;
+  for (const std::string action : {"walking", "eating"}) {
+    const std::vector<double> got = csv_numbers(line_with(log, "," + action + ",ok,"), 3);
+    const std::vector<double> want = csv_numbers(line_with(holdout, "\n2," + action + ","), 2);
+    ASSERT_EQ(got.size(), 6u) << log;
+    ASSERT_EQ(want.size(), 6u) << holdout;
+    for (std::size_t h = 0; h < 6; ++h) EXPECT_NEAR(got[h], want[h], 1e-12) << action << " " << h;
+  }
+  // Other windows than the tails': subject 9's whole files.
+  ASSERT_EQ(run("eval -q --holdout 150 --format csv" + data + " --model " +
+                    (a / "snapshot-2.safetensors").string(),
+                &log),
+            0)
+      << log;
+  EXPECT_NE(csv_numbers(line_with(log, ",walking,ok,"), 3),
+            csv_numbers(line_with(holdout, "\n2,walking,"), 2));
+
+  // The held-out part is fixed for a resume and a fine-tune, and one at a time.
+  EXPECT_EQ(run(base + " --holdout 150 --iterations 4 --resume" + data + " --out " + a.string(),
+                &log),
+            2);
+  EXPECT_NE(log.find("was trained with --holdout-subject 9; --resume needs the same (now "
+                     "--holdout 150)"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(run("train -q --model lstm3lr --batch 4 --seq 30 --checkpoint-every 1 "
+                "--validate-every 1 --holdout-subject 11 --iterations 1" + data + " --init " +
+                    (a / "snapshot-2.safetensors").string() + " --out " +
+                    (tmp.path() / "b").string(),
+                &log),
+            2);
+  EXPECT_NE(log.find("a fine-tune of it needs the same (now --holdout-subject 11)"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(run(base + " --holdout-subject 9 --holdout 150 --iterations 2" + data + " --out " +
+                    (tmp.path() / "c").string(),
+                &log),
+            2);
+  EXPECT_NE(log.find("hold out a subject or the tails of every file, not both"), std::string::npos)
+      << log;
+  EXPECT_EQ(run(base + " --holdout-subject 5 --iterations 2" + data + " --out " +
+                    (tmp.path() / "d").string(),
+                &log),
+            2);
+  EXPECT_EQ(run("eval -q --holdout-subject 9 --holdout 150" + data, &log), 2);
+  EXPECT_NE(log.find("one held-out set at a time"), std::string::npos) << log;
 }
 
 // A fine-tune (--init) of the ERD family starts from the file exactly: at learning rate 0 its
@@ -509,7 +579,7 @@ TEST(CliTrain, AFineTuneStartsFromTheFileItsStatisticsAndItsHeldOutTailsOnRealDa
   EXPECT_EQ(run("train -q --model lstm3lr --validate-every 0" + data + " --init " + s4 + other,
                 &log),
             2);
-  EXPECT_NE(log.find("was trained with --holdout 150; a fine-tune of it needs the same (now 0)"),
+  EXPECT_NE(log.find("was trained with --holdout 150; a fine-tune of it needs the same (now --holdout 0)"),
             std::string::npos)
       << log;
 }

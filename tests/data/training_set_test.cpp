@@ -1,6 +1,7 @@
 // The held-out tails of a training set (TrainingSetSpec::holdout_frames): the last frames of
 // every file, the same instants in both phases, left out of the training streams and of the
-// normalisation statistics. Synthetic files, so no data set is needed.
+// normalisation statistics; and a held-out subject (holdout_subject): all its files, nothing of
+// them trained on or in the statistics. Synthetic files, so no data set is needed.
 #include "erd/data/training_set.h"
 
 #include <gtest/gtest.h>
@@ -76,6 +77,60 @@ TEST(TrainingSet, HeldOutTailsAreTheLastFramesOfEveryFileInBothPhases) {
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
     EXPECT_NE(std::string(e.what()).find("S1/walking_1: 801 frames"), std::string::npos) << e.what();
+  }
+}
+
+TEST(TrainingSet, AHeldOutSubjectIsLeftOutWholeAndIsTheHeldOutData) {
+  erd::testing::TempDir tmp;
+  erd::testing::write_text(tmp.path() / "S1/walking_1.txt", erd::testing::synthetic_h36m_text(801, 1));
+  erd::testing::write_text(tmp.path() / "S9/walking_1.txt", erd::testing::synthetic_h36m_text(700, 2));
+  erd::testing::write_text(tmp.path() / "S9/eating_2.txt", erd::testing::synthetic_h36m_text(600, 3));
+  erd::testing::write_text(tmp.path() / "S1/eating_1.txt", erd::testing::synthetic_h36m_text(500, 4));
+  const H36mDataset dataset(tmp.path());
+  TrainingSetSpec spec;
+  spec.subjects = {1, 9};
+  spec.actions = {"walking", "eating"};
+  spec.drop_test_duplicates = false;
+  spec.holdout_subject = 9;
+  NullProgress quiet;
+  const TrainingSet set = build_training_set(dataset, spec, quiet);
+  const Frames s1w = dataset.load({1, "walking", 1}).frames, s1e = dataset.load({1, "eating", 1}).frames;
+  const Frames s9w = dataset.load({9, "walking", 1}).frames, s9e = dataset.load({9, "eating", 2}).frames;
+
+  ASSERT_EQ(set.stream_names.size(), 4u);
+  for (const auto& n : set.stream_names) EXPECT_EQ(n.rfind("S1/", 0), 0u) << n;
+  EXPECT_EQ(set.raw_frames, 801 + 500);
+  ASSERT_EQ(set.holdout.size(), 4u);
+  EXPECT_EQ(set.holdout[0].name, "S9/walking_1 (even)");
+  EXPECT_EQ(set.holdout[0].action, "walking");
+  EXPECT_EQ(set.holdout[1].name, "S9/walking_1 (phase 1)");
+  EXPECT_EQ(set.holdout[2].action, "eating");
+  EXPECT_EQ(set.holdout[0].frames.rows(), 350);  // the whole file at 25 fps
+  EXPECT_EQ(set.holdout[3].frames.rows(), 300);
+  expect_row(set.holdout[0].frames, 349, s9w, 698);
+  expect_row(set.holdout[3].frames, 0, s9e, 1);
+  // The statistics are subject 1's alone.
+  const std::vector<const Frames*> kept = {&s1w, &s1e};
+  EXPECT_EQ(set.norm.mean, compute_norm_stats(kept).mean);
+  EXPECT_EQ(set.norm.std, compute_norm_stats(kept).std);
+
+  // Misuse is named: a subject that is not trained on, or one without files of the actions.
+  spec.holdout_subject = 7;
+  try {
+    build_training_set(dataset, spec, quiet);
+    ADD_FAILURE() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("subject 7 is not a training subject"), std::string::npos)
+        << e.what();
+  }
+  spec.subjects = {1, 7, 9};
+  try {
+    build_training_set(dataset, spec, quiet);
+    ADD_FAILURE() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("subject 7 has no files of these actions"),
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -74,6 +74,11 @@ CLI::App* add_eval(CLI::App& app, EvalFlags& flags) {
                   "subject 5: the held-out tails of erd train --holdout N, windows every 50 "
                   "frames as there (model selection without the test subject)")
       ->check(CLI::Range(150, 1000000));
+  cmd->add_option("--holdout-subject", flags.holdout_subject,
+                  "Evaluate on all files of this training subject for --actions instead of "
+                  "subject 5: the held-out data of erd train --holdout-subject, windows every 50 "
+                  "frames as there")
+      ->check(CLI::IsMember({1, 6, 7, 8, 9, 11}));
   cmd->add_option("--actions", flags.actions,
                   "Comma-separated actions, or all (15; untestable ones are listed as gaps)")
       ->capture_default_str();
@@ -176,8 +181,9 @@ eval::ModelResults mean_of_seeds(const std::vector<eval::ModelResults>& seeds, s
   return mean;
 }
 
-// The held-out tails of erd train --holdout: the same training files (test duplicates left
-// out unless kept), the same last frames, windows every 50 frames as erd train makes them.
+// The held-out data of erd train --holdout (the last frames of every training file) or
+// --holdout-subject (all files of that subject): the same files (test duplicates left out
+// unless kept), the same frames, windows every 50 frames as erd train makes them.
 eval::TestSet holdout_windows(const data::H36mDataset& dataset,
                               const std::vector<std::string>& actions, const EvalFlags& flags,
                               ProgressSink& progress) {
@@ -185,6 +191,7 @@ eval::TestSet holdout_windows(const data::H36mDataset& dataset,
   spec.actions = actions;
   spec.drop_test_duplicates = !flags.predictor.keep_test_duplicates;
   spec.holdout_frames = flags.holdout;
+  spec.holdout_subject = flags.holdout_subject;
   return eval::holdout_test_set(data::build_training_set(dataset, spec, progress).holdout,
                                 eval::kHoldoutStride);
 }
@@ -209,11 +216,17 @@ int run_eval(const EvalFlags& flags, bool quiet) {
   std::vector<eval::WindowProtocol> window_protocols;
   for (const auto& p : split_commas(flags.protocol))
     window_protocols.push_back(eval::parse_window_protocol(p));
+  ERD_CHECK(flags.holdout == 0 || flags.holdout_subject == 0, ErrorKind::kInvalidArgument,
+            "--holdout and --holdout-subject: one held-out set at a time");
+  ERD_CHECK(flags.holdout_subject == 0 || (!flags.store && flags.protocol == "srnn8"),
+            ErrorKind::kInvalidArgument,
+            "--holdout-subject chooses its own windows (the subject's files); it goes with "
+            "neither --store nor --protocol");
   ERD_CHECK(flags.holdout == 0 || (!flags.store && flags.protocol == "srnn8"),
             ErrorKind::kInvalidArgument,
             "--holdout chooses its own windows (the training files' tails); it goes with neither "
             "--store nor --protocol");
-  if (flags.holdout > 0) window_protocols = {eval::WindowProtocol::kHoldout};
+  if (flags.holds_out()) window_protocols = {eval::WindowProtocol::kHoldout};
   std::vector<eval::Metric> metrics;
   for (const auto& m : split_commas(flags.metric)) metrics.push_back(eval::parse_metric(m));
   ERD_CHECK(!flags.per_joint || (metrics == std::vector{eval::Metric::kEuler} &&
@@ -245,6 +258,14 @@ int run_eval(const EvalFlags& flags, bool quiet) {
     if (!quiet) std::cerr << "note: " << note << "\n";
     options.notes.push_back(note);
   };
+  if (flags.holdout_subject > 0) {
+    add_note("held-out data: all files of subject " + std::to_string(flags.holdout_subject) +
+             " (erd train --holdout-subject " + std::to_string(flags.holdout_subject) + ")");
+  } else if (flags.holdout > 0) {
+    add_note("held-out data: the last " + std::to_string(flags.holdout) +
+             " frames of every training file (erd train --holdout " +
+             std::to_string(flags.holdout) + ")");
+  }
   std::vector<eval::Evaluation> evaluations;
   for (const auto windows : window_protocols) {
     // Predictors are made afresh for each window protocol: a stochastic one (the CRBM) draws
@@ -270,11 +291,11 @@ int run_eval(const EvalFlags& flags, bool quiet) {
     }
     eval::TestProtocol protocol;
     protocol.windows = windows;
-    protocol.stride = flags.holdout ? eval::kHoldoutStride : flags.stride;
+    protocol.stride = flags.holds_out() ? eval::kHoldoutStride : flags.stride;
     std::vector<std::string> left_out;
     const eval::TestSet test =
         store            ? eval::load_store_test_set(*store, flags.stride, &left_out)
-        : flags.holdout  ? holdout_windows(*dataset, actions, flags, progress)
+        : flags.holds_out() ? holdout_windows(*dataset, actions, flags, progress)
                          : eval::load_test_set(*dataset, actions, progress, protocol);
     if (!left_out.empty()) {
       options.notes.push_back(std::to_string(left_out.size()) +
@@ -305,7 +326,7 @@ int run_eval(const EvalFlags& flags, bool quiet) {
       auto per_metric = eval::evaluate_metrics(e.made.predict, test, metrics, progress, e.made.predict_batch);
       // The one number erd train selects on, so that a model file can be ranked against the
       // run's holdout.csv without adding up the table.
-      for (std::size_t m = 0; flags.holdout > 0 && m < metrics.size(); ++m) {
+      for (std::size_t m = 0; flags.holds_out() && m < metrics.size(); ++m) {
         if (metrics[m] != eval::Metric::kEuler) continue;
         char line[64];
         std::snprintf(line, sizeof line, "%.4f", HoldoutLog::measure(per_metric[m]).score);

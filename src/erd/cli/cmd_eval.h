@@ -21,6 +21,8 @@ struct EvalFlags {
   DataFlags data;
   std::optional<std::string> store;  // a data set of erd dataset: its held-out streams
   int holdout = 0;  // > 0: the last `holdout` frames of the training files (erd train --holdout)
+  int holdout_subject = 0;  // > 0: all files of this training subject (--holdout-subject)
+  bool holds_out() const { return holdout > 0 || holdout_subject > 0; }
   std::string models = "zero-velocity";
   std::string actions = "all";
   std::string horizons = "80,160,320,400,560,1000";

@@ -226,6 +226,12 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
                   "least 150, one window of 50 observed and 100 predicted frames)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--holdout-subject", f.holdout_subject,
+                  "erd, erd-gmm, lstm3lr: hold out this training subject whole instead (its "
+                  "files neither trained on nor in the statistics; windows every 50 frames), "
+                  "validated on and kept best of as with --holdout: a posture the network has "
+                  "not seen, as subject 5's")
+      ->check(CLI::IsMember({1, 6, 7, 8, 9, 11}));
   cmd->add_option("--keep-every", f.keep_every,
                   "erd, erd-gmm, lstm3lr: also keep the parameters of every N-th iteration as "
                   "snapshot-<iteration>.safetensors in the run folder, a model file each (for "
@@ -317,18 +323,25 @@ std::string training_actions(const TrainFlags& f) {
   return f.model == "gpdm" ? "walking" : "walking,eating,smoking";
 }
 
+// Whether this run validates on held-out data (--holdout or --holdout-subject).
+bool holds_out(const TrainFlags& f) { return f.holdout > 0 || f.holdout_subject > 0; }
+
 // The erd.provenance of a model trained here (erd eval reads its "actions" to name the
 // evaluated actions a model never saw). `step` names what `done` counts: "iteration" for the
 // networks, "epoch" for the CRBM. A --store model records "" as its actions.
 std::string training_provenance(const TrainFlags& f, double fps, const char* step, long long done) {
   using io::JsonValue;
-  return io::to_json(
-      JsonValue::object({{"seed", JsonValue::integer(static_cast<std::int64_t>(f.seed))},
-                         {"actions", JsonValue::string(f.store.empty() ? training_actions(f) : "")},
-                         {"store", JsonValue::string(f.store)},
-                         {"fps", JsonValue::number(fps)},
-                         {"holdout", JsonValue::integer(f.holdout)},
-                         {step, JsonValue::integer(done)}}));
+  JsonValue::Object members = {
+      {"seed", JsonValue::integer(static_cast<std::int64_t>(f.seed))},
+      {"actions", JsonValue::string(f.store.empty() ? training_actions(f) : "")},
+      {"store", JsonValue::string(f.store)},
+      {"fps", JsonValue::number(fps)},
+      {"holdout", JsonValue::integer(f.holdout)}};
+  // Only a run that held a subject out says so, so that the files of earlier runs read the same.
+  if (f.holdout_subject > 0)
+    members.emplace_back("holdout_subject", JsonValue::integer(f.holdout_subject));
+  members.emplace_back(step, JsonValue::integer(done));
+  return io::to_json(JsonValue::object(std::move(members)));
 }
 
 // The training data of the networks: the Human3.6M files of the training actions (in
@@ -372,13 +385,17 @@ NetworkData load_network_data(const TrainFlags& f, ProgressSink& progress) {
   data::TrainingSetSpec spec;
   spec.actions = data::parse_actions(training_actions(f));
   spec.holdout_frames = f.holdout;
+  spec.holdout_subject = f.holdout_subject;
   d.set = data::build_training_set(dataset, spec, progress);
-  if (f.holdout > 0) {
+  if (holds_out(f)) {
     d.holdout = eval::holdout_test_set(d.set->holdout, eval::kHoldoutStride);
     Index windows = 0;
     for (const auto& a : d.holdout.actions) windows += static_cast<Index>(a.windows.size());
-    d.notes.push_back("held out: the last " + std::to_string(f.holdout) +
-                      " frames of every file (" + std::to_string(windows) + " windows)");
+    d.notes.push_back(
+        "held out: " +
+        (f.holdout > 0 ? "the last " + std::to_string(f.holdout) + " frames of every file"
+                       : "subject " + std::to_string(f.holdout_subject) + ", all its files") +
+        " (" + std::to_string(windows) + " windows)");
   }
   d.norm = d.set->norm;
   d.streams = static_cast<Index>(d.set->streams.size());
@@ -716,32 +733,55 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
   return 0;
 }
 
-// The --holdout a checkpoint was trained with (its provenance; files from before the flag
-// have none, which is 0). An average (erd export --average) has that of the files it
-// averages, which must agree.
-long long holdout_of(const io::JsonValue& p, const std::string& source) {
+// What a run held out: the last `frames` of every file (--holdout), or subject `subject`
+// whole (--holdout-subject), or nothing.
+struct HeldOutPart {
+  long long frames = 0;
+  int subject = 0;
+  bool operator==(const HeldOutPart&) const = default;
+  std::string flags() const {
+    return subject > 0 ? "--holdout-subject " + std::to_string(subject)
+                       : "--holdout " + std::to_string(frames);
+  }
+};
+
+HeldOutPart held_out_part(const TrainFlags& f) { return {f.holdout, f.holdout_subject}; }
+
+// What a checkpoint held out (its provenance; files from before the flags have none, which is
+// nothing). An average (erd export --average) has that of the files it averages, which must
+// agree.
+HeldOutPart holdout_of(const io::JsonValue& p, const std::string& source) {
   if (const io::JsonValue* sources = p.find("average_of"); sources != nullptr) {
-    std::optional<long long> shared;
+    std::optional<HeldOutPart> shared;
     for (const io::JsonValue& s : sources->as_array()) {
       const io::JsonValue* own = s.find("provenance");
-      const long long h = own != nullptr && own->is_object() ? holdout_of(*own, source) : 0;
+      const HeldOutPart h =
+          own != nullptr && own->is_object() ? holdout_of(*own, source) : HeldOutPart{};
       ERD_CHECK(!shared || *shared == h, ErrorKind::kInvalidArgument, source,
-                ": an average of files trained with different --holdout (", *shared, " and ", h,
-                ")");
+                ": an average of files trained with different held-out data (",
+                shared ? shared->flags() : "", " and ", h.flags(), ")");
       shared = h;
     }
-    return shared.value_or(0);
+    return shared.value_or(HeldOutPart{});
   }
-  const io::JsonValue* h = p.find("holdout");
-  if (h == nullptr) return 0;
-  const auto v = h->as_uint64();
-  ERD_CHECK(v.has_value() && *v < (1ULL << 40), ErrorKind::kParse, source,
-            ": erd.provenance holdout is not a frame count");
-  return static_cast<long long>(*v);
+  HeldOutPart out;
+  if (const io::JsonValue* h = p.find("holdout")) {
+    const auto v = h->as_uint64();
+    ERD_CHECK(v.has_value() && *v < (1ULL << 40), ErrorKind::kParse, source,
+              ": erd.provenance holdout is not a frame count");
+    out.frames = static_cast<long long>(*v);
+  }
+  if (const io::JsonValue* h = p.find("holdout_subject")) {
+    const auto v = h->as_uint64();
+    ERD_CHECK(v.has_value() && *v < 1000, ErrorKind::kParse, source,
+              ": erd.provenance holdout_subject is not a subject number");
+    out.subject = static_cast<int>(*v);
+  }
+  return out;
 }
 
-long long saved_holdout(const train::LoadedModel& m, const std::string& source) {
-  if (m.provenance.empty()) return 0;
+HeldOutPart saved_holdout(const train::LoadedModel& m, const std::string& source) {
+  if (m.provenance.empty()) return {};
   return holdout_of(io::parse_json(m.provenance, source + " (erd.provenance)"), source);
 }
 
@@ -767,10 +807,10 @@ void start_fine_tune(const TrainFlags& f, const train::LoadedModel& start, Netwo
   const std::string names = given_among(f, architecture_changes(f, c));
   ERD_CHECK(names.empty(), ErrorKind::kInvalidArgument, "--init ", f.init,
             ": the model configuration is the file's, and ", names, " differ from it");
-  const long long holdout = saved_holdout(start, f.init);
-  ERD_CHECK(holdout == f.holdout, ErrorKind::kInvalidArgument, "--init ", f.init,
-            " was trained with --holdout ", holdout, "; a fine-tune of it needs the same (now ",
-            f.holdout, ")");
+  const HeldOutPart holdout = saved_holdout(start, f.init);
+  ERD_CHECK(holdout == held_out_part(f), ErrorKind::kInvalidArgument, "--init ", f.init,
+            " was trained with ", holdout.flags(), "; a fine-tune of it needs the same (now ",
+            held_out_part(f).flags(), ")");
   data.norm = start.norm;
 }
 
@@ -788,8 +828,16 @@ int run_train(const TrainFlags& f, bool quiet) {
   ERD_CHECK(f.holdout == 0 || f.holdout >= 150, ErrorKind::kInvalidArgument,
             "--holdout ", f.holdout, ": a held-out window needs 150 frames (50 observed, 100 "
             "predicted)");
-  ERD_CHECK(f.patience == 0 || f.holdout > 0, ErrorKind::kInvalidArgument,
-            "--patience needs --holdout (the data it stops on)");
+  ERD_CHECK(f.holdout_subject == 0 || f.holdout == 0, ErrorKind::kInvalidArgument,
+            "--holdout-subject and --holdout: hold out a subject or the tails of every file, "
+            "not both");
+  ERD_CHECK(f.holdout_subject == 0 || (f.model != "crbm" && f.model != "gpdm" && f.model != "mlp"),
+            ErrorKind::kInvalidArgument, "--holdout-subject: early stopping is for erd, erd-gmm "
+            "and lstm3lr (the ", f.model, " has no use for it)");
+  ERD_CHECK(f.holdout_subject == 0 || f.store.empty(), ErrorKind::kInvalidArgument,
+            "--holdout-subject: a --store has its own held-out streams (erd dataset --test)");
+  ERD_CHECK(f.patience == 0 || holds_out(f), ErrorKind::kInvalidArgument,
+            "--patience needs --holdout or --holdout-subject (the data it stops on)");
   ERD_CHECK(f.keep_every == 0 || (f.model != "crbm" && f.model != "gpdm" && f.model != "mlp"),
             ErrorKind::kInvalidArgument, "--keep-every: snapshots are for erd, erd-gmm and "
             "lstm3lr (the ", f.model, " writes its checkpoints only)");
@@ -815,7 +863,7 @@ int run_train(const TrainFlags& f, bool quiet) {
             "--checkpoint-every must be >= 1");
   // best.safetensors is written only where a checkpoint is, so that a resumed run can
   // always redo the last validation from its checkpoint (see validate_holdout).
-  ERD_CHECK(f.holdout == 0 || (f.validate_every > 0 && f.validate_every % f.checkpoint_every == 0),
+  ERD_CHECK(!holds_out(f) || (f.validate_every > 0 && f.validate_every % f.checkpoint_every == 0),
             ErrorKind::kInvalidArgument, "--holdout needs --validate-every to be a multiple of "
             "--checkpoint-every (now ", f.validate_every, " and ", f.checkpoint_every, ")");
   const fs::path out = f.out.empty() ? fs::path("runs") / f.model : fs::path(f.out);
@@ -859,10 +907,10 @@ int run_train(const TrainFlags& f, bool quiet) {
     if (asked.init != tc.init) changed.push_back("--init");
     // The held-out frames decide the training data, which is read before the checkpoint, so
     // a resumed run must name them again rather than inherit them.
-    const long long saved = saved_holdout(*resumed, checkpoint.string());
-    ERD_CHECK(saved == f.holdout, ErrorKind::kInvalidArgument, checkpoint.string(),
-              " was trained with --holdout ", saved, "; --resume needs the same (now ", f.holdout,
-              ")");
+    const HeldOutPart saved = saved_holdout(*resumed, checkpoint.string());
+    ERD_CHECK(saved == held_out_part(f), ErrorKind::kInvalidArgument, checkpoint.string(),
+              " was trained with ", saved.flags(), "; --resume needs the same (now ",
+              held_out_part(f).flags(), ")");
     for (auto& flag : architecture_changes(f, model->config())) changed.push_back(std::move(flag));
     check_resumed_recipe(f, changed);
   } else if (fine_tune) {
@@ -939,7 +987,7 @@ int run_train(const TrainFlags& f, bool quiet) {
   // run killed between them resumes from that checkpoint, finds no row for it and validates
   // it again (the same parameters, the same numbers), so the log and the file agree.
   std::optional<HoldoutLog> holdout;
-  if (f.holdout > 0)
+  if (holds_out(f))
     holdout.emplace(out / "holdout.csv",
                     resumed ? std::optional<long long>(trainer.state().iteration) : std::nullopt,
                     f.patience, lead);

@@ -49,6 +49,7 @@ struct TrainFlags {
   // the parameters of the lowest held-out score. patience > 0 stops that many iterations
   // after the last improvement.
   long long holdout = 0;
+  int holdout_subject = 0;
   long long patience = 0;
   long long epochs = 2000;  // --model crbm: epochs of CD-1 (the reference's 2000)
   long long crbm_hidden = 150;

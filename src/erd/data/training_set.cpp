@@ -1,5 +1,7 @@
 #include "erd/data/training_set.h"
 
+#include <algorithm>
+
 #include "erd/core/error.h"
 
 namespace erd::data {
@@ -19,6 +21,13 @@ TrainingSet build_training_set(const H36mDataset& dataset, const TrainingSetSpec
             "no training files for these subjects and actions in ", dataset.root().string());
   ERD_CHECK(spec.holdout_frames >= 0, ErrorKind::kInvalidArgument,
             "training set: holdout_frames must be >= 0, got ", spec.holdout_frames);
+  ERD_CHECK(spec.holdout_subject == 0 || spec.holdout_frames == 0, ErrorKind::kInvalidArgument,
+            "training set: hold out the tails of every file or a whole subject, not both");
+  ERD_CHECK(spec.holdout_subject == 0 ||
+                std::find(spec.subjects.begin(), spec.subjects.end(), spec.holdout_subject) !=
+                    spec.subjects.end(),
+            ErrorKind::kInvalidArgument, "training set: subject ", spec.holdout_subject,
+            " is not a training subject");
   std::vector<Motion> raw = dataset.load_all(ids, progress);
   if (spec.drop_test_duplicates) {
     std::vector<SequenceId> test_ids;
@@ -33,12 +42,29 @@ TrainingSet build_training_set(const H36mDataset& dataset, const TrainingSetSpec
       ids.erase(ids.begin() + static_cast<std::ptrdiff_t>(*it));
     }
   }
+  // A held-out subject's files are the held-out data whole (the cut at frame 0 below).
+  std::vector<Motion> tails;
+  std::vector<SequenceId> tail_ids;
+  for (std::size_t i = 0; spec.holdout_subject > 0 && i < raw.size();) {
+    if (ids[i].subject != spec.holdout_subject) {
+      ++i;
+      continue;
+    }
+    tails.push_back(std::move(raw[i]));
+    tail_ids.push_back(ids[i]);
+    raw.erase(raw.begin() + static_cast<std::ptrdiff_t>(i));
+    ids.erase(ids.begin() + static_cast<std::ptrdiff_t>(i));
+  }
+  ERD_CHECK(spec.holdout_subject == 0 || !tails.empty(), ErrorKind::kNotFound,
+            "training set: subject ", spec.holdout_subject, " has no files of these actions in ",
+            dataset.root().string(), ", nothing to hold out");
   ERD_CHECK(!raw.empty(), ErrorKind::kNotFound,
-            "no training files left after excluding test duplicates");
+            "no training files left after excluding test duplicates",
+            spec.holdout_subject > 0 ? " and the held-out subject" : "");
   // The cut lies on an even 50 fps frame, so the tails' "even" frames are the file's even
   // frames, and both phases hold out the same instants.
-  std::vector<Motion> tails;
   if (spec.holdout_frames > 0) {
+    tail_ids = ids;
     // The kept part must still hold training windows (the reference's windows are 150
     // frames after a skipped start); the tail needs no more than its own length.
     constexpr Index kKeptMin = 2 * 200;
@@ -68,7 +94,8 @@ TrainingSet build_training_set(const H36mDataset& dataset, const TrainingSetSpec
   for (std::size_t i = 0; i < tails.size(); ++i) {
     for (Index phase = 0; phase < (spec.both_phases ? 2 : 1); ++phase) {
       Motion s = subsample(tails[i], 2, phase);
-      out.holdout.push_back({ids[i].action, s.name, s.frames.slice_rows(0, spec.holdout_frames)});
+      const Index rows = spec.holdout_frames > 0 ? spec.holdout_frames : s.frames.rows();
+      out.holdout.push_back({tail_ids[i].action, s.name, s.frames.slice_rows(0, rows)});
     }
   }
   return out;

@@ -14,6 +14,11 @@
 // validation split holds out subject 11 instead; here that would take a third of the
 // smoking data (subjects 7 and 9 have no smoking files), so the tails of all subjects are
 // held out.
+//
+// With holdout_subject > 0 that training subject is held out whole instead: its files are
+// neither trained on nor counted in the statistics, and all their frames (both phases) are
+// the validation data. Unlike the tails, this validates on a posture the network has never
+// seen, as the test subject's is (results/erd_posture_pull.md).
 #pragma once
 
 #include <string>
@@ -31,6 +36,7 @@ struct TrainingSetSpec {
   bool both_phases = true;
   bool drop_test_duplicates = true;
   Index holdout_frames = 0;  // 25 fps frames held out at the end of every file
+  int holdout_subject = 0;   // a training subject held out whole (0: none)
 };
 
 // The held-out tail of one training stream: raw 99 dims at 25 fps.
@@ -46,7 +52,7 @@ struct TrainingSet {
   std::vector<std::string> stream_names;  // "S1/walking_1 (even)", ...
   std::vector<std::string> missing;       // training files not in the data set
   std::vector<std::string> excluded;      // training files identical to a test file
-  std::vector<HeldOut> holdout;           // per stream, when spec.holdout_frames > 0
+  std::vector<HeldOut> holdout;           // per stream, when anything is held out
   Index raw_frames = 0;                   // 50 fps frames trained on
 };
 

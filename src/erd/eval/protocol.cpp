@@ -72,8 +72,9 @@ std::string describe(const TestProtocol& p) {
              std::to_string(p.stride) + " frames apart";
       break;
     case WindowProtocol::kHoldout:
-      out += ", the held-out tails of the training files (erd train --holdout; not subject 5), "
-             "every start " + std::to_string(p.stride) + " frames apart inside each tail";
+      out += ", the held-out data of the training set (erd train --holdout: the tails of the "
+             "training files, or --holdout-subject: all files of one subject; not subject 5), "
+             "every start " + std::to_string(p.stride) + " frames apart inside each held-out part";
       break;
   }
   return out + ", 50 observed frames at 25 fps.";
