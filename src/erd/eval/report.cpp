@@ -464,6 +464,18 @@ std::vector<JointRow> joint_rows(const ActionResult& a, const ReportOptions& o,
   return rows;
 }
 
+// Calls visit(model, action, rows) for every testable action of every model: the one walk the
+// three per-joint formats share.
+template <class Visit>
+void for_each_joint_table(const std::vector<ModelResults>& results, const ReportOptions& options,
+                          const std::vector<std::string>& joint_names, Visit&& visit) {
+  for (const auto& m : results) {
+    for (const auto& a : m.actions) {
+      if (a.testable()) visit(m, a, joint_rows(a, options, joint_names));
+    }
+  }
+}
+
 }  // namespace
 
 std::string report_joints_markdown(const std::vector<ModelResults>& results,
@@ -474,26 +486,25 @@ std::string report_joints_markdown(const std::vector<ModelResults>& results,
   if (!options.provenance.empty()) out += "\n";
   std::vector<std::string> header = {"joint"};
   for (int ms : options.horizons_ms) header.push_back(std::to_string(ms));
-  for (const auto& m : results) {
-    for (const auto& a : m.actions) {
-      if (!a.testable()) continue;
-      io::Table table{header, {}};
-      for (const auto& r : joint_rows(a, options, joint_names)) {
-        std::vector<std::string> row = {r.joint};
-        for (std::size_t h = 0; h < r.rms.size(); ++h) {
-          row.push_back(io::format_fixed(r.rms[h], options.decimals) + " (" +
-                        io::format_fixed(100.0 * r.share[h], 0) + "%)");
-        }
-        table.rows.push_back(std::move(row));
+  for_each_joint_table(results, options, joint_names, [&](const ModelResults& m,
+                                                         const ActionResult& a,
+                                                         const std::vector<JointRow>& rows) {
+    io::Table table{header, {}};
+    for (const auto& r : rows) {
+      std::vector<std::string> row = {r.joint};
+      for (std::size_t h = 0; h < r.rms.size(); ++h) {
+        row.push_back(io::format_fixed(r.rms[h], options.decimals) + " (" +
+                      io::format_fixed(100.0 * r.share[h], 0) + "%)");
       }
-      out += "## " + m.model + ", " + a.action + ": per joint\n\n" + describe(options.protocol) +
-             " Each joint's RMS Euler-angle error over the " +
-             std::to_string(a.window_errors.size()) +
-             " windows (radians) and, in brackets, its share of the mean squared error; "
-             "\"all joints\" is the RMS of the per-window error.\n\n" +
-             io::to_markdown(table) + "\n";
+      table.rows.push_back(std::move(row));
     }
-  }
+    out += "## " + m.model + ", " + a.action + ": per joint\n\n" + describe(options.protocol) +
+           " Each joint's RMS Euler-angle error over the " +
+           std::to_string(a.window_errors.size()) +
+           " windows (radians) and, in brackets, its share of the mean squared error; "
+           "\"all joints\" is the RMS of the per-window error.\n\n" +
+           io::to_markdown(table) + "\n";
+  });
   for (const auto& n : options.notes) out += "Note: " + n + ".\n\n";
   return out;
 }
@@ -504,17 +515,16 @@ std::string report_joints_csv(const std::vector<ModelResults>& results,
   std::string out;
   for (const auto& line : options.provenance) out += "# " + line + "\n";
   io::Table table{{"model", "action", "joint", "horizon_ms", "rms", "share"}, {}};
-  for (const auto& m : results) {
-    for (const auto& a : m.actions) {
-      if (!a.testable()) continue;
-      for (const auto& r : joint_rows(a, options, joint_names)) {
-        for (std::size_t h = 0; h < r.rms.size(); ++h) {
-          table.rows.push_back({m.model, a.action, r.joint, std::to_string(options.horizons_ms[h]),
-                                io::format_shortest(r.rms[h]), io::format_shortest(r.share[h])});
-        }
+  for_each_joint_table(results, options, joint_names, [&](const ModelResults& m,
+                                                         const ActionResult& a,
+                                                         const std::vector<JointRow>& rows) {
+    for (const auto& r : rows) {
+      for (std::size_t h = 0; h < r.rms.size(); ++h) {
+        table.rows.push_back({m.model, a.action, r.joint, std::to_string(options.horizons_ms[h]),
+                              io::format_shortest(r.rms[h]), io::format_shortest(r.share[h])});
       }
     }
-  }
+  });
   return out + io::to_csv(table);
 }
 
@@ -525,17 +535,16 @@ std::string report_joints_json(const std::vector<ModelResults>& results,
   for (const auto& p : options.provenance) prov.push_back(io::json_string(p));
   for (int ms : options.horizons_ms) horizons.push_back(std::to_string(ms));
   for (const auto& n : options.notes) notes.push_back(io::json_string(n));
-  for (const auto& m : results) {
-    for (const auto& a : m.actions) {
-      if (!a.testable()) continue;
-      for (const auto& r : joint_rows(a, options, joint_names)) {
-        rows.push_back("    {\"model\": " + io::json_string(m.model) +
-                       ", \"action\": " + io::json_string(a.action) +
-                       ", \"joint\": " + io::json_string(r.joint) + ", \"rms\": " +
-                       json_numbers(r.rms) + ", \"share\": " + json_numbers(r.share) + "}");
-      }
+  for_each_joint_table(results, options, joint_names, [&](const ModelResults& m,
+                                                         const ActionResult& a,
+                                                         const std::vector<JointRow>& joints) {
+    for (const auto& r : joints) {
+      rows.push_back("    {\"model\": " + io::json_string(m.model) +
+                     ", \"action\": " + io::json_string(a.action) +
+                     ", \"joint\": " + io::json_string(r.joint) + ", \"rms\": " +
+                     json_numbers(r.rms) + ", \"share\": " + json_numbers(r.share) + "}");
     }
-  }
+  });
   return "{\n  \"provenance\": [" + join(prov, ", ") + "],\n  \"protocol\": " +
          io::json_string(window_protocol_name(options.protocol.windows)) +
          ",\n  \"description\": " + io::json_string(describe(options.protocol)) +
