@@ -318,6 +318,20 @@ std::string line_with(const std::string& text, const std::string& needle) {
   return text.substr(start, text.find('\n', start) - start);
 }
 
+// erd eval --holdout's CSV rows (walking, eating) equal the run's holdout.csv rows at iteration.
+void expect_eval_rows_match_holdout(const std::string& log, const std::string& holdout,
+                                    int iteration) {
+  for (const std::string action : {"walking", "eating"}) {
+    const std::string row = line_with(log, "," + action + ",ok,");
+    const std::vector<double> got = csv_numbers(row, 3);
+    const std::vector<double> want =
+        csv_numbers(line_with(holdout, "\n" + std::to_string(iteration) + "," + action + ","), 2);
+    ASSERT_EQ(got.size(), 6u) << row;
+    ASSERT_EQ(want.size(), 6u) << holdout;
+    for (std::size_t h = 0; h < 6; ++h) EXPECT_NEAR(got[h], want[h], 1e-12) << action << " " << h;
+  }
+}
+
 // --keep-every leaves a model file of every N-th iteration; erd eval --holdout scores one on
 // the very windows erd train validated it on (the same numbers as holdout.csv), and erd
 // export --average makes one network of their mean parameters.
@@ -353,14 +367,7 @@ TEST(CliTrain, SnapshotsAreScoredOnTheHeldOutTailsAndAveragedOnRealData) {
                 &log),
             0)
       << log;
-  for (const std::string action : {"walking", "eating"}) {
-    const std::string row = line_with(log, "," + action + ",ok,");
-    const std::vector<double> got = csv_numbers(row, 3);
-    const std::vector<double> want = csv_numbers(line_with(holdout, "\n4," + action + ","), 2);
-    ASSERT_EQ(got.size(), 6u) << row;
-    ASSERT_EQ(want.size(), 6u) << holdout;
-    for (std::size_t h = 0; h < 6; ++h) EXPECT_NEAR(got[h], want[h], 1e-12) << action << " " << h;
-  }
+  expect_eval_rows_match_holdout(log, holdout, 4);
   ASSERT_EQ(run("eval -q --holdout 150 --actions walking,eating" + data + " --model " +
                     (a / "snapshot-4.safetensors").string(),
                 &log),
@@ -440,13 +447,7 @@ TEST(CliTrain, AHeldOutSubjectIsValidatedOnAndScoredByEvalOnRealData) {
                 &log),
             0)
       << log;
-  for (const std::string action : {"walking", "eating"}) {
-    const std::vector<double> got = csv_numbers(line_with(log, "," + action + ",ok,"), 3);
-    const std::vector<double> want = csv_numbers(line_with(holdout, "\n2," + action + ","), 2);
-    ASSERT_EQ(got.size(), 6u) << log;
-    ASSERT_EQ(want.size(), 6u) << holdout;
-    for (std::size_t h = 0; h < 6; ++h) EXPECT_NEAR(got[h], want[h], 1e-12) << action << " " << h;
-  }
+  expect_eval_rows_match_holdout(log, holdout, 2);
   // Other windows than the tails': subject 9's whole files.
   ASSERT_EQ(run("eval -q --holdout 150 --format csv" + data + " --model " +
                     (a / "snapshot-2.safetensors").string(),

@@ -50,12 +50,18 @@ TEST(Windows, FollowTheReferenceRule) {
   EXPECT_EQ(w.back().start, 22);
 }
 
+// Two sine streams of 40 frames, windows of 12 every 5 frames from frame 2, in epoch 0's order.
+struct TwoStreamWindows {
+  std::vector<Frames> streams = sine_streams(2, 40, 3);
+  data::MemoryStreams source{streams};
+  WindowSpec spec{12, 2, 5};
+  std::vector<Window> w = make_windows(source, spec);
+  std::vector<Index> order = epoch_order(static_cast<Index>(w.size()), 1, 0);
+};
+
 TEST(Windows, BatchesAreNextFrameTargetsAndNoiseTouchesInputsOnly) {
-  const auto streams = sine_streams(2, 40, 3);
-  const data::MemoryStreams source(streams);
-  const WindowSpec spec{12, 2, 5};
-  const auto w = make_windows(source, spec);
-  const auto order = epoch_order(static_cast<Index>(w.size()), 1, 0);
+  const TwoStreamWindows f;
+  const auto& [streams, source, spec, w, order] = f;
   std::vector<float> x(12 * 2 * 3), y(x.size()), xn(x.size()), yn(x.size());
   fill_batch(source, w, order, 0, 2, spec, 0.0, 0.0, 1, 0, x.data(), y.data());
   fill_batch(source, w, order, 0, 2, spec, 0.5, 0.0, 1, 0, xn.data(), yn.data());
@@ -72,11 +78,8 @@ TEST(Windows, BatchesAreNextFrameTargetsAndNoiseTouchesInputsOnly) {
 }
 
 TEST(Windows, PostureJitterShiftsAWholeWindowAndLeavesTheNoiseAsItWas) {
-  const auto streams = sine_streams(2, 40, 3);
-  const data::MemoryStreams source(streams);
-  const WindowSpec spec{12, 2, 5};
-  const auto w = make_windows(source, spec);
-  const auto order = epoch_order(static_cast<Index>(w.size()), 1, 0);
+  const TwoStreamWindows f;
+  const auto& [streams, source, spec, w, order] = f;
   const Index L = 12, B = 2, D = 3;
   std::vector<float> x(L * B * D), y(x.size()), xj(x.size()), yj(x.size());
   fill_batch(source, w, order, 0, B, spec, 0.5, 0.0, 1, 0, x.data(), y.data());

@@ -820,22 +820,19 @@ int run_train(const TrainFlags& f, bool quiet) {
   ERD_CHECK(f.store.empty() || (f.model != "crbm" && f.model != "gpdm"), ErrorKind::kInvalidArgument,
             "--store: the ", f.model, " trains on Human3.6M only (its reference recipe); use erd, "
             "erd-gmm, lstm3lr or mlp");
-  ERD_CHECK(f.holdout == 0 || (f.model != "crbm" && f.model != "gpdm" && f.model != "mlp"),
-            ErrorKind::kInvalidArgument, "--holdout: early stopping is for erd, erd-gmm and "
-            "lstm3lr (the ", f.model, " has no use for it)");
-  ERD_CHECK(f.holdout == 0 || f.store.empty(), ErrorKind::kInvalidArgument,
-            "--holdout: a --store has its own held-out streams (erd dataset --test)");
-  ERD_CHECK(f.holdout == 0 || f.holdout >= 150, ErrorKind::kInvalidArgument,
-            "--holdout ", f.holdout, ": a held-out window needs 150 frames (50 observed, 100 "
-            "predicted)");
   ERD_CHECK(f.holdout_subject == 0 || f.holdout == 0, ErrorKind::kInvalidArgument,
             "--holdout-subject and --holdout: hold out a subject or the tails of every file, "
             "not both");
-  ERD_CHECK(f.holdout_subject == 0 || (f.model != "crbm" && f.model != "gpdm" && f.model != "mlp"),
-            ErrorKind::kInvalidArgument, "--holdout-subject: early stopping is for erd, erd-gmm "
+  // Both held-out flags select on held-out data of Human3.6M; one set of checks names either.
+  const char* held_out_flag = f.holdout_subject > 0 ? "--holdout-subject" : "--holdout";
+  ERD_CHECK(!holds_out(f) || (f.model != "crbm" && f.model != "gpdm" && f.model != "mlp"),
+            ErrorKind::kInvalidArgument, held_out_flag, ": early stopping is for erd, erd-gmm "
             "and lstm3lr (the ", f.model, " has no use for it)");
-  ERD_CHECK(f.holdout_subject == 0 || f.store.empty(), ErrorKind::kInvalidArgument,
-            "--holdout-subject: a --store has its own held-out streams (erd dataset --test)");
+  ERD_CHECK(!holds_out(f) || f.store.empty(), ErrorKind::kInvalidArgument, held_out_flag,
+            ": a --store has its own held-out streams (erd dataset --test)");
+  ERD_CHECK(f.holdout == 0 || f.holdout >= 150, ErrorKind::kInvalidArgument,
+            "--holdout ", f.holdout, ": a held-out window needs 150 frames (50 observed, 100 "
+            "predicted)");
   ERD_CHECK(f.patience == 0 || holds_out(f), ErrorKind::kInvalidArgument,
             "--patience needs --holdout or --holdout-subject (the data it stops on)");
   ERD_CHECK(f.keep_every == 0 || (f.model != "crbm" && f.model != "gpdm" && f.model != "mlp"),
