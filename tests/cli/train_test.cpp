@@ -368,6 +368,26 @@ TEST(CliTrain, SnapshotsAreScoredOnTheHeldOutTailsAndAveragedOnRealData) {
             0)
       << log;
   expect_eval_rows_match_holdout(log, holdout, 4);
+  // Without --actions the held-out data is that of the file's training actions, as erd train
+  // scored it; files trained on other actions than each other need --actions.
+  const std::string snap4 = (a / "snapshot-4.safetensors").string();
+  ASSERT_EQ(run("eval -q --holdout 150 --format csv" + data + " --model " + snap4 + ",zero-velocity", &log),
+            0)
+      << log;
+  expect_eval_rows_match_holdout(log, holdout, 4);
+  EXPECT_EQ(log.find(",smoking,"), std::string::npos) << log;
+  const auto w = tmp.path() / "w";
+  ASSERT_EQ(run("train -q --model lstm3lr --lstm 16,16 --batch 4 --seq 30 --iterations 1 "
+                "--checkpoint-every 1 --actions walking" + data + " --out " + w.string(),
+                &log),
+            0)
+      << log;
+  EXPECT_EQ(run("eval -q --holdout 150" + data + " --model " + snap4 + "," +
+                    (w / "checkpoint.safetensors").string(),
+                &log),
+            2);
+  EXPECT_NE(log.find(" on walking; name the held-out actions with --actions"), std::string::npos)
+      << log;
   ASSERT_EQ(run("eval -q --holdout 150 --actions walking,eating" + data + " --model " +
                     (a / "snapshot-4.safetensors").string(),
                 &log),
@@ -386,6 +406,11 @@ TEST(CliTrain, SnapshotsAreScoredOnTheHeldOutTailsAndAveragedOnRealData) {
   std::snprintf(named, sizeof named, ": held-out score %.4f (erd train's", score);
   EXPECT_NE(log.find(named), std::string::npos) << named << "\n" << log;
   EXPECT_EQ(log.find("published"), std::string::npos) << log;  // published rows are subject 5's
+  ASSERT_EQ(run("eval -q --holdout 150" + data + " --model " + snap4, &log), 0) << log;
+  EXPECT_NE(log.find(named), std::string::npos) << named << "\n" << log;
+  EXPECT_NE(log.find("held-out actions: walking, eating, those the model files were trained on"),
+            std::string::npos)
+      << log;
 
   const auto avg = tmp.path() / "avg.safetensors";
   ASSERT_EQ(run("export -q --average --model " + (a / "snapshot-4.safetensors").string() + "," +

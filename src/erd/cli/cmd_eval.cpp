@@ -80,8 +80,9 @@ CLI::App* add_eval(CLI::App& app, EvalFlags& flags) {
                   "frames as there")
       ->check(CLI::IsMember({1, 6, 7, 8, 9, 11}));
   cmd->add_option("--actions", flags.actions,
-                  "Comma-separated actions, or all (15; untestable ones are listed as gaps)")
-      ->capture_default_str();
+                  "Comma-separated actions, or all (15; untestable ones are listed as gaps); "
+                  "default all, or with --holdout/--holdout-subject the actions the model files "
+                  "were trained on (as erd train's held-out score)");
   cmd->add_option("--horizons", flags.horizons,
                   "Milliseconds after the last observed frame (multiples of 40 up to 4000), or all "
                   "(every frame)")
@@ -196,12 +197,33 @@ eval::TestSet holdout_windows(const data::H36mDataset& dataset,
                                 eval::kHoldoutStride);
 }
 
+// With --holdout or --holdout-subject and no --actions: the actions the model files were
+// trained on, so that the held-out score note equals erd train's. Files that record none
+// (baselines, models of all 15) do not constrain; files that disagree need --actions.
+std::vector<std::string> holdout_actions(const std::vector<Entry>& entries) {
+  const Entry* first = nullptr;
+  for (const auto& e : entries) {
+    if (e.made.trained_on.empty()) continue;
+    if (first == nullptr) {
+      first = &e;
+      continue;
+    }
+    auto a = first->made.trained_on, b = e.made.trained_on;
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    ERD_CHECK(a == b, ErrorKind::kInvalidArgument, "--holdout: ", first->label, " was trained on ",
+              join_commas(first->made.trained_on), " and ", e.label, " on ",
+              join_commas(e.made.trained_on), "; name the held-out actions with --actions");
+  }
+  return first ? first->made.trained_on : data::parse_actions("all");
+}
+
 }  // namespace
 
 int run_eval(const EvalFlags& flags, bool quiet) {
   // Everything a user can get wrong is checked before any file is read.
   const std::vector<std::string> models = parse_models(flags.models);
-  const std::vector<std::string> actions = data::parse_actions(flags.actions);
+  std::vector<std::string> actions = data::parse_actions(flags.actions.value_or("all"));
   eval::ReportOptions options;
   options.horizons_ms = parse_horizons(flags.horizons);
   options.decimals = flags.decimals;
@@ -288,6 +310,12 @@ int run_eval(const EvalFlags& flags, bool quiet) {
         const std::string label = seeded.label + " seed " + std::to_string(s);
         entries.push_back({std::move(seeded), label, made.published_as, s});
       }
+    }
+    if (flags.holds_out() && !flags.actions) {
+      actions = holdout_actions(entries);
+      if (actions.size() < data::parse_actions("all").size())
+        add_note("held-out actions: " + join_commas(actions) +
+                 ", those the model files were trained on (--actions names others)");
     }
     eval::TestProtocol protocol;
     protocol.windows = windows;

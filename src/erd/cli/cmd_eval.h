@@ -24,7 +24,9 @@ struct EvalFlags {
   int holdout_subject = 0;  // > 0: all files of this training subject (--holdout-subject)
   bool holds_out() const { return holdout > 0 || holdout_subject > 0; }
   std::string models = "zero-velocity";
-  std::string actions = "all";
+  // Unset: all 15, except with --holdout/--holdout-subject, where it is the model files'
+  // training actions (erd train's held-out score is over those).
+  std::optional<std::string> actions;
   std::string horizons = "80,160,320,400,560,1000";
   std::string protocol = "srnn8";
   int stride = 10;
