@@ -388,6 +388,14 @@ TEST(CliTrain, SnapshotsAreScoredOnTheHeldOutTailsAndAveragedOnRealData) {
             2);
   EXPECT_NE(log.find(" on walking; name the held-out actions with --actions"), std::string::npos)
       << log;
+  EXPECT_NE(log.find("error: --holdout: "), std::string::npos) << log;
+  // The message names the flag the user gave.
+  EXPECT_EQ(run("eval -q --holdout-subject 9" + data + " --model " + snap4 + "," +
+                    (w / "checkpoint.safetensors").string(),
+                &log),
+            2);
+  EXPECT_NE(log.find("--holdout-subject: "), std::string::npos) << log;
+  EXPECT_EQ(log.find("--holdout: "), std::string::npos) << log;
   ASSERT_EQ(run("eval -q --holdout 150 --actions walking,eating" + data + " --model " +
                     (a / "snapshot-4.safetensors").string(),
                 &log),

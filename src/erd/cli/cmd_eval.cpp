@@ -200,7 +200,7 @@ eval::TestSet holdout_windows(const data::H36mDataset& dataset,
 // With --holdout or --holdout-subject and no --actions: the actions the model files were
 // trained on, so that the held-out score note equals erd train's. Files that record none
 // (baselines, models of all 15) do not constrain; files that disagree need --actions.
-std::vector<std::string> holdout_actions(const std::vector<Entry>& entries) {
+std::vector<std::string> holdout_actions(const std::vector<Entry>& entries, const char* flag) {
   const Entry* first = nullptr;
   for (const auto& e : entries) {
     if (e.made.trained_on.empty()) continue;
@@ -211,7 +211,7 @@ std::vector<std::string> holdout_actions(const std::vector<Entry>& entries) {
     auto a = first->made.trained_on, b = e.made.trained_on;
     std::sort(a.begin(), a.end());
     std::sort(b.begin(), b.end());
-    ERD_CHECK(a == b, ErrorKind::kInvalidArgument, "--holdout: ", first->label, " was trained on ",
+    ERD_CHECK(a == b, ErrorKind::kInvalidArgument, flag, ": ", first->label, " was trained on ",
               join_commas(first->made.trained_on), " and ", e.label, " on ",
               join_commas(e.made.trained_on), "; name the held-out actions with --actions");
   }
@@ -312,7 +312,7 @@ int run_eval(const EvalFlags& flags, bool quiet) {
       }
     }
     if (flags.holds_out() && !flags.actions) {
-      actions = holdout_actions(entries);
+      actions = holdout_actions(entries, flags.holdout > 0 ? "--holdout" : "--holdout-subject");
       if (actions.size() < data::parse_actions("all").size())
         add_note("held-out actions: " + join_commas(actions) +
                  ", those the model files were trained on (--actions names others)");
