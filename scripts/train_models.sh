@@ -12,10 +12,14 @@
 # (erd train --holdout): the last 150 frames of every training file are held out, validated
 # every 100 iterations, and the parameters of the lowest held-out error (best.safetensors)
 # are shipped; training stops 1000 iterations after it. The ERD runs at the reference's
-# batch of 100 windows (about 3.8 s an iteration on 2 threads; with seed 2 stopped at 3500,
-# about 3.7 hours) and keeps a snapshot every 100 iterations: the average of consecutive
-# snapshots with the lowest held-out score (scripts/average_snapshots.sh; 3200-3400) is
-# shipped instead of its best single iterate (results/erd_swa.md). The LSTM-3LR runs at a
+# batch of 100 windows with a posture jitter of 0.25 (erd train --posture-jitter), and is
+# validated on subject 9 left out of training whole (--holdout-subject 9) instead of the
+# tails: an unseen subject shows the pull of the first frame towards the training mean pose
+# (results/erd_jitter_scratch.md; about 3.7 s an iteration on 2 threads, with seed 2 stopped
+# at 4100, about 4.2 hours). It keeps a snapshot every 100 iterations; every average of
+# consecutive snapshots from the best iterate on is scored on subject 9
+# (scripts/average_snapshots.sh) and the lower of the best average and the best iterate
+# ships (for the shipped run the best iterate, 3100). The LSTM-3LR runs at a
 # third of the batch, 32 (stopped at 3600, about 1.65 hours), and ships its best iterate.
 # Selection is on training subjects' data, never on the subject-5 test windows. Without it
 # (the final iterate of the same schedule, results/lstm3lr_schedules.md) the LSTM-3LR was
@@ -43,15 +47,25 @@ for model in ${MODELS:-erd lstm3lr erd-gmm}; do
   schedule=("${short[@]}" --batch 32 --seed 1)
   shipped=checkpoint
   case "$model" in
-    erd) schedule=("${reference[@]}" "${early[@]}" --batch 100 --keep-every 100 --seed 2)
+    erd) schedule=("${reference[@]}" --posture-jitter 0.25 --holdout-subject 9 --patience 1000
+                   --batch 100 --keep-every 100 --seed 2)
          shipped=average-best ;;
     lstm3lr) schedule=("${reference[@]}" "${early[@]}" --batch 32 --seed 1); shipped=best ;;
   esac
   build/erd --threads 2 train --model "$model" "${common[@]}" "${schedule[@]}" --out "runs/$model" "${resume[@]}"
   if [ "$shipped" = average-best ]; then
-    # From 3200 on: the snapshots of the shipped run began there (results/erd_swa.md).
-    bash scripts/average_snapshots.sh "runs/$model" 150 walking,eating,smoking 2 3200 \
+    # From the best iterate on; the single snapshots' scores are rows of the same CSV.
+    # The best iterate: the lowest held-out score (mean over actions of the mean over the
+    # six horizons) of runs/$model/holdout.csv, as erd train chose best.safetensors.
+    best="$(awk -F, 'NR > 1 { s = 0; for (i = 3; i <= NF; ++i) s += $i; t[$1] += s / (NF - 2); n[$1]++ }
+      END { for (k in t) if (b == "" || t[k] / n[k] < v) { v = t[k] / n[k]; b = k }; print b }' \
+      "runs/$model/holdout.csv")"
+    bash scripts/average_snapshots.sh "runs/$model" subject:9 walking,eating,smoking 2 "$best" \
       > "models/$model.averages.csv"
+    # The best iterate's own score (a single snapshot, its first row) against the best average's.
+    single="$(awk -F, -v b="$best" '$1 == b && $3 == 1 { print $4 }' "models/$model.averages.csv")"
+    average="$(awk -F, 'NR > 1 && $3 > 1 && (m == "" || $4 < m) { m = $4 } END { print m }' "models/$model.averages.csv")"
+    awk -v s="$single" -v a="$average" 'BEGIN { exit !(s <= a) }' && shipped=best
   fi
   build/erd export --half --model "runs/$model/$shipped.safetensors" --out "models/$model.safetensors"
   cp "runs/$model/log.csv" "models/$model.log.csv"
