@@ -54,12 +54,10 @@ for model in ${MODELS:-erd lstm3lr erd-gmm}; do
   esac
   build/erd --threads 2 train --model "$model" "${common[@]}" "${schedule[@]}" --out "runs/$model" "${resume[@]}"
   if [ "$shipped" = average-best ]; then
-    # From the best iterate on; the single snapshots' scores are rows of the same CSV.
-    # The best iterate: the lowest held-out score (mean over actions of the mean over the
-    # six horizons) of runs/$model/holdout.csv, as erd train chose best.safetensors.
-    best="$(awk -F, 'NR > 1 { s = 0; for (i = 3; i <= NF; ++i) s += $i; t[$1] += s / (NF - 2); n[$1]++ }
-      END { for (k in t) if (b == "" || t[k] / n[k] < v) { v = t[k] / n[k]; b = k }; print b }' \
-      "runs/$model/holdout.csv")"
+    # From the best iterate on (the iteration erd train recorded in best.safetensors); the
+    # single snapshots' scores are rows of the same CSV.
+    best="$(build/erd info --model "runs/$model/best.safetensors" |
+      sed -n 's/^provenance:.*"iteration":\([0-9]*\).*/\1/p')"
     bash scripts/average_snapshots.sh "runs/$model" subject:9 walking,eating,smoking 2 "$best" \
       > "models/$model.averages.csv"
     # The best iterate's own score (a single snapshot, its first row) against the best average's.
