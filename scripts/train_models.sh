@@ -15,8 +15,8 @@
 # batch of 100 windows with a posture jitter of 0.25 (erd train --posture-jitter), and is
 # validated on subject 9 left out of training whole (--holdout-subject 9) instead of the
 # tails: an unseen subject shows the pull of the first frame towards the training mean pose
-# (results/erd_jitter_scratch.md; about 3.7 s an iteration on 2 threads, with seed 2 stopped
-# at 4100, about 4.2 hours). It keeps a snapshot every 100 iterations; every average of
+# (results/erd_jitter_seed1.md; about 3.7 s an iteration on 2 threads, with seed 1 stopped
+# at 4100, about 4.5 hours). It keeps a snapshot every 100 iterations; every average of
 # consecutive snapshots from the best iterate on is scored on subject 9
 # (scripts/average_snapshots.sh) and the lower of the best average and the best iterate
 # ships (for the shipped run the best iterate, 3100). The LSTM-3LR runs at a
@@ -48,7 +48,7 @@ for model in ${MODELS:-erd lstm3lr erd-gmm}; do
   shipped=checkpoint
   case "$model" in
     erd) schedule=("${reference[@]}" --posture-jitter 0.25 --holdout-subject 9 --patience 1000
-                   --batch 100 --keep-every 100 --seed 2)
+                   --batch 100 --keep-every 100 --seed 1)
          shipped=average-best ;;
     lstm3lr) schedule=("${reference[@]}" "${early[@]}" --batch 32 --seed 1); shipped=best ;;
   esac
