@@ -59,15 +59,25 @@ TEST(ErdConfig, RejectsEmptyLayers) {
 // parameter, biases included, is drawn from U(-0.5, 0.5): with the reference's zero biases
 // the ReLU inputs of a tiny deep net are ~1e-3, within eps of the kink, where finite
 // differences mislead.
-void expect_model_gradients(ErdConfig config, unsigned seed) {
+// With `feedback` (forward_fed_back's flags, one per step) the inputs of the flagged steps
+// are the network's own outputs, and the gradient through them is checked too.
+void expect_model_gradients(ErdConfig config, unsigned seed, std::vector<char> feedback = {}) {
   ErdModel model(config);
   Rng rng(seed);
   for (float& p : model.params().params()) p = static_cast<float>(rng.uniform(-0.5, 0.5));
-  const Index T = 3, B = 2, D = config.input_dims;
+  const Index T = feedback.empty() ? 3 : static_cast<Index>(feedback.size()), B = 2,
+              D = config.input_dims;
   const auto x = random_floats(T * B * D, seed + 1);
   const auto target = random_floats(T * B * D, seed + 2);
-  model.forward(x.data(), T, B);
-  model.loss(target.data());
+  auto run = [&] {
+    if (feedback.empty()) {
+      model.forward(x.data(), T, B);
+    } else {
+      model.forward_fed_back(x.data(), feedback, T, B);
+    }
+    return model.loss(target.data());
+  };
+  run();
   model.params().zero_grads();
   model.backward();
   const std::vector<float> analytic(model.params().grads().begin(), model.params().grads().end());
@@ -77,15 +87,22 @@ void expect_model_gradients(ErdConfig config, unsigned seed) {
   for (int n = 0; n < 300; ++n) {
     const std::size_t i = std::uniform_int_distribution<std::size_t>(0, params.size() - 1)(gen);
     const float keep = params[i];
-    params[i] = keep + 1e-3f;
-    model.forward(x.data(), T, B);
-    const double up = model.loss(target.data());
-    params[i] = keep - 1e-3f;
-    model.forward(x.data(), T, B);
-    const double down = model.loss(target.data());
-    params[i] = keep;
-    const double numeric = (up - down) / (static_cast<double>(keep + 1e-3f) - static_cast<double>(keep - 1e-3f));
-    if (std::abs(analytic[i] - numeric) > 2e-3 + 3e-2 * std::abs(numeric) && failures++ < 5) {
+    auto central = [&](float eps) {
+      params[i] = keep + eps;
+      const double up = run();
+      params[i] = keep - eps;
+      const double down = run();
+      params[i] = keep;
+      return (up - down) / (static_cast<double>(keep + eps) - static_cast<double>(keep - eps));
+    };
+    auto off = [&](double numeric) {
+      return std::abs(analytic[i] - numeric) > 2e-3 + 3e-2 * std::abs(numeric);
+    };
+    double numeric = central(1e-3f);
+    // A ReLU input within eps of its kink bends the difference; a narrower one (its rounding
+    // error still ~2e-3) tells a kink from a wrong gradient, which misses at both.
+    if (off(numeric)) numeric = central(2.5e-4f);
+    if (off(numeric) && failures++ < 5) {
       ADD_FAILURE() << config.name << " param " << i << ": analytic " << analytic[i] << ", numeric " << numeric;
     }
   }
@@ -100,6 +117,80 @@ TEST(ErdModel, WithoutSkipsOrPeepholesGradientsStillMatch) {
   ErdConfig c = tiny(OutputKind::kEuclidean);
   c.skip_input = c.skip_output = c.peepholes = false;
   expect_model_gradients(c, 4);
+}
+
+// Auto-conditioning: steps 2-3 and 5 are fed the previous output, so the gradient of every
+// later loss term reaches the earlier steps also through the fed-back frames.
+const std::vector<char> kFeedback = {0, 0, 1, 1, 0, 1};
+TEST(ErdModel, FedBackGradientsMatchFiniteDifferences) {
+  expect_model_gradients(tiny(OutputKind::kEuclidean), 5, kFeedback);
+}
+TEST(ErdModel, FedBackLstm3lrGradientsMatchFiniteDifferences) {
+  expect_model_gradients(tiny_lstm3lr(), 6, kFeedback);
+}
+TEST(ErdModel, FedBackWithoutSkipsOrPeepholesGradientsMatch) {
+  ErdConfig c = tiny(OutputKind::kEuclidean);
+  c.skip_input = c.skip_output = c.peepholes = false;
+  expect_model_gradients(c, 7, kFeedback);
+}
+
+// With no step fed back, the step-major path computes what the layer-major one does, BPTT
+// truncation included (products of B rows instead of T*B sum in another order: 1e-5).
+TEST(ErdModel, FedBackWithNoFeedbackEqualsForwardAndBackward) {
+  for (const ErdConfig& base : {tiny(OutputKind::kEuclidean), tiny_lstm3lr()}) {
+    ErdConfig config = base;
+    config.bptt_truncate = 4;
+    ErdModel model(config);
+    Rng rng(8);
+    model.init(rng);
+    const Index T = 7, B = 3, D = config.input_dims;
+    const auto x = random_floats(T * B * D, 9);
+    const auto target = random_floats(T * B * D, 10);
+    const float* y = model.forward(x.data(), T, B);
+    const std::vector<float> y_layer(y, y + T * B * D);
+    const double loss_layer = model.loss(target.data());
+    model.params().zero_grads();
+    model.backward();
+    const std::vector<float> g_layer(model.params().grads().begin(), model.params().grads().end());
+    y = model.forward_fed_back(x.data(), std::vector<char>(T, 0), T, B);
+    for (Index i = 0; i < T * B * D; ++i) ASSERT_NEAR(y[i], y_layer[i], 1e-5) << config.name << " " << i;
+    EXPECT_NEAR(model.loss(target.data()), loss_layer, 1e-5 * loss_layer);
+    model.params().zero_grads();
+    model.backward();
+    const auto g = model.params().grads();
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      ASSERT_NEAR(g[i], g_layer[i], 1e-5 + 1e-4 * std::abs(g_layer[i])) << config.name << " " << i;
+    }
+  }
+}
+
+// Fed back from step 3 on, the outputs are generation's: generate() observes the first 3
+// frames and feeds each prediction back.
+TEST(ErdModel, FedBackOutputsAreGeneratedFrames) {
+  ErdModel model(tiny(OutputKind::kEuclidean));
+  Rng rng(11);
+  model.init(rng);
+  const Index T = 6, D = 4;
+  const auto x = random_floats(T * D, 12);
+  Frames prefix(3, D);
+  for (Index t = 0; t < 3; ++t) {
+    for (Index d = 0; d < D; ++d) prefix(t, d) = x[t * D + d];
+  }
+  const Frames generated = model.generate(prefix, 3);
+  const float* y = model.forward_fed_back(x.data(), std::vector<char>{0, 0, 0, 1, 1, 1}, T, 1);
+  for (Index f = 0; f < 3; ++f) {
+    for (Index d = 0; d < D; ++d) EXPECT_NEAR(y[(2 + f) * D + d], generated(f, d), 1e-5) << f;
+  }
+  EXPECT_NEAR(model.inputs()[4 * D], y[3 * D], 0.0f);  // step 4 was fed step 3's output
+}
+
+TEST(ErdModel, FedBackRefusesGmmAndBadFlags) {
+  ErdModel gmm(tiny(OutputKind::kGmm));
+  const auto x = random_floats(3 * 4, 13);
+  EXPECT_THROW(gmm.forward_fed_back(x.data(), std::vector<char>{0, 1, 1}, 3, 1), Error);
+  ErdModel model(tiny(OutputKind::kEuclidean));
+  EXPECT_THROW(model.forward_fed_back(x.data(), std::vector<char>{1, 0, 0}, 3, 1), Error);
+  EXPECT_THROW(model.forward_fed_back(x.data(), std::vector<char>{0, 0}, 3, 1), Error);
 }
 
 TEST(ErdModel, OverfitsATinyBatch) {

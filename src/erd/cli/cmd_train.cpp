@@ -144,6 +144,11 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
                   "subject of another posture (ours, not the paper's; 0: none)")
       ->check(CLI::Range(0.0, 10.0))
       ->capture_default_str();
+  cmd->add_option("--auto-condition", f.auto_condition,
+                  "erd, lstm3lr: G:C, auto-conditioning (Zhou, Li et al. 2018; their code's "
+                  "5:5): from each window's first step, G steps fed the data alternate with C "
+                  "steps fed the network's own previous output, the gradient flowing back "
+                  "through it (empty: every input from the data, the reference)");
   cmd->add_option("--encoder", f.encoder, "Encoder sizes, e.g. 500r,500 (r: ReLU), or none");
   cmd->add_option("--lstm", f.lstm, "LSTM sizes, e.g. 1000,1000");
   cmd->add_option("--decoder", f.decoder, "Decoder sizes, e.g. 500r,100r, or none");
@@ -247,7 +252,7 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
   // resumed run is the run it continues. Only the length and the cadence may change.
   for (const char* name :
        {"--actions", "--batch", "--seq", "--stride", "--optimizer", "--lr", "--lr-drops",
-        "--momentum", "--clip", "--noise", "--posture-jitter", "--encoder", "--lstm", "--decoder", "--bptt-truncate",
+        "--momentum", "--clip", "--noise", "--posture-jitter", "--auto-condition", "--encoder", "--lstm", "--decoder", "--bptt-truncate",
         "--gmm-components",
         "--gmm-pad", "--seed", "--crbm-hidden", "--crbm-order", "--gpdm-frames", "--gpdm-start",
         "--gpdm-balance",
@@ -854,6 +859,18 @@ int run_train(const TrainFlags& f, bool quiet) {
   tc.clip = f.clip;
   tc.noise = parse_schedule(f.noise, "--noise");
   tc.posture_jitter = f.posture_jitter;
+  if (!f.auto_condition.empty()) {
+    ERD_CHECK(f.model == "erd" || f.model == "lstm3lr", ErrorKind::kInvalidArgument,
+              "--auto-condition: for erd and lstm3lr (it feeds back output frames, which the ",
+              f.model, "'s output is not)");
+    const auto cycle = parse_schedule(f.auto_condition, "--auto-condition");
+    ERD_CHECK(cycle.size() == 1 && cycle[0].first >= 1 && cycle[0].second >= 1 &&
+                  cycle[0].second == std::floor(cycle[0].second),
+              ErrorKind::kInvalidArgument, "--auto-condition ", f.auto_condition,
+              ": expected G:C, two whole numbers >= 1 (e.g. 5:5)");
+    tc.ac_ground_truth = static_cast<Index>(cycle[0].first);
+    tc.ac_condition = static_cast<Index>(cycle[0].second);
+  }
   tc.seed = f.seed;
   tc.init = f.init;
   ERD_CHECK(f.checkpoint_every >= 1, ErrorKind::kInvalidArgument,
@@ -900,6 +917,9 @@ int run_train(const TrainFlags& f, bool quiet) {
     if (asked.clip != tc.clip) changed.push_back("--clip");
     if (asked.noise != tc.noise) changed.push_back("--noise");
     if (asked.posture_jitter != tc.posture_jitter) changed.push_back("--posture-jitter");
+    if (asked.ac_ground_truth != tc.ac_ground_truth || asked.ac_condition != tc.ac_condition) {
+      changed.push_back("--auto-condition");
+    }
     if (asked.seed != tc.seed) changed.push_back("--seed");
     if (asked.init != tc.init) changed.push_back("--init");
     // The held-out frames decide the training data, which is read before the checkpoint, so
@@ -930,6 +950,9 @@ int run_train(const TrainFlags& f, bool quiet) {
               << tc.iterations << " iterations";
     if (dist::size() > 1) std::cerr << ", " << dist::size() << " MPI ranks";
     if (tc.posture_jitter > 0.0) std::cerr << ", posture jitter " << tc.posture_jitter;
+    if (tc.ac_condition > 0) {
+      std::cerr << ", auto-conditioned " << tc.ac_ground_truth << ":" << tc.ac_condition;
+    }
     for (const auto& n : net_data.notes) std::cerr << "; " << n;
     std::cerr << (resumed ? "; resuming at iteration " + std::to_string(trainer.state().iteration)
                           : "")

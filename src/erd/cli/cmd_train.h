@@ -34,6 +34,7 @@ struct TrainFlags {
   double clip = 25.0;
   std::string noise = "0:1e-5,250:0.01,500:0.05,1000:0.1,1300:0.2,2000:0.3,2500:0.5,3300:0.7";
   double posture_jitter = 0.0;
+  std::string auto_condition;  // "G:C" (train/trainer.h); empty: none
   std::optional<std::string> encoder, lstm, decoder;
   long long bptt_truncate = 100;  // protocol.md 7.5 (truncate_gradient = 100)
   long long gmm_components = 5;

@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "erd/core/error.h"
+#include "erd/nn/gemm.h"
 #include "erd/nn/linear.h"
 #include "erd/nn/lstm.h"
 
@@ -162,46 +163,49 @@ void ErdModel::allocate(Index steps, Index batch) {
   }
 }
 
-void ErdModel::run_dense_forward(std::vector<Dense>& layers, const float* x, Index in) {
-  const Index rows = steps_ * batch_;
+void ErdModel::run_dense_forward(std::vector<Dense>& layers, const float* x, Index in, Index r0,
+                                 Index nr) {
   for (auto& d : layers) {
     ERD_CHECK(d.in == in, ErrorKind::kInternal, "ERD: dense layer input mismatch");
-    nn::linear_forward(x, params_.param(d.w), params_.param(d.b), rows, d.in, d.out, d.y.data());
-    if (d.relu) nn::relu_forward(d.y.data(), rows * d.out, d.y.data());
+    float* y = d.y.data() + r0 * d.out;
+    nn::linear_forward(x + r0 * d.in, params_.param(d.w), params_.param(d.b), nr, d.in, d.out, y);
+    if (d.relu) nn::relu_forward(y, nr * d.out, y);
     x = d.y.data();
     in = d.out;
   }
 }
 
-const float* ErdModel::lstm_input(std::size_t k, const float* stack_in) {
+const float* ErdModel::lstm_input(std::size_t k, const float* stack_in, Index r0, Index nr) {
   if (k == 0) return stack_in;
   if (!config_.skip_input) return lstm_[k - 1].h.data();
-  concat_rows(lstm_[k - 1].h.data(), lstm_[k - 1].hidden, stack_in, stack_in_dims_, steps_ * batch_,
-              lstm_[k].input.data());
-  return lstm_[k].input.data();
+  Lstm& l = lstm_[k];
+  concat_rows(lstm_[k - 1].h.data() + r0 * lstm_[k - 1].hidden, lstm_[k - 1].hidden,
+              stack_in + r0 * stack_in_dims_, stack_in_dims_, nr, l.input.data() + r0 * l.in);
+  return l.input.data();
 }
 
-const float* ErdModel::forward(const float* x, Index steps, Index batch) {
-  ERD_CHECK(steps > 0 && batch > 0, ErrorKind::kShape, "ERD forward: T = ", steps, ", B = ", batch);
-  allocate(steps, batch);
-  x_ = x;
-  const Index rows = steps * batch;
-  run_dense_forward(encoder_, x, config_.input_dims);
-  const float* stack_in = encoder_.empty() ? x : encoder_.back().y.data();
+void ErdModel::forward_steps(Index t0, Index nt) {
+  const Index B = batch_, r0 = t0 * B, nr = nt * B;
+  run_dense_forward(encoder_, x_, config_.input_dims, r0, nr);
+  const float* stack_in = encoder_.empty() ? x_ : encoder_.back().y.data();
   for (std::size_t k = 0; k < lstm_.size(); ++k) {
     Lstm& l = lstm_[k];
+    const Index H = l.hidden;
     const nn::LstmParams<float> p{params_.param(l.w_ih), params_.param(l.w_hh), params_.param(l.b),
                                   l.peep >= 0 ? params_.param(l.peep) : nullptr};
-    const float* h0 = use_state_ ? h0_[k].data() : nullptr;
-    const float* c0 = use_state_ ? c0_[k].data() : nullptr;
-    nn::lstm_forward(lstm_input(k, stack_in), p, steps, batch, l.in, l.hidden, h0, c0,
-                     {l.gates.data(), l.c.data(), l.tanh_c.data(), l.h.data()});
+    // The state the first of these steps starts from: the step before, or the carried one.
+    const float* h0 = t0 > 0 ? l.h.data() + (r0 - B) * H : (use_state_ ? h0_[k].data() : nullptr);
+    const float* c0 = t0 > 0 ? l.c.data() + (r0 - B) * H : (use_state_ ? c0_[k].data() : nullptr);
+    const float* input = lstm_input(k, stack_in, r0, nr) + r0 * l.in;
+    nn::lstm_forward(input, p, nt, B, l.in, H, h0, c0,
+                     {l.gates.data() + r0 * 4 * H, l.c.data() + r0 * H, l.tanh_c.data() + r0 * H,
+                      l.h.data() + r0 * H});
   }
   const float* stack_out = lstm_.back().h.data();
   if (config_.skip_output) {
     Index col = 0;
     for (const Lstm& l : lstm_) {
-      for (Index r = 0; r < rows; ++r) {
+      for (Index r = r0; r < r0 + nr; ++r) {
         std::memcpy(stack_out_.data() + r * stack_out_dims_ + col, l.h.data() + r * l.hidden,
                     sizeof(float) * l.hidden);
       }
@@ -209,10 +213,47 @@ const float* ErdModel::forward(const float* x, Index steps, Index batch) {
     }
     stack_out = stack_out_.data();
   }
-  run_dense_forward(decoder_, stack_out, stack_out_dims_);
+  run_dense_forward(decoder_, stack_out, stack_out_dims_, r0, nr);
   const float* dec_out = decoder_.empty() ? stack_out : decoder_.back().y.data();
-  nn::linear_forward(dec_out, params_.param(out_layer_.w), params_.param(out_layer_.b), rows,
-                     out_layer_.in, out_layer_.out, out_layer_.y.data());
+  nn::linear_forward(dec_out + r0 * out_layer_.in, params_.param(out_layer_.w),
+                     params_.param(out_layer_.b), nr, out_layer_.in, out_layer_.out,
+                     out_layer_.y.data() + r0 * out_layer_.out);
+}
+
+const float* ErdModel::forward(const float* x, Index steps, Index batch) {
+  ERD_CHECK(steps > 0 && batch > 0, ErrorKind::kShape, "ERD forward: T = ", steps, ", B = ", batch);
+  allocate(steps, batch);
+  x_ = x;
+  feedback_.clear();
+  forward_steps(0, steps);
+  return out_layer_.y.data();
+}
+
+const float* ErdModel::forward_fed_back(const float* x, std::span<const char> feedback,
+                                        Index steps, Index batch) {
+  ERD_CHECK(steps > 0 && batch > 0, ErrorKind::kShape, "ERD forward: T = ", steps, ", B = ", batch);
+  ERD_CHECK(config_.output == OutputKind::kEuclidean, ErrorKind::kInvalidArgument,
+            "ERD: auto-conditioning feeds back output frames, which a GMM output is not");
+  ERD_CHECK(static_cast<Index>(feedback.size()) == steps && feedback[0] == 0,
+            ErrorKind::kInvalidArgument, "ERD forward_fed_back: ", feedback.size(),
+            " feedback flags for ", steps, " steps (the first must be 0)");
+  ERD_CHECK(!use_state_, ErrorKind::kInternal, "ERD forward_fed_back with a carried state");
+  allocate(steps, batch);
+  const Index D = config_.input_dims, rows = steps * batch;
+  if (static_cast<Index>(xin_.size()) < rows * D) {
+    xin_.resize(static_cast<std::size_t>(rows * D));
+    dxin_.resize(static_cast<std::size_t>(rows * D));
+  }
+  std::copy(x, x + rows * D, xin_.begin());
+  x_ = xin_.data();
+  feedback_.assign(feedback.begin(), feedback.end());
+  for (Index t = 0; t < steps; ++t) {
+    if (feedback_[t]) {
+      const float* previous = out_layer_.y.data() + (t - 1) * batch * D;
+      std::copy(previous, previous + batch * D, xin_.begin() + t * batch * D);
+    }
+    forward_steps(t, 1);
+  }
   return out_layer_.y.data();
 }
 
@@ -225,26 +266,37 @@ double ErdModel::loss(const float* targets) {
                             dloss_.data());
 }
 
-void ErdModel::run_dense_backward(std::vector<Dense>& layers, const float* x, float* dx_out) {
-  const Index rows = steps_ * batch_;
+void ErdModel::dense_backward_data(std::vector<Dense>& layers, float* dx_out, Index r0, Index nr) {
   for (Index k = static_cast<Index>(layers.size()) - 1; k >= 0; --k) {
     Dense& d = layers[k];
+    float* dy = d.dy.data() + r0 * d.out;
     if (d.relu) {
       // Gradient with respect to the pre-activation: the mask of the ReLU output.
-      for (Index i = 0; i < rows * d.out; ++i) {
-        if (!(d.y[i] > 0.0f)) d.dy[i] = 0.0f;
+      const float* y = d.y.data() + r0 * d.out;
+      for (Index i = 0; i < nr * d.out; ++i) {
+        if (!(y[i] > 0.0f)) dy[i] = 0.0f;
       }
     }
-    const float* layer_in = k == 0 ? x : layers[k - 1].y.data();
     float* dx = k == 0 ? dx_out : layers[k - 1].dy.data();
-    nn::linear_backward(d.dy.data(), layer_in, params_.param(d.w), rows, d.in, d.out, dx,
-                        params_.grad(d.w), params_.grad(d.b));
+    if (dx) {
+      nn::linear_backward<float>(dy, nullptr, params_.param(d.w), nr, d.in, d.out, dx + r0 * d.in,
+                                 nullptr, nullptr);
+    }
+  }
+}
+
+void ErdModel::dense_backward_weights(std::vector<Dense>& layers, const float* x) {
+  const Index rows = steps_ * batch_;
+  for (std::size_t k = 0; k < layers.size(); ++k) {
+    Dense& d = layers[k];
+    const float* layer_in = k == 0 ? x : layers[k - 1].y.data();
+    nn::linear_backward<float>(d.dy.data(), layer_in, nullptr, rows, d.in, d.out, nullptr,
+                               params_.grad(d.w), params_.grad(d.b));
   }
 }
 
 void ErdModel::backward() {
   ERD_CHECK(x_ != nullptr, ErrorKind::kInternal, "ERD backward before forward");
-  const Index rows = steps_ * batch_;
   for (auto* layers : {&encoder_, &decoder_}) {
     for (auto& d : *layers) zero(d.dy);
   }
@@ -253,6 +305,11 @@ void ErdModel::backward() {
     zero(l.dinput);
   }
   zero(dstack_out_);
+  if (!feedback_.empty()) {
+    backward_fed_back();
+    return;
+  }
+  const Index rows = steps_ * batch_;
 
   // Output layer, then the decoder, down to the gradient of the LSTM stack's output.
   const float* stack_out = config_.skip_output ? stack_out_.data() : lstm_.back().h.data();
@@ -262,7 +319,8 @@ void ErdModel::backward() {
   nn::linear_backward(dloss_.data(), dec_out, params_.param(out_layer_.w), rows, out_layer_.in,
                       out_layer_.out, ddec_out, params_.grad(out_layer_.w),
                       params_.grad(out_layer_.b));
-  run_dense_backward(decoder_, stack_out, dstack_out);
+  dense_backward_data(decoder_, dstack_out, 0, rows);
+  dense_backward_weights(decoder_, stack_out);
   if (config_.skip_output) {
     Index col = 0;
     for (Lstm& l : lstm_) {
@@ -305,7 +363,93 @@ void ErdModel::backward() {
                      lstm_[k - 1].dh.data(), dstack_in);
     }
   }
-  if (!encoder_.empty()) run_dense_backward(encoder_, x_, nullptr);
+  dense_backward_data(encoder_, nullptr, 0, rows);
+  dense_backward_weights(encoder_, x_);
+}
+
+// Step-major: the gradient at step t's output includes what step t + 1's input sent back, so
+// step t + 1 must be finished through every layer, down to its input, before step t starts.
+// Only the data gradients go step by step; each weight gradient is one product over all rows
+// at the end, as in backward().
+void ErdModel::backward_fed_back() {
+  const Index T = steps_, B = batch_, D = config_.input_dims, rows = T * B;
+  std::fill(dxin_.begin(), dxin_.begin() + rows * D, 0.0f);
+  const float* stack_out = config_.skip_output ? stack_out_.data() : lstm_.back().h.data();
+  float* dstack_out = config_.skip_output ? dstack_out_.data() : lstm_.back().dh.data();
+  const float* dec_out = decoder_.empty() ? stack_out : decoder_.back().y.data();
+  float* ddec_out = decoder_.empty() ? dstack_out : decoder_.back().dy.data();
+  const float* stack_in = encoder_.empty() ? x_ : encoder_.back().y.data();
+  // Without an encoder the stack input is the input itself.
+  float* dstack_in = encoder_.empty() ? dxin_.data() : encoder_.back().dy.data();
+  const Index first = nn::lstm_first_kept_step(T, config_.bptt_truncate);
+  auto lstm_params = [&](const Lstm& l) {
+    return nn::LstmParams<float>{params_.param(l.w_ih), params_.param(l.w_hh), params_.param(l.b),
+                                 l.peep >= 0 ? params_.param(l.peep) : nullptr};
+  };
+  auto lstm_grads = [&](const Lstm& l) {
+    return nn::LstmGrads<float>{params_.grad(l.w_ih), params_.grad(l.w_hh), params_.grad(l.b),
+                                l.peep >= 0 ? params_.grad(l.peep) : nullptr};
+  };
+  for (Lstm& l : lstm_) nn::lstm_backward_begin<float>(T, B, l.hidden, l.scratch.data());
+  for (Index t = T - 1; t >= 0; --t) {
+    const Index r0 = t * B;
+    float* dout = dloss_.data() + r0 * D;
+    if (t + 1 < T && feedback_[t + 1]) {
+      const float* sent = dxin_.data() + (r0 + B) * D;
+      for (Index i = 0; i < B * D; ++i) dout[i] += sent[i];
+    }
+    nn::linear_backward<float>(dout, nullptr, params_.param(out_layer_.w), B, out_layer_.in,
+                               out_layer_.out, ddec_out + r0 * out_layer_.in, nullptr, nullptr);
+    dense_backward_data(decoder_, dstack_out, r0, B);
+    if (config_.skip_output) {
+      Index col = 0;
+      for (Lstm& l : lstm_) {
+        for (Index r = r0; r < r0 + B; ++r) {
+          const float* src = dstack_out_.data() + r * stack_out_dims_ + col;
+          float* dst = l.dh.data() + r * l.hidden;
+          for (Index j = 0; j < l.hidden; ++j) dst[j] += src[j];
+        }
+        col += l.hidden;
+      }
+    }
+    if (t < first) continue;  // before the truncation nothing flows into the stack
+    for (Index k = static_cast<Index>(lstm_.size()) - 1; k >= 0; --k) {
+      Lstm& l = lstm_[k];
+      const Index H = l.hidden;
+      const nn::LstmParams<float> p = lstm_params(l);
+      nn::lstm_backward_step<float>(l.dh.data() + r0 * H, t, p, T, B, H, nullptr,
+                             {l.gates.data(), l.c.data(), l.tanh_c.data(), l.h.data()},
+                             static_cast<float>(config_.recurrent_clip), t == first,
+                             l.scratch.data(), lstm_grads(l));
+      float* dinput = nullptr;
+      if (k == 0) {
+        dinput = dstack_in;
+      } else {
+        dinput = config_.skip_input ? l.dinput.data() : lstm_[k - 1].dh.data();
+      }
+      nn::gemm<float>(false, false, B, l.in, 4 * H, 1.0f,
+                      nn::lstm_step_dpre(l.scratch.data(), t, B, H), 4 * H, p.w_ih, l.in, 1.0f,
+                      dinput + r0 * l.in, l.in);
+      if (k > 0 && config_.skip_input) {
+        split_rows_add(l.dinput.data() + r0 * l.in, lstm_[k - 1].hidden, stack_in_dims_, B,
+                       lstm_[k - 1].dh.data() + r0 * lstm_[k - 1].hidden,
+                       dstack_in + r0 * stack_in_dims_);
+      }
+    }
+    dense_backward_data(encoder_, dxin_.data(), r0, B);
+  }
+  nn::linear_backward<float>(dloss_.data(), dec_out, nullptr, rows, out_layer_.in, out_layer_.out,
+                             nullptr, params_.grad(out_layer_.w), params_.grad(out_layer_.b));
+  dense_backward_weights(decoder_, stack_out);
+  for (std::size_t k = 0; k < lstm_.size(); ++k) {
+    Lstm& l = lstm_[k];
+    const float* input =
+        k == 0 ? stack_in : (config_.skip_input ? l.input.data() : lstm_[k - 1].h.data());
+    nn::lstm_backward_weights<float>(input, lstm_params(l), T, first, B, l.in, l.hidden, nullptr,
+                              {l.gates.data(), l.c.data(), l.tanh_c.data(), l.h.data()},
+                              l.scratch.data(), lstm_grads(l), nullptr);
+  }
+  dense_backward_weights(encoder_, x_);
 }
 
 Frames ErdModel::generate(const Frames& prefix, Index n_future, GmmDecode decode, Rng* rng) {

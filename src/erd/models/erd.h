@@ -78,6 +78,18 @@ class ErdModel {
 
   // x: [T, B, D] -> the network output [T, B, output_dims()], valid until the next call.
   const float* forward(const float* x, Index steps, Index batch);
+  // Auto-conditioning (Zhou, Li et al., ICLR 2018; docs/spec/generation.md): the same, but
+  // where feedback[t] is nonzero the input of step t is the network's own output at step
+  // t - 1 instead of x's row t (feedback[0] must be 0), and backward() carries the gradient
+  // back through that output into the steps before, as the acLSTM's autograd does. Steps
+  // then run one after another through every layer (B-row products instead of T*B-row
+  // ones). Euclidean output only: a GMM's output is not a frame. inputs() gives what each
+  // step was fed.
+  const float* forward_fed_back(const float* x, std::span<const char> feedback, Index steps,
+                                Index batch);
+  // The inputs of the last forward, [T, B, D]: x, or for forward_fed_back x with the fed-back
+  // rows replaced.
+  const float* inputs() const { return x_; }
   // After forward: the loss against next-frame targets [T, B, D], and its gradient kept
   // for backward.
   double loss(const float* targets);
@@ -111,10 +123,20 @@ class ErdModel {
   };
 
   void allocate(Index steps, Index batch);
-  const float* lstm_input(std::size_t k, const float* stack_in);
-  void run_dense_forward(std::vector<Dense>& layers, const float* x, Index in);
-  // Backward through dense layers whose last dy is filled; dx_out (+=) may be nullptr.
-  void run_dense_backward(std::vector<Dense>& layers, const float* x, float* dx_out);
+  // Every layer for steps [t0, t0 + nt), on inputs x_ (earlier steps already run).
+  void forward_steps(Index t0, Index nt);
+  // Fills (for k > 0 with skip input) and returns layer k's input, the whole [T*B, in]
+  // buffer; rows [r0, r0 + nr) are valid.
+  const float* lstm_input(std::size_t k, const float* stack_in, Index r0, Index nr);
+  // Dense layers on rows [r0, r0 + nr) of x ([T*B, in]) into their y.
+  void run_dense_forward(std::vector<Dense>& layers, const float* x, Index in, Index r0, Index nr);
+  // The data part of backward through dense layers on rows [r0, r0 + nr) whose last dy is
+  // filled there: applies the ReLU masks to dy and adds the input gradient to dx_out
+  // ([T*B, in], may be nullptr).
+  void dense_backward_data(std::vector<Dense>& layers, float* dx_out, Index r0, Index nr);
+  // The weight gradients of dense layers over all rows, from the masked dy.
+  void dense_backward_weights(std::vector<Dense>& layers, const float* x);
+  void backward_fed_back();
 
   ErdConfig config_;
   nn::ParamStore params_;
@@ -123,7 +145,9 @@ class ErdModel {
   std::vector<Lstm> lstm_;
   Index stack_in_dims_ = 0, stack_out_dims_ = 0;
   Index steps_ = 0, batch_ = 0, capacity_ = 0;
-  const float* x_ = nullptr;  // input of the last forward (caller-owned)
+  const float* x_ = nullptr;  // input of the last forward (caller-owned, or xin_)
+  std::vector<char> feedback_;  // of the last forward; empty: every input from x
+  FloatBuffer xin_, dxin_;      // forward_fed_back's inputs [T*B, D] and their gradient
   FloatBuffer stack_out_, dstack_out_, dloss_;
   // Initial state of the next forward, per layer ([B, H] each), for generation.
   std::vector<FloatBuffer> h0_, c0_;

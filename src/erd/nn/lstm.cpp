@@ -55,60 +55,66 @@ void lstm_forward(const T* x, const LstmParams<T>& p, Index steps, Index B, Inde
 }
 
 template <typename T>
-void lstm_backward(const T* dh, const T* x, const LstmParams<T>& p, Index steps, Index B, Index D,
-                   Index H, const T* h0, const T* c0, const LstmCache<T>& cache, T recurrent_clip,
-                   Index truncate, T* scratch, const LstmGrads<T>& g, T* dx) {
+void lstm_backward_begin(Index steps, Index B, Index H, T* scratch) {
+  T* carry = scratch + steps * B * 4 * H;
+  std::fill(carry, carry + 2 * B * H, T(0));
+}
+
+template <typename T>
+void lstm_backward_step(const T* dh_t, Index t, const LstmParams<T>& p, Index steps, Index B,
+                        Index H, const T* c0, const LstmCache<T>& cache, T recurrent_clip,
+                        bool last, T* scratch, const LstmGrads<T>& g) {
   const Index G = 4 * H;
-  // Steps [first, steps) are back-propagated.
-  const Index first = truncate > 0 && truncate < steps ? steps - truncate : 0;
-  T* dpre_all = scratch;                 // [T, B, 4H] gradients of the pre-activations
   T* dh_next = scratch + steps * B * G;  // [B, H] carried to step t-1
   T* dc_next = dh_next + B * H;          // [B, H]
-  std::fill(dh_next, dh_next + 2 * B * H, T(0));
   const Eigen::Array<T, Eigen::Dynamic, 1> zeros = Eigen::Array<T, Eigen::Dynamic, 1>::Zero(H);
-
-  for (Index t = steps - 1; t >= first; --t) {
-    const T* c_prev = t > 0 ? cache.c + (t - 1) * B * H : c0;
-    T* dpre = dpre_all + t * B * G;
-    for (Index b = 0; b < B; ++b) {
-      const T* gb = cache.gates + (t * B + b) * G;
-      const CArr<T> i(gb, H), f(gb + H, H), gg(gb + 2 * H, H), o(gb + 3 * H, H);
-      const CArr<T> c(cache.c + (t * B + b) * H, H);
-      const CArr<T> tc(cache.tanh_c + (t * B + b) * H, H);
-      const CArr<T> cp(c_prev ? c_prev + b * H : zeros.data(), H);
-      Arr<T> dhb(dh_next + b * H, H);  // holds dh from step t+1; becomes the total dh
-      Arr<T> dcb(dc_next + b * H, H);
-      dhb += CArr<T>(dh + (t * B + b) * H, H);
-      T* db_ = dpre + b * G;
-      Arr<T> dpi(db_, H), dpf(db_ + H, H), dpg(db_ + 2 * H, H), dpo(db_ + 3 * H, H);
-      dpo = dhb * tc * o * (T(1) - o);
-      dcb += dhb * o * (T(1) - tc * tc);
-      if (p.peep) dcb += dpo * CArr<T>(p.peep + 2 * H, H);
-      dpi = dcb * gg * i * (T(1) - i);
-      dpf = dcb * cp * f * (T(1) - f);
-      dpg = dcb * i * (T(1) - gg * gg);
-      // dc for step t-1: through the forget gate and the input/forget peepholes.
-      dcb = dcb * f;
-      if (p.peep) {
-        dcb += dpi * CArr<T>(p.peep, H) + dpf * CArr<T>(p.peep + H, H);
-        Arr<T>(g.peep, H) += dpi * cp;
-        Arr<T>(g.peep + H, H) += dpf * cp;
-        Arr<T>(g.peep + 2 * H, H) += dpo * c;
-      }
-    }
-    if (t == first) break;  // nothing flows into h0 and c0, or past the truncation
-    // dh for step t-1: through the recurrent weights.
-    gemm<T>(false, false, B, H, G, T(1), dpre, G, p.w_hh, H, T(0), dh_next, H);
-    if (recurrent_clip > T(0)) {
-      for (Index k = 0; k < 2 * B * H; ++k) {
-        dh_next[k] = std::clamp(dh_next[k], -recurrent_clip, recurrent_clip);
-      }
+  const T* c_prev = t > 0 ? cache.c + (t - 1) * B * H : c0;
+  T* dpre = scratch + t * B * G;
+  for (Index b = 0; b < B; ++b) {
+    const T* gb = cache.gates + (t * B + b) * G;
+    const CArr<T> i(gb, H), f(gb + H, H), gg(gb + 2 * H, H), o(gb + 3 * H, H);
+    const CArr<T> c(cache.c + (t * B + b) * H, H);
+    const CArr<T> tc(cache.tanh_c + (t * B + b) * H, H);
+    const CArr<T> cp(c_prev ? c_prev + b * H : zeros.data(), H);
+    Arr<T> dhb(dh_next + b * H, H);  // holds dh from step t+1; becomes the total dh
+    Arr<T> dcb(dc_next + b * H, H);
+    dhb += CArr<T>(dh_t + b * H, H);
+    T* db_ = dpre + b * G;
+    Arr<T> dpi(db_, H), dpf(db_ + H, H), dpg(db_ + 2 * H, H), dpo(db_ + 3 * H, H);
+    dpo = dhb * tc * o * (T(1) - o);
+    dcb += dhb * o * (T(1) - tc * tc);
+    if (p.peep) dcb += dpo * CArr<T>(p.peep + 2 * H, H);
+    dpi = dcb * gg * i * (T(1) - i);
+    dpf = dcb * cp * f * (T(1) - f);
+    dpg = dcb * i * (T(1) - gg * gg);
+    // dc for step t-1: through the forget gate and the input/forget peepholes.
+    dcb = dcb * f;
+    if (p.peep) {
+      dcb += dpi * CArr<T>(p.peep, H) + dpf * CArr<T>(p.peep + H, H);
+      Arr<T>(g.peep, H) += dpi * cp;
+      Arr<T>(g.peep + H, H) += dpf * cp;
+      Arr<T>(g.peep + 2 * H, H) += dpo * c;
     }
   }
-  // Weight gradients of the kept steps at once. w_hh sees h_{t-1}: rows first+1..T-1 of
-  // dpre against h first..T-2, plus step `first` against h_{first-1} (h0 at step 0, if given).
+  if (last) return;  // nothing flows into h0 and c0, or past the truncation
+  // dh for step t-1: through the recurrent weights.
+  gemm<T>(false, false, B, H, G, T(1), dpre, G, p.w_hh, H, T(0), dh_next, H);
+  if (recurrent_clip > T(0)) {
+    for (Index k = 0; k < 2 * B * H; ++k) {
+      dh_next[k] = std::clamp(dh_next[k], -recurrent_clip, recurrent_clip);
+    }
+  }
+}
+
+template <typename T>
+void lstm_backward_weights(const T* x, const LstmParams<T>& p, Index steps, Index first, Index B,
+                           Index D, Index H, const T* h0, const LstmCache<T>& cache,
+                           const T* scratch, const LstmGrads<T>& g, T* dx) {
+  const Index G = 4 * H;
+  // w_hh sees h_{t-1}: rows first+1..T-1 of dpre against h first..T-2, plus step `first`
+  // against h_{first-1} (h0 at step 0, if given).
   const Index kept = steps - first;
-  const T* dpre_kept = dpre_all + first * B * G;
+  const T* dpre_kept = scratch + first * B * G;
   gemm<T>(true, false, G, H, (kept - 1) * B, T(1), dpre_kept + B * G, G, cache.h + first * B * H, H,
           T(1), g.w_hh, H);
   const T* h_before = first > 0 ? cache.h + (first - 1) * B * H : h0;
@@ -120,6 +126,20 @@ void lstm_backward(const T* dh, const T* x, const LstmParams<T>& p, Index steps,
   if (dx)
     gemm<T>(false, false, kept * B, D, G, T(1), dpre_kept, G, p.w_ih, D, T(1), dx + first * B * D,
             D);
+}
+
+template <typename T>
+void lstm_backward(const T* dh, const T* x, const LstmParams<T>& p, Index steps, Index B, Index D,
+                   Index H, const T* h0, const T* c0, const LstmCache<T>& cache, T recurrent_clip,
+                   Index truncate, T* scratch, const LstmGrads<T>& g, T* dx) {
+  const Index first = lstm_first_kept_step(steps, truncate);
+  lstm_backward_begin(steps, B, H, scratch);
+  for (Index t = steps - 1; t >= first; --t) {
+    lstm_backward_step(dh + t * B * H, t, p, steps, B, H, c0, cache, recurrent_clip, t == first,
+                       scratch, g);
+  }
+  // The weight gradients (and dx) of all kept steps at once.
+  lstm_backward_weights(x, p, steps, first, B, D, H, h0, cache, scratch, g, dx);
 }
 
 template void lstm_forward<float>(const float*, const LstmParams<float>&, Index, Index, Index,
@@ -134,5 +154,17 @@ template void lstm_backward<double>(const double*, const double*, const LstmPara
                                     Index, Index, Index, const double*, const double*,
                                     const LstmCache<double>&, double, Index, double*,
                                     const LstmGrads<double>&, double*);
+
+#define ERD_LSTM_STEPWISE(T)                                                                    \
+  template void lstm_backward_begin<T>(Index, Index, Index, T*);                                \
+  template void lstm_backward_step<T>(const T*, Index, const LstmParams<T>&, Index, Index, Index, \
+                                      const T*, const LstmCache<T>&, T, bool, T*,               \
+                                      const LstmGrads<T>&);                                     \
+  template void lstm_backward_weights<T>(const T*, const LstmParams<T>&, Index, Index, Index,   \
+                                         Index, Index, const T*, const LstmCache<T>&, const T*, \
+                                         const LstmGrads<T>&, T*);
+ERD_LSTM_STEPWISE(float)
+ERD_LSTM_STEPWISE(double)
+#undef ERD_LSTM_STEPWISE
 
 }  // namespace erd::nn

@@ -68,4 +68,35 @@ constexpr Index lstm_scratch_size(Index steps, Index B, Index H) {
   return steps * B * 4 * H + 2 * B * H;
 }
 
+// The first step lstm_backward back-propagates through under `truncate`.
+constexpr Index lstm_first_kept_step(Index steps, Index truncate) {
+  return truncate > 0 && truncate < steps ? steps - truncate : 0;
+}
+
+// lstm_backward in pieces, for callers whose input at step t depends on outputs of earlier
+// steps (the ERD fed its own predictions, models/erd.h) and so must finish step t + 1, above
+// and below this layer, before step t. lstm_backward is begin, then step for t = T-1 down to
+// the first kept step (last = true there), then weights; scratch as for lstm_backward.
+// begin: clears the gradient carried between steps.
+template <typename T>
+void lstm_backward_begin(Index steps, Index B, Index H, T* scratch);
+// step: dh_t [B, H], the gradient at step t's outputs from above; keeps the pre-activation
+// gradients of step t in scratch (read back by lstm_step_dpre), accumulates the peephole
+// gradients, and unless `last` carries dh and dc to step t - 1 (clipped as lstm_backward).
+template <typename T>
+void lstm_backward_step(const T* dh_t, Index t, const LstmParams<T>& p, Index steps, Index B,
+                        Index H, const T* c0, const LstmCache<T>& cache, T recurrent_clip,
+                        bool last, T* scratch, const LstmGrads<T>& g);
+// weights: the w_ih, w_hh and bias gradients of steps [first, steps) in one GEMM each, and
+// dx (+=) of those steps unless nullptr.
+template <typename T>
+void lstm_backward_weights(const T* x, const LstmParams<T>& p, Index steps, Index first, Index B,
+                           Index D, Index H, const T* h0, const LstmCache<T>& cache,
+                           const T* scratch, const LstmGrads<T>& g, T* dx);
+// Step t's pre-activation gradients [B, 4H] inside scratch, after lstm_backward_step.
+template <typename T>
+const T* lstm_step_dpre(const T* scratch, Index t, Index B, Index H) {
+  return scratch + t * B * 4 * H;
+}
+
 }  // namespace erd::nn

@@ -173,6 +173,10 @@ std::string train_config_to_json(const TrainConfig& t) {
   if (t.posture_jitter > 0.0) {
     members.emplace_back("posture_jitter", JsonValue::number(t.posture_jitter));
   }
+  if (t.ac_condition > 0) {
+    members.emplace_back("auto_condition", JsonValue::array({JsonValue::integer(t.ac_ground_truth),
+                                                             JsonValue::integer(t.ac_condition)}));
+  }
   return io::to_json(JsonValue::object(std::move(members)));
 }
 
@@ -204,6 +208,12 @@ TrainConfig train_config_from_json(const std::string& json, const std::string& s
   t.seed = io::json_member(v, "seed", source).as_uint64().value_or(1);
   if (const JsonValue* i = v.find("init")) t.init = i->as_string();
   if (const JsonValue* j = v.find("posture_jitter")) t.posture_jitter = j->as_double();
+  if (const JsonValue* a = v.find("auto_condition")) {
+    ERD_CHECK(a->as_array().size() == 2, ErrorKind::kParse, source,
+              ": auto_condition must be [ground truth steps, conditioned steps]");
+    t.ac_ground_truth = io::json_index(a->as_array()[0], "auto_condition", source);
+    t.ac_condition = io::json_index(a->as_array()[1], "auto_condition", source);
+  }
   return t;
 }
 

@@ -29,6 +29,12 @@ Trainer::Trainer(models::ErdModel& model, std::shared_ptr<const data::Streams> s
   ERD_CHECK(!windows_.empty(), ErrorKind::kInvalidArgument,
             "train: no sequence is longer than a window of ",
             config_.windows.length + config_.windows.first + 1, " frames");
+  ERD_CHECK(config_.ac_condition == 0 || config_.ac_ground_truth >= 1, ErrorKind::kInvalidArgument,
+            "train: auto-conditioning needs at least one ground-truth step per cycle");
+  if (config_.ac_condition > 0) {
+    feedback_ = auto_condition_flags(config_.windows.length, config_.ac_ground_truth,
+                                     config_.ac_condition);
+  }
   sgd_.momentum = config_.momentum;
   start_epoch();
 }
@@ -65,7 +71,11 @@ StepReport Trainer::step() {
     fill_batch(*streams_, windows_, order_, state_.position + shard.begin, shard.count,
                config_.windows, state_.epoch_noise, config_.posture_jitter, config_.seed,
                state_.epoch, x_.data(), y_.data());
-    model_.forward(x_.data(), L, shard.count);
+    if (feedback_.empty()) {
+      model_.forward(x_.data(), L, shard.count);
+    } else {
+      model_.forward_fed_back(x_.data(), feedback_, L, shard.count);
+    }
     local_loss = model_.loss(y_.data());
     model_.backward();
   }

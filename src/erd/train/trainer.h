@@ -39,6 +39,11 @@ struct TrainConfig {
                                                      {2500, 0.5}, {3300, 0.7}};
   // Std of the posture jitter in normalised units (train/windows.h); 0, the reference: none.
   double posture_jitter = 0.0;
+  // Auto-conditioning (Zhou, Li et al., ICLR 2018; train/windows.h auto_condition_flags):
+  // from each window's first step, ac_ground_truth steps fed the data alternate with
+  // ac_condition steps fed the network's own previous output. ac_condition 0, the
+  // reference: every input from the data.
+  Index ac_ground_truth = 0, ac_condition = 0;
   std::uint64_t seed = 1;
   // The model file a fine-tune started from (erd train --init; its parameters at iteration
   // 0, a fresh optimiser); empty for a random initialisation.
@@ -97,6 +102,7 @@ class Trainer {
   nn::SgdMomentum sgd_;
   nn::Adam adam_;
   FloatBuffer x_, y_;
+  std::vector<char> feedback_;  // per step of a window; empty without auto-conditioning
 };
 
 }  // namespace erd::train

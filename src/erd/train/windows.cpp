@@ -6,6 +6,14 @@
 
 namespace erd::train {
 
+std::vector<char> auto_condition_flags(Index steps, Index ground_truth, Index condition) {
+  std::vector<char> flags(static_cast<std::size_t>(steps), 0);
+  for (Index t = 0; t < steps; ++t) {
+    flags[static_cast<std::size_t>(t)] = t % (ground_truth + condition) >= ground_truth ? 1 : 0;
+  }
+  return flags;
+}
+
 std::vector<Window> make_windows(const data::Streams& streams, const WindowSpec& spec) {
   ERD_CHECK(spec.length >= 1 && spec.stride >= 1 && spec.first >= 0, ErrorKind::kInvalidArgument,
             "windows: length and stride must be >= 1");

@@ -37,6 +37,11 @@ struct Window {
   Index start;
 };
 
+// Auto-conditioning's schedule over a window of `steps` (Zhou, Li et al., ICLR 2018; the
+// acLSTM code's get_condition_lst: 5 and 5): `ground_truth` steps fed the data, then
+// `condition` steps fed the network's own previous output (flag 1), repeated from step 0.
+std::vector<char> auto_condition_flags(Index steps, Index ground_truth, Index condition);
+
 std::vector<Window> make_windows(const data::Streams& streams, const WindowSpec& spec);
 
 // One epoch's batch order: a permutation of the windows from Rng(seed).split("shuffle")
