@@ -21,49 +21,85 @@ std::vector<double> positions(const Frames& expmap, Index stride = 1) {
   return out;
 }
 
+// The loop that speed and acceleration share, whether summed per frame or in total: for
+// t in [first, last) and every joint j, in t-major order, visit(t, |diff(t, 3j + c)|_c).
+// The order is part of the contract: the means sum the norms in exactly this order, so
+// their results do not change with the per-frame forms' rounding.
+template <class Diff, class Visit>
+void visit_joint_norms(Index first, Index last, const Diff& diff, const Visit& visit) {
+  const Index J = kinematics::kH36mJoints;
+  for (Index t = first; t < last; ++t) {
+    for (Index j = 0; j < J; ++j) {
+      double sq = 0.0;
+      for (Index c = 0; c < 3; ++c) {
+        const double d = diff(t, 3 * j + c);
+        sq += d * d;
+      }
+      visit(t, std::sqrt(sq));
+    }
+  }
+}
+
+// p(t+1) - p(t) of coordinate k, for t = 0 .. T-2.
+auto step_of(const std::vector<double>& p) {
+  const Index W = 3 * kinematics::kH36mJoints;
+  return [&p, W](Index t, Index k) { return p[(t + 1) * W + k] - p[t * W + k]; };
+}
+
+// p(t+1) - 2 p(t) + p(t-1) of coordinate k, for t = 1 .. T-2.
+auto second_difference_of(const std::vector<double>& p) {
+  const Index W = 3 * kinematics::kH36mJoints;
+  return [&p, W](Index t, Index k) {
+    return p[(t + 1) * W + k] - 2.0 * p[t * W + k] + p[(t - 1) * W + k];
+  };
+}
+
+// Mean per-joint norm of each frame's difference, scaled: out[t - first].
+template <class Diff>
+std::vector<double> per_frame_norms(Index first, Index last, const Diff& diff, double scale) {
+  std::vector<double> out(static_cast<std::size_t>(last - first), 0.0);
+  visit_joint_norms(first, last, diff, [&](Index t, double n) { out[t - first] += n; });
+  for (double& v : out) v = v / static_cast<double>(kinematics::kH36mJoints) * scale;
+  return out;
+}
+
 }  // namespace
 
 double mean_joint_speed(const Frames& expmap, double fps) {
   ERD_CHECK(expmap.rows() >= 2, ErrorKind::kInvalidArgument,
             "mean_joint_speed: needs 2 frames or more");
   const std::vector<double> p = positions(expmap);
-  const Index J = kinematics::kH36mJoints;
   double sum = 0.0;
-  for (Index t = 0; t + 1 < expmap.rows(); ++t) {
-    for (Index j = 0; j < J; ++j) {
-      double sq = 0.0;
-      for (Index c = 0; c < 3; ++c) {
-        const double d = p[(t + 1) * 3 * J + 3 * j + c] - p[t * 3 * J + 3 * j + c];
-        sq += d * d;
-      }
-      sum += std::sqrt(sq);
-    }
-  }
-  return sum / static_cast<double>((expmap.rows() - 1) * J) * fps;
+  visit_joint_norms(0, expmap.rows() - 1, step_of(p), [&](Index, double n) { sum += n; });
+  return sum / static_cast<double>((expmap.rows() - 1) * kinematics::kH36mJoints) * fps;
+}
+
+std::vector<double> joint_speeds(const Frames& expmap, double fps) {
+  ERD_CHECK(expmap.rows() >= 2, ErrorKind::kInvalidArgument,
+            "joint_speeds: needs 2 frames or more");
+  const std::vector<double> p = positions(expmap);
+  return per_frame_norms(0, expmap.rows() - 1, step_of(p), fps);
 }
 
 double mean_joint_acceleration(const Frames& expmap, double fps) {
   ERD_CHECK(expmap.rows() >= 3, ErrorKind::kInvalidArgument,
             "mean_joint_acceleration: needs 3 frames or more");
   const std::vector<double> p = positions(expmap);
-  const Index J = kinematics::kH36mJoints, W = 3 * J;
   double sum = 0.0;
-  for (Index t = 1; t + 1 < expmap.rows(); ++t) {
-    for (Index j = 0; j < J; ++j) {
-      double sq = 0.0;
-      for (Index c = 0; c < 3; ++c) {
-        const Index k = 3 * j + c;
-        const double a = p[(t + 1) * W + k] - 2.0 * p[t * W + k] + p[(t - 1) * W + k];
-        sq += a * a;
-      }
-      sum += std::sqrt(sq);
-    }
-  }
-  return sum / static_cast<double>((expmap.rows() - 2) * J) * fps * fps;
+  visit_joint_norms(1, expmap.rows() - 1, second_difference_of(p),
+                    [&](Index, double n) { sum += n; });
+  return sum / static_cast<double>((expmap.rows() - 2) * kinematics::kH36mJoints) * fps * fps;
 }
 
-double nearest_pose_distance(const Frames& query, const std::vector<Frames>& database,
-                             Index stride) {
+std::vector<double> joint_accelerations(const Frames& expmap, double fps) {
+  ERD_CHECK(expmap.rows() >= 3, ErrorKind::kInvalidArgument,
+            "joint_accelerations: needs 3 frames or more");
+  const std::vector<double> p = positions(expmap);
+  return per_frame_norms(1, expmap.rows() - 1, second_difference_of(p), fps * fps);
+}
+
+std::vector<double> nearest_pose_distances(const Frames& query, const std::vector<Frames>& database,
+                                           Index stride) {
   ERD_CHECK(stride >= 1 && query.rows() >= 1, ErrorKind::kInvalidArgument,
             "nearest_pose_distance: bad arguments");
   const Index J = kinematics::kH36mJoints;
@@ -75,7 +111,7 @@ double nearest_pose_distance(const Frames& query, const std::vector<Frames>& dat
   }
   ERD_CHECK(!db.empty(), ErrorKind::kInvalidArgument, "nearest_pose_distance: empty database");
   const Index n = static_cast<Index>(db.size()) / (3 * J);
-  double total = 0.0;
+  std::vector<double> out(static_cast<std::size_t>(query.rows()));
   for (Index t = 0; t < query.rows(); ++t) {
     double best = std::numeric_limits<double>::infinity();
     for (Index k = 0; k < n; ++k) {
@@ -90,8 +126,15 @@ double nearest_pose_distance(const Frames& query, const std::vector<Frames>& dat
       }
       best = std::min(best, s / static_cast<double>(J));
     }
-    total += best;
+    out[static_cast<std::size_t>(t)] = best;
   }
+  return out;
+}
+
+double nearest_pose_distance(const Frames& query, const std::vector<Frames>& database,
+                             Index stride) {
+  double total = 0.0;
+  for (const double best : nearest_pose_distances(query, database, stride)) total += best;
   return total / static_cast<double>(query.rows());
 }
 

@@ -78,7 +78,7 @@ class ErdModel {
 
   // x: [T, B, D] -> the network output [T, B, output_dims()], valid until the next call.
   const float* forward(const float* x, Index steps, Index batch);
-  // Auto-conditioning (Zhou, Li et al., ICLR 2018; docs/spec/generation.md): the same, but
+  // Auto-conditioning (Zhou, Li et al., ICLR 2018; docs/spec/long_synthesis.md): the same, but
   // where feedback[t] is nonzero the input of step t is the network's own output at step
   // t - 1 instead of x's row t (feedback[0] must be 0), and backward() carries the gradient
   // back through that output into the steps before, as the acLSTM's autograd does. Steps
