@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "erd/core/error.h"
+
 #include <cmath>
 #include <numbers>
 
@@ -74,6 +76,22 @@ TEST(GmmDecode, MostProbableMeanAndSampling) {
   EXPECT_NEAR(f[0], 1.0, 1e-9);
   gmm_sample(y.data(), 2, cfg, 0.99, normals, f.data());
   EXPECT_NEAR(f[1], 6.0, 1e-9);
+}
+
+TEST(GmmDecode, TemperatureSharpensTheWeightsAndScalesTheVariances) {
+  const GmmConfig cfg{2, 0.0};
+  // Weights softmax(0, 2) = 0.119, 0.881; variances exp(0) = 1 (component 0), exp(2) (1).
+  const std::vector<double> y = {0.0, 2.0, 1, 1, 5, 6, 0, 0, 2, 2};
+  const double normals[2] = {1.0, -1.0};
+  std::vector<double> f(2);
+  // u = 0.05 picks component 0 at T = 1 (0.05 < 0.119) but not at T = 0.25, where its weight
+  // is softmax(0, 8)[0] = 3.4e-4.
+  gmm_sample(y.data(), 2, cfg, 0.05, normals, f.data(), 1.0);
+  EXPECT_NEAR(f[0], 1.0 + 1.0, 1e-9);
+  gmm_sample(y.data(), 2, cfg, 0.05, normals, f.data(), 0.25);
+  EXPECT_NEAR(f[0], 5.0 + std::sqrt(std::exp(2.0) * 0.25), 1e-9);
+  EXPECT_NEAR(f[1], 6.0 - std::sqrt(std::exp(2.0) * 0.25), 1e-9);
+  EXPECT_THROW(gmm_sample(y.data(), 2, cfg, 0.05, normals, f.data(), 0.0), Error);
 }
 
 }  // namespace

@@ -84,6 +84,7 @@ int run_synthesis_report(const GenerateFlags& f, bool quiet) {
   for (const std::string& name : models) {
     PredictorOptions options;
     options.seed = f.seed;
+    if (f.sample) options.gmm_temperature = f.temperature;
     MadePredictor made = make_predictor(name, &dataset, options, progress);
     std::vector<eval::SynthesisJudgement> model_judged;
     for (const std::string& action : actions) {
@@ -171,7 +172,7 @@ int run_synthesis_report(const GenerateFlags& f, bool quiet) {
 CLI::App* add_generate(CLI::App& app, GenerateFlags& f) {
   CLI::App* cmd = app.add_subcommand(
       "generate", "Synthesise long motion from a prefix; report freezing and drift");
-  add_model_flags(*cmd, f.model, f.sample, f.seed);
+  add_model_flags(*cmd, f.model, f.sample, f.seed, f.temperature);
   add_prefix_flags(*cmd, f.prefix);
   cmd->add_option("--seconds", f.seconds, "Length of the synthesis")
       ->check(CLI::Range(0.08, 600.0))
@@ -198,7 +199,8 @@ int run_generate(const GenerateFlags& f, bool quiet) {
   const double fps = model_fps(f.model);
   const Index frames = std::lround(f.seconds * fps);
   const Prefix prefix = load_prefix(f.prefix, frames, fps);
-  const Frames motion = continue_and_write(f.model, prefix, frames, f.sample, f.seed, f.out, f.prefix.data);
+  const Frames motion = continue_and_write(f.model, prefix, frames, f.sample, f.seed, f.out,
+                                           f.prefix.data, f.temperature);
   if (quiet) return 0;
   if (prefix.skeleton) {
     // The freeze and drift checks below compare with Human3.6M poses.

@@ -25,6 +25,7 @@ struct GenerateFlags {
   std::string out = "-";
   bool sample = false;
   unsigned long long seed = 1;
+  double temperature = 1.0;
   // --report
   std::string report;
   std::string results = "results";

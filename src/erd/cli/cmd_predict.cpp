@@ -13,17 +13,23 @@
 
 namespace erd::cli {
 
-void add_model_flags(CLI::App& cmd, std::string& model, bool& sample, unsigned long long& seed) {
+void add_model_flags(CLI::App& cmd, std::string& model, bool& sample, unsigned long long& seed,
+                     double& temperature) {
   cmd.add_option("--model", model, "Trained model file (.safetensors)")->required();
   cmd.add_flag("--sample", sample,
                "GMM models: sample the mixture instead of taking the most probable mean");
   cmd.add_option("--seed", seed, "Seed of --sample")->capture_default_str();
+  cmd.add_option("--temperature", temperature,
+                 "Temperature of --sample: mixture logits / T, variances x T (sketch-rnn's; "
+                 "1: the model's own distribution)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
 }
 
 CLI::App* add_predict(CLI::App& app, PredictFlags& f) {
   CLI::App* cmd = app.add_subcommand(
       "predict", "Continue a motion prefix with a trained model; write exp-map text");
-  add_model_flags(*cmd, f.model, f.sample, f.seed);
+  add_model_flags(*cmd, f.model, f.sample, f.seed, f.temperature);
   add_prefix_flags(*cmd, f.prefix);
   cmd->add_option("--frames", f.frames, "Frames to predict (25 fps)")
       ->check(CLI::PositiveNumber)
@@ -33,7 +39,8 @@ CLI::App* add_predict(CLI::App& app, PredictFlags& f) {
 }
 
 Frames continue_and_write(const std::string& model, const Prefix& prefix, Index frames, bool sample,
-                          unsigned long long seed, const std::string& out, const DataFlags& data) {
+                          unsigned long long seed, const std::string& out, const DataFlags& data,
+                          double temperature) {
   const std::optional<std::string> kind =
       model.ends_with(".safetensors") ? io::read_safetensors(model).meta("erd.model") : std::nullopt;
   Frames future;
@@ -45,7 +52,8 @@ Frames continue_and_write(const std::string& model, const Prefix& prefix, Index 
     future = data::unnormalize(
         loaded.model->generate(
             data::normalize(prefix.observed, loaded.norm), frames,
-            sample ? models::GmmDecode::kSample : models::GmmDecode::kMostProbableMean, &rng),
+            sample ? models::GmmDecode::kSample : models::GmmDecode::kMostProbableMean, &rng,
+            temperature),
         loaded.norm);
   } else {
     // Only the 6-gram searches the Human3.6M files.
@@ -79,7 +87,8 @@ Frames continue_and_write(const std::string& model, const Prefix& prefix, Index 
 int run_predict(const PredictFlags& f, bool quiet) {
   const Prefix prefix = load_prefix(f.prefix, f.frames, model_fps(f.model));
   const Frames future =
-      continue_and_write(f.model, prefix, f.frames, f.sample, f.seed, f.out, f.prefix.data);
+      continue_and_write(f.model, prefix, f.frames, f.sample, f.seed, f.out, f.prefix.data,
+                         f.temperature);
   if (!quiet) {
     std::cerr << "predict: " << f.frames << " frames after " << prefix.description << "\n";
     if (prefix.truth && prefix.truth->rows() == f.frames) {

@@ -18,18 +18,22 @@ struct PredictFlags {
   std::string out = "-";
   bool sample = false;
   unsigned long long seed = 1;
+  double temperature = 1.0;
 };
 
 CLI::App* add_predict(CLI::App& app, PredictFlags& flags);
 int run_predict(const PredictFlags& flags, bool quiet);
 
-// Shared with `erd generate`: --model, --sample, --seed.
-void add_model_flags(CLI::App& cmd, std::string& model, bool& sample, unsigned long long& seed);
+// Shared with `erd generate`: --model, --sample, --seed, --temperature.
+void add_model_flags(CLI::App& cmd, std::string& model, bool& sample, unsigned long long& seed,
+                     double& temperature);
 // Loads the model (a network checkpoint, a CRBM or GPDM file, or a baseline name),
 // continues the prefix for `frames` frames (raw 99 dims) and writes them as exp-map text to
 // `out` ("-": stdout), or as BVH when `out` ends in .bvh. `data` locates the training data
 // the 6-gram searches.
+// temperature: of sample (nn::gmm_sample).
 Frames continue_and_write(const std::string& model, const Prefix& prefix, Index frames, bool sample,
-                          unsigned long long seed, const std::string& out, const DataFlags& data);
+                          unsigned long long seed, const std::string& out, const DataFlags& data,
+                          double temperature = 1.0);
 
 }  // namespace erd::cli

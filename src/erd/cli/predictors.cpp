@@ -8,8 +8,10 @@
 #include "erd/baselines/ngram.h"
 #include "erd/baselines/zero_velocity.h"
 #include "erd/core/error.h"
+#include "erd/core/rng.h"
 #include "erd/data/training_set.h"
 #include "erd/io/json.h"
+#include "erd/io/table.h"
 #include "erd/io/safetensors.h"
 #include "erd/train/checkpoint.h"
 #include "erd/train/crbm_training.h"
@@ -67,18 +69,33 @@ MadePredictor make_ngram(const data::H36mDataset& dataset, const PredictorOption
 
 }  // namespace
 
-eval::Predictor model_predictor(models::ErdModel& model, const data::NormStats& norm) {
-  return [&model, &norm](const Frames& observed, Index n_future) {
-    return data::unnormalize(model.generate(data::normalize(observed, norm), n_future), norm);
+eval::Predictor model_predictor(models::ErdModel& model, const data::NormStats& norm,
+                                double temperature, std::uint64_t seed) {
+  eval::BatchPredictor batch = model_batch_predictor(model, norm, temperature, seed);
+  return [batch](const Frames& observed, Index n_future) {
+    return std::move(batch({&observed, 1}, n_future).front());
   };
 }
 
-eval::BatchPredictor model_batch_predictor(models::ErdModel& model, const data::NormStats& norm) {
-  return [&model, &norm](std::span<const Frames> observed, Index n_future) {
+eval::BatchPredictor model_batch_predictor(models::ErdModel& model, const data::NormStats& norm,
+                                           double temperature, std::uint64_t seed) {
+  const bool sample = temperature > 0.0 && model.config().output == models::OutputKind::kGmm;
+  return [&model, &norm, sample, temperature, seed](std::span<const Frames> observed,
+                                                     Index n_future) {
     std::vector<Frames> in;
     in.reserve(observed.size());
     for (const Frames& o : observed) in.push_back(data::normalize(o, norm));
-    std::vector<Frames> out = model.generate_batch(in, n_future);
+    std::vector<Rng> rngs;
+    std::vector<Rng*> pointers;
+    if (sample) {
+      for (std::size_t i = 0; i < in.size(); ++i) {
+        rngs.push_back(Rng(seed).split("sample").split(std::to_string(i)));
+      }
+      for (Rng& r : rngs) pointers.push_back(&r);
+    }
+    std::vector<Frames> out = model.generate_batch(
+        in, n_future, sample ? models::GmmDecode::kSample : models::GmmDecode::kMostProbableMean,
+        pointers, sample ? temperature : 1.0);
     for (Frames& f : out) f = data::unnormalize(f, norm);
     return out;
   };
@@ -225,8 +242,11 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset* dat
   }
   if (name.ends_with(".safetensors")) {
     auto loaded = std::make_shared<train::LoadedModel>(train::load_model(std::string(name)));
-    eval::Predictor inner = model_predictor(*loaded->model, loaded->norm);
-    eval::BatchPredictor inner_batch = model_batch_predictor(*loaded->model, loaded->norm);
+    const double temperature =
+        loaded->model->config().output == models::OutputKind::kGmm ? options.gmm_temperature : 0.0;
+    eval::Predictor inner = model_predictor(*loaded->model, loaded->norm, temperature, options.seed);
+    eval::BatchPredictor inner_batch =
+        model_batch_predictor(*loaded->model, loaded->norm, temperature, options.seed);
     // Published ERD and LSTM-3LR numbers are of the reference's Euclidean models, filed under
     // the names eval/published.cpp gives them ("lstm-3lr", as the literature writes it).
     const std::string kind = loaded->model->config().name;
@@ -234,10 +254,12 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset* dat
     return {[loaded, inner](const Frames& observed, Index n_future) {
               return inner(observed, n_future);
             },
-            kind + " (" + std::string(name) + ")",
+            kind + " (" + std::string(name) + ")" +
+                (temperature > 0.0 ? " sampled at temperature " + io::format_shortest(temperature)
+                                   : ""),
             published,
             {},
-            false,
+            temperature > 0.0,
             [loaded, inner_batch](std::span<const Frames> observed, Index n_future) {
               return inner_batch(observed, n_future);
             },

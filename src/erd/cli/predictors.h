@@ -27,6 +27,9 @@ struct PredictorOptions {
   // How a GPDM places the observed frames in its latent space (baselines.md 2.10):
   // "map" (MAP latents with the model fixed, the default) or "nearest" (nearest training frame).
   std::string gpdm_conditioning = "map";
+  // GMM networks: 0 decodes the most probable component's mean (the paper's reported
+  // setting); > 0 samples at this temperature (nn::gmm_sample), from Rng(seed).
+  double gmm_temperature = 0.0;
 };
 
 std::vector<std::string> predictor_names();  // zero-velocity, constant-velocity, 6-gram
@@ -56,8 +59,12 @@ std::optional<std::string> unseen_actions_note(const MadePredictor& made,
                                                const std::vector<std::string>& evaluated);
 // A trained network as a predictor: normalise the observed frames, generate, un-normalise
 // (ignored dims come back as the training mean). The model must outlive the predictor.
-eval::Predictor model_predictor(models::ErdModel& model, const data::NormStats& norm);
-eval::BatchPredictor model_batch_predictor(models::ErdModel& model, const data::NormStats& norm);
+// temperature > 0 samples a GMM network's output (PredictorOptions::gmm_temperature) from
+// Rng(seed).split("sample"), one stream per window of a batch.
+eval::Predictor model_predictor(models::ErdModel& model, const data::NormStats& norm,
+                                double temperature = 0.0, std::uint64_t seed = 1);
+eval::BatchPredictor model_batch_predictor(models::ErdModel& model, const data::NormStats& norm,
+                                           double temperature = 0.0, std::uint64_t seed = 1);
 
 // dataset: the Human3.6M files the 6-gram searches; nullptr where there are none (a store),
 // and then asking for the 6-gram is kInvalidArgument.

@@ -452,15 +452,17 @@ void ErdModel::backward_fed_back() {
   dense_backward_weights(encoder_, x_);
 }
 
-Frames ErdModel::generate(const Frames& prefix, Index n_future, GmmDecode decode, Rng* rng) {
+Frames ErdModel::generate(const Frames& prefix, Index n_future, GmmDecode decode, Rng* rng,
+                          double temperature) {
   Rng* rngs[] = {rng};
-  return std::move(
-      generate_batch({&prefix, 1}, n_future, decode, rng ? std::span<Rng*>(rngs) : std::span<Rng*>())
-          .front());
+  return std::move(generate_batch({&prefix, 1}, n_future, decode,
+                                  rng ? std::span<Rng*>(rngs) : std::span<Rng*>(), temperature)
+                       .front());
 }
 
 std::vector<Frames> ErdModel::generate_batch(std::span<const Frames> prefixes, Index n_future,
-                                             GmmDecode decode, std::span<Rng*> rngs) {
+                                             GmmDecode decode, std::span<Rng*> rngs,
+                                             double temperature) {
   const Index D = config_.input_dims;
   const auto B = static_cast<Index>(prefixes.size());
   ERD_CHECK(B >= 1, ErrorKind::kShape, "ERD generate: no prefix");
@@ -497,7 +499,7 @@ std::vector<Frames> ErdModel::generate_batch(std::span<const Frames> prefixes, I
       } else {
         Rng& rng = *rngs[static_cast<std::size_t>(b)];
         for (auto& z : normals) z = rng.normal();
-        nn::gmm_sample(yb, D, config_.gmm, rng.uniform(), normals.data(), frame);
+        nn::gmm_sample(yb, D, config_.gmm, rng.uniform(), normals.data(), frame, temperature);
       }
     }
   };

@@ -97,16 +97,18 @@ class ErdModel {
   void backward();
 
   // Observes `prefix` ([n, D], normalised) and feeds each prediction back as the next
-  // input for n_future frames; returns them [n_future, D]. `rng` is needed for kSample.
+  // input for n_future frames; returns them [n_future, D]. `rng` is needed for kSample, which
+  // draws at `temperature` (nn::gmm_sample).
   Frames generate(const Frames& prefix, Index n_future,
-                  GmmDecode decode = GmmDecode::kMostProbableMean, Rng* rng = nullptr);
+                  GmmDecode decode = GmmDecode::kMostProbableMean, Rng* rng = nullptr,
+                  double temperature = 1.0);
   // The same for B prefixes of one length at once: each layer and step is one GEMM of B rows
   // instead of B matrix-vector products that each read all the weights (3-5x faster per
   // prefix on a 1000-unit LSTM). A prediction equals generate()'s up to float rounding
   // (the products sum in another order). kSample needs rngs, one per prefix.
   std::vector<Frames> generate_batch(std::span<const Frames> prefixes, Index n_future,
                                      GmmDecode decode = GmmDecode::kMostProbableMean,
-                                     std::span<Rng*> rngs = {});
+                                     std::span<Rng*> rngs = {}, double temperature = 1.0);
 
  private:
   struct Dense {

@@ -5,6 +5,8 @@
 #include <numbers>
 #include <vector>
 
+#include "erd/core/error.h"
+
 namespace erd::nn {
 
 template <typename T>
@@ -79,12 +81,12 @@ double gmm_loss(const T* y, const T* target, Index steps, Index B, Index D, cons
 
 namespace {
 template <typename T>
-std::vector<double> mixture_weights(const T* logits, Index K) {
+std::vector<double> mixture_weights(const T* logits, Index K, double temperature = 1.0) {
   double lmax = logits[0];
   for (Index k = 1; k < K; ++k) lmax = std::max(lmax, static_cast<double>(logits[k]));
   std::vector<double> w(static_cast<std::size_t>(K));
   double sum = 0.0;
-  for (Index k = 0; k < K; ++k) sum += w[k] = std::exp(logits[k] - lmax);
+  for (Index k = 0; k < K; ++k) sum += w[k] = std::exp((logits[k] - lmax) / temperature);
   for (double& v : w) v /= sum;
   return w;
 }
@@ -100,15 +102,18 @@ void gmm_most_probable_mean(const T* y, Index D, const GmmConfig& config, T* fra
 
 template <typename T>
 void gmm_sample(const T* y, Index D, const GmmConfig& config, double u, const double* normals,
-                T* frame) {
+                T* frame, double temperature) {
+  ERD_CHECK(temperature > 0.0, ErrorKind::kInvalidArgument, "GMM sampling: temperature ",
+            temperature, " must be > 0");
   const Index K = config.components;
-  const auto w = mixture_weights(y, K);
+  const auto w = mixture_weights(y, K, temperature);
   Index k = 0;
   for (double acc = w[0]; k + 1 < K && u >= acc; acc += w[++k]) {
   }
   for (Index d = 0; d < D; ++d) {
     const double var =
-        std::exp(static_cast<double>(y[K + K * D + k * D + d])) + config.variance_pad;
+        (std::exp(static_cast<double>(y[K + K * D + k * D + d])) + config.variance_pad) *
+        temperature;
     frame[d] = static_cast<T>(y[K + k * D + d] + std::sqrt(var) * normals[d]);
   }
 }
@@ -122,8 +127,8 @@ template double gmm_loss<double>(const double*, const double*, Index, Index, Ind
 template void gmm_most_probable_mean<float>(const float*, Index, const GmmConfig&, float*);
 template void gmm_most_probable_mean<double>(const double*, Index, const GmmConfig&, double*);
 template void gmm_sample<float>(const float*, Index, const GmmConfig&, double, const double*,
-                                float*);
+                                float*, double);
 template void gmm_sample<double>(const double*, Index, const GmmConfig&, double, const double*,
-                                 double*);
+                                 double*, double);
 
 }  // namespace erd::nn
