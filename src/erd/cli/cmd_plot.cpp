@@ -142,6 +142,39 @@ render::LinePlot pck_plot(const PlotFlags& f) {
   return p;
 }
 
+// Speed against time of an `erd generate --report` NAME.speed.csv (time_s, then one column
+// "MODEL ACTION" per model and action): the curves of one action, with the bounds of a live
+// synthesis (0.5 and 1.5 times the real motion's speed) dashed.
+render::LinePlot speed_plot(const PlotFlags& f) {
+  const io::Table t = read_csv(f.speed);
+  const Index time_col = column_of(t, "time_s", f.speed);
+  ERD_CHECK(t.header.size() > 1 && !t.rows.empty(), ErrorKind::kInvalidArgument, f.speed,
+            ": no curves");
+  auto action_of = [](const std::string& h) { return h.substr(h.rfind(' ') + 1); };
+  const std::string action =
+      f.action.empty() ? action_of(t.header[static_cast<std::size_t>(time_col == 0 ? 1 : 0)])
+                       : f.action;
+  render::LinePlot p{f.title.empty() ? action + ": speed over the synthesis" : f.title,
+                     "s of synthesis (2 s windows, at their centres)",
+                     "mean joint speed / real motion's", {}, false};
+  std::vector<double> time;
+  for (const auto& row : t.rows) {
+    time.push_back(cell_number(row[static_cast<std::size_t>(time_col)], f.speed, "time_s"));
+  }
+  for (std::size_t k = 0; k < t.header.size(); ++k) {
+    if (static_cast<Index>(k) == time_col || action_of(t.header[k]) != action) continue;
+    render::PlotSeries s{t.header[k].substr(0, t.header[k].rfind(' ')), time, {}};
+    for (const auto& row : t.rows) s.y.push_back(cell_number(row[k], f.speed, t.header[k]));
+    p.series.push_back(std::move(s));
+  }
+  ERD_CHECK(!p.series.empty(), ErrorKind::kInvalidArgument, f.speed, ": no curve of ", action);
+  for (const double bound : {0.5, 1.5}) {
+    p.series.push_back({"bound " + io::format_fixed(bound, 1), {time.front(), time.back()},
+                        {bound, bound}, true});
+  }
+  return p;
+}
+
 }  // namespace
 
 CLI::App* add_plot(CLI::App& app, PlotFlags& f) {
@@ -149,6 +182,9 @@ CLI::App* add_plot(CLI::App& app, PlotFlags& f) {
       "plot", "Draw error-versus-horizon curves of erd eval results, or training curves");
   cmd->add_option("--results", f.results, "An erd eval CSV (results/NAME.csv)");
   cmd->add_option("--pck", f.pck, "An erd video-eval CSV: PCK curves, one per method");
+  cmd->add_option("--speed", f.speed,
+                  "An erd generate --report NAME.speed.csv: speed against time, one curve per "
+                  "model, of --action");
   cmd->add_option("--joints", f.joints, "--pck: the joint group (all, head, shoulders, ..., ankles)");
   cmd->add_option("--methods", f.methods, "--pck: the methods to draw, comma-separated (default all)");
   cmd->add_option("--names", f.names, "--log: the curves' names, comma-separated (default the run folders)");
@@ -165,12 +201,18 @@ CLI::App* add_plot(CLI::App& app, PlotFlags& f) {
 }
 
 int run_plot(const PlotFlags& f, bool quiet) {
-  ERD_CHECK((f.results.empty() ? 0 : 1) + (f.logs.empty() ? 0 : 1) + (f.pck.empty() ? 0 : 1) == 1,
-            ErrorKind::kInvalidArgument, "plot: give exactly one of --results, --log and --pck");
+  ERD_CHECK((f.results.empty() ? 0 : 1) + (f.logs.empty() ? 0 : 1) + (f.pck.empty() ? 0 : 1) +
+                    (f.speed.empty() ? 0 : 1) ==
+                1,
+            ErrorKind::kInvalidArgument,
+            "plot: give exactly one of --results, --log, --pck and --speed");
   const std::string ext = fs::path(f.out).extension().string();
   ERD_CHECK(ext == ".svg" || ext == ".png", ErrorKind::kInvalidArgument, "--out ", f.out,
             ": expected a .svg or .png file");
-  const render::LinePlot p = !f.results.empty() ? results_plot(f) : !f.logs.empty() ? log_plot(f) : pck_plot(f);
+  const render::LinePlot p = !f.results.empty() ? results_plot(f)
+                             : !f.logs.empty()  ? log_plot(f)
+                             : !f.speed.empty() ? speed_plot(f)
+                                                : pck_plot(f);
   if (ext == ".svg") {
     io::write_file_atomic(f.out, render::plot_svg(p, f.width, f.height));
   } else {

@@ -18,6 +18,7 @@ struct PlotFlags {
   std::string logs;       // comma-separated erd train logs
   std::string names;      // --log: the curves' names
   std::string pck;        // an erd video-eval CSV
+  std::string speed;      // an erd generate --report NAME.speed.csv
   std::string joints;     // --pck: the joint group (default all)
   std::string methods;    // --pck: the methods drawn (default all)
   std::string column;     // --log: the column to draw (default loss, or 80 for validation.csv)
