@@ -130,5 +130,32 @@ TEST(CliVideo, VideoErdTrainsResumesExportsAndIsScoredOnRealData) {
   EXPECT_NE(log.find("| OF-exact-flow | all |"), std::string::npos) << log;
 }
 
+// The rendering options: video-render takes them, bad values are usage errors (exit 2), and a
+// resumed training run must ask for the rendering it was started with.
+TEST(CliVideo, RenderingOptionsRenderAndAResumedRunKeepsItsRenderingOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  erd::testing::TempDir tmp;
+  const std::string erd = std::string(ERD_BINARY) + " --threads 1 ";
+  const std::string data = " --data " + dir.string();
+  const std::string options = " --furniture --bone-scale 0.08 --blur-samples 2 --tracker-box";
+  std::string log;
+  const auto png = (tmp.path() / "seated.png").string();
+  ASSERT_EQ(erd::testing::run_command(erd + "video-render" + data + " --subject 9 --action sitting --count 2 --size 48" +
+                                          options + " --out " + png,
+                                      &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("rendering: furniture, bone scale +-0.08, blur 2 samples, tracker box"), std::string::npos) << log;
+  EXPECT_EQ(erd::testing::run_command(erd + "video-render" + data + " --blur-samples 0 --out " + png, &log), 2);
+  EXPECT_EQ(erd::testing::run_command(erd + "video-render" + data + " --bone-scale 0.5 --out " + png, &log), 2);
+  const std::string run = (tmp.path() / "pf").string();
+  const std::string train = erd + "-q video-train" + data +
+                            " --actions sitting --input 48 --batch 1 --checkpoint-every 1 --out " + run;
+  ASSERT_EQ(erd::testing::run_command(train + " --iterations 1 --bone-scale 0.08", &log), 0) << log;
+  EXPECT_NE(erd::testing::run_command(train + " --iterations 2 --resume", &log), 0);
+  EXPECT_NE(log.find("was rendered with \"bone scale +-0.08\""), std::string::npos) << log;
+  ASSERT_EQ(erd::testing::run_command(train + " --iterations 2 --resume --bone-scale 0.08", &log), 0) << log;
+}
+
 }  // namespace
 }  // namespace erd

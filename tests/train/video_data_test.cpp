@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <map>
 #include <set>
 
@@ -39,6 +41,76 @@ TEST(VideoData, EveryJointPeaksInTheCellItProjectsToOnRealData) {
   const VideoSample n = d.render(1, 2, 10, {64, 0.0, 12}, nullptr, nullptr, nullptr);
   EXPECT_NE(j.box.x0, n.box.x0);
   EXPECT_EQ(video::map_argmax(maps.data(), 12, j.box), video::cell_centre(j.joints[0], j.box, 12));
+}
+
+// FNV-1a over the bits of the floats.
+std::uint64_t checksum(const std::vector<float>& v) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const float f : v) {
+    std::uint32_t bits;
+    std::memcpy(&bits, &f, sizeof bits);
+    for (int k = 0; k < 4; ++k) h = (h ^ ((bits >> (8 * k)) & 0xff)) * 0x100000001b3ULL;
+  }
+  return h;
+}
+
+// Taken before the options of video::RenderOptions existed: without them the samples, which
+// the shipped models were trained and scored on, stay the same to the bit.
+TEST(VideoData, TheDefaultSamplesAreUnchangedOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  NullProgress quiet;
+  const VideoData d(data::H36mDataset(dir), {5}, {"sitting"}, 3, quiet);
+  std::vector<float> fine(3 * 48 * 48), coarse(3 * 24 * 24), maps(14 * 144);
+  const VideoSample s = d.render(1, 2, 400, {48, 0.0, 12}, fine.data(), coarse.data(), maps.data());
+  std::vector<float> geometry;
+  for (const auto& p : s.joints) geometry.insert(geometry.end(), {static_cast<float>(p.x()), static_cast<float>(p.y())});
+  EXPECT_EQ(checksum(fine), 0x4e542d7d82b08c9cULL);
+  EXPECT_EQ(checksum(coarse), 0xfaabf3af802ce796ULL);
+  EXPECT_EQ(checksum(maps), 0x8b651bcd25ebc2fcULL);
+  EXPECT_EQ(checksum(geometry), 0x6eb1a25057171363ULL);
+  EXPECT_TRUE(d.furniture(1).empty());
+}
+
+// Each option changes the samples, and the targets follow the body: with scaled bones the maps
+// peak where the scaled joints project, and the 2-D limbs change length; the seated sequence
+// gets furniture; the tracker's box is its own, repeatable per seed.
+TEST(VideoData, TheRenderOptionsChangeTheSamplesConsistentlyOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  NullProgress quiet;
+  const data::H36mDataset dataset(dir);
+  const VideoData plain(dataset, {5}, {"sitting"}, 3, quiet);
+  std::vector<float> fine(3 * 48 * 48), other(fine.size()), maps(14 * 144);
+  const RenderSpec spec{48, 0.0, 12};
+  const VideoSample p = plain.render(1, 2, 400, spec, fine.data(), nullptr, nullptr);
+
+  video::RenderOptions bones;
+  bones.bone_scale = 0.08;
+  const VideoData scaled(dataset, {5}, {"sitting"}, 3, quiet, bones);
+  const VideoSample s = scaled.render(1, 2, 400, spec, other.data(), nullptr, maps.data());
+  EXPECT_NE(other, fine);
+  for (Index k = 0; k < 14; ++k)
+    EXPECT_EQ(video::map_argmax(maps.data() + k * 144, 12, s.box), video::cell_centre(s.joints[static_cast<std::size_t>(k)], s.box, 12));
+  const auto shin = [](const VideoSample& v) { return (v.joints[10] - v.joints[12]).norm(); };  // L knee - L ankle
+  EXPECT_GT(std::abs(shin(s) / shin(p) - 1.0), 0.002);
+  EXPECT_LT(std::abs(shin(s) / shin(p) - 1.0), 0.2);
+
+  video::RenderOptions furniture;
+  furniture.furniture = true;
+  const VideoData furnished(dataset, {5}, {"sitting"}, 3, quiet, furniture);
+  EXPECT_FALSE(furnished.furniture(1).empty());
+  const VideoSample f = furnished.render(1, 2, 400, spec, other.data(), nullptr, nullptr);
+  EXPECT_NE(other, fine);
+  EXPECT_EQ(f.joints, p.joints);  // furniture hides joints but moves none
+
+  video::RenderOptions tracker;
+  tracker.tracker_box = true;
+  const VideoData tracked(dataset, {5}, {"sitting"}, 3, quiet, tracker);
+  const VideoSample t = tracked.render(1, 2, 400, spec, nullptr, nullptr, nullptr);
+  EXPECT_EQ(t.joints, p.joints);
+  EXPECT_NE(t.box.x0, p.box.x0);
+  EXPECT_EQ(tracked.render(1, 2, 400, spec, nullptr, nullptr, nullptr).box.x0, t.box.x0);
+  const VideoData reseeded(dataset, {5}, {"sitting"}, 4, quiet, tracker);
+  EXPECT_NE(reseeded.render(1, 2, 400, spec, nullptr, nullptr, nullptr).box.x0, t.box.x0);
 }
 
 TEST(PoseTrainer, AResumedRunContinuesExactlyOnRealData) {

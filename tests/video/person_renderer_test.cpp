@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <numbers>
+#include <span>
 
 #include "erd/data/h36m.h"
 #include "erd/video/targets.h"
@@ -78,6 +81,101 @@ TEST(PersonRenderer, TheBodyCoversItsJointsAndLeftLooksLikeRight) {
     EXPECT_EQ(c[k].garment, c[k + 3].garment);
     EXPECT_NEAR((c[k].b - c[k].a).norm(), (c[k + 3].b - c[k + 3].a).norm(), k == 16 ? 1e-9 : 1e3);
   }
+}
+
+// FNV-1a over the crop's bytes and the depth's bits: a golden value pins a rendering down to
+// the bit (video.md 4.5).
+std::uint64_t checksum(const RenderedCrop& r) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  const auto eat = [&h](std::uint8_t byte) { h = (h ^ byte) * 0x100000001b3ULL; };
+  for (const io::Rgb& p : r.image.pixels()) {
+    eat(p.r);
+    eat(p.g);
+    eat(p.b);
+  }
+  for (const double d : r.depth) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &d, sizeof bits);
+    for (int k = 0; k < 8; ++k) eat(static_cast<std::uint8_t>(bits >> (8 * k)));
+  }
+  return h;
+}
+
+// The values were taken before the rendering options of RenderOptions existed: without them
+// the crops stay bit for bit what the shipped models were trained and scored on.
+TEST(PersonRenderer, TheDefaultRenderingIsUnchanged) {
+  const auto pose = rest_pose();
+  const Look a = look_for(7, "S5/walking_1", 1);
+  const RenderedCrop r1 = render_person(pose, shoot(pose, h36m_camera(5, 1), 64).crop, a, frame_noise_seed(a, 10));
+  const Look b = look_for(3, "S9/sitting_2", 4);
+  const RenderedCrop r2 = render_person(pose, shoot(pose, h36m_camera(9, 4), 96).crop, b, frame_noise_seed(b, 0));
+  EXPECT_EQ(checksum(r1), 0x34d5bfd5ee940ea3ULL);
+  EXPECT_EQ(checksum(r2), 0xee95f2df20d8ddacULL);
+  // An empty scene, and blur asked for with one sample, are the plain rendering.
+  const std::vector<Eigen::Vector3d> before = pose;
+  EXPECT_EQ(checksum(render_person(pose, shoot(pose, h36m_camera(5, 1), 64).crop, a, frame_noise_seed(a, 10),
+                                   {{}, &before, 1})),
+            0x34d5bfd5ee940ea3ULL);
+}
+
+// A solid between the camera and a knee hides it: the depth buffer holds the solid's depth and
+// the knee reads as occluded; the same solid behind the body changes nothing there.
+TEST(PersonRenderer, ASolidInFrontOfTheKneeHidesIt) {
+  const auto pose = rest_pose();
+  const Camera cam = h36m_camera(5, 2);
+  const Shot s = shoot(pose, cam, 48);
+  const Look look = look_for(2, "S5/sitting_1", 2);
+  const Eigen::Vector3d knee = pose[2];
+  const Eigen::Vector3d towards = (cam.center - knee).normalized();
+  const Eigen::Vector2d px = s.crop.project(knee);
+  const auto i = static_cast<std::size_t>(std::floor(px.y()) * 48 + std::floor(px.x()));
+  const double knee_depth = s.crop.to_camera(knee).z();
+  const RenderedCrop plain = render_person(pose, s.crop, look, 1);
+  EXPECT_TRUE(joint_visible(plain.depth, 48, px, knee_depth, 2));
+  for (const Solid::Shape shape : {Solid::Shape::kBox, Solid::Shape::kCylinder}) {
+    const Solid front{shape, knee + 400.0 * towards, {120, 120, 150}, 0.3, {0.5, 0.3, 0.1}};
+    const RenderedCrop hidden = render_person(pose, s.crop, look, 1, {std::span<const Solid>(&front, 1)});
+    EXPECT_LT(hidden.depth[i], knee_depth - 250.0);
+    EXPECT_FALSE(joint_visible(hidden.depth, 48, px, knee_depth, 2));
+    EXPECT_NE(hidden.image.pixels(), plain.image.pixels());
+    const Solid behind{shape, knee - 600.0 * towards, {120, 120, 150}, 0.3, {0.5, 0.3, 0.1}};
+    const RenderedCrop kept = render_person(pose, s.crop, look, 1, {std::span<const Solid>(&behind, 1)});
+    EXPECT_EQ(kept.depth[i], plain.depth[i]);
+  }
+}
+
+TEST(PersonRenderer, SolidsKnowWhatTheyContain) {
+  const Solid box{Solid::Shape::kBox, {100, 0, 50}, {200, 20, 50}, std::numbers::pi / 2, {1, 1, 1}};
+  EXPECT_TRUE(box.contains({100, 150, 60}));   // its long side turned onto +y
+  EXPECT_FALSE(box.contains({250, 0, 60}));
+  EXPECT_TRUE(box.contains({125, 0, 60}, 10.0));
+  const Solid can{Solid::Shape::kCylinder, {0, 0, 100}, {50, 50, 100}, 0.0, {1, 1, 1}};
+  EXPECT_TRUE(can.contains({30, 30, 10}));
+  EXPECT_FALSE(can.contains({40, 40, 10}));
+  EXPECT_FALSE(can.contains({0, 0, 201}));
+}
+
+// Blur averages light over the poses between the frame before and this one; it keeps this
+// frame's depth, and with the pose before equal to this one it changes the crop by at most
+// the rounding of the mean (one level).
+TEST(PersonRenderer, MotionBlurMixesThePosesBeforeTheFrame) {
+  const auto pose = rest_pose();
+  const Shot s = shoot(pose, h36m_camera(5, 1), 48);
+  const Look look = look_for(4, "S5/walking_1", 1);
+  const RenderedCrop sharp = render_person(pose, s.crop, look, 9);
+  std::vector<Eigen::Vector3d> before = pose;
+  const RenderedCrop still = render_person(pose, s.crop, look, 9, {{}, &before, 4});
+  for (std::size_t k = 0; k < sharp.image.pixels().size(); ++k) {
+    EXPECT_LE(std::abs(sharp.image.pixels()[k].g - still.image.pixels()[k].g), 1) << k;
+  }
+  for (auto& p : before) p.x() += 150.0;  // the body 150 mm aside 40 ms before
+  const RenderedCrop blurred = render_person(pose, s.crop, look, 9, {{}, &before, 4});
+  EXPECT_EQ(blurred.depth, sharp.depth);
+  Index changed = 0;
+  for (std::size_t k = 0; k < sharp.image.pixels().size(); ++k)
+    changed += sharp.image.pixels()[k] == blurred.image.pixels()[k] ? 0 : 1;
+  EXPECT_GT(changed, 48 * 48 / 20);
+  EXPECT_THROW(render_person(pose, s.crop, look, 9, {{}, &before, 0}), Error);
 }
 
 TEST(PersonRenderer, DownsamplingAveragesBlocks) {

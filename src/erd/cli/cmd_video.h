@@ -5,6 +5,10 @@
 // second row shows the 12x12 heat-map targets over each crop) or an animated GIF.
 //
 //   erd video-render --subject 5 --action walking --camera 3 --count 8 --maps --out crops.png
+//
+// The rendering options (video/render_options.h: --furniture, --bone-scale, --blur-samples,
+// --tracker-box) are bound by add_render_options, which video-train and video-eval share, so
+// the three commands render alike.
 #pragma once
 
 #include <string>
@@ -12,6 +16,7 @@
 #include <CLI/CLI.hpp>
 
 #include "erd/cli/data_flags.h"
+#include "erd/video/render_options.h"
 
 namespace erd::cli {
 
@@ -28,7 +33,11 @@ struct VideoRenderFlags {
   long long size = 128;
   bool maps = false;
   std::string out;
+  video::RenderOptions render;
 };
+
+// --furniture, --bone-scale, --blur-samples and --tracker-box into `options`.
+void add_render_options(CLI::App& cmd, video::RenderOptions& options);
 
 CLI::App* add_video_render(CLI::App& app, VideoRenderFlags& flags);
 int run_video_render(const VideoRenderFlags& flags, bool quiet);

@@ -7,6 +7,7 @@
 
 #include "erd/baselines/optical_flow.h"
 #include "erd/baselines/viterbi.h"
+#include "erd/cli/cmd_video.h"
 #include "erd/cli/comma_list.h"
 #include "erd/cli/progress.h"
 #include "erd/core/error.h"
@@ -128,6 +129,7 @@ CLI::App* add_video_eval(CLI::App& app, VideoEvalFlags& f) {
   cmd->add_option("--batch", f.batch, "Crops per forward pass")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--results", f.results, "Write NAME.md and NAME.csv into this folder");
   cmd->add_option("--name", f.name, "File stem for --results")->capture_default_str();
+  add_render_options(*cmd, f.render);
   return cmd;
 }
 
@@ -135,7 +137,7 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
   const auto data_dir = data::resolve_data_dir(f.data.data);
   const data::H36mDataset dataset(data_dir);
   StderrProgress progress(quiet);
-  const train::VideoData test(dataset, {f.subject}, data::parse_actions(f.actions), f.seed, progress);
+  const train::VideoData test(dataset, {f.subject}, data::parse_actions(f.actions), f.seed, progress, f.render);
   const bool forecast = f.task == "forecast";
   constexpr Index kAhead = 10;  // 400 ms at 25 fps
   std::optional<train::PoseFile> pf;
@@ -352,6 +354,7 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
   text += std::to_string(crops) + " crops (" + std::to_string(test.sequences()) +
           " sequences x 4 cameras, clips of " + std::to_string(L) + " frames at 25 fps every " +
           std::to_string(f.clip_every) + " frames, seed " + std::to_string(f.seed) +
+          (f.render.is_default() ? std::string() : ", rendering: " + f.render.describe()) +
           (forecast ? std::string("; scored 10 frames (400 ms) after each frame, on the grid of the box of the frame seen; "
                                 "OF: Farneback flow at the PF's detection from the frame before, times 10, snapped "
                                 "to the cell (OF) or not (OF-continuous); OF-exact-flow: the same with the joint's "

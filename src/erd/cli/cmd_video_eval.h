@@ -29,6 +29,7 @@
 #include <CLI/CLI.hpp>
 
 #include "erd/cli/data_flags.h"
+#include "erd/video/render_options.h"
 
 namespace erd::cli {
 
@@ -48,6 +49,7 @@ struct VideoEvalFlags {
   long long batch = 32;
   std::optional<std::string> results;
   std::string name = "video";
+  video::RenderOptions render;  // the same flags as erd video-render
 };
 
 CLI::App* add_video_eval(CLI::App& app, VideoEvalFlags& flags);

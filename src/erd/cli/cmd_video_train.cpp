@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "erd/cli/cmd_video.h"
 #include "erd/cli/comma_list.h"
 #include "erd/cli/progress.h"
 #include "erd/cli/run_log.h"
@@ -70,6 +71,7 @@ CLI::App* add_video_train(CLI::App& app, VideoTrainFlags& f) {
   cmd->add_option("--checkpoint-every", f.checkpoint_every, "Iterations between checkpoints")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  add_render_options(*cmd, f.render);
   return cmd;
 }
 
@@ -119,12 +121,28 @@ void train_loop(Trainer& trainer, const std::filesystem::path& out, bool resume,
   progress.end();
 }
 
+// The rendering is recorded only when it is not the default, so that the files of a default
+// run read as they did before the rendering options.
 std::string provenance_json(const VideoTrainFlags& f, std::uint64_t seed, long long iteration) {
-  return io::to_json(io::JsonValue::object({{"seed", io::JsonValue::integer(static_cast<std::int64_t>(seed))},
-                                            {"task", io::JsonValue::string(f.task)},
-                                            {"actions", io::JsonValue::string(f.actions)},
-                                            {"init", io::JsonValue::string(f.init)},
-                                            {"iteration", io::JsonValue::integer(iteration)}}));
+  io::JsonValue::Object members = {{"seed", io::JsonValue::integer(static_cast<std::int64_t>(seed))},
+                                   {"task", io::JsonValue::string(f.task)},
+                                   {"actions", io::JsonValue::string(f.actions)},
+                                   {"init", io::JsonValue::string(f.init)},
+                                   {"iteration", io::JsonValue::integer(iteration)}};
+  if (!f.render.is_default()) members.emplace_back("render", io::JsonValue::string(f.render.describe()));
+  return io::to_json(io::JsonValue::object(std::move(members)));
+}
+
+// A resumed run keeps its rendering: the flags must ask for the one its checkpoint records.
+void check_resumed_rendering(const VideoTrainFlags& f, const std::string& provenance,
+                             const std::filesystem::path& file) {
+  std::string recorded = "default";
+  if (!provenance.empty()) {
+    const io::JsonValue p = io::parse_json(provenance, file.string());
+    if (const io::JsonValue* r = p.find("render")) recorded = r->as_string();
+  }
+  ERD_CHECK(recorded == f.render.describe(), ErrorKind::kInvalidArgument, "--resume: ", file.string(),
+            " was rendered with \"", recorded, "\", the flags ask for \"", f.render.describe(), "\"");
 }
 
 int run_pf(const VideoTrainFlags& f, const std::filesystem::path& out, bool quiet) {
@@ -141,6 +159,7 @@ int run_pf(const VideoTrainFlags& f, const std::filesystem::path& out, bool quie
     resumed = train::load_pose_model(file);
     ERD_CHECK(resumed->train_config.has_value(), ErrorKind::kInvalidArgument, file.string(),
               " holds no training state (a final model?), cannot resume");
+    check_resumed_rendering(f, resumed->provenance, file);
     const long long iterations = tc.iterations;
     tc = *resumed->train_config;  // the run continues its own recipe; only its length may change
     tc.iterations = iterations;
@@ -153,14 +172,15 @@ int run_pf(const VideoTrainFlags& f, const std::filesystem::path& out, bool quie
   const data::H36mDataset dataset(data::resolve_data_dir(f.data.data));
   StderrProgress progress(quiet);
   const train::VideoData data(dataset, data::standard_split().train, data::parse_actions(f.actions),
-                              tc.seed, progress);
+                              tc.seed, progress, f.render);
   train::PoseTrainer trainer(*model, data, tc);
   if (resumed) trainer.restore(resumed->iteration, std::move(resumed->adam));
   std::filesystem::create_directories(out);
   if (!quiet) {
     std::cerr << "video-train: pf, " << model->params().size() << " parameters, " << data.sequences()
               << " sequences x 4 cameras, batch " << tc.batch << ", " << tc.iterations << " iterations"
-              << (resumed ? ", resuming at " + std::to_string(trainer.iteration()) : "") << "\n";
+              << (resumed ? ", resuming at " + std::to_string(trainer.iteration()) : "")
+              << (f.render.is_default() ? "" : "; rendering: " + f.render.describe()) << "\n";
   }
   train_loop(
       trainer, out, f.resume, f.checkpoint_every, 0, tc.batch, quiet,
@@ -189,6 +209,7 @@ int run_erd(const VideoTrainFlags& f, const std::filesystem::path& out, bool qui
     resumed = train::load_video_erd(file);
     ERD_CHECK(resumed->train_config.has_value(), ErrorKind::kInvalidArgument, file.string(),
               " holds no training state (a final model?), cannot resume");
+    check_resumed_rendering(f, resumed->provenance, file);
     const long long iterations = tc.iterations;
     tc = *resumed->train_config;
     tc.iterations = iterations;
@@ -213,9 +234,9 @@ int run_erd(const VideoTrainFlags& f, const std::filesystem::path& out, bool qui
   const data::H36mDataset dataset(data::resolve_data_dir(f.data.data));
   StderrProgress progress(quiet);
   const auto actions = data::parse_actions(f.actions);
-  const train::VideoData data(dataset, data::standard_split().train, actions, tc.seed, progress);
+  const train::VideoData data(dataset, data::standard_split().train, actions, tc.seed, progress, f.render);
   // Figure 3's test loss: fixed clips of the test subject, the same every run.
-  const train::VideoData test(dataset, {5}, actions, tc.seed, progress);
+  const train::VideoData test(dataset, {5}, actions, tc.seed, progress, f.render);
   const train::VideoClipSet test_clips =
       train::fixed_clips(test, f.test_clips, tc.steps, tc.ahead, model->config().input, model->grid());
   train::VideoErdTrainer trainer(*model, data, tc);
@@ -232,7 +253,8 @@ int run_erd(const VideoTrainFlags& f, const std::filesystem::path& out, bool qui
                                     std::to_string(tc.pool_frames) + " frames"
                               : std::string())
               << ", " << tc.iterations << " iterations"
-              << (resumed ? ", resuming at " + std::to_string(trainer.iteration()) : "") << "\n";
+              << (resumed ? ", resuming at " + std::to_string(trainer.iteration()) : "")
+              << (f.render.is_default() ? "" : "; rendering: " + f.render.describe()) << "\n";
   }
   train_loop(
       trainer, out, f.resume, f.checkpoint_every, f.validate_every, tc.batch * tc.steps, quiet,

@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "erd/cli/data_flags.h"
+#include "erd/video/render_options.h"
 
 namespace erd::cli {
 
@@ -43,6 +44,7 @@ struct VideoTrainFlags {
   long long validate_every = 100;
   long long pool = 0;  // the small-data run: training clips cut from this many fixed videos
   long long pool_frames = 50;
+  video::RenderOptions render;  // the same flags as erd video-render
 };
 
 CLI::App* add_video_train(CLI::App& app, VideoTrainFlags& flags);

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <numbers>
 
+#include <array>
 #include <atomic>
+#include <span>
 
 #include "erd/core/error.h"
 #include "erd/core/parallel.h"
@@ -30,8 +32,10 @@ void to_planes(const io::Image& img, float* out) {
 
 VideoData::VideoData(const data::H36mDataset& dataset, const std::vector<int>& subjects,
                      const std::vector<std::string>& actions, std::uint64_t seed,
-                     ProgressSink& progress)
-    : seed_(seed) {
+                     ProgressSink& progress, const video::RenderOptions& options)
+    : seed_(seed), options_(options) {
+  ERD_CHECK(options.blur_samples >= 1, ErrorKind::kInvalidArgument, "video data: ", options.blur_samples,
+            " blur samples, expected at least 1");
   std::vector<data::SequenceId> ids;
   for (const auto& id : data::H36mDataset::sequences(subjects, actions))
     if (dataset.has(id)) ids.push_back(id);
@@ -46,7 +50,12 @@ VideoData::VideoData(const data::H36mDataset& dataset, const std::vector<int>& s
     Sequence& s = sequences_[static_cast<std::size_t>(i)];
     s.name = data::sequence_name(id);
     s.subject = id.subject;
-    video::WorldMotion w = video::place_in_world(m.frames, seed);
+    const std::array<double, 32> bones = video::bone_scales(seed, id.subject, options.bone_scale);
+    video::WorldMotion w = video::place_in_world(m.frames, seed, 40.0,
+                                                 options.bone_scale > 0 ? std::span<const double>(bones)
+                                                                        : std::span<const double>());
+    // Placed from the 50 fps motion, as erd video-render places it.
+    if (options.furniture) s.furniture = video::furniture_for(w.joints, seed, s.name);
     // 25 fps: the even frames, the stream the motion experiments also use.
     for (std::size_t t = 0; t < w.joints.size(); t += 2) s.joints.push_back(std::move(w.joints[t]));
     progress.advance(++done);
@@ -68,7 +77,9 @@ VideoSample VideoData::render(Index s, int camera, Index frame, const RenderSpec
   const video::Camera cam = video::h36m_camera(seq.subject, camera);
   VideoSample out;
   for (Index j : video::kVideoJoints) out.joints.push_back(cam.project(joints[static_cast<std::size_t>(j)]));
-  out.box = video::person_box(out.joints);
+  out.box = options_.tracker_box
+                ? video::tracker_box(seq.joints, frame, 1, cam, video::tracker_stream(seed_, seq.name, camera))
+                : video::person_box(out.joints);
   if (spec.box) {
     out.box = *spec.box;
   } else if (spec.jitter > 0 && spec.smooth_jitter) {
@@ -94,7 +105,11 @@ VideoSample VideoData::render(Index s, int camera, Index frame, const RenderSpec
   const video::PersonBox window = video::crop_of(out.box);
   const video::Camera crop = cam.crop(window.x0, window.y0, window.side, spec.size);
   const video::Look look = video::look_for(seed_, seq.name, camera);
-  const video::RenderedCrop r = video::render_person(joints, crop, look, video::frame_noise_seed(look, frame));
+  // Blur over the 40 ms before the frame: from the frame before (the first frame has none).
+  const video::Scene scene{seq.furniture, &seq.joints[static_cast<std::size_t>(std::max<Index>(frame - 1, 0))],
+                           options_.blur_samples};
+  const video::RenderedCrop r =
+      video::render_person(joints, crop, look, video::frame_noise_seed(look, frame), scene);
   for (std::size_t k = 0; k < out.joints.size(); ++k) {
     const Index j = video::kVideoJoints[k];
     const Eigen::Vector3d& p = joints[static_cast<std::size_t>(j)];

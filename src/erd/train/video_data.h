@@ -8,6 +8,11 @@
 // Training samples may jitter the person box (its centre by up to `jitter` of its side, its
 // side by 1 +- jitter), keyed like everything else by the seed.
 //
+// The rendering options (video/render_options.h) are the data's: bone scales and furniture
+// are fixed when the sequences are placed, blur and the tracker's box apply to every sample,
+// so a trainer and an evaluation that build their data with the same options see the same
+// crops. With the default options the samples are those of before the options, to the bit.
+//
 //   VideoData train(dataset, data::standard_split().train, actions, seed, progress);
 //   VideoSample s = train.render(k, camera, t, {128, 0.05}, fine, coarse, maps);
 #pragma once
@@ -22,6 +27,7 @@
 #include "erd/core/progress.h"
 #include "erd/data/h36m.h"
 #include "erd/video/person_renderer.h"
+#include "erd/video/render_options.h"
 #include "erd/video/targets.h"
 #include "erd/video/world.h"
 
@@ -36,7 +42,9 @@ struct VideoSample {
 
 struct RenderSpec {
   Index size = 128;     // fine crop side; the coarse crop is its 2 x 2 average
-  double jitter = 0.0;  // box jitter (training); 0 at test time
+  // Box jitter (training); 0 at test time. It moves the data's box: the tight one, or the
+  // tracker's with RenderOptions::tracker_box.
+  double jitter = 0.0;
   Index grid = 12;      // heat-map grid (sigma: one cell at 12 x 12, scaled alike)
   // Clips: the jitter varies smoothly in time like a tracker's drift (three sinusoids of
   // periods 1-3 s per sequence and camera) instead of independently per frame.
@@ -49,13 +57,19 @@ struct RenderSpec {
 class VideoData {
  public:
   VideoData(const data::H36mDataset& dataset, const std::vector<int>& subjects,
-            const std::vector<std::string>& actions, std::uint64_t seed, ProgressSink& progress);
+            const std::vector<std::string>& actions, std::uint64_t seed, ProgressSink& progress,
+            const video::RenderOptions& options = {});
 
   Index sequences() const { return static_cast<Index>(sequences_.size()); }
   Index frames(Index s) const;  // 25 fps
   const std::string& name(Index s) const { return sequences_[static_cast<std::size_t>(s)].name; }
   int subject(Index s) const { return sequences_[static_cast<std::size_t>(s)].subject; }
   std::uint64_t seed() const { return seed_; }
+  const video::RenderOptions& options() const { return options_; }
+  // The furniture of sequence s (empty without RenderOptions::furniture or a seated stretch).
+  const std::vector<video::Solid>& furniture(Index s) const {
+    return sequences_[static_cast<std::size_t>(s)].furniture;
+  }
 
   // The heat maps [14, G, G] of `frame` drawn on another frame's box (forecasting: the target
   // 400 ms ahead on the grid of the frame seen), joints outside it clamped to its border.
@@ -72,9 +86,11 @@ class VideoData {
     std::string name;
     int subject;
     std::vector<std::vector<Eigen::Vector3d>> joints;  // [25 fps frames][32], world mm
+    std::vector<video::Solid> furniture;
   };
   std::vector<Sequence> sequences_;
   std::uint64_t seed_;
+  video::RenderOptions options_;
 };
 
 }  // namespace erd::train

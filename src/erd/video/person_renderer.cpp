@@ -57,6 +57,70 @@ double intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Capsu
   return best;
 }
 
+// A solid's own frame (its x axis turned by yaw about +z) and back.
+Eigen::Vector3d to_local(const Solid& s, const Eigen::Vector3d& v) {
+  const double c = std::cos(s.yaw), n = std::sin(s.yaw);
+  return {c * v.x() + n * v.y(), -n * v.x() + c * v.y(), v.z()};
+}
+Eigen::Vector3d to_world(const Solid& s, const Eigen::Vector3d& v) {
+  const double c = std::cos(s.yaw), n = std::sin(s.yaw);
+  return {c * v.x() - n * v.y(), n * v.x() + c * v.y(), v.z()};
+}
+
+// Ray o + t d (|d| = 1) against the solid: the nearest t > 0, or +inf; the outward normal (world)
+// of the face hit into *normal when asked. Slabs for the box; the side and the two caps for
+// the cylinder.
+double intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Solid& s,
+                 Eigen::Vector3d* normal) {
+  const Eigen::Vector3d lo = to_local(s, o - s.centre), ld = to_local(s, d);
+  double best = kInf;
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
+  if (s.shape == Solid::Shape::kBox) {
+    double near = -kInf, far = kInf;
+    for (int a = 0; a < 3; ++a) {
+      if (std::abs(ld[a]) < 1e-12) {
+        if (std::abs(lo[a]) > s.half[a]) return kInf;
+        continue;
+      }
+      double t0 = (-s.half[a] - lo[a]) / ld[a], t1 = (s.half[a] - lo[a]) / ld[a];
+      if (t0 > t1) std::swap(t0, t1);
+      if (t0 > near) {
+        near = t0;
+        n = Eigen::Vector3d::Zero();
+        n[a] = ld[a] > 0 ? -1.0 : 1.0;
+      }
+      far = std::min(far, t1);
+    }
+    if (near > far || near <= 0.0) return kInf;  // missed, or the camera inside
+    best = near;
+  } else {
+    const double r = s.half.x(), h = s.half.z();
+    const double qa = ld.x() * ld.x() + ld.y() * ld.y();
+    const double qb = lo.x() * ld.x() + lo.y() * ld.y();
+    const double qc = lo.x() * lo.x() + lo.y() * lo.y() - r * r;
+    if (qa > 1e-12 && qb * qb - qa * qc >= 0.0) {
+      const double t = (-qb - std::sqrt(qb * qb - qa * qc)) / qa;
+      const Eigen::Vector3d p = lo + t * ld;
+      if (t > 0.0 && std::abs(p.z()) <= h) {
+        best = t;
+        n = Eigen::Vector3d(p.x(), p.y(), 0.0) / r;
+      }
+    }
+    if (std::abs(ld.z()) > 1e-12) {
+      for (const double cap : {-h, h}) {
+        const double t = (cap - lo.z()) / ld.z();
+        const Eigen::Vector3d p = lo + t * ld;
+        if (t > 0.0 && t < best && p.x() * p.x() + p.y() * p.y() <= r * r) {
+          best = t;
+          n = Eigen::Vector3d(0.0, 0.0, cap > 0 ? 1.0 : -1.0);
+        }
+      }
+    }
+  }
+  if (normal != nullptr) *normal = to_world(s, n);
+  return best;
+}
+
 std::uint8_t to_byte(double linear, double noise) {
   const double srgb = 255.0 * std::pow(std::clamp(linear, 0.0, 1.0), 1.0 / 2.2) + noise;
   return static_cast<std::uint8_t>(std::clamp(std::lround(srgb), 0L, 255L));
@@ -136,14 +200,80 @@ std::vector<Capsule> body_capsules(const std::vector<Eigen::Vector3d>& p, const 
   return c;
 }
 
-RenderedCrop render_person(const std::vector<Eigen::Vector3d>& joints, const Camera& crop,
-                           const Look& look, std::uint64_t noise_seed) {
+bool Solid::contains(const Eigen::Vector3d& p, double margin) const {
+  const Eigen::Vector3d q = to_local(*this, p - centre);
+  if (shape == Shape::kCylinder) {
+    const double r = half.x() + margin;
+    return q.x() * q.x() + q.y() * q.y() <= r * r && std::abs(q.z()) <= half.z() + margin;
+  }
+  return (q.cwiseAbs() - half).maxCoeff() <= margin;
+}
+
+namespace {
+
+// The light reaching each pixel of the crop (linear RGB, before the sensor) and the depth of
+// the nearest hit of the body or a solid.
+struct Radiance {
+  std::vector<Eigen::Vector3d> light;
+  std::vector<double> depth;
+};
+
+// The pixels [x0, x1] x [y0, y1] of the crop whose rays may meet a primitive (empty: x0 > x1).
+struct PixelRect {
+  Index x0, x1, y0, y1;
+};
+
+PixelRect rect_around(const Camera& crop, double x_lo, double x_hi, double y_lo, double y_hi) {
+  return {std::max<Index>(0, static_cast<Index>(std::floor(x_lo))),
+          std::min<Index>(crop.width - 1, static_cast<Index>(std::ceil(x_hi))),
+          std::max<Index>(0, static_cast<Index>(std::floor(y_lo))),
+          std::min<Index>(crop.height - 1, static_cast<Index>(std::ceil(y_hi)))};
+}
+
+// A solid's pixels: the projected corners of its bounding box, or the whole crop when a corner
+// lies behind the camera.
+PixelRect rect_of(const Camera& crop, const Solid& s) {
+  double x_lo = kInf, x_hi = -kInf, y_lo = kInf, y_hi = -kInf;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d corner((k & 1) != 0 ? 1 : -1, (k & 2) != 0 ? 1 : -1, (k & 4) != 0 ? 1 : -1);
+    const Eigen::Vector3d local = s.shape == Solid::Shape::kBox
+                                      ? Eigen::Vector3d(corner.cwiseProduct(s.half))
+                                      : Eigen::Vector3d(corner.cwiseProduct(Eigen::Vector3d(s.half.x(), s.half.x(), s.half.z())));
+    const Eigen::Vector3d w = s.centre + to_world(s, local);
+    if (crop.to_camera(w).z() <= 1.0) return {0, crop.width - 1, 0, crop.height - 1};
+    const Eigen::Vector2d p = crop.project(w);
+    x_lo = std::min(x_lo, p.x());
+    x_hi = std::max(x_hi, p.x());
+    y_lo = std::min(y_lo, p.y());
+    y_hi = std::max(y_hi, p.y());
+  }
+  return rect_around(crop, x_lo - 1.0, x_hi + 1.0, y_lo - 1.0, y_hi + 1.0);
+}
+
+// Every pixel of the rectangle keeps the nearer of its hit so far and `hit(ray)`, labelled k.
+template <typename Hit>
+void z_test(const Camera& crop, const PixelRect& r, int k, const Hit& hit, std::vector<double>& t_hit,
+            std::vector<int>& which) {
+  for (Index y = r.y0; y <= r.y1; ++y) {
+    for (Index x = r.x0; x <= r.x1; ++x) {
+      const Eigen::Vector3d d = crop.ray(static_cast<double>(x) + 0.5, static_cast<double>(y) + 0.5);
+      const double t = hit(d);
+      const auto i = static_cast<std::size_t>(y * crop.width + x);
+      if (t < t_hit[i]) {
+        t_hit[i] = t;
+        which[i] = k;
+      }
+    }
+  }
+}
+
+Radiance cast(const std::vector<Eigen::Vector3d>& joints, const Camera& crop, const Look& look,
+              std::span<const Solid> solids) {
   const Index W = crop.width, H = crop.height;
-  ERD_CHECK(W >= 1 && H >= 1, ErrorKind::kInvalidArgument, "render_person: empty crop");
   const std::vector<Capsule> body = body_capsules(joints, look);
   const auto n = static_cast<std::size_t>(W * H);
   std::vector<double> t_hit(n, kInf);
-  std::vector<int> which(n, -1);
+  std::vector<int> which(n, -1);  // a capsule, body.size() + a solid, or -1 (the room)
   const Eigen::Vector3d o = crop.center;
   // Each capsule tests only the pixels of its projected bounding rectangle.
   for (std::size_t k = 0; k < body.size(); ++k) {
@@ -152,30 +282,27 @@ RenderedCrop render_person(const std::vector<Eigen::Vector3d>& joints, const Cam
     if (std::min(za, zb) <= c.radius) continue;  // behind or around the camera
     const Eigen::Vector2d pa = crop.project(c.a), pb = crop.project(c.b);
     const double pr = c.radius * std::max(crop.fx, crop.fy) / (std::min(za, zb) - c.radius) + 1.0;
-    const Index x0 = std::max<Index>(0, static_cast<Index>(std::floor(std::min(pa.x(), pb.x()) - pr)));
-    const Index x1 = std::min<Index>(W - 1, static_cast<Index>(std::ceil(std::max(pa.x(), pb.x()) + pr)));
-    const Index y0 = std::max<Index>(0, static_cast<Index>(std::floor(std::min(pa.y(), pb.y()) - pr)));
-    const Index y1 = std::min<Index>(H - 1, static_cast<Index>(std::ceil(std::max(pa.y(), pb.y()) + pr)));
-    for (Index y = y0; y <= y1; ++y) {
-      for (Index x = x0; x <= x1; ++x) {
-        const Eigen::Vector3d d = crop.ray(static_cast<double>(x) + 0.5, static_cast<double>(y) + 0.5);
-        const double t = intersect(o, d, c);
-        const auto i = static_cast<std::size_t>(y * W + x);
-        if (t < t_hit[i]) {
-          t_hit[i] = t;
-          which[i] = static_cast<int>(k);
-        }
-      }
-    }
+    z_test(crop,
+           rect_around(crop, std::min(pa.x(), pb.x()) - pr, std::max(pa.x(), pb.x()) + pr,
+                       std::min(pa.y(), pb.y()) - pr, std::max(pa.y(), pb.y()) + pr),
+           static_cast<int>(k), [&](const Eigen::Vector3d& d) { return intersect(o, d, c); }, t_hit, which);
   }
-  RenderedCrop out{io::Image(W, H), std::vector<double>(n, kInf)};
-  Rng noise(noise_seed);
+  for (std::size_t k = 0; k < solids.size(); ++k) {
+    z_test(crop, rect_of(crop, solids[k]), static_cast<int>(body.size() + k),
+           [&](const Eigen::Vector3d& d) { return intersect(o, d, solids[k], nullptr); }, t_hit, which);
+  }
+  Radiance out{std::vector<Eigen::Vector3d>(n), std::vector<double>(n, kInf)};
   for (Index y = 0; y < H; ++y) {
     for (Index x = 0; x < W; ++x) {
       const auto i = static_cast<std::size_t>(y * W + x);
       const Eigen::Vector3d d = crop.ray(static_cast<double>(x) + 0.5, static_cast<double>(y) + 0.5);
       Eigen::Vector3d albedo, normal;
-      if (which[i] >= 0) {
+      if (which[i] >= static_cast<int>(body.size())) {
+        const Solid& s = solids[static_cast<std::size_t>(which[i]) - body.size()];
+        intersect(o, d, s, &normal);
+        albedo = s.colour;
+        out.depth[i] = crop.to_camera(o + t_hit[i] * d).z();
+      } else if (which[i] >= 0) {
         const Capsule& c = body[static_cast<std::size_t>(which[i])];
         const Eigen::Vector3d hit = o + t_hit[i] * d;
         const Eigen::Vector3d ba = c.b - c.a;
@@ -227,10 +354,46 @@ RenderedCrop render_person(const std::vector<Eigen::Vector3d>& joints, const Cam
       }
       const double shade =
           look.ambient + look.light_intensity * std::max(0.0, normal.dot(look.light));
+      out.light[i] = albedo * shade;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+RenderedCrop render_person(const std::vector<Eigen::Vector3d>& joints, const Camera& crop,
+                           const Look& look, std::uint64_t noise_seed, const Scene& scene) {
+  const Index W = crop.width, H = crop.height;
+  ERD_CHECK(W >= 1 && H >= 1, ErrorKind::kInvalidArgument, "render_person: empty crop");
+  ERD_CHECK(scene.blur_samples >= 1, ErrorKind::kInvalidArgument, "render_person: ",
+            scene.blur_samples, " blur samples, expected at least 1");
+  ERD_CHECK(scene.before == nullptr || scene.before->size() == joints.size(), ErrorKind::kShape,
+            "render_person: the pose before has ", scene.before ? scene.before->size() : 0,
+            " joints, this one ", joints.size());
+  Radiance r = cast(joints, crop, look, scene.solids);
+  const Index samples = scene.before != nullptr ? scene.blur_samples : 1;
+  if (samples > 1) {
+    // A shutter open over the whole interval: the box filter of the light, in linear units as
+    // a sensor integrates it; the sensor noise comes once, after.
+    std::vector<Eigen::Vector3d> pose(joints.size());
+    for (Index k = 1; k < samples; ++k) {
+      const double s = static_cast<double>(k) / static_cast<double>(samples);
+      for (std::size_t j = 0; j < joints.size(); ++j) pose[j] = (*scene.before)[j] + s * (joints[j] - (*scene.before)[j]);
+      const Radiance sub = cast(pose, crop, look, scene.solids);
+      for (std::size_t i = 0; i < r.light.size(); ++i) r.light[i] += sub.light[i];
+    }
+    for (Eigen::Vector3d& l : r.light) l /= static_cast<double>(samples);
+  }
+  RenderedCrop out{io::Image(W, H), std::move(r.depth)};
+  Rng noise(noise_seed);
+  for (Index y = 0; y < H; ++y) {
+    for (Index x = 0; x < W; ++x) {
+      const Eigen::Vector3d& l = r.light[static_cast<std::size_t>(y * W + x)];
       io::Rgb& px = out.image.at(x, y);
-      px.r = to_byte(albedo.x() * shade, look.noise_sigma * noise.normal());
-      px.g = to_byte(albedo.y() * shade, look.noise_sigma * noise.normal());
-      px.b = to_byte(albedo.z() * shade, look.noise_sigma * noise.normal());
+      px.r = to_byte(l.x(), look.noise_sigma * noise.normal());
+      px.g = to_byte(l.y(), look.noise_sigma * noise.normal());
+      px.b = to_byte(l.z(), look.noise_sigma * noise.normal());
     }
   }
   return out;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "erd/core/error.h"
+#include "erd/core/rng.h"
 
 namespace erd::video {
 
@@ -17,6 +18,53 @@ PersonBox person_box(const std::vector<Eigen::Vector2d>& joints) {
   const double side = 1.15 * std::max(hi.x() - lo.x(), hi.y() - lo.y());
   const Eigen::Vector2d c = (lo + hi) / 2;
   return {c.x() - side / 2, c.y() - side / 2, side};
+}
+
+PersonBox person_box(const std::vector<Eigen::Vector3d>& pose, const Camera& camera) {
+  ERD_CHECK(pose.size() == 32, ErrorKind::kShape, "person_box: ", pose.size(), " joints, expected 32");
+  std::vector<Eigen::Vector2d> joints;
+  for (Index j : kVideoJoints) joints.push_back(camera.project(pose[static_cast<std::size_t>(j)]));
+  return person_box(joints);
+}
+
+PersonBox tracker_box(const std::vector<std::vector<Eigen::Vector3d>>& poses, Index frame, Index step,
+                      const Camera& camera, std::uint64_t stream, const TrackerModel& model) {
+  ERD_CHECK(frame >= 0 && frame < static_cast<Index>(poses.size()) && step >= 1, ErrorKind::kInvalidArgument,
+            "tracker_box: frame ", frame, " of ", poses.size(), ", step ", step);
+  ERD_CHECK(model.lag > 0 && model.drift_steps > 0, ErrorKind::kInvalidArgument,
+            "tracker_box: lag and drift_steps must be positive");
+  // Weights below 1 % of the first are dropped: 5 time constants back.
+  const Index reach = static_cast<Index>(std::ceil(5.0 * std::max(model.lag, model.drift_steps)));
+  const Index now = frame / step;  // the tracker's step, the key of its noise
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double side = 0, lag_sum = 0, drift_sq = 0;
+  Eigen::Vector3d drift = Eigen::Vector3d::Zero();  // centre x, y, log side
+  for (Index k = 0; k <= reach && frame - k * step >= 0; ++k) {
+    const double w = std::exp(-static_cast<double>(k) / model.lag);
+    if (w >= 0.01) {
+      const PersonBox b = person_box(poses[static_cast<std::size_t>(frame - k * step)], camera);
+      centre += w * b.centre();
+      side += w * b.side;
+      lag_sum += w;
+    }
+    const double v = std::exp(-static_cast<double>(k) / model.drift_steps);
+    Rng rng(stream, static_cast<std::uint64_t>(now - k));
+    drift += v * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
+    drift_sq += v * v;
+  }
+  centre /= lag_sum;
+  side /= lag_sum;
+  drift /= std::sqrt(drift_sq);  // unit variance whatever the window
+  Rng white(stream ^ 0x6a09e667f3bcc909ULL, static_cast<std::uint64_t>(now));
+  const Eigen::Vector2d jitter(white.normal(), white.normal());
+  const Eigen::Vector2d c = centre + side * (model.drift * drift.head<2>() + model.jitter * jitter);
+  const double s = side * std::exp(model.drift * drift.z());
+  return {c.x() - s / 2, c.y() - s / 2, s};
+}
+
+std::uint64_t tracker_stream(std::uint64_t seed, const std::string& sequence, int camera) {
+  Rng rng = Rng(seed).split("tracker/" + sequence + "/" + std::to_string(camera));
+  return (static_cast<std::uint64_t>(rng.next32()) << 32) | rng.next32();
 }
 
 PersonBox crop_of(const PersonBox& box) {

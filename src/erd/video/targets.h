@@ -5,16 +5,22 @@
 // 4/3, so the heat-map grid is its central 3/4), Gaussian heat maps on N x N grids over the
 // box, and joint visibility from the renderer's depth.
 //
+// At test time the paper's boxes come from a tracker, not from the true joints: tracker_box
+// gives a box that lags behind the tight one and drifts (video/render_options.h).
+//
 //   const PersonBox box = person_box(joints_2d);
 //   std::vector<float> maps = heat_maps(joints_2d, box, 12, 1.0);   // [14, 12, 12]
 #pragma once
 
 #include <array>
+#include <cstdint>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "erd/core/types.h"
+#include "erd/video/camera.h"
 
 namespace erd::video {
 
@@ -34,6 +40,33 @@ struct PersonBox {
 // The square whose centre is the midpoint of the joints' extremes and whose side is 1.15 x
 // the larger of their width and height.
 PersonBox person_box(const std::vector<Eigen::Vector2d>& joints);
+// The box of a pose (32 joints, world mm): of its 14 video joints as the camera sees them.
+PersonBox person_box(const std::vector<Eigen::Vector3d>& pose, const Camera& camera);
+
+// A tracker's box (the model of --tracker-box): the tight box followed with a lag, plus a slow
+// drift and a little per-frame jitter. In steps of 25 fps frames:
+// - lag: centre and side are the means of the tight boxes of the last steps, weighted
+//   exp(-k / lag) for k steps back down to 1 % (a first-order low-pass; a box moving steadily
+//   is followed 1.5 steps, 60 ms, late at lag 2);
+// - drift: the centre moves by `drift` x side (per axis) and the side by a factor
+//   exp(drift x n) with n a unit-variance Gaussian process, white noise low-passed with weights
+//   exp(-k / drift_steps);
+// - jitter: white Gaussian noise of `jitter` x side on the centre.
+// All noise comes from (stream, step), so a box is a pure function of (poses, frame, stream).
+struct TrackerModel {
+  double lag = 2.0;           // steps: the time constant, 80 ms
+  double drift = 0.04;        // of the side
+  double drift_steps = 10.0;  // correlation time of the drift (0.4 s)
+  double jitter = 0.01;       // of the side
+};
+// poses: the sequence's [T][32] world joints; frame: the one boxed; step: frames between two
+// tracker steps (1 for 25 fps poses, 2 for 50 fps); stream: the noise key of the sequence and
+// camera. Near the start only the frames there are enter the means.
+PersonBox tracker_box(const std::vector<std::vector<Eigen::Vector3d>>& poses, Index frame, Index step,
+                      const Camera& camera, std::uint64_t stream, const TrackerModel& model = {});
+// The noise key of the tracker of a sequence ("S5/walking_1") seen by a camera.
+std::uint64_t tracker_stream(std::uint64_t seed, const std::string& sequence, int camera);
+
 // The crop rendered for a box: enlarged by 4/3 about its centre.
 PersonBox crop_of(const PersonBox& box);
 
