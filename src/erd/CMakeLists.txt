@@ -37,7 +37,7 @@ erd_module(render
   SOURCES render/draw.cpp render/font.cpp render/plot.cpp render/skeleton_renderer.cpp
   DEPS erd_core erd_kinematics erd_io)
 erd_module(eval
-  SOURCES eval/euler_error.cpp eval/long_term.cpp eval/motion_stats.cpp eval/mpjpe.cpp eval/pck.cpp eval/protocol.cpp eval/published.cpp eval/report.cpp eval/synthesis.cpp
+  SOURCES eval/euler_error.cpp eval/long_term.cpp eval/motion_stats.cpp eval/mpjpe.cpp eval/pck.cpp eval/protocol.cpp eval/published.cpp eval/report.cpp eval/synthesis.cpp eval/video_scores.cpp
   DEPS erd_core erd_kinematics erd_data erd_io)
 erd_module(video
   SOURCES video/camera.cpp video/person_renderer.cpp video/targets.cpp video/world.cpp

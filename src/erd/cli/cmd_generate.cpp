@@ -29,6 +29,7 @@ namespace {
 // The prefixes and the reference of one action: subject 5's test windows against the
 // training subjects' motion, or a held-out training subject's files against the others'.
 struct ActionCase {
+  bool testable = true;  // false: subject 5 lacks a file of the action (nothing to judge)
   std::vector<eval::SynthesisPrefix> prefixes;
   eval::ActionReference reference;
   std::vector<Frames> real;  // the real motion judged beside the models
@@ -43,6 +44,10 @@ ActionCase action_case(const data::H36mDataset& dataset, const std::string& acti
     const data::TrainingSet train = data::build_training_set(dataset, spec, progress);
     const eval::TestSet test = eval::load_test_set(dataset, {action}, progress);
     const eval::TestAction& a = test.actions.at(0);
+    if (!a.testable()) {
+      c.testable = false;
+      return c;
+    }
     c.prefixes = eval::test_window_prefixes(a);
     c.real = {a.sequences[0], a.sequences[1]};
     c.reference = eval::make_action_reference(action, train.streams, c.real);
@@ -67,6 +72,16 @@ ActionCase action_case(const data::H36mDataset& dataset, const std::string& acti
   c.prefixes = eval::stream_prefixes(action, c.real, names, starts, data::kObservedFrames);
   c.reference = eval::make_action_reference(action, train.streams, c.real);
   return c;
+}
+
+std::string untestable_note(const std::map<std::string, ActionCase>& cases) {
+  std::vector<std::string> names;
+  for (const auto& [action, c] : cases) {
+    if (!c.testable) names.push_back(action);
+  }
+  if (names.empty()) return "";
+  return "\nNot judged, subject 5's files of them being missing from the data set: " +
+         join_commas(names) + ".\n";
 }
 
 int run_synthesis_report(const GenerateFlags& f, bool quiet) {
@@ -95,6 +110,7 @@ int run_synthesis_report(const GenerateFlags& f, bool quiet) {
       }
       if (!cases.contains(action)) cases.emplace(action, action_case(dataset, action, f, progress));
       const ActionCase& c = cases.at(action);
+      if (!c.testable) continue;
       std::vector<Frames> observed;
       for (const auto& p : c.prefixes) observed.push_back(p.observed);
       const auto n = static_cast<Index>(observed.size());
@@ -124,6 +140,7 @@ int run_synthesis_report(const GenerateFlags& f, bool quiet) {
   // The real motion under the same checks: how often the bounds flag the data itself.
   std::vector<eval::SynthesisJudgement> real_judged;
   for (const auto& [action, c] : cases) {
+    if (!c.testable) continue;
     const auto js = eval::judge_real_motion(c.real, frames, c.reference);
     std::vector<Frames> pieces;
     for (const Frames& s : c.real) {
@@ -154,7 +171,7 @@ int run_synthesis_report(const GenerateFlags& f, bool quiet) {
       "are to the real motion's values; NPSS is over the first 4 s against what followed the "
       "prefix; PSKL compares 10 s clips of the synthesis with the real motion's. The real-motion "
       "rows judge the data itself, cut to the same length.\n\n" +
-      io::to_markdown(eval::summary_table(summaries));
+      io::to_markdown(eval::summary_table(summaries)) + untestable_note(cases);
   const std::filesystem::path dir(f.results);
   std::filesystem::create_directories(dir);
   io::write_file_atomic(dir / (f.report + ".md"), md);

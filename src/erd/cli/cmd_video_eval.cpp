@@ -14,6 +14,7 @@
 #include "erd/core/parallel.h"
 #include "erd/data/h36m.h"
 #include "erd/eval/pck.h"
+#include "erd/eval/video_scores.h"
 #include "erd/io/atomic_file.h"
 #include "erd/io/image.h"
 #include "erd/io/table.h"
@@ -26,34 +27,26 @@
 namespace erd::cli {
 namespace {
 
-// Joint groups of the paper's figures, as slots of video::kVideoJoints.
-struct Group {
-  const char* name;
-  std::vector<Index> slots;
-};
-const std::vector<Group>& groups() {
-  static const std::vector<Group> g = {{"all", {}},         {"head", {0}},      {"shoulders", {2, 3}},
-                                       {"elbows", {4, 5}},  {"wrists", {6, 7}}, {"hips", {8, 9}},
-                                       {"knees", {10, 11}}, {"ankles", {12, 13}}};
-  return g;
-}
+constexpr Index kBootstrapDraws = 2000;
 
-// Left/right confusions (Figure 5): a limb joint whose prediction lies within 0.2 normalisers
-// of its partner's truth (the same joint of the other side) and not of its own.
-constexpr double kConfusionRadius = 0.2;
-Index partner(Index slot) { return slot < 2 ? -1 : (slot % 2 == 0 ? slot + 1 : slot - 1); }
-bool correct(const std::vector<Eigen::Vector2d>& predicted, const train::VideoSample& s, Index slot) {
+// Figure 5's counts: the outcome of limb joint `slot` of `predicted` against the truth of the
+// frame scored (eval/video_scores.h).
+eval::LimbOutcome outcome(const std::vector<Eigen::Vector2d>& predicted, const train::VideoSample& s,
+                          Index slot) {
   const auto k = static_cast<std::size_t>(slot);
-  return (predicted[k] - s.joints[k]).norm() <= kConfusionRadius * s.normaliser;
+  return eval::limb_outcome(predicted[k], s.joints[k],
+                            s.joints[static_cast<std::size_t>(eval::left_right_partner(slot))],
+                            s.normaliser);
+}
+bool correct(const std::vector<Eigen::Vector2d>& predicted, const train::VideoSample& s, Index slot) {
+  return eval::left_right_partner(slot) >= 0 ? outcome(predicted, s, slot) == eval::LimbOutcome::kCorrect
+                                             : false;
 }
 bool confused(const std::vector<Eigen::Vector2d>& predicted, const train::VideoSample& s, Index slot) {
-  const Index m = partner(slot);
-  if (m < 0) return false;
-  return (predicted[static_cast<std::size_t>(slot)] - s.joints[static_cast<std::size_t>(m)]).norm() <=
-             kConfusionRadius * s.normaliser &&
-         !correct(predicted, s, slot);
+  return eval::left_right_partner(slot) >= 0 && outcome(predicted, s, slot) == eval::LimbOutcome::kConfused;
 }
-struct Confusions {
+// How often one event happens among the limb joints scored.
+struct Tally {
   Index hits = 0, limb_joints = 0;
   void add(bool hit) {
     hits += hit ? 1 : 0;
@@ -148,8 +141,9 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
     train::VideoErdFile file;
     std::vector<float> maps;
     std::vector<Eigen::Vector2d> at;
-    eval::PckAccumulator acc;
-    Confusions confused, fixes, adds;
+    eval::MethodScore score;
+    eval::LeftRightCounts left_right;
+    Tally fixes, adds;
   };
   std::vector<ErdRun> erds;
   const std::vector<std::string> erd_paths = split_commas(f.erd), erd_names = split_commas(f.erd_names);
@@ -184,9 +178,9 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
         clips.push_back({s, t, c});
   ERD_CHECK(!clips.empty(), ErrorKind::kInvalidArgument, "video-eval: no sequence holds a clip of ",
             f.clip, " frames");
-  eval::PckAccumulator pf_acc, viterbi_acc, oracle_acc, nm_exact_acc, cv_exact_acc, of_acc,
+  eval::MethodScore pf_acc, viterbi_acc, oracle_acc, nm_exact_acc, cv_exact_acc, of_acc,
       of_continuous_acc, of_exact_acc;
-  Confusions pf_confused, viterbi_confused;
+  eval::LeftRightCounts pf_confused, viterbi_confused;
   const Index K = video::kVideoJointCount, L = f.clip, GG = G * G;
   const bool images = pf || erd;
   std::vector<float> fine(images ? static_cast<std::size_t>(L * 3 * S * S) : 0), coarse(fine.size() / 4);
@@ -205,6 +199,11 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
   progress.begin("scoring clips", static_cast<Index>(clips.size()));
   for (std::size_t i = 0; i < clips.size(); ++i) {
     const Clip& clip = clips[i];
+    // Each clip is one unit of the paired bootstrap.
+    for (eval::MethodScore* m : {&pf_acc, &viterbi_acc, &oracle_acc, &nm_exact_acc, &cv_exact_acc, &of_acc,
+                                 &of_continuous_acc, &of_exact_acc})
+      m->next_clip();
+    for (ErdRun& r : erds) r.score.next_clip();
     core::parallel_for(L, [&](Index b) {
       samples[static_cast<std::size_t>(b)] =
           test.render(clip.sequence, clip.camera, clip.start + b, {S, 0.0, G},
@@ -269,7 +268,7 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
         for (ErdRun& r : erds) r.at[kk] = video::map_argmax(r.maps.data() + (t * K + k) * GG, G, now.box);
         if (pf) pf_acc.add(k, pf_at[kk], truth, scored.normaliser);
         if (pf && !forecast) viterbi_acc.add(k, viterbi_at[kk], truth, scored.normaliser);
-        for (ErdRun& r : erds) r.acc.add(k, r.at[kk], truth, scored.normaliser);
+        for (ErdRun& r : erds) r.score.add(k, r.at[kk], truth, scored.normaliser);
       }
       if (forecast) {
         const train::VideoSample before =
@@ -304,11 +303,11 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
         example_clips.push_back(i);
       }
       for (Index k = 0; k < K; ++k) {
-        if (partner(k) < 0) continue;  // the head and the neck have no other side
-        if (pf) pf_confused.add(confused(pf_at, scored, k));
-        if (pf && !forecast) viterbi_confused.add(confused(viterbi_at, scored, k));
+        if (eval::left_right_partner(k) < 0) continue;  // the head and the neck have no other side
+        if (pf) pf_confused.add(outcome(pf_at, scored, k));
+        if (pf && !forecast) viterbi_confused.add(outcome(viterbi_at, scored, k));
         for (ErdRun& r : erds) {
-          r.confused.add(confused(r.at, scored, k));
+          r.left_right.add(outcome(r.at, scored, k));
           if (!pf) continue;
           r.fixes.add(confused(pf_at, scored, k) && correct(r.at, scored, k));
           r.adds.add(confused(r.at, scored, k) && correct(pf_at, scored, k));
@@ -321,9 +320,9 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
   const Index crops = static_cast<Index>(clips.size()) * L;
 
   const std::vector<double> radii = eval::pck_radii();
-  std::vector<std::pair<std::string, const eval::PckAccumulator*>> methods;
+  std::vector<std::pair<std::string, const eval::MethodScore*>> methods;
   if (forecast) {
-    for (const ErdRun& r : erds) methods.push_back({r.name, &r.acc});
+    for (const ErdRun& r : erds) methods.push_back({r.name, &r.score});
     if (pf) {
       methods.push_back({"NM", &pf_acc});
       methods.push_back({"OF", &of_acc});
@@ -335,14 +334,14 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
   } else {
     if (pf) methods.push_back({"PF", &pf_acc});
     if (pf) methods.push_back({"VITERBI", &viterbi_acc});
-    for (const ErdRun& r : erds) methods.push_back({r.name, &r.acc});
+    for (const ErdRun& r : erds) methods.push_back({r.name, &r.score});
   }
   methods.push_back({"Oracle", &oracle_acc});
   io::Table md{{"method", "joints", "PCK@0.1", "PCK@0.2", "PCK@0.3"}, {}};
   io::Table csv{{"method", "joints", "radius", "pck"}, {}};
-  for (const auto& [name, acc] : methods) {
-    for (const Group& g : groups()) {
-      const std::vector<double> c = acc->curve(radii, g.slots);
+  for (const auto& [name, score] : methods) {
+    for (const eval::JointGroup& g : eval::video_joint_groups()) {
+      const std::vector<double> c = score->pck.curve(radii, g.slots);
       md.rows.push_back({name, g.name, io::format_fixed(100 * c[10], 1), io::format_fixed(100 * c[20], 1),
                          io::format_fixed(100 * c[30], 1)});
       for (std::size_t r = 0; r < radii.size(); ++r)
@@ -365,22 +364,61 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
           "centre (the grid's bound).\n\n" +
           io::to_markdown(md);
   if (!forecast && pf) {
-    // Figure 5 in numbers: how often each method puts a limb joint on the other side's limb.
-    io::Table lr{{"method", "left/right confusions", "% of limb joints"}, {}};
-    const auto row = [&](const std::string& name, const Confusions& c) {
-      lr.rows.push_back({name, std::to_string(c.hits),
-                         io::format_fixed(100.0 * static_cast<double>(c.hits) / static_cast<double>(c.limb_joints), 2)});
+    // Figure 5 in numbers: how often each method puts a limb joint on the other side's limb,
+    // and, of the limb joints it puts on a limb, how often on the wrong one.
+    io::Table lr{{"method", "correct", "confused", "on neither limb", "confused, % of limb joints",
+                  "confused / (correct + confused), %"},
+                 {}};
+    const auto row = [&](const std::string& name, const eval::LeftRightCounts& c) {
+      lr.rows.push_back({name, std::to_string(c.correct), std::to_string(c.confused), std::to_string(c.neither),
+                         io::format_fixed(100.0 * c.confused_share(), 2),
+                         io::format_fixed(100.0 * c.conditional_rate(), 2)});
     };
     row("PF", pf_confused);
     row("VITERBI", viterbi_confused);
+    for (const ErdRun& r : erds) row(r.name, r.left_right);
+    io::Table changes{{"change against the PF", "limb joints", "%"}, {}};
     for (const ErdRun& r : erds) {
-      row(r.name, r.confused);
-      row("PF confused, " + r.name + " right", r.fixes);
-      row(r.name + " confused, PF right", r.adds);
+      for (const auto& [what, t] : {std::pair<std::string, const Tally*>{"PF confused, " + r.name + " right", &r.fixes},
+                                    {r.name + " confused, PF right", &r.adds}}) {
+        changes.rows.push_back({what, std::to_string(t->hits),
+                                io::format_fixed(100.0 * static_cast<double>(t->hits) /
+                                                     static_cast<double>(std::max<Index>(1, t->limb_joints)),
+                                                 2)});
+      }
     }
-    text += "\nLeft/right confusions (Figure 5): a limb joint (shoulder, elbow, wrist, hip, knee, ankle) "
-            "predicted within 0.2 of the other side's same joint and not within 0.2 of its own; " +
-            std::to_string(pf_confused.limb_joints) + " limb joints scored.\n\n" + io::to_markdown(lr);
+    text += "\nLeft/right confusions (Figure 5): a limb joint (shoulder, elbow, wrist, hip, knee, ankle) is "
+            "correct within 0.2 of its own truth, confused within 0.2 of the other side's same joint and not "
+            "of its own, else on neither limb; " +
+            std::to_string(pf_confused.total()) +
+            " limb joints scored. A method can lower the share of confused limb joints by landing on neither "
+            "limb more often; the last column, the wrong side's share among the joints on a limb, it cannot.\n\n" +
+            io::to_markdown(lr) + "\n" + io::to_markdown(changes);
+  }
+  // Every ERD against the baselines and against each other (its control), over all joints and the
+  // lower limbs: the PCK@0.2 difference with a paired bootstrap over the clips.
+  if (erd) {
+    std::vector<std::pair<std::string, const eval::MethodScore*>> others;
+    if (pf && !forecast) others = {{"PF", &pf_acc}, {"VITERBI", &viterbi_acc}};
+    if (pf && forecast) others = {{"NM", &pf_acc}, {"OF", &of_acc}};
+    io::Table diff{{"difference", "joints", "PCK@0.2 (points)", "95 % interval", "share of draws <= 0"}, {}};
+    for (std::size_t e = 0; e < erds.size(); ++e) {
+      std::vector<std::pair<std::string, const eval::MethodScore*>> against = others;
+      for (std::size_t o = 0; o < erds.size(); ++o)
+        if (o != e) against.push_back({erds[o].name, &erds[o].score});
+      for (const auto& [name, score] : against) {
+        for (const char* group : {"all", "lower limbs"}) {
+          const eval::BootstrapInterval b = eval::paired_bootstrap(
+              erds[e].score.clips, score->clips, eval::video_joint_group(group), kBootstrapDraws, f.seed);
+          diff.rows.push_back({erds[e].name + " - " + name, group, io::format_fixed(100.0 * b.difference, 1),
+                               io::format_fixed(100.0 * b.low, 1) + " to " + io::format_fixed(100.0 * b.high, 1),
+                               io::format_fixed(b.p_not_above, 3)});
+        }
+      }
+    }
+    text += "\nDifferences of PCK@0.2 with a paired bootstrap over the " + std::to_string(clips.size()) +
+            " clips (" + std::to_string(kBootstrapDraws) + " draws of the clips with replacement, seed " +
+            std::to_string(f.seed) + "; percentile interval):\n\n" + io::to_markdown(diff);
   }
   std::cout << text;
   if (!f.confusions.empty()) {
