@@ -118,6 +118,7 @@ int run_synthesis_report(const GenerateFlags& f, bool quiet) {
       std::vector<Frames> generated;
       if (made.predict_batch) {
         generated = made.predict_batch(observed, frames);
+        progress.advance(n);
       } else {
         for (const Frames& o : observed) {
           generated.push_back(made.predict(o, frames));
