@@ -9,7 +9,7 @@
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config ccache
-  libeigen3-dev libopenblas-dev libzstd-dev libcli11-dev libpng-dev
+  libeigen3-dev libopenblas-dev libzstd-dev libcli11-dev libpng-dev zlib1g-dev
   libgtest-dev libgmock-dev
   libopencv-video-dev
   libdnnl-dev ocl-icd-opencl-dev

@@ -31,13 +31,18 @@ erd_module(data
   DEPS erd_core erd_kinematics PkgConfig::ZSTD)
 erd_module(io
   SOURCES io/atomic_file.cpp io/bvh.cpp io/bvh_h36m.cpp io/bvh_motion.cpp io/gif.cpp io/half.cpp io/image.cpp io/json.cpp io/motion_store.cpp io/video.cpp
-    io/safetensors.cpp io/table.cpp
+    io/npy.cpp io/safetensors.cpp io/table.cpp
   DEPS erd_core erd_kinematics PkgConfig::PNG)
+# numpy's .npy / .npz (io/npy.h): zlib inflates the members of np.savez_compressed archives and
+# computes the zip CRC-32 (Debian: zlib1g-dev).
+find_package(ZLIB REQUIRED)
+target_link_libraries(erd_io PRIVATE ZLIB::ZLIB)
 erd_module(render
   SOURCES render/draw.cpp render/font.cpp render/plot.cpp render/skeleton_renderer.cpp
   DEPS erd_core erd_kinematics erd_io)
 erd_module(eval
   SOURCES eval/euler_error.cpp eval/long_term.cpp eval/motion_stats.cpp eval/mpjpe.cpp eval/pck.cpp eval/protocol.cpp eval/published.cpp eval/report.cpp eval/synthesis.cpp eval/video_scores.cpp
+    eval/recorded_predictions.cpp eval/report_format.cpp
   DEPS erd_core erd_kinematics erd_data erd_io)
 erd_module(video
   SOURCES video/camera.cpp video/person_renderer.cpp video/targets.cpp video/world.cpp
@@ -57,7 +62,7 @@ target_link_libraries(erd_baselines PRIVATE ${OPENCV_LIBRARIES})
 add_executable(erd_cli
   cli/main.cpp cli/cmd_bench.cpp cli/cmd_dataset.cpp cli/cmd_video.cpp cli/cmd_video_eval.cpp cli/cmd_video_train.cpp cli/cmd_eval.cpp cli/cmd_export.cpp cli/cmd_generate.cpp cli/cmd_info.cpp
   cli/cmd_plot.cpp cli/comma_list.cpp cli/cmd_predict.cpp cli/cmd_render.cpp cli/cmd_train.cpp cli/prefix.cpp cli/predictors.cpp cli/progress.cpp cli/run_log.cpp
-  cli/data_flags.cpp)
+  cli/data_flags.cpp cli/cmd_score.cpp cli/cmd_windows.cpp)
 set_target_properties(erd_cli PROPERTIES OUTPUT_NAME erd RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(erd_cli PRIVATE erd_eval erd_baselines erd_train erd_render erd_video CLI11::CLI11)
 target_compile_definitions(erd_cli PRIVATE ERD_VERSION="${PROJECT_VERSION}")

@@ -1,7 +1,6 @@
 #include "erd/cli/cmd_eval.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cstdio>
 #include <iostream>
 
@@ -13,50 +12,12 @@
 #include "erd/data/training_set.h"
 #include "erd/eval/published.h"
 #include "erd/eval/report.h"
+#include "erd/eval/report_format.h"
 #include "erd/io/atomic_file.h"
 #include "erd/io/bvh_motion.h"
 #include "erd/kinematics/skeleton.h"
 
 namespace erd::cli {
-namespace {
-
-std::vector<int> parse_horizons(const std::string& list) {
-  std::vector<int> out;
-  if (list == "all") {
-    for (Index t = 1; t <= data::kFutureFrames; ++t) out.push_back(static_cast<int>(40 * t));
-    return out;
-  }
-  std::size_t start = 0;
-  while (start <= list.size()) {
-    const std::size_t comma = std::min(list.find(',', start), list.size());
-    const std::string item = list.substr(start, comma - start);
-    int ms = 0;
-    const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), ms);
-    ERD_CHECK(ec == std::errc() && end == item.data() + item.size(), ErrorKind::kInvalidArgument,
-              "--horizons: \"", item,
-              "\" is not a whole number of milliseconds; expected e.g. 80,160,320 or all");
-    eval::horizon_frame(ms);  // validates
-    out.push_back(ms);
-    start = comma + 1;
-  }
-  return out;
-}
-
-std::string render(const std::string& format, const std::vector<eval::ModelResults>& results,
-                   const eval::ReportOptions& options) {
-  if (format == "md") return eval::report_markdown(results, options);
-  if (format == "csv") return eval::report_csv(results, options);
-  return eval::report_json(results, options);
-}
-
-std::string render_many(const std::string& format, const std::vector<eval::Evaluation>& evs,
-                        const eval::ReportOptions& options) {
-  if (format == "md") return eval::report_markdown_many(evs, options);
-  if (format == "csv") return eval::report_csv_many(evs, options);
-  return eval::report_json_many(evs, options);
-}
-
-}  // namespace
 
 CLI::App* add_eval(CLI::App& app, EvalFlags& flags) {
   CLI::App* cmd = app.add_subcommand("eval",
@@ -225,16 +186,10 @@ int run_eval(const EvalFlags& flags, bool quiet) {
   const std::vector<std::string> models = parse_models(flags.models);
   std::vector<std::string> actions = data::parse_actions(flags.actions.value_or("all"));
   eval::ReportOptions options;
-  options.horizons_ms = parse_horizons(flags.horizons);
+  options.horizons_ms = eval::parse_horizons(flags.horizons);
   options.decimals = flags.decimals;
   options.notes = flags.notes;
-  if (!flags.compare.empty()) options.compare = split_commas(flags.compare);
-  for (const auto& name : options.compare) {
-    const auto rows = eval::published_standard();
-    ERD_CHECK(std::any_of(rows.begin(), rows.end(), [&](const auto& r) { return r.model == name; }),
-              ErrorKind::kInvalidArgument, "--compare: no published numbers of \"", name,
-              "\" (see eval/published.cpp)");
-  }
+  options.compare = eval::parse_compare(flags.compare);
   std::vector<eval::WindowProtocol> window_protocols;
   for (const auto& p : split_commas(flags.protocol))
     window_protocols.push_back(eval::parse_window_protocol(p));
@@ -397,12 +352,7 @@ int run_eval(const EvalFlags& flags, bool quiet) {
       if (format == "csv") return eval::report_joints_csv(r, one, joint_names);
       return eval::report_joints_json(r, one, joint_names);
     }
-    if (evaluations.size() == 1) {
-      eval::ReportOptions one = o;
-      one.protocol = evaluations.front().protocol;
-      return render(format, evaluations.front().results, one);
-    }
-    return render_many(format, evaluations, o);
+    return eval::report_in_format(format, evaluations, o);
   };
   // Under mpirun every rank holds the gathered results; rank 0 alone prints and writes.
   if (dist::rank() != 0) return 0;

@@ -14,10 +14,12 @@
 #include "erd/cli/cmd_plot.h"
 #include "erd/cli/cmd_predict.h"
 #include "erd/cli/cmd_render.h"
+#include "erd/cli/cmd_score.h"
 #include "erd/cli/cmd_train.h"
 #include "erd/cli/cmd_video.h"
 #include "erd/cli/cmd_video_eval.h"
 #include "erd/cli/cmd_video_train.h"
+#include "erd/cli/cmd_windows.h"
 #include "erd/core/dist.h"
 #include "erd/core/error.h"
 #include "erd/core/parallel.h"
@@ -68,6 +70,8 @@ int main(int argc, char** argv) {
   erd::cli::VideoRenderFlags video_render;
   erd::cli::VideoTrainFlags video_train;
   erd::cli::VideoEvalFlags video_eval;
+  erd::cli::WindowsFlags windows;
+  erd::cli::ScoreFlags score;
   CLI::App* info_cmd = erd::cli::add_info(app, info);
   CLI::App* eval_cmd = erd::cli::add_eval(app, eval);
   CLI::App* train_cmd = erd::cli::add_train(app, train);
@@ -81,8 +85,11 @@ int main(int argc, char** argv) {
   CLI::App* video_render_cmd = erd::cli::add_video_render(app, video_render);
   CLI::App* video_train_cmd = erd::cli::add_video_train(app, video_train);
   CLI::App* video_eval_cmd = erd::cli::add_video_eval(app, video_eval);
+  CLI::App* windows_cmd = erd::cli::add_windows(app, windows);
+  CLI::App* score_cmd = erd::cli::add_score(app, score);
   for (CLI::App* sub : {info_cmd, eval_cmd, train_cmd, predict_cmd, generate_cmd, export_cmd,
-                        render_cmd, bench_cmd, dataset_cmd, video_render_cmd, video_train_cmd, video_eval_cmd}) {
+                        render_cmd, bench_cmd, dataset_cmd, video_render_cmd, video_train_cmd, video_eval_cmd,
+                        windows_cmd, score_cmd}) {
     sub->fallthrough();
   }
 
@@ -111,6 +118,8 @@ int main(int argc, char** argv) {
     if (*video_render_cmd) return erd::cli::run_video_render(video_render, quiet);
     if (*video_train_cmd) return erd::cli::run_video_train(video_train, quiet);
     if (*video_eval_cmd) return erd::cli::run_video_eval(video_eval, quiet);
+    if (*windows_cmd) return erd::cli::run_windows(windows, quiet);
+    if (*score_cmd) return erd::cli::run_score(score, quiet);
     return 2;
   } catch (const erd::Error& e) {
     std::cerr << "erd: error: " << e.what() << "\n";

@@ -1,0 +1,228 @@
+#include "erd/eval/recorded_predictions.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <map>
+#include <unordered_map>
+#include <utility>
+
+#include "erd/core/error.h"
+#include "erd/data/h36m.h"
+
+namespace erd::eval {
+namespace {
+
+// Frames of the ERD paper's Table 1 readings (report.h): cumulative errors up to 560 ms.
+constexpr Index kTable1Frames = 14;
+
+std::vector<float> to_f32(const io::NpyArray& a) {
+  if (a.dtype == io::NpyDtype::kFloat32) return a.f32;
+  std::vector<float> out(a.f64.size());
+  std::transform(a.f64.begin(), a.f64.end(), out.begin(),
+                 [](double v) { return static_cast<float>(v); });
+  return out;
+}
+
+// FNV-1a over the bytes of a window's observed frames: a first filter before the exact
+// comparison, so that finding a window costs one pass over its frames.
+std::uint64_t fingerprint(std::span<const float> values) {
+  std::uint64_t h = 1469598103934665603ull;
+  const auto* p = reinterpret_cast<const unsigned char*>(values.data());
+  for (std::size_t i = 0; i < values.size_bytes(); ++i) h = (h ^ p[i]) * 1099511628211ull;
+  return h;
+}
+
+std::span<const float> observed_rows(const TestAction& a, const data::TestWindow& w) {
+  const Frames& seq = a.sequences[w.subaction - 1];
+  return seq.values().subspan(static_cast<std::size_t>(w.start * seq.cols()),
+                              static_cast<std::size_t>(data::kObservedFrames * seq.cols()));
+}
+
+std::string protocol_flags(const TestProtocol& p) {
+  std::string s = "--protocol " + window_protocol_name(p.windows);
+  if (p.windows == WindowProtocol::kAll) s += " --stride " + std::to_string(p.stride);
+  return s;
+}
+
+}  // namespace
+
+std::vector<WindowListing> list_windows(const TestSet& test, Index observe) {
+  ERD_CHECK(observe >= 1, ErrorKind::kInvalidArgument, "observe: ", observe,
+            " frames; expected at least 1");
+  std::vector<WindowListing> out;
+  for (const auto& a : test.actions) {
+    for (std::size_t i = 0; i < a.windows.size(); ++i) {
+      const data::TestWindow& w = a.windows[i];
+      const Index first_predicted = w.start + data::kObservedFrames;
+      ERD_CHECK(first_predicted >= observe, ErrorKind::kInvalidArgument, a.action, " window ", i,
+                " (sub-action ", w.subaction, ") predicts from frame ", first_predicted,
+                ": fewer than the ", observe, " observed frames asked for precede it");
+      out.push_back({a.action, static_cast<Index>(i), w.subaction, first_predicted - observe,
+                     first_predicted});
+    }
+  }
+  return out;
+}
+
+std::vector<io::NpzMember> prefix_arrays(const TestSet& test, Index observe) {
+  const std::vector<WindowListing> windows = list_windows(test, observe);
+  std::vector<io::NpzMember> out;
+  for (const auto& a : test.actions) {
+    if (!a.testable()) continue;
+    const Index dims = a.sequences[0].cols();
+    std::vector<float> values;
+    values.reserve(a.windows.size() * static_cast<std::size_t>(observe * dims));
+    for (const WindowListing& w : windows) {
+      if (w.action != a.action) continue;
+      const Frames& seq = a.sequences[w.subaction - 1];
+      const auto rows = seq.values().subspan(static_cast<std::size_t>(w.first_observed * dims),
+                                             static_cast<std::size_t>(observe * dims));
+      values.insert(values.end(), rows.begin(), rows.end());
+    }
+    out.push_back(
+        {a.action, io::NpyArray::from_f32({static_cast<Index>(a.windows.size()), observe, dims},
+                                          std::move(values))});
+  }
+  return out;
+}
+
+Index frames_read(const TestSet& test, std::span<const Metric> metrics,
+                  std::span<const int> horizons_ms) {
+  Index frames = 1;
+  for (int ms : horizons_ms) frames = std::max(frames, horizon_frame(ms) + 1);
+  const bool table1 =
+      test.protocol.windows == WindowProtocol::kSrnn8 &&
+      std::find(metrics.begin(), metrics.end(), Metric::kEuler) != metrics.end() &&
+      std::any_of(test.actions.begin(), test.actions.end(),
+                  [](const TestAction& a) { return a.action == "walking" && a.testable(); });
+  return table1 ? std::max(frames, kTable1Frames) : frames;
+}
+
+struct RecordedPredictions::Lookup {
+  struct Window {
+    std::size_t action;
+    Index window;
+  };
+  const TestSet* test = nullptr;
+  Index frames = 0;
+  std::vector<std::vector<float>> values;  // per test action: [windows, frames, dims]
+  std::unordered_map<std::uint64_t, std::vector<Window>> by_fingerprint;
+  // Calls so far per group of windows with identical observed frames, keyed by the group's
+  // first window (action * 2^32 + window).
+  std::map<std::uint64_t, std::size_t> calls;
+
+  Frames predict(const Frames& observed, Index n_future) {
+    ERD_CHECK(n_future >= 0 && n_future <= data::kFutureFrames, ErrorKind::kInternal,
+              "recorded predictions: ", n_future, " future frames asked for, at most ",
+              data::kFutureFrames, " are scored");
+    std::vector<Window> same;
+    if (const auto it = by_fingerprint.find(fingerprint(observed.values()));
+        it != by_fingerprint.end()) {
+      for (const Window& w : it->second) {
+        const TestAction& a = test->actions[w.action];
+        const auto rows = observed_rows(a, a.windows[static_cast<std::size_t>(w.window)]);
+        if (rows.size() == observed.values().size() &&
+            std::memcmp(rows.data(), observed.values().data(), rows.size_bytes()) == 0)
+          same.push_back(w);
+      }
+    }
+    ERD_CHECK(!same.empty(), ErrorKind::kInternal,
+              "recorded predictions: no test window observes the frames the evaluation gave");
+    const std::uint64_t group = (std::uint64_t{same.front().action} << 32) |
+                                static_cast<std::uint64_t>(same.front().window);
+    const Window w = same[calls[group]++ % same.size()];
+    const Index dims = test->actions[w.action].sequences[0].cols();
+    const float* first = values[w.action].data() + w.window * frames * dims;
+    Frames out(n_future, dims);
+    for (Index t = 0; t < n_future; ++t) {
+      const float* row = first + std::min(t, frames - 1) * dims;
+      std::copy(row, row + dims, out.row(t).begin());
+    }
+    return out;
+  }
+};
+
+RecordedPredictions::RecordedPredictions(const TestSet& test, std::vector<io::NpzMember> arrays,
+                                         const std::string& source, Index min_frames)
+    : lookup_(std::make_shared<Lookup>()) {
+  ERD_CHECK(min_frames >= 1 && min_frames <= data::kFutureFrames, ErrorKind::kInvalidArgument,
+            "RecordedPredictions: min_frames ", min_frames, " outside [1, ", data::kFutureFrames,
+            "]");
+  std::vector<std::string> testable;
+  for (const auto& a : test.actions) {
+    if (a.testable()) testable.push_back(a.action);
+  }
+  std::string expected_names;
+  for (const auto& n : testable) expected_names += (expected_names.empty() ? "" : ", ") + n;
+  for (const auto& m : arrays) {
+    ERD_CHECK(std::find(data::kH36mActions.begin(), data::kH36mActions.end(), m.name) !=
+                  data::kH36mActions.end(),
+              ErrorKind::kParse, source, ": array '", m.name,
+              "' is not named after a Human3.6M action; expected one array per scored action (",
+              expected_names, ")");
+    if (std::find(testable.begin(), testable.end(), m.name) == testable.end())
+      ignored_.push_back(m.name);
+  }
+  Lookup& l = *lookup_;
+  l.test = &test;
+  l.values.resize(test.actions.size());
+  for (std::size_t ai = 0; ai < test.actions.size(); ++ai) {
+    const TestAction& a = test.actions[ai];
+    if (!a.testable()) continue;
+    const auto it = std::find_if(arrays.begin(), arrays.end(),
+                                 [&](const io::NpzMember& m) { return m.name == a.action; });
+    const auto windows = static_cast<Index>(a.windows.size());
+    const Index dims = a.sequences[0].cols();
+    const std::string want = "[" + std::to_string(windows) + ", F, " + std::to_string(dims) +
+                             "] with F from " + std::to_string(min_frames) + " to " +
+                             std::to_string(data::kFutureFrames) + " predicted frames";
+    ERD_CHECK(it != arrays.end(), ErrorKind::kNotFound, source, ": no array named ", a.action,
+              "; expected one per scored action (", expected_names, "), each ", want);
+    const io::NpyArray& p = it->array;
+    const std::string what = source + ": " + a.action + " has shape " + p.shape_string();
+    ERD_CHECK(p.shape.size() == 3, ErrorKind::kShape, what, "; expected ", want);
+    ERD_CHECK(p.shape[0] == windows, ErrorKind::kShape, what, ": ", p.shape[0],
+              " windows, expected ", windows, " (erd windows ", protocol_flags(test.protocol),
+              " lists them, in this order)");
+    ERD_CHECK(p.shape[2] == dims, ErrorKind::kShape, what, ": ", p.shape[2],
+              " values a frame, expected ", dims, " (exp maps, protocol.md 1.2)");
+    ERD_CHECK(p.shape[1] >= min_frames && p.shape[1] <= data::kFutureFrames, ErrorKind::kShape,
+              what, ": ", p.shape[1], " frames a window, expected from ", min_frames,
+              " (the frames the asked horizons and tables read) to ", data::kFutureFrames);
+    ERD_CHECK(frames_ == 0 || p.shape[1] == frames_, ErrorKind::kShape, what, ": ", p.shape[1],
+              " frames a window, the arrays before it have ", frames_,
+              "; expected the same number for every action");
+    frames_ = p.shape[1];
+    std::vector<float> v = to_f32(p);
+    // After the rounding to float32: a float64 beyond float's range is refused here too.
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      if (std::isfinite(v[k])) continue;
+      const auto i = static_cast<Index>(k);
+      const Index w = i / (frames_ * dims), t = i / dims % frames_, d = i % dims;
+      const data::TestWindow& tw = a.windows[static_cast<std::size_t>(w)];
+      const double value = p.dtype == io::NpyDtype::kFloat32 ? p.f32[k] : p.f64[k];
+      throw Error(
+          ErrorKind::kNumeric,
+          detail::concat(source, ": ", a.action, " window ", w, " (sub-action ", tw.subaction,
+                         ", first predicted frame ", tw.start + data::kObservedFrames, "), frame ",
+                         t, " (", 40 * (t + 1), " ms), value ", d, ": ", value,
+                         "; expected finite exp-map values"));
+    }
+    l.values[ai] = std::move(v);
+    for (Index w = 0; w < windows; ++w) {
+      l.by_fingerprint[fingerprint(observed_rows(a, a.windows[static_cast<std::size_t>(w)]))]
+          .push_back({ai, w});
+    }
+  }
+  l.frames = frames_;
+}
+
+Predictor RecordedPredictions::predictor() const {
+  return [lookup = lookup_](const Frames& observed, Index n_future) {
+    return lookup->predict(observed, n_future);
+  };
+}
+
+}  // namespace erd::eval
