@@ -157,5 +157,112 @@ TEST(CliVideo, RenderingOptionsRenderAndAResumedRunKeepsItsRenderingOnRealData) 
   ASSERT_EQ(erd::testing::run_command(train + " --iterations 2 --resume --bone-scale 0.08", &log), 0) << log;
 }
 
+// Held-out model selection and the recipe options, on synthetic mocap (tests/test_util.h's
+// motion in the H3.6M text format): a run resumed halfway ends with the same checkpoint, best
+// model and holdout.csv as one run straight through, for the PF and for a labeller with every
+// new option; best.safetensors holds the parameters of the best row of holdout.csv; a resume
+// refuses another held-out subject or option; the test subject's loss is opt-in and says so;
+// a forecaster starts from the labeller's file.
+TEST(CliVideo, HeldOutSelectionAndTheRecipeOptionsResumeExactly) {
+  erd::testing::TempDir tmp;
+  for (int s : {1, 6, 9, 5})
+    erd::testing::write_text(tmp.path() / "h36m" / ("S" + std::to_string(s)) / "walking_1.txt",
+                             erd::testing::synthetic_h36m_text(400, 0.3 * s));
+  const std::string erd = std::string(ERD_BINARY) + " --threads 1 ";
+  const std::string data = " --data " + (tmp.path() / "h36m").string() + " --actions walking";
+  const auto run_dir = [&](const std::string& name) { return (tmp.path() / name).string(); };
+  const std::string common = " --clip-steps 3 --holdout-clips 2 --validate-every 1 --checkpoint-every 1";
+  const std::string held = " --holdout-subject 9" + common;
+  std::string log;
+  const auto same_runs = [&](const std::string& train, const std::string& a, const std::string& b) {
+    ASSERT_EQ(erd::testing::run_command(train + " --iterations 4 --out " + run_dir(a), &log), 0) << log;
+    ASSERT_EQ(erd::testing::run_command(train + " --iterations 2 --out " + run_dir(b), &log), 0) << log;
+    ASSERT_EQ(erd::testing::run_command(train + " --iterations 4 --resume --out " + run_dir(b), &log), 0) << log;
+    for (const char* file : {"checkpoint.safetensors", "best.safetensors", "holdout.csv"})
+      EXPECT_EQ(erd::testing::read_text(tmp.path() / a / file), erd::testing::read_text(tmp.path() / b / file))
+          << file;
+  };
+  const std::string pf = erd + "-q video-train" + data + held + " --input 64 --batch 2";
+  same_runs(pf, "pf", "pf-resumed");
+  const std::string init = " --init " + run_dir("pf") + "/checkpoint.safetensors";
+  const std::string recipe = " --clips 1 --hidden 8 --decoder 8 --reduce 3 --freeze-encoder 3 --encoder-lr-scale 0.5";
+  const std::string label = erd + "-q video-train --task label" + data + init + recipe;
+  same_runs(label + held, "label", "label-resumed");
+  EXPECT_FALSE(std::filesystem::exists(tmp.path() / "label/test.csv"));  // the test subject is opt-in
+
+  // best.safetensors: the parameters of the best row (the highest PCK, then the lowest loss,
+  // the earliest of equals), the same file as a run stopped there and exported.
+  const std::string rows = erd::testing::read_text(tmp.path() / "label/holdout.csv");
+  ASSERT_EQ(rows.substr(0, rows.find('\n')), "iteration,holdout_loss,holdout_pck_0.2");
+  long long best = -1;
+  double best_loss = 0, best_pck = -1;
+  for (std::size_t at = rows.find('\n') + 1; at < rows.size(); at = rows.find('\n', at) + 1) {
+    const long long it = std::stoll(rows.substr(at));
+    const std::size_t c1 = rows.find(',', at), c2 = rows.find(',', c1 + 1);
+    const double loss = std::stod(rows.substr(c1 + 1)), pck = std::stod(rows.substr(c2 + 1));
+    if (pck > best_pck || (pck == best_pck && loss < best_loss)) {
+      best = it;
+      best_loss = loss;
+      best_pck = pck;
+    }
+  }
+  ASSERT_GE(best, 1) << rows;
+  ASSERT_EQ(erd::testing::run_command(label + held + " --iterations " + std::to_string(best) + " --out " +
+                                          run_dir("label-short"),
+                                      &log),
+            0)
+      << log;
+  ASSERT_EQ(erd::testing::run_command(erd + "export --model " + run_dir("label-short") +
+                                          "/checkpoint.safetensors --out " + run_dir("exported.safetensors"),
+                                      &log),
+            0)
+      << log;
+  EXPECT_EQ(erd::testing::read_text(tmp.path() / "exported.safetensors"),
+            erd::testing::read_text(tmp.path() / "label/best.safetensors"))
+      << "best at " << best << " of\n" << rows;
+  ASSERT_EQ(erd::testing::run_command(erd + "info --model " + run_dir("label") + "/best.safetensors", &log), 0) << log;
+  EXPECT_NE(log.find("\"reduce\":3"), std::string::npos) << log;
+  EXPECT_NE(log.find("\"holdout_subject\":9"), std::string::npos) << log;
+
+  // A resume keeps its held-out subject and its options.
+  EXPECT_EQ(erd::testing::run_command(label + " --holdout-subject 6" + common + " --iterations 5 --resume --out " +
+                                          run_dir("label"),
+                                      &log),
+            2);
+  EXPECT_NE(log.find("was trained with --holdout-subject 9, the flags ask for 6"), std::string::npos) << log;
+  EXPECT_EQ(
+      erd::testing::run_command(label + held + " --no-context --iterations 5 --resume --out " + run_dir("label"), &log),
+      2);
+  EXPECT_NE(log.find("was trained with --no-context off"), std::string::npos) << log;
+  // Usage errors: a held-out validation between checkpoints, an ERD option for the PF.
+  EXPECT_EQ(erd::testing::run_command(erd + "video-train" + data + " --holdout-subject 9 --validate-every 1 "
+                                          "--checkpoint-every 2 --out " + run_dir("x"),
+                                      &log),
+            2);
+  EXPECT_NE(log.find("a multiple of --checkpoint-every"), std::string::npos) << log;
+  EXPECT_EQ(erd::testing::run_command(erd + "video-train" + data + " --no-context --out " + run_dir("x"), &log), 2);
+
+  // The test subject's loss when asked for, in words; the control without context.
+  ASSERT_EQ(erd::testing::run_command(erd + "video-train --task label" + data + init + recipe +
+                                          " --no-context --test-clips 1 --clip-steps 3 --iterations 1 --out " +
+                                          run_dir("control"),
+                                      &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("test subject 5 loss at 1"), std::string::npos) << log;
+  EXPECT_NE(log.find("no temporal context"), std::string::npos) << log;
+  EXPECT_TRUE(std::filesystem::exists(tmp.path() / "control/test.csv"));
+
+  // A forecaster from the labeller's file: its architecture must be repeated.
+  const std::string forecast = erd + "-q video-train --task forecast" + data + " --input 64 --clip-steps 3" +
+                               " --init " + run_dir("label") + "/best.safetensors --iterations 1";
+  ASSERT_EQ(erd::testing::run_command(forecast + recipe + " --out " + run_dir("forecast"), &log), 0) << log;
+  EXPECT_EQ(erd::testing::run_command(forecast + " --clips 1 --hidden 9 --decoder 8 --reduce 3 --out " +
+                                          run_dir("forecast-9"),
+                                      &log),
+            2);
+  EXPECT_NE(log.find("is a labeller of input 64"), std::string::npos) << log;
+}
+
 }  // namespace
 }  // namespace erd

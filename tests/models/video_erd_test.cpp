@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <random>
+#include <string>
 
 #include "erd/core/error.h"
 #include "tests/nn/gradcheck.h"
@@ -130,6 +132,168 @@ TEST(VideoErd, IsCausalInTime) {
   double changed = 0;
   for (Index i = 2 * M; i < T * M; ++i) changed += std::abs(m[i] - first[static_cast<std::size_t>(i)]);
   EXPECT_GT(changed, 0.0);
+}
+
+// The 1x1 reduction keeps CONV5's resolution: D = R * (8 * 8 + 4 * 4) at 64 px, and its four
+// tensors exist only with it (the pooled network's files are as they were).
+TEST(VideoErd, TheReductionFeedsTheLstmEveryConv5Position) {
+  VideoErd reduced({2, 64, {4, 6, 6, 6, 6}, 5, 6, false, 3});
+  EXPECT_EQ(reduced.config().lstm_input(), 3 * (8 * 8 + 4 * 4));
+  EXPECT_EQ(reduced.params().entry(*reduced.params().find("reduce.fine.weight")).shape,
+            (std::vector<Index>{3, 6, 1, 1}));
+  EXPECT_EQ(reduced.params().entry(*reduced.params().find("lstm.weight_ih_l0")).shape,
+            (std::vector<Index>{4 * 5, 240}));
+  VideoErd pooled({2, 64, {4, 6, 6, 6, 6}, 5, 6});
+  for (const auto& e : pooled.params().entries()) EXPECT_EQ(e.name.find("reduce"), std::string::npos) << e.name;
+  EXPECT_EQ(VideoErd({}).config().lstm_input(), 5120);  // the default is still the pooled 80 C
+}
+
+// The analytic gradient along random directions of the named tensors only, against central
+// differences of the loss (float; the tolerance of expect_directional_gradients).
+void expect_tensor_gradients(VideoErd& net, const std::vector<std::string>& names,
+                             const std::function<double()>& loss, std::mt19937& gen) {
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  auto p = net.params().params();
+  for (int trial = 0; trial < 3; ++trial) {
+    net.params().zero_grads();
+    loss();
+    net.backward();
+    std::vector<float> dir(p.size(), 0.0f);
+    double analytic = 0.0;
+    for (const auto& name : names) {
+      const auto& e = net.params().entry(*net.params().find(name));
+      for (Index i = e.offset; i < e.offset + e.size; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        dir[k] = u(gen);
+        analytic += static_cast<double>(dir[k]) * net.params().grads()[k];
+      }
+    }
+    const std::vector<float> saved(p.begin(), p.end());
+    const float eps = 1e-3f;
+    for (std::size_t i = 0; i < p.size(); ++i) p[i] = saved[i] + eps * dir[i];
+    const double up = loss();
+    for (std::size_t i = 0; i < p.size(); ++i) p[i] = saved[i] - eps * dir[i];
+    const double down = loss();
+    std::copy(saved.begin(), saved.end(), p.begin());
+    const double numeric = (up - down) / (2.0 * eps);
+    EXPECT_NEAR(analytic, numeric, 2e-2 * std::abs(numeric) + 1e-4) << "trial " << trial;
+  }
+}
+
+// The reduction path (1x1 convolutions, unpooled features into the LSTM) and the LSTM reset
+// at every frame: gradients of the whole network, of the reduction's own tensors, and of the
+// encoder behind them (reached only through the reduction), against directional differences.
+struct RecipeCase {
+  Index reduce;
+  bool no_context;
+};
+class VideoErdRecipeGradient : public ::testing::TestWithParam<RecipeCase> {};
+
+TEST_P(VideoErdRecipeGradient, ParameterGradientsMatchDirectionalDifferences) {
+  VideoErd net({2, 64, {4, 6, 6, 6, 6}, 5, 6, false, GetParam().reduce, GetParam().no_context});
+  // The seeds of VideoErdGradient: their inputs keep the max pooling away from ties (a kink).
+  Rng rng(7);
+  net.init(rng);
+  const Index T = 3, B = 2, N = T * B;
+  std::mt19937 gen(3);
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  std::vector<float> fine(N * 3 * 64 * 64), coarse(N * 3 * 32 * 32), target(N * 2 * 4 * 4);
+  for (auto& v : fine) v = u(gen);
+  for (auto& v : coarse) v = u(gen);
+  for (auto& v : target) v = u(gen) + 0.5f;
+  auto loss_now = [&] {
+    net.forward(fine.data(), coarse.data(), T, B);
+    return net.loss(target.data());
+  };
+  erd::testing::expect_directional_gradients(net.params(), loss_now, [&] { net.backward(); }, gen);
+  std::vector<std::string> own = {"fine.conv5.weight", "coarse.conv5.weight", "lstm.weight_hh_l0"};
+  if (GetParam().reduce > 0)
+    own.insert(own.end(), {"reduce.fine.weight", "reduce.fine.bias", "reduce.coarse.weight", "reduce.coarse.bias"});
+  expect_tensor_gradients(net, own, loss_now, gen);
+  const auto& e = net.params().entry(*net.params().find("coarse.conv1.weight"));
+  double s = 0;
+  for (Index i = 0; i < e.size; ++i) s += std::abs(net.params().grads()[static_cast<std::size_t>(e.offset + i)]);
+  EXPECT_GT(s, 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(ReductionAndNoContext, VideoErdRecipeGradient,
+                         ::testing::Values(RecipeCase{3, false}, RecipeCase{3, true}, RecipeCase{0, true}),
+                         [](const ::testing::TestParamInfo<RecipeCase>& p) {
+                           return "Reduce" + std::to_string(p.param.reduce) +
+                                  (p.param.no_context ? "NoContext" : "Context");
+                         });
+
+// Without context the maps of frame t depend on frame t alone: changing every earlier frame
+// (and a later one) leaves them unchanged to the bit, and they are those of frame t seen as a
+// clip of its own; with context the same change reaches them.
+TEST(VideoErd, WithoutContextFrameTDependsOnFrameTOnly) {
+  for (Index reduce : {Index{0}, Index{3}}) {
+    VideoErd net({2, 64, {4, 6, 6, 6, 6}, 5, 6, false, reduce, true});
+    Rng rng(3);
+    net.init(rng);
+    const Index T = 4, B = 2, img = 3 * 64 * 64, cimg = 3 * 32 * 32, M = 2 * 16;
+    std::mt19937 gen(5);
+    std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+    std::vector<float> fine(T * B * img), coarse(T * B * cimg);
+    for (auto& v : fine) v = u(gen);
+    for (auto& v : coarse) v = u(gen);
+    const float* m = net.forward(fine.data(), coarse.data(), T, B);
+    const std::vector<float> first(m, m + T * B * M);
+    // Frame t = 2 of clip 0 is slot 2 * B; change frames 0, 1 and 3 of every clip.
+    for (Index t : {0, 1, 3})
+      for (Index i = t * B * img; i < (t + 1) * B * img; ++i) fine[static_cast<std::size_t>(i)] += 0.3f;
+    m = net.forward(fine.data(), coarse.data(), T, B);
+    for (Index i = 2 * B * M; i < 3 * B * M; ++i) EXPECT_EQ(m[i], first[static_cast<std::size_t>(i)]) << reduce;
+    double changed = 0;
+    for (Index i = 0; i < B * M; ++i) changed += std::abs(m[i] - first[static_cast<std::size_t>(i)]);
+    EXPECT_GT(changed, 0.0);
+    // Frame 2 of clip 0 alone, a clip of one frame (another batch size: equal to rounding).
+    m = net.forward(fine.data() + 2 * B * img, coarse.data() + 2 * B * cimg, 1, 1);
+    for (Index i = 0; i < M; ++i) EXPECT_NEAR(m[i], first[static_cast<std::size_t>(2 * B * M + i)], 1e-5f) << reduce;
+  }
+  VideoErd with_context({2, 64, {4, 6, 6, 6, 6}, 5, 6});
+  Rng rng(3);
+  with_context.init(rng);
+  const Index img = 3 * 64 * 64;
+  std::vector<float> fine(2 * img, 0.1f), coarse(2 * img / 4, 0.1f);
+  const float before = with_context.forward(fine.data(), coarse.data(), 2, 1)[2 * 16];
+  for (Index i = 0; i < img; ++i) fine[static_cast<std::size_t>(i)] = -0.2f;
+  EXPECT_NE(with_context.forward(fine.data(), coarse.data(), 2, 1)[2 * 16], before);
+}
+
+// A forecaster started from a labeller has the labeller's weights, every one; another
+// architecture is refused.
+TEST(VideoErd, CopyWeightsCopiesEveryWeightOfTheSameArchitecture) {
+  const VideoErdConfig c{2, 64, {4, 6, 6, 6, 6}, 5, 6, true, 3};
+  VideoErd labeller(c), forecaster(c);
+  Rng a(1), b(2);
+  labeller.init(a);
+  forecaster.init(b);
+  forecaster.copy_weights(labeller);
+  ASSERT_EQ(forecaster.params().size(), labeller.params().size());
+  for (Index i = 0; i < labeller.params().size(); ++i)
+    ASSERT_EQ(forecaster.params().params()[static_cast<std::size_t>(i)],
+              labeller.params().params()[static_cast<std::size_t>(i)]);
+  VideoErd other({2, 64, {4, 6, 6, 6, 6}, 7, 6, true, 3});
+  EXPECT_THROW(other.copy_weights(labeller), Error);
+}
+
+// The encoder is conv1-5 of both scales: not the head's conv6, not the reduction.
+TEST(VideoErd, TheEncoderIsConv1To5OfBothScales) {
+  EXPECT_TRUE(VideoErd::in_encoder("fine.conv1.weight"));
+  EXPECT_TRUE(VideoErd::in_encoder("coarse.conv5.bias"));
+  EXPECT_FALSE(VideoErd::in_encoder("fine.conv6.weight"));
+  EXPECT_FALSE(VideoErd::in_encoder("reduce.fine.weight"));
+  EXPECT_FALSE(VideoErd::in_encoder("lstm.weight_ih_l0"));
+  VideoErd net({2, 64, {4, 6, 6, 6, 6}, 5, 6, true, 3});
+  Index encoder = 0;
+  for (const auto& e : net.params().entries())
+    if (VideoErd::in_encoder(e.name)) encoder += e.size;
+  Index ranged = 0;
+  const auto ranges = net.encoder_ranges();
+  for (const auto& [offset, size] : ranges) ranged += size;
+  EXPECT_EQ(ranged, encoder);
+  EXPECT_EQ(ranges.size(), 2u);  // each scale's conv1-5, its conv6 between them
 }
 
 }  // namespace

@@ -28,24 +28,63 @@ CLI::App* add_video_train(CLI::App& app, VideoTrainFlags& f) {
                   "400 ms forecaster")
       ->check(CLI::IsMember({"pf", "label", "forecast"}))
       ->capture_default_str();
-  cmd->add_option("--init", f.init, "ERD: the PF file its encoder starts from, or random")->capture_default_str();
+  cmd->add_option("--init", f.init,
+                  "ERD: what the network starts from: a PF file (its conv1-5 copied), a video-ERD "
+                  "labeller file (all its weights copied; its architecture flags must be repeated), "
+                  "or random")
+      ->capture_default_str();
   cmd->add_option("--clips", f.clips, "ERD: clips per step")->check(CLI::Range(1LL, 1000LL))->capture_default_str();
   cmd->add_option("--clip-steps", f.clip_steps, "ERD: 25 fps frames per training clip")
       ->check(CLI::Range(1LL, 1000LL))
       ->capture_default_str();
-  cmd->add_option("--hidden", f.hidden, "ERD: LSTM units")->check(CLI::Range(1LL, 8192LL))->capture_default_str();
+  cmd->add_option("--hidden", f.hidden, "ERD: LSTM units (1024 with --reduce 64: 84M input weights)")
+      ->check(CLI::Range(1LL, 8192LL))
+      ->capture_default_str();
   cmd->add_option("--decoder", f.decoder, "ERD: first decoder layer")
       ->check(CLI::Range(1LL, 8192LL))
       ->capture_default_str();
-  cmd->add_option("--test-clips", f.test_clips, "ERD: subject-5 clips of the test loss (Figure 3)")
-      ->check(CLI::Range(1LL, 1000LL))
+  cmd->add_option("--test-clips", f.test_clips,
+                  "Subject-5 (the test subject's) clips of --clip-steps frames whose loss is logged every "
+                  "--validate-every in test.csv, reported only, never selecting a model (Figure 3); 0: off")
+      ->check(CLI::Range(0LL, 1000LL))
       ->capture_default_str();
-  cmd->add_option("--validate-every", f.validate_every, "ERD: iterations between test losses")
+  cmd->add_option("--validate-every", f.validate_every,
+                  "Iterations between scorings of the held-out and test clips; with --holdout-subject "
+                  "a multiple of --checkpoint-every")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--holdout-subject", f.holdout_subject,
+                  "Leave this training subject (1, 6, 7, 8, 9 or 11) out of training and keep the "
+                  "parameters of its best PCK@0.2 (all joints; ties: the lower loss) as "
+                  "best.safetensors, every validation logged in holdout.csv; 0: none")
+      ->check(CLI::Range(0, 11))
+      ->capture_default_str();
+  cmd->add_option("--holdout-clips", f.holdout_clips,
+                  "Clips of --clip-steps frames of the --holdout-subject, drawn once from --seed, "
+                  "without jitter (the PF scores their frames one by one, the same crops)")
+      ->check(CLI::Range(1LL, 1000LL))
       ->capture_default_str();
   cmd->add_flag("--head", f.head,
                "ERD: add the detector's own conv6 maps to the decoder's, so that the LSTM learns a "
-               "correction of the per-frame maps (ours, not the paper's)");
+               "correction of the per-frame maps (ours, not the paper's; default off)");
+  cmd->add_option("--freeze-encoder", f.freeze_encoder,
+                  "ERD: the first N iterations train only the new layers (conv1-5 of both scales "
+                  "kept as they are), then everything")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--encoder-lr-scale", f.encoder_lr_scale,
+                  "ERD: the encoder's (conv1-5's) learning rate as a multiple of the new layers' (0: "
+                  "frozen throughout)")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
+  cmd->add_option("--reduce", f.reduce,
+                  "ERD: a learned 1x1 convolution of each scale's CONV5 to this many channels at its "
+                  "full resolution as the LSTM's input, instead of 2x2 max pooling (0: pooling)")
+      ->check(CLI::Range(0LL, 4096LL))
+      ->capture_default_str();
+  cmd->add_flag("--no-context", f.no_context,
+                "ERD: reset the LSTM state at every frame instead of every clip: the control without "
+                "temporal context, the same network and recipe (default off)");
   cmd->add_option("--pool", f.pool,
                   "ERD: train on this many fixed videos only (the paper's FlicMotion run: 170), 0: all")
       ->check(CLI::Range(0LL, 1000000LL))
@@ -88,15 +127,145 @@ nn::StepSchedule schedule_from(double lr, const std::string& drops) {
   return out;
 }
 
-// The loop both tasks share: steps, the CSV log, the progress line, checkpoints (and, for
-// the ERD, the test loss every --validate-every iterations in its own CSV).
-template <typename Trainer, typename Save, typename Validate>
-void train_loop(Trainer& trainer, const std::filesystem::path& out, bool resume, long long checkpoint_every,
-                long long validate_every, Index frames_per_step, bool quiet, const Save& save,
-                const Validate& validate) {
-  if (resume) trim_log(out / "log.csv", trainer.iteration());
+// holdout.csv: the held-out subject's loss and PCK@0.2 at every validation, written with 17
+// significant digits so that a resumed run reads back exactly the scores it had computed, and
+// with them which iteration best.safetensors holds.
+class VideoHoldoutLog {
+ public:
+  static constexpr const char* kHeader = "iteration,holdout_loss,holdout_pck_0.2";
+  // A resumed run reads back the rows (trimmed to its checkpoint first); a new one starts the file.
+  VideoHoldoutLog(const std::filesystem::path& path, bool resume) {
+    const bool fresh = !resume || !std::filesystem::exists(path);
+    if (!fresh) read(path);
+    out_.open(path, fresh ? std::ios::trunc : std::ios::app);
+    ERD_CHECK(out_.good(), ErrorKind::kIo, path.string(), ": cannot open for writing");
+    if (fresh) out_ << kHeader << "\n";
+  }
+  bool improves(const train::ClipScore& s) const { return best_iteration_ < 0 || train::better_score(s, best_); }
+  // Logs one validation (its row reaches the disk before this returns).
+  void record(long long iteration, const train::ClipScore& s) {
+    char row[96];
+    std::snprintf(row, sizeof row, "%lld,%.17g,%.17g\n", iteration, s.loss, s.pck);
+    out_ << row << std::flush;
+    ERD_CHECK(out_.good(), ErrorKind::kIo, "holdout.csv: a write failed");
+    note(iteration, s);
+  }
+  long long last_iteration() const { return last_; }
+  long long best_iteration() const { return best_iteration_; }
+  const train::ClipScore& best() const { return best_; }
+
+ private:
+  void note(long long iteration, const train::ClipScore& s) {
+    if (improves(s)) {
+      best_ = s;
+      best_iteration_ = iteration;
+    }
+    last_ = iteration;
+  }
+  void read(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    std::string line;
+    for (long long line_no = 1; std::getline(in, line); ++line_no) {
+      if (line_no == 1) continue;  // the header
+      const auto cells = split_commas(line);
+      long long iteration = 0;
+      train::ClipScore s;
+      bool ok = cells.size() == 3;
+      const auto parse = [&](const std::string& cell, auto& value) {
+        const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), value);
+        ok = ok && ec == std::errc() && end == cell.data() + cell.size();
+      };
+      if (ok) {
+        parse(cells[0], iteration);
+        parse(cells[1], s.loss);
+        parse(cells[2], s.pck);
+      }
+      ERD_CHECK(ok, ErrorKind::kParse, path.string(), ":", line_no, ": expected ", kHeader,
+                " (an iteration, a loss and a PCK), got '", line, "'");
+      note(iteration, s);
+    }
+  }
+
+  std::ofstream out_;
+  long long last_ = -1, best_iteration_ = -1;
+  train::ClipScore best_;
+};
+
+// What a run is scored on besides its training loss: the test subject's clips (reported
+// only) and the held-out subject's (model selection), each when asked for.
+struct Scored {
+  std::optional<train::VideoClipSet> test, holdout;
+  int holdout_subject = 0;
+};
+
+// The run's training data (the training subjects less the held-out one) and its clip sets.
+struct RunData {
+  train::VideoData train;
+  Scored scored;
+};
+RunData load_run_data(const VideoTrainFlags& f, std::uint64_t seed, int holdout_subject, long long holdout_clips,
+                      Index steps, Index ahead, Index input, Index grid, ProgressSink& progress) {
+  const data::H36mDataset dataset(data::resolve_data_dir(f.data.data));
+  const auto actions = data::parse_actions(f.actions);
+  RunData d{train::VideoData(dataset, train::training_subjects(holdout_subject), actions, seed, progress, f.render),
+            {}};
+  if (f.test_clips > 0) {  // Figure 3's test loss: fixed clips of the test subject, the same every run
+    const train::VideoData test(dataset, data::standard_split().test, actions, seed, progress, f.render);
+    d.scored.test = train::fixed_clips(test, f.test_clips, steps, ahead, input, grid);
+  }
+  if (holdout_subject > 0) {
+    const train::VideoData held(dataset, {holdout_subject}, actions, seed, progress, f.render);
+    d.scored.holdout = train::seeded_clips(held, holdout_clips, steps, ahead, input, grid, seed);
+    d.scored.holdout_subject = holdout_subject;
+  }
+  return d;
+}
+
+// The loop all tasks share: steps, the CSV log, the progress line, the test subject's loss
+// (before the checkpoint of its iteration, as it always was), checkpoints, and the held-out
+// validation. A validation's best.safetensors is written before its row reaches holdout.csv,
+// and both right after the checkpoint of the same iteration (validations fall on
+// checkpoints): a run killed between them resumes from that checkpoint, finds no row for it
+// and validates it again (the same parameters, the same numbers), so the log and the file
+// agree. `resumed_end`: the iterations the resumed run was asked for (it validated there).
+// save(path, iteration, with_state): a checkpoint, or (without the trainer's state) the best.
+template <typename Trainer, typename Save>
+void train_loop(Trainer& trainer, const VideoTrainFlags& f, const std::filesystem::path& out, const Scored& scored,
+                std::optional<long long> resumed_end, Index frames_per_step, bool quiet, const Save& save) {
+  const bool resume = resumed_end.has_value();
+  for (const char* name : {"log.csv", "test.csv", "holdout.csv"})
+    if (resume) trim_log(out / name, trainer.iteration());
   std::ofstream log(out / "log.csv", resume ? std::ios::app : std::ios::trunc);
   if (!resume) log << "iteration,loss,grad_norm,lr,seconds\n";
+  std::ofstream test_log;
+  if (scored.test) {
+    const bool fresh = !resume || !std::filesystem::exists(out / "test.csv");
+    test_log.open(out / "test.csv", fresh ? std::ios::trunc : std::ios::app);
+    if (fresh) test_log << "iteration,test_loss\n";
+  }
+  std::optional<VideoHoldoutLog> holdout;
+  if (scored.holdout) holdout.emplace(out / "holdout.csv", resume);
+  const auto validate_test = [&](long long it) {
+    const double loss = trainer.score(*scored.test).loss;
+    test_log << it << "," << loss << "\n" << std::flush;
+    if (!quiet) std::cerr << "test subject 5 loss at " << it << ": " << loss << " (reported only)\n";
+  };
+  const auto validate_holdout = [&](long long it) {
+    const train::ClipScore s = trainer.score(*scored.holdout);
+    if (holdout->improves(s)) save(out / "best.safetensors", it, false);
+    holdout->record(it, s);
+    if (!quiet) {
+      char line[200];
+      std::snprintf(line, sizeof line,
+                    "held-out subject %d at %lld: loss %.4g, PCK@0.2 %.2f %%; best %.2f %% at %lld\n",
+                    scored.holdout_subject, it, s.loss, 100.0 * s.pck, 100.0 * holdout->best().pck,
+                    holdout->best_iteration());
+      std::cerr << line;
+    }
+  };
+  if (holdout && resume && holdout->last_iteration() < trainer.iteration() &&
+      (trainer.iteration() % f.validate_every == 0 || trainer.iteration() == *resumed_end))
+    validate_holdout(trainer.iteration());
   StderrProgress progress(quiet);
   const auto start = std::chrono::steady_clock::now();
   const long long first = trainer.iteration(), total = trainer.config().iterations;
@@ -112,25 +281,44 @@ void train_loop(Trainer& trainer, const std::filesystem::path& out, bool resume,
                     r.loss, r.grad_norm, static_cast<double>((r.iteration - first) * frames_per_step) / elapsed);
       std::cerr << line;
     }
-    if (validate_every > 0 && (r.iteration % validate_every == 0 || trainer.done())) validate(r.iteration);
-    if (r.iteration % checkpoint_every == 0 || trainer.done()) {
+    const bool validation = r.iteration % f.validate_every == 0 || trainer.done();
+    if (scored.test && validation) validate_test(r.iteration);
+    if (r.iteration % f.checkpoint_every == 0 || trainer.done()) {
       log.flush();
-      save(r.iteration);
+      save(out / "checkpoint.safetensors", r.iteration, true);
     }
+    if (holdout && validation) validate_holdout(r.iteration);
   }
   progress.end();
 }
 
-// The rendering is recorded only when it is not the default, so that the files of a default
-// run read as they did before the rendering options.
+std::string flag_value(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
+// The rendering and the options after it are recorded only when they are not the default, so
+// that the files of a default run read as they did before them.
 std::string provenance_json(const VideoTrainFlags& f, std::uint64_t seed, long long iteration) {
-  io::JsonValue::Object members = {{"seed", io::JsonValue::integer(static_cast<std::int64_t>(seed))},
-                                   {"task", io::JsonValue::string(f.task)},
-                                   {"actions", io::JsonValue::string(f.actions)},
-                                   {"init", io::JsonValue::string(f.init)},
-                                   {"iteration", io::JsonValue::integer(iteration)}};
-  if (!f.render.is_default()) members.emplace_back("render", io::JsonValue::string(f.render.describe()));
-  return io::to_json(io::JsonValue::object(std::move(members)));
+  using io::JsonValue;
+  JsonValue::Object members = {{"seed", JsonValue::integer(static_cast<std::int64_t>(seed))},
+                               {"task", JsonValue::string(f.task)},
+                               {"actions", JsonValue::string(f.actions)},
+                               {"init", JsonValue::string(f.init)},
+                               {"iteration", JsonValue::integer(iteration)}};
+  if (!f.render.is_default()) members.emplace_back("render", JsonValue::string(f.render.describe()));
+  if (f.holdout_subject > 0) {
+    members.emplace_back("holdout_subject", JsonValue::integer(f.holdout_subject));
+    members.emplace_back("holdout_clips", JsonValue::integer(f.holdout_clips));
+  }
+  if (f.task != "pf") {
+    if (f.freeze_encoder > 0) members.emplace_back("freeze_encoder", JsonValue::integer(f.freeze_encoder));
+    if (f.encoder_lr_scale != 1.0) members.emplace_back("encoder_lr_scale", JsonValue::number(f.encoder_lr_scale));
+    if (f.reduce > 0) members.emplace_back("reduce", JsonValue::integer(f.reduce));
+    if (f.no_context) members.emplace_back("no_context", JsonValue::boolean(true));
+  }
+  return io::to_json(JsonValue::object(std::move(members)));
 }
 
 // A resumed run keeps its rendering: the flags must ask for the one its checkpoint records.
@@ -145,6 +333,23 @@ void check_resumed_rendering(const VideoTrainFlags& f, const std::string& proven
             " was rendered with \"", recorded, "\", the flags ask for \"", f.render.describe(), "\"");
 }
 
+// A resumed run also keeps its held-out subject and its recipe options: each flag must ask
+// for what the checkpoint records (flag, recorded, asked).
+struct KeptFlag {
+  const char* flag;
+  std::string recorded, asked;
+};
+void check_kept_flags(const std::vector<KeptFlag>& kept, const std::filesystem::path& file) {
+  for (const KeptFlag& k : kept)
+    ERD_CHECK(k.recorded == k.asked, ErrorKind::kInvalidArgument, "--resume: ", file.string(), " was trained with ",
+              k.flag, " ", k.recorded, ", the flags ask for ", k.asked);
+}
+std::vector<KeptFlag> kept_holdout(int recorded_subject, Index recorded_clips, const VideoTrainFlags& f) {
+  return {{"--holdout-subject", std::to_string(recorded_subject), std::to_string(f.holdout_subject)},
+          {"--holdout-clips", std::to_string(recorded_clips),
+           std::to_string(f.holdout_subject > 0 ? f.holdout_clips : 0)}};
+}
+
 int run_pf(const VideoTrainFlags& f, const std::filesystem::path& out, bool quiet) {
   const std::filesystem::path file = out / "checkpoint.safetensors";
   train::PoseTrainConfig tc;
@@ -153,39 +358,48 @@ int run_pf(const VideoTrainFlags& f, const std::filesystem::path& out, bool quie
   tc.lr = schedule_from(f.lr, f.lr_drops);
   tc.jitter = f.jitter;
   tc.seed = f.seed;
+  tc.holdout_subject = f.holdout_subject;
+  tc.holdout_clips = f.holdout_subject > 0 ? f.holdout_clips : 0;
+  tc.holdout_steps = f.holdout_subject > 0 ? f.clip_steps : 0;
   std::unique_ptr<models::TwoScalePoseCnn> model;
   std::optional<train::PoseFile> resumed;
+  std::optional<long long> resumed_end;
   if (f.resume) {
     resumed = train::load_pose_model(file);
     ERD_CHECK(resumed->train_config.has_value(), ErrorKind::kInvalidArgument, file.string(),
               " holds no training state (a final model?), cannot resume");
     check_resumed_rendering(f, resumed->provenance, file);
-    const long long iterations = tc.iterations;
-    tc = *resumed->train_config;  // the run continues its own recipe; only its length may change
-    tc.iterations = iterations;
+    const train::PoseTrainConfig& r = *resumed->train_config;
+    std::vector<KeptFlag> kept = kept_holdout(r.holdout_subject, r.holdout_clips, f);
+    kept.push_back({"--clip-steps (of the held-out clips)", std::to_string(r.holdout_steps),
+                    std::to_string(tc.holdout_steps)});
+    check_kept_flags(kept, file);
+    resumed_end = r.iterations;
+    tc = r;  // the run continues its own recipe; only its length may change
+    tc.iterations = f.iterations;
     model = std::move(resumed->model);
   } else {
     model = std::make_unique<models::TwoScalePoseCnn>(14, f.input);
     Rng init = Rng(f.seed).split("init");
     model->init(init);
   }
-  const data::H36mDataset dataset(data::resolve_data_dir(f.data.data));
   StderrProgress progress(quiet);
-  const train::VideoData data(dataset, data::standard_split().train, data::parse_actions(f.actions),
-                              tc.seed, progress, f.render);
-  train::PoseTrainer trainer(*model, data, tc);
+  const RunData d = load_run_data(f, tc.seed, tc.holdout_subject, tc.holdout_clips, f.clip_steps, 0,
+                                  model->fine().config().input, model->grid(), progress);
+  train::PoseTrainer trainer(*model, d.train, tc);
   if (resumed) trainer.restore(resumed->iteration, std::move(resumed->adam));
   std::filesystem::create_directories(out);
   if (!quiet) {
-    std::cerr << "video-train: pf, " << model->params().size() << " parameters, " << data.sequences()
+    std::cerr << "video-train: pf, " << model->params().size() << " parameters, " << d.train.sequences()
               << " sequences x 4 cameras, batch " << tc.batch << ", " << tc.iterations << " iterations"
               << (resumed ? ", resuming at " + std::to_string(trainer.iteration()) : "")
               << (f.render.is_default() ? "" : "; rendering: " + f.render.describe()) << "\n";
   }
-  train_loop(
-      trainer, out, f.resume, f.checkpoint_every, 0, tc.batch, quiet,
-      [&](long long it) { train::save_pose_model(file, *model, {&trainer, provenance_json(f, tc.seed, it)}); },
-      [](long long) {});
+  train_loop(trainer, f, out, d.scored, resumed_end, tc.batch, quiet,
+             [&](const std::filesystem::path& path, long long it, bool with_state) {
+               train::save_pose_model(path, *model,
+                                      {with_state ? &trainer : nullptr, provenance_json(f, tc.seed, it)});
+             });
   if (!quiet) std::cerr << "video-train: done; " << file.string() << "\n";
   return 0;
 }
@@ -200,19 +414,31 @@ int run_erd(const VideoTrainFlags& f, const std::filesystem::path& out, bool qui
   tc.lr = schedule_from(f.lr, f.lr_drops);
   tc.jitter = f.jitter;
   tc.seed = f.seed;
-  tc.init = f.init == "random" ? "random" : "pf";
   tc.pool = f.pool;
   tc.pool_frames = f.pool_frames;
+  tc.freeze_encoder = f.freeze_encoder;
+  tc.encoder_lr_scale = f.encoder_lr_scale;
+  tc.holdout_subject = f.holdout_subject;
+  tc.holdout_clips = f.holdout_subject > 0 ? f.holdout_clips : 0;
   std::unique_ptr<models::VideoErd> model;
   std::optional<train::VideoErdFile> resumed;
+  std::optional<long long> resumed_end;
   if (f.resume) {
     resumed = train::load_video_erd(file);
     ERD_CHECK(resumed->train_config.has_value(), ErrorKind::kInvalidArgument, file.string(),
               " holds no training state (a final model?), cannot resume");
     check_resumed_rendering(f, resumed->provenance, file);
-    const long long iterations = tc.iterations;
-    tc = *resumed->train_config;
-    tc.iterations = iterations;
+    const train::VideoErdTrainConfig& r = *resumed->train_config;
+    const models::VideoErdConfig& m = resumed->model->config();
+    std::vector<KeptFlag> kept = kept_holdout(r.holdout_subject, r.holdout_clips, f);
+    kept.push_back({"--freeze-encoder", std::to_string(r.freeze_encoder), std::to_string(f.freeze_encoder)});
+    kept.push_back({"--encoder-lr-scale", flag_value(r.encoder_lr_scale), flag_value(f.encoder_lr_scale)});
+    kept.push_back({"--reduce", std::to_string(m.reduce), std::to_string(f.reduce)});
+    kept.push_back({"--no-context", m.no_context ? "on" : "off", f.no_context ? "on" : "off"});
+    check_kept_flags(kept, file);
+    resumed_end = r.iterations;
+    tc = r;
+    tc.iterations = f.iterations;
     model = std::move(resumed->model);
   } else {
     models::VideoErdConfig mc;
@@ -220,50 +446,39 @@ int run_erd(const VideoTrainFlags& f, const std::filesystem::path& out, bool qui
     mc.hidden = f.hidden;
     mc.decoder = f.decoder;
     mc.head = f.head;
-    std::optional<train::PoseFile> pf;
-    if (f.init != "random") {
-      pf = train::load_pose_model(f.init);
-      mc.input = pf->model->fine().config().input;
-      mc.channels = pf->model->fine().config().channels;
-    }
-    model = std::make_unique<models::VideoErd>(mc);
-    Rng init = Rng(f.seed).split("init");
-    model->init(init);
-    if (pf) model->copy_encoder(*pf->model);
+    mc.reduce = f.reduce;
+    mc.no_context = f.no_context;
+    train::VideoErdStart start = train::start_video_erd(mc, f.init, f.seed);
+    model = std::move(start.model);
+    tc.init = start.init;
   }
-  const data::H36mDataset dataset(data::resolve_data_dir(f.data.data));
   StderrProgress progress(quiet);
-  const auto actions = data::parse_actions(f.actions);
-  const train::VideoData data(dataset, data::standard_split().train, actions, tc.seed, progress, f.render);
-  // Figure 3's test loss: fixed clips of the test subject, the same every run.
-  const train::VideoData test(dataset, {5}, actions, tc.seed, progress, f.render);
-  const train::VideoClipSet test_clips =
-      train::fixed_clips(test, f.test_clips, tc.steps, tc.ahead, model->config().input, model->grid());
-  train::VideoErdTrainer trainer(*model, data, tc);
+  const RunData d = load_run_data(f, tc.seed, tc.holdout_subject, tc.holdout_clips, tc.steps, tc.ahead,
+                                  model->config().input, model->grid(), progress);
+  train::VideoErdTrainer trainer(*model, d.train, tc);
   if (resumed) trainer.restore(resumed->iteration, std::move(resumed->adam));
   std::filesystem::create_directories(out);
-  if (f.resume) trim_log(out / "test.csv", trainer.iteration());
-  std::ofstream test_log(out / "test.csv", f.resume ? std::ios::app : std::ios::trunc);
-  if (!f.resume) test_log << "iteration,test_loss\n";
   if (!quiet) {
-    std::cerr << "video-train: " << f.task << " ERD (encoder from " << tc.init << (model->config().head ? ", with the per-frame head" : "") << "), " << model->params().size()
-              << " parameters, " << data.sequences() << " sequences x 4 cameras, " << tc.batch << " clips of "
+    const models::VideoErdConfig& mc = model->config();
+    std::cerr << "video-train: " << f.task << " ERD (from " << tc.init << (mc.head ? ", with the per-frame head" : "")
+              << (mc.reduce > 0 ? ", CONV5 reduced to " + std::to_string(mc.reduce) + " channels" : "")
+              << (mc.no_context ? ", no temporal context" : "") << "), " << model->params().size()
+              << " parameters, " << d.train.sequences() << " sequences x 4 cameras, " << tc.batch << " clips of "
               << tc.steps << " frames"
               << (tc.pool > 0 ? " cut from " + std::to_string(tc.pool) + " videos of " +
                                     std::to_string(tc.pool_frames) + " frames"
                               : std::string())
               << ", " << tc.iterations << " iterations"
+              << (tc.freeze_encoder > 0 ? ", encoder frozen for " + std::to_string(tc.freeze_encoder) : "")
+              << (tc.encoder_lr_scale != 1.0 ? ", encoder lr x " + flag_value(tc.encoder_lr_scale) : "")
               << (resumed ? ", resuming at " + std::to_string(trainer.iteration()) : "")
               << (f.render.is_default() ? "" : "; rendering: " + f.render.describe()) << "\n";
   }
-  train_loop(
-      trainer, out, f.resume, f.checkpoint_every, f.validate_every, tc.batch * tc.steps, quiet,
-      [&](long long it) { train::save_video_erd(file, *model, {&trainer, tc.ahead, provenance_json(f, tc.seed, it)}); },
-      [&](long long it) {
-        const double loss = trainer.loss_on(test_clips);
-        test_log << it << "," << loss << "\n" << std::flush;
-        if (!quiet) std::cerr << "test loss at " << it << ": " << loss << "\n";
-      });
+  train_loop(trainer, f, out, d.scored, resumed_end, tc.batch * tc.steps, quiet,
+             [&](const std::filesystem::path& path, long long it, bool with_state) {
+               train::save_video_erd(path, *model,
+                                     {with_state ? &trainer : nullptr, tc.ahead, provenance_json(f, tc.seed, it)});
+             });
   if (!quiet) std::cerr << "video-train: done; " << file.string() << "\n";
   return 0;
 }
@@ -277,6 +492,17 @@ int run_video_train(const VideoTrainFlags& f, bool quiet) {
             " exists: pass --resume to continue that run, or choose another --out");
   ERD_CHECK(!f.resume || fs::exists(file), ErrorKind::kInvalidArgument, "--resume: ", file.string(),
             " does not exist");
+  if (f.task == "pf") {
+    for (const auto& [flag, set] : {std::pair{"--freeze-encoder", f.freeze_encoder > 0},
+                                    std::pair{"--encoder-lr-scale", f.encoder_lr_scale != 1.0},
+                                    std::pair{"--reduce", f.reduce > 0}, std::pair{"--no-context", f.no_context}})
+      ERD_CHECK(!set, ErrorKind::kInvalidArgument, flag, " is for --task label or forecast (the video ERD), not pf");
+  }
+  // best.safetensors is written only where a checkpoint is, so that a resumed run can always
+  // redo the last validation from its checkpoint (see train_loop).
+  ERD_CHECK(f.holdout_subject == 0 || f.validate_every % f.checkpoint_every == 0, ErrorKind::kInvalidArgument,
+            "--holdout-subject needs --validate-every to be a multiple of --checkpoint-every (now ",
+            f.validate_every, " and ", f.checkpoint_every, ")");
   return f.task == "pf" ? run_pf(f, out, quiet) : run_erd(f, out, quiet);
 }
 

@@ -3,10 +3,13 @@
 // `erd video-train`: trains the per-frame detector (PF, the two-scale CNN of models/pose_cnn.h)
 // on person crops rendered on the fly from the training subjects' mocap (train/video_data.h),
 // and the video ERD labeller and forecaster (models/video_erd.h, train/video_erd_training.h)
-// on clips, their encoder from a trained PF (--init) or random; checkpoints every
-// --checkpoint-every iterations and --resume.
+// on clips, their encoder from a trained PF (--init) or random, a forecaster also from a
+// trained labeller; checkpoints every --checkpoint-every iterations and --resume. With
+// --holdout-subject every task leaves a training subject out and keeps the parameters of its
+// best held-out PCK@0.2 as best.safetensors (holdout.csv); the test subject's loss
+// (--test-clips, test.csv) is reported only, and only when asked for.
 //
-//   erd video-train --task pf --iterations 6000 --out runs/pf
+//   erd video-train --task pf --iterations 6000 --holdout-subject 9 --out runs/pf
 //   erd video-train --task label --init models/pf.safetensors --clips 4 --out runs/label
 #pragma once
 
@@ -40,10 +43,17 @@ struct VideoTrainFlags {
   long long hidden = 256;
   long long decoder = 512;
   bool head = false;  // the PF's conv6 maps added to the decoder's (ours)
-  long long test_clips = 8;
+  long long test_clips = 0;  // the test subject's loss, reported only (0: off)
   long long validate_every = 100;
   long long pool = 0;  // the small-data run: training clips cut from this many fixed videos
   long long pool_frames = 50;
+  long long freeze_encoder = 0;   // steps that train only the new layers
+  double encoder_lr_scale = 1.0;  // the encoder's learning rate / the new layers'
+  long long reduce = 0;           // a 1x1 conv of CONV5 to this many channels, unpooled (0: pooled)
+  bool no_context = false;        // the LSTM state reset at every frame (the control)
+  // Every task: model selection on a training subject left out of training (0: none).
+  int holdout_subject = 0;
+  long long holdout_clips = 8;
   video::RenderOptions render;  // the same flags as erd video-render
 };
 

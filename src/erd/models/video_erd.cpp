@@ -18,6 +18,9 @@ PoseCnnConfig encoder_config(const VideoErdConfig& c, Index input, Index head_ke
   return p;
 }
 
+// The reduction of one scale's CONV5 [N, C, side, side] to R channels, 1 x 1.
+nn::Conv2dShape reduce_shape(Index N, Index C, Index side, Index R) { return {N, C, side, side, R, 1, 1, 0}; }
+
 }  // namespace
 
 VideoErd::VideoErd(VideoErdConfig config)
@@ -27,7 +30,15 @@ VideoErd::VideoErd(VideoErdConfig config)
   ERD_CHECK(config_.input >= 64 && config_.input % 32 == 0 && config_.hidden >= 1 && config_.decoder >= 1,
             ErrorKind::kInvalidArgument, "video erd: the input ", config_.input,
             " must be a multiple of 32 (two poolings of the coarse features), sizes >= 1");
-  const Index H = config_.hidden, D = config_.lstm_input(), G = grid();
+  ERD_CHECK(config_.reduce >= 0, ErrorKind::kInvalidArgument, "video erd: reduce ", config_.reduce,
+            ", expected 0 (pooling) or a channel count >= 1");
+  const Index H = config_.hidden, D = config_.lstm_input(), G = grid(), C = config_.channels[4];
+  if (config_.reduce > 0) {  // registered only then, so that the pooled network's files stay as they were
+    reduce_fine_w_ = params_.add("reduce.fine.weight", {config_.reduce, C, 1, 1});
+    reduce_fine_b_ = params_.add("reduce.fine.bias", {config_.reduce});
+    reduce_coarse_w_ = params_.add("reduce.coarse.weight", {config_.reduce, C, 1, 1});
+    reduce_coarse_b_ = params_.add("reduce.coarse.bias", {config_.reduce});
+  }
   w_ih_ = params_.add("lstm.weight_ih_l0", {4 * H, D});
   w_hh_ = params_.add("lstm.weight_hh_l0", {4 * H, H});
   b_ = params_.add("lstm.bias_l0", {4 * H});
@@ -42,6 +53,11 @@ void VideoErd::init(Rng& rng) {
   Rng f = rng.split("fine"), c = rng.split("coarse"), l = rng.split("lstm"), d = rng.split("decoder");
   fine_.init(f);
   coarse_.init(c);
+  if (config_.reduce > 0) {  // nn.Conv2d's default, fan-in C; its own stream leaves the others as they were
+    Rng r = rng.split("reduce");
+    const double a0 = 1.0 / std::sqrt(static_cast<double>(config_.channels[4]));
+    for (Index t : {reduce_fine_w_, reduce_fine_b_, reduce_coarse_w_, reduce_coarse_b_}) params_.init_uniform(t, a0, r);
+  }
   const double a = 1.0 / std::sqrt(static_cast<double>(config_.hidden));
   for (Index h : {w_ih_, w_hh_, b_}) params_.init_uniform(h, a, l);
   const double a1 = 1.0 / std::sqrt(static_cast<double>(config_.hidden));
@@ -74,6 +90,39 @@ void VideoErd::copy_encoder(const TwoScalePoseCnn& pf) {
             expected);
 }
 
+void VideoErd::copy_weights(const VideoErd& other) {
+  ERD_CHECK(other.config_ == config_, ErrorKind::kInvalidArgument,
+            "video erd: copying the weights of a network of another configuration (hidden ", other.config_.hidden,
+            ", decoder ", other.config_.decoder, ", reduce ", other.config_.reduce, "; expected ", config_.hidden,
+            ", ", config_.decoder, ", ", config_.reduce, ", and the same input, channels, head and context)");
+  std::copy(other.params_.params().begin(), other.params_.params().end(), params_.params().begin());
+}
+
+bool VideoErd::in_encoder(std::string_view name) {
+  for (std::string_view scale : {"fine.conv", "coarse.conv"})
+    if (name.starts_with(scale) && name.size() > scale.size() && name[scale.size()] >= '1' &&
+        name[scale.size()] <= '5')
+      return true;
+  return false;
+}
+
+std::vector<std::pair<Index, Index>> VideoErd::encoder_ranges() const {
+  std::vector<std::pair<Index, Index>> out;
+  for (const auto& e : params_.entries()) {
+    if (!in_encoder(e.name)) continue;
+    if (!out.empty() && out.back().first + out.back().second == e.offset) {
+      out.back().second += e.size;
+    } else {
+      out.emplace_back(e.offset, e.size);
+    }
+  }
+  return out;
+}
+
+std::pair<Index, Index> VideoErd::lstm_steps() const {
+  return config_.no_context ? std::pair<Index, Index>{1, T_ * B_} : std::pair<Index, Index>{T_, B_};
+}
+
 const float* VideoErd::forward(const float* fine_images, const float* coarse_images, Index steps, Index B) {
   ERD_CHECK(steps >= 1 && B >= 1, ErrorKind::kInvalidArgument, "video erd: empty clip batch");
   T_ = steps;
@@ -86,24 +135,35 @@ const float* VideoErd::forward(const float* fine_images, const float* coarse_ima
   const float* coarse_maps = coarse_.forward(coarse_images, N);
   const float* f5 = fine_.features();
   const float* c5 = coarse_.features();
-  pooled_fine_.resize(n(N * C * (S / 2) * (S / 2)));
-  pooled_coarse_.resize(n(N * C * (s / 2) * (s / 2)));
-  argmax_fine_.resize(pooled_fine_.size());
-  argmax_coarse_.resize(pooled_coarse_.size());
-  nn::max_pool2_forward(f5, N, C, S, S, pooled_fine_.data(), argmax_fine_.data());
-  nn::max_pool2_forward(c5, N, C, s, s, pooled_coarse_.data(), argmax_coarse_.data());
-  const Index pf = C * (S / 2) * (S / 2), pc = C * (s / 2) * (s / 2);
+  const Index R = config_.reduce;
+  if (R > 0) {
+    feat_fine_.resize(n(N * R * S * S));
+    feat_coarse_.resize(n(N * R * s * s));
+    nn::conv2d_forward<float>(f5, params_.param(reduce_fine_w_), params_.param(reduce_fine_b_),
+                              reduce_shape(N, C, S, R), nullptr, feat_fine_.data());
+    nn::conv2d_forward<float>(c5, params_.param(reduce_coarse_w_), params_.param(reduce_coarse_b_),
+                              reduce_shape(N, C, s, R), nullptr, feat_coarse_.data());
+  } else {
+    feat_fine_.resize(n(N * C * (S / 2) * (S / 2)));
+    feat_coarse_.resize(n(N * C * (s / 2) * (s / 2)));
+    argmax_fine_.resize(feat_fine_.size());
+    argmax_coarse_.resize(feat_coarse_.size());
+    nn::max_pool2_forward(f5, N, C, S, S, feat_fine_.data(), argmax_fine_.data());
+    nn::max_pool2_forward(c5, N, C, s, s, feat_coarse_.data(), argmax_coarse_.data());
+  }
+  const Index pf = static_cast<Index>(feat_fine_.size()) / N, pc = static_cast<Index>(feat_coarse_.size()) / N;
   x_.resize(n(N * D));
   for (Index i = 0; i < N; ++i) {
-    std::copy_n(pooled_fine_.begin() + i * pf, pf, x_.begin() + i * D);
-    std::copy_n(pooled_coarse_.begin() + i * pc, pc, x_.begin() + i * D + pf);
+    std::copy_n(feat_fine_.begin() + i * pf, pf, x_.begin() + i * D);
+    std::copy_n(feat_coarse_.begin() + i * pc, pc, x_.begin() + i * D + pf);
   }
   gates_.resize(n(N * 4 * H));
   c_.resize(n(N * H));
   tanh_c_.resize(c_.size());
   h_.resize(c_.size());
+  const auto [lt, lb] = lstm_steps();
   nn::lstm_forward<float>(x_.data(), {params_.param(w_ih_), params_.param(w_hh_), params_.param(b_), nullptr},
-                          steps, B, D, H, nullptr, nullptr, {gates_.data(), c_.data(), tanh_c_.data(), h_.data()});
+                          lt, lb, D, H, nullptr, nullptr, {gates_.data(), c_.data(), tanh_c_.data(), h_.data()});
   z_.resize(n(N * config_.decoder));
   nn::linear_forward(h_.data(), params_.param(fc1_w_), params_.param(fc1_b_), N, H, config_.decoder, z_.data());
   nn::relu_forward(z_.data(), static_cast<Index>(z_.size()), z_.data());
@@ -147,23 +207,33 @@ void VideoErd::backward() {
   nn::linear_backward(dz_.data(), h_.data(), params_.param(fc1_w_), N, H, F, dh_.data(), params_.grad(fc1_w_),
                       params_.grad(fc1_b_));
   dx_.assign(n(N * D), 0.0f);
-  scratch_.resize(n(nn::lstm_scratch_size(T_, B_, H)));
+  const auto [lt, lb] = lstm_steps();
+  scratch_.resize(n(nn::lstm_scratch_size(lt, lb, H)));
   nn::lstm_backward<float>(dh_.data(), x_.data(),
-                           {params_.param(w_ih_), params_.param(w_hh_), params_.param(b_), nullptr}, T_, B_, D,
+                           {params_.param(w_ih_), params_.param(w_hh_), params_.param(b_), nullptr}, lt, lb, D,
                            H, nullptr, nullptr, {gates_.data(), c_.data(), tanh_c_.data(), h_.data()}, 0.0f, 0,
                            scratch_.data(),
                            {params_.grad(w_ih_), params_.grad(w_hh_), params_.grad(b_), nullptr}, dx_.data());
-  const Index pf = C * (S / 2) * (S / 2), pc = C * (s / 2) * (s / 2);
-  dpooled_fine_.resize(pooled_fine_.size());
-  dpooled_coarse_.resize(pooled_coarse_.size());
+  const Index pf = static_cast<Index>(feat_fine_.size()) / N, pc = static_cast<Index>(feat_coarse_.size()) / N;
+  dfeat_fine_.resize(feat_fine_.size());
+  dfeat_coarse_.resize(feat_coarse_.size());
   for (Index i = 0; i < N; ++i) {
-    std::copy_n(dx_.begin() + i * D, pf, dpooled_fine_.begin() + i * pf);
-    std::copy_n(dx_.begin() + i * D + pf, pc, dpooled_coarse_.begin() + i * pc);
+    std::copy_n(dx_.begin() + i * D, pf, dfeat_fine_.begin() + i * pf);
+    std::copy_n(dx_.begin() + i * D + pf, pc, dfeat_coarse_.begin() + i * pc);
   }
   dfine_.assign(n(N * C * S * S), 0.0f);
   dcoarse_.assign(n(N * C * s * s), 0.0f);
-  nn::max_pool2_backward(dpooled_fine_.data(), argmax_fine_.data(), N, C, S, S, dfine_.data());
-  nn::max_pool2_backward(dpooled_coarse_.data(), argmax_coarse_.data(), N, C, s, s, dcoarse_.data());
+  if (const Index R = config_.reduce; R > 0) {
+    nn::conv2d_backward<float>(dfeat_fine_.data(), fine_.features(), params_.param(reduce_fine_w_),
+                               reduce_shape(N, C, S, R), nullptr, dfine_.data(), params_.grad(reduce_fine_w_),
+                               params_.grad(reduce_fine_b_));
+    nn::conv2d_backward<float>(dfeat_coarse_.data(), coarse_.features(), params_.param(reduce_coarse_w_),
+                               reduce_shape(N, C, s, R), nullptr, dcoarse_.data(), params_.grad(reduce_coarse_w_),
+                               params_.grad(reduce_coarse_b_));
+  } else {
+    nn::max_pool2_backward(dfeat_fine_.data(), argmax_fine_.data(), N, C, S, S, dfine_.data());
+    nn::max_pool2_backward(dfeat_coarse_.data(), argmax_coarse_.data(), N, C, s, s, dcoarse_.data());
+  }
   if (config_.head) {
     // The maps' gradient reaches each scale's conv6 as the two-scale sum routes it.
     dhead_coarse_.assign(n(N * K * (G / 2) * (G / 2)), 0.0f);

@@ -7,8 +7,15 @@
 //   encoder  conv1-5 of the two-scale detector (PoseCnn without conv6), initialised from the
 //            trained PF or at random (the paper's Figure 3 compares the two)
 //   x_t      CONV5 features, not heat maps: fine 16x16xC and coarse 8x8xC, each max-pooled
-//            2 x 2, flattened and concatenated (D = 80 C = 5120 for C = 64)
-//   LSTM     one layer of `hidden` units over the clip, state reset per clip
+//            2 x 2, flattened and concatenated (D = 80 C = 5120 for C = 64); or, with
+//            `reduce` R > 0, each taken through a learned 1x1 convolution to R channels at
+//            its full resolution instead of pooled (D = 320 R): the spatial detail the pooling
+//            drops reaches the LSTM, and R bounds the input weights' size. The reduction is
+//            linear (no ReLU): it is a factorisation of the LSTM's input projection, per
+//            position of rank R, that cuts no CONV5 response at the start
+//   LSTM     one layer of `hidden` units over the clip, state reset per clip; with
+//            `no_context`, reset at every frame (the control without temporal context:
+//            the same network and recipe, so what the ERD gains over it is due to time)
 //   decoder  FC(decoder) -> ReLU -> FC(K * 12 * 12), the 12 x 12 heat maps (linear)
 //   head     (optional, ours, not the paper's) the encoders keep the detector's conv6 (each
 //            PoseCnn with its maps), summed over the scales as TwoScalePoseCnn does
@@ -27,11 +34,14 @@
 //
 //   VideoErd erd({});                       // 14 joints, 128 / 64 crops, 256 LSTM units
 //   erd.init(rng); erd.copy_encoder(pf);    // the paper's initialisation
+//   forecaster.copy_weights(labeller);      // a forecaster that starts as a trained labeller
 //   const float* maps = erd.forward(fine, coarse, T, B);
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "erd/core/rng.h"
@@ -47,8 +57,15 @@ struct VideoErdConfig {
   Index hidden = 256;   // LSTM units
   Index decoder = 512;  // the first decoder layer
   bool head = false;    // the per-frame maps added to the decoder's (see above)
+  Index reduce = 0;     // 0: CONV5 max-pooled 2 x 2; R > 0: a 1x1 conv to R channels, unpooled
+  bool no_context = false;  // the LSTM state reset at every frame instead of per clip
   Index grid() const { return input / 8 - 4; }  // 12 for 128 (the PF's fine grid)
-  Index lstm_input() const { return channels[4] * ((input / 16) * (input / 16) + (input / 32) * (input / 32)); }
+  // D: the two scales' features per frame (CONV5 sides input / 8 and input / 16).
+  Index lstm_input() const {
+    const Index f = input / 8, c = input / 16;
+    return reduce > 0 ? reduce * (f * f + c * c) : channels[4] * ((f / 2) * (f / 2) + (c / 2) * (c / 2));
+  }
+  bool operator==(const VideoErdConfig&) const = default;
 };
 
 class VideoErd {
@@ -66,6 +83,15 @@ class VideoErd {
   // Copies conv1-5 of both scales (with the head also conv6) from a trained detector (same
   // input and channels).
   void copy_encoder(const TwoScalePoseCnn& pf);
+  // Copies every parameter of another video ERD of the same configuration (a forecaster
+  // started from a trained labeller: the two differ only in their targets).
+  void copy_weights(const VideoErd& other);
+  // Whether a parameter belongs to the encoder, conv1-5 of either scale: the layers copied
+  // from the PF that --freeze-encoder and --encoder-lr-scale address. The head's conv6, the
+  // reduction, the LSTM and the decoder are the "new layers".
+  static bool in_encoder(std::string_view name);
+  // The encoder's tensors as [offset, offset + size) ranges of params(), adjacent ones merged.
+  std::vector<std::pair<Index, Index>> encoder_ranges() const;
 
   // fine [T*B, 3, S, S], coarse [T*B, 3, S/2, S/2] -> maps [T*B, K, G, G], valid until the
   // next call.
@@ -75,16 +101,21 @@ class VideoErd {
   void backward();  // of loss(); parameter gradients (+=)
 
  private:
+  // The LSTM's time steps and batch for a clip batch: T x B, or 1 x T*B without context.
+  std::pair<Index, Index> lstm_steps() const;
+
   VideoErdConfig config_;
   nn::ParamStore params_;  // before the encoders, which register in it
   PoseCnn fine_, coarse_;
+  Index reduce_fine_w_ = -1, reduce_fine_b_ = -1, reduce_coarse_w_ = -1, reduce_coarse_b_ = -1;
   Index w_ih_, w_hh_, b_, fc1_w_, fc1_b_, fc2_w_, fc2_b_;
   Index T_ = 0, B_ = 0;
   std::vector<float> head_maps_, dhead_coarse_;  // with the head: the per-frame maps
-  std::vector<float> pooled_fine_, pooled_coarse_, x_;
+  // Each scale's part of x_t: CONV5 pooled, or reduced by the 1x1 convolution.
+  std::vector<float> feat_fine_, feat_coarse_, x_;
   std::vector<std::int32_t> argmax_fine_, argmax_coarse_;
   std::vector<float> gates_, c_, tanh_c_, h_, z_, maps_;
-  std::vector<float> dmaps_, dz_, dh_, dx_, dpooled_fine_, dpooled_coarse_, dfine_, dcoarse_, scratch_;
+  std::vector<float> dmaps_, dz_, dh_, dx_, dfeat_fine_, dfeat_coarse_, dfine_, dcoarse_, scratch_;
 };
 
 }  // namespace erd::models

@@ -1,5 +1,6 @@
 #include "erd/train/pose_training.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "erd/core/error.h"
@@ -28,7 +29,10 @@ std::string train_config_json(const PoseTrainConfig& t) {
                          {"lr_drops", schedule_drops_json(t.lr)},
                          {"clip", JsonValue::number(t.clip)},
                          {"jitter", JsonValue::number(t.jitter)},
-                         {"seed", JsonValue::integer(static_cast<std::int64_t>(t.seed))}}));
+                         {"seed", JsonValue::integer(static_cast<std::int64_t>(t.seed))},
+                         {"holdout_subject", JsonValue::integer(t.holdout_subject)},
+                         {"holdout_clips", JsonValue::integer(t.holdout_clips)},
+                         {"holdout_steps", JsonValue::integer(t.holdout_steps)}}));
 }
 
 PoseTrainConfig train_config_from(const std::string& json, const std::string& source) {
@@ -41,6 +45,14 @@ PoseTrainConfig train_config_from(const std::string& json, const std::string& so
   t.clip = io::json_member(v, "clip", source).as_double();
   t.jitter = io::json_member(v, "jitter", source).as_double();
   t.seed = io::json_member(v, "seed", source).as_uint64().value_or(1);
+  if (v.find("holdout_subject")) {  // absent in files from before held-out selection
+    t.holdout_subject = static_cast<int>(io::json_index(io::json_member(v, "holdout_subject", source),
+                                                        "holdout_subject", source));
+    t.holdout_clips = io::json_index(io::json_member(v, "holdout_clips", source), "holdout_clips", source);
+    t.holdout_steps = io::json_index(io::json_member(v, "holdout_steps", source), "holdout_steps", source);
+  }
+  ERD_CHECK(t.holdout_subject <= 100, ErrorKind::kParse, source, ": holdout_subject ", t.holdout_subject,
+            " out of range");
   return t;
 }
 
@@ -63,24 +75,40 @@ void PoseTrainer::restore(long long iteration, nn::Adam adam) {
   adam_ = std::move(adam);
 }
 
-PoseStepReport PoseTrainer::step() {
-  const Index B = config_.batch, S = model_.fine().config().input;
-  const Index K = model_.fine().config().joints, G = model_.grid();
-  struct Pick {
-    Index sequence, frame;
-    int camera;
-  };
-  std::vector<Pick> picks;
-  Rng rng = Rng(config_.seed, static_cast<std::uint64_t>(iteration_) + 1).split("pose-batch");
-  for (Index b = 0; b < B; ++b) {
+std::vector<CropPick> PoseTrainer::picks(long long iteration) const {
+  std::vector<CropPick> picks;
+  Rng rng = Rng(config_.seed, static_cast<std::uint64_t>(iteration) + 1).split("pose-batch");
+  for (Index b = 0; b < config_.batch; ++b) {
     const Index s = static_cast<Index>(rng.below(static_cast<std::uint64_t>(data_.sequences())));
     const int camera = 1 + static_cast<int>(rng.below(4));
     const Index t = static_cast<Index>(rng.below(static_cast<std::uint64_t>(data_.frames(s))));
     picks.push_back({s, t, camera});
   }
+  return picks;
+}
+
+ClipScore PoseTrainer::score(const VideoClipSet& set) {
+  const Index N = set.clips * set.steps, S = model_.fine().config().input;
+  const Index K = model_.fine().config().joints, G = model_.grid();
+  double loss = 0.0;
+  Index hits = 0;
+  for (Index first = 0; first < N; first += config_.batch) {
+    const Index n = std::min<Index>(config_.batch, N - first);
+    const float* maps = model_.forward(set.fine.data() + first * 3 * S * S,
+                                       set.coarse.data() + first * 3 * (S / 2) * (S / 2), n);
+    loss += model_.loss(set.maps.data() + first * K * G * G) * static_cast<double>(n);
+    hits += pck_hits(maps, set, first, n, G, kSelectionRadius);
+  }
+  return {loss / static_cast<double>(N), static_cast<double>(hits) / static_cast<double>(N * K)};
+}
+
+PoseStepReport PoseTrainer::step() {
+  const Index B = config_.batch, S = model_.fine().config().input;
+  const Index K = model_.fine().config().joints, G = model_.grid();
+  const std::vector<CropPick> picks = this->picks(iteration_);
   const RenderSpec spec{S, config_.jitter, G};
   core::parallel_for(B, [&](Index b) {
-    const Pick& p = picks[static_cast<std::size_t>(b)];
+    const CropPick& p = picks[static_cast<std::size_t>(b)];
     data_.render(p.sequence, p.camera, p.frame, spec, fine_.data() + b * 3 * S * S,
                  coarse_.data() + b * 3 * (S / 2) * (S / 2), maps_.data() + b * K * G * G);
   });

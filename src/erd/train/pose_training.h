@@ -15,6 +15,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "erd/io/json.h"
 #include "erd/io/safetensors.h"
@@ -31,6 +32,18 @@ struct PoseTrainConfig {
   double clip = 25.0;
   double jitter = 0.05;
   std::uint64_t seed = 1;
+  // Recorded, for a resume to refuse another choice: the training subject left out of the
+  // training data for model selection (0: none), the number of its clips scored and their
+  // frames (the ERDs' clip length, so that the PF is scored on the same crops).
+  int holdout_subject = 0;
+  Index holdout_clips = 0;
+  Index holdout_steps = 0;
+};
+
+// One training crop: a frame of a sequence seen by a camera.
+struct CropPick {
+  Index sequence, frame;
+  int camera;
 };
 
 struct PoseStepReport {
@@ -50,6 +63,11 @@ class PoseTrainer {
   nn::Adam& adam() { return adam_; }
   const nn::Adam& adam() const { return adam_; }
   void restore(long long iteration, nn::Adam adam);
+  // The crops of step `iteration` (0-based), a function of the seed and the iteration alone.
+  std::vector<CropPick> picks(long long iteration) const;
+  // The loss per crop and the PCK of every frame of a clip set, in batches of `batch` crops
+  // (no parameter change).
+  ClipScore score(const VideoClipSet& set);
 
  private:
   models::TwoScalePoseCnn& model_;

@@ -134,4 +134,113 @@ void VideoData::maps_on(Index s, int camera, Index frame, const video::PersonBox
   std::copy(h.begin(), h.end(), maps);
 }
 
+
+std::vector<int> training_subjects(int holdout) {
+  std::vector<int> out;
+  bool found = holdout == 0;
+  for (int s : data::standard_split().train) {
+    if (s == holdout) {
+      found = true;
+    } else {
+      out.push_back(s);
+    }
+  }
+  ERD_CHECK(found, ErrorKind::kInvalidArgument, "held-out subject ", holdout,
+            ": expected one of the training subjects 1, 6, 7, 8, 9, 11 (or 0: none)");
+  return out;
+}
+
+void render_clips(const VideoData& data, const std::vector<ClipPick>& picks, Index steps, Index ahead,
+                  const RenderSpec& spec, float* fine, float* coarse, float* maps, VideoSample* truth) {
+  const Index B = static_cast<Index>(picks.size()), S = spec.size, K = video::kVideoJointCount;
+  const Index G = spec.grid;
+  core::parallel_for(B * steps, [&](Index n) {
+    const Index t = n / B, b = n % B;
+    const ClipPick& p = picks[static_cast<std::size_t>(b)];
+    float* m = maps + n * K * G * G;
+    const VideoSample now =
+        data.render(p.sequence, p.camera, p.start + t, spec, fine + n * 3 * S * S,
+                    coarse + n * 3 * (S / 2) * (S / 2), ahead == 0 ? m : nullptr);
+    if (ahead > 0) data.maps_on(p.sequence, p.camera, p.start + t + ahead, now.box, G, m);
+    if (truth == nullptr) return;
+    VideoSample& scored = truth[n];
+    scored = ahead == 0 ? now
+                        : data.render(p.sequence, p.camera, p.start + t + ahead, {S, 0.0, G}, nullptr,
+                                      nullptr, nullptr);
+    scored.box = now.box;
+  });
+}
+
+namespace {
+
+VideoClipSet render_clip_set(const VideoData& data, const std::vector<ClipPick>& picks, Index steps,
+                             Index ahead, Index input, Index grid) {
+  VideoClipSet set;
+  set.clips = static_cast<Index>(picks.size());
+  set.steps = steps;
+  const Index N = set.clips * steps;
+  set.fine.resize(static_cast<std::size_t>(N * 3 * input * input));
+  set.coarse.resize(set.fine.size() / 4);
+  set.maps.resize(static_cast<std::size_t>(N * video::kVideoJointCount * grid * grid));
+  set.truth.resize(static_cast<std::size_t>(N));
+  render_clips(data, picks, steps, ahead, {input, 0.0, grid}, set.fine.data(), set.coarse.data(),
+               set.maps.data(), set.truth.data());
+  return set;
+}
+
+}  // namespace
+
+VideoClipSet fixed_clips(const VideoData& data, Index count, Index steps, Index ahead, Index input,
+                         Index grid) {
+  ERD_CHECK(count >= 1 && data.sequences() > 0, ErrorKind::kInvalidArgument,
+            "fixed clips: nothing to draw");
+  std::vector<ClipPick> picks;
+  for (Index i = 0; i < count; ++i) {
+    const Index s = i * data.sequences() / count;
+    const Index room = data.frames(s) - steps - ahead;
+    ERD_CHECK(room >= 0, ErrorKind::kInvalidArgument, data.name(s), " is shorter than a clip of ",
+              steps + ahead, " frames");
+    picks.push_back({s, room * ((i * 7) % count) / count, 1 + static_cast<int>(i % 4)});
+  }
+  return render_clip_set(data, picks, steps, ahead, input, grid);
+}
+
+VideoClipSet seeded_clips(const VideoData& data, Index count, Index steps, Index ahead, Index input,
+                          Index grid, std::uint64_t seed) {
+  ERD_CHECK(count >= 1 && data.sequences() > 0, ErrorKind::kInvalidArgument,
+            "held-out clips: nothing to draw");
+  Rng rng = Rng(seed).split("held-out clips");
+  std::vector<ClipPick> picks;
+  for (Index i = 0; i < count; ++i) {
+    const Index s = static_cast<Index>(rng.below(static_cast<std::uint64_t>(data.sequences())));
+    const int camera = 1 + static_cast<int>(rng.below(4));
+    const Index room = data.frames(s) - steps - ahead;
+    ERD_CHECK(room >= 0, ErrorKind::kInvalidArgument, data.name(s), " has ", data.frames(s),
+              " frames, fewer than a clip of ", steps + ahead);
+    picks.push_back({s, static_cast<Index>(rng.below(static_cast<std::uint64_t>(room + 1))), camera});
+  }
+  return render_clip_set(data, picks, steps, ahead, input, grid);
+}
+
+bool better_score(const ClipScore& a, const ClipScore& b) {
+  return a.pck > b.pck || (a.pck == b.pck && a.loss < b.loss);
+}
+
+Index pck_hits(const float* maps, const VideoClipSet& set, Index first, Index count, Index grid,
+               double radius) {
+  ERD_CHECK(first >= 0 && count >= 0 && first + count <= static_cast<Index>(set.truth.size()),
+            ErrorKind::kInvalidArgument, "pck hits: slots ", first, " .. ", first + count, " of ",
+            set.truth.size());
+  const Index K = video::kVideoJointCount, GG = grid * grid;
+  Index hits = 0;
+  for (Index n = 0; n < count; ++n) {
+    const VideoSample& t = set.truth[static_cast<std::size_t>(first + n)];
+    for (Index k = 0; k < K; ++k) {
+      const Eigen::Vector2d at = video::map_argmax(maps + (n * K + k) * GG, grid, t.box);
+      hits += (at - t.joints[static_cast<std::size_t>(k)]).norm() <= radius * t.normaliser ? 1 : 0;
+    }
+  }
+  return hits;
+}
+
 }  // namespace erd::train

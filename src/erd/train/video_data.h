@@ -93,4 +93,54 @@ class VideoData {
   video::RenderOptions options_;
 };
 
+// The subjects a run trains on: the standard training subjects (1, 6, 7, 8, 9, 11), less
+// `holdout` when it is one of them (0: none). Any other subject is kInvalidArgument: the test
+// subject 5 is never trained on, so it cannot be held out of training.
+std::vector<int> training_subjects(int holdout);
+
+// One clip: frames start .. start + steps (+ ahead) of a sequence seen by a camera.
+struct ClipPick {
+  Index sequence, start;
+  int camera;
+};
+
+// Renders clips time-major: frame t of clip b goes to slot t * B + b (B = picks.size()). The
+// labeller's targets are each frame's own maps; the forecaster's (ahead > 0) the maps `ahead`
+// frames later on the frame's box. With `truth`, each slot's scoring geometry too: the joints
+// and normaliser of the frame scored (t + ahead) with the box of the frame seen (the grid the
+// maps are read on).
+void render_clips(const VideoData& data, const std::vector<ClipPick>& picks, Index steps, Index ahead,
+                  const RenderSpec& spec, float* fine, float* coarse, float* maps,
+                  VideoSample* truth = nullptr);
+
+// A fixed set of clips, their targets and their scoring geometry: the test subject's loss of
+// Figure 3, and the held-out subject's loss and PCK that choose best.safetensors.
+struct VideoClipSet {
+  Index clips = 0, steps = 0;
+  std::vector<float> fine, coarse, maps;  // time-major [steps * clips, ...]
+  std::vector<VideoSample> truth;         // [steps * clips], see render_clips
+};
+// `count` clips spread evenly over the sequences and cameras, without jitter (the test loss).
+VideoClipSet fixed_clips(const VideoData& data, Index count, Index steps, Index ahead, Index input, Index grid);
+// `count` clips drawn from Rng(seed).split("held-out clips"): a sequence, a camera and a start
+// each, without jitter; the same set for the PF and the ERDs of a seed, clip length and horizon.
+VideoClipSet seeded_clips(const VideoData& data, Index count, Index steps, Index ahead, Index input,
+                          Index grid, std::uint64_t seed);
+
+// A model's score on a clip set: its loss per frame and its PCK at the selection radius, all
+// joints (the fraction within 0.2 normalisers; the joint is the highest cell, as erd
+// video-eval decodes it).
+inline constexpr double kSelectionRadius = 0.2;
+struct ClipScore {
+  double loss = 0.0;
+  double pck = 0.0;
+};
+// Model selection: the higher PCK is better, at equal PCK the lower loss (an equal score is
+// not better: the earlier is kept).
+bool better_score(const ClipScore& a, const ClipScore& b);
+// The joints of slots first .. first + count of `set` that maps [count, 14, G, G] place within
+// `radius` normalisers of the truth.
+Index pck_hits(const float* maps, const VideoClipSet& set, Index first, Index count, Index grid,
+               double radius);
+
 }  // namespace erd::train

@@ -14,23 +14,6 @@ namespace {
 
 using io::JsonValue;
 
-// Renders clips time-major: frame t of clip b goes to slot t * B + b. The labeller's targets
-// are each frame's own maps; the forecaster's the maps `ahead` frames later on the frame's box.
-void render_clips(const VideoData& data, const std::vector<ClipPick>& picks, Index steps,
-                  Index ahead, const RenderSpec& spec, float* fine, float* coarse, float* maps) {
-  const Index B = static_cast<Index>(picks.size()), S = spec.size, K = video::kVideoJointCount;
-  const Index G = spec.grid;
-  core::parallel_for(B * steps, [&](Index n) {
-    const Index t = n / B, b = n % B;
-    const ClipPick& p = picks[static_cast<std::size_t>(b)];
-    float* m = maps + n * K * G * G;
-    const VideoSample now =
-        data.render(p.sequence, p.camera, p.start + t, spec, fine + n * 3 * S * S,
-                    coarse + n * 3 * (S / 2) * (S / 2), ahead == 0 ? m : nullptr);
-    if (ahead > 0) data.maps_on(p.sequence, p.camera, p.start + t + ahead, now.box, G, m);
-  });
-}
-
 std::string model_config_json(const models::VideoErd& m, Index ahead) {
   const models::VideoErdConfig& c = m.config();
   return io::to_json(JsonValue::object({{"joints", JsonValue::integer(c.joints)},
@@ -39,7 +22,18 @@ std::string model_config_json(const models::VideoErd& m, Index ahead) {
                                         {"hidden", JsonValue::integer(c.hidden)},
                                         {"decoder", JsonValue::integer(c.decoder)},
                                         {"ahead", JsonValue::integer(ahead)},
-                                        {"head", JsonValue::boolean(c.head)}}));
+                                        {"head", JsonValue::boolean(c.head)},
+                                        {"reduce", JsonValue::integer(c.reduce)},
+                                        {"no_context", JsonValue::boolean(c.no_context)}}));
+}
+
+// The architecture in words, for the errors of a labeller that does not fit the run.
+std::string describe(const models::VideoErdConfig& c) {
+  std::string channels;
+  for (Index ch : c.channels) channels += (channels.empty() ? "" : " ") + std::to_string(ch);
+  return "input " + std::to_string(c.input) + ", channels " + channels + ", hidden " + std::to_string(c.hidden) +
+         ", decoder " + std::to_string(c.decoder) + (c.head ? ", head" : ", no head") + ", reduce " +
+         std::to_string(c.reduce) + (c.no_context ? ", no context" : ", context");
 }
 
 std::string train_config_json(const VideoErdTrainConfig& t) {
@@ -55,7 +49,11 @@ std::string train_config_json(const VideoErdTrainConfig& t) {
                          {"seed", JsonValue::integer(static_cast<std::int64_t>(t.seed))},
                          {"init", JsonValue::string(t.init)},
                          {"pool", JsonValue::integer(t.pool)},
-                         {"pool_frames", JsonValue::integer(t.pool_frames)}}));
+                         {"pool_frames", JsonValue::integer(t.pool_frames)},
+                         {"freeze_encoder", JsonValue::integer(t.freeze_encoder)},
+                         {"encoder_lr_scale", JsonValue::number(t.encoder_lr_scale)},
+                         {"holdout_subject", JsonValue::integer(t.holdout_subject)},
+                         {"holdout_clips", JsonValue::integer(t.holdout_clips)}}));
 }
 
 VideoErdTrainConfig train_config_from(const std::string& json, const std::string& source) {
@@ -78,37 +76,20 @@ VideoErdTrainConfig train_config_from(const std::string& json, const std::string
     t.pool = index("pool");
     t.pool_frames = index("pool_frames");
   }
+  if (v.find("freeze_encoder")) {  // nor these, from before the recipe options and held-out selection
+    t.freeze_encoder = index("freeze_encoder");
+    t.encoder_lr_scale = io::json_member(v, "encoder_lr_scale", source).as_double();
+    t.holdout_subject = static_cast<int>(index("holdout_subject"));
+    t.holdout_clips = index("holdout_clips");
+  }
   ERD_CHECK(t.batch >= 1 && t.steps >= 1 && t.ahead <= 1000 && t.pool <= 1000000 &&
-                (t.pool == 0 || t.pool_frames >= t.steps + t.ahead),
-            ErrorKind::kParse, source, ": batch, steps, ahead or pool out of range");
+                (t.pool == 0 || t.pool_frames >= t.steps + t.ahead) && t.encoder_lr_scale >= 0.0 &&
+                t.holdout_subject <= 100,
+            ErrorKind::kParse, source, ": batch, steps, ahead, pool, encoder_lr_scale or holdout_subject out of range");
   return t;
 }
 
 }  // namespace
-
-VideoClipSet fixed_clips(const VideoData& data, Index count, Index steps, Index ahead, Index input,
-                         Index grid) {
-  ERD_CHECK(count >= 1 && data.sequences() > 0, ErrorKind::kInvalidArgument,
-            "fixed clips: nothing to draw");
-  std::vector<ClipPick> picks;
-  for (Index i = 0; i < count; ++i) {
-    const Index s = i * data.sequences() / count;
-    const Index room = data.frames(s) - steps - ahead;
-    ERD_CHECK(room >= 0, ErrorKind::kInvalidArgument, data.name(s), " is shorter than a clip of ",
-              steps + ahead, " frames");
-    picks.push_back({s, room * ((i * 7) % count) / count, 1 + static_cast<int>(i % 4)});
-  }
-  VideoClipSet set;
-  set.clips = count;
-  set.steps = steps;
-  const Index N = count * steps;
-  set.fine.resize(static_cast<std::size_t>(N * 3 * input * input));
-  set.coarse.resize(set.fine.size() / 4);
-  set.maps.resize(static_cast<std::size_t>(N * video::kVideoJointCount * grid * grid));
-  render_clips(data, picks, steps, ahead, {input, 0.0, grid}, set.fine.data(), set.coarse.data(),
-               set.maps.data());
-  return set;
-}
 
 VideoErdTrainer::VideoErdTrainer(models::VideoErd& model, const VideoData& data,
                                  VideoErdTrainConfig config)
@@ -123,6 +104,10 @@ VideoErdTrainer::VideoErdTrainer(models::VideoErd& model, const VideoData& data,
   fine_.assign(static_cast<std::size_t>(N * 3 * S * S), 0.0f);
   coarse_.assign(fine_.size() / 4, 0.0f);
   maps_.assign(static_cast<std::size_t>(N * model_.config().joints * G * G), 0.0f);
+  ERD_CHECK(config_.freeze_encoder >= 0 && config_.encoder_lr_scale >= 0.0, ErrorKind::kInvalidArgument,
+            "video erd training: freeze_encoder ", config_.freeze_encoder, " and encoder_lr_scale ",
+            config_.encoder_lr_scale, ", expected both >= 0");
+  encoder_ = model_.encoder_ranges();
   if (config_.pool > 0) {
     const Index F = config_.pool_frames;
     ERD_CHECK(F >= config_.steps + config_.ahead, ErrorKind::kInvalidArgument,
@@ -181,14 +166,68 @@ VideoErdStepReport VideoErdTrainer::step() {
   ERD_CHECK(std::isfinite(loss) && std::isfinite(norm), ErrorKind::kNumeric, "video erd iteration ",
             iteration_ + 1, ": the loss or the gradient is not finite");
   const double lr = config_.lr.at(iteration_);
+  // The encoder's rate is `scale` times the new layers'. Adam's step is elementwise, the rate
+  // times a function of the element's own moments, so the encoder's step at rate scale * lr
+  // is its step at lr times scale: taken as one step and then scaled back, since nn::Adam has
+  // one rate. Frozen is scale 0 (the encoder kept to the bit), not a zeroed gradient: its
+  // gradient still counts in the clipping norm and its moments keep accumulating, so that
+  // --encoder-lr-scale 0 is freezing, and a thawed encoder's first steps are as large as its
+  // rate says (from zero moments, Adam's bias correction, near 1 by then, would make them
+  // several times larger).
+  const double scale = iteration_ < config_.freeze_encoder ? 0.0 : config_.encoder_lr_scale;
+  if (scale != 1.0) {
+    before_.clear();
+    for (const auto& [offset, size] : encoder_)
+      before_.insert(before_.end(), ps.params().begin() + offset, ps.params().begin() + offset + size);
+  }
   adam_.step(ps.params(), ps.grads(), lr);
+  if (scale != 1.0) {
+    const auto f = static_cast<float>(scale);
+    std::size_t k = 0;
+    for (const auto& [offset, size] : encoder_) {
+      float* p = ps.params().data() + offset;
+      for (Index i = 0; i < size; ++i, ++k) p[i] = scale == 0.0 ? before_[k] : before_[k] + f * (p[i] - before_[k]);
+    }
+  }
   ++iteration_;
   return {iteration_, loss, norm, lr};
 }
 
-double VideoErdTrainer::loss_on(const VideoClipSet& set) {
-  model_.forward(set.fine.data(), set.coarse.data(), set.steps, set.clips);
-  return model_.loss(set.maps.data());
+ClipScore VideoErdTrainer::score(const VideoClipSet& set) {
+  const float* maps = model_.forward(set.fine.data(), set.coarse.data(), set.steps, set.clips);
+  const double loss = model_.loss(set.maps.data());
+  const Index N = set.steps * set.clips;
+  const Index hits = pck_hits(maps, set, 0, N, model_.grid(), kSelectionRadius);
+  return {loss, static_cast<double>(hits) / static_cast<double>(N * model_.config().joints)};
+}
+
+VideoErdStart start_video_erd(models::VideoErdConfig config, const std::string& init, std::uint64_t seed) {
+  VideoErdStart out;
+  std::optional<PoseFile> pf;
+  if (init != "random") {
+    const io::Safetensors st = io::read_safetensors(init);
+    if (st.meta("erd.model") == "video-erd") {
+      const VideoErdFile from = load_video_erd(st, init);
+      ERD_CHECK(from.ahead == 0, ErrorKind::kInvalidArgument, init, " is a forecaster (", from.ahead,
+                " frames ahead); a run starts from a PF, a labeller (0 frames ahead) or random");
+      ERD_CHECK(from.model->config() == config, ErrorKind::kInvalidArgument, init, " is a labeller of ",
+                describe(from.model->config()), "; the run asks for ", describe(config),
+                ": its weights are copied whole, so the architecture must be the same");
+      out.model = std::make_unique<models::VideoErd>(config);
+      out.model->copy_weights(*from.model);
+      out.init = "labeller";
+      return out;
+    }
+    pf = load_pose_model(st, init);
+    config.input = pf->model->fine().config().input;
+    config.channels = pf->model->fine().config().channels;
+  }
+  out.model = std::make_unique<models::VideoErd>(config);
+  Rng rng = Rng(seed).split("init");
+  out.model->init(rng);
+  if (pf) out.model->copy_encoder(*pf->model);
+  out.init = pf ? "pf" : "random";
+  return out;
 }
 
 void save_video_erd(const std::filesystem::path& path, const models::VideoErd& model,
@@ -224,6 +263,12 @@ VideoErdFile load_video_erd(const io::Safetensors& st, const std::string& source
   config.channels = conv_channels_from(io::json_member(c, "channels", source), source);
   config.hidden = index("hidden");
   config.decoder = index("decoder");
+  if (c.find("reduce")) {  // absent in files from before the option, like no_context
+    config.reduce = index("reduce");
+    const JsonValue& nc = io::json_member(c, "no_context", source);
+    ERD_CHECK(nc.is_bool(), ErrorKind::kParse, source, ": erd.config no_context is not true or false");
+    config.no_context = nc.as_bool();
+  }
   if (const JsonValue* head = c.find("head")) {  // absent in files from before the option
     ERD_CHECK(head->is_bool(), ErrorKind::kParse, source, ": erd.config head is not true or false");
     config.head = head->as_bool();
@@ -232,12 +277,14 @@ VideoErdFile load_video_erd(const io::Safetensors& st, const std::string& source
   out.ahead = index("ahead");
   ERD_CHECK(config.joints >= 1 && config.joints <= 256 && config.input >= 64 &&
                 config.input <= 1024 && config.hidden >= 1 && config.hidden <= 65536 &&
-                config.decoder >= 1 && config.decoder <= 65536 && out.ahead <= 1000,
-            ErrorKind::kParse, source, ": joints, input, hidden, decoder or ahead out of range");
+                config.decoder >= 1 && config.decoder <= 65536 && out.ahead <= 1000 && config.reduce <= 4096,
+            ErrorKind::kParse, source, ": joints, input, hidden, decoder, reduce or ahead out of range");
   // Bound the allocation by what the file holds before building the model.
   const Index H = config.hidden, D = config.lstm_input(), G = config.grid();
   ERD_CHECK(
-      4 * H * (D + H) + config.decoder * (H + config.joints * G * G) <= stored_float_values(st) &&
+      4 * H * (D + H) + config.decoder * (H + config.joints * G * G) +
+                  2 * config.reduce * (config.channels[4] + 1) <=
+              stored_float_values(st) &&
           two_scale_parameter_bound(config.joints, config.channels) <= 2 * stored_float_values(st),
       ErrorKind::kParse, source, ": the configuration needs more parameters than the file holds");
   out.model = std::make_unique<models::VideoErd>(config);

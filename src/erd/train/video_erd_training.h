@@ -7,8 +7,9 @@
 // `steps` frames at both scales in parallel, with the box drifting smoothly (a tracker's
 // jitter), and takes one Adam step on the Euclidean heat-map loss of every frame after
 // global-norm clipping. The encoder starts from a trained PF (the paper's setting) or at
-// random (its Figure 3). Everything random is a function of (seed, iteration): a resumed run
-// continues exactly.
+// random (its Figure 3), or from a trained labeller (a forecaster). The encoder can be frozen
+// for the first steps and then trained at a fraction of the new layers' rate. Everything
+// random is a function of (seed, iteration): a resumed run continues exactly.
 //
 // The model file is safetensors (erd.model = "video-erd") like the PF's: parameters, the
 // configuration, and in checkpoints the Adam buffers and the training state.
@@ -18,6 +19,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "erd/io/safetensors.h"
@@ -36,12 +38,20 @@ struct VideoErdTrainConfig {
   double clip = 25.0;
   double jitter = 0.05;
   std::uint64_t seed = 1;
-  std::string init = "pf";  // how the encoder started: "pf" or "random" (recorded, Figure 3)
+  std::string init = "pf";  // how the network started: "pf", "random" (Figure 3) or "labeller" (recorded)
   // The small-data setting (the paper's FlicMotion run: 170 videos of about 50 frames). With
   // pool > 0 every training clip is cut from one of `pool` fixed videos of `pool_frames`
   // frames (a sequence, a camera and a start drawn once from the seed); 0 draws anywhere.
   Index pool = 0;
   Index pool_frames = 50;
+  // The first `freeze_encoder` steps train only the new layers (the encoder, conv1-5, kept
+  // as it was), then the encoder too, at encoder_lr_scale times their learning rate.
+  long long freeze_encoder = 0;
+  double encoder_lr_scale = 1.0;
+  // Recorded, for a resume to refuse another choice: the training subject left out of the
+  // training data for model selection (0: none) and the number of its clips scored.
+  int holdout_subject = 0;
+  Index holdout_clips = 0;
 };
 
 struct VideoErdStepReport {
@@ -49,20 +59,6 @@ struct VideoErdStepReport {
   double loss;  // per frame
   double grad_norm;
   double lr;
-};
-
-// A fixed set of clips and their targets, for the test loss of Figure 3.
-struct VideoClipSet {
-  Index clips = 0, steps = 0;
-  std::vector<float> fine, coarse, maps;  // time-major [steps * clips, ...]
-};
-// `count` clips spread evenly over the sequences and cameras, without jitter.
-VideoClipSet fixed_clips(const VideoData& data, Index count, Index steps, Index ahead, Index input, Index grid);
-
-// One training clip: frames start .. start + steps (+ ahead) of a sequence seen by a camera.
-struct ClipPick {
-  Index sequence, start;
-  int camera;
 };
 
 class VideoErdTrainer {
@@ -76,8 +72,9 @@ class VideoErdTrainer {
   const VideoErdTrainConfig& config() const { return config_; }
   const nn::Adam& adam() const { return adam_; }
   void restore(long long iteration, nn::Adam adam);
-  // The loss per frame on a fixed clip set (no parameter change).
-  double loss_on(const VideoClipSet& set);
+  // The loss per frame and the PCK on a clip set of the training clip length (no parameter
+  // change).
+  ClipScore score(const VideoClipSet& set);
 
  private:
   models::VideoErd& model_;
@@ -87,7 +84,19 @@ class VideoErdTrainer {
   nn::Adam adam_;
   std::vector<float> fine_, coarse_, maps_;
   std::vector<ClipPick> pool_;  // the small-data videos (their first frames)
+  std::vector<std::pair<Index, Index>> encoder_;  // models::VideoErd::encoder_ranges
+  std::vector<float> before_;                     // the encoder before a step of another rate
 };
+
+// The network a run starts from (--init): "random" (Figure 3's control), a PF file (conv1-5,
+// with the head also conv6, copied; the input and channels become the PF's), or a video-ERD
+// labeller file (every weight copied, so a forecaster starts as the trained labeller; its
+// configuration must be `config`). The rest is initialised from Rng(seed).split("init").
+struct VideoErdStart {
+  std::unique_ptr<models::VideoErd> model;
+  std::string init;  // "random", "pf" or "labeller" (VideoErdTrainConfig::init)
+};
+VideoErdStart start_video_erd(models::VideoErdConfig config, const std::string& init, std::uint64_t seed);
 
 struct VideoErdFileExtras {
   const VideoErdTrainer* trainer = nullptr;  // adds the Adam buffers and the training state
