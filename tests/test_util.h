@@ -77,6 +77,28 @@ inline std::string read_text(const std::filesystem::path& p) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+// One run of the erd binary (ERD_BINARY): its exit code, and stdout and stderr apart (results
+// go to stdout, progress and errors to stderr).
+struct CliRun {
+  int code;
+  std::string out;
+  std::string err;
+};
+inline CliRun run_erd(const std::string& args) {
+  TempDir tmp;
+  const std::string err_file = (tmp.path() / "stderr").string();
+  const std::string cmd = std::string(ERD_BINARY) + " " + args + " 2>" + err_file;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  CliRun r{-1, "", ""};
+  char buf[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
+  const int status = ::pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = read_text(err_file);
+  return r;
+}
+
 // A raw 50 fps H3.6M-like sequence: 99 dims, a smooth periodic motion in the dims the
 // real data use, exactly 0 elsewhere, written with 7 decimals as in the release.
 inline std::string synthetic_h36m_text(Index frames, double phase) {

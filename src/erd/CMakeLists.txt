@@ -10,7 +10,7 @@ function(erd_module name)
 endfunction()
 
 erd_module(core
-  SOURCES core/dist.cpp core/error.cpp core/memory.cpp core/numpy_random.cpp core/parallel.cpp
+  SOURCES core/dist.cpp core/error.cpp core/memory.cpp core/comma_list.cpp core/numpy_random.cpp core/parallel.cpp
     core/rng.cpp
   DEPS Threads::Threads)
 if(MPI_CXX_FOUND)
@@ -61,7 +61,7 @@ target_link_libraries(erd_baselines PRIVATE ${OPENCV_LIBRARIES})
 
 add_executable(erd_cli
   cli/main.cpp cli/cmd_bench.cpp cli/cmd_dataset.cpp cli/cmd_video.cpp cli/cmd_video_eval.cpp cli/cmd_video_train.cpp cli/cmd_eval.cpp cli/cmd_export.cpp cli/cmd_generate.cpp cli/cmd_info.cpp
-  cli/cmd_plot.cpp cli/comma_list.cpp cli/cmd_predict.cpp cli/cmd_render.cpp cli/cmd_train.cpp cli/prefix.cpp cli/predictors.cpp cli/progress.cpp cli/run_log.cpp
+  cli/cmd_plot.cpp cli/cmd_predict.cpp cli/cmd_render.cpp cli/cmd_train.cpp cli/prefix.cpp cli/predictors.cpp cli/progress.cpp cli/run_log.cpp
   cli/data_flags.cpp cli/cmd_score.cpp cli/cmd_windows.cpp)
 set_target_properties(erd_cli PROPERTIES OUTPUT_NAME erd RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(erd_cli PRIVATE erd_eval erd_baselines erd_train erd_render erd_video CLI11::CLI11)

@@ -15,27 +15,8 @@
 namespace erd {
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out;
-  std::string err;
-};
-
-CliRun run(const std::string& args) {
-  erd::testing::TempDir tmp;
-  const std::string err_file = (tmp.path() / "stderr").string();
-  const std::string cmd = std::string(ERD_BINARY) + " " + args + " 2>" + err_file;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  CliRun r{-1, "", ""};
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(e), {});
-  return r;
-}
+using testing::CliRun;
+CliRun run(const std::string& args) { return testing::run_erd(args); }
 
 // A data folder with S5 walking (both sub-actions) long enough for the test windows.
 struct TinyData {

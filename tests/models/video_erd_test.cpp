@@ -49,6 +49,24 @@ TEST(VideoErd, CopiesTheDetectorsEncoderAndNothingElse) {
   EXPECT_THROW(erd.copy_encoder(other), Error);
 }
 
+// Random 64 px crops (and their 32 px halves) and targets of 2 clips of 3 frames, drawn from
+// gen, and the loss of a network on them: the inputs of the gradient checks.
+struct RandomClips {
+  static constexpr Index T = 3, B = 2, N = T * B;
+  std::vector<float> fine, coarse, target;
+  explicit RandomClips(std::mt19937& gen)
+      : fine(N * 3 * 64 * 64), coarse(N * 3 * 32 * 32), target(N * 2 * 4 * 4) {
+    std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+    for (auto& v : fine) v = u(gen);
+    for (auto& v : coarse) v = u(gen);
+    for (auto& v : target) v = u(gen) + 0.5f;
+  }
+  double loss(VideoErd& net) const {
+    net.forward(fine.data(), coarse.data(), T, B);
+    return net.loss(target.data());
+  }
+};
+
 // The analytic gradient of the whole network (encoder, pooling, LSTM over time, decoder) along
 // random directions equals central differences of the loss (float, so a directional check
 // with a stated tolerance; the ops are checked in double in tests/nn/).
@@ -65,17 +83,9 @@ TEST_P(VideoErdGradient, ParameterGradientsMatchDirectionalDifferences) {
       const auto& e = net.params().entry(*net.params().find(name));
       for (Index i = 0; i < e.size; ++i) net.params().params()[static_cast<std::size_t>(e.offset + i)] = 0.1f * std::sin(1.0f + i);
     }
-  const Index T = 3, B = 2, N = T * B;
   std::mt19937 gen(3);
-  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
-  std::vector<float> fine(N * 3 * 64 * 64), coarse(N * 3 * 32 * 32), target(N * 2 * 4 * 4);
-  for (auto& v : fine) v = u(gen);
-  for (auto& v : coarse) v = u(gen);
-  for (auto& v : target) v = u(gen) + 0.5f;
-  auto loss_now = [&] {
-    net.forward(fine.data(), coarse.data(), T, B);
-    return net.loss(target.data());
-  };
+  const RandomClips clips(gen);
+  auto loss_now = [&] { return clips.loss(net); };
   erd::testing::expect_directional_gradients(net.params(), loss_now, [&] { net.backward(); }, gen);
   // The encoder's gradient is not zero: the loss reaches conv1 through the LSTM.
   const auto& e = net.params().entry(*net.params().find("fine.conv1.weight"));
@@ -148,38 +158,6 @@ TEST(VideoErd, TheReductionFeedsTheLstmEveryConv5Position) {
   EXPECT_EQ(VideoErd({}).config().lstm_input(), 5120);  // the default is still the pooled 80 C
 }
 
-// The analytic gradient along random directions of the named tensors only, against central
-// differences of the loss (float; the tolerance of expect_directional_gradients).
-void expect_tensor_gradients(VideoErd& net, const std::vector<std::string>& names,
-                             const std::function<double()>& loss, std::mt19937& gen) {
-  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
-  auto p = net.params().params();
-  for (int trial = 0; trial < 3; ++trial) {
-    net.params().zero_grads();
-    loss();
-    net.backward();
-    std::vector<float> dir(p.size(), 0.0f);
-    double analytic = 0.0;
-    for (const auto& name : names) {
-      const auto& e = net.params().entry(*net.params().find(name));
-      for (Index i = e.offset; i < e.offset + e.size; ++i) {
-        const auto k = static_cast<std::size_t>(i);
-        dir[k] = u(gen);
-        analytic += static_cast<double>(dir[k]) * net.params().grads()[k];
-      }
-    }
-    const std::vector<float> saved(p.begin(), p.end());
-    const float eps = 1e-3f;
-    for (std::size_t i = 0; i < p.size(); ++i) p[i] = saved[i] + eps * dir[i];
-    const double up = loss();
-    for (std::size_t i = 0; i < p.size(); ++i) p[i] = saved[i] - eps * dir[i];
-    const double down = loss();
-    std::copy(saved.begin(), saved.end(), p.begin());
-    const double numeric = (up - down) / (2.0 * eps);
-    EXPECT_NEAR(analytic, numeric, 2e-2 * std::abs(numeric) + 1e-4) << "trial " << trial;
-  }
-}
-
 // The reduction path (1x1 convolutions, unpooled features into the LSTM) and the LSTM reset
 // at every frame: gradients of the whole network, of the reduction's own tensors, and of the
 // encoder behind them (reached only through the reduction), against directional differences.
@@ -194,22 +172,15 @@ TEST_P(VideoErdRecipeGradient, ParameterGradientsMatchDirectionalDifferences) {
   // The seeds of VideoErdGradient: their inputs keep the max pooling away from ties (a kink).
   Rng rng(7);
   net.init(rng);
-  const Index T = 3, B = 2, N = T * B;
   std::mt19937 gen(3);
-  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
-  std::vector<float> fine(N * 3 * 64 * 64), coarse(N * 3 * 32 * 32), target(N * 2 * 4 * 4);
-  for (auto& v : fine) v = u(gen);
-  for (auto& v : coarse) v = u(gen);
-  for (auto& v : target) v = u(gen) + 0.5f;
-  auto loss_now = [&] {
-    net.forward(fine.data(), coarse.data(), T, B);
-    return net.loss(target.data());
-  };
+  const RandomClips clips(gen);
+  auto loss_now = [&] { return clips.loss(net); };
   erd::testing::expect_directional_gradients(net.params(), loss_now, [&] { net.backward(); }, gen);
   std::vector<std::string> own = {"fine.conv5.weight", "coarse.conv5.weight", "lstm.weight_hh_l0"};
   if (GetParam().reduce > 0)
     own.insert(own.end(), {"reduce.fine.weight", "reduce.fine.bias", "reduce.coarse.weight", "reduce.coarse.bias"});
-  expect_tensor_gradients(net, own, loss_now, gen);
+  erd::testing::expect_directional_gradients(net.params(), loss_now, [&] { net.backward(); }, gen, 3,
+                                             2e-2, own);
   const auto& e = net.params().entry(*net.params().find("coarse.conv1.weight"));
   double s = 0;
   for (Index i = 0; i < e.size; ++i) s += std::abs(net.params().grads()[static_cast<std::size_t>(e.offset + i)]);

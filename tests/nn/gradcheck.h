@@ -60,22 +60,30 @@ inline double dot(const std::vector<double>& a, const std::vector<double>& b) {
 }
 
 // For whole float models (the ops are checked in double above): the analytic gradient along
-// `trials` random directions of all parameters against central differences of the loss with
+// `trials` random directions of the parameters against central differences of the loss with
 // eps 1e-3, passing within rtol |numeric| + 1e-4. `loss()` runs forward and loss; `backward()`
-// adds the gradient of the last loss into params.grads().
+// adds the gradient of the last loss into params.grads(). With `tensors`, the directions move
+// only those tensors (by name), so that a small tensor is checked on its own.
 inline void expect_directional_gradients(nn::ParamStore& params, const std::function<double()>& loss,
                                          const std::function<void()>& backward, std::mt19937& gen,
-                                         int trials = 4, double rtol = 2e-2) {
+                                         int trials = 4, double rtol = 2e-2,
+                                         const std::vector<std::string>& tensors = {}) {
   std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  std::vector<char> moved(params.params().size(), tensors.empty() ? 1 : 0);
+  for (const auto& name : tensors) {
+    const auto& e = params.entry(*params.find(name));
+    std::fill(moved.begin() + e.offset, moved.begin() + e.offset + e.size, 1);
+  }
   for (int trial = 0; trial < trials; ++trial) {
     params.zero_grads();
     loss();
     backward();
     auto p = params.params();
     const auto g = params.grads();
-    std::vector<float> dir(p.size());
+    std::vector<float> dir(p.size(), 0.0f);
     double analytic = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i) {
+      if (!moved[i]) continue;
       dir[i] = u(gen);
       analytic += static_cast<double>(dir[i]) * g[i];
     }

@@ -2,7 +2,7 @@
 
 #include <iostream>
 
-#include "erd/cli/comma_list.h"
+#include "erd/core/comma_list.h"
 #include "erd/cli/progress.h"
 #include "erd/train/corpus.h"
 

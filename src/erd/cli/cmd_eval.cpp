@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "erd/cli/comma_list.h"
+#include "erd/core/comma_list.h"
 #include "erd/cli/progress.h"
 #include "erd/cli/run_log.h"
 #include "erd/core/dist.h"
@@ -60,17 +60,7 @@ CLI::App* add_eval(CLI::App& app, EvalFlags& flags) {
                   "euler (Euler-angle error, radians), mpjpe (mean joint position error, mm), or "
                   "both: euler,mpjpe")
       ->capture_default_str();
-  cmd->add_option("--format", flags.format, "Output on stdout: md, csv or json")
-      ->check(CLI::IsMember({"md", "csv", "json"}))
-      ->capture_default_str();
-  cmd->add_option("--decimals", flags.decimals, "Decimals in the Markdown table")
-      ->check(CLI::Range(0, 9))
-      ->capture_default_str();
-  cmd->add_option("--out", flags.out,
-                  "Also write the output (with a provenance header) to this file");
-  cmd->add_option("--results", flags.results,
-                  "Write NAME.md, NAME.csv and NAME.json into this folder");
-  cmd->add_option("--name", flags.name, "File stem for --results")->capture_default_str();
+  add_report_output_flags(*cmd, flags.format, flags.decimals, flags.out, flags.results, flags.name);
   cmd->add_option("--ngram-train", flags.predictor.ngram_train,
                   "6-gram database: paper (walking, eating, smoking, as in the ERD paper) or all")
       ->check(CLI::IsMember({"paper", "all"}))

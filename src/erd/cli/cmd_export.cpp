@@ -4,7 +4,7 @@
 #include <iostream>
 #include <optional>
 
-#include "erd/cli/comma_list.h"
+#include "erd/core/comma_list.h"
 #include "erd/core/error.h"
 #include "erd/data/expmap_reader.h"
 #include "erd/io/atomic_file.h"

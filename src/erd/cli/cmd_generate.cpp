@@ -9,7 +9,7 @@
 #include <map>
 
 #include "erd/cli/cmd_predict.h"
-#include "erd/cli/comma_list.h"
+#include "erd/core/comma_list.h"
 #include "erd/cli/data_flags.h"
 #include "erd/cli/predictors.h"
 #include "erd/cli/progress.h"

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "erd/cli/comma_list.h"
+#include "erd/core/comma_list.h"
 #include "erd/cli/predictors.h"
 #include "erd/cli/progress.h"
 #include "erd/core/error.h"

@@ -7,7 +7,7 @@
 #include <iostream>
 #include <limits>
 
-#include "erd/cli/comma_list.h"
+#include "erd/core/comma_list.h"
 #include "erd/core/error.h"
 #include "erd/data/expmap_reader.h"
 #include "erd/eval/protocol.h"

@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "erd/cli/cmd_predict.h"
-#include "erd/cli/comma_list.h"
+#include "erd/core/comma_list.h"
 #include "erd/core/error.h"
 #include "erd/data/expmap_reader.h"
 #include "erd/data/motion.h"

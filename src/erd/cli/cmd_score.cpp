@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "erd/cli/comma_list.h"
+#include "erd/core/comma_list.h"
 #include "erd/cli/progress.h"
 #include "erd/core/dist.h"
 #include "erd/core/error.h"
@@ -42,23 +42,13 @@ CLI::App* add_score(CLI::App& app, ScoreFlags& flags) {
   cmd->add_option("--horizons", flags.horizons,
                   "Milliseconds after the last observed frame (multiples of 40 up to 4000), or all")
       ->capture_default_str();
-  cmd->add_option("--format", flags.format, "Output on stdout: md, csv or json")
-      ->check(CLI::IsMember({"md", "csv", "json"}))
-      ->capture_default_str();
-  cmd->add_option("--decimals", flags.decimals, "Decimals in the Markdown table")
-      ->check(CLI::Range(0, 9))
-      ->capture_default_str();
   cmd->add_option("--compare", flags.compare,
                   "Published models (e.g. hisrepitself,ltd) whose per-action numbers of the same "
                   "protocol are printed under the scored ones");
   cmd->add_option("--label", flags.label,
                   "The name the results give the predictions (default: the file's stem)");
   cmd->add_option("--note", flags.notes, "A sentence printed with the tables (repeatable)");
-  cmd->add_option("--out", flags.out,
-                  "Also write the output (with a provenance header) to this file");
-  cmd->add_option("--results", flags.results,
-                  "Write NAME.md, NAME.csv and NAME.json into this folder");
-  cmd->add_option("--name", flags.name, "File stem for --results")->capture_default_str();
+  add_report_output_flags(*cmd, flags.format, flags.decimals, flags.out, flags.results, flags.name);
   return cmd;
 }
 

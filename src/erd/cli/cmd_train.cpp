@@ -11,7 +11,7 @@
 #include <fstream>
 #include <iostream>
 
-#include "erd/cli/comma_list.h"
+#include "erd/core/comma_list.h"
 #include "erd/cli/predictors.h"
 #include "erd/cli/progress.h"
 #include "erd/cli/run_log.h"

@@ -8,7 +8,7 @@
 #include "erd/baselines/optical_flow.h"
 #include "erd/baselines/viterbi.h"
 #include "erd/cli/cmd_video.h"
-#include "erd/cli/comma_list.h"
+#include "erd/core/comma_list.h"
 #include "erd/cli/progress.h"
 #include "erd/core/error.h"
 #include "erd/core/parallel.h"

@@ -8,7 +8,7 @@
 #include <iostream>
 
 #include "erd/cli/cmd_video.h"
-#include "erd/cli/comma_list.h"
+#include "erd/core/comma_list.h"
 #include "erd/cli/progress.h"
 #include "erd/cli/run_log.h"
 #include "erd/core/error.h"

@@ -20,6 +20,20 @@ void add_data_flags(CLI::App& app, DataFlags& flags) {
                  "../shared/data/h3.6m/dataset");
 }
 
+void add_report_output_flags(CLI::App& cmd, std::string& format, int& decimals,
+                             std::optional<std::string>& out,
+                             std::optional<std::string>& results, std::string& name) {
+  cmd.add_option("--format", format, "Output on stdout: md, csv or json")
+      ->check(CLI::IsMember({"md", "csv", "json"}))
+      ->capture_default_str();
+  cmd.add_option("--decimals", decimals, "Decimals in the Markdown table")
+      ->check(CLI::Range(0, 9))
+      ->capture_default_str();
+  cmd.add_option("--out", out, "Also write the output (with a provenance header) to this file");
+  cmd.add_option("--results", results, "Write NAME.md, NAME.csv and NAME.json into this folder");
+  cmd.add_option("--name", name, "File stem for --results")->capture_default_str();
+}
+
 void set_command_line(int argc, char** argv) {
   g_command_line = "erd";
   for (int i = 1; i < argc; ++i) g_command_line += std::string(" ") + argv[i];

@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "erd/baselines/constant_velocity.h"
-#include "erd/cli/comma_list.h"
+#include "erd/core/comma_list.h"
 #include "erd/baselines/ngram.h"
 #include "erd/baselines/zero_velocity.h"
 #include "erd/core/error.h"

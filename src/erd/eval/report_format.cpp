@@ -3,24 +3,11 @@
 #include <algorithm>
 #include <charconv>
 
+#include "erd/core/comma_list.h"
 #include "erd/core/error.h"
 #include "erd/eval/published.h"
 
 namespace erd::eval {
-namespace {
-
-std::vector<std::string> split(std::string_view list) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= list.size()) {
-    const std::size_t comma = std::min(list.find(',', start), list.size());
-    if (comma > start) out.emplace_back(list.substr(start, comma - start));
-    start = comma + 1;
-  }
-  return out;
-}
-
-}  // namespace
 
 std::vector<int> parse_horizons(std::string_view list) {
   std::vector<int> out;
@@ -28,7 +15,7 @@ std::vector<int> parse_horizons(std::string_view list) {
     for (Index t = 1; t <= data::kFutureFrames; ++t) out.push_back(static_cast<int>(40 * t));
     return out;
   }
-  for (const std::string& item : split(list)) {
+  for (const std::string& item : split_commas(list)) {
     int ms = 0;
     const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), ms);
     ERD_CHECK(ec == std::errc() && end == item.data() + item.size(), ErrorKind::kInvalidArgument,
@@ -43,7 +30,7 @@ std::vector<int> parse_horizons(std::string_view list) {
 }
 
 std::vector<std::string> parse_compare(std::string_view list) {
-  const std::vector<std::string> names = split(list);
+  const std::vector<std::string> names = split_commas(list);
   const auto rows = published_standard();
   for (const auto& name : names) {
     ERD_CHECK(std::any_of(rows.begin(), rows.end(), [&](const auto& r) { return r.model == name; }),

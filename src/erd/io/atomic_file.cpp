@@ -8,6 +8,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 
 #include <sys/stat.h>
 
@@ -104,6 +105,29 @@ void commit_file_atomic(const std::filesystem::path& temporary, const std::files
                 detail::concat(path.string(), ": fsync failed: ", std::strerror(err)));
   }
   rename_durably(temporary.string(), path, dir);
+}
+
+std::string read_file_bytes(const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  // status() reports a missing file as type not_found (libstdc++ also sets ec then); any
+  // other failure to look, say EACCES, is an I/O error.
+  ERD_CHECK(status.type() != std::filesystem::file_type::not_found, ErrorKind::kNotFound,
+            path.string(), ": no such file");
+  ERD_CHECK(!ec, ErrorKind::kIo, path.string(), ": ", ec.message());
+  ERD_CHECK(std::filesystem::is_regular_file(status), ErrorKind::kIo, path.string(),
+            ": not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  ERD_CHECK(in.good(), ErrorKind::kIo, path.string(), ": cannot open: ", std::strerror(errno));
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  ERD_CHECK(size >= 0 && in.good(), ErrorKind::kIo, path.string(), ": cannot determine its size");
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  in.read(bytes.data(), size);
+  ERD_CHECK(in.gcount() == size, ErrorKind::kIo, path.string(), ": read ", in.gcount(), " of ",
+            size, " bytes");
+  return bytes;
 }
 
 }  // namespace erd::io

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 namespace erd::io {
@@ -18,5 +19,9 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
 // MP4): fsync it, rename it over `path`, fsync the directory. On error the temporary file is
 // removed and kIo thrown.
 void commit_file_atomic(const std::filesystem::path& temporary, const std::filesystem::path& path);
+
+// The whole of a binary file (model files, numpy arrays). A missing file is kNotFound, a
+// directory or an unreadable or short file kIo, each naming the path.
+std::string read_file_bytes(const std::filesystem::path& path);
 
 }  // namespace erd::io

@@ -233,26 +233,6 @@ std::string inflate_raw(std::string_view in, std::uint64_t expected, const std::
   return out;
 }
 
-std::string read_bytes(const std::filesystem::path& path) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  ERD_CHECK(status.type() != std::filesystem::file_type::not_found, ErrorKind::kNotFound,
-            path.string(), ": no such file");
-  ERD_CHECK(!ec, ErrorKind::kIo, path.string(), ": ", ec.message());
-  ERD_CHECK(std::filesystem::is_regular_file(status), ErrorKind::kIo, path.string(),
-            ": not a regular file");
-  std::ifstream in(path, std::ios::binary);
-  ERD_CHECK(in.good(), ErrorKind::kIo, path.string(), ": cannot open: ", std::strerror(errno));
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  in.seekg(0, std::ios::beg);
-  ERD_CHECK(size >= 0 && in.good(), ErrorKind::kIo, path.string(), ": cannot determine its size");
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  in.read(bytes.data(), size);
-  ERD_CHECK(in.gcount() == size, ErrorKind::kIo, path.string(), ": read ", in.gcount(), " of ",
-            size, " bytes");
-  return bytes;
-}
 
 struct CentralEntry {
   std::string name;
@@ -445,7 +425,7 @@ void write_npy(const std::filesystem::path& path, const NpyArray& array) {
 }
 
 NpyArray read_npy(const std::filesystem::path& path) {
-  return decode_npy(read_bytes(path), path.string());
+  return decode_npy(read_file_bytes(path), path.string());
 }
 
 std::string encode_npz(const std::vector<NpzMember>& members) {
@@ -545,7 +525,7 @@ void write_npz(const std::filesystem::path& path, const std::vector<NpzMember>& 
 }
 
 std::vector<NpzMember> read_npz(const std::filesystem::path& path) {
-  return decode_npz(read_bytes(path), path.string());
+  return decode_npz(read_file_bytes(path), path.string());
 }
 
 }  // namespace erd::io

@@ -1,8 +1,8 @@
-#include "erd/cli/comma_list.h"
+#include "erd/core/comma_list.h"
 
 #include <algorithm>
 
-namespace erd::cli {
+namespace erd {
 
 std::vector<std::string> split_commas(std::string_view list) {
   std::vector<std::string> out;
@@ -21,4 +21,4 @@ std::string join_commas(const std::vector<std::string>& names) {
   return out;
 }
 
-}  // namespace erd::cli
+}  // namespace erd
