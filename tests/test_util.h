@@ -77,27 +77,6 @@ inline std::string read_text(const std::filesystem::path& p) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// One run of the erd binary (ERD_BINARY): its exit code, and stdout and stderr apart (results
-// go to stdout, progress and errors to stderr).
-struct CliRun {
-  int code;
-  std::string out;
-  std::string err;
-};
-inline CliRun run_erd(const std::string& args) {
-  TempDir tmp;
-  const std::string err_file = (tmp.path() / "stderr").string();
-  const std::string cmd = std::string(ERD_BINARY) + " " + args + " 2>" + err_file;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  CliRun r{-1, "", ""};
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
-  const int status = ::pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = read_text(err_file);
-  return r;
-}
 
 // A raw 50 fps H3.6M-like sequence: 99 dims, a smooth periodic motion in the dims the
 // real data use, exactly 0 elsewhere, written with 7 decimals as in the release.
@@ -167,6 +146,41 @@ template <typename F>
     return ::testing::AssertionSuccess();
   }
   return ::testing::AssertionFailure() << "did not throw";
+}
+
+// A data folder with subject 5's walking (both sub-actions, 420 frames at 50 fps: 210 at 25,
+// enough for every protocol's windows); flag() is its --data argument.
+struct TinyWalkingData {
+  TempDir dir;
+  TinyWalkingData() {
+    for (int sub = 1; sub <= 2; ++sub) {
+      write_text(dir.path() / ("S5/walking_" + std::to_string(sub) + ".txt"),
+                 synthetic_h36m_text(420, 0.5 * sub));
+    }
+  }
+  std::string flag() const { return "--data " + dir.path().string(); }
+};
+
+// One run of the erd binary (ERD_BINARY): its exit code, and stdout and stderr apart (results
+// go to stdout, progress and errors to stderr).
+struct CliRun {
+  int code;
+  std::string out;
+  std::string err;
+};
+inline CliRun run_erd(const std::string& args) {
+  TempDir tmp;
+  const std::string err_file = (tmp.path() / "stderr").string();
+  const std::string cmd = std::string(ERD_BINARY) + " " + args + " 2>" + err_file;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  CliRun r{-1, "", ""};
+  char buf[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
+  const int status = ::pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = read_text(err_file);
+  return r;
 }
 
 }  // namespace erd::testing

@@ -18,17 +18,7 @@ namespace {
 using testing::CliRun;
 CliRun run(const std::string& args) { return testing::run_erd(args); }
 
-// A data folder with S5 walking (both sub-actions) long enough for the test windows.
-struct TinyData {
-  erd::testing::TempDir dir;
-  TinyData() {
-    for (int sub = 1; sub <= 2; ++sub) {
-      erd::testing::write_text(dir.path() / ("S5/walking_" + std::to_string(sub) + ".txt"),
-                               erd::testing::synthetic_h36m_text(420, 0.5 * sub));
-    }
-  }
-  std::string flag() const { return "--data " + dir.path().string(); }
-};
+using TinyData = testing::TinyWalkingData;
 
 TEST(Cli, HelpListsTheSubcommandsAndExitsZero) {
   const CliRun r = run("--help");
