@@ -45,8 +45,8 @@ TEST(Npss, GrowsWithTheFrequencyGapOfTwoCosines) {
   // cos(2 pi f t / T + phase) at integer f puts its power Re(X)^2 = (T/2 cos phase)^2 at
   // bins f and T - f, half each whatever the phase. Against bin f + g the two CDFs differ by
   // 0.5 over g bins at each end: NPSS = 2 * 0.5 * g = g.
-  const Index T = 64;
-  const auto cosine = [T](double f, double phase) {
+  constexpr Index T = 64;
+  const auto cosine = [](double f, double phase) {
     std::vector<double> x(static_cast<std::size_t>(T));
     for (Index t = 0; t < T; ++t) x[t] = std::cos(2 * kPi * f * t / T + phase);
     return x;
@@ -66,8 +66,8 @@ TEST(Npss, OffTheBinsTheOrderCanFlipWithThePhase) {
   // Between bins, the leakage of Re(X_k) depends on the phase, so the reference's NPSS need
   // not grow with the gap: 1.3 Hz against 1.3 + g Hz, 64 frames at 25 fps, phase 0.4
   // (the numpy transcription gives 6.899 for g = 1 and 4.672 for g = 2).
-  const Index T = 64;
-  const auto wave = [T](double hz) {
+  constexpr Index T = 64;
+  const auto wave = [](double hz) {
     std::vector<double> x(static_cast<std::size_t>(T));
     for (Index t = 0; t < T; ++t) x[t] = std::cos(2 * kPi * hz * t / kFps + 0.4);
     return x;

@@ -40,17 +40,18 @@ void visit_joint_norms(Index first, Index last, const Diff& diff, const Visit& v
   }
 }
 
+// Coordinates of one frame of joint positions.
+constexpr Index kFrameWidth = 3 * kinematics::kH36mJoints;
+
 // p(t+1) - p(t) of coordinate k, for t = 0 .. T-2.
 auto step_of(const std::vector<double>& p) {
-  const Index W = 3 * kinematics::kH36mJoints;
-  return [&p, W](Index t, Index k) { return p[(t + 1) * W + k] - p[t * W + k]; };
+  return [&p](Index t, Index k) { return p[(t + 1) * kFrameWidth + k] - p[t * kFrameWidth + k]; };
 }
 
 // p(t+1) - 2 p(t) + p(t-1) of coordinate k, for t = 1 .. T-2.
 auto second_difference_of(const std::vector<double>& p) {
-  const Index W = 3 * kinematics::kH36mJoints;
-  return [&p, W](Index t, Index k) {
-    return p[(t + 1) * W + k] - 2.0 * p[t * W + k] + p[(t - 1) * W + k];
+  return [&p](Index t, Index k) {
+    return p[(t + 1) * kFrameWidth + k] - 2.0 * p[t * kFrameWidth + k] + p[(t - 1) * kFrameWidth + k];
   };
 }
 

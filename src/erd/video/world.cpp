@@ -309,8 +309,11 @@ std::vector<Solid> furniture_for(const std::vector<std::vector<Eigen::Vector3d>>
   // slab is tested only outside the stretch. A glitch of under 1 % of the frames is let pass
   // (a foot grazing a chair leg for a moment).
   const std::size_t allowed = joints.size() / 100;
+  // Copies: a lambda may not capture structured bindings (C++20 as Clang 14 implements it).
+  const std::size_t seated_first = first, seated_last = last;
   const auto fits = [&](std::span<const Solid> solids, std::size_t slabs) {
-    return collisions(joints, solids, kLowerLegPoints, 0.0, slabs, first, last) <= allowed;
+    return collisions(joints, solids, kLowerLegPoints, 0.0, slabs, seated_first, seated_last) <=
+           allowed;
   };
   std::vector<Solid> room;
   for (const bool stool : {stool_first, !stool_first}) {
