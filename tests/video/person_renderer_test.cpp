@@ -84,7 +84,7 @@ TEST(PersonRenderer, TheBodyCoversItsJointsAndLeftLooksLikeRight) {
 }
 
 // FNV-1a over the crop's bytes and the depth's bits: a golden value pins a rendering down to
-// the bit (video.md 4.5).
+// the bit (docs/spec/video_rendering.md 2).
 std::uint64_t checksum(const RenderedCrop& r) {
   std::uint64_t h = 0xcbf29ce484222325ULL;
   const auto eat = [&h](std::uint8_t byte) { h = (h ^ byte) * 0x100000001b3ULL; };

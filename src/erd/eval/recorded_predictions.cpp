@@ -187,7 +187,7 @@ RecordedPredictions::RecordedPredictions(const TestSet& test, std::vector<io::Np
               " windows, expected ", windows, " (erd windows ", protocol_flags(test.protocol),
               " lists them, in this order)");
     ERD_CHECK(p.shape[2] == dims, ErrorKind::kShape, what, ": ", p.shape[2],
-              " values a frame, expected ", dims, " (exp maps, protocol.md 1.2)");
+              " values a frame, expected ", dims, " (exp maps, docs/spec/motion_data.md 1)");
     ERD_CHECK(p.shape[1] >= min_frames && p.shape[1] <= data::kFutureFrames, ErrorKind::kShape,
               what, ": ", p.shape[1], " frames a window, expected from ", min_frames,
               " (the frames the asked horizons and tables read) to ", data::kFutureFrames);

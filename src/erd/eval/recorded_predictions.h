@@ -8,17 +8,17 @@
 // - Windows: the testable actions in the order asked for, each one's windows in its
 //   protocol's order (data/test_windows.h: srnn8 and w256 alternate sub-action 1 and 2,
 //   `all` lists sub-action 1 then 2). Frames are 0-based 25 fps frames of subject 5's
-//   sub-action file after the even-frame subsampling (protocol.md 1.3); the 100 scored
+//   sub-action file after the even-frame subsampling (docs/spec/motion_data.md 2); the 100 scored
 //   frames start at `first_predicted`.
 // - Prefixes (erd windows --prefixes): float32 [windows, observe, 99], the frames
 //   first_predicted - observe .. first_predicted - 1 as the data set holds them: raw exp
-//   maps, dims 0-2 the root position, 3-5 the root rotation, then 3 per joint (protocol.md
-//   1.2). With observe = 50 they are exactly what erd eval gives its predictors.
+//   maps, dims 0-2 the root position, 3-5 the root rotation, then 3 per joint
+//   (docs/spec/motion_data.md 1). With observe = 50 they are exactly what erd eval gives its predictors.
 // - Predictions (erd score --predictions): float32 or float64 [windows, F, 99], the frames
 //   first_predicted .. first_predicted + F - 1 in the same layout, F from the frames the
 //   report reads (frames_read) to 100. float64 values are rounded to float32, the precision
-//   erd scores its own predictions in. The metrics ignore the root dims 0-5 (protocol.md 4),
-//   which may hold any finite value.
+//   erd scores its own predictions in. The metrics ignore the root dims 0-5
+//   (docs/spec/motion_data.md 3), which may hold any finite value.
 //
 //   RecordedPredictions recorded(test, io::read_npz("p.npz"), "p.npz", frames_read(...));
 //   auto per_metric = evaluate_metrics(recorded.predictor(), test, metrics, progress);

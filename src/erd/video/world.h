@@ -50,15 +50,15 @@ WorldMotion place_in_world(const Frames& raw, std::uint64_t seed, double foot_ra
 // Bone-length factors of one subject (video/render_options.h): bone j (parent -> j) is scaled
 // by 1 + amount (u_subject + u_j) / 2 with u_subject, u_j ~ U(-1, 1) from (seed, subject): half
 // of the spread is the body's size, half its proportions, and each factor lies in 1 +- amount.
-// A left bone and its right twin share u_j, so the body stays left/right symmetric (video.md
-// 4.3). amount in [0, 0.5).
+// A left bone and its right twin share u_j, so the body stays left/right symmetric
+// (docs/spec/video_rendering.md 1). amount in [0, 0.5).
 std::array<double, 32> bone_scales(std::uint64_t seed, int subject, double amount);
 
 // The furniture of a sequence (joints: [T][32] world mm at 50 fps, from place_in_world): when
 // the actor sits on something for at least 2 s (pelvis 300-850 mm above the floor and both
-// thighs within about 43 degrees of horizontal, the hips at most 300 mm above the knees; video.md
-// 2.4 measures chair sitting at a 650-700 mm pelvis height and floor sitting at 180-210 mm, which
-// this leaves out), a chair or a stool under the pelvis of the longest such stretch, facing where
+// thighs within about 43 degrees of horizontal, the hips at most 300 mm above the knees;
+// docs/spec/video_rendering.md 3: chair sitting at a 650-700 mm pelvis height, floor sitting at
+// 180-210 mm, which this leaves out), a chair or a stool under the pelvis of the longest such stretch, facing where
 // the thighs point, and, for half of the sequences, a table in front whose top is above the
 // knees. A piece that some joint of the motion passes through (the actor walking where it
 // stands, or crouching, feet under the pelvis) is left out, and the table with the seat. The
