@@ -17,7 +17,7 @@ resume=()
 build/erd --threads 1 train "${mlp_recipe[@]}" --out runs/mlp "${resume[@]}"
 build/erd export --half --model runs/mlp/checkpoint.safetensors --out models/mlp.safetensors
 cp runs/mlp/log.csv models/mlp.log.csv
-cp runs/mlp/validation.csv models/mlp.validation.csv
+cp runs/mlp/test.csv models/mlp.validation.csv  # the shipped file's name for its test monitoring
 # results/mlp.{md,csv,json}: the standard 8 and the 256 windows, Euler and MPJPE.
 build/erd --threads 1 eval --model models/mlp.safetensors,zero-velocity --actions all \
   --protocol srnn8,w256 --metric euler,mpjpe --compare hisrepitself \

@@ -44,7 +44,8 @@ for model in ${MODELS:-erd lstm3lr erd-gmm}; do
   [ -f "models/$model.safetensors" ] && continue
   resume=()
   [ -f "runs/$model/checkpoint.safetensors" ] && resume=(--resume)
-  schedule=("${short[@]}" --batch 32 --seed 1)
+  # The ERD-GMM's shipped run held nothing out and monitored the test subject (reported only).
+  schedule=("${short[@]}" --batch 32 --seed 1 --validate-on test)
   shipped=checkpoint
   case "$model" in
     erd) schedule=("${reference[@]}" --posture-jitter 0.25 --holdout-subject 9 --patience 1000
@@ -67,7 +68,8 @@ for model in ${MODELS:-erd lstm3lr erd-gmm}; do
   fi
   build/erd export --half --model "runs/$model/$shipped.safetensors" --out "models/$model.safetensors"
   cp "runs/$model/log.csv" "models/$model.log.csv"
-  cp "runs/$model/validation.csv" "models/$model.validation.csv"
+  # The test subject's monitoring (--validate-on test only), under the shipped files' name.
+  if [ -f "runs/$model/test.csv" ]; then cp "runs/$model/test.csv" "models/$model.validation.csv"; fi
   if [ -f "runs/$model/holdout.csv" ]; then cp "runs/$model/holdout.csv" "models/$model.holdout.csv"; fi
 done
 # The CRBM baseline with its authors' recipe (baselines.md 1.3): 150 hidden units, order 3,

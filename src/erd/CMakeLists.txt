@@ -27,7 +27,7 @@ erd_module(kinematics
   DEPS erd_core Eigen3::Eigen)
 erd_module(data
   SOURCES data/expmap_reader.cpp data/h36m.cpp data/normalization.cpp data/test_windows.cpp
-    data/expmap_writer.cpp data/streams.cpp data/training_set.cpp
+    data/expmap_writer.cpp data/streams.cpp data/training_set.cpp data/validation_split.cpp
   DEPS erd_core erd_kinematics PkgConfig::ZSTD)
 erd_module(io
   SOURCES io/atomic_file.cpp io/bvh.cpp io/bvh_h36m.cpp io/bvh_motion.cpp io/gif.cpp io/half.cpp io/image.cpp io/json.cpp io/motion_store.cpp io/video.cpp

@@ -138,14 +138,22 @@ TEST_F(MpiTraining, TwoRanksValidateAndStopEarlyAsOneProcessDoesOnRealData) {
   };
   EXPECT_EQ(rows(one), rows(two));
   EXPECT_TRUE(std::filesystem::exists(two / "best.safetensors"));
-  EXPECT_TRUE(std::filesystem::exists(two / "validation.csv"));
-  // The MLP validates on every rank too.
+  // The MLP validates on every rank too, on held-out subject 9 by default and on the test
+  // subject when asked.
   const std::string mlp = " --threads 1 train -q --model mlp --mlp-blocks 3 --batch 16 "
                           "--actions walking --checkpoint-every 2 --validate-every 2 "
                           "--iterations 4 --data " + dir.string() + " --out ";
   ASSERT_EQ(run(mpirun(2) + mlp + (tmp.path() / "mlp").string(), &log), 0) << log;
-  const std::string v = erd::testing::read_text(tmp.path() / "mlp" / "validation.csv");
+  const std::string v = erd::testing::read_text(tmp.path() / "mlp" / "holdout.csv");
   EXPECT_EQ(std::count(v.begin(), v.end(), '\n'), 3) << v;  // the header, 2 and 4
+  EXPECT_TRUE(std::filesystem::exists(tmp.path() / "mlp" / "best.safetensors"));
+  ASSERT_EQ(run(mpirun(2) + " --threads 1 train -q --validate-on test" + mlp.substr(21) +
+                    (tmp.path() / "mlp-test").string(),
+                &log),
+            0)
+      << log;
+  const std::string t = erd::testing::read_text(tmp.path() / "mlp-test" / "test.csv");
+  EXPECT_EQ(std::count(t.begin(), t.end(), '\n'), 3) << t;
 }
 
 TEST_F(MpiTraining, TwoRanksTrainTheSameErdFromAStoreEachReadingItsShare) {

@@ -55,6 +55,67 @@ std::vector<std::vector<float>> params_of(const std::filesystem::path& file) {
   return out;
 }
 
+// With the default validation a trainer reads no file of the test subject
+// (docs/spec/validation.md). This data set has every training subject's files and, for
+// subject 5, files that are not exp-map data: a read of any of them fails the run, naming it.
+// --validate-on test reads them, and says "test subject" in its progress line and its log.
+TEST(CliTrainReal, TheDefaultValidationReadsNoFileOfTheTestSubject) {
+  ERD_REQUIRE_DATA(dir);
+  erd::testing::TempDir tmp;
+  const auto data = tmp.path() / "data";
+  std::filesystem::create_directories(data / "S5");
+  for (int s : {1, 6, 7, 8, 9, 11}) {
+    const std::string name = "S" + std::to_string(s);
+    std::filesystem::create_directory_symlink(std::filesystem::absolute(dir / name), data / name);
+  }
+  for (const auto& e : std::filesystem::directory_iterator(dir / "S5"))
+    erd::testing::write_text(data / "S5" / e.path().filename(), "not exp-map data\n");
+  const std::string every = " --iterations 2 --validate-every 2 --checkpoint-every 2 --seed 5";
+  for (const char* model : {"--model erd --encoder 8r --lstm 8 --decoder 8r --batch 4 --seq 30 --stride 50",
+                            "--model mlp --mlp-blocks 2 --batch 8"}) {
+    const auto out = tmp.path() / (std::string(model).substr(8, 3) + "-default");
+    std::string log;
+    ASSERT_EQ(run(std::string("train ") + model + every + " --data " + data.string() + " --out " +
+                      out.string(), &log),
+              0)
+        << log;
+    EXPECT_NE(log.find("held-out subject 9 at 2: score"), std::string::npos) << log;
+    EXPECT_TRUE(std::filesystem::exists(out / "holdout.csv"));
+    EXPECT_TRUE(std::filesystem::exists(out / "best.safetensors"));
+    EXPECT_FALSE(std::filesystem::exists(out / "test.csv"));
+  }
+  const std::string erd = std::string("train --model erd --encoder 8r --lstm 8 --decoder 8r --batch 4 ") +
+                          "--seq 30 --stride 50 --validate-on test" + every;
+  std::string log;
+  EXPECT_NE(run(erd + " --data " + data.string() + " --out " + (tmp.path() / "t1").string(), &log), 0);
+  EXPECT_NE(log.find(data.string() + "/S5/"), std::string::npos) << log;
+  const auto out = tmp.path() / "t2";
+  ASSERT_EQ(run(erd + " --data " + dir.string() + " --out " + out.string(), &log), 0) << log;
+  EXPECT_NE(log.find("test subject 5 at 2 (80/160/400 ms, reported only): walking"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(erd::testing::read_text(out / "test.csv").find("\n2,walking,"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(out / "best.safetensors"));
+  EXPECT_FALSE(std::filesystem::exists(out / "holdout.csv"));
+  EXPECT_EQ(run("info --model " + (out / "checkpoint.safetensors").string(), &log), 0);
+  EXPECT_NE(log.find("\"validated_on\":\"test\""), std::string::npos) << log;
+  // A shipped model's record beside it says what it was selected on.
+  std::filesystem::copy_file(out / "checkpoint.safetensors", tmp.path() / "shipped.safetensors");
+  erd::testing::write_text(tmp.path() / "shipped.json", R"({"model_selection": "none: the final iterate"})");
+  EXPECT_EQ(run("info --model " + (tmp.path() / "shipped.safetensors").string(), &log), 0) << log;
+  EXPECT_NE(log.find("model selection (" + (tmp.path() / "shipped.json").string() +
+                     "): none: the final iterate"),
+            std::string::npos)
+      << log;
+  // One choice at a time, and patience only on held-out data.
+  EXPECT_NE(run(erd + " --holdout-subject 9 --data " + dir.string() + " --out " +
+                    (tmp.path() / "t3").string(), &log), 0);
+  EXPECT_NE(log.find("one validation choice at a time"), std::string::npos) << log;
+  EXPECT_NE(run(erd + " --patience 4 --data " + dir.string() + " --out " +
+                    (tmp.path() / "t4").string(), &log), 0);
+  EXPECT_NE(log.find("--patience needs held-out data to stop on"), std::string::npos) << log;
+}
+
 // A trained ERD and LSTM-3LR are printed beside the published numbers of their kind (Martinez
 // et al.'s re-evaluation; the LSTM-3LR's are filed as "lstm-3lr") and, on walking, beside the
 // ERD paper's Table 1 row.
@@ -255,7 +316,7 @@ TEST(CliTrain, HoldoutKeepsTheSameBestThroughResumesAndStopsOnPatienceOnRealData
   // --patience 4 on a log whose best is not the last: the run stops there, and says so.
   const auto p = tmp.path() / "p";
   std::filesystem::create_directories(p);
-  for (const char* f : {"checkpoint.safetensors", "log.csv", "validation.csv", "holdout.csv"})
+  for (const char* f : {"checkpoint.safetensors", "log.csv", "holdout.csv"})
     std::filesystem::copy_file(a / f, p / f);
   const std::string errors = erd::testing::read_text(p / "holdout.csv");
   // Make 4 the best by far: the run (at 12) is 8 iterations past it.
@@ -277,24 +338,25 @@ TEST(CliTrain, HoldoutKeepsTheSameBestThroughResumesAndStopsOnPatienceOnRealData
   EXPECT_EQ(run(base + " --iterations 20 --resume --out " + p.string(), &log), 1) << log;
   EXPECT_NE(log.find("holdout.csv:2: expected iteration,action,80,"), std::string::npos) << log;
 
-  // Resuming needs the same --holdout; the other models and short tails are refused.
+  // Resuming needs the same held-out part; the CRBM and short tails are refused.
   EXPECT_EQ(run("train -q" + plain + " --validate-every 4 --iterations 20 --resume --out " +
                     a.string(),
                 &log),
             2);
-  EXPECT_NE(log.find("was trained with --holdout 150; --resume needs the same"), std::string::npos)
+  EXPECT_NE(log.find("was trained with --validate-on tails:150; --resume needs the same (now "
+                     "--validate-on subject:9)"),
+            std::string::npos)
       << log;
   const std::string x = " --iterations 4 --out " + (tmp.path() / "x").string();
   EXPECT_EQ(run("train -q" + plain + " --validate-every 4 --holdout 100" + x, &log), 2);
   EXPECT_NE(log.find("a held-out window needs 150 frames"), std::string::npos) << log;
   EXPECT_EQ(run("train -q" + plain + " --validate-every 3 --holdout 150" + x, &log), 2);
   EXPECT_NE(log.find("a multiple of --checkpoint-every"), std::string::npos) << log;
-  EXPECT_EQ(run("train -q --model mlp --holdout 150 --iterations 4 --data " + dir.string() +
+  EXPECT_EQ(run("train -q --model crbm --holdout 150 --epochs 1 --data " + dir.string() +
                     " --out " + (tmp.path() / "x").string(),
                 &log),
             2);
-  EXPECT_NE(log.find("--holdout: early stopping is for erd, erd-gmm and lstm3lr"), std::string::npos)
-      << log;
+  EXPECT_NE(log.find("--holdout: the crbm does not validate"), std::string::npos) << log;
 }
 
 // The numbers after the first `skip` comma-separated cells of a CSV line.
@@ -494,8 +556,8 @@ TEST(CliTrain, AHeldOutSubjectIsValidatedOnAndScoredByEvalOnRealData) {
   EXPECT_EQ(run(base + " --holdout 150 --iterations 4 --resume" + data + " --out " + a.string(),
                 &log),
             2);
-  EXPECT_NE(log.find("was trained with --holdout-subject 9; --resume needs the same (now "
-                     "--holdout 150)"),
+  EXPECT_NE(log.find("was trained with --validate-on subject:9; --resume needs the same (now "
+                     "--validate-on tails:150)"),
             std::string::npos)
       << log;
   EXPECT_EQ(run("train -q --model lstm3lr --batch 4 --seq 30 --checkpoint-every 1 "
@@ -504,14 +566,14 @@ TEST(CliTrain, AHeldOutSubjectIsValidatedOnAndScoredByEvalOnRealData) {
                     (tmp.path() / "b").string(),
                 &log),
             2);
-  EXPECT_NE(log.find("a fine-tune of it needs the same (now --holdout-subject 11)"),
+  EXPECT_NE(log.find("a fine-tune of it needs the same (now --validate-on subject:11)"),
             std::string::npos)
       << log;
   EXPECT_EQ(run(base + " --holdout-subject 9 --holdout 150 --iterations 2" + data + " --out " +
                     (tmp.path() / "c").string(),
                 &log),
             2);
-  EXPECT_NE(log.find("hold out a subject or the tails of every file, not both"), std::string::npos)
+  EXPECT_NE(log.find("one validation choice at a time"), std::string::npos)
       << log;
   EXPECT_EQ(run(base + " --holdout-subject 5 --iterations 2" + data + " --out " +
                     (tmp.path() / "d").string(),
@@ -613,7 +675,8 @@ TEST(CliTrain, AFineTuneStartsFromTheFileItsStatisticsAndItsHeldOutTailsOnRealDa
   EXPECT_EQ(run("train -q --model lstm3lr --validate-every 0" + data + " --init " + s4 + other,
                 &log),
             2);
-  EXPECT_NE(log.find("was trained with --holdout 150; a fine-tune of it needs the same (now --holdout 0)"),
+  EXPECT_NE(log.find("was trained with --validate-on tails:150; a fine-tune of it needs the same "
+                     "(now nothing held out"),
             std::string::npos)
       << log;
 }

@@ -241,6 +241,15 @@ TEST(CliVideo, HeldOutSelectionAndTheRecipeOptionsResumeExactly) {
             2);
   EXPECT_NE(log.find("a multiple of --checkpoint-every"), std::string::npos) << log;
   EXPECT_EQ(erd::testing::run_command(erd + "video-train" + data + " --no-context --out " + run_dir("x"), &log), 2);
+  EXPECT_EQ(erd::testing::run_command(erd + "video-train" + data + " --validate-on tails:150 --out " + run_dir("x"),
+                                      &log),
+            2);
+  EXPECT_NE(log.find("video-train holds out subjects, not tails"), std::string::npos) << log;
+  EXPECT_EQ(erd::testing::run_command(erd + "video-train" + data + " --validate-on subject:9 --holdout-subject 9 "
+                                          "--out " + run_dir("x"),
+                                      &log),
+            2);
+  EXPECT_NE(log.find("one validation choice at a time"), std::string::npos) << log;
 
   // The test subject's loss when asked for, in words; the control without context.
   ASSERT_EQ(erd::testing::run_command(erd + "video-train --task label" + data + init + recipe +

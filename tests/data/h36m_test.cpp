@@ -1,5 +1,7 @@
 #include "erd/data/h36m.h"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "erd/core/parallel.h"
@@ -119,24 +121,29 @@ TEST(H36mRealData, SubjectFiveWalkingHasTheDocumentedLengths) {
   EXPECT_EQ(subsample(d.load({5, "walking", 2})).frames.rows(), 1261);
 }
 
-TEST(H36mRealData, FindsTheTrainingFilesThatDuplicateTestFiles) {
+// Over every training subject and action: the duplicates found by content are the list a
+// training set drops by name (known_test_duplicates), so that list may stand in for the search.
+TEST(H36mRealData, TheKnownTestDuplicatesAreTheOnesFoundByContent) {
   ERD_REQUIRE_DATA(dir);
   const H36mDataset d(dir);
   NullProgress quiet;
-  core::set_threads(1);
-  std::vector<SequenceId> test_ids =
-      H36mDataset::sequences({5}, {"smoking", "posing", "sittingdown"});
-  std::erase_if(test_ids, [&](const SequenceId& id) { return !d.has(id); });
-  std::vector<SequenceId> train_ids;
-  for (const auto& id : H36mDataset::sequences({6, 8, 11}, {"smoking", "posing", "sittingdown"})) {
-    if (d.has(id)) train_ids.push_back(id);
-  }
-  const auto train_present = d.load_all(train_ids, quiet);
-  std::vector<std::string> dup;
-  for (std::size_t i : find_duplicates(train_present, d.load_all(test_ids, quiet)))
-    dup.push_back(train_present[i].name);
-  EXPECT_EQ(dup, (std::vector<std::string>{"S6/posing_1", "S6/posing_2", "S8/smoking_1",
-                                           "S8/smoking_2", "S11/sittingdown_2"}));
+  const std::vector<std::string> all(kH36mActions.begin(), kH36mActions.end());
+  auto present = [&](std::vector<SequenceId> ids) {
+    std::erase_if(ids, [&](const SequenceId& id) { return !d.has(id); });
+    return ids;
+  };
+  const std::vector<SequenceId> test_ids = present(H36mDataset::sequences({5}, all));
+  const std::vector<SequenceId> train_ids = present(H36mDataset::sequences(standard_split().train, all));
+  const auto train = d.load_all(train_ids, quiet);
+  std::vector<std::string> found;
+  for (std::size_t i : find_duplicates(train, d.load_all(test_ids, quiet)))
+    found.push_back(train[i].name);
+  std::vector<std::string> listed;
+  for (const SequenceId& id : known_test_duplicates()) listed.push_back(sequence_name(id));
+  std::sort(found.begin(), found.end());
+  std::sort(listed.begin(), listed.end());
+  EXPECT_EQ(found, listed);
+  EXPECT_EQ(listed.size(), 5u);
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 #include "erd/cli/cmd_info.h"
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <iostream>
 #include <map>
 #include <string>
@@ -92,6 +94,18 @@ int run_model_info(const std::string& path) {
   for (const auto& [key, value] : st.metadata) {
     if (key.starts_with("erd.") && key != "erd.model")
       std::cout << key.substr(4) << ": " << value << "\n";
+  }
+  // What the parameters were selected on: files trained since --validate-on say so in their
+  // provenance (validated_on, selected, printed above); a shipped model's record beside it
+  // (models/<name>.json) says so in words, for the files from before.
+  const std::filesystem::path record = std::filesystem::path(path).replace_extension(".json");
+  if (std::filesystem::is_regular_file(record)) {
+    std::ifstream in(record, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const io::JsonValue r = io::parse_json(text, record.string());
+    if (const io::JsonValue* sel = r.is_object() ? r.find("model_selection") : nullptr;
+        sel != nullptr && sel->is_string())
+      std::cout << "model selection (" << record.string() << "): " << sel->as_string() << "\n";
   }
   return 0;
 }

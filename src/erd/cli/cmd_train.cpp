@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 
 #include "erd/core/comma_list.h"
@@ -221,21 +222,20 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--validate-every", f.validate_every,
-                  "Iterations between validations on the subject-5 test windows of the training "
-                  "actions (0: never)")
+                  "Iterations between validations on the --validate-on data (0: never)")
       ->capture_default_str();
-  cmd->add_option("--holdout", f.holdout,
-                  "erd, erd-gmm, lstm3lr: hold out the last N frames (25 fps) of every training "
-                  "file, validate on them every --validate-every iterations, and keep the "
-                  "parameters of the lowest held-out error as best.safetensors (0: none; at "
-                  "least 150, one window of 50 observed and 100 predicted frames)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+  cmd->add_option("--validate-on", f.validate_on,
+                  "erd, erd-gmm, lstm3lr, mlp: what to validate on. tails:N holds out the last N "
+                  "frames (25 fps, N >= 150) of every training file; subject:S holds out training "
+                  "subject S whole (its files neither trained on nor in the statistics); both keep "
+                  "the parameters of the lowest held-out error as best.safetensors (holdout.csv). "
+                  "test scores the test subject's (subject 5's) windows in test.csv, reported only, "
+                  "never selecting a model; none: no validation. Default: subject:9 when "
+                  "--validate-every > 0, else none (docs/spec/validation.md)");
+  cmd->add_option("--holdout", f.holdout, "The older spelling of --validate-on tails:N")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--holdout-subject", f.holdout_subject,
-                  "erd, erd-gmm, lstm3lr: hold out this training subject whole instead (its "
-                  "files neither trained on nor in the statistics; windows every 50 frames), "
-                  "validated on and kept best of as with --holdout: a posture the network has "
-                  "not seen, as subject 5's")
+                  "The older spelling of --validate-on subject:S")
       ->check(CLI::IsMember({1, 6, 7, 8, 9, 11}));
   cmd->add_option("--keep-every", f.keep_every,
                   "erd, erd-gmm, lstm3lr: also keep the parameters of every N-th iteration as "
@@ -244,8 +244,8 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--patience", f.patience,
-                  "With --holdout: stop once this many iterations have passed without a lower "
-                  "held-out error (0: train all --iterations)")
+                  "On held-out data (--validate-on tails:N or subject:S): stop once this many "
+                  "iterations have passed without a lower held-out error (0: train all --iterations)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   // What a resumed run cannot change: the recipe comes from its checkpoint, so that the
@@ -295,31 +295,19 @@ void check_resumed_recipe(const TrainFlags& f, const std::vector<std::string>& c
             "new recipe)");
 }
 
-// A run folder's log.csv and validation.csv, opened by rank 0 only (elsewhere the streams
-// stay closed and writes to them are no-ops). A resumed run appends after trim_log has cut
-// the rows past its checkpoint; a new run starts both files with their headers.
-struct RunLogs {
-  std::ofstream log, validation;
-};
-RunLogs open_run_logs(const fs::path& out, bool resumed, long long iteration,
-                      const std::string& log_header) {
+// A run folder's log.csv, opened by rank 0 only (elsewhere the stream stays closed and writes
+// to it are no-ops). A resumed run appends after trim_log has cut the rows past its
+// checkpoint; a new run starts the file with its header.
+std::ofstream open_run_log(const fs::path& out, const fs::path& name, bool resumed,
+                           long long iteration, const std::string& header) {
   fs::create_directories(out);
-  RunLogs logs;
-  if (dist::rank() != 0) return logs;
-  const bool fresh = !resumed || !fs::exists(out / "log.csv");
-  if (!fresh) {
-    trim_log(out / "log.csv", iteration);
-    trim_log(out / "validation.csv", iteration);
-    trim_log(out / "holdout.csv", iteration);
-  }
-  const auto mode = fresh ? std::ios::trunc : std::ios::app;
-  logs.log.open(out / "log.csv", mode);
-  logs.validation.open(out / "validation.csv", mode);
-  if (fresh) {
-    logs.log << log_header << "\n";
-    logs.validation << "iteration,action,80,160,320,400,560,1000\n";
-  }
-  return logs;
+  std::ofstream log;
+  if (dist::rank() != 0) return log;
+  const bool fresh = !resumed || !fs::exists(out / name);
+  if (!fresh) trim_log(out / name, iteration);
+  log.open(out / name, fresh ? std::ios::trunc : std::ios::app);
+  if (fresh) log << header << "\n";
+  return log;
 }
 
 std::string training_actions(const TrainFlags& f) {
@@ -328,23 +316,75 @@ std::string training_actions(const TrainFlags& f) {
   return f.model == "gpdm" ? "walking" : "walking,eating,smoking";
 }
 
-// Whether this run validates on held-out data (--holdout or --holdout-subject).
-bool holds_out(const TrainFlags& f) { return f.holdout > 0 || f.holdout_subject > 0; }
+bool holds_out(const TrainFlags& f) { return f.validation.held_out(); }
+
+// How best.safetensors was chosen (its provenance's "selected").
+constexpr const char* kBestSelected =
+    "the lowest held-out score of the run (holdout.csv: the mean over the actions of the mean "
+    "error at 80, 160, 320, 400, 560 and 1000 ms)";
+
+// The run's validation (docs/spec/validation.md): --validate-on or one of its older spellings
+// (--holdout N, --holdout-subject S), else held-out subject 9 for the Human3.6M networks that
+// validate. A --store validates on its own held-out streams, the CRBM and GPDM on nothing.
+data::ValidationSplit resolve_validation(const TrainFlags& f) {
+  using data::ValidationKind;
+  const int spellings = static_cast<int>(!f.validate_on.empty()) + static_cast<int>(f.holdout > 0) +
+                        static_cast<int>(f.holdout_subject > 0);
+  ERD_CHECK(spellings <= 1, ErrorKind::kInvalidArgument,
+            "--validate-on, --holdout and --holdout-subject: one validation choice at a time "
+            "(--holdout N is --validate-on tails:N, --holdout-subject S is subject:S)");
+  const bool validates = f.model != "crbm" && f.model != "gpdm";
+  data::ValidationSplit v;
+  if (f.holdout > 0) {
+    ERD_CHECK(f.holdout >= 150, ErrorKind::kInvalidArgument, "--holdout ", f.holdout,
+              ": a held-out window needs 150 frames (50 observed, 100 predicted)");
+    v = {ValidationKind::kTails, static_cast<Index>(f.holdout), 0};
+  } else if (f.holdout_subject > 0) {
+    v = {ValidationKind::kSubject, 0, f.holdout_subject};
+  } else if (!f.validate_on.empty()) {
+    v = data::parse_validation_split(f.validate_on);
+  } else if (validates && f.store.empty() && f.validate_every > 0) {
+    return data::default_validation_split();
+  } else {
+    return v;
+  }
+  const std::string flag = f.validate_on.empty() ? (f.holdout > 0 ? "--holdout" : "--holdout-subject")
+                                                 : "--validate-on " + f.validate_on;
+  ERD_CHECK(validates || v.kind == ValidationKind::kNone, ErrorKind::kInvalidArgument, flag,
+            ": the ", f.model, " does not validate");
+  ERD_CHECK(f.store.empty() || v.kind == ValidationKind::kNone, ErrorKind::kInvalidArgument, flag,
+            ": a --store validates on its own held-out streams (erd dataset --test)");
+  ERD_CHECK(v.kind == ValidationKind::kNone || f.validate_every > 0, ErrorKind::kInvalidArgument,
+            flag, " needs --validate-every > 0");
+  return v;
+}
+
+// What the run validates on, for its model files' provenance and its start-up line.
+std::string validated_on(const TrainFlags& f) {
+  if (f.store.empty()) return f.validation.spec();
+  return f.validate_every > 0 ? "store: its held-out streams" : "none";
+}
 
 // The erd.provenance of a model trained here (erd eval reads its "actions" to name the
 // evaluated actions a model never saw). `step` names what `done` counts: "iteration" for the
-// networks, "epoch" for the CRBM. A --store model records "" as its actions.
-std::string training_provenance(const TrainFlags& f, double fps, const char* step, long long done) {
+// networks, "epoch" for the CRBM. A --store model records "" as its actions. `selected` says
+// how this file's parameters were chosen among the run's.
+std::string training_provenance(const TrainFlags& f, double fps, const char* step, long long done,
+                                const char* selected = "the run's parameters at this iteration") {
   using io::JsonValue;
   JsonValue::Object members = {
       {"seed", JsonValue::integer(static_cast<std::int64_t>(f.seed))},
       {"actions", JsonValue::string(f.store.empty() ? training_actions(f) : "")},
       {"store", JsonValue::string(f.store)},
       {"fps", JsonValue::number(fps)},
-      {"holdout", JsonValue::integer(f.holdout)}};
-  // Only a run that held a subject out says so, so that the files of earlier runs read the same.
-  if (f.holdout_subject > 0)
-    members.emplace_back("holdout_subject", JsonValue::integer(f.holdout_subject));
+      {"holdout", JsonValue::integer(f.validation.kind == data::ValidationKind::kTails
+                                         ? static_cast<std::int64_t>(f.validation.tail_frames)
+                                         : 0)}};
+  // Only a run that held a subject out says so, as the files of earlier runs did.
+  if (f.validation.kind == data::ValidationKind::kSubject)
+    members.emplace_back("holdout_subject", JsonValue::integer(f.validation.subject));
+  members.emplace_back("validated_on", JsonValue::string(validated_on(f)));
+  members.emplace_back("selected", JsonValue::string(selected));
   members.emplace_back(step, JsonValue::integer(done));
   return io::to_json(JsonValue::object(std::move(members)));
 }
@@ -357,8 +397,8 @@ struct NetworkData {
   data::NormStats norm;  // of the training frames
   std::shared_ptr<const io::MotionStore> store;
   std::optional<data::TrainingSet> set;  // Human3.6M
-  eval::TestSet validation;
-  eval::TestSet holdout;  // the held-out tails (--holdout), empty without
+  eval::TestSet validation;  // --validate-on test, or a store's held-out streams
+  eval::TestSet holdout;     // the held-out tails or subject, empty without
   Index streams = 0;
   std::vector<std::string> notes;  // for the start-up line
 };
@@ -389,18 +429,15 @@ NetworkData load_network_data(const TrainFlags& f, ProgressSink& progress) {
   const data::H36mDataset dataset(data::resolve_data_dir(f.data.data));
   data::TrainingSetSpec spec;
   spec.actions = data::parse_actions(training_actions(f));
-  spec.holdout_frames = f.holdout;
-  spec.holdout_subject = f.holdout_subject;
+  if (f.validation.kind == data::ValidationKind::kTails) spec.holdout_frames = f.validation.tail_frames;
+  if (f.validation.kind == data::ValidationKind::kSubject) spec.holdout_subject = f.validation.subject;
   d.set = data::build_training_set(dataset, spec, progress);
   if (holds_out(f)) {
     d.holdout = eval::holdout_test_set(d.set->holdout, eval::kHoldoutStride);
     Index windows = 0;
     for (const auto& a : d.holdout.actions) windows += static_cast<Index>(a.windows.size());
-    d.notes.push_back(
-        "held out: " +
-        (f.holdout > 0 ? "the last " + std::to_string(f.holdout) + " frames of every file"
-                       : "subject " + std::to_string(f.holdout_subject) + ", all its files") +
-        " (" + std::to_string(windows) + " windows)");
+    d.notes.push_back("validated on " + f.validation.words() + " (" + std::to_string(windows) +
+                      " windows)");
   }
   d.norm = d.set->norm;
   d.streams = static_cast<Index>(d.set->streams.size());
@@ -409,7 +446,12 @@ NetworkData load_network_data(const TrainFlags& f, ProgressSink& progress) {
     for (const auto& n : d.set->excluded) names += " " + n;
     d.notes.push_back(names);
   }
-  d.validation = eval::load_test_set(dataset, spec.actions, silent);
+  // The test subject's files are read only when asked for (docs/spec/validation.md).
+  if (f.validation.kind == data::ValidationKind::kTest) {
+    d.validation = eval::load_test_set(dataset, spec.actions, silent);
+    d.notes.push_back("validated on the " + f.validation.words() +
+                      "'s windows: reported only, never selecting a model");
+  }
   return d;
 }
 
@@ -429,6 +471,171 @@ std::shared_ptr<const data::Streams> network_streams(const NetworkData& d,
   }
   return std::make_shared<const data::MemoryStreams>(std::move(out));
 }
+
+// What a run held out of its training data: the last `frames` of every file (tails:N), or
+// subject `subject` whole (subject:S), or nothing (test, none).
+struct HeldOutPart {
+  long long frames = 0;
+  int subject = 0;
+  bool operator==(const HeldOutPart&) const = default;
+  std::string flags() const {
+    if (subject > 0) return "--validate-on subject:" + std::to_string(subject);
+    if (frames > 0) return "--validate-on tails:" + std::to_string(frames);
+    return "nothing held out (--validate-on test or none)";
+  }
+};
+
+HeldOutPart held_out_part(const TrainFlags& f) {
+  switch (f.validation.kind) {
+    case data::ValidationKind::kTails: return {f.validation.tail_frames, 0};
+    case data::ValidationKind::kSubject: return {0, f.validation.subject};
+    default: return {};
+  }
+}
+
+// What a checkpoint held out (its provenance; files from before the flags have none, which is
+// nothing). An average (erd export --average) has that of the files it averages, which must
+// agree.
+HeldOutPart holdout_of(const io::JsonValue& p, const std::string& source) {
+  if (const io::JsonValue* sources = p.find("average_of"); sources != nullptr) {
+    std::optional<HeldOutPart> shared;
+    for (const io::JsonValue& s : sources->as_array()) {
+      const io::JsonValue* own = s.find("provenance");
+      const HeldOutPart h =
+          own != nullptr && own->is_object() ? holdout_of(*own, source) : HeldOutPart{};
+      ERD_CHECK(!shared || *shared == h, ErrorKind::kInvalidArgument, source,
+                ": an average of files trained with different held-out data (",
+                shared ? shared->flags() : "", " and ", h.flags(), ")");
+      shared = h;
+    }
+    return shared.value_or(HeldOutPart{});
+  }
+  HeldOutPart out;
+  if (const io::JsonValue* h = p.find("holdout")) {
+    const auto v = h->as_uint64();
+    ERD_CHECK(v.has_value() && *v < (1ULL << 40), ErrorKind::kParse, source,
+              ": erd.provenance holdout is not a frame count");
+    out.frames = static_cast<long long>(*v);
+  }
+  if (const io::JsonValue* h = p.find("holdout_subject")) {
+    const auto v = h->as_uint64();
+    ERD_CHECK(v.has_value() && *v < 1000, ErrorKind::kParse, source,
+              ": erd.provenance holdout_subject is not a subject number");
+    out.subject = static_cast<int>(*v);
+  }
+  return out;
+}
+
+// The validations of a network run, every --validate-every iterations (docs/spec/validation.md).
+// On held-out data each is logged in holdout.csv, the best kept as best.safetensors, and
+// --patience stops on them. On the test subject (test.csv) or a store's held-out streams
+// (validation.csv) they are reported only: those never keep a model nor stop a run.
+//
+// A validation's best.safetensors is written before its rows reach holdout.csv, and both
+// right after a checkpoint of the same iteration: a run killed between them resumes from that
+// checkpoint, finds no row for it and validates it again (the same parameters, the same
+// numbers), so the log and the file agree (resume_at).
+class RunValidation {
+ public:
+  using Evaluate = std::function<std::vector<eval::ActionResult>(const eval::TestSet&)>;
+  // Writes the run's present parameters, as selected at `iteration`, to `path`.
+  using SaveBest = std::function<void(const fs::path& path, long long iteration)>;
+
+  RunValidation(const TrainFlags& f, const NetworkData& d, const fs::path& out,
+                std::optional<long long> resumed_at, bool quiet)
+      : f_(f), data_(d), best_(out / "best.safetensors"), quiet_(quiet),
+        tty_(::isatty(STDERR_FILENO) == 1) {
+    if (f.validate_every <= 0) return;
+    if (holds_out(f)) {
+      holdout_.emplace(out / "holdout.csv", resumed_at, f.patience, dist::rank() == 0);
+    } else if (f.validation.kind == data::ValidationKind::kTest || d.store) {
+      reports_ = true;
+      label_ = d.store ? "held-out streams" : f.validation.words();
+      report_ = open_run_log(out, d.store ? "validation.csv" : "test.csv", resumed_at.has_value(),
+                             resumed_at.value_or(0), "iteration,action,80,160,320,400,560,1000");
+    }
+  }
+
+  // After the training step that reached `iteration` (`done`: the run's last). Every rank
+  // validates (the windows are shared among them); rank 0 alone writes.
+  void after_step(long long iteration, bool done, const Evaluate& evaluate, const SaveBest& save) {
+    if (f_.validate_every <= 0) return;
+    // Held out: not at the end of a shorter run, so that an extended run sees the same
+    // validations as one run of its full length.
+    if (holdout_ && iteration % f_.validate_every == 0) validate_holdout(iteration, evaluate, save);
+    if (reports_ && (iteration % f_.validate_every == 0 || done)) report(iteration, evaluate);
+  }
+
+  // A resumed run whose checkpoint's validation did not reach holdout.csv does it again.
+  void resume_at(long long iteration, const Evaluate& evaluate, const SaveBest& save) {
+    if (holdout_ && holdout_->last_iteration() < iteration && iteration % f_.validate_every == 0)
+      validate_holdout(iteration, evaluate, save);
+  }
+
+  bool stopped_early() const {
+    if (!holdout_ || !holdout_->stop()) return false;
+    if (!quiet_)
+      std::cerr << "train: stopped at iteration " << holdout_->last_iteration() << ", "
+                << holdout_->last_iteration() - holdout_->best_iteration()
+                << " iterations after the lowest held-out error (iteration "
+                << holdout_->best_iteration() << "; --patience " << f_.patience << "); "
+                << best_.string() << "\n";
+    return true;
+  }
+
+ private:
+  void validate_holdout(long long iteration, const Evaluate& evaluate, const SaveBest& save) {
+    const HoldoutLog::Validation v = HoldoutLog::measure(evaluate(data_.holdout));
+    if (dist::rank() == 0 && holdout_->improves(v.score)) save(best_, iteration);
+    holdout_->record(iteration, v);
+    if (!quiet_) {
+      char line[200];
+      std::snprintf(line, sizeof line, "%s%s at %lld: score %.4f; best %.4f at %lld%s\n",
+                    tty_ ? "\r" : "", f_.validation.words().c_str(), iteration, v.score,
+                    holdout_->best_score(), holdout_->best_iteration(), tty_ ? "\033[K" : "");
+      std::cerr << line;
+    }
+  }
+
+  void report(long long iteration, const Evaluate& evaluate) {
+    std::string summary;
+    std::vector<double> mean(data::kFutureFrames, 0.0);
+    int n = 0;
+    for (const auto& r : evaluate(data_.validation)) {
+      if (!r.testable()) continue;
+      report_ << iteration << "," << r.action;
+      for (int ms : eval::kStandardHorizonsMs)
+        report_ << "," << r.mean_errors[eval::horizon_frame(ms)];
+      report_ << "\n";
+      char buf[96];
+      std::snprintf(buf, sizeof buf, " %s %.2f/%.2f/%.2f", r.action.c_str(), r.mean_errors[1],
+                    r.mean_errors[3], r.mean_errors[9]);
+      summary += buf;
+      for (Index t = 0; t < data::kFutureFrames; ++t) mean[t] += r.mean_errors[t];
+      ++n;
+    }
+    report_.flush();
+    if (quiet_ || n == 0) return;
+    // Many actions (the MLP's 15) would not fit a line: their mean stands for them.
+    if (n > 3) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, " mean of %d actions %.3f/%.3f/%.3f", n, mean[1] / n,
+                    mean[3] / n, mean[9] / n);
+      summary = buf;
+    }
+    std::cerr << (tty_ ? "\r" : "") << label_ << " at " << iteration
+              << " (80/160/400 ms, reported only):" << summary << (tty_ ? "\033[K\n" : "\n");
+  }
+
+  const TrainFlags& f_;
+  const NetworkData& data_;
+  fs::path best_;
+  bool quiet_, tty_;
+  std::optional<HoldoutLog> holdout_;
+  bool reports_ = false;
+  std::string label_;
+  std::ofstream report_;
+};
 
 // The CRBM: z-scored used dims of the training streams, CD-1 epochs, a checkpoint every
 // --checkpoint-every epochs (the file is also the model for erd eval).
@@ -585,8 +792,6 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
             " exists: pass --resume to continue that run, or choose another --out");
   ERD_CHECK(!f.resume || fs::exists(file), ErrorKind::kInvalidArgument, "--resume: ",
             file.string(), " does not exist");
-  ERD_CHECK(f.checkpoint_every >= 1, ErrorKind::kInvalidArgument,
-            "--checkpoint-every must be >= 1");
   models::MotionMlpConfig mc;
   mc.observed = f.mlp_observed;
   mc.predicted = f.mlp_predicted;
@@ -639,6 +844,15 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
     check_resumed_recipe(f, changed);
     ERD_CHECK(resumed->norm.used == norm.used, ErrorKind::kInvalidArgument, file.string(),
               ": its predicted dims differ from this data set's");
+    // The held-out data decide the training data, read before the checkpoint.
+    const HeldOutPart held =
+        resumed->provenance.empty()
+            ? HeldOutPart{}
+            : holdout_of(io::parse_json(resumed->provenance, file.string() + " (erd.provenance)"),
+                         file.string());
+    ERD_CHECK(held == held_out_part(f), ErrorKind::kInvalidArgument, file.string(),
+              " was trained with ", held.flags(), "; --resume needs the same (now ",
+              held_out_part(f).flags(), ")");
     model = std::move(resumed->models.front());
     const long long iterations = tc.iterations;
     tc = saved;
@@ -672,46 +886,32 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
               << "\n";
   }
   const bool lead = dist::rank() == 0;  // rank 0 alone writes (see run_train)
-  RunLogs logs = open_run_logs(out, resumed.has_value(), trainer.iteration(),
-                               "iteration,loss,grad_norm,lr,seconds");
-  std::ofstream& log = logs.log;
-  std::ofstream& val_log = logs.validation;
+  std::ofstream log = open_run_log(out, "log.csv", resumed.has_value(), trainer.iteration(),
+                                   "iteration,loss,grad_norm,lr,seconds");
   NullProgress silent;
-  auto validate = [&](long long iteration) {
+  const RunValidation::Evaluate evaluate = [&](const eval::TestSet& test) {
     const eval::Predictor predict = [&](const Frames& observed, Index n_future) {
       return train::mlp_predict(*model, norm, observed, n_future);
     };
-    std::vector<double> mean(data::kFutureFrames, 0.0);
-    int n = 0;
-    for (const auto& r : eval::evaluate(predict, net_data.validation, silent)) {
-      if (!r.testable()) continue;
-      val_log << iteration << "," << r.action;
-      for (int ms : eval::kStandardHorizonsMs)
-        val_log << "," << r.mean_errors[eval::horizon_frame(ms)];
-      val_log << "\n";
-      for (Index t = 0; t < data::kFutureFrames; ++t) mean[t] += r.mean_errors[t];
-      ++n;
-    }
-    val_log.flush();
-    if (!quiet && n > 0) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf,
-                    "validation at %lld, mean of %d actions (80/160/320/400/560/1000 ms): "
-                    "%.3f %.3f %.3f %.3f %.3f %.3f\n",
-                    iteration, n, mean[1] / n, mean[3] / n, mean[7] / n, mean[9] / n,
-                    mean[13] / n, mean[24] / n);
-      std::cerr << buf;
-    }
+    return eval::evaluate(predict, test, silent);
   };
+  const double fps = net_data.store ? net_data.store->info().fps : 25.0;
   auto save = [&] {
-    const double fps = net_data.store ? net_data.store->info().fps : 25.0;
     train::save_mlp(file, *model, norm,
                     {&trainer, training_provenance(f, fps, "iteration", trainer.iteration())});
   };
+  const RunValidation::SaveBest save_best = [&](const fs::path& path, long long iteration) {
+    train::save_mlp(path, *model, norm,
+                    {nullptr, training_provenance(f, fps, "iteration", iteration, kBestSelected)});
+  };
+  RunValidation validation(f, net_data, out,
+                           resumed ? std::optional<long long>(trainer.iteration()) : std::nullopt,
+                           quiet);
+  if (resumed) validation.resume_at(trainer.iteration(), evaluate, save_best);
   const auto start = std::chrono::steady_clock::now();
   const long long first = trainer.iteration();
   progress.begin("iterations", tc.iterations);
-  while (!trainer.done()) {
+  while (!trainer.done() && !validation.stopped_early()) {
     const train::MlpStepReport r = trainer.step();
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -729,60 +929,11 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
       log.flush();
       save();
     }
-    // Every rank validates (the windows are shared among them); rank 0 alone writes.
-    if (f.validate_every > 0 && (r.iteration % f.validate_every == 0 || trainer.done()))
-      validate(r.iteration);
+    validation.after_step(r.iteration, trainer.done(), evaluate, save_best);
   }
   progress.end();
   if (!quiet) std::cerr << "train: done; " << file.string() << "\n";
   return 0;
-}
-
-// What a run held out: the last `frames` of every file (--holdout), or subject `subject`
-// whole (--holdout-subject), or nothing.
-struct HeldOutPart {
-  long long frames = 0;
-  int subject = 0;
-  bool operator==(const HeldOutPart&) const = default;
-  std::string flags() const {
-    return subject > 0 ? "--holdout-subject " + std::to_string(subject)
-                       : "--holdout " + std::to_string(frames);
-  }
-};
-
-HeldOutPart held_out_part(const TrainFlags& f) { return {f.holdout, f.holdout_subject}; }
-
-// What a checkpoint held out (its provenance; files from before the flags have none, which is
-// nothing). An average (erd export --average) has that of the files it averages, which must
-// agree.
-HeldOutPart holdout_of(const io::JsonValue& p, const std::string& source) {
-  if (const io::JsonValue* sources = p.find("average_of"); sources != nullptr) {
-    std::optional<HeldOutPart> shared;
-    for (const io::JsonValue& s : sources->as_array()) {
-      const io::JsonValue* own = s.find("provenance");
-      const HeldOutPart h =
-          own != nullptr && own->is_object() ? holdout_of(*own, source) : HeldOutPart{};
-      ERD_CHECK(!shared || *shared == h, ErrorKind::kInvalidArgument, source,
-                ": an average of files trained with different held-out data (",
-                shared ? shared->flags() : "", " and ", h.flags(), ")");
-      shared = h;
-    }
-    return shared.value_or(HeldOutPart{});
-  }
-  HeldOutPart out;
-  if (const io::JsonValue* h = p.find("holdout")) {
-    const auto v = h->as_uint64();
-    ERD_CHECK(v.has_value() && *v < (1ULL << 40), ErrorKind::kParse, source,
-              ": erd.provenance holdout is not a frame count");
-    out.frames = static_cast<long long>(*v);
-  }
-  if (const io::JsonValue* h = p.find("holdout_subject")) {
-    const auto v = h->as_uint64();
-    ERD_CHECK(v.has_value() && *v < 1000, ErrorKind::kParse, source,
-              ": erd.provenance holdout_subject is not a subject number");
-    out.subject = static_cast<int>(*v);
-  }
-  return out;
 }
 
 HeldOutPart saved_holdout(const train::LoadedModel& m, const std::string& source) {
@@ -821,25 +972,23 @@ void start_fine_tune(const TrainFlags& f, const train::LoadedModel& start, Netwo
 
 }  // namespace
 
-int run_train(const TrainFlags& f, bool quiet) {
-  ERD_CHECK(f.store.empty() || (f.model != "crbm" && f.model != "gpdm"), ErrorKind::kInvalidArgument,
-            "--store: the ", f.model, " trains on Human3.6M only (its reference recipe); use erd, "
-            "erd-gmm, lstm3lr or mlp");
-  ERD_CHECK(f.holdout_subject == 0 || f.holdout == 0, ErrorKind::kInvalidArgument,
-            "--holdout-subject and --holdout: hold out a subject or the tails of every file, "
-            "not both");
-  // Both held-out flags select on held-out data of Human3.6M; one set of checks names either.
-  const char* held_out_flag = f.holdout_subject > 0 ? "--holdout-subject" : "--holdout";
-  ERD_CHECK(!holds_out(f) || (f.model != "crbm" && f.model != "gpdm" && f.model != "mlp"),
-            ErrorKind::kInvalidArgument, held_out_flag, ": early stopping is for erd, erd-gmm "
-            "and lstm3lr (the ", f.model, " has no use for it)");
-  ERD_CHECK(!holds_out(f) || f.store.empty(), ErrorKind::kInvalidArgument, held_out_flag,
-            ": a --store has its own held-out streams (erd dataset --test)");
-  ERD_CHECK(f.holdout == 0 || f.holdout >= 150, ErrorKind::kInvalidArgument,
-            "--holdout ", f.holdout, ": a held-out window needs 150 frames (50 observed, 100 "
-            "predicted)");
+int run_train(const TrainFlags& given_flags, bool quiet) {
+  ERD_CHECK(given_flags.store.empty() || (given_flags.model != "crbm" && given_flags.model != "gpdm"),
+            ErrorKind::kInvalidArgument, "--store: the ", given_flags.model,
+            " trains on Human3.6M only (its reference recipe); use erd, erd-gmm, lstm3lr or mlp");
+  TrainFlags f = given_flags;
+  f.validation = resolve_validation(given_flags);
   ERD_CHECK(f.patience == 0 || holds_out(f), ErrorKind::kInvalidArgument,
-            "--patience needs --holdout or --holdout-subject (the data it stops on)");
+            "--patience needs held-out data to stop on (--validate-on tails:N or subject:S; now ",
+            f.validation.spec(), ")");
+  ERD_CHECK(f.checkpoint_every >= 1, ErrorKind::kInvalidArgument,
+            "--checkpoint-every must be >= 1");
+  // best.safetensors is written only where a checkpoint is, so that a resumed run can
+  // always redo the last validation from its checkpoint (RunValidation).
+  ERD_CHECK(!holds_out(f) || f.validate_every % f.checkpoint_every == 0,
+            ErrorKind::kInvalidArgument, "--validate-on ", f.validation.spec(),
+            " needs --validate-every to be a multiple of --checkpoint-every (now ",
+            f.validate_every, " and ", f.checkpoint_every, ")");
   ERD_CHECK(f.keep_every == 0 || (f.model != "crbm" && f.model != "gpdm" && f.model != "mlp"),
             ErrorKind::kInvalidArgument, "--keep-every: snapshots are for erd, erd-gmm and "
             "lstm3lr (the ", f.model, " writes its checkpoints only)");
@@ -873,13 +1022,6 @@ int run_train(const TrainFlags& f, bool quiet) {
   }
   tc.seed = f.seed;
   tc.init = f.init;
-  ERD_CHECK(f.checkpoint_every >= 1, ErrorKind::kInvalidArgument,
-            "--checkpoint-every must be >= 1");
-  // best.safetensors is written only where a checkpoint is, so that a resumed run can
-  // always redo the last validation from its checkpoint (see validate_holdout).
-  ERD_CHECK(!holds_out(f) || (f.validate_every > 0 && f.validate_every % f.checkpoint_every == 0),
-            ErrorKind::kInvalidArgument, "--holdout needs --validate-every to be a multiple of "
-            "--checkpoint-every (now ", f.validate_every, " and ", f.checkpoint_every, ")");
   const fs::path out = f.out.empty() ? fs::path("runs") / f.model : fs::path(f.out);
   const fs::path checkpoint = out / "checkpoint.safetensors";
   ERD_CHECK(f.resume || !fs::exists(checkpoint), ErrorKind::kInvalidArgument, checkpoint.string(),
@@ -959,91 +1101,37 @@ int run_train(const TrainFlags& f, bool quiet) {
               << "\n";
   }
 
-  // Under mpirun, rank 0 alone writes the logs and checkpoints and validates.
+  // Under mpirun, rank 0 alone writes the logs and checkpoints.
   const bool lead = dist::rank() == 0;
-  RunLogs logs = open_run_logs(out, resumed.has_value(), trainer.state().iteration,
-                               "iteration,loss,grad_norm,lr,noise,seconds");
-  std::ofstream& log = logs.log;
-  std::ofstream& val_log = logs.validation;
-
+  std::ofstream log = open_run_log(out, "log.csv", resumed.has_value(), trainer.state().iteration,
+                                   "iteration,loss,grad_norm,lr,noise,seconds");
   const bool tty = ::isatty(STDERR_FILENO) == 1;
-  // Validation on the standard test windows of the training actions.
   NullProgress silent;
   // The windows of an action go through the network together (one GEMM a step, not one
   // matrix-vector product a window): the same numbers up to float rounding.
-  auto evaluate = [&](const eval::TestSet& test) {
+  const RunValidation::Evaluate evaluate = [&](const eval::TestSet& test) {
     const eval::Metric euler[] = {eval::Metric::kEuler};
     return eval::evaluate_metrics(model_predictor(*model, norm), test, euler, silent,
                                   model_batch_predictor(*model, norm))
         .front();
-  };
-  auto validate = [&](long long iteration) {
-    std::string summary;
-    for (const auto& r : evaluate(net_data.validation)) {
-      if (!r.testable()) continue;
-      val_log << iteration << "," << r.action;
-      for (int ms : eval::kStandardHorizonsMs)
-        val_log << "," << r.mean_errors[eval::horizon_frame(ms)];
-      val_log << "\n";
-      char buf[96];
-      std::snprintf(buf, sizeof buf, " %s %.2f/%.2f/%.2f", r.action.c_str(), r.mean_errors[1],
-                    r.mean_errors[3], r.mean_errors[9]);
-      summary += buf;
-    }
-    val_log.flush();
-    if (!quiet) {
-      std::cerr << (tty ? "\r" : "") << "validation at " << iteration
-                << " (80/160/400 ms):" << summary << (tty ? "\033[K\n" : "\n");
-    }
   };
   const double fps = net_data.store ? net_data.store->info().fps : 25.0;
   auto save = [&](const fs::path& path) {
     train::save_model(path, *model, norm,
                       {&trainer, training_provenance(f, fps, "iteration", trainer.state().iteration)});
   };
-
-  // Early stopping on the held-out tails. A validation's best.safetensors is written before
-  // its rows reach holdout.csv, and both right after a checkpoint of the same iteration: a
-  // run killed between them resumes from that checkpoint, finds no row for it and validates
-  // it again (the same parameters, the same numbers), so the log and the file agree.
-  std::optional<HoldoutLog> holdout;
-  if (holds_out(f))
-    holdout.emplace(out / "holdout.csv",
-                    resumed ? std::optional<long long>(trainer.state().iteration) : std::nullopt,
-                    f.patience, lead);
-  const fs::path best = out / "best.safetensors";
-  auto validate_holdout = [&](long long iteration) {
-    const HoldoutLog::Validation validation = HoldoutLog::measure(evaluate(net_data.holdout));
-    const double score = validation.score;
-    if (lead && holdout->improves(score))
-      train::save_model(best, *model, norm,
-                        {nullptr, training_provenance(f, fps, "iteration", iteration)});
-    holdout->record(iteration, validation);
-    if (!quiet) {
-      char line[160];
-      std::snprintf(line, sizeof line, "%sheld out at %lld: score %.4f; best %.4f at %lld%s\n",
-                    tty ? "\r" : "", iteration, score, holdout->best_score(),
-                    holdout->best_iteration(), tty ? "\033[K" : "");
-      std::cerr << line;
-    }
+  const RunValidation::SaveBest save_best = [&](const fs::path& path, long long iteration) {
+    train::save_model(path, *model, norm,
+                      {nullptr, training_provenance(f, fps, "iteration", iteration, kBestSelected)});
   };
-  if (holdout && resumed && holdout->last_iteration() < trainer.state().iteration &&
-      trainer.state().iteration % f.validate_every == 0)
-    validate_holdout(trainer.state().iteration);
-  auto stopped_early = [&] {
-    if (!holdout || !holdout->stop()) return false;
-    if (!quiet)
-      std::cerr << "train: stopped at iteration " << holdout->last_iteration() << ", "
-                << holdout->last_iteration() - holdout->best_iteration()
-                << " iterations after the lowest held-out error (iteration "
-                << holdout->best_iteration() << "; --patience " << f.patience << "); "
-                << best.string() << "\n";
-    return true;
-  };
+  RunValidation validation(
+      f, net_data, out,
+      resumed ? std::optional<long long>(trainer.state().iteration) : std::nullopt, quiet);
+  if (resumed) validation.resume_at(trainer.state().iteration, evaluate, save_best);
 
   const auto start = std::chrono::steady_clock::now();
   const long long first = trainer.state().iteration;
-  while (!trainer.done() && !stopped_early()) {
+  while (!trainer.done() && !validation.stopped_early()) {
     const train::StepReport r = trainer.step();
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -1069,12 +1157,7 @@ int run_train(const TrainFlags& f, bool quiet) {
       train::save_model(out / ("snapshot-" + std::to_string(r.iteration) + ".safetensors"), *model,
                         norm, {nullptr, training_provenance(f, fps, "iteration", r.iteration)});
     }
-    // Every rank validates (the windows are shared among them); rank 0 alone writes.
-    if (f.validate_every > 0 && (r.iteration % f.validate_every == 0 || trainer.done()))
-      validate(r.iteration);
-    // Not at the end of a shorter run: an extended run must see the same validations as
-    // one run of its full length.
-    if (holdout && r.iteration % f.validate_every == 0) validate_holdout(r.iteration);
+    validation.after_step(r.iteration, trainer.done(), evaluate, save_best);
   }
   if (!quiet && tty) std::cerr << "\n";
   if (!quiet && dist::size() > 1 && trainer.state().iteration > first) {

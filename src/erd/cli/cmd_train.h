@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "erd/cli/data_flags.h"
+#include "erd/data/validation_split.h"
 
 namespace erd::cli {
 
@@ -45,12 +46,16 @@ struct TrainFlags {
   // (the ERD family; erd export --average makes one network of several).
   long long keep_every = 0;
   long long validate_every = 250;
-  // Early stopping (erd, erd-gmm, lstm3lr): 25 fps frames held out at the end of every
-  // training file, validated on every --validate-every iterations; best.safetensors keeps
-  // the parameters of the lowest held-out score. patience > 0 stops that many iterations
-  // after the last improvement.
+  // What a network validates on every --validate-every iterations (data/validation_split.h,
+  // docs/spec/validation.md): empty is the default, held-out subject 9 for the Human3.6M
+  // networks. --holdout N and --holdout-subject S are the older spellings of tails:N and
+  // subject:S. run_train resolves the three into `validation`. On held-out data, best.safetensors keeps
+  // the parameters of the lowest held-out score, and patience > 0 stops the run that many
+  // iterations after the last improvement.
+  std::string validate_on;
   long long holdout = 0;
   int holdout_subject = 0;
+  data::ValidationSplit validation;  // resolved by run_train
   long long patience = 0;
   long long epochs = 2000;  // --model crbm: epochs of CD-1 (the reference's 2000)
   long long crbm_hidden = 150;

@@ -13,6 +13,7 @@
 #include "erd/cli/run_log.h"
 #include "erd/core/error.h"
 #include "erd/data/h36m.h"
+#include "erd/data/validation_split.h"
 #include "erd/io/json.h"
 #include "erd/train/pose_training.h"
 #include "erd/train/video_erd_training.h"
@@ -53,12 +54,15 @@ CLI::App* add_video_train(CLI::App& app, VideoTrainFlags& f) {
                   "a multiple of --checkpoint-every")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option("--validate-on", f.validate_on,
+                  "subject:S leaves training subject S (1, 6, 7, 8, 9 or 11) out of training and "
+                  "keeps the parameters of its best PCK@0.2 (all joints; ties: the lower loss) as "
+                  "best.safetensors, every validation logged in holdout.csv; test scores the test "
+                  "subject's clips (--test-clips, else --holdout-clips of them) into test.csv, "
+                  "reported only; none: neither. Default subject:9 (docs/spec/validation.md)");
   cmd->add_option("--holdout-subject", f.holdout_subject,
-                  "Leave this training subject (1, 6, 7, 8, 9 or 11) out of training and keep the "
-                  "parameters of its best PCK@0.2 (all joints; ties: the lower loss) as "
-                  "best.safetensors, every validation logged in holdout.csv; 0: none")
-      ->check(CLI::Range(0, 11))
-      ->capture_default_str();
+                  "The older spelling of --validate-on subject:S")
+      ->check(CLI::IsMember({1, 6, 7, 8, 9, 11}));
   cmd->add_option("--holdout-clips", f.holdout_clips,
                   "Clips of --clip-steps frames of the --holdout-subject, drawn once from --seed, "
                   "without jitter (the PF scores their frames one by one, the same crops)")
@@ -312,6 +316,10 @@ std::string provenance_json(const VideoTrainFlags& f, std::uint64_t seed, long l
     members.emplace_back("holdout_subject", JsonValue::integer(f.holdout_subject));
     members.emplace_back("holdout_clips", JsonValue::integer(f.holdout_clips));
   }
+  members.emplace_back("validated_on",
+                       JsonValue::string(f.holdout_subject > 0 ? "subject:" + std::to_string(f.holdout_subject)
+                                         : f.test_clips > 0    ? "test"
+                                                               : "none"));
   if (f.task != "pf") {
     if (f.freeze_encoder > 0) members.emplace_back("freeze_encoder", JsonValue::integer(f.freeze_encoder));
     if (f.encoder_lr_scale != 1.0) members.emplace_back("encoder_lr_scale", JsonValue::number(f.encoder_lr_scale));
@@ -485,8 +493,32 @@ int run_erd(const VideoTrainFlags& f, const std::filesystem::path& out, bool qui
 
 }  // namespace
 
-int run_video_train(const VideoTrainFlags& f, bool quiet) {
+namespace {
+
+// --validate-on and its older spelling --holdout-subject, resolved into the flags the tasks
+// read: holdout_subject (0: none) and test_clips (docs/spec/validation.md).
+VideoTrainFlags resolve_validation(const VideoTrainFlags& given) {
+  VideoTrainFlags f = given;
+  ERD_CHECK(given.validate_on.empty() || given.holdout_subject == 0, ErrorKind::kInvalidArgument,
+            "--validate-on and --holdout-subject: one validation choice at a time (--holdout-subject "
+            "S is --validate-on subject:S)");
+  if (given.holdout_subject > 0) return f;
+  const data::ValidationSplit v = given.validate_on.empty()
+                                      ? data::default_validation_split()
+                                      : data::parse_validation_split(given.validate_on);
+  ERD_CHECK(v.kind != data::ValidationKind::kTails, ErrorKind::kInvalidArgument, "--validate-on ",
+            given.validate_on, ": video-train holds out subjects, not tails (its clips are drawn "
+            "from whole sequences); subject:S, test or none");
+  if (v.kind == data::ValidationKind::kSubject) f.holdout_subject = v.subject;
+  if (v.kind == data::ValidationKind::kTest && f.test_clips == 0) f.test_clips = f.holdout_clips;
+  return f;
+}
+
+}  // namespace
+
+int run_video_train(const VideoTrainFlags& given, bool quiet) {
   namespace fs = std::filesystem;
+  const VideoTrainFlags f = resolve_validation(given);
   const fs::path out(f.out), file = out / "checkpoint.safetensors";
   ERD_CHECK(f.resume || !fs::exists(file), ErrorKind::kInvalidArgument, file.string(),
             " exists: pass --resume to continue that run, or choose another --out");
@@ -501,7 +533,8 @@ int run_video_train(const VideoTrainFlags& f, bool quiet) {
   // best.safetensors is written only where a checkpoint is, so that a resumed run can always
   // redo the last validation from its checkpoint (see train_loop).
   ERD_CHECK(f.holdout_subject == 0 || f.validate_every % f.checkpoint_every == 0, ErrorKind::kInvalidArgument,
-            "--holdout-subject needs --validate-every to be a multiple of --checkpoint-every (now ",
+            "--validate-on subject:", f.holdout_subject,
+            " needs --validate-every to be a multiple of --checkpoint-every (now ",
             f.validate_every, " and ", f.checkpoint_every, ")");
   return f.task == "pf" ? run_pf(f, out, quiet) : run_erd(f, out, quiet);
 }

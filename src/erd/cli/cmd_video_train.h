@@ -44,7 +44,7 @@ struct VideoTrainFlags {
   long long decoder = 512;
   bool head = false;  // the PF's conv6 maps added to the decoder's (ours)
   long long test_clips = 0;  // the test subject's loss, reported only (0: off)
-  long long validate_every = 100;
+  long long validate_every = 250;  // = --checkpoint-every: validations fall on checkpoints
   long long pool = 0;  // the small-data run: training clips cut from this many fixed videos
   long long pool_frames = 50;
   long long freeze_encoder = 0;   // steps that train only the new layers
@@ -52,6 +52,9 @@ struct VideoTrainFlags {
   long long reduce = 0;           // a 1x1 conv of CONV5 to this many channels, unpooled (0: pooled)
   bool no_context = false;        // the LSTM state reset at every frame (the control)
   // Every task: model selection on a training subject left out of training (0: none).
+  // --validate-on (docs/spec/validation.md): subject:S sets it, test the test clips, none
+  // neither; without it, or --holdout-subject, subject 9.
+  std::string validate_on;
   int holdout_subject = 0;
   long long holdout_clips = 8;
   video::RenderOptions render;  // the same flags as erd video-render

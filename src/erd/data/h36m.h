@@ -94,4 +94,11 @@ class H36mDataset {
 std::vector<std::size_t> find_duplicates(const std::vector<Motion>& train,
                                          const std::vector<Motion>& test);
 
+// Those training files of the release, by name, as find_duplicates finds them over every
+// subject and action (tests/data/h36m_test.cpp checks the list against the data). A training
+// set drops them by this list, so that building it reads no subject-5 file: a trainer that
+// validates on held-out training data then touches the test subject nowhere
+// (docs/spec/validation.md).
+const std::vector<SequenceId>& known_test_duplicates();
+
 }  // namespace erd::data

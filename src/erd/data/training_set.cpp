@@ -28,20 +28,15 @@ TrainingSet build_training_set(const H36mDataset& dataset, const TrainingSetSpec
                     spec.subjects.end(),
             ErrorKind::kInvalidArgument, "training set: subject ", spec.holdout_subject,
             " is not a training subject");
-  std::vector<Motion> raw = dataset.load_all(ids, progress);
   if (spec.drop_test_duplicates) {
-    std::vector<SequenceId> test_ids;
-    for (const auto& id : H36mDataset::sequences({kTestSubject}, spec.actions)) {
-      if (dataset.has(id)) test_ids.push_back(id);
-    }
-    NullProgress quiet;
-    const auto dups = find_duplicates(raw, dataset.load_all(test_ids, quiet));
-    for (auto it = dups.rbegin(); it != dups.rend(); ++it) {
-      out.excluded.insert(out.excluded.begin(), raw[*it].name);
-      raw.erase(raw.begin() + static_cast<std::ptrdiff_t>(*it));
-      ids.erase(ids.begin() + static_cast<std::ptrdiff_t>(*it));
-    }
+    const auto& dups = known_test_duplicates();
+    std::erase_if(ids, [&](const SequenceId& id) {
+      const bool dup = std::find(dups.begin(), dups.end(), id) != dups.end();
+      if (dup) out.excluded.push_back(sequence_name(id));
+      return dup;
+    });
   }
+  std::vector<Motion> raw = dataset.load_all(ids, progress);
   // A held-out subject's files are the held-out data whole (the cut at frame 0 below).
   std::vector<Motion> tails;
   std::vector<SequenceId> tail_ids;
