@@ -30,4 +30,4 @@ if [ "$ranks" -gt 1 ] && command -v mpirun > /dev/null; then
        --oversubscribe build/erd)
 fi
 "${erd[@]}" --threads 1 eval -q --model "$models" --actions all --protocol srnn8,w256,all --stride 10 \
-  --metric euler,mpjpe "${notes[@]}" --results results --name protocols
+  --metric euler,mpjpe22 "${notes[@]}" --results results --name protocols

@@ -3,7 +3,8 @@
 # files its CMake package insists on, only recommended by libdnnl-dev; clang-14 and its
 # runtime for the sanitizer and fuzzing build, ffmpeg for MP4, blender and three.js under
 # node for the BVH integration tests, ccache so that CI's three builds of a fresh clone reuse
-# the objects of the last one); with --bench also what
+# the objects of the last one; pybind11 and the Python headers for the Python module,
+# docs/python.md); with --bench also what
 # the side-by-side benchmarks run (PyTorch, GNU time). Idempotent: when everything is
 # present it does nothing (no apt-get update).
 set -euo pipefail
@@ -13,7 +14,7 @@ packages=(
   libgtest-dev libgmock-dev
   libopencv-video-dev
   libdnnl-dev ocl-icd-opencl-dev
-  zstd python3 python3-numpy
+  zstd python3 python3-numpy python3-dev pybind11-dev python3-pybind11
   assimp-testmodels
   clang-14 libclang-rt-14-dev
   libopenmpi-dev openmpi-bin

@@ -20,6 +20,6 @@ cp runs/mlp/log.csv models/mlp.log.csv
 cp runs/mlp/test.csv models/mlp.validation.csv  # the shipped file's name for its test monitoring
 # results/mlp.{md,csv,json}: the standard 8 and the 256 windows, Euler and MPJPE.
 build/erd --threads 1 eval --model models/mlp.safetensors,zero-velocity --actions all \
-  --protocol srnn8,w256 --metric euler,mpjpe --compare hisrepitself \
+  --protocol srnn8,w256 --metric euler,mpjpe22 --compare hisrepitself \
   --note "mlp: the all-MLP model of scripts/train_mlp.sh (siMLPe-style, 131,712 parameters), the final iterate of 20,000; no model selection on these windows" \
   --results results --name mlp

@@ -80,6 +80,6 @@ build/erd export --half --model "$plain" --out runs/mlp-ensemble-plain.safetenso
 # seed-to-seed spread the averaging removes).
 build/erd --threads 1 eval \
   --model "models/mlp-ensemble.safetensors,runs/mlp-ensemble5.safetensors,runs/mlp-ensemble-plain.safetensors,$tuned,$plain" \
-  --actions all --protocol srnn8,w256 --metric euler,mpjpe --compare hisrepitself \
+  --actions all --protocol srnn8,w256 --metric euler,mpjpe22 --compare hisrepitself \
   --note "mlp-ensemble: seven all-MLP models, each models/mlp.safetensors's recipe with seeds 1 to 7 (20,000 iterations; runs/mlp-seed2 to runs/mlp-seed7 are F32 checkpoints, not shipped) fine-tuned 3000 iterations with two rollout passes per window (runs/mlp-rollout-seed1 to 7), averaged pass by pass; runs/mlp-ensemble5 is its first five (shipped before seeds 6 and 7), runs/mlp-ensemble-plain the seven before the fine-tune. The fine-tune was adopted after one seed's comparison on these windows (seed 2 against 3000 more plain iterations), and seven members replaced five by the lower sum of the six 256-window means (a rule fixed before the seven were evaluated); otherwise no model selection on them" \
   --results results --name mlp_ensemble

@@ -57,8 +57,9 @@ CLI::App* add_eval(CLI::App& app, EvalFlags& flags) {
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   cmd->add_option("--metric", flags.metric,
-                  "euler (Euler-angle error, radians), mpjpe (mean joint position error, mm), or "
-                  "both: euler,mpjpe")
+                  "euler (Euler-angle error, radians), mpjpe (mean joint position error, mm, in "
+                  "the literature's 32-joint form, docs/spec/mpjpe.md), mpjpe22 (its mean over "
+                  "the 22 predicted joints), or several: euler,mpjpe")
       ->capture_default_str();
   add_report_output_flags(*cmd, flags.format, flags.decimals, flags.out, flags.results, flags.name);
   cmd->add_option("--ngram-train", flags.predictor.ngram_train,
@@ -210,9 +211,11 @@ int run_eval(const EvalFlags& flags, bool quiet) {
     window_protocols = {eval::WindowProtocol::kStore};
     data_source = *flags.store;
     ERD_CHECK(store->info().skeleton_bvh.empty() ||
-                  std::find(metrics.begin(), metrics.end(), eval::Metric::kMpjpe) == metrics.end(),
+                  std::all_of(metrics.begin(), metrics.end(),
+                              [](eval::Metric m) { return m == eval::Metric::kEuler; }),
               ErrorKind::kInvalidArgument,
-              "--metric mpjpe uses the Human3.6M skeleton; this data set has its own (use euler)");
+              "--metric mpjpe and mpjpe22 use the Human3.6M skeleton; this data set has its own "
+              "(use euler)");
   } else {
     const auto data_dir = data::resolve_data_dir(flags.data.data);
     dataset.emplace(data_dir);

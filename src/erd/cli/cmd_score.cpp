@@ -36,8 +36,9 @@ CLI::App* add_score(CLI::App& app, ScoreFlags& flags) {
                   "Comma-separated actions, or all; each testable one needs its array")
       ->capture_default_str();
   cmd->add_option("--metric", flags.metric,
-                  "euler (Euler-angle error, radians), mpjpe (mean joint position error, mm), or "
-                  "both: euler,mpjpe")
+                  "euler (Euler-angle error, radians), mpjpe (mean joint position error, mm, in "
+                  "the literature's 32-joint form, docs/spec/mpjpe.md), mpjpe22 (its mean over "
+                  "the 22 predicted joints), or several: euler,mpjpe")
       ->capture_default_str();
   cmd->add_option("--horizons", flags.horizons,
                   "Milliseconds after the last observed frame (multiples of 40 up to 4000), or all")

@@ -2,19 +2,24 @@
 //
 // Mean per-joint position error (millimetres) of exp-map predictions, through our forward
 // kinematics (kinematics/forward_kinematics.h, the corrected form of protocol.md 8.2) on the
-// root-relative pose (dims 0-5 ignored: G_0 = I, p_0 = 0), as the later literature scores
-// Human3.6M in 3-D (LTD, HisRepItself).
+// root-relative pose (dims 0-5 set aside: G_0 = I, p_0 = 0), in two forms
+// (docs/spec/mpjpe.md):
 //
-// Joints: the 22 that the literature predicts (HisRepItself `dim_used`): all but the hips
-// and the three joints whose position a zero root fixes (0, 1, 6, 11) and the six that sit
-// exactly on another joint (16, 20, 23, 24, 28, 31). The literature's printed means divide
-// by 32 after copying the ground truth into the four fixed joints and the twins into the six
-// duplicates; we average over the 22 joints that carry information. Ours is therefore
-// larger than that form (by at most 32/22) and not comparable to it digit for digit.
+// - mpjpe_frame_errors: the form the motion-prediction literature prints since 2019 (LTD,
+//   HisRepItself, MSR-GCN, PGBIG, siMLPe, EqMotion all share the evaluation code). A model
+//   predicts 22 joints (kMpjpeJoints); the other 10 are filled as that code fills them, the
+//   four that a zero root fixes (0, 1, 6, 11) from the ground truth and the six that sit
+//   on another joint (16, 20, 23, 24, 28, 31) from their twins in the prediction (13, 19,
+//   22, 13, 27, 30); the error is the mean over all 32 joints. Our numbers in this form
+//   sit digit for digit beside the papers'.
+// - mpjpe22_frame_errors: the mean over the 22 predicted joints alone, the joints that carry
+//   information; larger than the literature's form, by at most 32/22.
 #pragma once
 
 #include <array>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "erd/core/frames.h"
 
@@ -22,8 +27,18 @@ namespace erd::eval {
 
 inline constexpr std::array<int, 22> kMpjpeJoints = {2,  3,  4,  5,  7,  8,  9,  10, 12, 13, 14,
                                                      15, 17, 18, 19, 21, 22, 25, 26, 27, 29, 30};
+// The joints fixed by a zero root, and the duplicated joints with their twins.
+inline constexpr std::array<int, 4> kMpjpeFixedJoints = {0, 1, 6, 11};
+inline constexpr std::array<int, 6> kMpjpeDuplicates = {16, 20, 23, 24, 28, 31};
+inline constexpr std::array<int, 6> kMpjpeTwins = {13, 19, 22, 13, 27, 30};
+
+// One frame in the literature's form: gt and pred are the 32 joint positions (mm); pred's
+// fixed joints are taken from gt and its duplicates from its twins before the mean.
+double mpjpe_literature(const std::vector<Eigen::Vector3d>& gt,
+                        const std::vector<Eigen::Vector3d>& pred);
 
 // e(t) for t = 0 .. T-1 of one window, mm. gt and pred: [T, 99] exp-map frames.
 std::vector<double> mpjpe_frame_errors(const Frames& gt, const Frames& pred);
+std::vector<double> mpjpe22_frame_errors(const Frames& gt, const Frames& pred);
 
 }  // namespace erd::eval

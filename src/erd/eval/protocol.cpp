@@ -42,20 +42,32 @@ WindowProtocol parse_window_protocol(const std::string& name) {
               "w256 (256 windows, HisRepItself) or all (every start, --stride apart)");
 }
 
-std::string metric_name(Metric m) { return m == Metric::kEuler ? "euler" : "mpjpe"; }
+std::string metric_name(Metric m) {
+  switch (m) {
+    case Metric::kEuler: return "euler";
+    case Metric::kMpjpe: return "mpjpe";
+    case Metric::kMpjpe22: break;
+  }
+  return "mpjpe22";
+}
 
 Metric parse_metric(const std::string& name) {
   if (name == "euler") return Metric::kEuler;
   if (name == "mpjpe") return Metric::kMpjpe;
-  throw Error(ErrorKind::kInvalidArgument, "metric \"" + name +
-                                               "\": expected euler (Euler-angle error, radians) or "
-                                               "mpjpe (mean joint position error, mm)");
+  if (name == "mpjpe22") return Metric::kMpjpe22;
+  throw Error(ErrorKind::kInvalidArgument,
+              "metric \"" + name +
+                  "\": expected euler (Euler-angle error, radians), mpjpe (mean joint position "
+                  "error, mm, the literature's 32-joint form) or mpjpe22 (its mean over the 22 "
+                  "predicted joints)");
 }
 
 std::string describe(const TestProtocol& p) {
-  std::string out = p.metric == Metric::kEuler
-                        ? "Euler-angle error (radians)"
-                        : "MPJPE (mm, 22 joints, root-relative, our forward kinematics)";
+  std::string out =
+      p.metric == Metric::kEuler   ? "Euler-angle error (radians)"
+      : p.metric == Metric::kMpjpe ? "MPJPE (mm, the literature's form: 32 joints, the 10 not "
+                                     "predicted filled as its code fills them; root-relative)"
+                                   : "MPJPE22 (mm, the mean over the 22 predicted joints, root-relative)";
   switch (p.windows) {
     case WindowProtocol::kSrnn8:
       out += ", standard protocol (srnn8): subject 5, 8 windows per action";
@@ -289,7 +301,8 @@ std::vector<ActionResult> evaluate_action_metrics(const Predictor& predictor,
             r.joint_sq_sums[k] += on_sum_grid(e.joint_sq[k]);
           r.window_errors.push_back(std::move(e.frame));
         } else {
-          r.window_errors.push_back(mpjpe_frame_errors(t, p));
+          r.window_errors.push_back(metrics[m] == Metric::kMpjpe ? mpjpe_frame_errors(t, p)
+                                                                 : mpjpe22_frame_errors(t, p));
         }
         for (Index f = 0; f < data::kFutureFrames; ++f)
           r.mean_errors[f] += r.window_errors.back()[f];

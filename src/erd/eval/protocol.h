@@ -41,7 +41,9 @@ Index horizon_frame(int ms);
 // chosen by `erd eval --store`, not by name. kHoldout: the held-out tails of the Human3.6M
 // training files (holdout_test_set; erd train --holdout, erd eval --holdout).
 enum class WindowProtocol { kSrnn8, kW256, kAll, kStore, kHoldout };
-enum class Metric { kEuler, kMpjpe };
+// kMpjpe: the literature's 32-joint form; kMpjpe22: the mean over the 22 predicted joints
+// (eval/mpjpe.h).
+enum class Metric { kEuler, kMpjpe, kMpjpe22 };
 
 struct TestProtocol {
   WindowProtocol windows = WindowProtocol::kSrnn8;
@@ -49,7 +51,7 @@ struct TestProtocol {
   Metric metric = Metric::kEuler;
 };
 
-// "srnn8", "w256", "all"; "euler", "mpjpe". parse_* throw kInvalidArgument naming the choices.
+// "srnn8", "w256", "all"; "euler", "mpjpe", "mpjpe22". parse_* throw kInvalidArgument naming the choices.
 std::string window_protocol_name(WindowProtocol p);
 WindowProtocol parse_window_protocol(const std::string& name);
 std::string metric_name(Metric m);
