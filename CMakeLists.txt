@@ -19,6 +19,13 @@ option(ERD_FUZZ "Build the libFuzzer targets (clang; with ASan and UBSan)" OFF)
 # Data-parallel training and evaluation over MPI (core/dist.h) when Open MPI is installed
 # (Debian: libopenmpi-dev openmpi-bin); without it erd runs as one process.
 option(ERD_WITH_MPI "Build with MPI if it is found" ON)
+# The Python module `erd` (python/, docs/python.md), built with pybind11 (Debian: pybind11-dev
+# python3-pybind11) for Debian's interpreter with numpy (python3-numpy, python3-dev). AUTO
+# builds it when those are found, ON fails the configure when they are not, OFF leaves it out.
+# Not an option(): a cached OFF from a configure before the packages were installed would
+# keep it off for good.
+set(ERD_WITH_PYTHON AUTO CACHE STRING "Build the Python module erd: AUTO, ON or OFF")
+set_property(CACHE ERD_WITH_PYTHON PROPERTY STRINGS AUTO ON OFF)
 
 # ccache when installed (scripts/setup.sh installs it): CI builds a fresh clone three times
 # (Release, ASan + UBSan, TSan); with paths taken relative to the source tree and the working
@@ -78,7 +85,47 @@ else()
   message(STATUS "erd: building without MPI")
 endif()
 
+set(ERD_PYTHON OFF)
+if(NOT ERD_WITH_PYTHON STREQUAL "OFF" AND NOT ERD_FUZZ)
+  # Debian's interpreter rather than a pyenv or virtualenv python3 earlier on PATH: the
+  # python3-numpy and python3-pybind11 the module is built and tested against are its.
+  # -DPython3_EXECUTABLE=... picks another.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 3.8 COMPONENTS Interpreter Development.Module NumPy QUIET)
+  # Only with Python3 found: otherwise pybind11's config runs its own search for Python, which
+  # fails the configure instead of reporting that the module cannot be built.
+  if(Python3_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(ERD_PYTHON ON)
+  elseif(ERD_WITH_PYTHON STREQUAL "ON")
+    message(FATAL_ERROR "ERD_WITH_PYTHON=ON needs python3-dev, python3-numpy, pybind11-dev and "
+                        "python3-pybind11 (scripts/setup.sh installs them)")
+  endif()
+endif()
+if(ERD_PYTHON)
+  message(STATUS "erd: building the Python module (${Python3_EXECUTABLE} ${Python3_VERSION}, "
+                 "numpy ${Python3_NumPy_VERSION}, pybind11 ${pybind11_VERSION})")
+  # The static module libraries go into the module's shared object, so they need
+  # position-independent code; the tests and benchmarks, defined later, keep the default.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+elseif(ERD_WITH_PYTHON STREQUAL "OFF" OR ERD_FUZZ)
+  message(STATUS "erd: building without the Python module (ERD_WITH_PYTHON=OFF, or ERD_FUZZ)")
+else()
+  message(STATUS "erd: building without the Python module: python3-dev, python3-numpy, "
+                 "pybind11-dev or python3-pybind11 not found for ${Python3_EXECUTABLE}")
+endif()
+
 add_subdirectory(src/erd)
+if(ERD_PYTHON)
+  # The importable package in the build tree: PYTHONPATH=build/python python3 -c "import erd".
+  set(ERD_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
+  add_subdirectory(python)
+  unset(CMAKE_POSITION_INDEPENDENT_CODE)
+endif()
 
 if(ERD_BUILD_TESTS)
   enable_testing()

@@ -5,7 +5,7 @@
 # choice of windows can flatter. results/all_windows.md sets each model's error beside
 # zero-velocity's on the same windows, so that how much harder a set is cancels out, and says how
 # far the 8-window ratio sits from the all-windows one (tools/analysis/window_gap.py).
-# About 25 minutes on one thread; ERD_SKIP_EVAL=1 only reassembles the page from the CSVs.
+# About 15 minutes on one thread; ERD_SKIP_EVAL=1 only reassembles the page from the CSVs.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -20,6 +20,7 @@ eval_set() {  # name, actions, models
 eval_set all_windows_paper walking,eating,smoking \
   models/erd.safetensors,models/lstm3lr.safetensors,models/erd-gmm.safetensors,models/crbm.safetensors
 eval_set all_windows_mlp all models/mlp.safetensors,models/mlp-ensemble.safetensors
-eval_set all_windows_gpdm walking models/gpdm.safetensors,models/gpdm-balanced.safetensors
+# Not the GPDMs: their MAP conditioning costs about 7 s a window, 2 hours for the ~500 walking
+# windows of `all` per model (results/gpdm.md has them on srnn8).
 python3 tools/analysis/window_gap.py results/all_windows_paper.csv results/all_windows_mlp.csv \
-  results/all_windows_gpdm.csv > results/all_windows.md
+  > results/all_windows.md

@@ -97,3 +97,25 @@ add_dependencies(cli_train_test erd_cli)
 erd_test(io/npy_test LIBS erd_io)
 erd_test(cli/score_test LIBS erd_core erd_io)
 add_dependencies(cli_score_test erd_cli)
+
+# The Python module (python/, docs/python.md): each file of tests/python/ run from the source
+# root by the interpreter the module was built for, with the build tree's package on the path
+# and the erd binary named for the checks against the CLI. Those on the real data set carry the
+# label "data" and skip with a message where it is absent; every one has the label "python".
+if(ERD_PYTHON)
+  function(erd_python_test name)
+    cmake_parse_arguments(T "" "" "LABELS" ${ARGN})
+    add_test(NAME python_${name}
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/${name}.py
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set(labels python ${T_LABELS})
+    set_tests_properties(python_${name} PROPERTIES
+      LABELS "${labels}"
+      ENVIRONMENT "PYTHONPATH=${ERD_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;OMP_NUM_THREADS=1;ERD_BINARY=$<TARGET_FILE:erd_cli>")
+  endfunction()
+  erd_python_test(module_test)
+  erd_python_test(module_real_test LABELS data)
+  erd_python_test(motion_test)
+  erd_python_test(safetensors_test)
+  erd_python_test(docs_test LABELS data)
+endif()

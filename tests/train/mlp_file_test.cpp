@@ -71,6 +71,13 @@ TEST(MlpFile, EnsembleRoundTripsItsMembersInOrder) {
   }
 }
 
+TEST(MlpFile, PredictRefusesFramesOfAnotherWidth) {
+  const auto m = random_model(1);
+  EXPECT_TRUE(erd::testing::throws_error([&] { mlp_predict(*m, norm_of(3), Frames(8, 8), 5); },
+                                         ErrorKind::kShape,
+                                         "mlp_predict: frames have 8 dims, the statistics 9"));
+}
+
 TEST(MlpFile, EnsembleRefusesDifferentConfigurationsAndBadCounts) {
   TempDir tmp;
   const auto a = random_model(1);

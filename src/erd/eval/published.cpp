@@ -18,6 +18,12 @@ constexpr std::string_view kHisRep8 =
 constexpr std::string_view kHisRep256 =
     "Mao et al. 2020 (HisRepItself), the authors' released 256-window evaluation of their angle "
     "model, checkpoint/pretrained/h36m_ang_in50_out10_dctn20/test_pre_action_256_seq.csv";
+// Their 3-D model (50 observed frames), scored in the literature's MPJPE (docs/spec/mpjpe.md)
+// on 256 windows an action; the paper's 3-D table prints the same numbers to one decimal.
+constexpr std::string_view kHisRep256x3d =
+    "Mao et al. 2020 (HisRepItself), the authors' released 256-window evaluation of their 3-D "
+    "model, checkpoint/pretrained/h36m_3d_in50_out10_dctn20/test_pre_action.csv (frames 2, 4, "
+    "8, 10, 14, 25)";
 constexpr std::string_view kLtd =
     "Mao et al. 2019 (LTD), angle model, the paper's short-term (80-400 ms) and long-term "
     "(560, 1000 ms) tables";
@@ -112,6 +118,22 @@ constexpr PublishedRow kRows[] = {
     {"hisrepitself", "walkingdog", {0.42, 0.68, 1.01, 1.12, 1.30, 1.63}, kHisRep256, "", -1, "w256"},
     {"hisrepitself", "walkingtogether", {0.24, 0.39, 0.62, 0.71, 0.86, 1.04}, kHisRep256, "", -1, "w256"},
     {"hisrepitself", "average", {0.31, 0.55, 0.90, 1.04, 1.25, 1.65}, kHisRep256, "", -1, "w256"},
+    {"hisrepitself", "walking", {10.05, 19.53, 34.23, 39.80, 47.38, 58.13}, kHisRep256x3d, "", -1, "w256", "mpjpe"},
+    {"hisrepitself", "eating", {6.40, 13.99, 28.67, 36.15, 49.96, 75.65}, kHisRep256x3d, "", -1, "w256", "mpjpe"},
+    {"hisrepitself", "smoking", {7.04, 14.91, 29.92, 36.43, 47.60, 69.48}, kHisRep256x3d, "", -1, "w256", "mpjpe"},
+    {"hisrepitself", "discussion", {10.17, 23.37, 52.14, 65.42, 86.63, 119.80}, kHisRep256x3d, "", -1, "w256", "mpjpe"},
+    {"hisrepitself", "directions", {7.37, 18.40, 44.52, 56.53, 73.88, 106.49}, kHisRep256x3d, "", -1, "w256", "mpjpe"},
+    {"hisrepitself", "greeting", {13.70, 30.11, 63.84, 78.13, 101.92, 138.82}, kHisRep256x3d, "", -1, "w256", "mpjpe"},
+    {"hisrepitself", "phoning", {8.62, 18.26, 38.99, 49.17, 67.42, 104.98}, kHisRep256x3d, "", -1, "w256", "mpjpe"},
+    {"hisrepitself", "posing", {10.16, 24.17, 58.49, 75.80, 107.55, 178.20}, kHisRep256x3d, "", -1, "w256", "mpjpe"},
+    {"hisrepitself", "purchases", {13.01, 29.16, 60.38, 73.92, 95.56, 134.22}, kHisRep256x3d, "", -1, "w256", "mpjpe"},
+    {"hisrepitself", "sitting", {9.30, 20.06, 44.29, 55.99, 76.44, 115.94}, kHisRep256x3d, "", -1, "w256", "mpjpe"},
+    {"hisrepitself", "sittingdown", {14.89, 30.69, 59.10, 72.03, 96.99, 143.55}, kHisRep256x3d, "", -1, "w256", "mpjpe"},
+    {"hisrepitself", "takingphoto", {8.32, 18.39, 40.69, 51.47, 72.09, 115.93}, kHisRep256x3d, "", -1, "w256", "mpjpe"},
+    {"hisrepitself", "waiting", {8.73, 19.16, 43.41, 54.92, 74.51, 108.19}, kHisRep256x3d, "", -1, "w256", "mpjpe"},
+    {"hisrepitself", "walkingdog", {20.07, 40.27, 73.33, 86.29, 108.22, 146.85}, kHisRep256x3d, "", -1, "w256", "mpjpe"},
+    {"hisrepitself", "walkingtogether", {8.86, 18.45, 35.09, 41.85, 52.67, 64.90}, kHisRep256x3d, "", -1, "w256", "mpjpe"},
+    {"hisrepitself", "average", {10.45, 22.59, 47.14, 58.26, 77.26, 112.08}, kHisRep256x3d, "", -1, "w256", "mpjpe"},
 };
 
 constexpr Table1Row kTable1[] = {
@@ -127,9 +149,10 @@ constexpr Table1Row kTable1[] = {
 std::span<const PublishedRow> published_standard() { return kRows; }
 
 std::optional<PublishedRow> find_published(std::string_view model, std::string_view action,
-                                           std::string_view protocol) {
+                                           std::string_view protocol, std::string_view metric) {
   for (const auto& r : kRows) {
-    if (r.model == model && r.action == action && r.protocol == protocol) return r;
+    if (r.model == model && r.action == action && r.protocol == protocol && r.metric == metric)
+      return r;
   }
   return std::nullopt;
 }

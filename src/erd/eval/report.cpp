@@ -47,11 +47,15 @@ Mean mean_over_testable(const ModelResults& m) {
   return out;
 }
 
-// Published rows are Euler-angle errors of one window protocol; MPJPE has none here.
+// Published rows are of one window protocol and one metric, and all saw 50 frames, as our
+// models do; the 22-joint MPJPE is ours alone.
 std::optional<PublishedRow> published_for(const ReportOptions& o, std::string_view model,
                                           std::string_view action) {
-  if (o.protocol.metric != Metric::kEuler) return std::nullopt;
-  return find_published(model, action, window_protocol_name(o.protocol.windows));
+  if (o.protocol.metric == Metric::kMpjpe22) return std::nullopt;
+  const auto row = find_published(model, action, window_protocol_name(o.protocol.windows),
+                                  metric_name(o.protocol.metric));
+  if (row && row->observed != 50) return std::nullopt;
+  return row;
 }
 
 // Our cells against a published model's, at two decimals (the published numbers'

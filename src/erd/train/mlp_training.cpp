@@ -195,6 +195,10 @@ Frames mlp_predict(models::MotionMlp& model, const data::NormStats& norm, const 
 
 Frames mlp_predict(std::span<models::MotionMlp* const> members, const data::NormStats& norm,
                    const Frames& observed, Index n_future) {
+  // select_dims reads the used dims without a bound: a narrower frame would be read past its end.
+  ERD_CHECK(observed.cols() == static_cast<Index>(norm.mean.size()), ErrorKind::kShape,
+            "mlp_predict: frames have ", observed.cols(), " dims, the statistics ",
+            norm.mean.size());
   const Frames future = models::generate_mean(members, select_dims(observed, norm.used), n_future);
   Frames out(n_future, static_cast<Index>(norm.mean.size()));
   for (Index t = 0; t < n_future; ++t) {
