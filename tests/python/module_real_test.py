@@ -132,6 +132,27 @@ class RealScoring(TempDirTest):
         self.assertEqual(code, 0, err)
         self.assertEqual(scores.report("csv"), out)
 
+    def test_erd_score_of_our_mlps_predictions_file_gives_erd_evals_numbers(self):
+        # Issue 38: another program's predictions, here our MLP's written to a file as any
+        # program would write them, are scored with erd eval's numbers, to the last digit.
+        model = erd.load_model("models/mlp.safetensors")
+        predictions = {a: model.predict_batch(p, 100) for a, p in self.test.prefixes().items()}
+        path = self.tmp / "mlp.npz"
+        np.savez(path, **predictions)
+        label = "mlp (models/mlp.safetensors)"
+        code, scored, err = run_erd("score", "--data", real_data_dir(), "--predictions", str(path),
+                                    "--label", label, "--actions", "walking,eating,directions",
+                                    "--metric", "euler,mpjpe", "--format", "csv", "-q")
+        self.assertEqual(code, 0, err)
+        code, evaluated, err = run_erd("eval", "--data", real_data_dir(), "--model",
+                                       "models/mlp.safetensors", "--actions",
+                                       "walking,eating,directions", "--metric", "euler,mpjpe",
+                                       "--format", "csv", "-q")
+        self.assertEqual(code, 0, err)
+        rows = lambda text: [r for r in csv.reader(io.StringIO(text)) if r and not r[0].startswith("#")]
+        self.assertEqual(rows(scored), rows(evaluated))
+        self.assertGreater(len(rows(scored)), 4)
+
     def test_bad_predictions_are_refused_with_erd_scores_messages(self):
         prefixes = self.test.prefixes()
         good = {a: np.repeat(p[:, -1:], 100, axis=1) for a, p in prefixes.items()}
