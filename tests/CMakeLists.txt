@@ -95,7 +95,7 @@ if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
 endif()
 add_dependencies(cli_train_test erd_cli)
 erd_test(io/npy_test LIBS erd_io)
-erd_test(cli/score_test LIBS erd_core erd_io)
+erd_test(cli/score_test LIBS erd_core erd_io erd_kinematics)
 add_dependencies(cli_score_test erd_cli)
 
 # The Python module (python/, docs/python.md): each file of tests/python/ run from the source

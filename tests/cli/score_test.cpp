@@ -13,6 +13,7 @@
 #include <sys/wait.h>
 
 #include "erd/io/npy.h"
+#include "erd/kinematics/forward_kinematics.h"
 
 #include "tests/test_util.h"
 
@@ -192,8 +193,8 @@ TEST(Score, RefusesWrongShapes) {
       refused(b.score(p), "walking has shape [8, 100, 98]: 98 values a frame, expected 99"));
   p[0].array = io::NpyArray::from_f32({8 * 100 * 99}, std::vector<float>(8 * 100 * 99));
   EXPECT_TRUE(refused(b.score(p),
-                      "walking has shape [79200]; expected [8, F, 99] with F from 25 "
-                      "to 100 predicted frames"));
+                      "walking has shape [79200]; expected [8, F, 99] (exp maps) with F from "
+                      "25 to 100 predicted frames"));
   EXPECT_TRUE(refused(b.score(predict(b.prefixes, Baseline::kZeroVelocity, 10)),
                       "walking has shape [8, 10, 99]: 10 frames a window, expected from 25"));
   // 10 frames are enough for horizons up to 400 ms, except for the Table 1 readings of walking.
@@ -203,6 +204,66 @@ TEST(Score, RefusesWrongShapes) {
   const CliRun ok =
       b.score(predict(b.prefixes, Baseline::kZeroVelocity, 10), "--horizons 80,400 --metric mpjpe");
   EXPECT_EQ(ok.code, 0) << ok.err;
+}
+
+// 3-D positions, as a position model of the literature writes them: zero-velocity's, the
+// last observed frame's joints by our forward kinematics (root zeroed), score what erd eval
+// prints for zero-velocity in both MPJPE forms, to float32's rounding of the positions.
+TEST(Score, PositionPredictionsScoreAsErdEvalScoresTheSameMotion) {
+  BadInput b;
+  const kinematics::Skeleton& skeleton = kinematics::h36m_skeleton();
+  std::vector<io::NpzMember> positions;
+  for (const auto& p : b.prefixes) {
+    const Index w = p.array.shape[0], o = p.array.shape[1], d = p.array.shape[2];
+    std::vector<float> v;
+    for (Index i = 0; i < w; ++i) {
+      const std::span<const float> last(p.array.f32.data() + (i * o + o - 1) * d,
+                                        static_cast<std::size_t>(d));
+      const auto joints = kinematics::joint_positions_root_relative(skeleton, last);
+      for (Index t = 0; t < 100; ++t)
+        for (const auto& j : joints)
+          for (int k = 0; k < 3; ++k) v.push_back(static_cast<float>(j[k]));
+    }
+    positions.push_back({p.name, io::NpyArray::from_f32({w, 100, 32, 3}, std::move(v))});
+  }
+  const CliRun score = b.score(positions, "--metric mpjpe,mpjpe22 --format csv --label zero-velocity");
+  ASSERT_EQ(score.code, 0) << score.err;
+  const CliRun eval = run("eval " + b.data.flag() +
+                          " --actions walking -q --metric mpjpe,mpjpe22 --format csv --model "
+                          "zero-velocity");
+  ASSERT_EQ(eval.code, 0) << eval.err;
+  auto cells = [](const std::string& csv) {
+    std::vector<std::string> out;
+    std::istringstream in(csv);
+    for (std::string line; std::getline(in, line);) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream row(line);
+      for (std::string cell; std::getline(row, cell, ',');) out.push_back(cell);
+    }
+    return out;
+  };
+  const auto got = cells(score.out), want = cells(eval.out);
+  ASSERT_EQ(got.size(), want.size()) << score.out << eval.out;
+  int numbers = 0;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    char* end = nullptr;
+    const double w = std::strtod(want[i].c_str(), &end);
+    if (end != want[i].c_str() + want[i].size() || want[i].empty()) {
+      EXPECT_EQ(got[i], want[i]);
+    } else {
+      EXPECT_NEAR(std::stod(got[i]), w, 1e-3) << "cell " << i;
+      ++numbers;
+    }
+  }
+  EXPECT_GT(numbers, 12);
+  // Positions have no angles; shapes and kinds are checked as for exp maps.
+  const CliRun euler = b.score(positions);
+  EXPECT_EQ(euler.code, 2) << euler.err;
+  EXPECT_NE(euler.err.find("3-D positions have no joint angles to score"), std::string::npos);
+  auto bad = positions;
+  bad[0].array.shape = {8, 100, 31, 3};
+  bad[0].array.f32.resize(8 * 100 * 31 * 3);
+  EXPECT_TRUE(refused(b.score(bad, "--metric mpjpe"), "expected [8, F, 32, 3] (positions, mm)"));
 }
 
 TEST(Score, RefusesNanNamingTheWindowAndFrame) {

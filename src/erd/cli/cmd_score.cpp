@@ -88,13 +88,15 @@ int run_score(const ScoreFlags& flags, bool quiet) {
   };
   add_note(label + ": predictions of another program read from " + flags.predictions + " (" +
            std::to_string(recorded.frames()) +
-           " frames a window), scored as erd eval scores "
-           "its models");
+           " frames a window" + (recorded.positions() ? " of 3-D positions" : "") +
+           "), scored as erd eval scores its models");
   if (!recorded.ignored().empty())
     add_note(flags.predictions + " also holds " + join_commas(recorded.ignored()) +
              ", not scored (not asked for, or not testable)");
 
-  const auto per_metric = eval::evaluate_metrics(recorded.predictor(), test, metrics, progress);
+  const auto per_metric = recorded.positions()
+                              ? recorded.score_positions(metrics)
+                              : eval::evaluate_metrics(recorded.predictor(), test, metrics, progress);
   std::vector<eval::Evaluation> evaluations;
   for (std::size_t m = 0; m < metrics.size(); ++m) {
     eval::TestProtocol p = protocol;

@@ -20,6 +20,14 @@ double mpjpe_literature(const std::vector<Eigen::Vector3d>& gt,
   return s / 32.0;
 }
 
+double mpjpe22(const std::vector<Eigen::Vector3d>& gt, const std::vector<Eigen::Vector3d>& pred) {
+  ERD_CHECK(gt.size() == 32 && pred.size() == 32, ErrorKind::kShape, "MPJPE: ", pred.size(),
+            " predicted and ", gt.size(), " true joints, expected 32 each");
+  double s = 0.0;
+  for (const int j : kMpjpeJoints) s += (gt[j] - pred[j]).norm();
+  return s / static_cast<double>(kMpjpeJoints.size());
+}
+
 namespace {
 
 using FrameError = std::function<double(const std::vector<Eigen::Vector3d>&,
@@ -48,11 +56,7 @@ std::vector<double> mpjpe_frame_errors(const Frames& gt, const Frames& pred) {
 }
 
 std::vector<double> mpjpe22_frame_errors(const Frames& gt, const Frames& pred) {
-  return frame_errors(gt, pred, [](const auto& g, const auto& p) {
-    double s = 0.0;
-    for (const int j : kMpjpeJoints) s += (g[j] - p[j]).norm();
-    return s / static_cast<double>(kMpjpeJoints.size());
-  });
+  return frame_errors(gt, pred, mpjpe22);
 }
 
 }  // namespace erd::eval

@@ -37,6 +37,9 @@ inline constexpr std::array<int, 6> kMpjpeTwins = {13, 19, 22, 13, 27, 30};
 double mpjpe_literature(const std::vector<Eigen::Vector3d>& gt,
                         const std::vector<Eigen::Vector3d>& pred);
 
+// The same frame's mean over the 22 predicted joints alone.
+double mpjpe22(const std::vector<Eigen::Vector3d>& gt, const std::vector<Eigen::Vector3d>& pred);
+
 // e(t) for t = 0 .. T-1 of one window, mm. gt and pred: [T, 99] exp-map frames.
 std::vector<double> mpjpe_frame_errors(const Frames& gt, const Frames& pred);
 std::vector<double> mpjpe22_frame_errors(const Frames& gt, const Frames& pred);

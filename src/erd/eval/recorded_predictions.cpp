@@ -10,12 +10,16 @@
 
 #include "erd/core/error.h"
 #include "erd/data/h36m.h"
+#include "erd/eval/mpjpe.h"
+#include "erd/kinematics/forward_kinematics.h"
 
 namespace erd::eval {
 namespace {
 
 // Frames of the ERD paper's Table 1 readings (report.h): cumulative errors up to 560 ms.
 constexpr Index kTable1Frames = 14;
+// A frame of 3-D positions: 32 joints, x y z.
+constexpr Index kPositionDims = 96;
 
 std::vector<float> to_f32(const io::NpyArray& a) {
   if (a.dtype == io::NpyDtype::kFloat32) return a.f32;
@@ -174,20 +178,32 @@ RecordedPredictions::RecordedPredictions(const TestSet& test, std::vector<io::Np
     const auto it = std::find_if(arrays.begin(), arrays.end(),
                                  [&](const io::NpzMember& m) { return m.name == a.action; });
     const auto windows = static_cast<Index>(a.windows.size());
-    const Index dims = a.sequences[0].cols();
-    const std::string want = "[" + std::to_string(windows) + ", F, " + std::to_string(dims) +
-                             "] with F from " + std::to_string(min_frames) + " to " +
-                             std::to_string(data::kFutureFrames) + " predicted frames";
     ERD_CHECK(it != arrays.end(), ErrorKind::kNotFound, source, ": no array named ", a.action,
-              "; expected one per scored action (", expected_names, "), each ", want);
+              "; expected one per scored action (", expected_names, "), each [", windows,
+              ", F, 99] (exp maps) or [", windows, ", F, 32, 3] (positions, mm)");
     const io::NpyArray& p = it->array;
+    // Exp maps [W, F, 99], or positions [W, F, 32, 3] / [W, F, 96]: the first array decides,
+    // the others must agree.
+    const bool positions = p.shape.size() == 4 || (p.shape.size() == 3 && p.shape[2] == kPositionDims);
+    ERD_CHECK(frames_ == 0 || positions == positions_, ErrorKind::kShape, source, ": ", a.action,
+              " holds ", positions ? "positions" : "exp maps", " and the arrays before it ",
+              positions_ ? "positions" : "exp maps", "; expected one kind for every action");
+    positions_ = positions;
+    const Index dims = positions ? kPositionDims : a.sequences[0].cols();
+    const std::string want =
+        "[" + std::to_string(windows) + ", F, " +
+        (positions ? std::string("32, 3] (positions, mm)") : std::to_string(dims) + "] (exp maps)") +
+        " with F from " + std::to_string(min_frames) + " to " +
+        std::to_string(data::kFutureFrames) + " predicted frames";
     const std::string what = source + ": " + a.action + " has shape " + p.shape_string();
-    ERD_CHECK(p.shape.size() == 3, ErrorKind::kShape, what, "; expected ", want);
+    ERD_CHECK(p.shape.size() == 3 || (p.shape.size() == 4 && p.shape[2] == 32 && p.shape[3] == 3),
+              ErrorKind::kShape, what, "; expected ", want);
     ERD_CHECK(p.shape[0] == windows, ErrorKind::kShape, what, ": ", p.shape[0],
               " windows, expected ", windows, " (erd windows ", protocol_flags(test.protocol),
               " lists them, in this order)");
-    ERD_CHECK(p.shape[2] == dims, ErrorKind::kShape, what, ": ", p.shape[2],
-              " values a frame, expected ", dims, " (exp maps, docs/spec/motion_data.md 1)");
+    ERD_CHECK(p.shape[2] == dims || positions, ErrorKind::kShape, what, ": ", p.shape[2],
+              " values a frame, expected ", dims, " (exp maps, docs/spec/motion_data.md 1) or ",
+              kPositionDims, " (32 joint positions, docs/spec/mpjpe.md)");
     ERD_CHECK(p.shape[1] >= min_frames && p.shape[1] <= data::kFutureFrames, ErrorKind::kShape,
               what, ": ", p.shape[1], " frames a window, expected from ", min_frames,
               " (the frames the asked horizons and tables read) to ", data::kFutureFrames);
@@ -208,7 +224,7 @@ RecordedPredictions::RecordedPredictions(const TestSet& test, std::vector<io::Np
           detail::concat(source, ": ", a.action, " window ", w, " (sub-action ", tw.subaction,
                          ", first predicted frame ", tw.start + data::kObservedFrames, "), frame ",
                          t, " (", 40 * (t + 1), " ms), value ", d, ": ", value,
-                         "; expected finite exp-map values"));
+                         positions_ ? "; expected finite positions" : "; expected finite exp-map values"));
     }
     l.values[ai] = std::move(v);
     for (Index w = 0; w < windows; ++w) {
@@ -217,6 +233,49 @@ RecordedPredictions::RecordedPredictions(const TestSet& test, std::vector<io::Np
     }
   }
   l.frames = frames_;
+}
+
+std::vector<std::vector<ActionResult>> RecordedPredictions::score_positions(
+    std::span<const Metric> metrics) const {
+  ERD_CHECK(positions_, ErrorKind::kInternal, "score_positions: the predictions are exp maps");
+  const TestSet& test = *lookup_->test;
+  const kinematics::Skeleton& skeleton = kinematics::h36m_skeleton();
+  std::vector<std::vector<ActionResult>> out;
+  for (const Metric m : metrics) {
+    ERD_CHECK(m != Metric::kEuler, ErrorKind::kInvalidArgument,
+              "3-D positions have no joint angles to score in Euler angles; use --metric mpjpe "
+              "(or mpjpe22)");
+    std::vector<ActionResult>& results = out.emplace_back();
+    for (std::size_t ai = 0; ai < test.actions.size(); ++ai) {
+      const TestAction& a = test.actions[ai];
+      ActionResult& r = results.emplace_back();
+      r.action = a.action;
+      r.missing = a.missing;
+      if (!a.testable()) continue;
+      r.mean_errors.assign(data::kFutureFrames, 0.0);
+      const std::vector<float>& values = lookup_->values[ai];
+      for (std::size_t w = 0; w < a.windows.size(); ++w) {
+        const data::TestWindow& tw = a.windows[w];
+        const Frames& seq = a.sequences[static_cast<std::size_t>(tw.subaction - 1)];
+        std::vector<double> e(data::kFutureFrames);
+        for (Index t = 0; t < data::kFutureFrames; ++t) {
+          const auto truth = kinematics::joint_positions_root_relative(
+              skeleton, seq.row(tw.start + data::kObservedFrames + t));
+          // Frames past the recorded ones repeat the last, which no report reads (frames_read).
+          const float* row = values.data() + (static_cast<Index>(w) * frames_ +
+                                              std::min(t, frames_ - 1)) * kPositionDims;
+          std::vector<Eigen::Vector3d> pred(32);
+          for (Index j = 0; j < 32; ++j) pred[j] = {row[3 * j], row[3 * j + 1], row[3 * j + 2]};
+          e[static_cast<std::size_t>(t)] = m == Metric::kMpjpe ? mpjpe_literature(truth, pred)
+                                                               : mpjpe22(truth, pred);
+          r.mean_errors[static_cast<std::size_t>(t)] += e[static_cast<std::size_t>(t)];
+        }
+        r.window_errors.push_back(std::move(e));
+      }
+      for (double& v : r.mean_errors) v /= static_cast<double>(a.windows.size());
+    }
+  }
+  return out;
 }
 
 Predictor RecordedPredictions::predictor() const {

@@ -19,6 +19,12 @@
 //   report reads (frames_read) to 100. float64 values are rounded to float32, the precision
 //   erd scores its own predictions in. The metrics ignore the root dims 0-5
 //   (docs/spec/motion_data.md 3), which may hold any finite value.
+// - Or 3-D positions, as the position models of the literature predict them: float32 or
+//   float64 [windows, F, 32, 3] (or [windows, F, 96]), the 32 joints of the Human3.6M
+//   skeleton in its order, in mm, in the frame forward kinematics puts them with the root's
+//   translation and rotation zeroed (the literature's p3d; docs/spec/mpjpe.md). Scored with
+//   mpjpe or mpjpe22 only: the fixed and duplicated joints are filled as the literature's
+//   code fills them, so only the 22 predicted joints' values matter.
 //
 //   RecordedPredictions recorded(test, io::read_npz("p.npz"), "p.npz", frames_read(...));
 //   auto per_metric = evaluate_metrics(recorded.predictor(), test, metrics, progress);
@@ -69,6 +75,8 @@ class RecordedPredictions {
                       const std::string& source, Index min_frames);
 
   Index frames() const { return frames_; }
+  // Whether the arrays hold 3-D positions (else exp maps).
+  bool positions() const { return positions_; }
   const std::vector<std::string>& ignored() const { return ignored_; }
 
   // The predictions as a Predictor: the window is found by its observed frames, and its F
@@ -78,9 +86,14 @@ class RecordedPredictions {
   // evaluate_metrics asks in a single process; throws kInternal for frames of no window.
   Predictor predictor() const;
 
+  // Positions only: every window scored against the forward kinematics of its true future
+  // frames, result[m][a] as evaluate_metrics gives it; kInvalidArgument for the Euler metric.
+  std::vector<std::vector<ActionResult>> score_positions(std::span<const Metric> metrics) const;
+
  private:
   struct Lookup;
   Index frames_ = 0;
+  bool positions_ = false;
   std::vector<std::string> ignored_;
   std::shared_ptr<Lookup> lookup_;
 };
