@@ -56,9 +56,16 @@ TEST(Synthesis, TheGaitContinuedIsAliveAndAFreezeIsNot) {
   EXPECT_TRUE(std::isfinite(s.pskl.kl_pred_gt));
   EXPECT_GT(s.pskl.kl_pred_gt, 0.0);  // a still half changes the spectrum
 
+  // A quarter of all 2 s windows out of bounds: those of the frozen half's 10 s, less the
+  // windows that still hold more than half of the gait (speed above half the data's).
+  EXPECT_NEAR(s.windows_out, 0.25, 0.02);
+  EXPECT_EQ(summarize_synthesis({alive}, {gait(500, 1.0, 50.0)}, ref).windows_out, 0.0);
+
   const io::Table t = summary_table({{"model", s}});
   ASSERT_EQ(t.rows.size(), 1u);
   EXPECT_EQ(t.rows[0][2], "1 of 2");
+  EXPECT_EQ(t.header[7], "2 s windows out of bounds");
+  EXPECT_EQ(t.rows[0][7], io::format_fixed(100.0 * s.windows_out, 1) + " %");
   const io::Table curve = speed_curve_table({{"model", s}});
   ASSERT_EQ(curve.rows.size(), 91u);
   EXPECT_EQ(curve.rows[0][0], "1.0");  // the first window's centre

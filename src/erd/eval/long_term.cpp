@@ -295,17 +295,7 @@ SegmentReport find_bad_segments(const Frames& motion, double fps, const MotionRe
     return i == n - 1 ? static_cast<double>(T) / fps : 0.5 * (centre(i) + centre(i + 1));
   };
   const auto is_bad = [&](SegmentKind kind, const WindowStats& w) {
-    switch (kind) {
-      case SegmentKind::kFrozen:
-        return w.speed < th.min_speed * reference.speed;
-      case SegmentKind::kTooFast:
-        return w.speed > th.max_speed * reference.speed;
-      case SegmentKind::kJitter:
-        return w.acceleration > th.max_acceleration * reference.acceleration;
-      case SegmentKind::kDrift:
-        return w.nearest_pose > th.max_nearest_pose * reference.nearest_pose;
-    }
-    return false;
+    return window_breaks(kind, w, reference, th);
   };
   for (const SegmentKind kind :
        {SegmentKind::kFrozen, SegmentKind::kTooFast, SegmentKind::kJitter, SegmentKind::kDrift}) {
@@ -318,6 +308,26 @@ SegmentReport find_bad_segments(const Frames& motion, double fps, const MotionRe
     }
   }
   return report;
+}
+
+bool window_breaks(SegmentKind kind, const WindowStats& w, const MotionReference& reference,
+                   const SegmentThresholds& th) {
+  switch (kind) {
+    case SegmentKind::kFrozen: return w.speed < th.min_speed * reference.speed;
+    case SegmentKind::kTooFast: return w.speed > th.max_speed * reference.speed;
+    case SegmentKind::kJitter: return w.acceleration > th.max_acceleration * reference.acceleration;
+    case SegmentKind::kDrift: return w.nearest_pose > th.max_nearest_pose * reference.nearest_pose;
+  }
+  return false;
+}
+
+bool window_out_of_bounds(const WindowStats& w, const MotionReference& reference,
+                          const SegmentThresholds& th) {
+  for (const SegmentKind kind :
+       {SegmentKind::kFrozen, SegmentKind::kTooFast, SegmentKind::kJitter, SegmentKind::kDrift}) {
+    if (window_breaks(kind, w, reference, th)) return true;
+  }
+  return false;
 }
 
 }  // namespace erd::eval

@@ -130,6 +130,13 @@ struct SegmentReport {
   Index count(SegmentKind kind) const;
 };
 
+// Whether one window breaks the bound of `kind` (find_bad_segments joins runs of such windows).
+bool window_breaks(SegmentKind kind, const WindowStats& w, const MotionReference& reference,
+                   const SegmentThresholds& thresholds);
+// Whether it breaks any of the four.
+bool window_out_of_bounds(const WindowStats& w, const MotionReference& reference,
+                          const SegmentThresholds& thresholds);
+
 // motion: [T, 99] exp-map frames at `fps`, T at least one window. Windows start every hop
 // and one more ends at the last frame, so the tail is always covered. A window whose
 // statistics are not finite (NaN frames) throws kNumeric.

@@ -169,6 +169,12 @@ SynthesisSummary summarize_synthesis(const std::vector<SynthesisJudgement>& judg
     }
   }
   s.ratios = window_ratios(all_windows, reference.stats);
+  if (!all_windows.empty()) {
+    const auto out = std::count_if(all_windows.begin(), all_windows.end(), [&](const WindowStats& w) {
+      return window_out_of_bounds(w, reference.stats, options.thresholds);
+    });
+    s.windows_out = static_cast<double>(out) / static_cast<double>(all_windows.size());
+  }
   for (auto& v : by_time) s.speed_by_time.push_back(median(std::move(v)));
   if (npss_count > 0) s.npss = npss_sum / static_cast<double>(npss_count);
   std::vector<Frames> clips;
@@ -192,7 +198,8 @@ std::string describe_segments(const SegmentReport& report) {
 io::Table summary_table(const std::vector<std::pair<std::string, SynthesisSummary>>& rows) {
   io::Table t;
   t.header = {"model",           "action",      "alive",        "frozen",
-              "too fast",        "jitter",      "drift",        "speed ratio: min",
+              "too fast",        "jitter",      "drift",        "2 s windows out of bounds",
+              "speed ratio: min",
               "median",          "max",         "acceleration ratio: max",
               "nearest-pose ratio: max",        "NPSS (first 4 s)",
               "PSKL (synthesis | test)",        "PSKL (test | synthesis)"};
@@ -200,7 +207,8 @@ io::Table summary_table(const std::vector<std::pair<std::string, SynthesisSummar
     const std::string n = " of " + std::to_string(s.continuations);
     t.rows.push_back({model, s.action, std::to_string(s.alive) + n, std::to_string(s.frozen),
                       std::to_string(s.too_fast), std::to_string(s.jitter),
-                      std::to_string(s.drift), io::format_fixed(s.ratios.speed_min, 2),
+                      std::to_string(s.drift), io::format_fixed(100.0 * s.windows_out, 1) + " %",
+                      io::format_fixed(s.ratios.speed_min, 2),
                       io::format_fixed(s.ratios.speed_median, 2),
                       io::format_fixed(s.ratios.speed_max, 2),
                       io::format_fixed(s.ratios.acceleration_max, 2),

@@ -101,6 +101,10 @@ struct SynthesisSummary {
   // Continuations with at least one segment of each kind.
   Index frozen = 0, too_fast = 0, jitter = 0, drift = 0;
   WindowRatios ratios;  // over every 2 s window of every continuation
+  // The share of those windows that break a bound: beside the same share of the real motion,
+  // how much more often a model leaves the data's range than the data does (real eating and
+  // smoking break the bounds too, in still spells and quick reaches).
+  double windows_out = 0.0;
   double npss = std::numeric_limits<double>::quiet_NaN();  // mean over those with truth
   PowerSpectrumKl pskl;
   // The median over continuations of each window's speed ratio, by window (window i starts
