@@ -94,5 +94,22 @@ TEST(GmmDecode, TemperatureSharpensTheWeightsAndScalesTheVariances) {
   EXPECT_THROW(gmm_sample(y.data(), 2, cfg, 0.05, normals, f.data(), 0.0), Error);
 }
 
+// The variances' own temperature: 0 takes the drawn component's mean (the mixture still
+// chooses it at its own temperature); 4 doubles the deviation.
+TEST(GmmDecode, TheVariancesHaveTheirOwnTemperature) {
+  const GmmConfig cfg{2, 0.0};
+  const std::vector<double> y = {0.0, 2.0, 1, 1, 5, 6, 0, 0, 2, 2};
+  const double normals[2] = {1.0, -1.0};
+  std::vector<double> f(2);
+  gmm_sample(y.data(), 2, cfg, 0.05, normals, f.data(), GmmTemperature(1.0, 0.0));
+  EXPECT_EQ(f, (std::vector<double>{1.0, 1.0}));  // component 0, its mean
+  gmm_sample(y.data(), 2, cfg, 0.5, normals, f.data(), GmmTemperature(1.0, 0.0));
+  EXPECT_EQ(f, (std::vector<double>{5.0, 6.0}));  // component 1, its mean
+  gmm_sample(y.data(), 2, cfg, 0.5, normals, f.data(), GmmTemperature(1.0, 4.0));
+  EXPECT_NEAR(f[0], 5.0 + 2.0 * std::sqrt(std::exp(2.0)), 1e-9);
+  EXPECT_THROW(gmm_sample(y.data(), 2, cfg, 0.5, normals, f.data(), GmmTemperature(0.0, 1.0)), Error);
+  EXPECT_THROW(gmm_sample(y.data(), 2, cfg, 0.5, normals, f.data(), GmmTemperature(1.0, -1.0)), Error);
+}
+
 }  // namespace
 }  // namespace erd::nn

@@ -26,6 +26,7 @@ struct GenerateFlags {
   bool sample = false;
   unsigned long long seed = 1;
   double temperature = 1.0;
+  double variance_temperature = -1.0;  // < 0: the same as temperature
   // --report
   std::string report;
   std::string results = "results";

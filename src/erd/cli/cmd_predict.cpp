@@ -14,7 +14,7 @@
 namespace erd::cli {
 
 void add_model_flags(CLI::App& cmd, std::string& model, bool& sample, unsigned long long& seed,
-                     double& temperature) {
+                     double& temperature, double& variance_temperature) {
   cmd.add_option("--model", model, "Trained model file (.safetensors)")->required();
   cmd.add_flag("--sample", sample,
                "GMM models: sample the mixture instead of taking the most probable mean");
@@ -24,12 +24,20 @@ void add_model_flags(CLI::App& cmd, std::string& model, bool& sample, unsigned l
                  "1: the model's own distribution)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd.add_option("--variance-temperature", variance_temperature,
+                 "The variances' own temperature of --sample (default: --temperature's); 0 takes "
+                 "the drawn component's mean, so the motion switches modes without per-frame noise")
+      ->check(CLI::NonNegativeNumber);
+}
+
+nn::GmmTemperature gmm_temperature(double temperature, double variance_temperature) {
+  return {temperature, variance_temperature >= 0.0 ? variance_temperature : temperature};
 }
 
 CLI::App* add_predict(CLI::App& app, PredictFlags& f) {
   CLI::App* cmd = app.add_subcommand(
       "predict", "Continue a motion prefix with a trained model; write exp-map text");
-  add_model_flags(*cmd, f.model, f.sample, f.seed, f.temperature);
+  add_model_flags(*cmd, f.model, f.sample, f.seed, f.temperature, f.variance_temperature);
   add_prefix_flags(*cmd, f.prefix);
   cmd->add_option("--frames", f.frames, "Frames to predict (25 fps)")
       ->check(CLI::PositiveNumber)
@@ -40,7 +48,7 @@ CLI::App* add_predict(CLI::App& app, PredictFlags& f) {
 
 Frames continue_and_write(const std::string& model, const Prefix& prefix, Index frames, bool sample,
                           unsigned long long seed, const std::string& out, const DataFlags& data,
-                          double temperature) {
+                          nn::GmmTemperature temperature) {
   const std::optional<std::string> kind =
       model.ends_with(".safetensors") ? io::read_safetensors(model).meta("erd.model") : std::nullopt;
   Frames future;
@@ -88,7 +96,7 @@ int run_predict(const PredictFlags& f, bool quiet) {
   const Prefix prefix = load_prefix(f.prefix, f.frames, model_fps(f.model));
   const Frames future =
       continue_and_write(f.model, prefix, f.frames, f.sample, f.seed, f.out, f.prefix.data,
-                         f.temperature);
+                         gmm_temperature(f.temperature, f.variance_temperature));
   if (!quiet) {
     std::cerr << "predict: " << f.frames << " frames after " << prefix.description << "\n";
     if (prefix.truth && prefix.truth->rows() == f.frames) {

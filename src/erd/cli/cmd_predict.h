@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "erd/cli/prefix.h"
+#include "erd/nn/loss.h"
 
 namespace erd::cli {
 
@@ -19,14 +20,17 @@ struct PredictFlags {
   bool sample = false;
   unsigned long long seed = 1;
   double temperature = 1.0;
+  double variance_temperature = -1.0;  // < 0: the same as temperature
 };
 
 CLI::App* add_predict(CLI::App& app, PredictFlags& flags);
 int run_predict(const PredictFlags& flags, bool quiet);
 
-// Shared with `erd generate`: --model, --sample, --seed, --temperature.
+// --temperature and --variance-temperature (< 0: the same) as one nn::GmmTemperature.
+nn::GmmTemperature gmm_temperature(double temperature, double variance_temperature);
+// Shared with `erd generate`: --model, --sample, --seed, --temperature, --variance-temperature.
 void add_model_flags(CLI::App& cmd, std::string& model, bool& sample, unsigned long long& seed,
-                     double& temperature);
+                     double& temperature, double& variance_temperature);
 // Loads the model (a network checkpoint, a CRBM or GPDM file, or a baseline name),
 // continues the prefix for `frames` frames (raw 99 dims) and writes them as exp-map text to
 // `out` ("-": stdout), or as BVH when `out` ends in .bvh. `data` locates the training data
@@ -34,6 +38,6 @@ void add_model_flags(CLI::App& cmd, std::string& model, bool& sample, unsigned l
 // temperature: of sample (nn::gmm_sample).
 Frames continue_and_write(const std::string& model, const Prefix& prefix, Index frames, bool sample,
                           unsigned long long seed, const std::string& out, const DataFlags& data,
-                          double temperature = 1.0);
+                          nn::GmmTemperature temperature = {});
 
 }  // namespace erd::cli

@@ -70,18 +70,24 @@ MadePredictor make_ngram(const data::H36mDataset& dataset, const PredictorOption
 }  // namespace
 
 eval::Predictor model_predictor(models::ErdModel& model, const data::NormStats& norm,
-                                double temperature, std::uint64_t seed) {
-  eval::BatchPredictor batch = model_batch_predictor(model, norm, temperature, seed);
+                                double temperature, std::uint64_t seed,
+                                double variance_temperature) {
+  eval::BatchPredictor batch =
+      model_batch_predictor(model, norm, temperature, seed, variance_temperature);
   return [batch](const Frames& observed, Index n_future) {
     return std::move(batch({&observed, 1}, n_future).front());
   };
 }
 
 eval::BatchPredictor model_batch_predictor(models::ErdModel& model, const data::NormStats& norm,
-                                           double temperature, std::uint64_t seed) {
+                                           double temperature, std::uint64_t seed,
+                                           double variance_temperature) {
   const bool sample = temperature > 0.0 && model.config().output == models::OutputKind::kGmm;
-  return [&model, &norm, sample, temperature, seed](std::span<const Frames> observed,
-                                                     Index n_future) {
+  const nn::GmmTemperature t(sample ? temperature : 1.0,
+                             !sample                     ? 1.0
+                             : variance_temperature >= 0 ? variance_temperature
+                                                         : temperature);
+  return [&model, &norm, sample, t, seed](std::span<const Frames> observed, Index n_future) {
     std::vector<Frames> in;
     in.reserve(observed.size());
     for (const Frames& o : observed) in.push_back(data::normalize(o, norm));
@@ -95,7 +101,7 @@ eval::BatchPredictor model_batch_predictor(models::ErdModel& model, const data::
     }
     std::vector<Frames> out = model.generate_batch(
         in, n_future, sample ? models::GmmDecode::kSample : models::GmmDecode::kMostProbableMean,
-        pointers, sample ? temperature : 1.0);
+        pointers, t);
     for (Frames& f : out) f = data::unnormalize(f, norm);
     return out;
   };
@@ -244,9 +250,11 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset* dat
     auto loaded = std::make_shared<train::LoadedModel>(train::load_model(std::string(name)));
     const double temperature =
         loaded->model->config().output == models::OutputKind::kGmm ? options.gmm_temperature : 0.0;
-    eval::Predictor inner = model_predictor(*loaded->model, loaded->norm, temperature, options.seed);
+    const double variance = options.gmm_variance_temperature;
+    eval::Predictor inner =
+        model_predictor(*loaded->model, loaded->norm, temperature, options.seed, variance);
     eval::BatchPredictor inner_batch =
-        model_batch_predictor(*loaded->model, loaded->norm, temperature, options.seed);
+        model_batch_predictor(*loaded->model, loaded->norm, temperature, options.seed, variance);
     // Published ERD and LSTM-3LR numbers are of the reference's Euclidean models, filed under
     // the names eval/published.cpp gives them ("lstm-3lr", as the literature writes it).
     const std::string kind = loaded->model->config().name;
@@ -255,7 +263,10 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset* dat
               return inner(observed, n_future);
             },
             kind + " (" + std::string(name) + ")" +
-                (temperature > 0.0 ? " sampled at temperature " + io::format_shortest(temperature)
+                (temperature > 0.0 ? " sampled at temperature " + io::format_shortest(temperature) +
+                                         (variance >= 0.0 && variance != temperature
+                                              ? " (variances " + io::format_shortest(variance) + ")"
+                                              : "")
                                    : ""),
             published,
             {},

@@ -30,6 +30,8 @@ struct PredictorOptions {
   // GMM networks: 0 decodes the most probable component's mean (the paper's reported
   // setting); > 0 samples at this temperature (nn::gmm_sample), from Rng(seed).
   double gmm_temperature = 0.0;
+  // The variance's own temperature (nn::GmmTemperature); negative: the same as gmm_temperature.
+  double gmm_variance_temperature = -1.0;
 };
 
 std::vector<std::string> predictor_names();  // zero-velocity, constant-velocity, 6-gram
@@ -61,10 +63,13 @@ std::optional<std::string> unseen_actions_note(const MadePredictor& made,
 // (ignored dims come back as the training mean). The model must outlive the predictor.
 // temperature > 0 samples a GMM network's output (PredictorOptions::gmm_temperature) from
 // Rng(seed).split("sample"), one stream per window of a batch.
+// variance_temperature >= 0 gives the variances their own (nn::GmmTemperature).
 eval::Predictor model_predictor(models::ErdModel& model, const data::NormStats& norm,
-                                double temperature = 0.0, std::uint64_t seed = 1);
+                                double temperature = 0.0, std::uint64_t seed = 1,
+                                double variance_temperature = -1.0);
 eval::BatchPredictor model_batch_predictor(models::ErdModel& model, const data::NormStats& norm,
-                                           double temperature = 0.0, std::uint64_t seed = 1);
+                                           double temperature = 0.0, std::uint64_t seed = 1,
+                                           double variance_temperature = -1.0);
 
 // dataset: the Human3.6M files the 6-gram searches; nullptr where there are none (a store),
 // and then asking for the 6-gram is kInvalidArgument.

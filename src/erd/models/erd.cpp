@@ -453,7 +453,7 @@ void ErdModel::backward_fed_back() {
 }
 
 Frames ErdModel::generate(const Frames& prefix, Index n_future, GmmDecode decode, Rng* rng,
-                          double temperature) {
+                          nn::GmmTemperature temperature) {
   Rng* rngs[] = {rng};
   return std::move(generate_batch({&prefix, 1}, n_future, decode,
                                   rng ? std::span<Rng*>(rngs) : std::span<Rng*>(), temperature)
@@ -462,7 +462,7 @@ Frames ErdModel::generate(const Frames& prefix, Index n_future, GmmDecode decode
 
 std::vector<Frames> ErdModel::generate_batch(std::span<const Frames> prefixes, Index n_future,
                                              GmmDecode decode, std::span<Rng*> rngs,
-                                             double temperature) {
+                                             nn::GmmTemperature temperature) {
   const Index D = config_.input_dims;
   const auto B = static_cast<Index>(prefixes.size());
   ERD_CHECK(B >= 1, ErrorKind::kShape, "ERD generate: no prefix");

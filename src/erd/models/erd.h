@@ -101,14 +101,15 @@ class ErdModel {
   // draws at `temperature` (nn::gmm_sample).
   Frames generate(const Frames& prefix, Index n_future,
                   GmmDecode decode = GmmDecode::kMostProbableMean, Rng* rng = nullptr,
-                  double temperature = 1.0);
+                  nn::GmmTemperature temperature = {});
   // The same for B prefixes of one length at once: each layer and step is one GEMM of B rows
   // instead of B matrix-vector products that each read all the weights (3-5x faster per
   // prefix on a 1000-unit LSTM). A prediction equals generate()'s up to float rounding
   // (the products sum in another order). kSample needs rngs, one per prefix.
   std::vector<Frames> generate_batch(std::span<const Frames> prefixes, Index n_future,
                                      GmmDecode decode = GmmDecode::kMostProbableMean,
-                                     std::span<Rng*> rngs = {}, double temperature = 1.0);
+                                     std::span<Rng*> rngs = {},
+                                     nn::GmmTemperature temperature = {});
 
  private:
   struct Dense {

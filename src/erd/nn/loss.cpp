@@ -102,18 +102,19 @@ void gmm_most_probable_mean(const T* y, Index D, const GmmConfig& config, T* fra
 
 template <typename T>
 void gmm_sample(const T* y, Index D, const GmmConfig& config, double u, const double* normals,
-                T* frame, double temperature) {
-  ERD_CHECK(temperature > 0.0, ErrorKind::kInvalidArgument, "GMM sampling: temperature ",
-            temperature, " must be > 0");
+                T* frame, GmmTemperature temperature) {
+  ERD_CHECK(temperature.mixture > 0.0 && temperature.variance >= 0.0, ErrorKind::kInvalidArgument,
+            "GMM sampling: temperature ", temperature.mixture, " (mixture) and ",
+            temperature.variance, " (variance): expected > 0 and >= 0");
   const Index K = config.components;
-  const auto w = mixture_weights(y, K, temperature);
+  const auto w = mixture_weights(y, K, temperature.mixture);
   Index k = 0;
   for (double acc = w[0]; k + 1 < K && u >= acc; acc += w[++k]) {
   }
   for (Index d = 0; d < D; ++d) {
     const double var =
         (std::exp(static_cast<double>(y[K + K * D + k * D + d])) + config.variance_pad) *
-        temperature;
+        temperature.variance;
     frame[d] = static_cast<T>(y[K + k * D + d] + std::sqrt(var) * normals[d]);
   }
 }
@@ -127,8 +128,8 @@ template double gmm_loss<double>(const double*, const double*, Index, Index, Ind
 template void gmm_most_probable_mean<float>(const float*, Index, const GmmConfig&, float*);
 template void gmm_most_probable_mean<double>(const double*, Index, const GmmConfig&, double*);
 template void gmm_sample<float>(const float*, Index, const GmmConfig&, double, const double*,
-                                float*, double);
+                                float*, GmmTemperature);
 template void gmm_sample<double>(const double*, Index, const GmmConfig&, double, const double*,
-                                 double*, double);
+                                 double*, GmmTemperature);
 
 }  // namespace erd::nn

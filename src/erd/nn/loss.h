@@ -35,13 +35,22 @@ double gmm_loss(const T* y, const T* target, Index steps, Index B, Index D, cons
 // Decoding one output row y [K(1 + 2D)] into a frame [D]: the mean of the most probable
 // component (the paper's reported setting), or a sample drawn with the given uniform and
 // standard normal variates (u in [0, 1), normals [D]) so the caller owns the randomness.
-// temperature tau scales the sample as sketch-rnn's does (Ha & Eck 2018, section 4): weights
-// softmax(logits / tau), variances (exp(s) + pad) * tau; 1 is the model's own distribution,
-// towards 0 the most probable mean.
+// The temperature scales the sample as sketch-rnn's does (Ha & Eck 2018, section 4): weights
+// softmax(logits / mixture), variances (exp(s) + pad) * variance; 1 and 1 are the model's own
+// distribution, towards 0 the most probable mean. The two may differ: a variance temperature
+// of 0 draws the component and takes its mean, so that the motion switches between the
+// mixture's modes without the frame-to-frame noise that no 25 fps motion has.
+struct GmmTemperature {
+  double mixture = 1.0;   // > 0
+  double variance = 1.0;  // >= 0
+  GmmTemperature() = default;
+  GmmTemperature(double both) : mixture(both), variance(both) {}  // NOLINT: one number, both
+  GmmTemperature(double m, double v) : mixture(m), variance(v) {}
+};
 template <typename T>
 void gmm_most_probable_mean(const T* y, Index D, const GmmConfig& config, T* frame);
 template <typename T>
 void gmm_sample(const T* y, Index D, const GmmConfig& config, double u, const double* normals,
-                T* frame, double temperature = 1.0);
+                T* frame, GmmTemperature temperature = {});
 
 }  // namespace erd::nn
