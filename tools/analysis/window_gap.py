@@ -36,7 +36,7 @@ def mean6(r):
 
 def main(paths):
     print("# The shipped models on every window, against zero-velocity\n")
-    print("Regenerate: `bash scripts/all_windows.sh` (the evaluations, about 25 minutes on one thread),")
+    print("Regenerate: `bash scripts/all_windows.sh` (the evaluations, about 10 minutes on one thread),")
     print("or `ERD_SKIP_EVAL=1 bash scripts/all_windows.sh` (this page from the CSVs beside it).\n")
     print("Subject 5, Euler-angle error (radians). `srnn8`: the standard 8 windows an action, which")
     print("every published number and every past choice of ours looked at; `w256`: HisRepItself's 256;")
@@ -65,8 +65,7 @@ def main(paths):
             if m == zv:
                 continue
             print(f"### {m}\n")
-            print("| action | srnn8 error | ZV | ratio | w256 ratio | all error | ZV | ratio | 80 ms ratio srnn8 / all | gap |")
-            print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+            lines, gaps = [], []
             for a in actions:
                 own, base = by.get((m, a), {}), by.get((zv, a), {})
                 if not all(p in own and p in base for p in ("srnn8", "w256", "all")):
@@ -74,10 +73,21 @@ def main(paths):
                 ratio = {p: mean6(own[p]) / mean6(base[p]) for p in ("srnn8", "w256", "all")}
                 r80 = {p: float(own[p]["80"]) / float(base[p]["80"]) for p in ("srnn8", "all")}
                 gap = ratio["all"] / ratio["srnn8"] - 1
+                gaps.append((gap, a))
                 mark = " **large**" if gap >= LARGE else ""
-                print(f"| {a} | {mean6(own['srnn8']):.3f} | {mean6(base['srnn8']):.3f} | {ratio['srnn8']:.3f} "
-                      f"| {ratio['w256']:.3f} | {mean6(own['all']):.3f} | {mean6(base['all']):.3f} "
-                      f"| {ratio['all']:.3f} | {r80['srnn8']:.3f} / {r80['all']:.3f} | {gap:+.1%}{mark} |")
+                lines.append(f"| {a} | {mean6(own['srnn8']):.3f} | {mean6(base['srnn8']):.3f} | {ratio['srnn8']:.3f} "
+                             f"| {ratio['w256']:.3f} | {mean6(own['all']):.3f} | {mean6(base['all']):.3f} "
+                             f"| {ratio['all']:.3f} | {r80['srnn8']:.3f} / {r80['all']:.3f} | {gap:+.1%}{mark} |")
+            large = [f"{a} ({g:+.1%})" for g, a in sorted(gaps, reverse=True) if g >= LARGE]
+            worst = max(gaps)
+            print(f"Largest gap: {worst[1]}, {worst[0]:+.1%}. " +
+                  (f"Large: {', '.join(large)}: there the 8 windows flatter this model, and its "
+                   "8-window claim is read with that." if large else
+                   f"No action's gap reaches {LARGE:.0%}."))
+            print()
+            print("| action | srnn8 error | ZV | ratio | w256 ratio | all error | ZV | ratio | 80 ms ratio srnn8 / all | gap |")
+            print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+            print("\n".join(lines))
             print()
 
 
