@@ -45,6 +45,16 @@ TEST(Cli, EvalPrintsOneCsvRowPerModelAndAction) {
   EXPECT_TRUE(r.err.empty()) << "--quiet: " << r.err;
 }
 
+// A video network given where a motion model is expected is named as such, not misread.
+TEST(Cli, AVideoModelIsRefusedAsAMotionModelWithWhatItIs) {
+  TinyData data;
+  const CliRun r = run("eval " + data.flag() + " --model " + ERD_SOURCE_DIR +
+                       "/models/pf.safetensors --actions walking");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("is a video model (pose-cnn"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("erd video-eval"), std::string::npos) << r.err;
+}
+
 TEST(Cli, EvalWithAllHorizonsHasOneColumnPerFutureFrame) {
   TinyData data;
   const CliRun r = run("eval " + data.flag() +

@@ -184,6 +184,12 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset* dat
   const std::optional<std::string> kind_of_file =
       name.ends_with(".safetensors") ? io::read_safetensors(std::string(name)).meta("erd.model")
                                      : std::nullopt;
+  // The video networks read images, not motion: they are scored by erd video-eval.
+  ERD_CHECK(kind_of_file != std::optional<std::string>("pose-cnn") &&
+                kind_of_file != std::optional<std::string>("video-erd"),
+            ErrorKind::kInvalidArgument, name, " is a video model (", kind_of_file.value_or(""),
+            ": it reads images of a person, not motion); score it with erd video-eval, and give "
+            "this command a motion model (erd, erd-gmm, lstm3lr, mlp, crbm, gpdm or a baseline)");
   if (kind_of_file == std::optional<std::string>("gpdm")) {
     ERD_CHECK(options.gpdm_conditioning == "map" || options.gpdm_conditioning == "nearest",
               ErrorKind::kInvalidArgument, "--gpdm-conditioning: expected map or nearest, got \"",
