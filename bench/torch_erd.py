@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""The PyTorch side of bench_erd: the same ERD / LSTM-3LR shapes (protocol.md 7.1-7.2, with
-the skip connections), a training step (forward, summed squared error over time and dims
+"""The PyTorch side of bench_erd: the same ERD / LSTM-3LR shapes (docs/spec/protocol.md 7.1-7.2,
+with the skip connections), a training step (forward, summed squared error over time and dims
 averaged over the batch, backward, global-norm clip at 25, SGD momentum 0.99) and a batch-1
 generation step. PyTorch's fused nn.LSTM has no peepholes, so erd (with peepholes) does
 slightly more work than this side. Prints "train_step_s=<median>" and "gen_step_ms=<median>".

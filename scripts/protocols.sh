@@ -5,8 +5,8 @@
 # 11 actions our copy of the data can test. Writes results/protocols.{md,csv,json}.
 #
 # Shipped network models (models/*.safetensors) are included when present; the GPDM is left
-# out: it is a walking-only model (baselines.md 2) and its MAP conditioning costs about 7 s
-# per window, so 256 windows x 11 actions do not fit; results/gpdm.md has it on walking.
+# out: it is a walking-only model (docs/spec/baselines.md 2) and its MAP conditioning costs about
+# 7 s per window, so 256 windows x 11 actions do not fit; results/gpdm.md has it on walking.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"

@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # Trains the three networks of the ERD paper's Table 1 on walking, eating and smoking with
-# the SRNN recipe shortened for a 2-core CPU (protocol.md 7.5; what was changed is listed
+# the SRNN recipe shortened for a 2-core CPU (docs/spec/protocol.md 7.5; what was changed is listed
 # below), then exports them to models/ as F16 and evaluates them into results/erd.md.
 # Each run checkpoints every 100 iterations into runs/<model>/ and resumes where it
 # stopped when this script is run again. A model already in models/ is not trained again
 # (delete its file to retrain it); MODELS="lstm3lr erd-gmm" picks the networks.
 #
-# The ERD and the LSTM-3LR run the reference's schedule (protocol.md 7.5: 5000 iterations,
+# The ERD and the LSTM-3LR run the reference's schedule (docs/spec/protocol.md 7.5: 5000 iterations,
 # as the released SRNN models' 4500 or 5000; the learning rate x0.1 after 1500 and 4500; the
 # noise curriculum at the reference's iterations, std 0.7 from 3300) with early stopping
 # (erd train --holdout): the last 150 frames of every training file are held out, validated
@@ -72,8 +72,8 @@ for model in ${MODELS:-erd lstm3lr erd-gmm}; do
   if [ -f "runs/$model/test.csv" ]; then cp "runs/$model/test.csv" "models/$model.validation.csv"; fi
   if [ -f "runs/$model/holdout.csv" ]; then cp "runs/$model/holdout.csv" "models/$model.holdout.csv"; fi
 done
-# The CRBM baseline with its authors' recipe (baselines.md 1.3): 150 hidden units, order 3,
-# 2000 epochs of CD-1 (about 25 minutes on 2 cores).
+# The CRBM baseline with its authors' recipe (docs/spec/baselines.md 1.3): 150 hidden units,
+# order 3, 2000 epochs of CD-1 (about 25 minutes on 2 cores).
 if [ ! -f models/crbm.safetensors ]; then
   resume=()
   [ -f runs/crbm/checkpoint.safetensors ] && resume=(--resume)
@@ -82,8 +82,8 @@ if [ ! -f models/crbm.safetensors ]; then
   cp runs/crbm/log.csv models/crbm.log.csv
   cp runs/crbm/checkpoint.safetensors models/crbm.safetensors
 fi
-# The GPDM baseline with its authors' recipe (baselines.md 2): 12 walking blocks of 100 frames,
-# 100 outer iterations of closed-form W + 10 SCG cycles (about 10 minutes on 2 quiet cores).
+# The GPDM baseline with its authors' recipe (docs/spec/baselines.md 2): 12 walking blocks of 100
+# frames, 100 outer iterations of closed-form W + 10 SCG cycles (about 10 minutes on 2 quiet cores).
 # F64: the GP's Cholesky factors need double precision.
 if [ ! -f models/gpdm.safetensors ]; then
   resume=()

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Fails when an #include "erd/<module>/..." goes against the dependency table of
-docs/design.md (style.md 2.1): a module may include only itself and the modules listed
+docs/design.md (docs/style.md 1): a module may include only itself and the modules listed
 for it. The linker cannot catch this, because all modules share one include root.
 
 Usage: check_deps.py SRC_ERD_DIR"""

@@ -1,4 +1,4 @@
-"""The safetensors format (huggingface/safetensors; ../shared/notes/formats.md 1) read with numpy
+"""The safetensors format (huggingface/safetensors; docs/spec/formats.md 1) read with numpy
 alone, for machines without the safetensors package (Debian 12 has none): an 8-byte
 little-endian header length N, N bytes of JSON giving each tensor's dtype, shape and byte range,
 then the little-endian, row-major data.

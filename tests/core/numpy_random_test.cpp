@@ -11,7 +11,7 @@ namespace erd {
 namespace {
 
 TEST(NumpyRandomState, RawStreamMatchesMt19937ReferenceOutputs) {
-  // protocol.md 2.3: the first outputs of MT19937 seeded with 1234567890.
+  // docs/spec/protocol.md 2.3: the first outputs of MT19937 seeded with 1234567890.
   NumpyRandomState gen(1234567890u);
   for (std::uint32_t expected : {2657703298u, 1462474751u, 2541004134u, 640082991u, 3816866956u}) {
     EXPECT_EQ(gen.next32(), expected);
@@ -19,7 +19,7 @@ TEST(NumpyRandomState, RawStreamMatchesMt19937ReferenceOutputs) {
 }
 
 TEST(NumpyRandomState, RandintFollowsTheWorkedWalkingTrace) {
-  // Four draws rejected/accepted by the mask 2047 give 1087, then 955 (protocol.md 2.3).
+  // Four draws rejected/accepted by the mask 2047 give 1087, then 955 (docs/spec/protocol.md 2.3).
   NumpyRandomState gen(1234567890u);
   EXPECT_EQ(gen.randint(16, 1350), 1087);
   EXPECT_EQ(gen.randint(16, 1111), 955);

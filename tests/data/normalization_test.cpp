@@ -102,7 +102,7 @@ TEST(NormStats, RealTrainingSetHasThe54UsedDimsAndTheDocumentedValues) {
   }
   EXPECT_EQ(s.used, used);
   EXPECT_EQ(s.ignored.size(), 45u);
-  // protocol.md 1.5 (double accumulation), printed to 7 significant digits.
+  // docs/spec/protocol.md 1.5 (double accumulation), printed to 7 significant digits.
   const double mean[] = {-0.04823547,  0.2893716, 3.632031,    0.0003306053, -0.002633975,
                          0.0002155024, 0.4488594, 0.005613129, -0.09282649,  -0.7160116};
   const double stdv[] = {3.346731,   2.163805,  6.693833, 0.008685352, 0.01303944,

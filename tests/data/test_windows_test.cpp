@@ -20,7 +20,7 @@ struct Row {
   Index starts[8];
 };
 
-// protocol.md section 3, computed there with numpy on the project's copy of the data.
+// docs/spec/protocol.md section 3, computed there with numpy on the project's copy of the data.
 constexpr Row kTable[] = {
     {"walking", 1500, 1261, {1087, 955, 1145, 332, 660, 304, 201, 54}},
     {"eating", 1638, 1166, {1426, 374, 1087, 156, 1329, 955, 1145, 332}},

@@ -86,7 +86,8 @@ TEST(EulerError, SplitsOverTheJointsTheSquaredErrorOfEachFrame) {
 }
 
 TEST(CumulativeError, OfAConstantErrorGrowsWithTheSquareRootOfTheHorizon) {
-  // baselines.md 4.4 unit check: per-frame error e everywhere gives CUM(h) = e sqrt(t(h)).
+  // docs/spec/baselines.md 4.4 unit check: per-frame error e everywhere gives
+  // CUM(h) = e sqrt(t(h)).
   const std::vector<double> e(100, 0.7);
   for (Index t : {1, 2, 4, 14, 100}) EXPECT_NEAR(cumulative_error(e, t), 0.7 * std::sqrt(t), 1e-12);
   EXPECT_THROW(cumulative_error(e, 0), Error);

@@ -233,7 +233,7 @@ class RealData : public ::testing::Test {
 };
 
 TEST_F(RealData, ZeroVelocityWalkingMatchesThePerWindowTable) {
-  // protocol.md 4.7, to 1e-4 (printed to 4 decimals).
+  // docs/spec/protocol.md 4.7, to 1e-4 (printed to 4 decimals).
   const double table[8][6] = {{0.4029, 0.5667, 0.7845, 1.1592, 1.5237, 1.6657},
                               {0.4659, 0.7995, 0.9735, 1.1240, 1.4435, 1.3003},
                               {0.3296, 0.7582, 1.1428, 1.1618, 1.3163, 1.3277},
@@ -254,7 +254,7 @@ TEST_F(RealData, ZeroVelocityWalkingMatchesThePerWindowTable) {
 }
 
 TEST_F(RealData, ZeroVelocityMatchesTheFiveDecimalTableForAllElevenActions) {
-  // protocol.md 5 ("ours", two independent implementations agreeing to 5e-6).
+  // docs/spec/protocol.md 5 ("ours", two independent implementations agreeing to 5e-6).
   struct Row {
     const char* action;
     double v[6];

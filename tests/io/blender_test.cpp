@@ -1,6 +1,6 @@
-// The Blender integration test (formats.md 2.4, 3.10): a Human3.6M clip exported by erd is
-// imported by Blender's own BVH add-on (Debian's blender 3.4, headless, default settings),
-// and every bone's world position in Blender equals our forward kinematics of the exp maps.
+// The Blender integration test (docs/spec/formats.md 2.4, 3.10): a Human3.6M clip exported by erd
+// is imported by Blender's own BVH add-on (Debian's blender 3.4, headless, default settings), and
+// every bone's world position in Blender equals our forward kinematics of the exp maps.
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -55,7 +55,8 @@ TEST(Blender, ImportsOurBvhToOurForwardKinematicsOnRealData) {
       ++compared;
     }
   }
-  EXPECT_EQ(compared, 25 * static_cast<Index>(frames.size()));  // 25 bones (formats.md 2.4)
+  // 25 bones (docs/spec/formats.md 2.4).
+  EXPECT_EQ(compared, 25 * static_cast<Index>(frames.size()));
   // Blender keeps poses in float32: metres of motion in millimetres leave ~1e-3 mm of rounding.
   EXPECT_LT(worst, 0.01) << "mm";
   std::cout << "largest distance Blender - our FK over " << compared << " bone positions: " << worst

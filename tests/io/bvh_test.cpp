@@ -203,7 +203,7 @@ TEST(H36mBvh, RoundTripsToTheSameJointPositionsOnRealData) {
           (p[j] - Eigen::Vector3d(ref(t, 3 * j), ref(t, 3 * j + 1), ref(t, 3 * j + 2))).norm());
     }
   }
-  EXPECT_LT(worst, 1e-3) << "mm";  // formats.md 3.10: <= 1e-3 mm with %.6f
+  EXPECT_LT(worst, 1e-3) << "mm";  // docs/spec/formats.md 3.10: <= 1e-3 mm with %.6f
   // No frame-to-frame jump above 180 degrees in any channel (continuity, 3.4 step 5).
   for (Index t = 1; t < bvh.frames; ++t) {
     for (Index k = 3; k < bvh.channels; ++k)
@@ -249,7 +249,7 @@ TEST(BvhImport, RecoversTheHuman36mFrameFromItsBvhOnRealData) {
       worst_rot = std::max(worst_rot, (R - S).cwiseAbs().maxCoeff());
     }
   }
-  EXPECT_LT(worst_root, 1e-4);  // formats.md 3.10: 1.0e-5 measured with %.6f
+  EXPECT_LT(worst_root, 1e-4);  // docs/spec/formats.md 3.10: 1.0e-5 measured with %.6f
   EXPECT_LT(worst_rot, 1e-6);
 }
 

@@ -355,7 +355,7 @@ TEST(Safetensors, ReadsFilesAndNamesMissingOnes) {
                            "short.safetensors: file is 3 bytes"));
 }
 
-// ---- Reader: formats.md 1.4, one test per row ----
+// ---- Reader: docs/spec/formats.md 1.4, one test per row ----
 
 TEST(Safetensors, RejectsAFileShorterThanTheLength) {
   EXPECT_TRUE(rejects("", "t.safetensors: file is 0 bytes, too short"));

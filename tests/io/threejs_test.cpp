@@ -1,4 +1,4 @@
-// The three.js check (formats.md 2.6): BVH written by erd is loaded by three.js's own
+// The three.js check (docs/spec/formats.md 2.6): BVH written by erd is loaded by three.js's own
 // BVHLoader (Debian libjs-three r111, run under node by tools/threejs/bvh_positions.js) and
 // every bone's world position, End Sites included, equals ours: for a Human3.6M clip against
 // our forward kinematics of the exp maps, and for a CMU file imported and written back

@@ -67,7 +67,7 @@ TEST(ForwardKinematics, PreservesBoneLengthsForRandomPoses) {
 }
 
 TEST(ForwardKinematics, NegativeKneeAngleBendsTheKneeBackwards) {
-  // protocol.md 8.2: -0.3 rad on the right knee puts the ankle behind it (toes are +z).
+  // docs/spec/protocol.md 8.2: -0.3 rad on the right knee puts the ankle behind it (toes are +z).
   auto frame = rest_frame();
   frame[h36m_rotation_dim(2)] = -0.3f;
   const auto p = joint_positions_root_relative(h36m_skeleton(), frame);

@@ -88,7 +88,7 @@ TEST(EulerAngles, RoundTripInEveryOrderIncludingGimbalLock) {
   }
 }
 
-// protocol.md 4.7, to 1e-9.
+// docs/spec/protocol.md 4.7, to 1e-9.
 struct ProtocolVector {
   Eigen::Vector3d r;
   double R[3][3];
@@ -132,7 +132,7 @@ TEST(ProtocolConversions, ReproduceThePublishedTestVectors) {
 }
 
 TEST(ProtocolConversions, EulerSatisfiesTheTransposedZyxCharacterisation) {
-  // R^T = Rz(E3) Ry(E2) Rx(E1) for orthonormal R (protocol.md 4.3).
+  // R^T = Rz(E3) Ry(E2) Rx(E1) for orthonormal R (docs/spec/protocol.md 4.3).
   for (const auto& r : test_vectors()) {
     if (r.norm() > kPi - 1e-3) continue;
     const Eigen::Matrix3d R = expmap_to_rotmat(r);

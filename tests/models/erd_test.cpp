@@ -39,7 +39,7 @@ std::vector<float> random_floats(std::size_t n, unsigned seed, float scale = 1.0
 }
 
 TEST(ErdConfig, PaperPresetsHaveThePublishedParameterCounts) {
-  // protocol.md 7.1-7.2, counted from the reference code.
+  // docs/spec/protocol.md 7.1-7.2, counted from the reference code.
   EXPECT_EQ(ErdModel(erd_paper_config(54)).params().size(), 17348054);
   EXPECT_EQ(ErdModel(lstm3lr_paper_config(54)).params().size(), 20831054);
 }
@@ -53,7 +53,7 @@ TEST(ErdConfig, RejectsEmptyLayers) {
   EXPECT_THROW(ErdModel{c}, Error);
 }
 
-// Whole-model check in float (style.md 2.6): central differences with eps 1e-3 on a
+// Whole-model check in float (docs/style.md 2): central differences with eps 1e-3 on a
 // seeded sample of parameters. Float rounding of a loss of order 10 is about 1e-6, so the
 // numeric gradient is good to ~1e-3; the tolerance is 2e-3 + 3e-2 |numeric|. Every
 // parameter, biases included, is drawn from U(-0.5, 0.5): with the reference's zero biases
@@ -229,7 +229,7 @@ TEST(ErdModel, OverfitsATinyBatch) {
 
 TEST(ErdModel, GenerationCarryingStateEqualsRerunningTheWholeSequence) {
   // The reference re-runs the network from zero state over the growing sequence and keeps
-  // the last output (protocol.md 7.6); carrying the state must give the same frames.
+  // the last output (docs/spec/protocol.md 7.6); carrying the state must give the same frames.
   for (const ErdConfig& c : {tiny(OutputKind::kEuclidean), tiny_lstm3lr()}) {
     ErdModel model(c);
     Rng rng(6);

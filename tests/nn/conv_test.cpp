@@ -147,7 +147,7 @@ TEST(Conv2d, FloatOnOneDnnMatchesTheDoublePath) {
 
 TEST(Conv2d, RejectsAKernelLargerThanThePaddedImage) {
   EXPECT_THROW(conv2d_col_size({1, 1, 2, 2, 1, 5, 1, 1}), Error);
-  EXPECT_EQ((Conv2dShape{1, 3, 128, 128, 32, 5, 2, 2}.Ho()), 64);  // conv1 of video.md 4.6
+  EXPECT_EQ((Conv2dShape{1, 3, 128, 128, 32, 5, 2, 2}.Ho()), 64);  // conv1, docs/spec/video.md 4.6
   EXPECT_EQ((Conv2dShape{1, 64, 16, 16, 14, 5, 1, 0}.Ho()), 12);   // the fine conv6
 }
 

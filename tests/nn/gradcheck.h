@@ -1,4 +1,4 @@
-// The shared gradient check of style.md 2.6: central differences in double with eps 1e-6,
+// The shared gradient check of docs/style.md 2: central differences in double with eps 1e-6,
 // passing when |analytic - numeric| <= 1e-5 + 1e-4 |numeric| for every checked element.
 // For large tensors a seeded sample of max_checks elements is checked.
 #pragma once

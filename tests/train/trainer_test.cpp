@@ -194,7 +194,7 @@ TEST(Trainer, StopsOnANonFiniteLoss) {
 
 TEST(Windows, TheReferenceRecipeGives822WindowsOnTheRealDataSet) {
   ERD_REQUIRE_DATA(dir);
-  // protocol.md 7.4: walking, eating, smoking; subjects 1, 6, 7, 8, 9, 11; both phases.
+  // docs/spec/protocol.md 7.4: walking, eating, smoking; subjects 1, 6, 7, 8, 9, 11; both phases.
   const data::H36mDataset d(dir);
   std::vector<Frames> streams;
   for (const auto& id : data::H36mDataset::sequences(data::standard_split().train, {"walking", "eating", "smoking"})) {

@@ -7,7 +7,7 @@
 namespace erd::video {
 namespace {
 
-// video.md 3.3, the pinhole column of its check values (0.1 px as printed there).
+// docs/spec/video.md 3.3, the pinhole column of its check values (0.1 px as printed there).
 TEST(Camera, ProjectsTheCheckValuesOfTheNotes) {
   struct Case {
     int subject, camera;

@@ -205,7 +205,7 @@ TEST(VideoWorld, WalkingStandsOnTheFloorUprightOnRealData) {
   }
   EXPECT_GT(on_floor, static_cast<Index>(0.4 * static_cast<double>(w.joints.size())));
   EXPECT_NEAR(xmin + xmax, 0.0, 1e-6);  // centred
-  // Standing height: the head top about 1.5-1.7 m up (video.md 2.4: median 1580 mm).
+  // Standing height: the head top about 1.5-1.7 m up (docs/spec/video.md 2.4: median 1580 mm).
   EXPECT_GT(w.joints[500][15].z(), 1400.0);
   EXPECT_LT(w.joints[500][15].z(), 1800.0);
 }

@@ -10,7 +10,7 @@ import sys
 import bpy
 
 # Debian bookworm's Blender 3.4.1 add-on opens the file with mode 'rU', which Python 3.11
-# refuses (formats.md 2.4); current upstream uses 'r'. Strip the 'U'.
+# refuses (docs/spec/formats.md 2.4); current upstream uses 'r'. Strip the 'U'.
 _open = builtins.open
 
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Writes tests/fixtures/conv_torch_reference.safetensors: a tiny two-scale trunk of the video
-networks (src/erd/nn/conv.h, video.md 4.6) built from PyTorch ops with autograd: conv 5x5
+networks (src/erd/nn/conv.h, docs/spec/video.md 4.6) built from PyTorch ops with autograd: conv 5x5
 stride 2 pad 2 -> ReLU -> 2x2 max pool -> conv 3x3 pad 1 -> nearest 2x upsampling, and a
 loss sum(y * R). It stores the input, the weights and biases, R, the output and the gradients
 of the input and of every weight; tests/nn/conv_torch_test.cpp must reproduce them with erd's

@@ -7,7 +7,7 @@ test never runs Python.
 
 The LSTM cell is written out (PyTorch's nn.LSTM has no peepholes), in the layout erd uses:
 gate blocks i, f, g, o; weight_ih [4H, in], weight_hh [4H, H], one bias [4H], peepholes
-[3H] = (v_i, v_f, v_o), the output peephole seeing the new cell (protocol.md 7.3).
+[3H] = (v_i, v_f, v_o), the output peephole seeing the new cell (docs/spec/protocol.md 7.3).
 Computed in float64 from float32-representable parameters.
 
 Usage: /usr/bin/python3 tools/reference/erd_torch.py tests/fixtures/erd_torch_reference.safetensors
@@ -111,7 +111,7 @@ class Net:
 
 
 def write_safetensors(path, tensors, metadata):
-    # erd's writer rules (formats.md 1.3): F32 only here, sorted by name, 8-byte padding.
+    # erd's writer rules (docs/spec/formats.md 1.3): F32 only here, sorted by name, 8-byte padding.
     header, blobs, offset = {"__metadata__": metadata}, [], 0
     for name in sorted(tensors):
         t = tensors[name].detach().to(torch.float32).contiguous()

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Writes tests/fixtures/w256_starts.txt: the 256 test-window starts of the HisRepItself
 protocol (wei-mao-2019/HisRepItself, utils/data_utils.py, find_indices_256) for the 25 fps
-lengths of subject 5's two sub-actions of the 11 actions our data can test (protocol.md 3).
+lengths of subject 5's two sub-actions of the 11 actions our data can test
+(docs/spec/protocol.md 3).
 The procedure: one numpy RandomState(1234567890) per action, 128 rounds of
 randint(16, T1 - 150) then randint(16, T2 - 150); a start s observes s .. s+49.
 data/test_windows.h must reproduce every line.  Run: /usr/bin/python3 this_file OUT."""

@@ -1,7 +1,7 @@
 // File: baselines/crbm.h
 //
 // The conditional restricted Boltzmann machine of Taylor, Hinton and Roweis (NIPS 2006), a
-// baseline of the ERD paper's Table 1, ported from the authors' MATLAB demo (baselines.md
+// baseline of the ERD paper's Table 1, ported from the authors' MATLAB demo (docs/spec/baselines.md
 // 1): Gaussian visibles (z-scored frames, sigma 1), binary hiddens, autoregressive (A) and
 // past-to-hidden (B) connections of order n that act as dynamic biases,
 //   b^ = b + sum_k A_k v_{t-k},   c^ = c + sum_k B_k v_{t-k},

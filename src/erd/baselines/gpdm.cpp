@@ -45,8 +45,8 @@ void rbf(const std::vector<double>& d2, double inv_width, double amplitude,
   for (std::size_t i = 0; i < d2.size(); ++i) k[i] = amplitude * std::exp(-0.5 * inv_width * d2[i]);
 }
 
-// The rows of the dynamics GP (baselines.md 2.3): for each frame t with enough predecessors
-// in its own sequence, input [x_{t-1}, x_{t-2}] (second order) or x_{t-1}, and output
+// The rows of the dynamics GP (docs/spec/baselines.md 2.3): for each frame t with enough
+// predecessors in its own sequence, input [x_{t-1}, x_{t-2}] (second order) or x_{t-1}, and output
 // x_t - x_{t-1} or x_t. `frame[r]` is the t of row r.
 struct DynamicsRows {
   Index rows = 0, in_dims = 0;
@@ -139,8 +139,8 @@ void kernel_gradient(const nn::Cholesky& chol, const std::vector<double>& B, Ind
 }
 
 // The unit Gaussians on a sequence's first latent point and, second order, its first
-// velocity (baselines.md 2.4), without their normaliser: 1/2 |x_s|^2 + 1/2 |x_{s+1} - x_s|^2
-// for the sequence starting at row `start` of X [., q].
+// velocity (docs/spec/baselines.md 2.4), without their normaliser:
+// 1/2 |x_s|^2 + 1/2 |x_{s+1} - x_s|^2 for the sequence starting at row `start` of X [., q].
 double start_prior(const double* X, Index start, Index q, bool second_order) {
   double v = 0.0;
   for (Index c = 0; c < q; ++c) {
@@ -251,7 +251,7 @@ double GpdmObjective::operator()(const GpdmState& s, GpdmGradient* grad) {
                  0.5 * sum_product(dyn.out, b.B) + starts);
   if (grad == nullptr) return L;
 
-  // Gradients (baselines.md 2.5). Observation part, Gamma_Y = dL/dK_Y.
+  // Gradients (docs/spec/baselines.md 2.5). Observation part, Gamma_Y = dL/dK_Y.
   grad->dX.assign(static_cast<std::size_t>(N * q), 0.0);
   kernel_gradient(b.chol_y, b.A, N, D, 1.0, b.gamma);
   b.G.resize(b.gamma.size());

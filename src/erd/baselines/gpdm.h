@@ -1,7 +1,7 @@
 // File: baselines/gpdm.h
 //
 // The Gaussian Process Dynamical Model of Wang, Fleet and Hertzmann (PAMI 2008), a baseline
-// of the ERD paper's Table 1, ported from Jack Wang's MATLAB code (baselines.md 2):
+// of the ERD paper's Table 1, ported from Jack Wang's MATLAB code (docs/spec/baselines.md 2):
 //   - poses Y [N, D] (mean-centred, not rescaled) are the outputs of a GP over latent
 //     points X [N, q] (q = 3) with the RBF kernel k_Y = th2 exp(-th1/2 |x - x'|^2) + d/th3
 //     and per-dimension scales w_d (closed form, th2 frozen at 1: W carries the scale);
@@ -66,8 +66,8 @@ struct GpdmGradient {
   std::array<double, 4> dlog_alpha{};
 };
 
-// The negative log posterior L (baselines.md 2.4); fills `grad` unless it is null. A kernel
-// matrix that is not positive definite throws kNumeric (nn::cholesky). The object keeps its
+// The negative log posterior L (docs/spec/baselines.md 2.4); fills `grad` unless it is null. A
+// kernel matrix that is not positive definite throws kNumeric (nn::cholesky). The object keeps its
 // work buffers between calls (an optimiser evaluates it thousands of times).
 class GpdmObjective {
  public:
@@ -144,7 +144,7 @@ class Gpdm {
   std::vector<double> kinv_xout_;  // K_X^-1 X_out [Np, q]
 };
 
-// Mode A's objective (baselines.md 2.10) as a function of the prefix latents alone: L of
+// Mode A's objective (docs/spec/baselines.md 2.10) as a function of the prefix latents alone: L of
 // the training data plus the prefix as a new sequence, training latents and parameters
 // fixed. The training blocks of K_Y and K_X are factorised once (Gpdm keeps them), so an
 // evaluation works on Schur complements in O(N^2 M) instead of refactorising the

@@ -1,15 +1,15 @@
 // File: baselines/ngram.h
 //
-// The nearest-neighbour N-gram baseline of the ERD paper (section 4; baselines.md 3): the
+// The nearest-neighbour N-gram baseline of the ERD paper (section 4; docs/spec/baselines.md 3): the
 // last N = 6 observed frames are compared, by Euclidean distance on the un-normalised joint
 // exp-map angles, with every 6-frame window of the training sequences, and the frames that
 // follow the best window are copied as the prediction, all dims unchanged, with no blending
 // (the paper remarks on the visible jump at the junction). Matching happens once.
 //
-// Decisions not fixed by the paper (baselines.md 3): the features are dims 6..98 that vary
-// in the training set (root translation and rotation left out); a window is a candidate only
-// if the whole continuation lies inside its sequence; ties keep the first window in
-// sequence order, then start order.
+// Decisions not fixed by the paper (docs/spec/baselines.md 3): the features are dims 6..98 that
+// vary in the training set (root translation and rotation left out); a window is a candidate only
+// if the whole continuation lies inside its sequence; ties keep the first window in sequence order,
+// then start order.
 //
 //   NGram ngram(train_sequences_25fps, ngram_feature_dims(stats));
 //   Frames future = ngram.predict(observed, 100);

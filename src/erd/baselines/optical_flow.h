@@ -1,11 +1,10 @@
 // File: baselines/optical_flow.h
 //
-// The OF baseline of the video forecasting task (ERD paper section 4.2, video.md 7.2): assume
-// the image motion at a detected joint stays constant over the horizon. The flow is dense
-// Farneback flow (OpenCV 4.6) between the crop of the frame seen and the earlier frame
-// rendered in the same window, computed backwards (prev = the frame seen, next = the earlier
-// one) so that it is defined at the detection; the velocity at a point is minus the flow,
-// averaged over a small patch.
+// The OF baseline of the video forecasting task (ERD paper section 4.2, docs/spec/video.md 7.2):
+// assume the image motion at a detected joint stays constant over the horizon. The flow is dense
+// Farneback flow (OpenCV 4.6) between the crop of the frame seen and the earlier frame rendered in
+// the same window, computed backwards (prev = the frame seen, next = the earlier one) so that it is
+// defined at the detection; the velocity at a point is minus the flow, averaged over a small patch.
 //
 //   const FlowField flow(now_planes, before_planes, 128);      // crops [3, 128, 128] in [-0.5, 0.5]
 //   Eigen::Vector2d v = flow.velocity_at(crop_px);             // crop px per frame, t-1 -> t
@@ -22,7 +21,7 @@
 
 namespace erd::baselines {
 
-// Farneback's parameters (video.md 7.2: 0.5, 3, 15, 3, 5, 1.2 suit 128 px crops).
+// Farneback's parameters (docs/spec/video.md 7.2: 0.5, 3, 15, 3, 5, 1.2 suit 128 px crops).
 struct FarnebackParams {
   double pyr_scale = 0.5;
   int levels = 3;

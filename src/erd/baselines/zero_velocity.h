@@ -1,6 +1,6 @@
 // File: baselines/zero_velocity.h
 //
-// The zero-velocity baseline (Martinez et al. 2017; protocol.md 5): every future frame is
+// The zero-velocity baseline (Martinez et al. 2017; docs/spec/protocol.md 5): every future frame is
 // the last observed frame. The baseline that most learned models of the era did not beat
 // at short horizons.
 #pragma once

@@ -54,7 +54,7 @@ constexpr render::Palette kGhost{{185, 185, 190}, {185, 185, 190}, {185, 185, 19
 
 // Joint positions of the frames `which` of a motion: root-relative (treadmill) or on the
 // integrated root trajectory from the motion's first frame. A 25 fps stream kept from 50 fps
-// data holds the increments of every other raw frame (protocol.md 1.3), so each increment
+// data holds the increments of every other raw frame (docs/spec/protocol.md 1.3), so each increment
 // stands for `root_steps` raw steps and is scaled by it before integrating.
 std::vector<std::vector<Eigen::Vector3d>> poses_of(const kinematics::Skeleton& skeleton,
                                                    const Frames& frames,

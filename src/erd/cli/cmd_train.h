@@ -1,9 +1,9 @@
 // File: cli/cmd_train.h
 //
 // `erd train`: trains an ERD, ERD-GMM or LSTM-3LR on Human3.6M with the reference recipe
-// (protocol.md 7), or the CRBM baseline with its authors' recipe (baselines.md 1), writing
-// checkpoints (safetensors, atomic) and a CSV log into --out; `--resume` continues a killed
-// run from its last checkpoint exactly.
+// (docs/spec/protocol.md 7), or the CRBM baseline with its authors' recipe
+// (docs/spec/baselines.md 1), writing checkpoints (safetensors, atomic) and a CSV log into
+// --out; `--resume` continues a killed run from its last checkpoint exactly.
 #pragma once
 
 #include <optional>
@@ -37,7 +37,7 @@ struct TrainFlags {
   double posture_jitter = 0.0;
   std::string auto_condition;  // "G:C" (train/trainer.h); empty: none
   std::optional<std::string> encoder, lstm, decoder;
-  long long bptt_truncate = 100;  // protocol.md 7.5 (truncate_gradient = 100)
+  long long bptt_truncate = 100;  // docs/spec/protocol.md 7.5 (truncate_gradient = 100)
   long long gmm_components = 5;
   double gmm_pad = 1e-4;
   unsigned long long seed = 1;
@@ -60,7 +60,8 @@ struct TrainFlags {
   long long epochs = 2000;  // --model crbm: epochs of CD-1 (the reference's 2000)
   long long crbm_hidden = 150;
   long long crbm_order = 3;
-  long long gpdm_frames = 100;      // --model gpdm: frames per walking stream (baselines.md 2.11)
+  // --model gpdm: frames per walking stream (docs/spec/baselines.md 2.11)
+  long long gpdm_frames = 100;
   long long gpdm_start = 16;        // first frame of each block
   long long gpdm_iterations = 100;  // outer iterations (W update + 10 SCG cycles each)
   double gpdm_balance = 1.0;        // weight of the dynamics term (the balanced GPDM: D / q)

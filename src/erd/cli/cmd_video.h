@@ -1,6 +1,6 @@
 // File: cli/cmd_video.h
 //
-// `erd video-render`: the person crops of the video tasks (video.md 4), rendered from the
+// `erd video-render`: the person crops of the video tasks (docs/spec/video.md 4), rendered from the
 // Human3.6M mocap for a subject, action, camera and seed, as a filmstrip PNG (with --maps, a
 // second row shows the 12x12 heat-map targets over each crop) or an animated GIF.
 //

@@ -221,7 +221,7 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
     // The ERD reads the clip causally from its first frame (state reset per clip, B = 1).
     for (ErdRun& r : erds) std::copy_n(r.file.model->forward(fine.data(), coarse.data(), L, 1), L * K * GG, r.maps.begin());
     if (pf && forecast) {
-      // OF (video.md 7.2): the flow at the PF's detection between frame t and frame t - 1
+      // OF (docs/spec/video.md 7.2): the flow at the PF's detection between frame t and frame t - 1
       // rendered in t's window, extrapolated 10 frames; and the same with the exact motion of
       // the joint (the oracle-flow check, which separates flow errors from the constant-velocity
       // model's).

@@ -1,18 +1,18 @@
 // File: cli/cmd_video_eval.h
 //
-// `erd video-eval`: the labelling curves of the video tasks (ERD paper Figure 4; video.md 1.5,
-// 6) on subject 5's rendered crops: PCK of a trained per-frame detector (PF) against the radius
-// normalised by the left-hip to right-shoulder distance, beside the Oracle (the true cell's
-// centre, the bound the 12 x 12 grid sets), for all joints and per joint group; Markdown with
-// PCK at 0.1, 0.2 and 0.3, and the whole curves as CSV.
+// `erd video-eval`: the labelling curves of the video tasks (ERD paper Figure 4; docs/spec/video.md
+// 1.5, 6) on subject 5's rendered crops: PCK of a trained per-frame detector (PF) against the
+// radius normalised by the left-hip to right-shoulder distance, beside the Oracle (the true cell's
+// centre, the bound the 12 x 12 grid sets), for all joints and per joint group; Markdown with PCK
+// at 0.1, 0.2 and 0.3, and the whole curves as CSV.
 //
 //   erd video-eval --model runs/pf/checkpoint.safetensors --results results --name video
 //
 // --task forecast scores the joints 400 ms (10 frames at 25 fps) after each frame, on the grid
-// of the box at the frame seen (video.md 4.4): NM (the PF's detection copied ahead), OF (the
-// optical flow at the detection extrapolated, baselines/optical_flow.h), and two
-// bounds from the exact motion, NM-exact (the true joints at t) and CV-exact (constant
-// velocity from the true joints at t - 1 and t).
+// of the box at the frame seen (docs/spec/video.md 4.4): NM (the PF's detection copied ahead), OF
+// (the optical flow at the detection extrapolated, baselines/optical_flow.h), and two bounds from
+// the exact motion, NM-exact (the true joints at t) and CV-exact (constant velocity from the true
+// joints at t - 1 and t).
 //
 // --erd adds video ERDs (labellers or forecasters; several, comma-separated, named by
 // --erd-names), each run causally over each clip from its first frame, and in labelling the

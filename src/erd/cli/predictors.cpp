@@ -33,7 +33,7 @@ std::uint64_t fnv1a(const Frames& frames) {
   return h;
 }
 
-// The 6-gram's database (baselines.md 3 and 5): training subjects of the standard split,
+// The 6-gram's database (docs/spec/baselines.md 3 and 5): training subjects of the standard split,
 // both 25 fps phases of every file as separate sequences, un-normalised; features are the
 // joint dims that vary over the raw training frames.
 MadePredictor make_ngram(const data::H36mDataset& dataset, const PredictorOptions& options,
@@ -207,10 +207,10 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset* dat
             std::string(map ? "gpdm" : "gpdm nearest-frame") + " (" + std::string(name) + ")",
             "gpdm",
             {map ? "GPDM: the observed frames get MAP latent points with the model fixed "
-                   "(baselines.md 2.10 mode A); --gpdm-conditioning nearest uses the nearest "
-                   "training frames instead"
+                   "(docs/spec/baselines.md 2.10 mode A); --gpdm-conditioning nearest uses the "
+                   "nearest training frames instead"
                  : "GPDM: the observed frames get the latent points of their nearest training "
-                   "frames (baselines.md 2.10 mode B)"},
+                   "frames (docs/spec/baselines.md 2.10 mode B)"},
             false,
             {},
             actions_of_sequences(gpdm->sequence_names)};

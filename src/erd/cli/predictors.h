@@ -24,7 +24,7 @@ struct PredictorOptions {
   std::uint64_t seed = 1;
   // Training files identical to a subject-5 test file are left out unless this is set.
   bool keep_test_duplicates = false;
-  // How a GPDM places the observed frames in its latent space (baselines.md 2.10):
+  // How a GPDM places the observed frames in its latent space (docs/spec/baselines.md 2.10):
   // "map" (MAP latents with the model fixed, the default) or "nearest" (nearest training frame).
   std::string gpdm_conditioning = "map";
   // GMM networks: 0 decodes the most probable component's mean (the paper's reported

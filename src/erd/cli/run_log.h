@@ -8,7 +8,7 @@
 // validation's errors at the six standard horizons, one row per action, written with 17
 // significant digits so that a resumed run reads back exactly the scores it had computed.
 // It lives here, not in train/, because it joins the two halves that only the CLI may join
-// (style.md 2.1): the trainer's run folder and eval's per-action results.
+// (docs/style.md 1): the trainer's run folder and eval's per-action results.
 #pragma once
 
 #include <filesystem>

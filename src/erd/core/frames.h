@@ -1,7 +1,7 @@
 // File: core/frames.h
 //
 // A motion as the rest of the code shares it: a row-major [frames x dims] float matrix.
-// Row t is one frame; for Human3.6M a frame has 99 dims (protocol.md 1.2). Kept in float
+// Row t is one frame; for Human3.6M a frame has 99 dims (docs/spec/protocol.md 1.2). Kept in float
 // because the reference stores the data set in float32; every reduction over frames is
 // accumulated in double by the code that does it.
 #pragma once

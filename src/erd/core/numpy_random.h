@@ -2,7 +2,7 @@
 //
 // numpy's legacy `RandomState` re-created exactly, as far as the evaluation protocol needs
 // it: MT19937 seeded from a 32-bit integer and the masked-rejection `randint(low, high)`
-// of numpy's int64 path (protocol.md 2.3). The legacy stream is frozen by numpy's
+// of numpy's int64 path (docs/spec/protocol.md 2.3). The legacy stream is frozen by numpy's
 // compatibility policy (NEP 19), so these numbers equal any numpy version's.
 //
 //   NumpyRandomState gen(1234567890);

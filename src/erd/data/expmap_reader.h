@@ -1,7 +1,7 @@
 // File: data/expmap_reader.h
 //
 // Reader for exp-map motion text: one frame per line, comma-separated decimals (99 per
-// line in the Human3.6M release, 7 decimals, 50 fps; protocol.md 1.1). Files may be plain
+// line in the Human3.6M release, 7 decimals, 50 fps; docs/spec/protocol.md 1.1). Files may be plain
 // (`X.txt`) or zstd-compressed (`X.txt.zst`). Parsing is strict: a wrong column count, a
 // token that is not a decimal number, NaN or Inf, an empty file or a truncated last line
 // throws kParse with the file, the 1-based line and what was expected, e.g.

@@ -2,7 +2,7 @@
 //
 // The Human3.6M exp-map data set on disk: `S{subject}/{action}_{subaction}.txt` (or
 // `.txt.zst`, the project's compressed copy; `.txt` wins where both exist), 99 dims at
-// 50 fps. Subjects, actions and the standard subject splits (protocol.md 1.4) live here.
+// 50 fps. Subjects, actions and the standard subject splits (docs/spec/protocol.md 1.4) live here.
 //
 //   H36mDataset data(resolve_data_dir(flag));
 //   Motion walk = subsample(data.load({5, "walking", 1}));   // 1500 frames at 25 fps

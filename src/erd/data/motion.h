@@ -2,7 +2,7 @@
 //
 // The motion representation the rest of the code shares: a [frames x dims] matrix, its
 // frame rate, the skeleton the dims belong to, and a name for messages ("S5/walking_1").
-// For Human3.6M the dims are the 99 of protocol.md 1.2 and the raw rate is 50 fps.
+// For Human3.6M the dims are the 99 of docs/spec/protocol.md 1.2 and the raw rate is 50 fps.
 #pragma once
 
 #include <string>
@@ -22,7 +22,7 @@ struct Motion {
 
 // Keeps frames phase, phase + step, phase + 2 step, ...: the literature's 50 -> 25 fps is
 // step 2, phase 0 ("even", the only stream the test uses); phase 1 is the "odd" stream
-// that SRNN also trains on (protocol.md 1.3). n frames give ceil((n - phase) / step).
+// that SRNN also trains on (docs/spec/protocol.md 1.3). n frames give ceil((n - phase) / step).
 inline Motion subsample(const Motion& in, Index step = 2, Index phase = 0) {
   ERD_CHECK(step >= 1 && phase >= 0 && phase < step, ErrorKind::kInvalidArgument,
             "subsample: need step >= 1 and 0 <= phase < step, got step ", step, ", phase ", phase);

@@ -1,6 +1,6 @@
 // File: data/normalization.h
 //
-// Per-dimension normalisation statistics (protocol.md 1.5): mean and population standard
+// Per-dimension normalisation statistics (docs/spec/protocol.md 1.5): mean and population standard
 // deviation over all given frames (the reference uses all raw 50 fps training frames),
 // accumulated in double. Dims with std < 1e-4 (strict) are "ignored": their std becomes 1
 // and they are left out of a model's input and output. On Human3.6M with the standard

@@ -1,8 +1,8 @@
 // File: data/test_windows.h
 //
-// The test windows of the Human3.6M motion-prediction protocols (protocol.md 2), on subject
-// 5's two sub-actions of one action at 25 fps. A window observes frames s .. s+49 and scores
-// frames s+50 .. s+149.
+// The test windows of the Human3.6M motion-prediction protocols (docs/spec/protocol.md 2), on
+// subject 5's two sub-actions of one action at 25 fps. A window observes frames s .. s+49 and
+// scores frames s+50 .. s+149.
 //
 // - "srnn8", the standard (Martinez; SRNN seeds): a fresh numpy RandomState(1234567890) per
 //   action draws 8 starts alternating between sub-action 1 and 2 (sub-action 1 first), each

@@ -3,9 +3,9 @@
 // The training data of a model or data-driven baseline: the files of the training subjects
 // for the chosen actions (missing files skipped and listed), without the files that are
 // identical to a subject-5 test file (known_test_duplicates), the normalisation statistics
-// over all their raw 50 fps frames (protocol.md 1.5), and their 25 fps streams: the even
+// over all their raw 50 fps frames (docs/spec/protocol.md 1.5), and their 25 fps streams: the even
 // frames, and the odd frames as separate sequences when both phases are asked for (SRNN
-// trains on both, protocol.md 1.3).
+// trains on both, docs/spec/protocol.md 1.3).
 //
 // With holdout_frames > 0 the last holdout_frames 25 fps frames of every training file (the
 // same instants in both phases) are held out: they are neither trained on nor counted in

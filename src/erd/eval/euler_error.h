@@ -1,13 +1,13 @@
 // File: eval/euler_error.h
 //
-// The Euler-angle error of the Human3.6M protocol (protocol.md 4), exactly as the
+// The Euler-angle error of the Human3.6M protocol (docs/spec/protocol.md 4), exactly as the
 // reference scores it: every exp-map triple (dims 3k+3 .. 3k+5, k = 0..31) of ground truth
 // and prediction becomes Euler angles through expmap_to_rotmat_protocol and
 // rotmat_to_euler_protocol; dims 0-5 are set to 0; the dims compared are those whose
 // population std over the ground-truth frames exceeds 1e-4; the error of frame t is the
 // plain L2 norm of the angle differences (radians, no wrapping).
 //
-// The ERD paper's Table 1 form (baselines.md 4.4, our reading of an unstated metric) is
+// The ERD paper's Table 1 form (docs/spec/baselines.md 4.4, our reading of an unstated metric) is
 // the cumulative norm over all frames up to the horizon: sqrt(sum_{t <= t(h)} e(t)^2).
 #pragma once
 

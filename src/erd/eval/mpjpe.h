@@ -1,9 +1,8 @@
 // File: eval/mpjpe.h
 //
 // Mean per-joint position error (millimetres) of exp-map predictions, through our forward
-// kinematics (kinematics/forward_kinematics.h, the corrected form of protocol.md 8.2) on the
-// root-relative pose (dims 0-5 set aside: G_0 = I, p_0 = 0), in two forms
-// (docs/spec/mpjpe.md):
+// kinematics (kinematics/forward_kinematics.h, the corrected form of docs/spec/protocol.md 8.2) on
+// the root-relative pose (dims 0-5 set aside: G_0 = I, p_0 = 0), in two forms (docs/spec/mpjpe.md):
 //
 // - mpjpe_frame_errors: the form the motion-prediction literature prints since 2019 (LTD,
 //   HisRepItself, MSR-GCN, PGBIG, siMLPe, EqMotion all share the evaluation code). A model

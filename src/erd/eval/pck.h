@@ -1,6 +1,6 @@
 // File: eval/pck.h
 //
-// The percentage of correct keypoints of the video tasks (ERD paper section 4.2, video.md
+// The percentage of correct keypoints of the video tasks (ERD paper section 4.2, docs/spec/video.md
 // 1.5 and 6): a joint is correct when its predicted location lies within r times the
 // normaliser (the 2-D distance between the left hip and the right shoulder in the frame
 // scored) of the truth; the curve sweeps r. Accumulated joint by joint, then read as a
@@ -19,7 +19,7 @@
 
 namespace erd::eval {
 
-// 0, 0.01, ..., 0.5 (video.md 6).
+// 0, 0.01, ..., 0.5 (docs/spec/video.md 6).
 std::vector<double> pck_radii();
 
 class PckAccumulator {

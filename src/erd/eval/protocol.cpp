@@ -106,7 +106,7 @@ TestSet load_test_set(const data::H36mDataset& dataset, const std::vector<std::s
     out.actions.push_back(std::move(t));
   }
   // Sub-action 2 windows depend on sub-action 1's length too (one random stream), so an
-  // action with one missing file is not testable at all (protocol.md 1.6).
+  // action with one missing file is not testable at all (docs/spec/protocol.md 1.6).
   std::vector<data::SequenceId> wanted;
   std::vector<std::size_t> owner;
   for (std::size_t a = 0; a < out.actions.size(); ++a) {

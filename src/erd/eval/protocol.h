@@ -1,6 +1,6 @@
 // File: eval/protocol.h
 //
-// The Human3.6M motion-prediction test (protocol.md 2-4): for each action, windows of
+// The Human3.6M motion-prediction test (docs/spec/protocol.md 2-4): for each action, windows of
 // subject 5 at 25 fps (even frames), 50 observed frames given to the predictor, 100 future
 // frames scored, errors averaged over windows. The standard is the 8 SRNN windows scored
 // with the Euler-angle error; TestProtocol also selects the 256-window or every-window

@@ -46,7 +46,7 @@ constexpr PublishedRow kRows[] = {
      "sitting",
      {0.40, 1.63, 1.02, 1.18, kNa, kNa},
      kZvSource,
-     "160 ms: the printed 1.63 is a misprint for 0.63 (protocol.md 5)",
+     "160 ms: the printed 1.63 is a misprint for 0.63 (docs/spec/protocol.md 5)",
      1},
     {"zero-velocity", "sittingdown", {0.39, 0.74, 1.07, 1.19, kNa, kNa}, kZvSource, ""},
     {"zero-velocity", "takingphoto", {0.25, 0.51, 0.79, 0.92, kNa, kNa}, kZvSource, ""},

@@ -1,15 +1,15 @@
 // File: eval/published.h
 //
 // Published numbers that erd's results are printed beside, each with its source
-// (transcribed in protocol.md 5-6 and baselines.md 4.1) and the test protocol it was measured
-// with (eval/protocol.h: "srnn8" or "w256") and the metric: Euler-angle errors, or 3-D MPJPE in
-// the literature's form (eval/mpjpe.h, "mpjpe"), each with the observed length it was
-// published with. Models are named as
-// erd's CLI names them ("zero-velocity", "erd", "lstm-3lr", "srnn", "6-gram", "crbm",
-// "gpdm"); "hisrepitself" and "ltd" are the later state of the art (protocol.md 6.4).
+// (transcribed in docs/spec/protocol.md 5-6 and docs/spec/baselines.md 4.1) and the test protocol
+// it was measured with (eval/protocol.h: "srnn8" or "w256") and the metric: Euler-angle errors, or
+// 3-D MPJPE in the literature's form (eval/mpjpe.h, "mpjpe"), each with the observed length it was
+// published with. Models are named as erd's CLI names them ("zero-velocity", "erd", "lstm-3lr",
+// "srnn", "6-gram", "crbm", "gpdm"); "hisrepitself" and "ltd" are the later state of the art
+// (docs/spec/protocol.md 6.4).
 //
 // Known misprint: Martinez et al. 2017 print 1.63 for zero-velocity sitting at 160 ms; the
-// protocol gives 0.63 (protocol.md 5). The row keeps the printed value and says so.
+// protocol gives 0.63 (docs/spec/protocol.md 5). The row keeps the printed value and says so.
 #pragma once
 
 #include <array>

@@ -153,7 +153,7 @@ const ActionResult* find_walking(const ModelResults& m) {
   return nullptr;
 }
 
-// The three Table 1 readings (baselines.md 4.4), in the order they are printed.
+// The three Table 1 readings (docs/spec/baselines.md 4.4), in the order they are printed.
 enum class Table1Measure { kCumulative, kCumulativeGrid, kFrame };
 constexpr Table1Measure kTable1Measures[] = {Table1Measure::kCumulative,
                                              Table1Measure::kCumulativeGrid, Table1Measure::kFrame};
@@ -320,7 +320,7 @@ std::string report_markdown(const std::vector<ModelResults>& results,
     out +=
         "## ERD paper Table 1 form (walking)\n\n"
         "The paper does not define its error; these are our readings of it "
-        "(`../shared/notes/baselines.md` 4.3-4.4), on the standard test windows, not the paper's "
+        "(`docs/spec/baselines.md` 4.3-4.4), on the standard test windows, not the paper's "
         "own prefixes. `euler_cum`: mean over the 8 windows of the norm of the stacked per-frame "
         "Euler errors of all predicted frames up to the horizon. `euler_cum80`: the same over "
         "only the frames on the 80 ms grid. `euler_frame`: the standard per-frame error.\n\n";

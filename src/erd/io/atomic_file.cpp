@@ -18,7 +18,7 @@ namespace erd::io {
 
 namespace {
 
-// The rename is durable only once the directory itself is synced (formats.md 1.6 step 6).
+// The rename is durable only once the directory itself is synced (docs/spec/formats.md 1.6 step 6).
 // Some file systems cannot sync a directory and say EINVAL; the rename is then as durable
 // as that file system makes it, which is not an error of ours.
 void fsync_directory(const std::filesystem::path& dir) {

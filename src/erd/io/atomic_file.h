@@ -1,7 +1,7 @@
 // File: io/atomic_file.h
 //
 // Writes a file so that a reader (or a crash) never sees half of it, in the sequence of
-// formats.md 1.6: a temporary file in the same directory (O_CLOEXEC, mode 0644), every
+// docs/spec/formats.md 1.6: a temporary file in the same directory (O_CLOEXEC, mode 0644), every
 // write, fchmod, fsync and close checked, a rename over the target, and an fsync of the
 // directory so that the rename itself survives a power cut. On any error the temporary
 // file is removed and the old target stays intact. Creates missing parent directories.

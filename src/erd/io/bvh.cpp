@@ -279,8 +279,8 @@ Bvh read_bvh(const std::filesystem::path& path) {
 }
 
 std::string format_bvh(const Bvh& bvh) {
-  // Written with 7 decimals (formats.md 2.6): anything shorter than a microsecond, which no
-  // capture system records, would come back as 0 and not read again.
+  // Written with 7 decimals (docs/spec/formats.md 2.6): anything shorter than a microsecond, which
+  // no capture system records, would come back as 0 and not read again.
   ERD_CHECK(bvh.frame_time >= 1e-6, ErrorKind::kInvalidArgument, "BVH: frame time ",
             bvh.frame_time, " s is below the 1e-6 s the writer's 7 decimals can express");
   ERD_CHECK(bvh.frames >= 1 && !bvh.nodes.empty(), ErrorKind::kInvalidArgument,

@@ -1,11 +1,11 @@
 // File: io/bvh.h
 //
-// BVH motion files (formats.md 2): a joint hierarchy with offsets and channels, then one
+// BVH motion files (docs/spec/formats.md 2): a joint hierarchy with offsets and channels, then one
 // line of channel values per frame. The reader is liberal (any whitespace, CR/LF, a UTF-8
 // BOM, case-insensitive keywords, `End Site` with extra tokens, 0-6 channels a joint, any
 // channel order, frames wrapped over lines, extra values ignored) and strict where it
 // matters: every error names the file and line and says what was expected. The writer
-// emits only the intersection Blender, three.js and assimp all read (formats.md 2.6).
+// emits only the intersection Blender, three.js and assimp all read (docs/spec/formats.md 2.6).
 //
 // Semantics (2.2): a node's local transform is T(offset) R(c1) R(c2) R(c3) with the rotation
 // channels in listed order, angles in degrees, column vectors; position channels replace the
@@ -51,9 +51,9 @@ struct Bvh {
 Bvh parse_bvh(std::string_view text, std::string_view source_name);
 Bvh read_bvh(const std::filesystem::path& path);
 
-// The text of a file in the writer rules of formats.md 2.6 (tabs, %.6f, one frame a line).
-// Throws kInvalidArgument for names outside [A-Za-z][A-Za-z0-9_]*, duplicates, no frames, or a
-// frame time below 1e-6 s.
+// The text of a file in the writer rules of docs/spec/formats.md 2.6 (tabs, %.6f, one frame a
+// line). Throws kInvalidArgument for names outside [A-Za-z][A-Za-z0-9_]*, duplicates, no frames, or
+// a frame time below 1e-6 s.
 std::string format_bvh(const Bvh& bvh);
 
 // World positions of every node (End Sites included) at one frame.

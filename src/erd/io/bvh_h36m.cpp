@@ -106,7 +106,8 @@ Bvh motion_to_bvh(const kinematics::Skeleton& skeleton, const Frames& frames,
     for (Index j = 0; j < skeleton.size(); ++j) {
       const BvhNode& n = bvh.nodes[j];
       if (n.end_site) continue;
-      // Column convention: the data's row-convention rotation transposed (formats.md 3.4).
+      // Column convention: the data's row-convention rotation transposed
+      // (docs/spec/formats.md 3.4).
       Eigen::Matrix3d M;
       kinematics::EulerOrder order;
       Index at;

@@ -82,7 +82,8 @@ BvhMotion bvh_to_motion(const Bvh& bvh, const BvhImportOptions& options) {
         n.end_site ? bvh.nodes[static_cast<std::size_t>(n.parent)].name + "_End" : n.name;
     joints.push_back({name, n.parent, n.offset * options.scale, side_of(name)});
   }
-  joints[0].offset.setZero();  // the root's place is its position channels (formats.md 2.2)
+  // The root's place is its position channels (docs/spec/formats.md 2.2).
+  joints[0].offset.setZero();
   // The file's rate, snapped to an integer when 1/T is within 1e-3 of one (0.0083333 -> 120).
   double src_fps = 1.0 / bvh.frame_time;
   if (std::abs(src_fps - std::round(src_fps)) < 1e-3) src_fps = std::round(src_fps);
@@ -116,7 +117,8 @@ BvhMotion bvh_to_motion(const Bvh& bvh, const BvhImportOptions& options) {
     Eigen::Vector3d d = Eigen::Vector3d::Zero();
     Eigen::Vector3d r = Eigen::Vector3d::Zero();
     if (t > 0) {
-      // Increments of formats.md 4.3 (a): d = M_{t-1}^T (p_t - p_{t-1}), Rod(r) = M_t^T M_{t-1}.
+      // Increments of docs/spec/formats.md 4.3 (a):
+      // d = M_{t-1}^T (p_t - p_{t-1}), Rod(r) = M_t^T M_{t-1}.
       const Eigen::Matrix3d Mp = poses[t - 1].rotation[0].toRotationMatrix();
       d = Mp.transpose() * (p.root - poses[t - 1].root);
       r = kinematics::rotmat_to_expmap(M.transpose() * Mp);

@@ -1,6 +1,6 @@
 // File: io/bvh_motion.h
 //
-// Any BVH file in the shared motion representation (formats.md 4): one exp-map triple per
+// Any BVH file in the shared motion representation (docs/spec/formats.md 4): one exp-map triple per
 // node in the Human3.6M layout (dims 0-2 root translation increment, dims 3j+3 .. 3j+5 the
 // rotation of node j, the root's as an increment), in the row convention of the data set
 // (r = log(M^T) for a column-convention local rotation M), End Sites included as

@@ -1,7 +1,7 @@
 // File: io/json.h
 //
 // A small, strict JSON (RFC 8259) document model: enough for safetensors headers and the
-// JSON-inside-JSON configuration strings stored in their metadata (formats.md 1.2, 1.5).
+// JSON-inside-JSON configuration strings stored in their metadata (docs/spec/formats.md 1.2, 1.5).
 // It is strict where lenient parsers are dangerous: duplicate keys, invalid UTF-8, lone
 // surrogates and trailing garbage are errors, and nesting is capped at kJsonMaxDepth so
 // hostile input cannot exhaust the stack. Objects keep their members in file order, and

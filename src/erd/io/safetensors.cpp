@@ -256,7 +256,7 @@ class HeaderReader {
     return e;
   }
 
-  // formats.md 1.4 rows 6 and 7: the byte size implied by dtype and shape.
+  // docs/spec/formats.md 1.4 rows 6 and 7: the byte size implied by dtype and shape.
   void size(Entry& e) const {
     const std::string quoted = json_string(e.name);
     std::uint64_t count = 1;
@@ -285,7 +285,7 @@ class HeaderReader {
     e.nbytes = bits / 8;
   }
 
-  // formats.md 1.4 row 8, over the entries sorted by (BEGIN, END): the tensors tile the
+  // docs/spec/formats.md 1.4 row 8, over the entries sorted by (BEGIN, END): the tensors tile the
   // buffer from 0 with no hole and no overlap. Returns where the last one ends.
   std::uint64_t tile(const std::vector<const Entry*>& sorted) const {
     std::uint64_t expected = 0;
@@ -549,7 +549,7 @@ void write_safetensors(const std::filesystem::path& path, const Safetensors& st)
 
 Safetensors parse_safetensors(std::string_view bytes, std::string_view source_name) {
   const HeaderReader reader(source_name);
-  // formats.md 1.4, in order; the reference's error names are in the comments.
+  // docs/spec/formats.md 1.4, in order; the reference's error names are in the comments.
   // 1. HeaderTooSmall
   if (bytes.size() < 8) {
     reader.fail("file is ", bytes.size(), " bytes, too short to hold the 8-byte header length");

@@ -1,11 +1,11 @@
 // File: io/safetensors.h
 //
-// The safetensors container (huggingface/safetensors; formats.md section 1): an 8-byte
+// The safetensors container (huggingface/safetensors; docs/spec/formats.md section 1): an 8-byte
 // little-endian header length N, N bytes of JSON naming each tensor's dtype, shape and
 // byte range, then the packed little-endian, row-major tensor data. erd checkpoints use
 // it so that `safetensors.torch.load_file` reads them with no extra code.
 //
-// The writer reproduces the reference writer byte for byte (formats.md 1.3) and replaces
+// The writer reproduces the reference writer byte for byte (docs/spec/formats.md 1.3) and replaces
 // the target atomically (1.6). The reader accepts exactly the files the reference accepts,
 // minus those 1.4 rejects on purpose (duplicate keys, unknown entry keys), and reports
 // each rejection as a kParse error naming the file. Files holding dtypes erd does not
@@ -107,7 +107,7 @@ std::string serialize_safetensors(const Safetensors& st);
 void write_safetensors(const std::filesystem::path& path, const Safetensors& st);
 
 // Parses a whole file held in memory. `source_name` (usually the path) starts every error
-// message. Throws kParse for anything formats.md 1.4 rejects.
+// message. Throws kParse for anything docs/spec/formats.md 1.4 rejects.
 Safetensors parse_safetensors(std::string_view bytes, std::string_view source_name);
 // Throws kNotFound when `path` does not exist, kIo when it cannot be read.
 Safetensors read_safetensors(const std::filesystem::path& path);

@@ -1,6 +1,6 @@
 // File: kinematics/forward_kinematics.h
 //
-// Forward kinematics of exp-map poses, in the corrected form of protocol.md 8.2: bone
+// Forward kinematics of exp-map poses, in the corrected form of docs/spec/protocol.md 8.2: bone
 // offsets are rotated by the parent's global rotation and never have pose values added
 // to them (the "rotations added to offsets" bug of the reference fkl, 8.3).
 //
@@ -34,7 +34,7 @@ std::vector<Eigen::Vector3d> joint_positions_root_relative(const Skeleton& skele
                                                            std::span<const float> frame);
 
 // The global root of every frame, integrated from the increments as the reference's
-// revertCoordinateSpace does (protocol.md 1.2): from R = I, T = 0,
+// revertCoordinateSpace does (docs/spec/protocol.md 1.2): from R = I, T = 0,
 //   R_t = exp(rot_t) * R_{t-1},   T_t = T_{t-1} + R_{t-1}^T * trans_t.
 struct RootTrajectory {
   std::vector<Eigen::Matrix3d> rotation;

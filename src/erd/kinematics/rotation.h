@@ -8,7 +8,7 @@
 // |r| radians about r/|r|. (The Human3.6M data compose them in the row-vector form; see
 // forward_kinematics.h.)
 //
-// Two functions reproduce the evaluation protocol exactly (protocol.md 4.2-4.3) and must
+// Two functions reproduce the evaluation protocol exactly (docs/spec/protocol.md 4.2-4.3) and must
 // not be "improved": expmap_to_rotmat_protocol keeps the reference's float32 epsilon, and
 // rotmat_to_euler_protocol keeps its formula and exact-equality gimbal branch.
 #pragma once
@@ -44,9 +44,9 @@ Eigen::Matrix3d euler_to_rotmat(const Eigen::Vector3d& angles, EulerOrder order)
 Eigen::Vector3d rotmat_to_euler(const Eigen::Matrix3d& R, EulerOrder order);
 
 // The protocol's `expmap2rotmat`: axis r / (|r| + eps) with eps = float32 epsilon = 2^-23,
-// so R is very slightly non-orthogonal (protocol.md 4.2). Used only by the metric.
+// so R is very slightly non-orthogonal (docs/spec/protocol.md 4.2). Used only by the metric.
 Eigen::Matrix3d expmap_to_rotmat_protocol(const Eigen::Vector3d& r);
-// The protocol's `rotmat2euler` (protocol.md 4.3): returns (E1, E2, E3) with
+// The protocol's `rotmat2euler` (docs/spec/protocol.md 4.3): returns (E1, E2, E3) with
 // R^T = Rz(E3) * Ry(E2) * Rx(E1); gimbal branch on exact R(0,2) == +-1.
 Eigen::Vector3d rotmat_to_euler_protocol(const Eigen::Matrix3d& R);
 

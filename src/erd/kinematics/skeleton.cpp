@@ -22,7 +22,7 @@ std::optional<Index> Skeleton::find(std::string_view name) const {
 }
 
 const Skeleton& h36m_skeleton() {
-  // Parents and offsets from the reference FK (protocol.md 8.1); names are the H3.6M
+  // Parents and offsets from the reference FK (docs/spec/protocol.md 8.1); names are the H3.6M
   // angle-skeleton names; sides follow the names (right = 1-5, 24-31; left = 6-10, 16-23).
   using S = Side;
   static const Skeleton skeleton({

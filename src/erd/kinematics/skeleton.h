@@ -3,7 +3,7 @@
 // A kinematic tree: joint names, parents (each parent index smaller than its child, so one
 // pass in index order is a traversal), rest-pose bone offsets in millimetres and a
 // left/right/centre label per joint. h36m_skeleton() is the 32-joint Human3.6M angle
-// skeleton of the exp-map release (protocol.md 8.1); rendering, BVH and video code use
+// skeleton of the exp-map release (docs/spec/protocol.md 8.1); rendering, BVH and video code use
 // this one table for names and sides.
 #pragma once
 
@@ -44,7 +44,7 @@ class Skeleton {
 // so the body's right is -x (joint 1, RightUpLeg, sits at x = -132.9 mm).
 const Skeleton& h36m_skeleton();
 
-// Human3.6M frame layout (protocol.md 1.2): dims 0-2 root translation increment, and the
+// Human3.6M frame layout (docs/spec/protocol.md 1.2): dims 0-2 root translation increment, and the
 // exp map of joint j in dims 3j+3 .. 3j+5 (joint 0's is the root rotation increment).
 inline constexpr Index kH36mDims = 99;
 inline constexpr Index kH36mJoints = 32;

@@ -45,7 +45,7 @@ ErdConfig erd_paper_config(Index input_dims) {
 }
 
 ErdConfig lstm3lr_paper_config(Index input_dims) {
-  // protocol.md 7.2: no encoder layer (x goes straight into the LSTMs), three layers of
+  // docs/spec/protocol.md 7.2: no encoder layer (x goes straight into the LSTMs), three layers of
   // 1000 with skip input and output, one linear output layer.
   ErdConfig c;
   c.name = "lstm3lr";
@@ -504,7 +504,7 @@ std::vector<Frames> ErdModel::generate_batch(std::span<const Frames> prefixes, I
     }
   };
   // Carrying the state gives the same outputs as the reference's re-run from zero state over
-  // the whole growing sequence (protocol.md 7.6), at a fraction of the cost.
+  // the whole growing sequence (docs/spec/protocol.md 7.6), at a fraction of the cost.
   auto keep_state = [&](Index last_step) {
     for (std::size_t k = 0; k < lstm_.size(); ++k) {
       const Lstm& l = lstm_[k];

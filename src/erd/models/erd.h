@@ -9,7 +9,7 @@
 // (skip input: LSTM layer k > 0 also sees the stack input; skip output: the decoder sees
 // all LSTM layers' outputs), peepholes and the output type (Euclidean regression or the
 // paper's Gaussian mixture) are configuration. Presets give the published networks
-// (protocol.md 7.1-7.3): erd_paper_config() has 17,348,054 parameters at D = 54 and
+// (docs/spec/protocol.md 7.1-7.3): erd_paper_config() has 17,348,054 parameters at D = 54 and
 // lstm3lr_paper_config() 20,831,054.
 //
 // Sequences are time-major [T, B, D] in normalised units. The model sees tensors only;
@@ -41,7 +41,7 @@ enum class OutputKind { kEuclidean, kGmm };
 
 struct ErdConfig {
   std::string name = "erd";
-  Index input_dims = 54;  // D: the used dims of the normalised frame (protocol.md 1.5)
+  Index input_dims = 54;  // D: the used dims of the normalised frame (docs/spec/protocol.md 1.5)
   std::vector<DenseSpec> encoder = {{500, true}, {500, false}};
   std::vector<Index> lstm = {1000, 1000};
   bool skip_input = true;
@@ -50,10 +50,10 @@ struct ErdConfig {
   std::vector<DenseSpec> decoder = {{500, true}, {100, true}};
   OutputKind output = OutputKind::kEuclidean;
   nn::GmmConfig gmm;
-  double init_scale = 0.05;      // weights from U(-a, a), biases 0 (protocol.md 7.3)
+  double init_scale = 0.05;      // weights from U(-a, a), biases 0 (docs/spec/protocol.md 7.3)
   double recurrent_clip = 25.0;  // elementwise clip of the gradient carried through h and c
   // BPTT through the last this many steps of a window (the reference's truncate_gradient,
-  // protocol.md 7.5); 0: the whole window.
+  // docs/spec/protocol.md 7.5); 0: the whole window.
   Index bptt_truncate = 100;
 };
 

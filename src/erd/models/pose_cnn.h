@@ -1,8 +1,8 @@
 // File: models/pose_cnn.h
 //
-// The per-frame body-part detector of the video tasks (PF; ERD paper section 3.2, video.md
-// 1.2 and 4.6): five convolutional layers in the manner of Krizhevsky et al. and a sixth
-// whose output channels are the K joint heat maps, on one image scale:
+// The per-frame body-part detector of the video tasks (PF; ERD paper section 3.2,
+// docs/spec/video.md 1.2 and 4.6): five convolutional layers in the manner of Krizhevsky et al. and
+// a sixth whose output channels are the K joint heat maps, on one image scale:
 //
 //   conv1 5x5/2 -> ReLU -> max pool 2 -> conv2 5x5 -> ReLU -> max pool 2 -> conv3 3x3 -> ReLU
 //   -> conv4 3x3 -> ReLU -> conv5 3x3 -> ReLU (the CONV5 features the video ERD reads)

@@ -1,8 +1,8 @@
 // File: models/video_erd.h
 //
-// The ERD of the video tasks (paper section 3.2, video.md 1.3 and 4.6): the labeller (maps of
-// the frame seen) and the forecaster (maps 400 ms ahead) share this network and differ only in
-// their targets.
+// The ERD of the video tasks (paper section 3.2, docs/spec/video.md 1.3 and 4.6): the labeller
+// (maps of the frame seen) and the forecaster (maps 400 ms ahead) share this network and differ
+// only in their targets.
 //
 //   encoder  conv1-5 of the two-scale detector (PoseCnn without conv6), initialised from the
 //            trained PF or at random (the paper's Figure 3 compares the two)
@@ -26,7 +26,7 @@
 //
 // Why one recurrent core reads both scales instead of one ERD per scale as the PF has: the
 // LSTM's input weights dominate the size (4 * hidden * D), and two of them would double a
-// model file we ship; the pooling before the LSTM is the CPU and size saving video.md 4.6
+// model file we ship; the pooling before the LSTM is the CPU and size saving docs/spec/video.md 4.6
 // suggests (without it D = 20480). The whole network is trained jointly end to end on the
 // Euclidean heat-map loss, as the paper stresses.
 //

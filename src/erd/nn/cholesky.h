@@ -3,7 +3,7 @@
 // Symmetric positive-definite matrices in double: the Cholesky factor, its log-determinant,
 // solves and the explicit inverse, through LAPACK (OpenBLAS's dpotrf/dpotrs/dpotri, which
 // use both cores). Gaussian-process code (the GPDM baseline) needs all four: log|K| and
-// K^-1 Y for the likelihood, K^-1 itself for the gradient (baselines.md 2.12).
+// K^-1 Y for the likelihood, K^-1 itself for the gradient (docs/spec/baselines.md 2.12).
 //
 // A matrix that is not numerically positive definite gets diagonal jitter
 // 1e-8 * mean(diag K), multiplied by 10 up to five times; the jitter used is returned so

@@ -1,7 +1,7 @@
 // File: nn/conv.h
 //
-// The image ops of the video networks (video.md 4.6), forward and backward side by side, in
-// PyTorch's layouts so that weights and test dumps carry over unchanged: images NCHW, conv
+// The image ops of the video networks (docs/spec/video.md 4.6), forward and backward side by side,
+// in PyTorch's layouts so that weights and test dumps carry over unchanged: images NCHW, conv
 // weights [O, C, K, K] (nn.Conv2d), one bias per output channel.
 //
 // conv2d in float runs on oneDNN's direct convolution kernels (nn/conv_dnnl.h, the speed the
@@ -14,7 +14,7 @@
 // each value into a 2x2 block (the coarse heat maps onto the fine grid). Backward functions
 // accumulate (+=) into every gradient they are given; nullptr skips one.
 //
-//   Conv2dShape s{N, 3, 128, 128, 32, 5, 2, 2};          // conv1 of video.md 4.6
+//   Conv2dShape s{N, 3, 128, 128, 32, 5, 2, 2};          // conv1 of docs/spec/video.md 4.6
 //   std::vector<float> col(conv2d_col_size(s));
 //   conv2d_forward(x, w, b, s, col.data(), y);            // y: [N, 32, 64, 64]
 #pragma once

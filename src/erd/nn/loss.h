@@ -1,7 +1,7 @@
 // File: nn/loss.h
 //
 // Losses over a time-major batch of predictions [T, B, O], summed over time and output
-// dims and averaged over the B sequences, as the reference trains (protocol.md 7.5: its
+// dims and averaged over the B sequences, as the reference trains (docs/spec/protocol.md 7.5: its
 // euclidean_loss is T*D times the mean squared error). Both return the loss and write its
 // gradient with respect to the network output (overwriting, not accumulating: a loss is
 // the first link of backward).

@@ -1,7 +1,7 @@
 // File: nn/optim.h
 //
 // Optimisers and gradient clipping on flat buffers (all parameters at once).
-//  - SGD with classical momentum in the reference's form (protocol.md 7.5):
+//  - SGD with classical momentum in the reference's form (docs/spec/protocol.md 7.5):
 //      v <- mu v - lr g;  theta <- theta + v
 //  - Adam (Kingma and Ba 2015) with bias correction.
 //  - Global L2-norm clipping: if |g| >= max, g <- g * max / |g| (the reference clips at 25).

@@ -51,7 +51,7 @@ class ParamStore {
   std::optional<Index> find(std::string_view name) const;
   Index size() const { return total_; }
 
-  // Fills one tensor from U(-a, a) (the reference's 'uniform' init, protocol.md 7.3).
+  // Fills one tensor from U(-a, a) (the reference's 'uniform' init, docs/spec/protocol.md 7.3).
   void init_uniform(Index handle, double a, Rng& rng);
 
  private:

@@ -1,7 +1,7 @@
 // File: nn/scg.h
 //
 // Scaled conjugate gradient (Moller 1993) as netlab's scg.m implements it, the optimiser
-// of the GPDM reference code (baselines.md 2.7): conjugate directions with a
+// of the GPDM reference code (docs/spec/baselines.md 2.7): conjugate directions with a
 // Levenberg-Marquardt-style scale beta instead of a line search, the curvature along the
 // direction probed by a finite difference of gradients. One cycle costs two gradients
 // (the probe and the new point) and one value; a rejected step costs one value.

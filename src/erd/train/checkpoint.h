@@ -1,6 +1,6 @@
 // File: train/checkpoint.h
 //
-// erd model files and training checkpoints, in safetensors (formats.md 1.5): the
+// erd model files and training checkpoints, in safetensors (docs/spec/formats.md 1.5): the
 // parameters under their PyTorch state_dict names (an LSTM layer's single bias is written
 // as bias_ih_l<k> with a zero bias_hh_l<k>, and the two are summed on reading), the
 // normalisation statistics as norm.mean / norm.std / norm.dims_to_use, and the model
@@ -27,8 +27,8 @@
 
 namespace erd::train {
 
-// The frame every erd model file shares (formats.md 1.5): the safetensors "format" tag, erd's
-// file-format version, erd.model (what the file holds: "erd", "crbm", "pose-cnn", ...) and
+// The frame every erd model file shares (docs/spec/formats.md 1.5): the safetensors "format" tag,
+// erd's file-format version, erd.model (what the file holds: "erd", "crbm", "pose-cnn", ...) and
 // erd.config (its configuration as JSON); each model's writer adds the rest.
 io::Safetensors model_file(std::string_view model, std::string config_json);
 // The erd.config of a file that must hold `model`: kParse naming `what` ("a CRBM model") when
@@ -62,7 +62,7 @@ LoadedModel load_model(const std::filesystem::path& path);
 LoadedModel load_model(const io::Safetensors& st, const std::string& source);
 
 // The normalisation statistics every model file carries (norm.mean, norm.std,
-// norm.dims_to_use; formats.md 1.5), shared by the network, CRBM and GPDM files. Reading
+// norm.dims_to_use; docs/spec/formats.md 1.5), shared by the network, CRBM and GPDM files. Reading
 // checks that every used dim lies inside the frame and derives the ignored dims.
 void add_norm_tensors(io::Safetensors& st, const data::NormStats& norm);
 data::NormStats read_norm_tensors(const io::Safetensors& st, const std::string& source);

@@ -2,7 +2,7 @@
 //
 // Training the CRBM baseline on Human3.6M and its model file. The data are the 25 fps
 // streams of the training set (both phases, each a sequence), z-scored with the training
-// statistics on the used dims (baselines.md 1.5; population std where the reference uses
+// statistics on the used dims (docs/spec/baselines.md 1.5; population std where the reference uses
 // N - 1, a relative difference of 3e-6 at 180,000 frames). The file is safetensors: W, A,
 // B, b, c, the momentum increments, norm.*, and the configuration and epoch in metadata.
 // The random hidden samples of epoch e come from Rng(seed).split("sample").split(e), so a

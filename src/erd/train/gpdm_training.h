@@ -2,14 +2,14 @@
 //
 // The GPDM baseline on Human3.6M: its training subset and its model file.
 //
-// The subset (baselines.md 2.11): the GPDM's cost is cubic in the number of frames, so the
-// ERD paper trained it on walking only, and we fit one contiguous block of `frames` frames
-// (default 100, 4 s at 25 fps, several gait cycles) from each even-phase 25 fps walking
-// stream of the training subjects (S1, S6, S7, S8, S9, S11, sub-actions 1 and 2), starting
-// at frame `start` (default 16); each block is its own sequence, so N = 12 x 100 = 1200.
-// Blocks are cropped, never thinned in time (that would change the dynamics' time step).
-// The model sees the raw (un-normalised) dims whose std over those frames is >= 1e-4;
-// the other dims are predicted as their training mean.
+// The subset (docs/spec/baselines.md 2.11): the GPDM's cost is cubic in the number of frames, so
+// the ERD paper trained it on walking only, and we fit one contiguous block of `frames` frames
+// (default 100, 4 s at 25 fps, several gait cycles) from each even-phase 25 fps walking stream of
+// the training subjects (S1, S6, S7, S8, S9, S11, sub-actions 1 and 2), starting at frame `start`
+// (default 16); each block is its own sequence, so N = 12 x 100 = 1200. Blocks are cropped, never
+// thinned in time (that would change the dynamics' time step). The model sees the raw
+// (un-normalised) dims whose std over those frames is >= 1e-4; the other dims are predicted as
+// their training mean.
 //
 // The file is safetensors, F64: the centred data, latents, hyperparameters and scales, the
 // mean, the sequence starts, norm.* (which dims), and the fit state (outer iteration, cycle

@@ -1,6 +1,6 @@
 // File: train/trainer.h
 //
-// The training loop of the ERD and LSTM-3LR (protocol.md 7.5): mini-batches of shuffled
+// The training loop of the ERD and LSTM-3LR (docs/spec/protocol.md 7.5): mini-batches of shuffled
 // windows, the denoising curriculum on the inputs, next-frame loss, BPTT, global-norm
 // clipping, SGD with momentum (or Adam) under a step learning-rate schedule. As in the
 // reference, the learning rate and the noise level are read from their schedules once per

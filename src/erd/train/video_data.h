@@ -1,12 +1,12 @@
 // File: train/video_data.h
 //
-// The samples of the video tasks, rendered from the Human3.6M mocap on demand (video.md 4-5):
-// the sequences of the chosen subjects and actions are placed in the world once
-// (video/world.h) and kept at 25 fps; a sample (sequence, camera, frame) is then the person
-// crop at two scales and the 12 x 12 heat-map targets of the 14 joints, a pure function of
-// (sequence, camera, frame, seed), so nothing large is stored and any run can be repeated.
-// Training samples may jitter the person box (its centre by up to `jitter` of its side, its
-// side by 1 +- jitter), keyed like everything else by the seed.
+// The samples of the video tasks, rendered from the Human3.6M mocap on demand (docs/spec/video.md
+// 4-5): the sequences of the chosen subjects and actions are placed in the world once
+// (video/world.h) and kept at 25 fps; a sample (sequence, camera, frame) is then the person crop at
+// two scales and the 12 x 12 heat-map targets of the 14 joints, a pure function of (sequence,
+// camera, frame, seed), so nothing large is stored and any run can be repeated. Training samples
+// may jitter the person box (its centre by up to `jitter` of its side, its side by 1 +- jitter),
+// keyed like everything else by the seed.
 //
 // The rendering options (video/render_options.h) are the data's: bone scales and furniture
 // are fixed when the sequences are placed, blur and the tracker's box apply to every sample,

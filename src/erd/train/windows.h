@@ -1,6 +1,6 @@
 // File: train/windows.h
 //
-// Training windows and mini-batches for next-frame prediction (protocol.md 7.4-7.5, the
+// Training windows and mini-batches for next-frame prediction (docs/spec/protocol.md 7.4-7.5, the
 // SRNN recipe): from every normalised training stream, windows of `length` frames start at
 // frame `first` and advance by `stride`; a window starting at a feeds frames a .. a+L-1
 // and targets a+1 .. a+L, and is kept while a + L + 1 < n. Each epoch shuffles the windows

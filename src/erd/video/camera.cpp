@@ -11,7 +11,7 @@ struct Intrinsics {
   double fx, fy, cx, cy;
   Index width, height;
 };
-// video.md 3.1 (VideoPose3D's h36m_cameras_intrinsic_params), cameras 1..4.
+// docs/spec/video.md 3.1 (VideoPose3D's h36m_cameras_intrinsic_params), cameras 1..4.
 constexpr Intrinsics kIntrinsics[4] = {
     {1145.0494, 1143.7811, 512.5415, 515.4515, 1000, 1002},
     {1149.6757, 1147.5917, 508.8486, 508.0649, 1000, 1000},
@@ -24,7 +24,7 @@ struct Extrinsics {
   double q[4];  // (w, x, y, z), camera-to-world
   double t[3];  // camera centre, world mm
 };
-// video.md 3.2 (VideoPose3D's h36m_cameras_extrinsic_params).
+// docs/spec/video.md 3.2 (VideoPose3D's h36m_cameras_extrinsic_params).
 constexpr Extrinsics kExtrinsics[] = {
     {1, 1, {0.140706, -0.150070, -0.755241, 0.622328}, {1841.1, 4955.3, 1563.4}},
     {1, 2, {0.615719, -0.764836, -0.148338, 0.117947}, {1761.3, -5078.0, 1606.3}},

@@ -1,10 +1,10 @@
 // File: video/camera.h
 //
-// The Human3.6M cameras (video.md 3): four per subject, pinhole intrinsics shared by all
+// The Human3.6M cameras (docs/spec/video.md 3): four per subject, pinhole intrinsics shared by all
 // subjects, extrinsics per subject (camera-to-world rotation and the camera centre in world
 // millimetres; world z up). We render and label with the pinhole model only, so images and
-// labels agree (video.md 3.3 step 6). A crop camera renders just the person's window of the
-// 1000-pixel frame at a chosen size (video.md 4.1 step 3).
+// labels agree (docs/spec/video.md 3.3 step 6). A crop camera renders just the person's window of
+// the 1000-pixel frame at a chosen size (docs/spec/video.md 4.1 step 3).
 //
 //   const video::Camera cam = video::h36m_camera(5, 3);
 //   Eigen::Vector2d px = cam.project({0, 0, 900});   // (618.7, 375.0)

@@ -174,7 +174,7 @@ std::vector<Capsule> body_capsules(const std::vector<Eigen::Vector3d>& p, const 
   auto add = [&](Index i, Index j, double r, const Garment* g) {
     c.push_back({p[static_cast<std::size_t>(i)], p[static_cast<std::size_t>(j)], r * s, g});
   };
-  // Both sides alike (video.md 4.3): the same radii and garments for left and right.
+  // Both sides alike (docs/spec/video.md 4.3): the same radii and garments for left and right.
   for (const auto& [hip, knee, ankle, toe, tip] :
        {std::array<Index, 5>{1, 2, 3, 4, 5}, std::array<Index, 5>{6, 7, 8, 9, 10}}) {
     add(hip, knee, 70, bottom);
@@ -192,7 +192,8 @@ std::vector<Capsule> body_capsules(const std::vector<Eigen::Vector3d>& p, const 
        {std::array<Index, 4>{17, 18, 19, 22}, std::array<Index, 4>{25, 26, 27, 30}}) {
     add(shoulder, elbow, 45, top);
     add(elbow, wrist, 37, forearm);
-    // Hands of one length on both sides: the skeleton's are 100 and 137.5 mm (video.md 2.3).
+    // Hands of one length on both sides: the skeleton's are 100 and 137.5 mm
+    // (docs/spec/video.md 2.3).
     const Eigen::Vector3d w = p[static_cast<std::size_t>(wrist)];
     const Eigen::Vector3d dir = (p[static_cast<std::size_t>(hand)] - w).normalized();
     c.push_back({w, w + 90.0 * dir, 32 * s, nullptr});

@@ -1,10 +1,10 @@
 // File: video/person_renderer.h
 //
-// Renders the person crop of a Human3.6M-like video frame (video.md 4): the body as capsules
-// between joints (4.2) ray-cast with exact self-occlusion, Lambert shading under one
-// directional light, inside a textured room (floor and walls, static in the world), with
-// sensor noise. Only the crop's pixels are computed, through a crop camera (camera.h), so the
-// cost grows with the crop, not with the 1000-pixel frame.
+// Renders the person crop of a Human3.6M-like video frame (docs/spec/video.md 4): the body as
+// capsules between joints (4.2) ray-cast with exact self-occlusion, Lambert shading under one
+// directional light, inside a textured room (floor and walls, static in the world), with sensor
+// noise. Only the crop's pixels are computed, through a crop camera (camera.h), so the cost grows
+// with the crop, not with the 1000-pixel frame.
 //
 // Left and right limbs look alike on purpose (4.3): the same colours, stripes and radii, and
 // both hands the same length, so a single frame leaves left and right ambiguous, which is what
@@ -54,7 +54,7 @@ struct Look {
   std::uint64_t background_seed = 0, noise_seed = 0;
 };
 
-// The look of a sequence seen from a camera, drawn from the seed (video.md 4.3).
+// The look of a sequence seen from a camera, drawn from the seed (docs/spec/video.md 4.3).
 Look look_for(std::uint64_t seed, const std::string& sequence, int camera);
 // The noise stream of one frame.
 std::uint64_t frame_noise_seed(const Look& look, Index frame);
@@ -64,7 +64,7 @@ struct Capsule {
   double radius;
   const Garment* garment;  // null: skin
 };
-// The body of one pose (32 joints, world mm) as capsules (video.md 4.2).
+// The body of one pose (32 joints, world mm) as capsules (docs/spec/video.md 4.2).
 std::vector<Capsule> body_capsules(const std::vector<Eigen::Vector3d>& joints, const Look& look);
 
 // A static solid standing upright: a box (half extents `half` along its own x, y and z, its x
@@ -99,7 +99,7 @@ struct RenderedCrop {
 RenderedCrop render_person(const std::vector<Eigen::Vector3d>& joints, const Camera& crop,
                            const Look& look, std::uint64_t noise_seed, const Scene& scene = {});
 
-// 2x2 block averages: the coarse input of the two-scale networks (video.md 4.1 step 8).
+// 2x2 block averages: the coarse input of the two-scale networks (docs/spec/video.md 4.1 step 8).
 io::Image downsample2(const io::Image& image);
 
 }  // namespace erd::video

@@ -1,9 +1,9 @@
 // File: video/targets.h
 //
-// What the video networks learn and are scored on (video.md 4.4, 5, 6): the 14 joints, the
-// person box (a square around their projections), the crop around it (the box enlarged by
-// 4/3, so the heat-map grid is its central 3/4), Gaussian heat maps on N x N grids over the
-// box, and joint visibility from the renderer's depth.
+// What the video networks learn and are scored on (docs/spec/video.md 4.4, 5, 6): the 14 joints,
+// the person box (a square around their projections), the crop around it (the box enlarged by 4/3,
+// so the heat-map grid is its central 3/4), Gaussian heat maps on N x N grids over the box, and
+// joint visibility from the renderer's depth.
 //
 // At test time the paper's boxes come from a tracker, not from the true joints: tracker_box
 // gives a box that lags behind the tight one and drifts (video/render_options.h).
@@ -25,7 +25,7 @@
 namespace erd::video {
 
 // Head, neck, shoulders L/R, elbows L/R, wrists L/R, hips L/R, knees L/R, ankles L/R
-// (indices in the 32-joint skeleton, video.md 6).
+// (indices in the 32-joint skeleton, docs/spec/video.md 6).
 inline constexpr std::array<Index, 14> kVideoJoints = {15, 13, 17, 25, 18, 26, 19,
                                                        27, 6,  1,  7,  2,  8,  3};
 inline constexpr Index kVideoJointCount = 14;
@@ -71,30 +71,31 @@ std::uint64_t tracker_stream(std::uint64_t seed, const std::string& sequence, in
 PersonBox crop_of(const PersonBox& box);
 
 // The point moved to the nearest point of the box (forecast targets that leave the box of the
-// frame seen are drawn at its border, video.md 4.4).
+// frame seen are drawn at its border, docs/spec/video.md 4.4).
 Eigen::Vector2d clamp_to_box(const Eigen::Vector2d& p, const PersonBox& box);
 
 // Grid coordinates of a point: (p - box origin) / side * N, continuous.
 Eigen::Vector2d to_grid(const Eigen::Vector2d& p, const PersonBox& box, Index n);
 
 // [K, N, N] row-major: exp(-((j + 0.5 - gx)^2 + (i + 0.5 - gy)^2) / (2 sigma^2)) per joint,
-// peak at most 1, not normalised (video.md 5).
+// peak at most 1, not normalised (docs/spec/video.md 5).
 std::vector<float> heat_maps(const std::vector<Eigen::Vector2d>& joints, const PersonBox& box,
                              Index n, double sigma);
 
 // The image pixel of a map's highest-scoring cell (its centre; the first maximum in row order),
-// the decoding of video.md 5. map: [n, n].
+// the decoding of docs/spec/video.md 5. map: [n, n].
 Eigen::Vector2d map_argmax(const float* map, Index n, const PersonBox& box);
 // The image pixel of the centre of cell `cell` (row-major) of an n x n grid over the box.
 Eigen::Vector2d cell_pixel(Index cell, Index n, const PersonBox& box);
-// The centre of the cell a point falls in (clamped to the grid): the Oracle of video.md 1.5.
+// The centre of the cell a point falls in (clamped to the grid): the Oracle of
+// docs/spec/video.md 1.5.
 Eigen::Vector2d cell_centre(const Eigen::Vector2d& p, const PersonBox& box, Index n);
 
-// Visibility (video.md 5): visible when the body's depth at the joint's crop pixel is at least
-// the joint's depth minus its local body radius and 20 mm. depth: [size * size] from
-// render_person; joint_depth: camera z of the joint; pixel: its crop pixel; body_scale: how
-// much wider than the 4.2 table this body is (the look's radius scale, times its torso width
-// for the joints inside the torso).
+// Visibility (docs/spec/video.md 5): visible when the body's depth at the joint's crop pixel is at
+// least the joint's depth minus its local body radius and 20 mm. depth: [size * size] from
+// render_person; joint_depth: camera z of the joint; pixel: its crop pixel; body_scale: how much
+// wider than the 4.2 table this body is (the look's radius scale, times its torso width for the
+// joints inside the torso).
 bool joint_visible(const std::vector<double>& depth, Index size, const Eigen::Vector2d& pixel,
                    double joint_depth, Index skeleton_joint, double body_scale = 1.0);
 

@@ -43,7 +43,7 @@ std::vector<double> lowest_feet(const std::vector<std::vector<Eigen::Vector3d>>&
 }
 
 // The spread between the 5th and 40th percentiles of the lowest foot point: small when at
-// least 40 % of frames have a foot on a floor perpendicular to u (video.md 2.4 step 2).
+// least 40 % of frames have a foot on a floor perpendicular to u (docs/spec/video.md 2.4 step 2).
 double floor_cost(const std::vector<std::vector<Eigen::Vector3d>>& sample, const Eigen::Vector3d& u) {
   const std::vector<double> low = lowest_feet(sample, u);
   return percentile(low, 0.40) - percentile(low, 0.05);
@@ -107,7 +107,7 @@ WorldMotion place_in_world(const Frames& raw, std::uint64_t seed, double foot_ra
     p.resize(static_cast<std::size_t>(J));
     for (Index j = 0; j < J; ++j) p[static_cast<std::size_t>(j)] = {fk(t, 3 * j), fk(t, 3 * j + 1), fk(t, 3 * j + 2)};
   }
-  // Every 10th frame is enough for the fit (video.md 2.4 step 1).
+  // Every 10th frame is enough for the fit (docs/spec/video.md 2.4 step 1).
   std::vector<std::vector<Eigen::Vector3d>> sample;
   Eigen::Vector3d spine = Eigen::Vector3d::Zero();
   for (Index t = 0; t < T; t += 10) {
