@@ -30,6 +30,18 @@ for seconds in 10 60; do
     --model models/erd-gmm.safetensors --sample --temperature 1 --seed 1 --actions "$actions" \
     --seconds "$seconds" > /dev/null
 done
+# The networks alone at 60 s (about 3 minutes; the full 60 s report above waits on the GPDMs),
+# and the ERD-GMM at the temperature docs/experiments/erd_gmm_temperature.md chose on subject 9.
+if [ "${ERD_SKIP_GENERATE:-0}" != 1 ]; then
+  "$erd" --threads 1 generate -q --report generate_60s_networks --results results --model \
+    models/erd.safetensors,models/lstm3lr.safetensors,models/erd-gmm.safetensors,models/mlp.safetensors,models/mlp-ensemble.safetensors \
+    --actions walking,eating,smoking --seconds 60 > /dev/null
+  for seconds in 10 60; do
+    "$erd" --threads 1 generate -q --report "generate_${seconds}s_gmm_t05_v0" --results results \
+      --model models/erd-gmm.safetensors --sample --temperature 0.5 --variance-temperature 0 \
+      --seed 1 --actions walking,eating,smoking --seconds "$seconds" > /dev/null
+  done
+fi
 for action in walking eating smoking; do
   [ -f results/generate_60s.speed.csv ] || break
   "$erd" -q plot --speed results/generate_60s.speed.csv --action "$action" \
