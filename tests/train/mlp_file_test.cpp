@@ -6,6 +6,7 @@
 
 #include "erd/core/error.h"
 #include "erd/io/safetensors.h"
+#include "erd/train/checkpoint.h"
 #include "erd/train/mlp_training.h"
 #include "tests/test_util.h"
 
@@ -37,6 +38,44 @@ std::unique_ptr<models::MotionMlp> random_model(std::uint64_t seed) {
   Rng rng(seed);
   for (float& p : m->params().params()) p = static_cast<float>(rng.uniform(-0.3, 0.3));
   return m;
+}
+
+// An optimiser state saved for the parameters in one order refuses to resume into another
+// order of the same sizes (the moments would land on the wrong parameters), naming both
+// layouts; a state saved before the layout was recorded is not checked.
+TEST(TrainState, AnotherParameterOrderRefusesToResume) {
+  nn::ParamStore ab, ba;
+  ab.add("a", {2});
+  ab.add("b", {3});
+  ab.finalize();
+  ba.add("b", {3});
+  ba.add("a", {2});
+  ba.finalize();
+  EXPECT_NE(ab.layout(), ba.layout());
+  EXPECT_EQ(ab.layout().size(), 16u);
+  nn::Adam adam;
+  adam.t = 7;
+  adam.m.assign(5, 0.5f);
+  adam.v.assign(5, 0.25f);
+  io::Safetensors st;
+  add_adam_train_state(st, 12, adam, ab);
+  nn::Adam back;
+  EXPECT_EQ(read_adam_train_state(st, back, ab, "x.safetensors"), 12);
+  EXPECT_EQ(back.t, 7);
+  try {
+    read_adam_train_state(st, back, ba, "x.safetensors");
+    ADD_FAILURE() << "resumed into another parameter order";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("x.safetensors: its optimiser state was saved for the "
+                                         "parameters in another order (layout " + ab.layout() +
+                                         "; this build's is " + ba.layout()),
+              std::string::npos)
+        << e.what();
+  }
+  io::Safetensors old;
+  old.metadata.emplace_back("erd.train_state", R"({"iteration":3,"adam_t":3})");
+  EXPECT_EQ(read_adam_train_state(old, back, ba, "old.safetensors"), 3);
 }
 
 TEST(MlpFile, EnsembleRoundTripsItsMembersInOrder) {

@@ -1,5 +1,8 @@
 #include "erd/nn/param_store.h"
 
+#include <cstdint>
+#include <cstdio>
+
 #include <algorithm>
 #include <limits>
 
@@ -24,6 +27,24 @@ Index ParamStore::add(std::string name, std::vector<Index> shape) {
   entries_.push_back({std::move(name), std::move(shape), total_, size});
   total_ += size;
   return static_cast<Index>(entries_.size()) - 1;
+}
+
+std::string ParamStore::layout() const {
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a, 64 bits
+  const auto mix = [&h](std::string_view bytes) {
+    for (const char c : bytes) {
+      h ^= static_cast<unsigned char>(c);
+      h *= 1099511628211ULL;
+    }
+  };
+  for (const Entry& e : entries_) {
+    mix(e.name);
+    for (const Index d : e.shape) mix(":" + std::to_string(d));
+    mix(";");
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
 }
 
 void ParamStore::finalize() {

@@ -50,6 +50,10 @@ class ParamStore {
   const Entry& entry(Index handle) const { return entries_[handle]; }
   std::optional<Index> find(std::string_view name) const;
   Index size() const { return total_; }
+  // The parameters' order as 16 hex digits (a hash of every name and shape, in order): the
+  // flat optimiser buffers of a checkpoint are laid out in this order, so a checkpoint of
+  // another layout cannot resume (train/checkpoint.h check_param_layout).
+  std::string layout() const;
 
   // Fills one tensor from U(-a, a) (the reference's 'uniform' init, docs/spec/protocol.md 7.3).
   void init_uniform(Index handle, double a, Rng& rng);

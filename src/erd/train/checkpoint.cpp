@@ -61,22 +61,38 @@ void read_adam_tensors(const io::Safetensors& st, nn::Adam& adam, Index size,
   }
 }
 
-void add_adam_train_state(io::Safetensors& st, long long iteration, const nn::Adam& adam) {
+void add_adam_train_state(io::Safetensors& st, long long iteration, const nn::Adam& adam,
+                          const nn::ParamStore& params) {
   st.metadata.emplace_back(
       "erd.train_state",
-      io::to_json(JsonValue::object(
-          {{"iteration", JsonValue::integer(iteration)}, {"adam_t", JsonValue::integer(adam.t)}})));
+      io::to_json(JsonValue::object({{"iteration", JsonValue::integer(iteration)},
+                                     {"adam_t", JsonValue::integer(adam.t)},
+                                     {"param_layout", JsonValue::string(params.layout())}})));
   add_adam_tensors(st, adam);
 }
 
-long long read_adam_train_state(const io::Safetensors& st, nn::Adam& adam, Index size,
-                                const std::string& source) {
+void check_param_layout(const JsonValue& train_state, const nn::ParamStore& params,
+                        const std::string& source) {
+  const JsonValue* saved = train_state.find("param_layout");
+  if (saved == nullptr) return;
+  ERD_CHECK(saved->is_string(), ErrorKind::kParse, source,
+            ": erd.train_state param_layout is not a string");
+  ERD_CHECK(saved->as_string() == params.layout(), ErrorKind::kInvalidArgument, source,
+            ": its optimiser state was saved for the parameters in another order (layout ",
+            saved->as_string(), "; this build's is ", params.layout(),
+            "), so it cannot resume: every moment would land on the wrong parameter. Start a "
+            "new run, or --init from it (parameters are read by name)");
+}
+
+long long read_adam_train_state(const io::Safetensors& st, nn::Adam& adam,
+                                const nn::ParamStore& params, const std::string& source) {
   const auto sj = st.meta("erd.train_state");
   ERD_CHECK(sj.has_value(), ErrorKind::kParse, source,
             ": erd.train_config without erd.train_state");
   const JsonValue s = io::parse_json(*sj, source + " erd.train_state");
+  check_param_layout(s, params, source);
   adam.t = io::json_index(io::json_member(s, "adam_t", source), "adam_t", source);
-  read_adam_tensors(st, adam, size, source);
+  read_adam_tensors(st, adam, params.size(), source);
   return io::json_index(io::json_member(s, "iteration", source), "iteration", source);
 }
 
@@ -268,7 +284,8 @@ void save_model(const std::filesystem::path& path, const models::ErdModel& model
                                        {"position", JsonValue::integer(s.position)},
                                        {"epoch_lr", JsonValue::number(s.epoch_lr)},
                                        {"epoch_noise", JsonValue::number(s.epoch_noise)},
-                                       {"adam_t", JsonValue::integer(tr->adam().t)}})));
+                                       {"adam_t", JsonValue::integer(tr->adam().t)},
+                                       {"param_layout", JsonValue::string(ps.layout())}})));
     auto add_buffer = [&](const char* name, const FloatBuffer& b) {
       if (!b.empty())
         st.tensors.push_back(io::Tensor::f32(name, {static_cast<std::int64_t>(b.size())}, b));
@@ -378,6 +395,7 @@ LoadedModel load_model(const io::Safetensors& st, const std::string& source) {
     ERD_CHECK(sj.has_value(), ErrorKind::kParse, source,
               ": erd.train_config without erd.train_state");
     const JsonValue s = io::parse_json(*sj, source + " erd.train_state");
+    check_param_layout(s, ps, source);
     TrainState state;
     state.iteration =
         static_cast<long long>(io::json_member(s, "iteration", source).as_uint64().value_or(0));

@@ -84,11 +84,19 @@ Index stored_float_values(const io::Safetensors& st);
 void add_adam_tensors(io::Safetensors& st, const nn::Adam& adam);
 void read_adam_tensors(const io::Safetensors& st, nn::Adam& adam, Index size,
                        const std::string& source);
-// The state of an Adam trainer that counts iterations (the MLP, the video detector):
-// erd.train_state {"iteration", "adam_t"} and the Adam buffers; reading needs erd.train_state.
-void add_adam_train_state(io::Safetensors& st, long long iteration, const nn::Adam& adam);
-long long read_adam_train_state(const io::Safetensors& st, nn::Adam& adam, Index size,
-                                const std::string& source);
+// The state of an Adam trainer that counts iterations (the MLP, the video networks):
+// erd.train_state {"iteration", "adam_t", "param_layout"} and the Adam buffers; reading needs
+// erd.train_state and checks the layout (check_param_layout).
+void add_adam_train_state(io::Safetensors& st, long long iteration, const nn::Adam& adam,
+                          const nn::ParamStore& params);
+long long read_adam_train_state(const io::Safetensors& st, nn::Adam& adam,
+                                const nn::ParamStore& params, const std::string& source);
+// A checkpoint's optimiser buffers are flat, in the order of its parameters when it was saved
+// (erd.train_state's "param_layout", nn::ParamStore::layout). One of another order would
+// resume with every moment on the wrong parameter, silently: kInvalidArgument naming both
+// layouts. Files saved before the layout was recorded have none and are not checked.
+void check_param_layout(const io::JsonValue& train_state, const nn::ParamStore& params,
+                        const std::string& source);
 io::JsonValue schedule_drops_json(const nn::StepSchedule& schedule);
 std::vector<std::pair<long long, double>> schedule_drops_from(const io::JsonValue& drops,
                                                               const std::string& source);

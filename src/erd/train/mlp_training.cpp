@@ -216,7 +216,7 @@ void save_mlp(const std::filesystem::path& path, const models::MotionMlp& model,
   add_norm_tensors(st, norm);
   if (const MlpTrainer* tr = extras.trainer) {
     st.metadata.emplace_back("erd.train_config", train_config_json(tr->config()));
-    add_adam_train_state(st, tr->iteration(), tr->adam());
+    add_adam_train_state(st, tr->iteration(), tr->adam(), model.params());
   }
   io::write_safetensors(path, st);
 }
@@ -284,7 +284,7 @@ MlpFile load_mlp(const io::Safetensors& st, const std::string& source) {
   out.provenance = st.meta("erd.provenance").value_or("");
   if (const auto tc = st.meta("erd.train_config")) {
     out.train_config = train_config_from(*tc, source + " erd.train_config");
-    out.iteration = read_adam_train_state(st, out.adam, out.model().params().size(), source);
+    out.iteration = read_adam_train_state(st, out.adam, out.model().params(), source);
   }
   return out;
 }

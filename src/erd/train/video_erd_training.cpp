@@ -238,7 +238,7 @@ void save_video_erd(const std::filesystem::path& path, const models::VideoErd& m
   add_param_tensors(st, model.params(), extras.half);
   if (const VideoErdTrainer* tr = extras.trainer) {
     st.metadata.emplace_back("erd.train_config", train_config_json(tr->config()));
-    add_adam_train_state(st, tr->iteration(), tr->adam());
+    add_adam_train_state(st, tr->iteration(), tr->adam(), model.params());
   }
   io::write_safetensors(path, st);
 }
@@ -292,7 +292,7 @@ VideoErdFile load_video_erd(const io::Safetensors& st, const std::string& source
   out.provenance = st.meta("erd.provenance").value_or("");
   if (const auto tc = st.meta("erd.train_config")) {
     out.train_config = train_config_from(*tc, source + " erd.train_config");
-    out.iteration = read_adam_train_state(st, out.adam, out.model->params().size(), source);
+    out.iteration = read_adam_train_state(st, out.adam, out.model->params(), source);
   }
   return out;
 }
