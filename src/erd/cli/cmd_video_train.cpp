@@ -316,10 +316,12 @@ std::string provenance_json(const VideoTrainFlags& f, std::uint64_t seed, long l
     members.emplace_back("holdout_subject", JsonValue::integer(f.holdout_subject));
     members.emplace_back("holdout_clips", JsonValue::integer(f.holdout_clips));
   }
-  members.emplace_back("validated_on",
-                       JsonValue::string(f.holdout_subject > 0 ? "subject:" + std::to_string(f.holdout_subject)
-                                         : f.test_clips > 0    ? "test"
-                                                               : "none"));
+  using data::ValidationKind;
+  const data::ValidationSplit validated =
+      f.holdout_subject > 0 ? data::ValidationSplit{ValidationKind::kSubject, 0, f.holdout_subject}
+      : f.test_clips > 0    ? data::ValidationSplit{ValidationKind::kTest, 0, 0}
+                            : data::ValidationSplit{};
+  members.emplace_back("validated_on", JsonValue::string(validated.spec()));
   if (f.task != "pf") {
     if (f.freeze_encoder > 0) members.emplace_back("freeze_encoder", JsonValue::integer(f.freeze_encoder));
     if (f.encoder_lr_scale != 1.0) members.emplace_back("encoder_lr_scale", JsonValue::number(f.encoder_lr_scale));
