@@ -6,6 +6,7 @@
 # zero-velocity's on the same windows, so that how much harder a set is cancels out, and says how
 # far the 8-window ratio sits from the all-windows one (tools/analysis/window_gap.py).
 # About 15 minutes on one thread; ERD_SKIP_EVAL=1 only reassembles the page from the CSVs.
+# writes: results/all_windows_{paper,mlp}.{md,csv,json} results/all_windows.md
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"

@@ -9,6 +9,8 @@
 # The 10 s reports take about 25 minutes on one thread, the 60 s ones several times that (the
 # GPDM alone 5 minutes a model). ERD_SKIP_GENERATE=1 only reassembles generate.md from the
 # reports already in results/ (a section whose report is missing says so).
+# writes: results/generate_{10,60}s{,_sampled,_gmm_t05_v0}.{md,csv,speed.csv}
+# writes: results/generate_60s_networks.{md,csv,speed.csv} results/generate.md
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"

@@ -11,6 +11,7 @@
 #       results/mlp_ablation_full.* and results/mlp_ablation_full_summary.md (two runs side by
 #       side: about 45 minutes on two free cores).
 # Each run checkpoints and resumes, so the script can be run again after a kill.
+# writes: results/mlp_ablation{,_full}.{md,csv,json} results/mlp_ablation{,_full}_summary.md
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"

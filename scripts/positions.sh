@@ -5,6 +5,7 @@
 # siMLPe (w256), LTD's 8 (srnn8) and every start (all, stride 1, MSR-GCN and PGBIG).
 # Zero-velocity, and the Euler-trained MLP and MLP ensemble through our forward kinematics.
 # No model was chosen on these windows.
+# writes: results/positions.{md,csv,json}
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"

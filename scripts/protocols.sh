@@ -7,6 +7,7 @@
 # Shipped network models (models/*.safetensors) are included when present; the GPDM is left
 # out: it is a walking-only model (docs/spec/baselines.md 2) and its MAP conditioning costs about
 # 7 s per window, so 256 windows x 11 actions do not fit; results/gpdm.md has it on walking.
+# writes: results/protocols.{md,csv,json}
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"

@@ -4,6 +4,7 @@
 # from 80 to 560 ms) beside the paper's rows, and in the standard Euler protocol beside the
 # published numbers where they exist. Writes results/table1.{md,csv,json}.
 # Needs the shipped models (scripts/train_models.sh makes them).
+# writes: results/table1.{md,csv,json}
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"

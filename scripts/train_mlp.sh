@@ -7,6 +7,7 @@
 # One thread (about 3 iterations per second alone, so about 2 hours), checkpoints every 500
 # iterations; run it again to resume. Exports models/mlp.safetensors (F16) and its logs, and
 # evaluates it into results/mlp.md.
+# writes: results/mlp.{md,csv,json}
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"

@@ -12,6 +12,8 @@
 # fine-tune (runs/mlp-ensemble-plain.safetensors) and the first five fine-tuned
 # (runs/mlp-ensemble5.safetensors, shipped before seeds 6 and 7), and evaluates them beside
 # every member into results/mlp_ensemble.md.
+# writes: results/mlp_ensemble.{md,csv,json}
+# writes: results/mlp_ensemble_logs/mlp-{seed[2-7],rollout-seed[1-7]}.{log,validation}.csv
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"

@@ -15,19 +15,21 @@
 # batch of 100 windows with a posture jitter of 0.25 (erd train --posture-jitter), and is
 # validated on subject 9 left out of training whole (--holdout-subject 9) instead of the
 # tails: an unseen subject shows the pull of the first frame towards the training mean pose
-# (results/erd_jitter_seed1.md; about 3.7 s an iteration on 2 threads, with seed 1 stopped
+# (docs/experiments/erd_jitter_seed1.md; about 3.7 s an iteration on 2 threads, with seed 1 stopped
 # at 4100, about 4.5 hours). It keeps a snapshot every 100 iterations; every average of
 # consecutive snapshots from the best iterate on is scored on subject 9
 # (scripts/average_snapshots.sh) and the lower of the best average and the best iterate
 # ships (for the shipped run the best iterate, 3100). The LSTM-3LR runs at a
 # third of the batch, 32 (stopped at 3600, about 1.65 hours), and ships its best iterate.
 # Selection is on training subjects' data, never on the subject-5 test windows. Without it
-# (the final iterate of the same schedule, results/lstm3lr_schedules.md) the LSTM-3LR was
+# (the final iterate of the same schedule, docs/experiments/lstm3lr_schedules.md) the LSTM-3LR was
 # worse on all of smoking, because the noise at std 0.5-0.7 blurs its short-term forecasts.
 # The ERD-GMM still ships from the older, shorter recipe at batch 32:
 #   2000 iterations instead of 15,000, with the learning rate x0.1 after 1500;
 #   the noise curriculum compressed 3x in iterations (it reaches std 0.7 at 1100 instead
 #   of 3300), so the model sees the whole curriculum.
+# writes: results/gpdm.{md,csv,json} results/gpdm_nearest.{md,csv,json}
+# writes: results/gpdm_balanced.{md,csv,json} results/erd.{md,csv,json}
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"

@@ -11,6 +11,7 @@
 #
 # The recipe is shortened for a 2-core CPU: 500 Adam steps of 4 clips of 25 frames (50,000
 # crops; 20-25 minutes per model on one core of an AVX-512 EPYC, two trainings side by side).
+# writes: results/video_label.{md,csv} results/video_forecast.{md,csv}
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"

@@ -23,6 +23,7 @@
 #include "erd/eval/protocol.h"
 #include "erd/io/atomic_file.h"
 #include "erd/io/json.h"
+#include "erd/nn/precision.h"
 #include "erd/train/checkpoint.h"
 #include "erd/train/crbm_training.h"
 #include "erd/train/mlp_training.h"
@@ -385,6 +386,8 @@ std::string training_provenance(const TrainFlags& f, double fps, const char* ste
     members.emplace_back("holdout_subject", JsonValue::integer(f.validation.subject));
   members.emplace_back("validated_on", JsonValue::string(validated_on(f)));
   members.emplace_back("selected", JsonValue::string(selected));
+  // Only a run whose products ran in BF16 says so (nn/precision.h), as F32 runs never did.
+  if (nn::precision() == nn::Precision::kBf16) members.emplace_back("precision", JsonValue::string("bf16"));
   members.emplace_back(step, JsonValue::integer(done));
   return io::to_json(JsonValue::object(std::move(members)));
 }

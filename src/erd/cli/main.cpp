@@ -25,6 +25,7 @@
 #include "erd/core/parallel.h"
 #include "erd/nn/conv.h"
 #include "erd/nn/gemm.h"
+#include "erd/nn/precision.h"
 
 namespace {
 
@@ -54,6 +55,13 @@ int main(int argc, char** argv) {
   bool quiet = false;
   bool verbose = false;
   app.add_option("--threads", threads, "Worker threads (0: all cores)")->capture_default_str();
+  std::string precision = "f32";
+  app.add_option("--precision", precision,
+                 "Matrix products: f32, or bf16 (BF16 inputs accumulated in F32 on CPUs with "
+                 "AVX-512 BF16; weights, gradients and optimiser state stay F32; "
+                 "docs/spec/precision.md)")
+      ->check(CLI::IsMember({"f32", "bf16"}))
+      ->capture_default_str();
   app.add_flag("-q,--quiet", quiet, "No progress on stderr");
   app.add_flag("-v,--verbose", verbose, "On error, also print where in the source it was raised");
 
@@ -104,6 +112,7 @@ int main(int argc, char** argv) {
   erd::core::set_threads(threads);
   erd::nn::set_gemm_threads(erd::core::threads());
   erd::nn::set_conv_threads(erd::core::threads());
+  erd::nn::set_precision(erd::nn::parse_precision(precision));
   try {
     if (*info_cmd) return erd::cli::run_info(info, quiet);
     if (*eval_cmd) return erd::cli::run_eval(eval, quiet);

@@ -18,7 +18,7 @@
 // With holdout_subject > 0 that training subject is held out whole instead: its files are
 // neither trained on nor counted in the statistics, and all their frames (both phases) are
 // the validation data. Unlike the tails, this validates on a posture the network has never
-// seen, as the test subject's is (results/erd_posture_pull.md).
+// seen, as the test subject's is (docs/experiments/erd_posture_pull.md).
 #pragma once
 
 #include <string>

@@ -7,6 +7,7 @@
 #include "erd/nn/gemm.h"
 #include "erd/nn/linear.h"
 #include "erd/nn/lstm.h"
+#include "erd/nn/precision.h"
 
 namespace erd::models {
 namespace {
@@ -222,6 +223,7 @@ void ErdModel::forward_steps(Index t0, Index nt) {
 
 const float* ErdModel::forward(const float* x, Index steps, Index batch) {
   ERD_CHECK(steps > 0 && batch > 0, ErrorKind::kShape, "ERD forward: T = ", steps, ", B = ", batch);
+  const nn::Bf16Weights bf16(params_.params());  // a no-op under F32 (nn/precision.h)
   allocate(steps, batch);
   x_ = x;
   feedback_.clear();
@@ -238,6 +240,7 @@ const float* ErdModel::forward_fed_back(const float* x, std::span<const char> fe
             ErrorKind::kInvalidArgument, "ERD forward_fed_back: ", feedback.size(),
             " feedback flags for ", steps, " steps (the first must be 0)");
   ERD_CHECK(!use_state_, ErrorKind::kInternal, "ERD forward_fed_back with a carried state");
+  const nn::Bf16Weights bf16(params_.params());
   allocate(steps, batch);
   const Index D = config_.input_dims, rows = steps * batch;
   if (static_cast<Index>(xin_.size()) < rows * D) {
@@ -297,6 +300,7 @@ void ErdModel::dense_backward_weights(std::vector<Dense>& layers, const float* x
 
 void ErdModel::backward() {
   ERD_CHECK(x_ != nullptr, ErrorKind::kInternal, "ERD backward before forward");
+  const nn::Bf16Weights bf16(params_.params());
   for (auto* layers : {&encoder_, &decoder_}) {
     for (auto& d : *layers) zero(d.dy);
   }
@@ -473,6 +477,7 @@ std::vector<Frames> ErdModel::generate_batch(std::span<const Frames> prefixes, I
               " frames (the same for every prefix of a batch) of ", D, " dims");
   }
   const bool sample = config_.output == OutputKind::kGmm && decode == GmmDecode::kSample;
+  const nn::Bf16Weights bf16(params_.params());  // one copy for every step's forward()
   ERD_CHECK(!sample || static_cast<Index>(rngs.size()) == B, ErrorKind::kInvalidArgument,
             "ERD generate: sampling needs one Rng per prefix");
   h0_.resize(lstm_.size());

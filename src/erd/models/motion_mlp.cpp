@@ -10,6 +10,7 @@
 #include "erd/nn/lane_sum.h"
 #include "erd/nn/layer_norm.h"
 #include "erd/nn/linear.h"
+#include "erd/nn/precision.h"
 
 namespace erd::models {
 namespace {
@@ -96,6 +97,7 @@ void MotionMlp::allocate(Index batch) {
 
 const float* MotionMlp::forward(const float* x, Index batch) {
   ERD_CHECK(batch >= 1, ErrorKind::kInvalidArgument, "motion MLP: batch ", batch);
+  const nn::Bf16Weights bf16(params_.params());  // a no-op under F32 (nn/precision.h)
   allocate(batch);
   x_ = x;
   const Index T = config_.observed, P = config_.predicted, D = config_.dims;
@@ -186,6 +188,7 @@ double MotionMlp::loss(const float* y) {
 }
 
 void MotionMlp::backward() {
+  const nn::Bf16Weights bf16(params_.params());
   const Index T = config_.observed, P = config_.predicted, D = config_.dims, B = batch_;
   const Index N = B * D;
   if (config_.dct) {

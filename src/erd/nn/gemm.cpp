@@ -10,6 +10,8 @@
 
 #include "erd/core/error.h"
 #include "erd/nn/blas_threads.h"
+#include "erd/nn/gemm_bf16.h"
+#include "erd/nn/precision.h"
 
 extern "C" void omp_set_num_threads(int n);  // libgomp, the runtime Debian's oneDNN is built on
 
@@ -51,6 +53,10 @@ template <>
 void gemm<float>(bool trans_a, bool trans_b, Index M, Index N, Index K, float alpha, const float* A,
                  Index lda, const float* B, Index ldb, float beta, float* C, Index ldc) {
   if (M == 0 || N == 0) return;
+  if (K > 0 && precision() == Precision::kBf16) {
+    detail::gemm_bf16(trans_a, trans_b, M, N, K, alpha, A, lda, B, ldb, beta, C, ldc);
+    return;
+  }
   if (M == 1 && K > 0) {
     // One row (generation at batch 1): a matrix-vector product, bound by reading B once.
     // OpenBLAS's sgemv streams B at close to memory bandwidth; its sgemm does not for M = 1.

@@ -6,7 +6,8 @@
 // (tests compare it with gemm_reference, a naive triple loop; bench_gemm times it against
 // OpenBLAS on the shapes the networks run). Float runs on oneDNN's sgemm (twice OpenBLAS's
 // speed on Zen 5), single rows on OpenBLAS's sgemv, double on OpenBLAS's dgemm; the
-// environment variable ERD_SGEMM=openblas puts float on OpenBLAS's sgemm too.
+// environment variable ERD_SGEMM=openblas puts float on OpenBLAS's sgemm too. Under
+// Precision::kBf16 (nn/precision.h) float products take BF16 inputs on oneDNN's matmul.
 //
 //   // y[N, O] = x[N, I] * W^T with W stored [O, I] (PyTorch nn.Linear layout)
 //   gemm(false, true, N, O, I, 1.0f, x, I, W, I, 0.0f, y, O);

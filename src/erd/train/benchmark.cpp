@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "erd/nn/optim.h"
+#include "erd/nn/precision.h"
 
 namespace erd::train {
 namespace {
@@ -57,10 +58,13 @@ BenchResult benchmark_model(const models::ErdConfig& config, Index batch, Index 
   std::vector<double> train;
   for (int s = 0; s < steps + 1; ++s) {  // the first step warms up (allocation, caches)
     const auto t0 = std::chrono::steady_clock::now();
-    model.forward(x.data(), seq, batch);
-    model.loss(y.data());
-    model.params().zero_grads();
-    model.backward();
+    {  // as train::Trainer::step: one BF16 copy of the weights a step, inside the timing
+      const nn::Bf16Weights bf16(model.params().params());
+      model.forward(x.data(), seq, batch);
+      model.loss(y.data());
+      model.params().zero_grads();
+      model.backward();
+    }
     nn::clip_global_norm(model.params().grads(), 25.0);
     sgd.step(model.params().params(), model.params().grads(), 1e-4);
     if (s > 0) train.push_back(seconds_since(t0));
@@ -68,6 +72,8 @@ BenchResult benchmark_model(const models::ErdConfig& config, Index batch, Index 
   // Generation: a 1-frame prefix, then timed single-frame steps.
   const Frames prefix(1, D, std::vector<float>(x.begin(), x.begin() + D));
   model.generate(prefix, 2);
+  // A generation converts the weights to BF16 once, not once a frame: outside the timing.
+  const nn::Bf16Weights bf16(model.params().params());
   std::vector<double> gen;
   for (int s = 0; s < 20; ++s) {
     const auto t0 = std::chrono::steady_clock::now();

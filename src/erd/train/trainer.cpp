@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "erd/core/error.h"
+#include "erd/nn/precision.h"
 #include "erd/train/data_parallel.h"
 
 namespace erd::train {
@@ -66,6 +67,8 @@ StepReport Trainer::step() {
   ps.zero_grads();
   double local_loss = 0.0;
   if (shard.count > 0) {
+    // One BF16 copy of the weights for forward and backward (a no-op under F32).
+    const nn::Bf16Weights bf16(ps.params());
     x_.resize(static_cast<std::size_t>(L * shard.count * D));
     y_.resize(static_cast<std::size_t>(L * shard.count * D));
     fill_batch(*streams_, windows_, order_, state_.position + shard.begin, shard.count,

@@ -12,7 +12,7 @@
 // N(0, std^2) in normalised units, added to all its frames, inputs and targets alike. It
 // simulates a subject whose resting posture the network has not seen: a network trained on
 // six subjects otherwise learns their mean posture and pulls an unseen subject's first
-// predicted frame towards it (results/erd_posture_pull.md).
+// predicted frame towards it (docs/experiments/erd_posture_pull.md).
 //
 // Everything random is a function of (seed, epoch), so a resumed run rebuilds exactly the
 // batches an uninterrupted one would have seen.
