@@ -4,9 +4,12 @@ with the skip connections), a training step (forward, summed squared error over 
 averaged over the batch, backward, global-norm clip at 25, SGD momentum 0.99) and a batch-1
 generation step. PyTorch's fused nn.LSTM has no peepholes, so erd (with peepholes) does
 slightly more work than this side. Prints "train_step_s=<median>" and "gen_step_ms=<median>".
+With PRECISION bf16 the forward passes (and so their backward) run under PyTorch's own mixed
+precision, torch.autocast("cpu", dtype=torch.bfloat16): BF16 matrix products, F32 weights.
 
-Usage: torch_erd.py erd|lstm3lr BATCH SEQ STEPS THREADS
+Usage: torch_erd.py erd|lstm3lr BATCH SEQ STEPS THREADS [f32|bf16]
 """
+import contextlib
 import statistics
 import sys
 import time
@@ -15,6 +18,15 @@ import torch
 from torch import nn
 
 model_name, B, T, steps, threads = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5])
+precision = sys.argv[6] if len(sys.argv) > 6 else "f32"
+assert precision in ("f32", "bf16"), precision
+
+
+def autocast():
+    if precision == "bf16":
+        return torch.autocast("cpu", dtype=torch.bfloat16)
+    return contextlib.nullcontext()
+
 torch.set_num_threads(threads)
 torch.manual_seed(1)
 D = 54
@@ -63,8 +75,9 @@ y = torch.randn(T, B, D)
 times = []
 for s in range(steps + 1):
     t0 = time.perf_counter()
-    out, _ = net(x)
-    loss = ((out - y) ** 2).sum() / B
+    with autocast():
+        out, _ = net(x)
+    loss = ((out.float() - y) ** 2).sum() / B
     opt.zero_grad()
     loss.backward()
     torch.nn.utils.clip_grad_norm_(net.parameters(), 25.0)
@@ -72,14 +85,14 @@ for s in range(steps + 1):
     if s > 0:
         times.append(time.perf_counter() - t0)
 gen = []
-with torch.no_grad():
+with torch.no_grad(), autocast():
     frame = torch.randn(1, 1, D)
     _, state = net(frame)
     for s in range(21):
         t0 = time.perf_counter()
-        frame, state = net(frame, state)
+        frame, state = net(frame.float(), state)
         if s > 0:
             gen.append(time.perf_counter() - t0)
-print("torch=%s threads=%d" % (torch.__version__, torch.get_num_threads()))
+print("torch=%s threads=%d precision=%s" % (torch.__version__, torch.get_num_threads(), precision))
 print("train_step_s=%.6f" % statistics.median(times))
 print("gen_step_ms=%.6f" % (1e3 * statistics.median(gen)))

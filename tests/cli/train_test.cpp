@@ -71,12 +71,14 @@ TEST(CliTrainReal, TheDefaultValidationReadsNoFileOfTheTestSubject) {
   for (const auto& e : std::filesystem::directory_iterator(dir / "S5"))
     erd::testing::write_text(data / "S5" / e.path().filename(), "not exp-map data\n");
   const std::string every = " --iterations 2 --validate-every 2 --checkpoint-every 2 --seed 5";
-  for (const char* model : {"--model erd --encoder 8r --lstm 8 --decoder 8r --batch 4 --seq 30 --stride 50",
-                            "--model mlp --mlp-blocks 2 --batch 8"}) {
+  for (const char* model :
+       {"--model erd --encoder 8r --lstm 8 --decoder 8r --batch 4 --seq 30 --stride 50",
+        "--model mlp --mlp-blocks 2 --batch 8"}) {
     const auto out = tmp.path() / (std::string(model).substr(8, 3) + "-default");
     std::string log;
     ASSERT_EQ(run(std::string("train ") + model + every + " --data " + data.string() + " --out " +
-                      out.string(), &log),
+                      out.string(),
+                  &log),
               0)
         << log;
     EXPECT_NE(log.find("held-out subject 9 at 2: score"), std::string::npos) << log;
@@ -84,10 +86,12 @@ TEST(CliTrainReal, TheDefaultValidationReadsNoFileOfTheTestSubject) {
     EXPECT_TRUE(std::filesystem::exists(out / "best.safetensors"));
     EXPECT_FALSE(std::filesystem::exists(out / "test.csv"));
   }
-  const std::string erd = std::string("train --model erd --encoder 8r --lstm 8 --decoder 8r --batch 4 ") +
-                          "--seq 30 --stride 50 --validate-on test" + every;
+  const std::string erd =
+      std::string("train --model erd --encoder 8r --lstm 8 --decoder 8r --batch 4 ") +
+      "--seq 30 --stride 50 --validate-on test" + every;
   std::string log;
-  EXPECT_NE(run(erd + " --data " + data.string() + " --out " + (tmp.path() / "t1").string(), &log), 0);
+  EXPECT_NE(run(erd + " --data " + data.string() + " --out " + (tmp.path() / "t1").string(), &log),
+            0);
   EXPECT_NE(log.find(data.string() + "/S5/"), std::string::npos) << log;
   const auto out = tmp.path() / "t2";
   ASSERT_EQ(run(erd + " --data " + dir.string() + " --out " + out.string(), &log), 0) << log;
@@ -101,7 +105,8 @@ TEST(CliTrainReal, TheDefaultValidationReadsNoFileOfTheTestSubject) {
   EXPECT_NE(log.find("\"validated_on\":\"test\""), std::string::npos) << log;
   // A shipped model's record beside it says what it was selected on.
   std::filesystem::copy_file(out / "checkpoint.safetensors", tmp.path() / "shipped.safetensors");
-  erd::testing::write_text(tmp.path() / "shipped.json", R"({"model_selection": "none: the final iterate"})");
+  erd::testing::write_text(tmp.path() / "shipped.json",
+                           R"({"model_selection": "none: the final iterate"})");
   EXPECT_EQ(run("info --model " + (tmp.path() / "shipped.safetensors").string(), &log), 0) << log;
   EXPECT_NE(log.find("model selection (" + (tmp.path() / "shipped.json").string() +
                      "): none: the final iterate"),
@@ -109,10 +114,14 @@ TEST(CliTrainReal, TheDefaultValidationReadsNoFileOfTheTestSubject) {
       << log;
   // One choice at a time, and patience only on held-out data.
   EXPECT_NE(run(erd + " --holdout-subject 9 --data " + dir.string() + " --out " +
-                    (tmp.path() / "t3").string(), &log), 0);
+                    (tmp.path() / "t3").string(),
+                &log),
+            0);
   EXPECT_NE(log.find("one validation choice at a time"), std::string::npos) << log;
-  EXPECT_NE(run(erd + " --patience 4 --data " + dir.string() + " --out " +
-                    (tmp.path() / "t4").string(), &log), 0);
+  EXPECT_NE(
+      run(erd + " --patience 4 --data " + dir.string() + " --out " + (tmp.path() / "t4").string(),
+          &log),
+      0);
   EXPECT_NE(log.find("--patience needs held-out data to stop on"), std::string::npos) << log;
 }
 
@@ -123,9 +132,14 @@ TEST(CliTrain, TrainedErdAndLstm3lrAreShownBesideTheirPublishedNumbers) {
   ERD_REQUIRE_DATA(dir);
   erd::testing::TempDir tmp;
   const std::string data = " --data " + dir.string();
-  struct Kind { const char* model; const char* layers; const char* published_80ms; const char* table1; };
-  for (const Kind k : {Kind{"erd", " --encoder 8r --lstm 8 --decoder 8r", "| walking | published | 0.93 |",
-                            "ERD paper Table 1 (ERD)"},
+  struct Kind {
+    const char* model;
+    const char* layers;
+    const char* published_80ms;
+    const char* table1;
+  };
+  for (const Kind k : {Kind{"erd", " --encoder 8r --lstm 8 --decoder 8r",
+                            "| walking | published | 0.93 |", "ERD paper Table 1 (ERD)"},
                        Kind{"lstm3lr", " --lstm 8,8", "| walking | published | 0.77 |",
                             "ERD paper Table 1 (LSTM-3LR)"}}) {
     const auto out = tmp.path() / k.model;
@@ -182,8 +196,8 @@ TEST(CliTrain, InfoDescribesACheckpointAndTheModelExportedFromItOnRealData) {
   ASSERT_EQ(run(walking_only_erd(dir, out), &log), 0) << log;
   const std::string checkpoint = (out / "checkpoint.safetensors").string();
   ASSERT_EQ(run("info --model " + checkpoint, &log), 0) << log;
-  for (const char* line : {"model: erd\n", "(F32 ", "training state: yes", "trained on: walking\n",
-                           "provenance: {"}) {
+  for (const char* line :
+       {"model: erd\n", "(F32 ", "training state: yes", "trained on: walking\n", "provenance: {"}) {
     EXPECT_NE(log.find(line), std::string::npos) << line << "\n" << log;
   }
   const std::string half = (tmp.path() / "half.safetensors").string();
@@ -324,8 +338,8 @@ TEST(CliTrain, HoldoutKeepsTheSameBestThroughResumesAndStopsOnPatienceOnRealData
   const auto row4 = edited.find("\n4,walking,") + 1;
   edited.replace(row4, edited.find('\n', row4) - row4, "4,walking,0,0,0,0,0,0");
   erd::testing::write_text(p / "holdout.csv", edited);
-  ASSERT_EQ(run("train" + recipe + " --patience 4 --iterations 20 --resume --out " + p.string(), &log),
-            0)
+  ASSERT_EQ(
+      run("train" + recipe + " --patience 4 --iterations 20 --resume --out " + p.string(), &log), 0)
       << log;
   EXPECT_NE(log.find("stopped at iteration 12, 8 iterations after the lowest held-out error "
                      "(iteration 4; --patience 4)"),
@@ -334,15 +348,16 @@ TEST(CliTrain, HoldoutKeepsTheSameBestThroughResumesAndStopsOnPatienceOnRealData
   EXPECT_EQ(erd::testing::read_text(p / "log.csv"), erd::testing::read_text(a / "log.csv"));
 
   // A bad row is named by file and line.
-  erd::testing::write_text(p / "holdout.csv", errors.substr(0, errors.find('\n') + 1) + "4,walking,x\n");
+  erd::testing::write_text(p / "holdout.csv",
+                           errors.substr(0, errors.find('\n') + 1) + "4,walking,x\n");
   EXPECT_EQ(run(base + " --iterations 20 --resume --out " + p.string(), &log), 1) << log;
   EXPECT_NE(log.find("holdout.csv:2: expected iteration,action,80,"), std::string::npos) << log;
 
   // Resuming needs the same held-out part; the CRBM and short tails are refused.
-  EXPECT_EQ(run("train -q" + plain + " --validate-every 4 --iterations 20 --resume --out " +
-                    a.string(),
-                &log),
-            2);
+  EXPECT_EQ(
+      run("train -q" + plain + " --validate-every 4 --iterations 20 --resume --out " + a.string(),
+          &log),
+      2);
   EXPECT_NE(log.find("was trained with --validate-on tails:150; --resume needs the same (now "
                      "--validate-on subject:9)"),
             std::string::npos)
@@ -405,7 +420,8 @@ TEST(CliTrain, SnapshotsAreScoredOnTheHeldOutTailsAndAveragedOnRealData) {
   std::string log;
   ASSERT_EQ(run("train -q --model lstm3lr --lstm 16,16 --batch 4 --seq 30 --checkpoint-every 2 "
                 "--seed 3 --validate-every 4 --holdout 150 --keep-every 4 --iterations 8 "
-                "--actions walking,eating" + data + " --out " + a.string(),
+                "--actions walking,eating" +
+                    data + " --out " + a.string(),
                 &log),
             0)
       << log;
@@ -419,13 +435,14 @@ TEST(CliTrain, SnapshotsAreScoredOnTheHeldOutTailsAndAveragedOnRealData) {
                 &log),
             0)
       << log;
-  const auto s4 = params_of(a / "snapshot-4.safetensors"), s8 = params_of(a / "snapshot-8.safetensors");
+  const auto s4 = params_of(a / "snapshot-4.safetensors"),
+             s8 = params_of(a / "snapshot-8.safetensors");
   EXPECT_EQ(s8, params_of(exported));
   EXPECT_EQ(io::read_safetensors(a / "snapshot-8.safetensors").find("optim.sgd_velocity"), nullptr);
 
   const std::string holdout = erd::testing::read_text(a / "holdout.csv");
-  ASSERT_EQ(run("eval -q --holdout 150 --format csv --actions walking,eating" + data +
-                    " --model " + (a / "snapshot-4.safetensors").string(),
+  ASSERT_EQ(run("eval -q --holdout 150 --format csv --actions walking,eating" + data + " --model " +
+                    (a / "snapshot-4.safetensors").string(),
                 &log),
             0)
       << log;
@@ -433,14 +450,17 @@ TEST(CliTrain, SnapshotsAreScoredOnTheHeldOutTailsAndAveragedOnRealData) {
   // Without --actions the held-out data is that of the file's training actions, as erd train
   // scored it; files trained on other actions than each other need --actions.
   const std::string snap4 = (a / "snapshot-4.safetensors").string();
-  ASSERT_EQ(run("eval -q --holdout 150 --format csv" + data + " --model " + snap4 + ",zero-velocity", &log),
-            0)
+  ASSERT_EQ(
+      run("eval -q --holdout 150 --format csv" + data + " --model " + snap4 + ",zero-velocity",
+          &log),
+      0)
       << log;
   expect_eval_rows_match_holdout(log, holdout, 4);
   EXPECT_EQ(log.find(",smoking,"), std::string::npos) << log;
   const auto w = tmp.path() / "w";
   ASSERT_EQ(run("train -q --model lstm3lr --lstm 16,16 --batch 4 --seq 30 --iterations 1 "
-                "--checkpoint-every 1 --actions walking" + data + " --out " + w.string(),
+                "--checkpoint-every 1 --actions walking" +
+                    data + " --out " + w.string(),
                 &log),
             0)
       << log;
@@ -527,8 +547,9 @@ TEST(CliTrain, AHeldOutSubjectIsValidatedOnAndScoredByEvalOnRealData) {
   erd::testing::TempDir tmp;
   const std::string data = " --data " + dir.string() + " --actions walking,eating";
   const auto a = tmp.path() / "a";
-  const std::string base = "train -q --model lstm3lr --lstm 16,16 --batch 4 --seq 30 "
-                           "--checkpoint-every 2 --seed 3 --validate-every 2 --keep-every 2";
+  const std::string base =
+      "train -q --model lstm3lr --lstm 16,16 --batch 4 --seq 30 "
+      "--checkpoint-every 2 --seed 3 --validate-every 2 --keep-every 2";
   std::string log;
   ASSERT_EQ(run(base + " --holdout-subject 9 --iterations 2" + data + " --out " + a.string(), &log),
             0)
@@ -553,16 +574,16 @@ TEST(CliTrain, AHeldOutSubjectIsValidatedOnAndScoredByEvalOnRealData) {
             csv_numbers(line_with(holdout, "\n2,walking,"), 2));
 
   // The held-out part is fixed for a resume and a fine-tune, and one at a time.
-  EXPECT_EQ(run(base + " --holdout 150 --iterations 4 --resume" + data + " --out " + a.string(),
-                &log),
-            2);
+  EXPECT_EQ(
+      run(base + " --holdout 150 --iterations 4 --resume" + data + " --out " + a.string(), &log),
+      2);
   EXPECT_NE(log.find("was trained with --validate-on subject:9; --resume needs the same (now "
                      "--validate-on tails:150)"),
             std::string::npos)
       << log;
   EXPECT_EQ(run("train -q --model lstm3lr --batch 4 --seq 30 --checkpoint-every 1 "
-                "--validate-every 1 --holdout-subject 11 --iterations 1" + data + " --init " +
-                    (a / "snapshot-2.safetensors").string() + " --out " +
+                "--validate-every 1 --holdout-subject 11 --iterations 1" +
+                    data + " --init " + (a / "snapshot-2.safetensors").string() + " --out " +
                     (tmp.path() / "b").string(),
                 &log),
             2);
@@ -573,8 +594,7 @@ TEST(CliTrain, AHeldOutSubjectIsValidatedOnAndScoredByEvalOnRealData) {
                     (tmp.path() / "c").string(),
                 &log),
             2);
-  EXPECT_NE(log.find("one validation choice at a time"), std::string::npos)
-      << log;
+  EXPECT_NE(log.find("one validation choice at a time"), std::string::npos) << log;
   EXPECT_EQ(run(base + " --holdout-subject 5 --iterations 2" + data + " --out " +
                     (tmp.path() / "d").string(),
                 &log),
@@ -586,21 +606,63 @@ TEST(CliTrain, AHeldOutSubjectIsValidatedOnAndScoredByEvalOnRealData) {
 // A fine-tune (--init) of the ERD family starts from the file exactly: at learning rate 0 its
 // parameters stay the file's and its first held-out row is the file's own (the same statistics
 // and tails), an average's --holdout is its snapshots', and misuse is named.
+// Under --precision bf16 the products run in BF16 (nn/precision.h): the run trains, its files
+// say so in their provenance (an F32 run's say nothing, as before), and its parameters differ
+// from the F32 run's after the same iterations, by a little. Where the CPU has no BF16 units
+// the run warns once and is the F32 run.
+TEST(CliTrain, ABf16RunRecordsItsPrecisionAndStaysNearTheF32RunOnRealData) {
+  ERD_REQUIRE_DATA(dir);
+  erd::testing::TempDir tmp;
+  const std::string args =
+      "train -q --model lstm3lr --lstm 32,32 --batch 8 --seq 30 --iterations 4 "
+      "--checkpoint-every 4 --validate-every 0 --seed 3 --actions walking --data " +
+      dir.string();
+  std::string log;
+  ASSERT_EQ(run(args + " --out " + (tmp.path() / "f32").string(), &log), 0) << log;
+  ASSERT_EQ(run("--precision bf16 " + args + " --out " + (tmp.path() / "bf16").string(), &log), 0)
+      << log;
+  const bool emulated = log.find("no AVX-512 BF16") != std::string::npos;
+  const auto f32_file = tmp.path() / "f32" / "checkpoint.safetensors";
+  const auto bf16_file = tmp.path() / "bf16" / "checkpoint.safetensors";
+  const std::string f32_prov = io::read_safetensors(f32_file).meta("erd.provenance").value_or("");
+  const std::string bf16_prov = io::read_safetensors(bf16_file).meta("erd.provenance").value_or("");
+  EXPECT_EQ(f32_prov.find("precision"), std::string::npos) << f32_prov;
+  if (emulated) GTEST_SKIP() << "this CPU has no AVX-512 BF16 instructions: " << log;
+  EXPECT_NE(bf16_prov.find("\"precision\":\"bf16\""), std::string::npos) << bf16_prov;
+  const auto a = params_of(f32_file), b = params_of(bf16_file);
+  ASSERT_EQ(a.size(), b.size());
+  double diff = 0, norm = 0;
+  for (std::size_t t = 0; t < a.size(); ++t) {
+    for (std::size_t i = 0; i < a[t].size(); ++i) {
+      diff += (double(a[t][i]) - b[t][i]) * (double(a[t][i]) - b[t][i]);
+      norm += double(a[t][i]) * a[t][i];
+    }
+  }
+  EXPECT_GT(diff, 0.0) << "the BF16 run's parameters equal the F32 run's";
+  EXPECT_LT(std::sqrt(diff / norm), 1e-2);
+  // A precision erd does not have is a usage error naming the choices.
+  ASSERT_EQ(run("--precision fp16 info", &log), 2);
+  EXPECT_NE(log.find("fp16"), std::string::npos) << log;
+}
+
 TEST(CliTrain, AFineTuneStartsFromTheFileItsStatisticsAndItsHeldOutTailsOnRealData) {
   ERD_REQUIRE_DATA(dir);
   erd::testing::TempDir tmp;
   const std::string data = " --data " + dir.string() + " --actions walking,eating";
-  const std::string base = "train -q --model lstm3lr --lstm 16,16 --batch 4 --seq 30 "
-                           "--checkpoint-every 2 --validate-every 4 --holdout 150";
+  const std::string base =
+      "train -q --model lstm3lr --lstm 16,16 --batch 4 --seq 30 "
+      "--checkpoint-every 2 --validate-every 4 --holdout 150";
   const auto a = tmp.path() / "a";
   std::string log;
-  ASSERT_EQ(run(base + " --seed 3 --keep-every 4 --iterations 8" + data + " --out " + a.string(),
-                &log),
-            0)
+  ASSERT_EQ(
+      run(base + " --seed 3 --keep-every 4 --iterations 8" + data + " --out " + a.string(), &log),
+      0)
       << log;
   const std::string s4 = (a / "snapshot-4.safetensors").string();
-  const std::string tune = "train -q --model lstm3lr --batch 4 --seq 30 --checkpoint-every 1 "
-                           "--validate-every 1 --holdout 150 --seed 9" + data + " --init ";
+  const std::string tune =
+      "train -q --model lstm3lr --batch 4 --seq 30 --checkpoint-every 1 "
+      "--validate-every 1 --holdout 150 --seed 9" +
+      data + " --init ";
 
   // Learning rate 0: the parameters and the held-out scores are the file's.
   const auto b = tmp.path() / "b";
@@ -642,9 +704,9 @@ TEST(CliTrain, AFineTuneStartsFromTheFileItsStatisticsAndItsHeldOutTailsOnRealDa
       io::read_safetensors(j / "checkpoint.safetensors").meta("erd.train_config").value_or("");
   EXPECT_NE(jittered.find("\"posture_jitter\":0.5"), std::string::npos) << jittered;
   EXPECT_EQ(recipe.find("posture_jitter"), std::string::npos) << recipe;
-  EXPECT_EQ(run(tune + s4 + " --posture-jitter 0.2 --iterations 2 --resume --out " + j.string(),
-                &log),
-            2);
+  EXPECT_EQ(
+      run(tune + s4 + " --posture-jitter 0.2 --iterations 2 --resume --out " + j.string(), &log),
+      2);
   EXPECT_NE(log.find("--posture-jitter differ"), std::string::npos) << log;
 
   // An average carries its snapshots' --holdout.
@@ -654,16 +716,14 @@ TEST(CliTrain, AFineTuneStartsFromTheFileItsStatisticsAndItsHeldOutTailsOnRealDa
                 &log),
             0)
       << log;
-  ASSERT_EQ(run(tune + avg.string() + " --iterations 1 --out " + (tmp.path() / "d").string(),
-                &log),
+  ASSERT_EQ(run(tune + avg.string() + " --iterations 1 --out " + (tmp.path() / "d").string(), &log),
             0)
       << log;
 
   // Misuse is named.
   const std::string other = " --iterations 1 --out " + (tmp.path() / "e").string();
   EXPECT_EQ(run(tune + s4 + " --lstm 8,8" + other, &log), 2);
-  EXPECT_NE(log.find("the model configuration is the file's, and --lstm differ"),
-            std::string::npos)
+  EXPECT_NE(log.find("the model configuration is the file's, and --lstm differ"), std::string::npos)
       << log;
   EXPECT_EQ(run("train -q --model erd --checkpoint-every 1 --validate-every 1 --holdout 150" +
                     data + " --init " + s4 + other,
@@ -672,9 +732,8 @@ TEST(CliTrain, AFineTuneStartsFromTheFileItsStatisticsAndItsHeldOutTailsOnRealDa
   EXPECT_NE(log.find("is an lstm3lr and this run's --model is erd"), std::string::npos) << log;
   EXPECT_EQ(run("train -q --model crbm --posture-jitter 0.5" + data + other, &log), 2);
   EXPECT_NE(log.find("--posture-jitter: for erd, erd-gmm and lstm3lr"), std::string::npos) << log;
-  EXPECT_EQ(run("train -q --model lstm3lr --validate-every 0" + data + " --init " + s4 + other,
-                &log),
-            2);
+  EXPECT_EQ(
+      run("train -q --model lstm3lr --validate-every 0" + data + " --init " + s4 + other, &log), 2);
   EXPECT_NE(log.find("was trained with --validate-on tails:150; a fine-tune of it needs the same "
                      "(now nothing held out"),
             std::string::npos)
@@ -873,9 +932,8 @@ TEST(CliTrain, CrbmTrainsResumesAndEvaluatesOnRealData) {
       << log;
   EXPECT_NE(log.find("crbm (" + model + "),walking,ok,"), std::string::npos) << log;
   // The file records its training actions: eval names the evaluated ones it never saw.
-  ASSERT_EQ(run("eval -q --actions walking,eating --data " + dir.string() + " --model " + model,
-                &log),
-            0)
+  ASSERT_EQ(
+      run("eval -q --actions walking,eating --data " + dir.string() + " --model " + model, &log), 0)
       << log;
   EXPECT_NE(log.find("crbm (" + model + ") was trained on walking only; its rows of eating,"),
             std::string::npos)
@@ -929,10 +987,17 @@ TEST(CliTrain, MlpTrainsResumesExportsAndPredictsOnRealData) {
   const std::string ac = (tmp.path() / "ac.safetensors").string();
   const std::string ckpt_a = (a / "checkpoint.safetensors").string();
   ASSERT_EQ(run("export -q --model " + ckpt_a + "," + (b / "checkpoint.safetensors").string() +
-                    " --out " + ab, &log), 0) << log;
-  ASSERT_EQ(run("export -q --half --model " + ckpt_a + "," + (c / "checkpoint.safetensors").string() +
-                    " --out " + ac, &log), 0) << log;
-  const std::string predict = "predict -q --action walking --frames 25 --out - --data " + dir.string();
+                    " --out " + ab,
+                &log),
+            0)
+      << log;
+  ASSERT_EQ(run("export -q --half --model " + ckpt_a + "," +
+                    (c / "checkpoint.safetensors").string() + " --out " + ac,
+                &log),
+            0)
+      << log;
+  const std::string predict =
+      "predict -q --action walking --frames 25 --out - --data " + dir.string();
   std::string single, same, mixed;
   ASSERT_EQ(run(predict + " --model " + ckpt_a, &single), 0) << single;
   ASSERT_EQ(run(predict + " --model " + ab, &same), 0) << same;
@@ -941,8 +1006,10 @@ TEST(CliTrain, MlpTrainsResumesExportsAndPredictsOnRealData) {
   EXPECT_NE(mixed, single);
   ASSERT_EQ(run("info --model " + ac, &log), 0) << log;
   EXPECT_NE(log.find("ensemble"), std::string::npos) << log;
-  ASSERT_EQ(run("eval -q --format md --actions walking --data " + dir.string() + " --model " + ac,
-                &log), 0) << log;
+  ASSERT_EQ(
+      run("eval -q --format md --actions walking --data " + dir.string() + " --model " + ac, &log),
+      0)
+      << log;
   EXPECT_NE(log.find("mlp (" + ac + ")"), std::string::npos) << log;
   EXPECT_NE(log.find("an ensemble of 2 models"), std::string::npos) << log;
   // An ensemble file among the files gives all its members: ac + b at F16 is a, c, b at F16.
@@ -952,15 +1019,20 @@ TEST(CliTrain, MlpTrainsResumesExportsAndPredictsOnRealData) {
   const std::string ckpt_c = (c / "checkpoint.safetensors").string();
   ASSERT_EQ(run("export -q --half --model " + ac + "," + ckpt_b + " --out " + ac_b, &log), 0)
       << log;
-  ASSERT_EQ(run("export -q --half --model " + ckpt_a + "," + ckpt_c + "," + ckpt_b + " --out " +
-                    acb, &log), 0) << log;
+  ASSERT_EQ(
+      run("export -q --half --model " + ckpt_a + "," + ckpt_c + "," + ckpt_b + " --out " + acb,
+          &log),
+      0)
+      << log;
   std::string grown, direct;
   ASSERT_EQ(run(predict + " --model " + ac_b, &grown), 0) << grown;
   ASSERT_EQ(run(predict + " --model " + acb, &direct), 0) << direct;
   EXPECT_EQ(grown, direct);
   EXPECT_NE(grown, mixed) << "b's predictions must count";
-  ASSERT_EQ(run("eval -q --format md --actions walking --data " + dir.string() + " --model " +
-                    ac_b, &log), 0) << log;
+  ASSERT_EQ(run("eval -q --format md --actions walking --data " + dir.string() + " --model " + ac_b,
+                &log),
+            0)
+      << log;
   EXPECT_NE(log.find("an ensemble of 3 models"), std::string::npos) << log;
 
   // A fine-tune: --init starts a new run (fresh optimiser, iteration 0) from a model file's
@@ -968,9 +1040,11 @@ TEST(CliTrain, MlpTrainsResumesExportsAndPredictsOnRealData) {
   // configuration is the file's (3 blocks, never given here); a conflicting flag and an
   // ensemble are refused, and the run resumes like any other.
   const auto d = tmp.path() / "d";
-  const std::string tune = "--threads 1 train -q --model mlp --batch 16 --actions walking "
-                           "--checkpoint-every 1 --validate-every 0 --lr 1e-5 --mlp-rollout 2 "
-                           "--data " + dir.string() + " --init ";
+  const std::string tune =
+      "--threads 1 train -q --model mlp --batch 16 --actions walking "
+      "--checkpoint-every 1 --validate-every 0 --lr 1e-5 --mlp-rollout 2 "
+      "--data " +
+      dir.string() + " --init ";
   ASSERT_EQ(run(tune + half + " --iterations 2 --out " + d.string(), &log), 0) << log;
   ASSERT_EQ(run(tune + half + " --iterations 3 --resume --out " + d.string(), &log), 0) << log;
   const io::Safetensors tuned = io::read_safetensors(d / "checkpoint.safetensors");
@@ -1015,14 +1089,16 @@ TEST(CliTrain, GpdmFitsResumesAndEvaluatesOnRealData) {
   // The balanced GPDM weights the dynamics term: another fit, saved in the file, kept on
   // resume (a different weight is refused).
   const auto c = tmp.path() / "c", d = tmp.path() / "d";
-  ASSERT_EQ(run("--threads 1 train" + common + c.string() + " --gpdm-iterations 1 --gpdm-balance 18",
-                &log),
-            0)
+  ASSERT_EQ(
+      run("--threads 1 train" + common + c.string() + " --gpdm-iterations 1 --gpdm-balance 18",
+          &log),
+      0)
       << log;
-  ASSERT_EQ(run("--threads 1 train" + common + d.string() + " --gpdm-iterations 1", &log), 0) << log;
-  EXPECT_NE(io::read_safetensors(c / "checkpoint.safetensors").meta("erd.config")->find(
-                "\"balance\":18"),
-            std::string::npos);
+  ASSERT_EQ(run("--threads 1 train" + common + d.string() + " --gpdm-iterations 1", &log), 0)
+      << log;
+  EXPECT_NE(
+      io::read_safetensors(c / "checkpoint.safetensors").meta("erd.config")->find("\"balance\":18"),
+      std::string::npos);
   EXPECT_NE(f64_tensors_of(c / "checkpoint.safetensors"),
             f64_tensors_of(d / "checkpoint.safetensors"));
   EXPECT_NE(run("--threads 1 train" + common + c.string() +
