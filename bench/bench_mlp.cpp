@@ -4,7 +4,8 @@
 // at batch 256, and the latency of one batch-1 prediction on one thread. Prints both sides,
 // the ratios and erd's GFLOP/s of the training step.
 //
-//   build/bench/bench_mlp [--steps 20] [--threads 1] [--python /usr/bin/python3]
+//   build/bench/bench_mlp [--steps 20] [--threads 1] [--precision f32|bf16]
+//                         [--python /usr/bin/python3 | none]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -49,7 +50,9 @@ int main(int argc, char** argv) {
     const int steps = std::stoi(arg(argc, argv, "--steps", "20"));
     const int threads = std::stoi(arg(argc, argv, "--threads", "1"));
     const std::string python = arg(argc, argv, "--python", "/usr/bin/python3");
+    const std::string precision = arg(argc, argv, "--precision", "f32");
     const erd::Index B = 256, blocks = 48;
+    erd::nn::set_precision(erd::nn::parse_precision(precision));
     erd::core::set_threads(threads);
     erd::nn::set_gemm_threads(threads);
     erd::models::MotionMlpConfig c;
@@ -91,7 +94,7 @@ int main(int argc, char** argv) {
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() * 1e3);
     }
     const double ours_train = median(train), ours_infer = median(infer);
-    const TorchSide torch = run_torch(python + " " + ERD_BENCH_DIR + "/torch_mlp.py " +
+    const TorchSide torch = python == "none" ? TorchSide{} : run_torch(python + " " + ERD_BENCH_DIR + "/torch_mlp.py " +
                                       std::to_string(B) + " " + std::to_string(blocks) + " " +
                                       std::to_string(steps) + " " + std::to_string(threads));
     // Matrix products of a forward pass: DCT and inverse DCT, the two spatial FCs and the
@@ -100,9 +103,9 @@ int main(int argc, char** argv) {
     const double fwd = 2.0 * Bd * D * (T * T + P * T + 2.0 * T * D + static_cast<double>(blocks) * T * T);
     const double gflops = 3.0 * fwd / ours_train / 1e9;
     std::printf("bench_mlp: %lld parameters, batch %lld, %d timed steps (median), %d threads, %s "
-                "build, PyTorch %s\n",
+                "build, precision %s, PyTorch %s\n",
                 static_cast<long long>(model.params().size()), static_cast<long long>(B), steps,
-                threads, ERD_BUILD_TYPE, torch.version.c_str());
+                threads, ERD_BUILD_TYPE, precision.c_str(), torch.version.c_str());
     std::printf("%-22s %12s %12s %8s\n", "case", "PyTorch", "erd", "x PyTorch");
     std::printf("%-22s %11.4fs %11.4fs %7.2fx   (erd %.1f GFLOP/s)\n", "training step",
                 torch.train_s, ours_train, torch.train_s / ours_train, gflops);
