@@ -18,7 +18,7 @@ if(MPI_CXX_FOUND)
   target_compile_definitions(erd_core PRIVATE ERD_HAVE_MPI)
 endif()
 erd_module(nn
-  SOURCES nn/cholesky.cpp nn/conv.cpp nn/conv_dnnl.cpp nn/dct.cpp nn/gemm.cpp nn/gemm_bf16.cpp nn/layer_norm.cpp nn/linear.cpp nn/lstm.cpp nn/loss.cpp nn/optim.cpp nn/param_store.cpp nn/precision.cpp nn/scg.cpp
+  SOURCES nn/cholesky.cpp nn/conv.cpp nn/conv_dnnl.cpp nn/dct.cpp nn/gemm.cpp nn/gemm_bf16.cpp nn/gemm_small.cpp nn/layer_norm.cpp nn/linear.cpp nn/lstm.cpp nn/loss.cpp nn/optim.cpp nn/param_store.cpp nn/precision.cpp nn/scg.cpp
   DEPS erd_core Eigen3::Eigen PkgConfig::OPENBLAS)
 # oneDNN runs on libgomp; erd_nn sets its thread count with omp_set_num_threads.
 target_link_libraries(erd_nn PRIVATE DNNL::dnnl gomp)

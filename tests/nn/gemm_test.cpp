@@ -1,13 +1,13 @@
 #include "erd/nn/gemm.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <random>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 namespace erd::nn {
 namespace {
@@ -89,9 +89,9 @@ TEST(Gemm, FloatBetaZeroIgnoresWhatCHeldAndAnEmptySumScalesC) {
 // The same products on OpenBLAS's sgemm (ERD_SGEMM is read once per process, so in a child).
 TEST(Gemm, TheOpenBlasBackendAgreesAndAnUnknownOneIsRefused) {
   const auto child = [](const char* backend) {
-    std::string command = std::string("ERD_SGEMM=") + backend + " " +
-                          ::testing::internal::GetArgvs()[0] +
-                          " --gtest_filter='Gemm.*Agree*:Gemm.Float*' --gtest_brief=1 > /dev/null 2>&1";
+    std::string command =
+        std::string("ERD_SGEMM=") + backend + " " + ::testing::internal::GetArgvs()[0] +
+        " --gtest_filter='Gemm.*Agree*:Gemm.Float*' --gtest_brief=1 > /dev/null 2>&1";
     return std::system(command.c_str());
   };
   if (std::getenv("ERD_SGEMM") != nullptr) GTEST_SKIP() << "already the child";
@@ -124,21 +124,82 @@ void expect_thread_independent(std::initializer_list<ThreadShape> shapes, unsign
   set_gemm_threads(1);
 }
 
+// A small left matrix times a wide right one (the all-MLP's temporal layers, nn/gemm_small.h):
+// 50 rows are a block of 25 twice, 30 a block of 25 and one of 5; N = 12,291 ends in a partial
+// column block of 3; A plain and transposed, with padded strides; beta 0 never reads C.
+TEST(Gemm, SmallLeftTimesWideRightMatchesTheReference) {
+  std::mt19937 gen(11);
+  std::uniform_real_distribution<float> u(-1, 1);
+  for (const Index M : {50, 30}) {
+    for (bool ta : {false, true}) {
+      for (float beta : {0.0f, 1.0f, 0.5f}) {
+        const Index N = 12291, K = 50, pad = 2;
+        const Index lda = (ta ? M : K) + pad, ldb = N + pad, ldc = N + pad;
+        std::vector<float> A((ta ? K : M) * lda), B(K * ldb), C(M * ldc), R(M * ldc);
+        for (auto& v : A) v = u(gen);
+        for (auto& v : B) v = u(gen);
+        for (std::size_t k = 0; k < C.size(); ++k) R[k] = C[k] = u(gen);
+        if (beta == 0.0f) std::fill(C.begin(), C.end(), std::nanf(""));
+        gemm<float>(ta, false, M, N, K, 0.5f, A.data(), lda, B.data(), ldb, beta, C.data(), ldc);
+        gemm_reference<float>(ta, false, M, N, K, 0.5f, A.data(), lda, B.data(), ldb, beta,
+                              R.data(), ldc);
+        for (Index i = 0; i < M; ++i) {
+          for (Index j = 0; j < N; ++j) {
+            ASSERT_NEAR(C[i * ldc + j], R[i * ldc + j], 1e-5)
+                << "M " << M << " ta " << ta << " beta " << beta << " at " << i << "," << j;
+          }
+        }
+      }
+    }
+  }
+}
+
+// Their weight gradients, A B^T with a long sum (nn/gemm_small.h): 50 x 50 is blocks of 4 x 6
+// with partial blocks on both sides; K = 12,291 ends in a partial vector of 3.
+TEST(Gemm, SmallTimesSmallTransposedWithALongSumMatchesTheReference) {
+  std::mt19937 gen(12);
+  std::uniform_real_distribution<float> u(-1, 1);
+  for (float beta : {0.0f, 1.0f, 0.5f}) {
+    const Index M = 50, N = 47, K = 12291, pad = 5;
+    const Index lda = K + pad, ldb = K + pad, ldc = N + pad;
+    std::vector<float> A(M * lda), B(N * ldb), C(M * ldc), R(M * ldc);
+    for (auto& v : A) v = u(gen);
+    for (auto& v : B) v = u(gen);
+    for (std::size_t k = 0; k < C.size(); ++k) R[k] = C[k] = u(gen);
+    if (beta == 0.0f) std::fill(C.begin(), C.end(), std::nanf(""));
+    gemm<float>(false, true, M, N, K, 0.5f, A.data(), lda, B.data(), ldb, beta, C.data(), ldc);
+    gemm_reference<float>(false, true, M, N, K, 0.5f, A.data(), lda, B.data(), ldb, beta, R.data(),
+                          ldc);
+    for (Index i = 0; i < M; ++i) {
+      for (Index j = 0; j < N; ++j) {
+        // Sums of 12,291 products of magnitude up to 1: float's rounding reaches about 1e-4.
+        ASSERT_NEAR(C[i * ldc + j], R[i * ldc + j], 1e-3)
+            << "beta " << beta << " at " << i << "," << j;
+      }
+    }
+  }
+}
+
 // The weight-gradient shape of a decoder (a long sum over batch x time) and a recurrent step.
 TEST(Gemm, ResultsDoNotDependOnTheThreadCount) {
-  expect_thread_independent<float>({{true, false, 54, 100, 4800}, {false, true, 32, 4000, 200},
-                                    {false, false, 300, 200, 100}},
+  expect_thread_independent<float>({{true, false, 54, 100, 4800},
+                                    {false, true, 32, 4000, 200},
+                                    {false, false, 300, 200, 100},
+                                    {false, false, 50, 12288, 50},
+                                    {true, false, 50, 12288, 50},
+                                    {false, true, 50, 50, 12288}},
                                    10);
 }
 
 // The same for double (the GPDM's kernels, K^-1 products and prefix rows), which OpenBLAS
 // would compute differently on two threads if gemm let it (nn/blas_threads.h).
 TEST(Gemm, DoubleResultsDoNotDependOnTheThreadCount) {
-  expect_thread_independent<double>({{false, true, 1200, 1200, 6}, {false, false, 50, 54, 1200},
-                                     {true, false, 1200, 3, 1200}, {false, false, 1, 1200, 1200}},
+  expect_thread_independent<double>({{false, true, 1200, 1200, 6},
+                                     {false, false, 50, 54, 1200},
+                                     {true, false, 1200, 3, 1200},
+                                     {false, false, 1, 1200, 1200}},
                                     11);
 }
 
 }  // namespace
 }  // namespace erd::nn
-

@@ -11,6 +11,7 @@
 #include "erd/core/error.h"
 #include "erd/nn/blas_threads.h"
 #include "erd/nn/gemm_bf16.h"
+#include "erd/nn/gemm_small.h"
 #include "erd/nn/precision.h"
 
 extern "C" void omp_set_num_threads(int n);  // libgomp, the runtime Debian's oneDNN is built on
@@ -85,6 +86,10 @@ void gemm<float>(bool trans_a, bool trans_b, Index M, Index N, Index K, float al
       float* c = C + i * ldc;
       for (Index j = 0; j < N; ++j) c[j] = beta == 0.0f ? 0.0f : beta * c[j];
     }
+    return;
+  }
+  if (detail::gemm_small_applies(trans_a, trans_b, M, N, K)) {  // the all-MLP's temporal layers
+    detail::gemm_small(trans_a, trans_b, M, N, K, alpha, A, lda, B, ldb, beta, C, ldc);
     return;
   }
   if (!trans_a && trans_b && M >= 16 && M <= 128 && N >= 2048) {
