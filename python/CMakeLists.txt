@@ -1,12 +1,10 @@
 # The Python module erd (docs/python.md): the extension erd._erd, binding the library, and the
 # package's pure-Python files, laid out as a package under ${ERD_PYTHON_DIR}/erd.
 #
-# cli/predictors.cpp is compiled in as well: it maps a model file or baseline name to a
-# predictor for erd eval, and erd.load_model does the same thing, so the module reads every
-# model file exactly as the CLI does. It includes library headers only.
-pybind11_add_module(_erd MODULE NO_EXTRAS module.cpp motion.cpp
-                    ${PROJECT_SOURCE_DIR}/src/erd/cli/predictors.cpp)
-target_link_libraries(_erd PRIVATE erd_eval erd_baselines erd_train erd_render erd_video)
+# erd_zoo maps a model file or baseline name to a predictor for erd eval, and erd.load_model
+# does the same through it, so the module reads every model file exactly as the CLI does.
+pybind11_add_module(_erd MODULE NO_EXTRAS module.cpp motion.cpp)
+target_link_libraries(_erd PRIVATE erd_zoo erd_eval erd_baselines erd_train erd_render erd_video)
 target_include_directories(_erd PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(_erd PRIVATE ERD_VERSION="${PROJECT_VERSION}")
 set_target_properties(_erd PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${ERD_PYTHON_DIR}/erd)

@@ -19,7 +19,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
-#include "erd/cli/predictors.h"
+#include "erd/zoo/predictors.h"
 #include "erd/core/comma_list.h"
 #include "erd/core/parallel.h"
 #include "erd/data/h36m.h"
@@ -74,15 +74,15 @@ const data::H36mDataset& dataset_or_default(const data::H36mDataset* given,
   return *found;
 }
 
-// A model file or baseline name, read as erd eval reads it (cli/predictors.h).
+// A model file or baseline name, read as erd eval reads it (zoo/predictors.h).
 struct Model {
   std::string name;
   std::optional<data::H36mDataset> dataset;  // the 6-gram's database
-  cli::PredictorOptions options;
-  cli::MadePredictor made;
+  zoo::PredictorOptions options;
+  zoo::MadePredictor made;
   // generate()'s predictor for a temperature or seed other than `options`' (made again when
   // they change: MadePredictor keeps the model it reads out of reach).
-  std::optional<cli::MadePredictor> sampler;
+  std::optional<zoo::MadePredictor> sampler;
   double sampler_temperature = 0.0;
   std::uint64_t sampler_seed = 0;
   // A network's predictor runs in the model's own activation buffers: with the GIL released,
@@ -93,7 +93,7 @@ struct Model {
 };
 
 // The caller holds model.mutex.
-std::vector<Frames> predict_all(const cli::MadePredictor& p, const std::vector<Frames>& observed,
+std::vector<Frames> predict_all(const zoo::MadePredictor& p, const std::vector<Frames>& observed,
                                 Index n_future) {
   if (p.predict_batch) return p.predict_batch(observed, n_future);
   std::vector<Frames> out;
@@ -114,7 +114,7 @@ std::unique_ptr<Model> load_model(const std::string& name, const data::H36mDatas
     model->dataset.emplace(resolve(std::nullopt));
   }
   NullProgress quiet;
-  model->made = cli::make_predictor(name, model->database(), model->options, quiet);
+  model->made = zoo::make_predictor(name, model->database(), model->options, quiet);
   return model;
 }
 
@@ -547,7 +547,7 @@ void bind_scoring(py::module_& m) {
         NullProgress quiet;
         if (py::isinstance<Model>(predictor)) {
           Model& model = predictor.cast<Model&>();
-          const cli::MadePredictor& made = model.made;
+          const zoo::MadePredictor& made = model.made;
           std::vector<std::vector<eval::ActionResult>> per_metric;
           {
             py::gil_scoped_release release;
@@ -668,14 +668,14 @@ void bind_models(py::module_& m) {
               py::gil_scoped_release release;
               const std::lock_guard<std::mutex> lock(x.mutex);
               const std::uint64_t s = seed.value_or(x.options.seed);
-              const cli::MadePredictor* p = &x.made;
+              const zoo::MadePredictor* p = &x.made;
               if (temperature != x.options.gmm_temperature || s != x.options.seed) {
                 if (!x.sampler || x.sampler_temperature != temperature || x.sampler_seed != s) {
-                  cli::PredictorOptions options = x.options;
+                  zoo::PredictorOptions options = x.options;
                   options.seed = s;
                   options.gmm_temperature = temperature;
                   NullProgress quiet;
-                  x.sampler = cli::make_predictor(x.name, x.database(), options, quiet);
+                  x.sampler = zoo::make_predictor(x.name, x.database(), options, quiet);
                   x.sampler_temperature = temperature;
                   x.sampler_seed = s;
                 }

@@ -20,6 +20,7 @@ ALLOWED = {
     "baselines": {"core", "nn", "kinematics", "data"},
     "train": {"core", "nn", "models", "baselines", "data", "video", "io"},
     "eval": {"core", "kinematics", "data", "io"},
+    "zoo": {"core", "nn", "kinematics", "data", "io", "models", "baselines", "train", "eval"},
     "cli": None,  # everything
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+"erd/([a-z_]+)/')

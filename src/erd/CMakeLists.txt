@@ -59,12 +59,17 @@ erd_module(baselines
 target_include_directories(erd_baselines SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
 target_link_libraries(erd_baselines PRIVATE ${OPENCV_LIBRARIES})
 
+# The model zoo: a model file or baseline name as an eval::Predictor, for the CLI and the Python
+# module alike (both read model files exactly the same way).
+erd_module(zoo
+  SOURCES zoo/predictors.cpp
+  DEPS erd_eval erd_baselines erd_train erd_models erd_io erd_data)
 add_executable(erd_cli
   cli/main.cpp cli/cmd_bench.cpp cli/cmd_dataset.cpp cli/cmd_video.cpp cli/cmd_video_eval.cpp cli/cmd_video_train.cpp cli/cmd_eval.cpp cli/cmd_export.cpp cli/cmd_generate.cpp cli/cmd_info.cpp
-  cli/cmd_plot.cpp cli/cmd_predict.cpp cli/cmd_render.cpp cli/cmd_train.cpp cli/prefix.cpp cli/predictors.cpp cli/progress.cpp cli/run_log.cpp
+  cli/cmd_plot.cpp cli/cmd_predict.cpp cli/cmd_render.cpp cli/cmd_train.cpp cli/prefix.cpp cli/progress.cpp cli/run_log.cpp
   cli/data_flags.cpp cli/cmd_score.cpp cli/cmd_windows.cpp)
 set_target_properties(erd_cli PROPERTIES OUTPUT_NAME erd RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_link_libraries(erd_cli PRIVATE erd_eval erd_baselines erd_train erd_render erd_video CLI11::CLI11)
+target_link_libraries(erd_cli PRIVATE erd_zoo erd_eval erd_baselines erd_train erd_render erd_video CLI11::CLI11)
 target_compile_definitions(erd_cli PRIVATE ERD_VERSION="${PROJECT_VERSION}")
 
 # The commit goes into every results file's provenance header; scripts/build.sh reconfigures

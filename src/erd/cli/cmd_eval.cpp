@@ -98,7 +98,7 @@ namespace {
 
 // One model (or one seed of a stochastic model) as it is evaluated under every protocol.
 struct Entry {
-  MadePredictor made;
+  zoo::MadePredictor made;
   std::string label;
   std::string published_as;
   int seed_of = 0;  // > 0: seed row of a stochastic model whose mean row follows
@@ -174,7 +174,7 @@ std::vector<std::string> holdout_actions(const std::vector<Entry>& entries, cons
 
 int run_eval(const EvalFlags& flags, bool quiet) {
   // Everything a user can get wrong is checked before any file is read.
-  const std::vector<std::string> models = parse_models(flags.models);
+  const std::vector<std::string> models = zoo::parse_models(flags.models);
   std::vector<std::string> actions = data::parse_actions(flags.actions.value_or("all"));
   eval::ReportOptions options;
   options.horizons_ms = eval::parse_horizons(flags.horizons);
@@ -243,7 +243,7 @@ int run_eval(const EvalFlags& flags, bool quiet) {
     // which protocols ran before it. Notes are kept once.
     std::vector<Entry> entries;
     for (const auto& name : models) {
-      MadePredictor made = make_predictor(name, dataset ? &*dataset : nullptr, flags.predictor, progress);
+      zoo::MadePredictor made = zoo::make_predictor(name, dataset ? &*dataset : nullptr, flags.predictor, progress);
       for (const auto& note : made.notes) add_note(note);
       if (!made.stochastic || flags.seeds <= 1) {
         const std::string label = made.label;
@@ -252,9 +252,9 @@ int run_eval(const EvalFlags& flags, bool quiet) {
         continue;
       }
       for (int s = 1; s <= flags.seeds; ++s) {
-        PredictorOptions po = flags.predictor;
+        zoo::PredictorOptions po = flags.predictor;
         po.seed = static_cast<std::uint64_t>(s);
-        MadePredictor seeded = make_predictor(name, dataset ? &*dataset : nullptr, po, progress);
+        zoo::MadePredictor seeded = zoo::make_predictor(name, dataset ? &*dataset : nullptr, po, progress);
         const std::string label = seeded.label + " seed " + std::to_string(s);
         entries.push_back({std::move(seeded), label, made.published_as, s});
       }
@@ -287,7 +287,7 @@ int run_eval(const EvalFlags& flags, bool quiet) {
         if (a.testable()) scored.push_back(a.action);
       }
       for (const auto& e : entries) {
-        if (auto note = unseen_actions_note(e.made, scored)) add_note(*note);
+        if (auto note = zoo::unseen_actions_note(e.made, scored)) add_note(*note);
       }
     }
     // Each window is predicted once and scored with every metric.

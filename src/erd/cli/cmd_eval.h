@@ -13,7 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "erd/cli/data_flags.h"
-#include "erd/cli/predictors.h"
+#include "erd/zoo/predictors.h"
 
 namespace erd::cli {
 
@@ -36,7 +36,7 @@ struct EvalFlags {
   std::optional<std::string> out;
   std::optional<std::string> results;
   std::string name = "eval";
-  PredictorOptions predictor;
+  zoo::PredictorOptions predictor;
   int seeds = 1;
   std::vector<std::string> notes;
   std::string compare;  // published models printed per action beside every model

@@ -11,7 +11,7 @@
 #include "erd/cli/cmd_predict.h"
 #include "erd/core/comma_list.h"
 #include "erd/cli/data_flags.h"
-#include "erd/cli/predictors.h"
+#include "erd/zoo/predictors.h"
 #include "erd/cli/progress.h"
 #include "erd/core/progress.h"
 #include "erd/eval/synthesis.h"
@@ -89,7 +89,7 @@ int run_synthesis_report(const GenerateFlags& f, bool quiet) {
   const std::string data_dir = data::resolve_data_dir(f.prefix.data.data);
   const data::H36mDataset dataset(data_dir);
   const Index frames = std::lround(f.seconds * 25.0);
-  const std::vector<std::string> models = parse_models(f.model);
+  const std::vector<std::string> models = zoo::parse_models(f.model);
   const std::vector<std::string> actions = data::parse_actions(f.actions);
   std::map<std::string, ActionCase> cases;
   std::vector<std::pair<std::string, eval::SynthesisSummary>> summaries;
@@ -97,13 +97,13 @@ int run_synthesis_report(const GenerateFlags& f, bool quiet) {
   const std::string real_label = f.prefixes == "test" ? "real motion (subject 5)"
                                                       : "real motion (" + f.prefixes + ")";
   for (const std::string& name : models) {
-    PredictorOptions options;
+    zoo::PredictorOptions options;
     options.seed = f.seed;
     if (f.sample) {
       options.gmm_temperature = f.temperature;
       options.gmm_variance_temperature = f.variance_temperature;
     }
-    MadePredictor made = make_predictor(name, &dataset, options, progress);
+    zoo::MadePredictor made = zoo::make_predictor(name, &dataset, options, progress);
     std::vector<eval::SynthesisJudgement> model_judged;
     for (const std::string& action : actions) {
       if (!made.trained_on.empty() &&

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "erd/core/comma_list.h"
-#include "erd/cli/predictors.h"
+#include "erd/zoo/predictors.h"
 #include "erd/cli/progress.h"
 #include "erd/core/error.h"
 #include "erd/data/h36m.h"
@@ -82,13 +82,13 @@ int run_model_info(const std::string& path) {
   // training sequences.
   std::vector<std::string> actions;
   if (const auto prov = st.meta("erd.provenance")) {
-    actions = trained_actions(*prov, path);
+    actions = zoo::trained_actions(*prov, path);
   } else if (const auto seqs = st.meta("erd.sequences")) {
     const io::JsonValue parsed = io::parse_json(*seqs, path + " (erd.sequences)");
     std::vector<std::string> names;
     for (const auto& n : parsed.as_array())
       if (n.is_string()) names.push_back(n.as_string());
-    actions = actions_of_sequences(names);
+    actions = zoo::actions_of_sequences(names);
   }
   if (!actions.empty()) std::cout << "trained on: " << join_commas(actions) << "\n";
   for (const auto& [key, value] : st.metadata) {

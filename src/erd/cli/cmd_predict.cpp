@@ -7,7 +7,7 @@
 #include "erd/eval/protocol.h"
 #include "erd/io/atomic_file.h"
 #include "erd/io/bvh_h36m.h"
-#include "erd/cli/predictors.h"
+#include "erd/zoo/predictors.h"
 #include "erd/io/safetensors.h"
 #include "erd/train/checkpoint.h"
 
@@ -67,10 +67,10 @@ Frames continue_and_write(const std::string& model, const Prefix& prefix, Index 
     // Only the 6-gram searches the Human3.6M files.
     std::optional<data::H36mDataset> dataset;
     if (model == "6-gram") dataset.emplace(data::resolve_data_dir(data.data));
-    PredictorOptions options;
+    zoo::PredictorOptions options;
     options.seed = seed;
     NullProgress quiet;
-    future = make_predictor(model, dataset ? &*dataset : nullptr, options, quiet)
+    future = zoo::make_predictor(model, dataset ? &*dataset : nullptr, options, quiet)
                  .predict(prefix.observed, frames);
   }
   // A .bvh name gets BVH: of the input's skeleton for a BVH input (at the model's rate, each

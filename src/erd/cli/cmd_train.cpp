@@ -13,7 +13,7 @@
 #include <iostream>
 
 #include "erd/core/comma_list.h"
-#include "erd/cli/predictors.h"
+#include "erd/zoo/predictors.h"
 #include "erd/cli/progress.h"
 #include "erd/cli/run_log.h"
 #include "erd/core/dist.h"
@@ -1114,8 +1114,8 @@ int run_train(const TrainFlags& given_flags, bool quiet) {
   // matrix-vector product a window): the same numbers up to float rounding.
   const RunValidation::Evaluate evaluate = [&](const eval::TestSet& test) {
     const eval::Metric euler[] = {eval::Metric::kEuler};
-    return eval::evaluate_metrics(model_predictor(*model, norm), test, euler, silent,
-                                  model_batch_predictor(*model, norm))
+    return eval::evaluate_metrics(zoo::model_predictor(*model, norm), test, euler, silent,
+                                  zoo::model_batch_predictor(*model, norm))
         .front();
   };
   const double fps = net_data.store ? net_data.store->info().fps : 25.0;

@@ -1,4 +1,4 @@
-#include "erd/cli/predictors.h"
+#include "erd/zoo/predictors.h"
 
 #include <algorithm>
 #include <memory>
@@ -18,7 +18,7 @@
 #include "erd/train/gpdm_training.h"
 #include "erd/train/mlp_training.h"
 
-namespace erd::cli {
+namespace erd::zoo {
 namespace {
 
 // FNV-1a over the bytes of the frames' values: a key for a window's random stream.
@@ -285,4 +285,4 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset* dat
   throw Error(ErrorKind::kInvalidArgument, "unknown model \"" + std::string(name) + "\"");
 }
 
-}  // namespace erd::cli
+}  // namespace erd::zoo

@@ -1,4 +1,4 @@
-// File: cli/predictors.h
+// File: zoo/predictors.h
 //
 // Maps `--model NAME` to an eval::Predictor. Each entry adapts a library model or baseline;
 // the evaluation code never sees the concrete type.
@@ -15,7 +15,7 @@
 #include "erd/eval/predictor.h"
 #include "erd/models/erd.h"
 
-namespace erd::cli {
+namespace erd::zoo {
 
 struct PredictorOptions {
   std::string ngram_train = "paper";  // "paper": walking, eating, smoking; "all": 15 actions
@@ -76,4 +76,4 @@ eval::BatchPredictor model_batch_predictor(models::ErdModel& model, const data::
 MadePredictor make_predictor(std::string_view name, const data::H36mDataset* dataset,
                              const PredictorOptions& options, ProgressSink& progress);
 
-}  // namespace erd::cli
+}  // namespace erd::zoo
