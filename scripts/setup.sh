@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package that erd needs to build and test (oneDNN with the OpenCL
 # files its CMake package insists on, only recommended by libdnnl-dev; clang-14 and its
-# runtime for the sanitizer and fuzzing build, ffmpeg for MP4, blender and three.js under
+# runtime for the sanitizer and fuzzing build, clang-format for the layout check, ffmpeg for MP4, blender and three.js under
 # node for the BVH integration tests, ccache so that CI's three builds of a fresh clone reuse
 # the objects of the last one; pybind11 and the Python headers for the Python module,
 # docs/python.md); with --bench also what
@@ -16,7 +16,7 @@ packages=(
   libdnnl-dev ocl-icd-opencl-dev
   zstd python3 python3-numpy python3-dev pybind11-dev python3-pybind11
   assimp-testmodels
-  clang-14 libclang-rt-14-dev
+  clang-14 libclang-rt-14-dev clang-format
   libopenmpi-dev openmpi-bin
   ffmpeg blender nodejs libjs-three
 )

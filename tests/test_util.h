@@ -2,8 +2,6 @@
 // and synthetic Human3.6M-format files with known content.
 #pragma once
 
-#include <sys/wait.h>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +12,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include "erd/core/error.h"
 #include "erd/core/frames.h"
@@ -77,7 +76,6 @@ inline std::string read_text(const std::filesystem::path& p) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-
 // A raw 50 fps H3.6M-like sequence: 99 dims, a smooth periodic motion in the dims the
 // real data use, exactly 0 elsewhere, written with 7 decimals as in the release.
 inline std::string synthetic_h36m_text(Index frames, double phase) {
@@ -104,7 +102,9 @@ inline std::string synthetic_bvh_text(Index frames, double phase, double frame_t
   std::string out =
       "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0 0\n"
       "\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
-      "\tJOINT " + joint + "\n\t{\n\t\tOFFSET 0 10 0\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
+      "\tJOINT " +
+      joint +
+      "\n\t{\n\t\tOFFSET 0 10 0\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
       "\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 10 0\n\t\t}\n\t}\n"
       "\tJOINT LeftLeg\n\t{\n\t\tOFFSET 3 0 0\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
       "\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 -15 0\n\t\t}\n\t}\n"
@@ -116,11 +116,21 @@ inline std::string synthetic_bvh_text(Index frames, double phase, double frame_t
   out += buf;
   for (Index t = 0; t < frames; ++t) {
     const double u = 0.15 * static_cast<double>(t) + phase;
-    const double v[15] = {0.5 * static_cast<double>(t), 20.0 + std::sin(2 * u), 0.0,
-                          2.0 * std::sin(u), 1.0, 5.0 * std::cos(u),
-                          3.0 * std::sin(u + 1), 4.0, 0.0,
-                          30.0 * std::sin(u), 0.0, 2.0 * std::cos(u),
-                          -30.0 * std::sin(u), 0.0, -2.0 * std::cos(u)};
+    const double v[15] = {0.5 * static_cast<double>(t),
+                          20.0 + std::sin(2 * u),
+                          0.0,
+                          2.0 * std::sin(u),
+                          1.0,
+                          5.0 * std::cos(u),
+                          3.0 * std::sin(u + 1),
+                          4.0,
+                          0.0,
+                          30.0 * std::sin(u),
+                          0.0,
+                          2.0 * std::cos(u),
+                          -30.0 * std::sin(u),
+                          0.0,
+                          -2.0 * std::cos(u)};
     for (int k = 0; k < 15; ++k) {
       std::snprintf(buf, sizeof buf, "%.4f%c", v[k], k == 14 ? '\n' : ' ');
       out += buf;

@@ -14,8 +14,10 @@ std::vector<float> texture(Index n, double dx, double dy) {
   for (Index y = 0; y < n; ++y)
     for (Index x = 0; x < n; ++x) {
       const double u = static_cast<double>(x) - dx, v = static_cast<double>(y) - dy;
-      const double value = 0.25 * std::sin(u * 0.31) * std::cos(v * 0.23) + 0.2 * std::sin((u + 2 * v) * 0.11);
-      for (Index c = 0; c < 3; ++c) out[static_cast<std::size_t>(c * n * n + y * n + x)] = static_cast<float>(value);
+      const double value =
+          0.25 * std::sin(u * 0.31) * std::cos(v * 0.23) + 0.2 * std::sin((u + 2 * v) * 0.11);
+      for (Index c = 0; c < 3; ++c)
+        out[static_cast<std::size_t>(c * n * n + y * n + x)] = static_cast<float>(value);
     }
   return out;
 }
@@ -33,8 +35,10 @@ TEST(OpticalFlow, StillImagesHaveNoMotion) {
   const Index n = 64;
   const std::vector<float> a = texture(n, 0, 0);
   const FlowField flow(a.data(), a.data(), n);
-  for (const Eigen::Vector2d& p : {Eigen::Vector2d(0, 0), Eigen::Vector2d(32, 20), Eigen::Vector2d(200, -5)})
-    EXPECT_LT(flow.velocity_at(p).norm(), 0.1) << p.transpose();  // outside: clamped; corners: border effects
+  for (const Eigen::Vector2d& p :
+       {Eigen::Vector2d(0, 0), Eigen::Vector2d(32, 20), Eigen::Vector2d(200, -5)})
+    EXPECT_LT(flow.velocity_at(p).norm(), 0.1)
+        << p.transpose();  // outside: clamped; corners: border effects
 }
 
 TEST(OpticalFlow, RejectsTinyCrops) {

@@ -1,8 +1,8 @@
 #include "erd/baselines/viterbi.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 namespace erd::baselines {
 namespace {
@@ -10,8 +10,8 @@ namespace {
 // A 2 x 2 grid (cells 0 1 / 2 3), three frames. The detector flickers: frame 1 peaks at cell 3
 // (a left/right swap, say) while frames 0 and 2 peak at cell 0.
 std::vector<float> flicker() {
-  return {0.9f, 0.1f, 0.1f, 0.1f,   //
-          0.4f, 0.1f, 0.1f, 0.6f,   //
+  return {0.9f, 0.1f, 0.1f, 0.1f,  //
+          0.4f, 0.1f, 0.1f, 0.6f,  //
           0.9f, 0.1f, 0.1f, 0.1f};
 }
 

@@ -1,8 +1,6 @@
 // End-to-end tests of `erd dataset` and `erd train --store`: a corpus of thousands of small
 // BVH files is indexed once and trained on lazily, and the peak memory of both commands does
 // not grow with the corpus (issue: data sets larger than memory).
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -11,6 +9,8 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 
 #include "tests/test_util.h"
 
@@ -29,7 +29,8 @@ Child run_erd(const std::vector<std::string>& args) {
   const pid_t pid = ::fork();
   if (pid == 0) {
     std::string asan = "quarantine_size_mb=1:thread_local_quarantine_size_kb=64";
-    if (const char* old = std::getenv("ASAN_OPTIONS"); old && *old) asan = std::string(old) + ":" + asan;
+    if (const char* old = std::getenv("ASAN_OPTIONS"); old && *old)
+      asan = std::string(old) + ":" + asan;
     ::setenv("ASAN_OPTIONS", asan.c_str(), 1);
     std::vector<char*> argv;
     std::string bin = ERD_BINARY;
@@ -68,10 +69,31 @@ Child make_and_train(const std::filesystem::path& root, int files, Child* train)
   write_corpus(root / "in", files);
   const Child made = run_erd({"dataset", "--in", (root / "in").string(), "--out",
                               (root / "store").string(), "--test", "*_test.bvh"});
-  *train = run_erd({"--threads", "1", "train", "-q", "--model", "erd", "--store",
-                    (root / "store").string(), "--encoder", "16r", "--lstm", "16", "--decoder",
-                    "16r", "--batch", "32", "--seq", "50", "--iterations", "20",
-                    "--validate-every", "0", "--checkpoint-every", "20", "--out",
+  *train = run_erd({"--threads",
+                    "1",
+                    "train",
+                    "-q",
+                    "--model",
+                    "erd",
+                    "--store",
+                    (root / "store").string(),
+                    "--encoder",
+                    "16r",
+                    "--lstm",
+                    "16",
+                    "--decoder",
+                    "16r",
+                    "--batch",
+                    "32",
+                    "--seq",
+                    "50",
+                    "--iterations",
+                    "20",
+                    "--validate-every",
+                    "0",
+                    "--checkpoint-every",
+                    "20",
+                    "--out",
                     (root / "run").string()});
   return made;
 }
@@ -91,7 +113,8 @@ TEST(CliDataset, MemoryStaysBoundedAsTheCorpusGrowsTenfold) {
   // (a name and a few numbers per file) and the window list, not by the frames.
   const std::uintmax_t extra_frames_kb =
       (std::filesystem::file_size(large_dir.path() / "store/frames.f32") -
-       std::filesystem::file_size(small_dir.path() / "store/frames.f32")) / 1024;
+       std::filesystem::file_size(small_dir.path() / "store/frames.f32")) /
+      1024;
   EXPECT_GT(extra_frames_kb, 45000u);
   const long bound_kb = static_cast<long>(extra_frames_kb / 4);
   std::cout << "peak RSS, 300 / 3000 files: erd dataset " << small.peak_kb << " / " << large.peak_kb
@@ -127,7 +150,8 @@ TEST(CliDataset, TrainEvalAndPredictOnABvhFolder) {
   ASSERT_EQ(erd::testing::run_command(
                 erd + " --threads 1 train -q --model erd --store " + store +
                     " --encoder 16r --lstm 16 --decoder 16r --batch 4 --seq 40 --iterations 6 "
-                    "--checkpoint-every 3 --validate-every 3 --out " + run,
+                    "--checkpoint-every 3 --validate-every 3 --out " +
+                    run,
                 &log),
             0)
       << log;
@@ -158,12 +182,12 @@ TEST(CliDataset, TrainEvalAndPredictOnABvhFolder) {
   EXPECT_NE(bvh.find("Frame Time: 0.04"), std::string::npos);
   // And it can be looked at: the input and the prediction, one filmstrip row each.
   const auto png = tmp.path() / "pred.png";
-  ASSERT_EQ(erd::testing::run_command(erd + " -q render --motion " +
-                                          (tmp.path() / "in/take_5.bvh").string() + " --motion " +
-                                          out.string() + " --every 5 --count 4 --size 64 --out " +
-                                          png.string(),
-                                      &log),
-            0)
+  ASSERT_EQ(
+      erd::testing::run_command(
+          erd + " -q render --motion " + (tmp.path() / "in/take_5.bvh").string() + " --motion " +
+              out.string() + " --every 5 --count 4 --size 64 --out " + png.string(),
+          &log),
+      0)
       << log;
   EXPECT_GT(std::filesystem::file_size(png), 1000u);
 }

@@ -110,9 +110,8 @@ TEST_F(MpiTraining, OneTwoAndThreeRanksTrainTheSameErdAndResumeAcrossCountsOnRea
   expect_same_training(one, three);
   // Three steps on two ranks, the rest as a single process.
   ASSERT_EQ(run(mpirun(2) + args + resumed.string() + " --iterations 3", &log), 0) << log;
-  ASSERT_EQ(run(std::string(ERD_BINARY) + args + resumed.string() + " --iterations 6 --resume",
-                &log),
-            0)
+  ASSERT_EQ(
+      run(std::string(ERD_BINARY) + args + resumed.string() + " --iterations 6 --resume", &log), 0)
       << log;
   expect_same_training(one, resumed);
 }
@@ -140,9 +139,11 @@ TEST_F(MpiTraining, TwoRanksValidateAndStopEarlyAsOneProcessDoesOnRealData) {
   EXPECT_TRUE(std::filesystem::exists(two / "best.safetensors"));
   // The MLP validates on every rank too, on held-out subject 9 by default and on the test
   // subject when asked.
-  const std::string mlp = " --threads 1 train -q --model mlp --mlp-blocks 3 --batch 16 "
-                          "--actions walking --checkpoint-every 2 --validate-every 2 "
-                          "--iterations 4 --data " + dir.string() + " --out ";
+  const std::string mlp =
+      " --threads 1 train -q --model mlp --mlp-blocks 3 --batch 16 "
+      "--actions walking --checkpoint-every 2 --validate-every 2 "
+      "--iterations 4 --data " +
+      dir.string() + " --out ";
   ASSERT_EQ(run(mpirun(2) + mlp + (tmp.path() / "mlp").string(), &log), 0) << log;
   const std::string v = erd::testing::read_text(tmp.path() / "mlp" / "holdout.csv");
   EXPECT_EQ(std::count(v.begin(), v.end(), '\n'), 3) << v;  // the header, 2 and 4
@@ -194,9 +195,10 @@ TEST_F(MpiTraining, ShardedEvaluationPrintsWhatOneProcessPrintsOnRealData) {
   erd::testing::TempDir tmp;
   // A tiny CRBM as the stochastic model: its samples are keyed by the window, not the order.
   std::string log;
-  ASSERT_EQ(run(std::string(ERD_BINARY) + " train -q --model crbm --crbm-hidden 8 --epochs 1 "
-                    "--actions walking --data " + dir.string() + " --out " +
-                    (tmp.path() / "crbm").string(),
+  ASSERT_EQ(run(std::string(ERD_BINARY) +
+                    " train -q --model crbm --crbm-hidden 8 --epochs 1 "
+                    "--actions walking --data " +
+                    dir.string() + " --out " + (tmp.path() / "crbm").string(),
                 &log),
             0)
       << log;
@@ -204,15 +206,17 @@ TEST_F(MpiTraining, ShardedEvaluationPrintsWhatOneProcessPrintsOnRealData) {
   ASSERT_EQ(run(std::string(ERD_BINARY) +
                     " --threads 1 train -q --model erd --encoder 16r --lstm 16 --decoder 16r "
                     "--batch 4 --seq 30 --iterations 2 --validate-every 0 --actions walking "
-                    "--data " + dir.string() + " --out " + (tmp.path() / "erd").string(),
+                    "--data " +
+                    dir.string() + " --out " + (tmp.path() / "erd").string(),
                 &log),
             0)
       << log;
-  const std::string args = " --threads 1 eval -q --actions walking,eating --protocol srnn8,w256 "
-                           "--metric euler,mpjpe --format csv --data " + dir.string() +
-                           " --model zero-velocity,6-gram," +
-                           (tmp.path() / "crbm" / "checkpoint.safetensors").string() + "," +
-                           (tmp.path() / "erd" / "checkpoint.safetensors").string();
+  const std::string args =
+      " --threads 1 eval -q --actions walking,eating --protocol srnn8,w256 "
+      "--metric euler,mpjpe --format csv --data " +
+      dir.string() + " --model zero-velocity,6-gram," +
+      (tmp.path() / "crbm" / "checkpoint.safetensors").string() + "," +
+      (tmp.path() / "erd" / "checkpoint.safetensors").string();
   std::string one, two;
   ASSERT_EQ(run(mpirun(1) + args, &one), 0) << one;
   ASSERT_EQ(run(mpirun(2) + args, &two), 0) << two;
@@ -220,9 +224,11 @@ TEST_F(MpiTraining, ShardedEvaluationPrintsWhatOneProcessPrintsOnRealData) {
   EXPECT_NE(one.find("w256,10,mpjpe,crbm"), std::string::npos) << one;
   EXPECT_NE(one.find("w256,10,mpjpe,erd"), std::string::npos) << one;
   // The per-joint split sums over windows scored on different ranks: the same bits too.
-  const std::string joints = " --threads 1 eval -q --actions walking --protocol w256 --per-joint "
-                             "--format csv --data " + dir.string() + " --model zero-velocity," +
-                             (tmp.path() / "erd" / "checkpoint.safetensors").string();
+  const std::string joints =
+      " --threads 1 eval -q --actions walking --protocol w256 --per-joint "
+      "--format csv --data " +
+      dir.string() + " --model zero-velocity," +
+      (tmp.path() / "erd" / "checkpoint.safetensors").string();
   ASSERT_EQ(run(mpirun(1) + joints, &one), 0) << one;
   ASSERT_EQ(run(mpirun(3) + joints, &two), 0) << two;
   EXPECT_EQ(one, two);

@@ -226,7 +226,8 @@ TEST(Score, PositionPredictionsScoreAsErdEvalScoresTheSameMotion) {
     }
     positions.push_back({p.name, io::NpyArray::from_f32({w, 100, 32, 3}, std::move(v))});
   }
-  const CliRun score = b.score(positions, "--metric mpjpe,mpjpe22 --format csv --label zero-velocity");
+  const CliRun score =
+      b.score(positions, "--metric mpjpe,mpjpe22 --format csv --label zero-velocity");
   ASSERT_EQ(score.code, 0) << score.err;
   const CliRun eval = run("eval " + b.data.flag() +
                           " --actions walking -q --metric mpjpe,mpjpe22 --format csv --model "

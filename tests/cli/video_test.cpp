@@ -1,9 +1,9 @@
 // End-to-end tests of the video commands on the real mocap: render crops, train a tiny
 // per-frame detector for a few steps and resume it, and score it with PCK, VITERBI and the
 // Oracle.
-#include <gtest/gtest.h>
-
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "tests/test_util.h"
 
@@ -17,15 +17,16 @@ TEST(CliVideo, RenderTrainResumeAndEvaluateOnRealData) {
   const std::string data = " --data " + dir.string();
   std::string log;
   const auto png = tmp.path() / "crops.png";
-  ASSERT_EQ(erd::testing::run_command(erd + "video-render" + data + " --count 3 --size 64 --maps --out " +
-                                          png.string(),
-                                      &log),
-            0)
+  ASSERT_EQ(
+      erd::testing::run_command(
+          erd + "video-render" + data + " --count 3 --size 64 --maps --out " + png.string(), &log),
+      0)
       << log;
   EXPECT_GT(std::filesystem::file_size(png), 2000u);
   const std::string run = (tmp.path() / "pf").string();
   const std::string train = erd + "-q video-train" + data +
-                            " --actions walking --input 48 --batch 2 --checkpoint-every 2 --out " + run;
+                            " --actions walking --input 48 --batch 2 --checkpoint-every 2 --out " +
+                            run;
   ASSERT_EQ(erd::testing::run_command(train + " --iterations 2", &log), 0) << log;
   ASSERT_EQ(erd::testing::run_command(train + " --iterations 4 --resume", &log), 0) << log;
   const std::string csv = erd::testing::read_text(tmp.path() / "pf/log.csv");
@@ -42,11 +43,12 @@ TEST(CliVideo, RenderTrainResumeAndEvaluateOnRealData) {
   EXPECT_NE(log.find("| PF | all |"), std::string::npos) << log;
   EXPECT_NE(log.find("| VITERBI | ankles |"), std::string::npos) << log;
   EXPECT_NE(log.find("| Oracle | all |"), std::string::npos) << log;
-  ASSERT_EQ(erd::testing::run_command(erd + "-q video-eval --task forecast" + data + " --model " + run +
-                                          "/checkpoint.safetensors --actions walking --clip 5 "
-                                          "--clip-every 1000",
-                                      &log),
-            0)
+  ASSERT_EQ(
+      erd::testing::run_command(erd + "-q video-eval --task forecast" + data + " --model " + run +
+                                    "/checkpoint.safetensors --actions walking --clip 5 "
+                                    "--clip-every 1000",
+                                &log),
+      0)
       << log;
   EXPECT_NE(log.find("| NM | all |"), std::string::npos) << log;
   EXPECT_NE(log.find("| CV-exact | knees |"), std::string::npos) << log;
@@ -59,30 +61,35 @@ TEST(CliVideo, VideoErdTrainsResumesExportsAndIsScoredOnRealData) {
   const std::string data = " --data " + dir.string() + " --actions walking";
   std::string log;
   const std::string pf = (tmp.path() / "pf").string();
-  ASSERT_EQ(erd::testing::run_command(erd + "-q video-train" + data + " --input 64 --batch 1 --iterations 1 --out " + pf,
-                                      &log),
-            0)
+  ASSERT_EQ(
+      erd::testing::run_command(
+          erd + "-q video-train" + data + " --input 64 --batch 1 --iterations 1 --out " + pf, &log),
+      0)
       << log;
   // The labeller starts from the detector; a tiny LSTM and decoder keep it fast.
   const std::string label = (tmp.path() / "label").string();
-  const std::string train = erd + "-q video-train --task label" + data + " --init " + pf +
-                            "/checkpoint.safetensors --clips 1 --clip-steps 3 --hidden 8 --decoder 8 "
-                            "--test-clips 1 --validate-every 1 --checkpoint-every 1 --out " + label;
+  const std::string train =
+      erd + "-q video-train --task label" + data + " --init " + pf +
+      "/checkpoint.safetensors --clips 1 --clip-steps 3 --hidden 8 --decoder 8 "
+      "--test-clips 1 --validate-every 1 --checkpoint-every 1 --out " +
+      label;
   ASSERT_EQ(erd::testing::run_command(train + " --iterations 2", &log), 0) << log;
   ASSERT_EQ(erd::testing::run_command(train + " --iterations 3 --resume", &log), 0) << log;
   const std::string csv = erd::testing::read_text(tmp.path() / "label/test.csv");
   EXPECT_NE(csv.find("\n3,"), std::string::npos) << csv;
   EXPECT_EQ(csv.find("\n4,"), std::string::npos) << csv;
   const std::string half = (tmp.path() / "label.safetensors").string();
-  ASSERT_EQ(erd::testing::run_command(erd + "export --half --model " + label + "/checkpoint.safetensors --out " + half,
-                                      &log),
-            0)
+  ASSERT_EQ(
+      erd::testing::run_command(
+          erd + "export --half --model " + label + "/checkpoint.safetensors --out " + half, &log),
+      0)
       << log;
   const std::string scored = erd + "-q video-eval" + data + " --model " + pf +
                              "/checkpoint.safetensors --clip 4 --clip-every 1000";
-  ASSERT_EQ(erd::testing::run_command(scored + " --erd " + half + " --results " + tmp.path().string() + " --name lab",
-                                      &log),
-            0)
+  ASSERT_EQ(
+      erd::testing::run_command(
+          scored + " --erd " + half + " --results " + tmp.path().string() + " --name lab", &log),
+      0)
       << log;
   EXPECT_NE(log.find("| ERD | all |"), std::string::npos) << log;
   EXPECT_NE(log.find("| PF confused, ERD right |"), std::string::npos) << log;
@@ -97,15 +104,17 @@ TEST(CliVideo, VideoErdTrainsResumesExportsAndIsScoredOnRealData) {
   }
   // The PCK curves of the CSV as a picture (Figure 4).
   const auto png = tmp.path() / "pck.png";
-  ASSERT_EQ(erd::testing::run_command(erd + "plot --pck " + (tmp.path() / "lab.csv").string() + " --joints knees --out " +
-                                          png.string(),
+  ASSERT_EQ(erd::testing::run_command(erd + "plot --pck " + (tmp.path() / "lab.csv").string() +
+                                          " --joints knees --out " + png.string(),
                                       &log),
             0)
       << log;
   EXPECT_NE(log.find("plot: 4 curves"), std::string::npos) << log;  // PF, VITERBI, ERD, Oracle
   EXPECT_GT(std::filesystem::file_size(png), 2000u);
   // Several ERDs in one pass, under their own names; the names must match the files.
-  ASSERT_EQ(erd::testing::run_command(scored + " --erd " + half + "," + half + " --erd-names first,second", &log), 0)
+  ASSERT_EQ(erd::testing::run_command(
+                scored + " --erd " + half + "," + half + " --erd-names first,second", &log),
+            0)
       << log;
   EXPECT_NE(log.find("| second | all |"), std::string::npos) << log;
   EXPECT_NE(log.find("| PF confused, first right |"), std::string::npos) << log;
@@ -116,13 +125,16 @@ TEST(CliVideo, VideoErdTrainsResumesExportsAndIsScoredOnRealData) {
   EXPECT_NE(log.find("needs a forecaster"), std::string::npos) << log;
   // The forecaster from a random encoder, with the per-frame head, scored beside NM and OF.
   const std::string forecast = (tmp.path() / "forecast").string();
-  ASSERT_EQ(erd::testing::run_command(erd + "-q video-train --task forecast --init random --head --input 64" + data +
-                                          " --clips 1 --clip-steps 2 --hidden 8 --decoder 8 --test-clips 1 "
-                                          "--iterations 1 --out " + forecast,
-                                      &log),
+  ASSERT_EQ(erd::testing::run_command(
+                erd + "-q video-train --task forecast --init random --head --input 64" + data +
+                    " --clips 1 --clip-steps 2 --hidden 8 --decoder 8 --test-clips 1 "
+                    "--iterations 1 --out " +
+                    forecast,
+                &log),
             0)
       << log;
-  ASSERT_EQ(erd::testing::run_command(scored + " --task forecast --erd " + forecast + "/checkpoint.safetensors", &log),
+  ASSERT_EQ(erd::testing::run_command(
+                scored + " --task forecast --erd " + forecast + "/checkpoint.safetensors", &log),
             0)
       << log;
   EXPECT_NE(log.find("| ERD | all |"), std::string::npos) << log;
@@ -140,21 +152,31 @@ TEST(CliVideo, RenderingOptionsRenderAndAResumedRunKeepsItsRenderingOnRealData) 
   const std::string options = " --furniture --bone-scale 0.08 --blur-samples 2 --tracker-box";
   std::string log;
   const auto png = (tmp.path() / "seated.png").string();
-  ASSERT_EQ(erd::testing::run_command(erd + "video-render" + data + " --subject 9 --action sitting --count 2 --size 48" +
+  ASSERT_EQ(erd::testing::run_command(erd + "video-render" + data +
+                                          " --subject 9 --action sitting --count 2 --size 48" +
                                           options + " --out " + png,
                                       &log),
             0)
       << log;
-  EXPECT_NE(log.find("rendering: furniture, bone scale +-0.08, blur 2 samples, tracker box"), std::string::npos) << log;
-  EXPECT_EQ(erd::testing::run_command(erd + "video-render" + data + " --blur-samples 0 --out " + png, &log), 2);
-  EXPECT_EQ(erd::testing::run_command(erd + "video-render" + data + " --bone-scale 0.5 --out " + png, &log), 2);
+  EXPECT_NE(log.find("rendering: furniture, bone scale +-0.08, blur 2 samples, tracker box"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(erd::testing::run_command(
+                erd + "video-render" + data + " --blur-samples 0 --out " + png, &log),
+            2);
+  EXPECT_EQ(erd::testing::run_command(
+                erd + "video-render" + data + " --bone-scale 0.5 --out " + png, &log),
+            2);
   const std::string run = (tmp.path() / "pf").string();
   const std::string train = erd + "-q video-train" + data +
-                            " --actions sitting --input 48 --batch 1 --checkpoint-every 1 --out " + run;
+                            " --actions sitting --input 48 --batch 1 --checkpoint-every 1 --out " +
+                            run;
   ASSERT_EQ(erd::testing::run_command(train + " --iterations 1 --bone-scale 0.08", &log), 0) << log;
   EXPECT_NE(erd::testing::run_command(train + " --iterations 2 --resume", &log), 0);
   EXPECT_NE(log.find("was rendered with \"bone scale +-0.08\""), std::string::npos) << log;
-  ASSERT_EQ(erd::testing::run_command(train + " --iterations 2 --resume --bone-scale 0.08", &log), 0) << log;
+  ASSERT_EQ(erd::testing::run_command(train + " --iterations 2 --resume --bone-scale 0.08", &log),
+            0)
+      << log;
 }
 
 // Held-out model selection and the recipe options, on synthetic mocap (tests/test_util.h's
@@ -171,24 +193,32 @@ TEST(CliVideo, HeldOutSelectionAndTheRecipeOptionsResumeExactly) {
   const std::string erd = std::string(ERD_BINARY) + " --threads 1 ";
   const std::string data = " --data " + (tmp.path() / "h36m").string() + " --actions walking";
   const auto run_dir = [&](const std::string& name) { return (tmp.path() / name).string(); };
-  const std::string common = " --clip-steps 3 --holdout-clips 2 --validate-every 1 --checkpoint-every 1";
+  const std::string common =
+      " --clip-steps 3 --holdout-clips 2 --validate-every 1 --checkpoint-every 1";
   const std::string held = " --holdout-subject 9" + common;
   std::string log;
   const auto same_runs = [&](const std::string& train, const std::string& a, const std::string& b) {
-    ASSERT_EQ(erd::testing::run_command(train + " --iterations 4 --out " + run_dir(a), &log), 0) << log;
-    ASSERT_EQ(erd::testing::run_command(train + " --iterations 2 --out " + run_dir(b), &log), 0) << log;
-    ASSERT_EQ(erd::testing::run_command(train + " --iterations 4 --resume --out " + run_dir(b), &log), 0) << log;
+    ASSERT_EQ(erd::testing::run_command(train + " --iterations 4 --out " + run_dir(a), &log), 0)
+        << log;
+    ASSERT_EQ(erd::testing::run_command(train + " --iterations 2 --out " + run_dir(b), &log), 0)
+        << log;
+    ASSERT_EQ(
+        erd::testing::run_command(train + " --iterations 4 --resume --out " + run_dir(b), &log), 0)
+        << log;
     for (const char* file : {"checkpoint.safetensors", "best.safetensors", "holdout.csv"})
-      EXPECT_EQ(erd::testing::read_text(tmp.path() / a / file), erd::testing::read_text(tmp.path() / b / file))
+      EXPECT_EQ(erd::testing::read_text(tmp.path() / a / file),
+                erd::testing::read_text(tmp.path() / b / file))
           << file;
   };
   const std::string pf = erd + "-q video-train" + data + held + " --input 64 --batch 2";
   same_runs(pf, "pf", "pf-resumed");
   const std::string init = " --init " + run_dir("pf") + "/checkpoint.safetensors";
-  const std::string recipe = " --clips 1 --hidden 8 --decoder 8 --reduce 3 --freeze-encoder 3 --encoder-lr-scale 0.5";
+  const std::string recipe =
+      " --clips 1 --hidden 8 --decoder 8 --reduce 3 --freeze-encoder 3 --encoder-lr-scale 0.5";
   const std::string label = erd + "-q video-train --task label" + data + init + recipe;
   same_runs(label + held, "label", "label-resumed");
-  EXPECT_FALSE(std::filesystem::exists(tmp.path() / "label/test.csv"));  // the test subject is opt-in
+  EXPECT_FALSE(
+      std::filesystem::exists(tmp.path() / "label/test.csv"));  // the test subject is opt-in
 
   // best.safetensors: the parameters of the best row (the highest PCK, then the lowest loss,
   // the earliest of equals), the same file as a run stopped there and exported.
@@ -207,55 +237,71 @@ TEST(CliVideo, HeldOutSelectionAndTheRecipeOptionsResumeExactly) {
     }
   }
   ASSERT_GE(best, 1) << rows;
-  ASSERT_EQ(erd::testing::run_command(label + held + " --iterations " + std::to_string(best) + " --out " +
-                                          run_dir("label-short"),
+  ASSERT_EQ(erd::testing::run_command(label + held + " --iterations " + std::to_string(best) +
+                                          " --out " + run_dir("label-short"),
                                       &log),
             0)
       << log;
   ASSERT_EQ(erd::testing::run_command(erd + "export --model " + run_dir("label-short") +
-                                          "/checkpoint.safetensors --out " + run_dir("exported.safetensors"),
+                                          "/checkpoint.safetensors --out " +
+                                          run_dir("exported.safetensors"),
                                       &log),
             0)
       << log;
   EXPECT_EQ(erd::testing::read_text(tmp.path() / "exported.safetensors"),
             erd::testing::read_text(tmp.path() / "label/best.safetensors"))
-      << "best at " << best << " of\n" << rows;
-  ASSERT_EQ(erd::testing::run_command(erd + "info --model " + run_dir("label") + "/best.safetensors", &log), 0) << log;
+      << "best at " << best << " of\n"
+      << rows;
+  ASSERT_EQ(erd::testing::run_command(
+                erd + "info --model " + run_dir("label") + "/best.safetensors", &log),
+            0)
+      << log;
   EXPECT_NE(log.find("\"reduce\":3"), std::string::npos) << log;
   EXPECT_NE(log.find("\"holdout_subject\":9"), std::string::npos) << log;
 
   // A resume keeps its held-out subject and its options.
-  EXPECT_EQ(erd::testing::run_command(label + " --holdout-subject 6" + common + " --iterations 5 --resume --out " +
-                                          run_dir("label"),
+  EXPECT_EQ(erd::testing::run_command(label + " --holdout-subject 6" + common +
+                                          " --iterations 5 --resume --out " + run_dir("label"),
                                       &log),
             2);
-  EXPECT_NE(log.find("was trained with --holdout-subject 9, the flags ask for 6"), std::string::npos) << log;
+  EXPECT_NE(log.find("was trained with --holdout-subject 9, the flags ask for 6"),
+            std::string::npos)
+      << log;
   EXPECT_EQ(
-      erd::testing::run_command(label + held + " --no-context --iterations 5 --resume --out " + run_dir("label"), &log),
+      erd::testing::run_command(
+          label + held + " --no-context --iterations 5 --resume --out " + run_dir("label"), &log),
       2);
   EXPECT_NE(log.find("was trained with --no-context off"), std::string::npos) << log;
   // Usage errors: a held-out validation between checkpoints, an ERD option for the PF.
-  EXPECT_EQ(erd::testing::run_command(erd + "video-train" + data + " --holdout-subject 9 --validate-every 1 "
-                                          "--checkpoint-every 2 --out " + run_dir("x"),
+  EXPECT_EQ(erd::testing::run_command(erd + "video-train" + data +
+                                          " --holdout-subject 9 --validate-every 1 "
+                                          "--checkpoint-every 2 --out " +
+                                          run_dir("x"),
                                       &log),
             2);
   EXPECT_NE(log.find("a multiple of --checkpoint-every"), std::string::npos) << log;
-  EXPECT_EQ(erd::testing::run_command(erd + "video-train" + data + " --no-context --out " + run_dir("x"), &log), 2);
-  EXPECT_EQ(erd::testing::run_command(erd + "video-train" + data + " --validate-on tails:150 --out " + run_dir("x"),
-                                      &log),
+  EXPECT_EQ(erd::testing::run_command(
+                erd + "video-train" + data + " --no-context --out " + run_dir("x"), &log),
             2);
+  EXPECT_EQ(
+      erd::testing::run_command(
+          erd + "video-train" + data + " --validate-on tails:150 --out " + run_dir("x"), &log),
+      2);
   EXPECT_NE(log.find("video-train holds out subjects, not tails"), std::string::npos) << log;
-  EXPECT_EQ(erd::testing::run_command(erd + "video-train" + data + " --validate-on subject:9 --holdout-subject 9 "
-                                          "--out " + run_dir("x"),
+  EXPECT_EQ(erd::testing::run_command(erd + "video-train" + data +
+                                          " --validate-on subject:9 --holdout-subject 9 "
+                                          "--out " +
+                                          run_dir("x"),
                                       &log),
             2);
   EXPECT_NE(log.find("one validation choice at a time"), std::string::npos) << log;
 
   // The test subject's loss when asked for, in words; the control without context.
-  ASSERT_EQ(erd::testing::run_command(erd + "video-train --task label" + data + init + recipe +
-                                          " --no-context --test-clips 1 --clip-steps 3 --iterations 1 --out " +
-                                          run_dir("control"),
-                                      &log),
+  ASSERT_EQ(erd::testing::run_command(
+                erd + "video-train --task label" + data + init + recipe +
+                    " --no-context --test-clips 1 --clip-steps 3 --iterations 1 --out " +
+                    run_dir("control"),
+                &log),
             0)
       << log;
   EXPECT_NE(log.find("test subject 5 loss at 1"), std::string::npos) << log;
@@ -263,13 +309,16 @@ TEST(CliVideo, HeldOutSelectionAndTheRecipeOptionsResumeExactly) {
   EXPECT_TRUE(std::filesystem::exists(tmp.path() / "control/test.csv"));
 
   // A forecaster from the labeller's file: its architecture must be repeated.
-  const std::string forecast = erd + "-q video-train --task forecast" + data + " --input 64 --clip-steps 3" +
-                               " --init " + run_dir("label") + "/best.safetensors --iterations 1";
-  ASSERT_EQ(erd::testing::run_command(forecast + recipe + " --out " + run_dir("forecast"), &log), 0) << log;
-  EXPECT_EQ(erd::testing::run_command(forecast + " --clips 1 --hidden 9 --decoder 8 --reduce 3 --out " +
-                                          run_dir("forecast-9"),
-                                      &log),
-            2);
+  const std::string forecast = erd + "-q video-train --task forecast" + data +
+                               " --input 64 --clip-steps 3" + " --init " + run_dir("label") +
+                               "/best.safetensors --iterations 1";
+  ASSERT_EQ(erd::testing::run_command(forecast + recipe + " --out " + run_dir("forecast"), &log), 0)
+      << log;
+  EXPECT_EQ(
+      erd::testing::run_command(
+          forecast + " --clips 1 --hidden 9 --decoder 8 --reduce 3 --out " + run_dir("forecast-9"),
+          &log),
+      2);
   EXPECT_NE(log.find("is a labeller of input 64"), std::string::npos) << log;
 }
 

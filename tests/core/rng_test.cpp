@@ -1,8 +1,8 @@
 #include "erd/core/rng.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 namespace erd {
 namespace {

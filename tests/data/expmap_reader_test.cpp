@@ -172,7 +172,8 @@ TEST(ExpmapReader, SurvivesAdversarialText) {
 
 TEST(ExpmapReader, ValuesBeyondFloatRangeAreAParseError) {
   // Found by fuzz_expmap_text: a 119-digit integer is a finite double but an infinite float.
-  const auto fixture = std::filesystem::path(ERD_SOURCE_DIR) / "tests/fixtures/fuzz/expmap_float_overflow.txt";
+  const auto fixture =
+      std::filesystem::path(ERD_SOURCE_DIR) / "tests/fixtures/fuzz/expmap_float_overflow.txt";
   EXPECT_TRUE(testing::throws_error(
       [&] { parse_expmap_text(read_text_file(fixture), "o.txt", -1); }, ErrorKind::kParse,
       "o.txt:1: column 2: value 1.11111e+118 is out of the range of a float"));

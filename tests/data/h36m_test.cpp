@@ -38,8 +38,9 @@ TEST(H36mDataset, LoadsInParallelExactlyAsSerially) {
   erd::testing::TempDir tmp;
   for (int s : {1, 6, 7, 8})
     for (int a = 1; a <= 2; ++a)
-      erd::testing::write_text(tmp.path() / ("S" + std::to_string(s)) / ("walking_" + std::to_string(a) + ".txt"),
-                               erd::testing::synthetic_h36m_text(40 + s + a, 0.1 * s + a));
+      erd::testing::write_text(
+          tmp.path() / ("S" + std::to_string(s)) / ("walking_" + std::to_string(a) + ".txt"),
+          erd::testing::synthetic_h36m_text(40 + s + a, 0.1 * s + a));
   const H36mDataset d(tmp.path());
   const auto ids = H36mDataset::sequences({1, 6, 7, 8}, {"walking"});
   NullProgress quiet;
@@ -133,7 +134,8 @@ TEST(H36mRealData, TheKnownTestDuplicatesAreTheOnesFoundByContent) {
     return ids;
   };
   const std::vector<SequenceId> test_ids = present(H36mDataset::sequences({5}, all));
-  const std::vector<SequenceId> train_ids = present(H36mDataset::sequences(standard_split().train, all));
+  const std::vector<SequenceId> train_ids =
+      present(H36mDataset::sequences(standard_split().train, all));
   const auto train = d.load_all(train_ids, quiet);
   std::vector<std::string> found;
   for (std::size_t i : find_duplicates(train, d.load_all(test_ids, quiet)))

@@ -22,8 +22,10 @@ void expect_row(const Frames& f, Index r, const Frames& m, Index raw) {
 TEST(TrainingSet, HeldOutTailsAreTheLastFramesOfEveryFileInBothPhases) {
   erd::testing::TempDir tmp;
   // An odd length: the cut lies on an even frame, so "even" stays the file's even frames.
-  erd::testing::write_text(tmp.path() / "S1/walking_1.txt", erd::testing::synthetic_h36m_text(801, 1));
-  erd::testing::write_text(tmp.path() / "S1/walking_2.txt", erd::testing::synthetic_h36m_text(900, 2));
+  erd::testing::write_text(tmp.path() / "S1/walking_1.txt",
+                           erd::testing::synthetic_h36m_text(801, 1));
+  erd::testing::write_text(tmp.path() / "S1/walking_2.txt",
+                           erd::testing::synthetic_h36m_text(900, 2));
   const H36mDataset dataset(tmp.path());
   TrainingSetSpec spec;
   spec.subjects = {1};
@@ -32,7 +34,8 @@ TEST(TrainingSet, HeldOutTailsAreTheLastFramesOfEveryFileInBothPhases) {
   spec.holdout_frames = 150;
   NullProgress quiet;
   const TrainingSet set = build_training_set(dataset, spec, quiet);
-  const Frames one = dataset.load({1, "walking", 1}).frames, two = dataset.load({1, "walking", 2}).frames;
+  const Frames one = dataset.load({1, "walking", 1}).frames,
+               two = dataset.load({1, "walking", 2}).frames;
 
   // File 1: 801 frames, cut at (801 - 300) / 2 * 2 = 500; file 2: at 600.
   ASSERT_EQ(set.streams.size(), 4u);
@@ -76,16 +79,21 @@ TEST(TrainingSet, HeldOutTailsAreTheLastFramesOfEveryFileInBothPhases) {
     ADD_FAILURE() << "expected an error";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
-    EXPECT_NE(std::string(e.what()).find("S1/walking_1: 801 frames"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("S1/walking_1: 801 frames"), std::string::npos)
+        << e.what();
   }
 }
 
 TEST(TrainingSet, AHeldOutSubjectIsLeftOutWholeAndIsTheHeldOutData) {
   erd::testing::TempDir tmp;
-  erd::testing::write_text(tmp.path() / "S1/walking_1.txt", erd::testing::synthetic_h36m_text(801, 1));
-  erd::testing::write_text(tmp.path() / "S9/walking_1.txt", erd::testing::synthetic_h36m_text(700, 2));
-  erd::testing::write_text(tmp.path() / "S9/eating_2.txt", erd::testing::synthetic_h36m_text(600, 3));
-  erd::testing::write_text(tmp.path() / "S1/eating_1.txt", erd::testing::synthetic_h36m_text(500, 4));
+  erd::testing::write_text(tmp.path() / "S1/walking_1.txt",
+                           erd::testing::synthetic_h36m_text(801, 1));
+  erd::testing::write_text(tmp.path() / "S9/walking_1.txt",
+                           erd::testing::synthetic_h36m_text(700, 2));
+  erd::testing::write_text(tmp.path() / "S9/eating_2.txt",
+                           erd::testing::synthetic_h36m_text(600, 3));
+  erd::testing::write_text(tmp.path() / "S1/eating_1.txt",
+                           erd::testing::synthetic_h36m_text(500, 4));
   const H36mDataset dataset(tmp.path());
   TrainingSetSpec spec;
   spec.subjects = {1, 9};
@@ -94,8 +102,10 @@ TEST(TrainingSet, AHeldOutSubjectIsLeftOutWholeAndIsTheHeldOutData) {
   spec.holdout_subject = 9;
   NullProgress quiet;
   const TrainingSet set = build_training_set(dataset, spec, quiet);
-  const Frames s1w = dataset.load({1, "walking", 1}).frames, s1e = dataset.load({1, "eating", 1}).frames;
-  const Frames s9w = dataset.load({9, "walking", 1}).frames, s9e = dataset.load({9, "eating", 2}).frames;
+  const Frames s1w = dataset.load({1, "walking", 1}).frames,
+               s1e = dataset.load({1, "eating", 1}).frames;
+  const Frames s9w = dataset.load({9, "walking", 1}).frames,
+               s9e = dataset.load({9, "eating", 2}).frames;
 
   ASSERT_EQ(set.stream_names.size(), 4u);
   for (const auto& n : set.stream_names) EXPECT_EQ(n.rfind("S1/", 0), 0u) << n;

@@ -41,8 +41,7 @@ TEST(MotionStats, HoppingBetweenTwoPosesIsFastAndJerky) {
   EXPECT_NEAR(mean_joint_speed(hop, 25.0), step * 25.0, 1e-9 * step);
   EXPECT_NEAR(mean_joint_acceleration(hop, 25.0), 2.0 * step * 25.0 * 25.0, 1e-9 * step);
   // The frame rate scales speed linearly and acceleration quadratically.
-  EXPECT_NEAR(mean_joint_acceleration(hop, 50.0), 4.0 * mean_joint_acceleration(hop, 25.0),
-              1e-6);
+  EXPECT_NEAR(mean_joint_acceleration(hop, 50.0), 4.0 * mean_joint_acceleration(hop, 25.0), 1e-6);
 }
 
 TEST(MotionStats, TooFewFramesAreRefused) {

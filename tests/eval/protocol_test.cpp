@@ -42,7 +42,7 @@ TEST(ActionResult, CumulativeReadingsOfAConstantErrorGrowLikeTheSquareRoot) {
   r.window_errors.assign(8, std::vector<double>(100, 0.5));
   r.window_errors[3].assign(100, 1.5);  // the mean is over windows: (7 * 0.5 + 1.5) / 8
   const double e = (7 * 0.5 + 1.5) / 8;
-  EXPECT_NEAR(r.mean_cumulative(14), e * std::sqrt(14.0), 1e-12);  // 560 ms, every frame
+  EXPECT_NEAR(r.mean_cumulative(14), e * std::sqrt(14.0), 1e-12);     // 560 ms, every frame
   EXPECT_NEAR(r.mean_cumulative_grid(7), e * std::sqrt(7.0), 1e-12);  // 560 ms, 80 ms grid
   // The grid reading uses frames 2, 4, ... (1-based) only.
   r.window_errors.assign(8, std::vector<double>(100, 0.0));
@@ -105,9 +105,9 @@ TEST(Protocol, SelectsTheWindowsAndTheMetric) {
   ASSERT_EQ(r.window_errors.size(), 10u);
   const auto& w0 = all.actions[0].windows[0];
   const Frames& seq = all.actions[0].sequences[0];
-  const auto direct = mpjpe_frame_errors(
-      seq.slice_rows(w0.start + 50, 100),
-      baselines::zero_velocity_predict(seq.slice_rows(w0.start, 50), 100));
+  const auto direct =
+      mpjpe_frame_errors(seq.slice_rows(w0.start + 50, 100),
+                         baselines::zero_velocity_predict(seq.slice_rows(w0.start, 50), 100));
   for (int t = 0; t < 100; ++t) EXPECT_DOUBLE_EQ(r.window_errors[0][t], direct[t]);
   double mean80 = 0.0;
   for (const auto& w : r.window_errors) mean80 += w[1] / 10.0;

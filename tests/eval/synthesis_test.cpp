@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "erd/core/error.h"
+
 #include "tests/eval/synthetic_gait.h"
 
 namespace erd::eval {
@@ -24,7 +25,8 @@ SynthesisPrefix prefix_with_truth(Index truth_frames) {
 
 TEST(Synthesis, TheGaitContinuedIsAliveAndAFreezeIsNot) {
   const ActionReference ref = reference();
-  const SynthesisJudgement alive = judge_synthesis(prefix_with_truth(100), gait(500, 1.0, 50.0), ref);
+  const SynthesisJudgement alive =
+      judge_synthesis(prefix_with_truth(100), gait(500, 1.0, 50.0), ref);
   EXPECT_TRUE(alive.alive()) << describe_segments(alive.report);
   EXPECT_EQ(describe_segments(alive.report), "alive");
   EXPECT_NEAR(alive.ratios.speed_median, 1.0, 0.05);
@@ -52,7 +54,7 @@ TEST(Synthesis, TheGaitContinuedIsAliveAndAFreezeIsNot) {
   ASSERT_EQ(s.speed_by_time.size(), 91u);  // windows every 0.2 s from 0 to 18 s
   EXPECT_NEAR(s.speed_by_time.front(), 1.0, 0.05);
   EXPECT_NEAR(s.speed_by_time.back(), 0.5, 0.05);  // the median of 1 and 0
-  EXPECT_NEAR(s.npss, 0.0, 1e-9);  // both share the first 4 s of the truth
+  EXPECT_NEAR(s.npss, 0.0, 1e-9);                  // both share the first 4 s of the truth
   EXPECT_TRUE(std::isfinite(s.pskl.kl_pred_gt));
   EXPECT_GT(s.pskl.kl_pred_gt, 0.0);  // a still half changes the spectrum
 
@@ -72,7 +74,8 @@ TEST(Synthesis, TheGaitContinuedIsAliveAndAFreezeIsNot) {
 }
 
 TEST(Synthesis, NoNpssWithoutFourSecondsOfTruth) {
-  const SynthesisJudgement j = judge_synthesis(prefix_with_truth(99), gait(500, 1.0, 50.0), reference());
+  const SynthesisJudgement j =
+      judge_synthesis(prefix_with_truth(99), gait(500, 1.0, 50.0), reference());
   EXPECT_TRUE(std::isnan(j.npss));
 }
 
@@ -80,7 +83,8 @@ TEST(Synthesis, RealMotionIsJudgedInPiecesOfTheSynthesisLength) {
   const ActionReference ref = reference();
   const auto pieces = judge_real_motion({gait(500, 1.0), gait(120, 1.0)}, 250, ref);
   ASSERT_EQ(pieces.size(), 3u);  // two of the first stream, the short one whole
-  for (const auto& p : pieces) EXPECT_TRUE(p.alive()) << p.label << ": " << describe_segments(p.report);
+  for (const auto& p : pieces)
+    EXPECT_TRUE(p.alive()) << p.label << ": " << describe_segments(p.report);
   EXPECT_EQ(pieces[2].label, "test stream 1 frames 0..119");
 }
 

@@ -19,7 +19,8 @@ inline Frames gait(Index T, double hz, double shift = 0.0) {
   for (Index t = 0; t < T; ++t) {
     const double time = (static_cast<double>(t) + shift) / kGaitFps;
     for (int i = 0; i < 8; ++i)
-      m(t, dims[i]) = static_cast<float>(0.4 * std::sin(2 * std::numbers::pi * hz * time + 0.9 * i));
+      m(t, dims[i]) =
+          static_cast<float>(0.4 * std::sin(2 * std::numbers::pi * hz * time + 0.9 * i));
   }
   return m;
 }

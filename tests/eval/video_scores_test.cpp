@@ -64,8 +64,8 @@ TEST(VideoScores, PairedBootstrap) {
   ClipHits a, b, c;
   for (int clip = 0; clip < 20; ++clip) {
     add_clip(a, 8);
-    add_clip(b, 7);                       // a is one joint better on every clip
-    add_clip(c, clip % 2 == 0 ? 9 : 7);   // as good as a on average, not clip by clip
+    add_clip(b, 7);                      // a is one joint better on every clip
+    add_clip(c, clip % 2 == 0 ? 9 : 7);  // as good as a on average, not clip by clip
   }
   const BootstrapInterval same = paired_bootstrap(a, a, all, 500, 1);
   EXPECT_EQ(same.difference, 0.0);

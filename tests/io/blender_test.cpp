@@ -13,6 +13,7 @@
 #include "erd/io/bvh_h36m.h"
 #include "erd/io/json.h"
 #include "erd/kinematics/forward_kinematics.h"
+
 #include "tests/test_util.h"
 
 namespace erd::io {
@@ -32,9 +33,11 @@ TEST(Blender, ImportsOurBvhToOurForwardKinematicsOnRealData) {
   std::string cmd = "blender -b --factory-startup --python " + std::string(ERD_SOURCE_DIR) +
                     "/tools/blender/bvh_positions.py -- " + file.string() + " " + json.string();
   for (Index k : frames) cmd += " " + std::to_string(k);
-  ASSERT_EQ(std::system((cmd + " > " + (tmp.path() / "blender.log").string() + " 2>&1").c_str()), 0);
+  ASSERT_EQ(std::system((cmd + " > " + (tmp.path() / "blender.log").string() + " 2>&1").c_str()),
+            0);
   std::ifstream in(json);
-  const JsonValue v = parse_json(std::string((std::istreambuf_iterator<char>(in)), {}), "walk.json");
+  const JsonValue v =
+      parse_json(std::string((std::istreambuf_iterator<char>(in)), {}), "walk.json");
   const JsonValue* bones = v.find("bones");
   ASSERT_NE(bones, nullptr);
   const Frames ref = kinematics::global_joint_positions(kinematics::h36m_skeleton(), raw);

@@ -1,8 +1,8 @@
 #include "erd/io/motion_store.h"
 
-#include <gtest/gtest.h>
-
 #include <fstream>
+
+#include <gtest/gtest.h>
 
 #include "tests/test_util.h"
 
@@ -56,8 +56,11 @@ TEST(MotionStore, NeverOverwritesADataSetAndCleansUpWhenNotFinished) {
   TempDir tmp;
   const auto dir = tmp.path() / "s.store";
   write_store(dir);
-  EXPECT_TRUE(throws_error([&] { MotionStoreWriter w(dir, {25.0, 3, ""}); },
-                           ErrorKind::kInvalidArgument, "already holds a data set"));
+  EXPECT_TRUE(throws_error(
+      [&] {
+        MotionStoreWriter w(dir, {25.0, 3, ""});
+      },
+      ErrorKind::kInvalidArgument, "already holds a data set"));
   const auto other = tmp.path() / "t.store";
   {
     MotionStoreWriter w(other, {25.0, 3, ""});
@@ -71,14 +74,23 @@ TEST(MotionStore, RejectsBadStreams) {
   TempDir tmp;
   MotionStoreWriter w(tmp.path() / "s", {25.0, 3, ""});
   w.add({"a", "a.bvh", StoreSplit::kTrain, 0, 0}, ramp(5, 3, 0.0f));
-  EXPECT_TRUE(throws_error([&] { w.add({"a", "b.bvh", StoreSplit::kTrain, 0, 0}, ramp(2, 3, 0)); },
-                           ErrorKind::kInvalidArgument, "two streams are named \"a\""));
-  EXPECT_TRUE(throws_error([&] { w.add({"b", "b.bvh", StoreSplit::kTrain, 0, 0}, ramp(2, 4, 0)); },
-                           ErrorKind::kShape, "b.bvh: 4 dims, the data set has 3"));
+  EXPECT_TRUE(throws_error(
+      [&] {
+        w.add({"a", "b.bvh", StoreSplit::kTrain, 0, 0}, ramp(2, 3, 0));
+      },
+      ErrorKind::kInvalidArgument, "two streams are named \"a\""));
+  EXPECT_TRUE(throws_error(
+      [&] {
+        w.add({"b", "b.bvh", StoreSplit::kTrain, 0, 0}, ramp(2, 4, 0));
+      },
+      ErrorKind::kShape, "b.bvh: 4 dims, the data set has 3"));
   Frames nan = ramp(2, 3, 0.0f);
   nan(1, 1) = std::numeric_limits<float>::quiet_NaN();
-  EXPECT_TRUE(throws_error([&] { w.add({"c", "c.bvh", StoreSplit::kTrain, 0, 0}, nan); },
-                           ErrorKind::kInvalidArgument, "c.bvh: a frame holds a value"));
+  EXPECT_TRUE(throws_error(
+      [&] {
+        w.add({"c", "c.bvh", StoreSplit::kTrain, 0, 0}, nan);
+      },
+      ErrorKind::kInvalidArgument, "c.bvh: a frame holds a value"));
 }
 
 TEST(MotionStore, DamagedFilesAreClearErrors) {
@@ -87,8 +99,7 @@ TEST(MotionStore, DamagedFilesAreClearErrors) {
   write_store(dir);
   // frames.f32 cut short (a copy interrupted): the size no longer matches the index.
   std::filesystem::resize_file(dir / "frames.f32", 11 * 3 * 4 - 4);
-  EXPECT_TRUE(throws_error([&] { MotionStore s(dir); }, ErrorKind::kParse,
-                           "132 bytes"));
+  EXPECT_TRUE(throws_error([&] { MotionStore s(dir); }, ErrorKind::kParse, "132 bytes"));
   std::filesystem::resize_file(dir / "frames.f32", 11 * 3 * 4);
   const std::string index = erd::testing::read_text(dir / "index.json");
   auto edit = [&](const std::string& from, const std::string& to) {
@@ -108,7 +119,8 @@ TEST(MotionStore, DamagedFilesAreClearErrors) {
   EXPECT_TRUE(throws_error([&] { MotionStore s(dir); }, ErrorKind::kParse,
                            "\"mean\" must be an array of 3 numbers"));
   edit("{\"format\"", "[{\"format\"");
-  EXPECT_TRUE(throws_error([&] { MotionStore s(dir); }, ErrorKind::kParse, "index.json:2:1: expected"));
+  EXPECT_TRUE(
+      throws_error([&] { MotionStore s(dir); }, ErrorKind::kParse, "index.json:2:1: expected"));
 }
 
 }  // namespace

@@ -57,8 +57,8 @@ TEST(Csv, ParsesWhatItWritesAndSkipsProvenance) {
 }
 
 TEST(Csv, RejectsRaggedRowsAndOpenQuotesWithTheLine) {
-  EXPECT_TRUE(testing::throws_error([] { parse_csv("a,b\n1,2\n3\n", "r.csv"); },
-                                    ErrorKind::kParse, "r.csv:3: expected 2 cells as in the header, got 1"));
+  EXPECT_TRUE(testing::throws_error([] { parse_csv("a,b\n1,2\n3\n", "r.csv"); }, ErrorKind::kParse,
+                                    "r.csv:3: expected 2 cells as in the header, got 1"));
   EXPECT_TRUE(testing::throws_error([] { parse_csv("a\n\"open\n", "q.csv"); }, ErrorKind::kParse,
                                     "q.csv:2: a quoted cell is not closed"));
   EXPECT_TRUE(testing::throws_error([] { parse_csv("# only provenance\n", "e.csv"); },

@@ -17,6 +17,7 @@
 #include "erd/io/bvh_motion.h"
 #include "erd/io/json.h"
 #include "erd/kinematics/forward_kinematics.h"
+
 #include "tests/test_util.h"
 
 namespace erd::io {
@@ -34,8 +35,8 @@ std::vector<std::vector<Eigen::Vector3d>> threejs_positions(const Bvh& bvh,
   erd::testing::TempDir tmp;
   const auto file = tmp.path() / "m.bvh", json = tmp.path() / "m.json";
   write_file_atomic(file, format_bvh(bvh));
-  std::string cmd = "node " + std::string(ERD_SOURCE_DIR) + "/tools/threejs/bvh_positions.js " +
-                    file.string();
+  std::string cmd =
+      "node " + std::string(ERD_SOURCE_DIR) + "/tools/threejs/bvh_positions.js " + file.string();
   for (Index k : frames) cmd += " " + std::to_string(k);
   std::string out;
   EXPECT_EQ(erd::testing::run_command(cmd + " 2>/dev/null", &out), 0) << out;

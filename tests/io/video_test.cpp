@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "erd/io/image.h"
+
 #include "tests/test_util.h"
 
 namespace erd::io {
@@ -27,7 +28,8 @@ TEST(Mp4, WritesEveryFrameAtTheRateGivenAndPadsOddSizes) {
   if (!have_ffmpeg()) GTEST_SKIP() << "ffmpeg not installed (apt install ffmpeg)";
   erd::testing::TempDir tmp;
   std::vector<Image> frames;
-  for (int k = 0; k < 12; ++k) frames.emplace_back(33, 21, Rgb{static_cast<std::uint8_t>(20 * k), 200, 40});
+  for (int k = 0; k < 12; ++k)
+    frames.emplace_back(33, 21, Rgb{static_cast<std::uint8_t>(20 * k), 200, 40});
   const auto file = tmp.path() / "v.mp4";
   write_mp4(file, frames, 25.0);
   const std::string info = run_capture(
@@ -38,7 +40,8 @@ TEST(Mp4, WritesEveryFrameAtTheRateGivenAndPadsOddSizes) {
   // The middle of frame 5 decodes to (about) its colour: H.264 is lossy, so a tolerance.
   const auto png = tmp.path() / "f.png";
   ASSERT_EQ(std::system(("ffmpeg -v error -y -i " + file.string() +
-                         " -vf 'select=eq(n\\,5)' -vframes 1 " + png.string()).c_str()),
+                         " -vf 'select=eq(n\\,5)' -vframes 1 " + png.string())
+                            .c_str()),
             0);
   const Rgb c = read_png(png).at(16, 10);
   EXPECT_NEAR(c.r, 100, 12);
@@ -53,7 +56,9 @@ TEST(Mp4, RejectsBadFramesAndSaysWhatIsMissing) {
   EXPECT_TRUE(testing::throws_error([&] { write_mp4(tmp.path() / "a.mp4", {}, 25.0); },
                                     ErrorKind::kInvalidArgument, "no frames"));
   EXPECT_TRUE(testing::throws_error(
-      [&] { write_mp4(tmp.path() / "a.mp4", {Image(4, 4), Image(6, 4)}, 25.0); },
+      [&] {
+        write_mp4(tmp.path() / "a.mp4", {Image(4, 4), Image(6, 4)}, 25.0);
+      },
       ErrorKind::kInvalidArgument, "frames of different sizes"));
   const char* path = std::getenv("PATH");
   const std::string saved = path ? path : "";

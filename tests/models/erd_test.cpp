@@ -1,9 +1,9 @@
 #include "erd/models/erd.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "erd/nn/optim.h"
 
@@ -103,15 +103,22 @@ void expect_model_gradients(ErdConfig config, unsigned seed, std::vector<char> f
     // error still ~2e-3) tells a kink from a wrong gradient, which misses at both.
     if (off(numeric)) numeric = central(2.5e-4f);
     if (off(numeric) && failures++ < 5) {
-      ADD_FAILURE() << config.name << " param " << i << ": analytic " << analytic[i] << ", numeric " << numeric;
+      ADD_FAILURE() << config.name << " param " << i << ": analytic " << analytic[i] << ", numeric "
+                    << numeric;
     }
   }
   EXPECT_EQ(failures, 0);
 }
 
-TEST(ErdModel, EuclideanGradientsMatchFiniteDifferences) { expect_model_gradients(tiny(OutputKind::kEuclidean), 1); }
-TEST(ErdModel, GmmGradientsMatchFiniteDifferences) { expect_model_gradients(tiny(OutputKind::kGmm), 2); }
-TEST(ErdModel, Lstm3lrGradientsMatchFiniteDifferences) { expect_model_gradients(tiny_lstm3lr(), 3); }
+TEST(ErdModel, EuclideanGradientsMatchFiniteDifferences) {
+  expect_model_gradients(tiny(OutputKind::kEuclidean), 1);
+}
+TEST(ErdModel, GmmGradientsMatchFiniteDifferences) {
+  expect_model_gradients(tiny(OutputKind::kGmm), 2);
+}
+TEST(ErdModel, Lstm3lrGradientsMatchFiniteDifferences) {
+  expect_model_gradients(tiny_lstm3lr(), 3);
+}
 
 TEST(ErdModel, WithoutSkipsOrPeepholesGradientsStillMatch) {
   ErdConfig c = tiny(OutputKind::kEuclidean);
@@ -153,7 +160,8 @@ TEST(ErdModel, FedBackWithNoFeedbackEqualsForwardAndBackward) {
     model.backward();
     const std::vector<float> g_layer(model.params().grads().begin(), model.params().grads().end());
     y = model.forward_fed_back(x.data(), std::vector<char>(T, 0), T, B);
-    for (Index i = 0; i < T * B * D; ++i) ASSERT_NEAR(y[i], y_layer[i], 1e-5) << config.name << " " << i;
+    for (Index i = 0; i < T * B * D; ++i)
+      ASSERT_NEAR(y[i], y_layer[i], 1e-5) << config.name << " " << i;
     EXPECT_NEAR(model.loss(target.data()), loss_layer, 1e-5 * loss_layer);
     model.params().zero_grads();
     model.backward();

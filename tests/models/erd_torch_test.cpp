@@ -2,9 +2,9 @@
 // PyTorch's outputs, loss and parameter gradients (fixture written by
 // tools/reference/erd_torch.py from autograd in float64; layout and gate order i, f, g, o
 // documented there and in nn/lstm.h).
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "erd/io/safetensors.h"
 #include "erd/models/erd.h"
@@ -34,8 +34,8 @@ ErdConfig tiny(const std::string& name) {
 
 // Float computation against a float64 reference rounded to float: a few float ulps per op
 // through a depth of about ten ops.
-void expect_close(const std::string& what, std::span<const float> ours, const std::vector<float>& ref,
-                  double rel) {
+void expect_close(const std::string& what, std::span<const float> ours,
+                  const std::vector<float>& ref, double rel) {
   ASSERT_EQ(ours.size(), ref.size()) << what;
   for (std::size_t i = 0; i < ref.size(); ++i) {
     EXPECT_NEAR(ours[i], ref[i], 1e-6 + rel * std::abs(ref[i])) << what << "[" << i << "]";
@@ -43,7 +43,8 @@ void expect_close(const std::string& what, std::span<const float> ours, const st
 }
 
 TEST(ErdTorchReference, OutputsLossAndAllGradientsMatchPyTorch) {
-  const io::Safetensors fx = io::read_safetensors(std::string(ERD_SOURCE_DIR) + "/tests/fixtures/erd_torch_reference.safetensors");
+  const io::Safetensors fx = io::read_safetensors(
+      std::string(ERD_SOURCE_DIR) + "/tests/fixtures/erd_torch_reference.safetensors");
   for (const std::string name : {"erd", "erd_gmm", "lstm3lr"}) {
     ErdModel model(tiny(name));
     auto& ps = model.params();
@@ -71,7 +72,8 @@ TEST(ErdTorchReference, OutputsLossAndAllGradientsMatchPyTorch) {
     model.backward();
     for (Index h = 0; h < static_cast<Index>(ps.entries().size()); ++h) {
       const auto& e = ps.entry(h);
-      expect_close(name + " grad " + e.name, {ps.grads().data() + e.offset, static_cast<std::size_t>(e.size)},
+      expect_close(name + " grad " + e.name,
+                   {ps.grads().data() + e.offset, static_cast<std::size_t>(e.size)},
                    fx.at(name + "/grad/" + e.name).as_f32(), 1e-4);
     }
   }

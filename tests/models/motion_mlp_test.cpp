@@ -54,8 +54,7 @@ void expect_model_gradient(MotionMlpConfig c) {
     params[i] = keep;
     const double numeric = (up - down) / (2.0 * eps);
     if (std::abs(numeric - analytic[i]) > 2e-3 + 2e-2 * std::abs(numeric) && bad++ < 5) {
-      ADD_FAILURE() << "parameter " << i << ": analytic " << analytic[i] << ", numeric "
-                    << numeric;
+      ADD_FAILURE() << "parameter " << i << ": analytic " << analytic[i] << ", numeric " << numeric;
     }
   }
   EXPECT_EQ(bad, 0);

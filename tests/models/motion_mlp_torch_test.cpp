@@ -1,9 +1,9 @@
 // The whole-model reference test of the all-MLP model: tiny models with and without DCT,
 // layer norm and residual output must give PyTorch's prediction, loss and parameter
 // gradients (fixture written by tools/reference/mlp_torch.py from autograd in float64).
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "erd/io/safetensors.h"
 #include "erd/models/motion_mlp.h"
@@ -19,8 +19,8 @@ void expect_close(const std::string& what, std::span<const float> ours,
 }
 
 TEST(MotionMlpTorchReference, PredictionLossAndAllGradientsMatchPyTorch) {
-  const io::Safetensors fx = io::read_safetensors(std::string(ERD_SOURCE_DIR) +
-                                                  "/tests/fixtures/mlp_torch_reference.safetensors");
+  const io::Safetensors fx = io::read_safetensors(
+      std::string(ERD_SOURCE_DIR) + "/tests/fixtures/mlp_torch_reference.safetensors");
   for (const std::string name : {"full", "plain"}) {
     MotionMlpConfig c;
     c.dims = 3;

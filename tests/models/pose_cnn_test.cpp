@@ -1,11 +1,12 @@
 #include "erd/models/pose_cnn.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <random>
 
+#include <gtest/gtest.h>
+
 #include "erd/core/error.h"
+
 #include "tests/nn/gradcheck.h"
 
 namespace erd::models {
@@ -18,8 +19,8 @@ TEST(PoseCnn, HasTheShapesOfTheVideoNotes) {
   EXPECT_EQ(fine.config().features_side(), 16);
   EXPECT_EQ(pf.coarse().config().grid(), 6);
   // conv1 [32, 3, 5, 5] + 32, conv2 [64, 32, 5, 5] + 64, conv3-5 3x3, conv6 [14, 64, 5, 5] + 14.
-  const Index expected = 32 * 75 + 32 + 64 * 800 + 64 + 96 * 576 + 96 + 96 * 864 + 96 +
-                         64 * 864 + 64 + 14 * 64 * 25 + 14;
+  const Index expected = 32 * 75 + 32 + 64 * 800 + 64 + 96 * 576 + 96 + 96 * 864 + 96 + 64 * 864 +
+                         64 + 14 * 64 * 25 + 14;
   EXPECT_EQ(fine.parameters(), expected);
   EXPECT_EQ(pf.params().entry(0).name, "fine.conv1.weight");
   EXPECT_EQ(pf.params().size(), expected + pf.coarse().parameters());
@@ -46,7 +47,8 @@ TEST(TwoScalePoseCnn, ParameterGradientsMatchDirectionalDifferences) {
     net.forward(fine.data(), coarse.data(), N);
     return net.loss(target.data());
   };
-  erd::testing::expect_directional_gradients(net.params(), loss_now, [&] { net.backward(); }, gen);
+  erd::testing::expect_directional_gradients(
+      net.params(), loss_now, [&] { net.backward(); }, gen);
 }
 
 }  // namespace

@@ -1,13 +1,14 @@
 #include "erd/models/video_erd.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <functional>
 #include <random>
 #include <string>
 
+#include <gtest/gtest.h>
+
 #include "erd/core/error.h"
+
 #include "tests/nn/gradcheck.h"
 
 namespace erd::models {
@@ -42,7 +43,8 @@ TEST(VideoErd, CopiesTheDetectorsEncoderAndNothingElse) {
       const float* src = pf.params().param(*pf.params().find(e.name));
       for (Index i = 0; i < e.size; ++i) EXPECT_EQ(now[i], src[i]) << e.name;
     } else {
-      for (Index i = 0; i < e.size; ++i) EXPECT_EQ(now[i], before[static_cast<std::size_t>(e.offset + i)]) << e.name;
+      for (Index i = 0; i < e.size; ++i)
+        EXPECT_EQ(now[i], before[static_cast<std::size_t>(e.offset + i)]) << e.name;
     }
   }
   TwoScalePoseCnn other(2, 128, {4, 6, 6, 6, 6});
@@ -81,16 +83,19 @@ TEST_P(VideoErdGradient, ParameterGradientsMatchDirectionalDifferences) {
   if (GetParam())
     for (const char* name : {"decoder.2.weight", "decoder.2.bias"}) {
       const auto& e = net.params().entry(*net.params().find(name));
-      for (Index i = 0; i < e.size; ++i) net.params().params()[static_cast<std::size_t>(e.offset + i)] = 0.1f * std::sin(1.0f + i);
+      for (Index i = 0; i < e.size; ++i)
+        net.params().params()[static_cast<std::size_t>(e.offset + i)] = 0.1f * std::sin(1.0f + i);
     }
   std::mt19937 gen(3);
   const RandomClips clips(gen);
   auto loss_now = [&] { return clips.loss(net); };
-  erd::testing::expect_directional_gradients(net.params(), loss_now, [&] { net.backward(); }, gen);
+  erd::testing::expect_directional_gradients(
+      net.params(), loss_now, [&] { net.backward(); }, gen);
   // The encoder's gradient is not zero: the loss reaches conv1 through the LSTM.
   const auto& e = net.params().entry(*net.params().find("fine.conv1.weight"));
   double s = 0;
-  for (Index i = 0; i < e.size; ++i) s += std::abs(net.params().grads()[static_cast<std::size_t>(e.offset + i)]);
+  for (Index i = 0; i < e.size; ++i)
+    s += std::abs(net.params().grads()[static_cast<std::size_t>(e.offset + i)]);
   EXPECT_GT(s, 0.0);
 }
 
@@ -115,7 +120,8 @@ TEST(VideoErd, WithTheHeadItStartsAsTheDetectorItWasCopiedFrom) {
   const float* want = pf.forward(fine.data(), coarse.data(), N);
   const std::vector<float> expected(want, want + N * 2 * 16);
   const float* got = erd.forward(fine.data(), coarse.data(), T, 2);
-  for (Index i = 0; i < N * 2 * 16; ++i) ASSERT_EQ(got[i], expected[static_cast<std::size_t>(i)]) << i;
+  for (Index i = 0; i < N * 2 * 16; ++i)
+    ASSERT_EQ(got[i], expected[static_cast<std::size_t>(i)]) << i;
   // Without the head the same copy gives other maps: the decoder makes them from the LSTM.
   VideoErd plain({2, 64, {4, 6, 6, 6, 6}, 5, 6});
   plain.init(b);
@@ -136,11 +142,13 @@ TEST(VideoErd, IsCausalInTime) {
   for (auto& v : coarse) v = u(gen);
   const float* m = net.forward(fine.data(), coarse.data(), T, 1);
   const std::vector<float> first(m, m + T * M);
-  for (Index i = 2 * img; i < 3 * img; ++i) fine[static_cast<std::size_t>(i)] += 0.3f;  // change frame 2
+  for (Index i = 2 * img; i < 3 * img; ++i)
+    fine[static_cast<std::size_t>(i)] += 0.3f;  // change frame 2
   m = net.forward(fine.data(), coarse.data(), T, 1);
   for (Index i = 0; i < 2 * M; ++i) EXPECT_EQ(m[i], first[static_cast<std::size_t>(i)]);
   double changed = 0;
-  for (Index i = 2 * M; i < T * M; ++i) changed += std::abs(m[i] - first[static_cast<std::size_t>(i)]);
+  for (Index i = 2 * M; i < T * M; ++i)
+    changed += std::abs(m[i] - first[static_cast<std::size_t>(i)]);
   EXPECT_GT(changed, 0.0);
 }
 
@@ -154,7 +162,8 @@ TEST(VideoErd, TheReductionFeedsTheLstmEveryConv5Position) {
   EXPECT_EQ(reduced.params().entry(*reduced.params().find("lstm.weight_ih_l0")).shape,
             (std::vector<Index>{4 * 5, 240}));
   VideoErd pooled({2, 64, {4, 6, 6, 6, 6}, 5, 6});
-  for (const auto& e : pooled.params().entries()) EXPECT_EQ(e.name.find("reduce"), std::string::npos) << e.name;
+  for (const auto& e : pooled.params().entries())
+    EXPECT_EQ(e.name.find("reduce"), std::string::npos) << e.name;
   EXPECT_EQ(VideoErd({}).config().lstm_input(), 5120);  // the default is still the pooled 80 C
 }
 
@@ -175,20 +184,24 @@ TEST_P(VideoErdRecipeGradient, ParameterGradientsMatchDirectionalDifferences) {
   std::mt19937 gen(3);
   const RandomClips clips(gen);
   auto loss_now = [&] { return clips.loss(net); };
-  erd::testing::expect_directional_gradients(net.params(), loss_now, [&] { net.backward(); }, gen);
+  erd::testing::expect_directional_gradients(
+      net.params(), loss_now, [&] { net.backward(); }, gen);
   std::vector<std::string> own = {"fine.conv5.weight", "coarse.conv5.weight", "lstm.weight_hh_l0"};
   if (GetParam().reduce > 0)
-    own.insert(own.end(), {"reduce.fine.weight", "reduce.fine.bias", "reduce.coarse.weight", "reduce.coarse.bias"});
-  erd::testing::expect_directional_gradients(net.params(), loss_now, [&] { net.backward(); }, gen, 3,
-                                             2e-2, own);
+    own.insert(own.end(), {"reduce.fine.weight", "reduce.fine.bias", "reduce.coarse.weight",
+                           "reduce.coarse.bias"});
+  erd::testing::expect_directional_gradients(
+      net.params(), loss_now, [&] { net.backward(); }, gen, 3, 2e-2, own);
   const auto& e = net.params().entry(*net.params().find("coarse.conv1.weight"));
   double s = 0;
-  for (Index i = 0; i < e.size; ++i) s += std::abs(net.params().grads()[static_cast<std::size_t>(e.offset + i)]);
+  for (Index i = 0; i < e.size; ++i)
+    s += std::abs(net.params().grads()[static_cast<std::size_t>(e.offset + i)]);
   EXPECT_GT(s, 0.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(ReductionAndNoContext, VideoErdRecipeGradient,
-                         ::testing::Values(RecipeCase{3, false}, RecipeCase{3, true}, RecipeCase{0, true}),
+                         ::testing::Values(RecipeCase{3, false}, RecipeCase{3, true},
+                                           RecipeCase{0, true}),
                          [](const ::testing::TestParamInfo<RecipeCase>& p) {
                            return "Reduce" + std::to_string(p.param.reduce) +
                                   (p.param.no_context ? "NoContext" : "Context");
@@ -212,15 +225,19 @@ TEST(VideoErd, WithoutContextFrameTDependsOnFrameTOnly) {
     const std::vector<float> first(m, m + T * B * M);
     // Frame t = 2 of clip 0 is slot 2 * B; change frames 0, 1 and 3 of every clip.
     for (Index t : {0, 1, 3})
-      for (Index i = t * B * img; i < (t + 1) * B * img; ++i) fine[static_cast<std::size_t>(i)] += 0.3f;
+      for (Index i = t * B * img; i < (t + 1) * B * img; ++i)
+        fine[static_cast<std::size_t>(i)] += 0.3f;
     m = net.forward(fine.data(), coarse.data(), T, B);
-    for (Index i = 2 * B * M; i < 3 * B * M; ++i) EXPECT_EQ(m[i], first[static_cast<std::size_t>(i)]) << reduce;
+    for (Index i = 2 * B * M; i < 3 * B * M; ++i)
+      EXPECT_EQ(m[i], first[static_cast<std::size_t>(i)]) << reduce;
     double changed = 0;
-    for (Index i = 0; i < B * M; ++i) changed += std::abs(m[i] - first[static_cast<std::size_t>(i)]);
+    for (Index i = 0; i < B * M; ++i)
+      changed += std::abs(m[i] - first[static_cast<std::size_t>(i)]);
     EXPECT_GT(changed, 0.0);
     // Frame 2 of clip 0 alone, a clip of one frame (another batch size: equal to rounding).
     m = net.forward(fine.data() + 2 * B * img, coarse.data() + 2 * B * cimg, 1, 1);
-    for (Index i = 0; i < M; ++i) EXPECT_NEAR(m[i], first[static_cast<std::size_t>(2 * B * M + i)], 1e-5f) << reduce;
+    for (Index i = 0; i < M; ++i)
+      EXPECT_NEAR(m[i], first[static_cast<std::size_t>(2 * B * M + i)], 1e-5f) << reduce;
   }
   VideoErd with_context({2, 64, {4, 6, 6, 6, 6}, 5, 6});
   Rng rng(3);

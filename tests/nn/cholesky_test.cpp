@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "erd/nn/gemm.h"
+
 #include "tests/test_util.h"
 
 namespace erd::nn {
@@ -101,13 +102,14 @@ TEST(Cholesky, ASemidefiniteMatrixGetsJitter) {
 
 TEST(Cholesky, AnIndefiniteMatrixIsANumericError) {
   const std::vector<double> K = {1, 0, 0, -1};
-  EXPECT_TRUE(testing::throws_error([&] { cholesky(K, 2, "K_test"); }, ErrorKind::kNumeric,
-                                    "K_test"));
+  EXPECT_TRUE(
+      testing::throws_error([&] { cholesky(K, 2, "K_test"); }, ErrorKind::kNumeric, "K_test"));
 }
 
 TEST(Cholesky, AWrongSizeIsAShapeError) {
   const std::vector<double> K = {1, 0, 0};
-  EXPECT_TRUE(testing::throws_error([&] { cholesky(K, 2, "K"); }, ErrorKind::kShape, "expected 2*2"));
+  EXPECT_TRUE(
+      testing::throws_error([&] { cholesky(K, 2, "K"); }, ErrorKind::kShape, "expected 2*2"));
 }
 
 }  // namespace

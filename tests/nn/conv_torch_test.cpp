@@ -1,9 +1,9 @@
 // The reference test of the image ops: a tiny two-scale trunk (conv 5x5/2 -> ReLU -> 2x2 max
 // pool -> conv 3x3 -> nearest 2x upsampling) must give PyTorch's output and the gradients of
 // its input and weights (fixture written by tools/reference/conv_torch.py from autograd).
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "erd/io/safetensors.h"
 #include "erd/nn/conv.h"
@@ -20,15 +20,16 @@ void expect_close(const std::string& what, const std::vector<float>& ours,
 }
 
 TEST(ConvTorchReference, OutputAndAllGradientsMatchPyTorch) {
-  const io::Safetensors fx = io::read_safetensors(std::string(ERD_SOURCE_DIR) +
-                                                  "/tests/fixtures/conv_torch_reference.safetensors");
+  const io::Safetensors fx = io::read_safetensors(
+      std::string(ERD_SOURCE_DIR) + "/tests/fixtures/conv_torch_reference.safetensors");
   const Index N = 2, C = 3, H = 12, W = 16, O1 = 4, O2 = 5;
   const auto x = fx.at("x").as_f32(), w1 = fx.at("w1").as_f32(), b1 = fx.at("b1").as_f32();
   const auto w2 = fx.at("w2").as_f32(), b2 = fx.at("b2").as_f32(), R = fx.at("R").as_f32();
   const Conv2dShape s1{N, C, H, W, O1, 5, 2, 2};
   const Index H1 = s1.Ho(), W1 = s1.Wo();  // 6 x 8
   const Conv2dShape s2{N, O1, H1 / 2, W1 / 2, O2, 3, 1, 1};
-  std::vector<float> col(static_cast<std::size_t>(std::max(conv2d_col_size(s1), conv2d_col_size(s2))));
+  std::vector<float> col(
+      static_cast<std::size_t>(std::max(conv2d_col_size(s1), conv2d_col_size(s2))));
   std::vector<float> a1(static_cast<std::size_t>(N * O1 * H1 * W1));
   conv2d_forward(x.data(), w1.data(), b1.data(), s1, col.data(), a1.data());
   relu_forward(a1.data(), static_cast<Index>(a1.size()), a1.data());
@@ -45,11 +46,13 @@ TEST(ConvTorchReference, OutputAndAllGradientsMatchPyTorch) {
   std::vector<float> da2(a2.size()), dp(p.size()), da1(a1.size()), dx(x.size());
   std::vector<float> dw1(w1.size()), db1(b1.size()), dw2(w2.size()), db2(b2.size());
   upsample_nearest2x_backward(R.data(), N, O2, s2.Ho(), s2.Wo(), da2.data());
-  conv2d_backward(da2.data(), p.data(), w2.data(), s2, col.data(), dp.data(), dw2.data(), db2.data());
+  conv2d_backward(da2.data(), p.data(), w2.data(), s2, col.data(), dp.data(), dw2.data(),
+                  db2.data());
   max_pool2_backward(dp.data(), arg.data(), N, O1, H1, W1, da1.data());
   std::vector<float> dr(da1.size());
   relu_backward(da1.data(), a1.data(), static_cast<Index>(a1.size()), dr.data());
-  conv2d_backward(dr.data(), x.data(), w1.data(), s1, col.data(), dx.data(), dw1.data(), db1.data());
+  conv2d_backward(dr.data(), x.data(), w1.data(), s1, col.data(), dx.data(), dw1.data(),
+                  db1.data());
   expect_close("grad/x", dx, fx.at("grad/x").as_f32());
   expect_close("grad/w1", dw1, fx.at("grad/w1").as_f32());
   expect_close("grad/b1", db1, fx.at("grad/b1").as_f32());

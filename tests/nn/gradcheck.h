@@ -3,14 +3,14 @@
 // For large tensors a seeded sample of max_checks elements is checked.
 #pragma once
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <random>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "erd/core/types.h"
 #include "erd/nn/param_store.h"
@@ -64,7 +64,8 @@ inline double dot(const std::vector<double>& a, const std::vector<double>& b) {
 // eps 1e-3, passing within rtol |numeric| + 1e-4. `loss()` runs forward and loss; `backward()`
 // adds the gradient of the last loss into params.grads(). With `tensors`, the directions move
 // only those tensors (by name), so that a small tensor is checked on its own.
-inline void expect_directional_gradients(nn::ParamStore& params, const std::function<double()>& loss,
+inline void expect_directional_gradients(nn::ParamStore& params,
+                                         const std::function<double()>& loss,
                                          const std::function<void()>& backward, std::mt19937& gen,
                                          int trials = 4, double rtol = 2e-2,
                                          const std::vector<std::string>& tensors = {}) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "erd/nn/dct.h"
+
 #include "tests/nn/gradcheck.h"
 
 namespace erd::nn {

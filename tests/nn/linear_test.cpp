@@ -12,7 +12,7 @@ using erd::testing::expect_gradient;
 using erd::testing::random_vector;
 
 TEST(Linear, ComputesXTimesWTransposedPlusBias) {
-  const std::vector<double> x = {1, 2};            // [1, 2]
+  const std::vector<double> x = {1, 2};              // [1, 2]
   const std::vector<double> w = {1, 0, 0, 1, 1, 1};  // [3, 2]
   const std::vector<double> b = {0.5, -0.5, 0};
   std::vector<double> y(3);

@@ -1,11 +1,11 @@
 #include "erd/nn/loss.h"
 
+#include <cmath>
+#include <numbers>
+
 #include <gtest/gtest.h>
 
 #include "erd/core/error.h"
-
-#include <cmath>
-#include <numbers>
 
 #include "tests/nn/gradcheck.h"
 
@@ -29,7 +29,8 @@ TEST(EuclideanLoss, GradientMatchesFiniteDifferences) {
   const auto t = random_vector(y.size(), gen);
   std::vector<double> dy(y.size()), scratch(y.size());
   euclidean_loss(y.data(), t.data(), 3, 2, 5, dy.data());
-  expect_gradient("dy", y, dy, [&] { return euclidean_loss(y.data(), t.data(), 3, 2, 5, scratch.data()); });
+  expect_gradient("dy", y, dy,
+                  [&] { return euclidean_loss(y.data(), t.data(), 3, 2, 5, scratch.data()); });
 }
 
 TEST(GmmLoss, OneComponentIsTheGaussianNegativeLogLikelihood) {
@@ -50,7 +51,8 @@ TEST(GmmLoss, GradientMatchesFiniteDifferences) {
     const auto t = random_vector(T * B * D, gen);
     std::vector<double> dy(y.size()), scratch(y.size());
     gmm_loss(y.data(), t.data(), T, B, D, cfg, dy.data());
-    expect_gradient("dy", y, dy, [&] { return gmm_loss(y.data(), t.data(), T, B, D, cfg, scratch.data()); });
+    expect_gradient("dy", y, dy,
+                    [&] { return gmm_loss(y.data(), t.data(), T, B, D, cfg, scratch.data()); });
   }
 }
 
@@ -107,8 +109,10 @@ TEST(GmmDecode, TheVariancesHaveTheirOwnTemperature) {
   EXPECT_EQ(f, (std::vector<double>{5.0, 6.0}));  // component 1, its mean
   gmm_sample(y.data(), 2, cfg, 0.5, normals, f.data(), GmmTemperature(1.0, 4.0));
   EXPECT_NEAR(f[0], 5.0 + 2.0 * std::sqrt(std::exp(2.0)), 1e-9);
-  EXPECT_THROW(gmm_sample(y.data(), 2, cfg, 0.5, normals, f.data(), GmmTemperature(0.0, 1.0)), Error);
-  EXPECT_THROW(gmm_sample(y.data(), 2, cfg, 0.5, normals, f.data(), GmmTemperature(1.0, -1.0)), Error);
+  EXPECT_THROW(gmm_sample(y.data(), 2, cfg, 0.5, normals, f.data(), GmmTemperature(0.0, 1.0)),
+               Error);
+  EXPECT_THROW(gmm_sample(y.data(), 2, cfg, 0.5, normals, f.data(), GmmTemperature(1.0, -1.0)),
+               Error);
 }
 
 }  // namespace

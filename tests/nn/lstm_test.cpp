@@ -1,8 +1,8 @@
 #include "erd/nn/lstm.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "tests/nn/gradcheck.h"
 
@@ -38,7 +38,9 @@ TEST(Lstm, OneStepMatchesTheCellEquationsWrittenOut) {
 }
 
 TEST(Lstm, GradientsMatchFiniteDifferences) {
-  const Case cases[] = {{3, 2, 5, 4, true, false}, {4, 3, 2, 3, false, true}, {1, 1, 3, 2, true, true},
+  const Case cases[] = {{3, 2, 5, 4, true, false},
+                        {4, 3, 2, 3, false, true},
+                        {1, 1, 3, 2, true, true},
                         {5, 2, 3, 1, true, true}};
   unsigned seed = 10;
   for (const Case& k : cases) {
@@ -63,10 +65,9 @@ TEST(Lstm, GradientsMatchFiniteDifferences) {
     loss();
     std::vector<double> dx(x.size()), dw_ih(w_ih.size()), dw_hh(w_hh.size()), db(b.size()),
         dpeep(peep.size()), scratch(lstm_scratch_size(k.T, k.B, k.H));
-    lstm_backward<double>(R.data(), x.data(), params(), k.T, k.B, k.D, k.H, h0p, c0p, cache, 0.0,
-                          0, scratch.data(),
-                          {dw_ih.data(), dw_hh.data(), db.data(), k.peep ? dpeep.data() : nullptr},
-                          dx.data());
+    lstm_backward<double>(
+        R.data(), x.data(), params(), k.T, k.B, k.D, k.H, h0p, c0p, cache, 0.0, 0, scratch.data(),
+        {dw_ih.data(), dw_hh.data(), db.data(), k.peep ? dpeep.data() : nullptr}, dx.data());
     const std::string name = "T" + std::to_string(k.T) + "B" + std::to_string(k.B) + " ";
     expect_gradient(name + "dx", x, dx, loss);
     expect_gradient(name + "dw_ih", w_ih, dw_ih, loss);
@@ -140,8 +141,8 @@ TEST(Lstm, TruncatedBpttIsTheGradientOfTheLastStepsFromAFixedState) {
   expect_gradient("dpeep", peep, dpeep, late_loss);
   // Truncation at or beyond the window is full BPTT, bit for bit.
   auto full = [&](Index truncate) {
-    std::vector<double> a(x.size()), w1(w_ih.size()), w2(w_hh.size()), bb(b.size()), pp(peep.size()),
-        s(lstm_scratch_size(T, B, H));
+    std::vector<double> a(x.size()), w1(w_ih.size()), w2(w_hh.size()), bb(b.size()),
+        pp(peep.size()), s(lstm_scratch_size(T, B, H));
     lstm_backward<double>(R.data(), x.data(), params(), T, B, D, H, h0.data(), c0.data(), cache,
                           0.0, truncate, s.data(), {w1.data(), w2.data(), bb.data(), pp.data()},
                           a.data());

@@ -1,8 +1,8 @@
 #include "erd/nn/optim.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "erd/nn/param_store.h"
 

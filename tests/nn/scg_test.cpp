@@ -39,7 +39,8 @@ TEST(Scg, SolvesAQuadraticInAboutDimensionSteps) {
   std::vector<double> x(5, 0.0);
   const ScgResult r = scg_minimize(f, x, {40, 1e-10, 1e-14});
   EXPECT_TRUE(r.converged);
-  for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(x[i], 1.0 / static_cast<double>(i + 1), 1e-6);
+  for (std::size_t i = 0; i < x.size(); ++i)
+    EXPECT_NEAR(x[i], 1.0 / static_cast<double>(i + 1), 1e-6);
 }
 
 TEST(Scg, StopsAtTheCycleLimitAndReportsIt) {

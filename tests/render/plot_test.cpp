@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "erd/render/font.h"
+
 #include "tests/test_util.h"
 
 namespace erd::render {
@@ -30,7 +31,8 @@ TEST(Font, MeasuresAndDrawsGlyphs) {
 TEST(Plot, SvgHasOnePolylinePerSeriesAndEscapesText) {
   const std::string svg = plot_svg(two_lines());
   std::size_t polylines = 0;
-  for (std::size_t at = svg.find("<polyline"); at != std::string::npos; at = svg.find("<polyline", at + 1))
+  for (std::size_t at = svg.find("<polyline"); at != std::string::npos;
+       at = svg.find("<polyline", at + 1))
     ++polylines;
   EXPECT_EQ(polylines, 2u);
   EXPECT_NE(svg.find("walking &lt;test&gt;"), std::string::npos);
@@ -58,8 +60,8 @@ TEST(Plot, RejectsWhatCannotBeDrawn) {
   EXPECT_TRUE(testing::throws_error([&] { plot_image(empty); }, ErrorKind::kInvalidArgument,
                                     "no finite point"));
   LinePlot log{"l", "x", "y", {{"s", {1, 2}, {10, 0}, false}}, true};
-  EXPECT_TRUE(testing::throws_error([&] { plot_svg(log); }, ErrorKind::kInvalidArgument,
-                                    "on a log axis"));
+  EXPECT_TRUE(
+      testing::throws_error([&] { plot_svg(log); }, ErrorKind::kInvalidArgument, "on a log axis"));
 }
 
 }  // namespace

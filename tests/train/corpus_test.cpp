@@ -6,6 +6,7 @@
 #include "erd/io/bvh.h"
 #include "erd/io/bvh_motion.h"
 #include "erd/io/motion_store.h"
+
 #include "tests/test_util.h"
 
 namespace erd::train {

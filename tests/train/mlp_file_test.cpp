@@ -1,13 +1,14 @@
 // The MLP model file: single models and ensembles (erd.ensemble) written and read back,
 // and what a reader refuses.
-#include <gtest/gtest.h>
-
 #include <algorithm>
+
+#include <gtest/gtest.h>
 
 #include "erd/core/error.h"
 #include "erd/io/safetensors.h"
 #include "erd/train/checkpoint.h"
 #include "erd/train/mlp_training.h"
+
 #include "tests/test_util.h"
 
 namespace erd::train {
@@ -68,8 +69,8 @@ TEST(TrainState, AnotherParameterOrderRefusesToResume) {
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
     EXPECT_NE(std::string(e.what()).find("x.safetensors: its optimiser state was saved for the "
-                                         "parameters in another order (layout " + ab.layout() +
-                                         "; this build's is " + ba.layout()),
+                                         "parameters in another order (layout " +
+                                         ab.layout() + "; this build's is " + ba.layout()),
               std::string::npos)
         << e.what();
   }
@@ -100,8 +101,7 @@ TEST(MlpFile, EnsembleRoundTripsItsMembersInOrder) {
   for (Index t = 0; t < 8; ++t)
     for (Index d = 0; d < 9; ++d) observed(t, d) = 0.1f * static_cast<float>(t + d);
   const Frames got = mlp_predict(f.members(), f.norm, observed, 5);
-  const Frames want =
-      models::generate_mean(f.members(), select_dims(observed, f.norm.used), 5);
+  const Frames want = models::generate_mean(f.members(), select_dims(observed, f.norm.used), 5);
   ASSERT_EQ(got.rows(), 5);
   ASSERT_EQ(got.cols(), 9);
   for (Index t = 0; t < 5; ++t) {

@@ -1,13 +1,14 @@
 // The MLP trainer's step: one pass per window, and the rollout that feeds a pass its own
 // predictions (train/mlp_training.h), checked against the model driven by hand; and the
 // training state a checkpoint keeps.
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "erd/core/error.h"
 #include "erd/nn/optim.h"
 #include "erd/train/mlp_training.h"
+
 #include "tests/test_util.h"
 
 namespace erd::train {

@@ -1,11 +1,12 @@
 #include "erd/train/store_streams.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "erd/train/mlp_training.h"
 #include "erd/train/trainer.h"
+
 #include "tests/test_util.h"
 
 namespace erd::train {
@@ -89,9 +90,8 @@ TEST(StoreStreams, TrainingFromTheStoreEqualsTrainingFromMemoryBitwise) {
     return out;
   };
   const auto from_memory = losses(std::make_shared<const data::MemoryStreams>(normalized));
-  const auto from_store =
-      losses(std::make_shared<const StoreStreams>(store, std::vector<Index>{0, 1, 2, 3}, norm.used,
-                                                  &norm));
+  const auto from_store = losses(std::make_shared<const StoreStreams>(
+      store, std::vector<Index>{0, 1, 2, 3}, norm.used, &norm));
   ASSERT_EQ(from_memory.size(), 5u);
   EXPECT_EQ(from_memory, from_store);
 }

@@ -1,11 +1,12 @@
 #include "erd/train/trainer.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "erd/data/h36m.h"
 #include "erd/data/normalization.h"
+
 #include "tests/test_util.h"
 
 namespace erd::train {
@@ -73,7 +74,7 @@ TEST(Windows, BatchesAreNextFrameTargetsAndNoiseTouchesInputsOnly) {
   EXPECT_EQ(y, yn);
   Index noisy_frames = 0;
   for (Index r = 0; r < 24; ++r) noisy_frames += x[r * 3] != xn[r * 3];
-  EXPECT_GT(noisy_frames, 4);   // about half of 24
+  EXPECT_GT(noisy_frames, 4);  // about half of 24
   EXPECT_LT(noisy_frames, 20);
 }
 
@@ -187,9 +188,11 @@ TEST(Trainer, StopsOnANonFiniteLoss) {
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::kNumeric);
-    EXPECT_NE(std::string(e.what()).find("iteration 1: loss is not finite"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("iteration 1: loss is not finite"), std::string::npos)
+        << e.what();
   }
-  EXPECT_EQ(std::vector<float>(model.params().params().begin(), model.params().params().end()), before);
+  EXPECT_EQ(std::vector<float>(model.params().params().begin(), model.params().params().end()),
+            before);
 }
 
 TEST(Windows, TheReferenceRecipeGives822WindowsOnTheRealDataSet) {
@@ -197,10 +200,12 @@ TEST(Windows, TheReferenceRecipeGives822WindowsOnTheRealDataSet) {
   // docs/spec/protocol.md 7.4: walking, eating, smoking; subjects 1, 6, 7, 8, 9, 11; both phases.
   const data::H36mDataset d(dir);
   std::vector<Frames> streams;
-  for (const auto& id : data::H36mDataset::sequences(data::standard_split().train, {"walking", "eating", "smoking"})) {
+  for (const auto& id : data::H36mDataset::sequences(data::standard_split().train,
+                                                     {"walking", "eating", "smoking"})) {
     if (!d.has(id)) continue;
     const data::Motion m = d.load(id);
-    for (Index phase = 0; phase < 2; ++phase) streams.push_back(data::subsample(m, 2, phase).frames);
+    for (Index phase = 0; phase < 2; ++phase)
+      streams.push_back(data::subsample(m, 2, phase).frames);
   }
   EXPECT_EQ(make_windows(data::MemoryStreams(std::move(streams)), WindowSpec{}).size(), 822u);
 }

@@ -1,15 +1,16 @@
 #include "erd/train/video_data.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <map>
 #include <set>
 
+#include <gtest/gtest.h>
+
 #include "erd/train/pose_training.h"
 #include "erd/train/video_erd_training.h"
+
 #include "tests/test_util.h"
 
 namespace erd::train {
@@ -22,7 +23,8 @@ TEST(VideoData, EveryJointPeaksInTheCellItProjectsToOnRealData) {
   ASSERT_EQ(d.sequences(), 2);
   std::vector<float> fine(3 * 64 * 64), coarse(3 * 32 * 32), maps(14 * 144);
   for (int camera : {1, 4}) {
-    const VideoSample s = d.render(0, camera, 300, {64, 0.0, 12}, fine.data(), coarse.data(), maps.data());
+    const VideoSample s =
+        d.render(0, camera, 300, {64, 0.0, 12}, fine.data(), coarse.data(), maps.data());
     ASSERT_EQ(s.joints.size(), 14u);
     EXPECT_GT(s.normaliser, 10.0);
     for (Index k = 0; k < 14; ++k) {
@@ -63,7 +65,8 @@ TEST(VideoData, TheDefaultSamplesAreUnchangedOnRealData) {
   std::vector<float> fine(3 * 48 * 48), coarse(3 * 24 * 24), maps(14 * 144);
   const VideoSample s = d.render(1, 2, 400, {48, 0.0, 12}, fine.data(), coarse.data(), maps.data());
   std::vector<float> geometry;
-  for (const auto& p : s.joints) geometry.insert(geometry.end(), {static_cast<float>(p.x()), static_cast<float>(p.y())});
+  for (const auto& p : s.joints)
+    geometry.insert(geometry.end(), {static_cast<float>(p.x()), static_cast<float>(p.y())});
   EXPECT_EQ(checksum(fine), 0x4e542d7d82b08c9cULL);
   EXPECT_EQ(checksum(coarse), 0xfaabf3af802ce796ULL);
   EXPECT_EQ(checksum(maps), 0x8b651bcd25ebc2fcULL);
@@ -89,8 +92,11 @@ TEST(VideoData, TheRenderOptionsChangeTheSamplesConsistentlyOnRealData) {
   const VideoSample s = scaled.render(1, 2, 400, spec, other.data(), nullptr, maps.data());
   EXPECT_NE(other, fine);
   for (Index k = 0; k < 14; ++k)
-    EXPECT_EQ(video::map_argmax(maps.data() + k * 144, 12, s.box), video::cell_centre(s.joints[static_cast<std::size_t>(k)], s.box, 12));
-  const auto shin = [](const VideoSample& v) { return (v.joints[10] - v.joints[12]).norm(); };  // L knee - L ankle
+    EXPECT_EQ(video::map_argmax(maps.data() + k * 144, 12, s.box),
+              video::cell_centre(s.joints[static_cast<std::size_t>(k)], s.box, 12));
+  const auto shin = [](const VideoSample& v) {
+    return (v.joints[10] - v.joints[12]).norm();
+  };  // L knee - L ankle
   EXPECT_GT(std::abs(shin(s) / shin(p) - 1.0), 0.002);
   EXPECT_LT(std::abs(shin(s) / shin(p) - 1.0), 0.2);
 

@@ -1,15 +1,16 @@
 #include "erd/video/person_renderer.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstring>
 #include <numbers>
 #include <span>
 
+#include <gtest/gtest.h>
+
 #include "erd/data/h36m.h"
 #include "erd/video/targets.h"
 #include "erd/video/world.h"
+
 #include "tests/test_util.h"
 
 namespace erd::video {
@@ -64,8 +65,9 @@ TEST(PersonRenderer, TheBodyCoversItsJointsAndLeftLooksLikeRight) {
     const auto i = static_cast<std::size_t>(std::floor(p.y()) * 96 + std::floor(p.x()));
     EXPECT_LT(std::abs(r.depth[i] - s.crop.to_camera(pose[static_cast<std::size_t>(j)]).z()), 260.0)
         << "joint " << j;
-    EXPECT_TRUE(joint_visible(r.depth, 96, p, s.crop.to_camera(pose[static_cast<std::size_t>(j)]).z(),
-                              j, look.radius_scale * look.torso_width));
+    EXPECT_TRUE(joint_visible(r.depth, 96, p,
+                              s.crop.to_camera(pose[static_cast<std::size_t>(j)]).z(), j,
+                              look.radius_scale * look.torso_width));
   }
   // Background in a corner of the crop.
   EXPECT_TRUE(std::isinf(r.depth[0]));
@@ -106,15 +108,17 @@ std::uint64_t checksum(const RenderedCrop& r) {
 TEST(PersonRenderer, TheDefaultRenderingIsUnchanged) {
   const auto pose = rest_pose();
   const Look a = look_for(7, "S5/walking_1", 1);
-  const RenderedCrop r1 = render_person(pose, shoot(pose, h36m_camera(5, 1), 64).crop, a, frame_noise_seed(a, 10));
+  const RenderedCrop r1 =
+      render_person(pose, shoot(pose, h36m_camera(5, 1), 64).crop, a, frame_noise_seed(a, 10));
   const Look b = look_for(3, "S9/sitting_2", 4);
-  const RenderedCrop r2 = render_person(pose, shoot(pose, h36m_camera(9, 4), 96).crop, b, frame_noise_seed(b, 0));
+  const RenderedCrop r2 =
+      render_person(pose, shoot(pose, h36m_camera(9, 4), 96).crop, b, frame_noise_seed(b, 0));
   EXPECT_EQ(checksum(r1), 0x34d5bfd5ee940ea3ULL);
   EXPECT_EQ(checksum(r2), 0xee95f2df20d8ddacULL);
   // An empty scene, and blur asked for with one sample, are the plain rendering.
   const std::vector<Eigen::Vector3d> before = pose;
-  EXPECT_EQ(checksum(render_person(pose, shoot(pose, h36m_camera(5, 1), 64).crop, a, frame_noise_seed(a, 10),
-                                   {{}, &before, 1})),
+  EXPECT_EQ(checksum(render_person(pose, shoot(pose, h36m_camera(5, 1), 64).crop, a,
+                                   frame_noise_seed(a, 10), {{}, &before, 1})),
             0x34d5bfd5ee940ea3ULL);
 }
 
@@ -134,19 +138,21 @@ TEST(PersonRenderer, ASolidInFrontOfTheKneeHidesIt) {
   EXPECT_TRUE(joint_visible(plain.depth, 48, px, knee_depth, 2));
   for (const Solid::Shape shape : {Solid::Shape::kBox, Solid::Shape::kCylinder}) {
     const Solid front{shape, knee + 400.0 * towards, {120, 120, 150}, 0.3, {0.5, 0.3, 0.1}};
-    const RenderedCrop hidden = render_person(pose, s.crop, look, 1, {std::span<const Solid>(&front, 1)});
+    const RenderedCrop hidden =
+        render_person(pose, s.crop, look, 1, {std::span<const Solid>(&front, 1)});
     EXPECT_LT(hidden.depth[i], knee_depth - 250.0);
     EXPECT_FALSE(joint_visible(hidden.depth, 48, px, knee_depth, 2));
     EXPECT_NE(hidden.image.pixels(), plain.image.pixels());
     const Solid behind{shape, knee - 600.0 * towards, {120, 120, 150}, 0.3, {0.5, 0.3, 0.1}};
-    const RenderedCrop kept = render_person(pose, s.crop, look, 1, {std::span<const Solid>(&behind, 1)});
+    const RenderedCrop kept =
+        render_person(pose, s.crop, look, 1, {std::span<const Solid>(&behind, 1)});
     EXPECT_EQ(kept.depth[i], plain.depth[i]);
   }
 }
 
 TEST(PersonRenderer, SolidsKnowWhatTheyContain) {
   const Solid box{Solid::Shape::kBox, {100, 0, 50}, {200, 20, 50}, std::numbers::pi / 2, {1, 1, 1}};
-  EXPECT_TRUE(box.contains({100, 150, 60}));   // its long side turned onto +y
+  EXPECT_TRUE(box.contains({100, 150, 60}));  // its long side turned onto +y
   EXPECT_FALSE(box.contains({250, 0, 60}));
   EXPECT_TRUE(box.contains({125, 0, 60}, 10.0));
   const Solid can{Solid::Shape::kCylinder, {0, 0, 100}, {50, 50, 100}, 0.0, {1, 1, 1}};

@@ -1,8 +1,8 @@
 #include "erd/video/targets.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
+
+#include <gtest/gtest.h>
 
 #include "erd/core/error.h"
 
@@ -27,7 +27,8 @@ TEST(Targets, EachJointPeaksInItsOwnCell) {
     const std::vector<float> h = heat_maps(j, box, n, sigma);
     ASSERT_EQ(h.size(), 3u * static_cast<std::size_t>(n * n));
     for (std::size_t k = 0; k < j.size(); ++k) {
-      const auto first = h.begin() + static_cast<std::ptrdiff_t>(k * static_cast<std::size_t>(n * n));
+      const auto first =
+          h.begin() + static_cast<std::ptrdiff_t>(k * static_cast<std::size_t>(n * n));
       const auto best = std::max_element(first, first + n * n) - first;
       const Eigen::Vector2d g = to_grid(j[k], box, n);
       EXPECT_EQ(best, static_cast<Index>(g.y()) * n + static_cast<Index>(g.x())) << "joint " << k;
@@ -59,8 +60,8 @@ std::vector<std::vector<Eigen::Vector3d>> walk(Index frames) {
   for (Index t = 0; t < frames; ++t) {
     std::vector<Eigen::Vector3d> p(32);
     for (std::size_t j = 0; j < 32; ++j)
-      p[j] = {20.0 * static_cast<double>(t) + 10.0 * static_cast<double>(j % 5), 30.0 * static_cast<double>(j % 3),
-              50.0 * static_cast<double>(j)};
+      p[j] = {20.0 * static_cast<double>(t) + 10.0 * static_cast<double>(j % 5),
+              30.0 * static_cast<double>(j % 3), 50.0 * static_cast<double>(j)};
     poses.push_back(std::move(p));
   }
   return poses;
@@ -69,7 +70,8 @@ std::vector<std::vector<Eigen::Vector3d>> walk(Index frames) {
 TEST(TrackerBox, IsDeterministicPerSeedAndDiffersFromTheTightBox) {
   const auto poses = walk(60);
   const Camera cam = h36m_camera(5, 2);
-  const std::uint64_t a = tracker_stream(1, "S5/walking_1", 2), b = tracker_stream(2, "S5/walking_1", 2);
+  const std::uint64_t a = tracker_stream(1, "S5/walking_1", 2),
+                      b = tracker_stream(2, "S5/walking_1", 2);
   EXPECT_NE(a, b);
   EXPECT_NE(a, tracker_stream(1, "S5/walking_1", 3));
   const PersonBox tight = person_box(poses[40], cam);
@@ -94,7 +96,8 @@ TEST(TrackerBox, LagsBehindAMovingPersonByAboutItsLag) {
   still.drift = 0.0;
   still.jitter = 0.0;
   const PersonBox box = tracker_box(poses, 40, 1, cam, 7, still);
-  const Eigen::Vector2d step = person_box(poses[40], cam).centre() - person_box(poses[39], cam).centre();
+  const Eigen::Vector2d step =
+      person_box(poses[40], cam).centre() - person_box(poses[39], cam).centre();
   const Eigen::Vector2d behind = person_box(poses[40], cam).centre() - box.centre();
   // The exponential mean of a steady motion trails it by sum k w_k / sum w_k = 1.47 steps (the
   // weights exp(-k / 2) down to 1 %, k = 0..9).

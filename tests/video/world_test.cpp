@@ -1,9 +1,9 @@
 // Bone scales and furniture of video/world.h on synthetic motion with known answers.
 #include "erd/video/world.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
+
+#include <gtest/gtest.h>
 
 #include "erd/kinematics/skeleton.h"
 
@@ -21,10 +21,10 @@ TEST(BoneScales, StayWithinTheirSpreadAndKeepLeftLikeRight) {
     hi = std::max(hi, s[j]);
   }
   EXPECT_GT(hi - lo, 0.01);  // proportions vary, not just the size
-  for (std::size_t r = 1; r <= 5; ++r) EXPECT_EQ(s[r], s[r + 5]);     // legs
-  for (std::size_t l = 16; l <= 23; ++l) EXPECT_EQ(s[l], s[l + 8]);   // arms
-  EXPECT_EQ(bone_scales(3, 5, 0.08), s);      // a pure function of (seed, subject)
-  EXPECT_NE(bone_scales(3, 6, 0.08), s);      // another subject, another body
+  for (std::size_t r = 1; r <= 5; ++r) EXPECT_EQ(s[r], s[r + 5]);    // legs
+  for (std::size_t l = 16; l <= 23; ++l) EXPECT_EQ(s[l], s[l + 8]);  // arms
+  EXPECT_EQ(bone_scales(3, 5, 0.08), s);  // a pure function of (seed, subject)
+  EXPECT_NE(bone_scales(3, 6, 0.08), s);  // another subject, another body
   EXPECT_NE(bone_scales(4, 5, 0.08), s);
   for (const double v : bone_scales(3, 5, 0.0)) EXPECT_EQ(v, 1.0);
   EXPECT_THROW(bone_scales(3, 5, 0.6), Error);
@@ -37,7 +37,8 @@ TEST(BoneScales, ScaleEveryBoneAndKeepTheFeetOnTheFloor) {
   const WorldMotion scaled = place_in_world(still, 1, 40.0, s);
   const auto& skeleton = kinematics::h36m_skeleton();
   for (Index j = 1; j < 32; ++j) {
-    const auto k = static_cast<std::size_t>(j), parent = static_cast<std::size_t>(skeleton.joint(j).parent);
+    const auto k = static_cast<std::size_t>(j),
+               parent = static_cast<std::size_t>(skeleton.joint(j).parent);
     const double before = (plain.joints[0][k] - plain.joints[0][parent]).norm();
     const double after = (scaled.joints[0][k] - scaled.joints[0][parent]).norm();
     EXPECT_NEAR(after, s[k] * before, 1e-6) << j;
@@ -78,14 +79,18 @@ TEST(Furniture, ASeatedActorGetsASeatUnderThePelvisAndAStandingOneNone) {
   EXPECT_TRUE(seat.contains({0, 0, seat.centre.z()}));
   EXPECT_NEAR(seat.centre.z() + seat.half.z(), 650.0 - 60.0, 1e-6);
   for (const Solid& s : room)
-    for (Index j : {0, 2, 3, 4, 5, 7, 8, 9, 10, 13, 15}) EXPECT_FALSE(s.contains(sits[0][static_cast<std::size_t>(j)]));
+    for (Index j : {0, 2, 3, 4, 5, 7, 8, 9, 10, 13, 15})
+      EXPECT_FALSE(s.contains(sits[0][static_cast<std::size_t>(j)]));
   EXPECT_EQ(furniture_for(sits, 1, "S1/sitting_1").size(), room.size());  // pure
   // Another seed may pick a stool instead of a chair, or add a table.
   bool other = false;
-  for (std::uint64_t seed = 2; seed < 12 && !other; ++seed) other = furniture_for(sits, seed, "S1/sitting_1").size() != room.size();
+  for (std::uint64_t seed = 2; seed < 12 && !other; ++seed)
+    other = furniture_for(sits, seed, "S1/sitting_1").size() != room.size();
   EXPECT_TRUE(other);
   // Standing, or sitting for under 2 s, gets none.
-  EXPECT_TRUE(furniture_for(std::vector<std::vector<Eigen::Vector3d>>(300, pose(false)), 1, "S1/walking_1").empty());
+  EXPECT_TRUE(
+      furniture_for(std::vector<std::vector<Eigen::Vector3d>>(300, pose(false)), 1, "S1/walking_1")
+          .empty());
   std::vector<std::vector<Eigen::Vector3d>> brief(300, pose(false));
   std::fill(brief.begin(), brief.begin() + 80, pose(true));
   EXPECT_TRUE(furniture_for(brief, 1, "S1/sitting_1").empty());

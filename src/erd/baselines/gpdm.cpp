@@ -1,11 +1,12 @@
 #include "erd/baselines/gpdm.h"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <numbers>
+
+#include <Eigen/Dense>
 
 #include "erd/core/error.h"
 #include "erd/nn/cholesky.h"
@@ -78,8 +79,8 @@ void check_state(const GpdmState& s) {
   ERD_CHECK(s.N >= 3 && s.D >= 1 && s.q >= 1, ErrorKind::kShape, "GPDM: N = ", s.N, ", D = ", s.D,
             ", q = ", s.q, "; expected N >= 3, D >= 1, q >= 1");
   // Every evaluation holds several N x N matrices in double: checked before any is sized.
-  ERD_CHECK(s.N <= kGpdmMaxFrames, ErrorKind::kInvalidArgument, "GPDM: ", s.N,
-            " frames; at most ", kGpdmMaxFrames, " fit (each N x N kernel matrix takes 8 N^2 bytes)");
+  ERD_CHECK(s.N <= kGpdmMaxFrames, ErrorKind::kInvalidArgument, "GPDM: ", s.N, " frames; at most ",
+            kGpdmMaxFrames, " fit (each N x N kernel matrix takes 8 N^2 bytes)");
   ERD_CHECK(static_cast<Index>(s.Y.size()) == s.N * s.D, ErrorKind::kShape, "GPDM: Y has ",
             s.Y.size(), " values, expected N*D = ", s.N * s.D);
   ERD_CHECK(static_cast<Index>(s.X.size()) == s.N * s.q, ErrorKind::kShape, "GPDM: X has ",
@@ -90,8 +91,8 @@ void check_state(const GpdmState& s) {
             "GPDM: the first sequence must start at row 0");
   for (std::size_t k = 0; k < s.starts.size(); ++k) {
     const Index end = k + 1 < s.starts.size() ? s.starts[k + 1] : s.N;
-    ERD_CHECK(end - s.starts[k] >= 3, ErrorKind::kInvalidArgument, "GPDM: sequence ", k,
-              " has ", end - s.starts[k], " frames, expected at least 3");
+    ERD_CHECK(end - s.starts[k] >= 3, ErrorKind::kInvalidArgument, "GPDM: sequence ", k, " has ",
+              end - s.starts[k], " frames, expected at least 3");
   }
 }
 
@@ -360,7 +361,7 @@ Gpdm::Gpdm(const std::vector<Frames>& sequences, GpdmConfig config) : config_(co
               " has zero variance; the data has fewer than ", s_.q, " varying directions");
     X.col(k) = Y * eig.eigenvectors().col(col) / std::sqrt(lambda);
   }
-  s_.log_theta = {0.0, 0.0, 1.0};                            // (1, 1, e)
+  s_.log_theta = {0.0, 0.0, 1.0};                           // (1, 1, e)
   s_.log_alpha = {std::log(0.9), 0.0, std::log(0.1), 1.0};  // (0.9, 1, 0.1, e)
   s_.w.assign(static_cast<std::size_t>(D), 1.0);
   check_state(s_);
@@ -393,8 +394,10 @@ GpdmStepResult Gpdm::fit_step(GpdmFitState& fit) {
   GpdmState work = s_;
   auto unpack = [&](std::span<const double> p) {
     std::copy(p.begin(), p.begin() + static_cast<long>(nx), work.X.begin());
-    for (int k = 0; k < 3; ++k) work.log_theta[static_cast<std::size_t>(k)] = p[nx + static_cast<std::size_t>(k)];
-    for (int k = 0; k < 4; ++k) work.log_alpha[static_cast<std::size_t>(k)] = p[nx + 3 + static_cast<std::size_t>(k)];
+    for (int k = 0; k < 3; ++k)
+      work.log_theta[static_cast<std::size_t>(k)] = p[nx + static_cast<std::size_t>(k)];
+    for (int k = 0; k < 4; ++k)
+      work.log_alpha[static_cast<std::size_t>(k)] = p[nx + 3 + static_cast<std::size_t>(k)];
   };
   GpdmGradient g;
   GpdmObjective L(config_);
@@ -497,7 +500,8 @@ std::vector<double> Gpdm::condition(const Frames& prefix, GpdmConditioning mode)
     for (Index i = 0; i < N; ++i) {
       double dist = 0.0;
       for (Index d = 0; d < D; ++d) {
-        const double diff = (Yp[at(t, d, D)] - s_.Y[at(i, d, D)]) * s_.w[static_cast<std::size_t>(d)];
+        const double diff =
+            (Yp[at(t, d, D)] - s_.Y[at(i, d, D)]) * s_.w[static_cast<std::size_t>(d)];
         dist += diff * diff;
       }
       if (dist < best) {
@@ -543,10 +547,12 @@ BlockTerms block_terms(const nn::Cholesky& chol_a, const std::vector<double>& ai
   nn::gemm<double>(true, false, m, k, n, -1.0, Bk.data(), m, ainv_z1.data(), k, 1.0, R.data(), k);
   std::vector<double> alpha2 = R;  // (K^-1 Z)_2 = S^-1 R
   chol_s.solve(alpha2, k);
-  out.value = scale * (0.5 * static_cast<double>(k) * chol_s.log_det() + 0.5 * sum_product(R, alpha2));
+  out.value =
+      scale * (0.5 * static_cast<double>(k) * chol_s.log_det() + 0.5 * sum_product(R, alpha2));
   if (!gradient) return out;
   std::vector<double> alpha1 = ainv_z1;  // (K^-1 Z)_1 = A^-1 Z1 - U alpha2
-  nn::gemm<double>(false, false, n, k, m, -1.0, U.data(), m, alpha2.data(), k, 1.0, alpha1.data(), k);
+  nn::gemm<double>(false, false, n, k, m, -1.0, U.data(), m, alpha2.data(), k, 1.0, alpha1.data(),
+                   k);
   std::vector<double> s_inv;
   chol_s.inverse(s_inv);
   const double kd = static_cast<double>(k);
@@ -566,7 +572,8 @@ BlockTerms block_terms(const nn::Cholesky& chol_a, const std::vector<double>& ai
 
 // Kernel blocks between fixed rows F [n, c] and new rows V [m, c] for
 // k(x, x') = lin x.x' + amp exp(-iw/2 |x - x'|^2) (+ noise on the new diagonal), and the
-// gradient they send to V: dV_j += 2 sum_i g12_ij dk(F_i, V_j)/dV_j + 2 sum_l g22_jl dk(V_j, V_l)/dV_j.
+// gradient they send to V: dV_j += 2 sum_i g12_ij dk(F_i, V_j)/dV_j + 2 sum_l g22_jl dk(V_j,
+// V_l)/dV_j.
 struct KernelParts {
   double lin = 0.0, amp = 1.0, inv_width = 1.0, noise = 0.0;
 };
@@ -597,13 +604,15 @@ void add_kernel_input_gradient(const KernelParts& p, const double* F, Index n, c
       if (g == 0.0) continue;
       const double e = B_rbf[at(i, j, m)];
       for (Index d = 0; d < c; ++d)
-        dV[at(j, d, c)] += g * (p.lin * F[at(i, d, c)] - p.inv_width * (V[at(j, d, c)] - F[at(i, d, c)]) * e);
+        dV[at(j, d, c)] +=
+            g * (p.lin * F[at(i, d, c)] - p.inv_width * (V[at(j, d, c)] - F[at(i, d, c)]) * e);
     }
     for (Index l = 0; l < m; ++l) {
       const double g = 2.0 * t.gamma22[at(j, l, m)];
       const double e = C_rbf[at(j, l, m)];
       for (Index d = 0; d < c; ++d)
-        dV[at(j, d, c)] += g * (p.lin * V[at(l, d, c)] - p.inv_width * (V[at(j, d, c)] - V[at(l, d, c)]) * e);
+        dV[at(j, d, c)] +=
+            g * (p.lin * V[at(l, d, c)] - p.inv_width * (V[at(j, d, c)] - V[at(l, d, c)]) * e);
     }
   }
 }
@@ -650,8 +659,8 @@ double GpdmPrefixObjective::operator()(std::span<const double> x_new, std::span<
   const GpdmState& s = m_.s_;
   const GpdmConfig& c = m_.config_;
   const Index N = s.N, D = s.D, q = s.q, M = M_;
-  ERD_CHECK(static_cast<Index>(x_new.size()) == M * q, ErrorKind::kShape, "GPDM prefix: ",
-            x_new.size(), " latent values, expected ", M * q);
+  ERD_CHECK(static_cast<Index>(x_new.size()) == M * q, ErrorKind::kShape,
+            "GPDM prefix: ", x_new.size(), " latent values, expected ", M * q);
   const bool want = !grad.empty();
   double L = constant_;
 
@@ -663,8 +672,7 @@ double GpdmPrefixObjective::operator()(std::span<const double> x_new, std::span<
   std::vector<double> ainv_z1 = m_.kinv_y_;  // A^-1 Y W
   for (Index i = 0; i < N; ++i)
     for (Index d = 0; d < D; ++d) ainv_z1[at(i, d, D)] *= s.w[static_cast<std::size_t>(d)];
-  const BlockTerms ty =
-      block_terms(m_.chol_y_, ainv_z1, Bk, Ck, y_new_, N, M, D, 1.0, want);
+  const BlockTerms ty = block_terms(m_.chol_y_, ainv_z1, Bk, Ck, y_new_, N, M, D, 1.0, want);
   L += ty.value;
 
   // Dynamics GP: fixed rows are the training rows, new rows come from the prefix latents.
@@ -739,10 +747,12 @@ Frames Gpdm::predict(const Frames& prefix, Index n_future, GpdmConditioning mode
     std::vector<double> next(static_cast<std::size_t>(q));
     for (Index c = 0; c < q; ++c)
       next[static_cast<std::size_t>(c)] =
-          step[static_cast<std::size_t>(c)] + (config_.second_order ? prev[static_cast<std::size_t>(c)] : 0.0);
+          step[static_cast<std::size_t>(c)] +
+          (config_.second_order ? prev[static_cast<std::size_t>(c)] : 0.0);
     const std::vector<double> y = decode(next);
     for (Index d = 0; d < D; ++d)
-      out(t, d) = static_cast<float>(y[static_cast<std::size_t>(d)] + mean_[static_cast<std::size_t>(d)]);
+      out(t, d) =
+          static_cast<float>(y[static_cast<std::size_t>(d)] + mean_[static_cast<std::size_t>(d)]);
     prev2 = prev;
     prev = next;
   }

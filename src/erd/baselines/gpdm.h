@@ -42,8 +42,8 @@ struct GpdmConfig {
   double balance = 1.0;      // lambda_b (the balanced GPDM would use D/q)
   double w_variance = 1e6;   // kappa^2 of the half-normal prior on w
   Index outer_iterations = 100;
-  Index cycles = 10;         // SCG cycles per outer iteration (grows by 10 after no progress)
-  Index map_restarts = 20;   // mode A: SCG restarts of `cycles` cycles each
+  Index cycles = 10;        // SCG cycles per outer iteration (grows by 10 after no progress)
+  Index map_restarts = 20;  // mode A: SCG restarts of `cycles` cycles each
 };
 
 enum class GpdmConditioning { kMap, kNearest };
@@ -52,9 +52,9 @@ enum class GpdmConditioning { kMap, kNearest };
 // stacked; `starts` holds each sequence's first row (ascending, the first is 0).
 struct GpdmState {
   Index N = 0, D = 0, q = 3;
-  std::vector<double> Y;      // [N, D] mean-centred
-  std::vector<double> X;      // [N, q]
-  std::vector<Index> starts;  // sequence starts
+  std::vector<double> Y;              // [N, D] mean-centred
+  std::vector<double> X;              // [N, q]
+  std::vector<Index> starts;          // sequence starts
   std::array<double, 3> log_theta{};  // ln (th1, th2, th3)
   std::array<double, 4> log_alpha{};  // ln (a1, a2, a3, a4), the code's order
   std::vector<double> w;              // [D]
@@ -97,9 +97,9 @@ struct GpdmFitState {
 };
 
 struct GpdmStepResult {
-  double value = 0.0;   // L after this outer iteration
+  double value = 0.0;  // L after this outer iteration
   Index cycles_run = 0;
-  bool stop = false;    // the reference's stopping rule held, or the iterations are used up
+  bool stop = false;  // the reference's stopping rule held, or the iterations are used up
 };
 
 class Gpdm {

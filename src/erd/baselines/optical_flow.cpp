@@ -25,27 +25,33 @@ cv::Mat gray_of(const float* planes, Index size) {
 
 }  // namespace
 
-FlowField::FlowField(const float* now, const float* before, Index size, const FarnebackParams& p) : size_(size) {
-  ERD_CHECK(size >= 16, ErrorKind::kInvalidArgument, "optical flow: a crop of ", size, " px is too small");
+FlowField::FlowField(const float* now, const float* before, Index size, const FarnebackParams& p)
+    : size_(size) {
+  ERD_CHECK(size >= 16, ErrorKind::kInvalidArgument, "optical flow: a crop of ", size,
+            " px is too small");
   // The caller parallelises over crops, so OpenCV's own pool is turned off, once: setNumThreads
   // rebuilds that pool and is not safe to call from several threads at a time.
   static std::once_flag single_threaded;
   std::call_once(single_threaded, [] { cv::setNumThreads(1); });
   cv::Mat flow;
-  cv::calcOpticalFlowFarneback(gray_of(now, size), gray_of(before, size), flow, p.pyr_scale, p.levels, p.window,
-                               p.iterations, p.poly_n, p.poly_sigma, 0);
+  cv::calcOpticalFlowFarneback(gray_of(now, size), gray_of(before, size), flow, p.pyr_scale,
+                               p.levels, p.window, p.iterations, p.poly_n, p.poly_sigma, 0);
   ERD_CHECK(flow.type() == CV_32FC2 && flow.isContinuous(), ErrorKind::kInternal,
             "optical flow: OpenCV returned an unexpected flow type");
-  flow_.assign(reinterpret_cast<const float*>(flow.data), reinterpret_cast<const float*>(flow.data) + size * size * 2);
+  flow_.assign(reinterpret_cast<const float*>(flow.data),
+               reinterpret_cast<const float*>(flow.data) + size * size * 2);
 }
 
 Eigen::Vector2d FlowField::velocity_at(const Eigen::Vector2d& pixel, int radius) const {
-  const auto clampi = [&](double v) { return std::clamp<Index>(static_cast<Index>(std::floor(v)), 0, size_ - 1); };
+  const auto clampi = [&](double v) {
+    return std::clamp<Index>(static_cast<Index>(std::floor(v)), 0, size_ - 1);
+  };
   const Index cx = clampi(pixel.x()), cy = clampi(pixel.y());
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
   int count = 0;
   for (Index y = std::max<Index>(0, cy - radius); y <= std::min<Index>(size_ - 1, cy + radius); ++y)
-    for (Index x = std::max<Index>(0, cx - radius); x <= std::min<Index>(size_ - 1, cx + radius); ++x) {
+    for (Index x = std::max<Index>(0, cx - radius); x <= std::min<Index>(size_ - 1, cx + radius);
+         ++x) {
       const float* f = flow_.data() + (y * size_ + x) * 2;
       sum += Eigen::Vector2d(f[0], f[1]);
       ++count;

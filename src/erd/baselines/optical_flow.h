@@ -6,8 +6,8 @@
 // the same window, computed backwards (prev = the frame seen, next = the earlier one) so that it is
 // defined at the detection; the velocity at a point is minus the flow, averaged over a small patch.
 //
-//   const FlowField flow(now_planes, before_planes, 128);      // crops [3, 128, 128] in [-0.5, 0.5]
-//   Eigen::Vector2d v = flow.velocity_at(crop_px);             // crop px per frame, t-1 -> t
+//   const FlowField flow(now_planes, before_planes, 128);      // crops [3, 128, 128] in [-0.5,
+//   0.5] Eigen::Vector2d v = flow.velocity_at(crop_px);             // crop px per frame, t-1 -> t
 //   Eigen::Vector2d ahead = x + 10 * v;                        // 400 ms at 25 fps
 //
 // OpenCV stays inside the .cpp: nothing of it leaks into the headers.

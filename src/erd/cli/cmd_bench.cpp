@@ -31,9 +31,8 @@ int run_bench(const BenchFlags& f) {
   const auto config =
       f.model == "erd" ? models::erd_paper_config(54) : models::lstm3lr_paper_config(54);
   const train::BenchResult r = train::benchmark_model(config, f.batch, f.seq, f.steps);
-  std::printf("model=%s batch=%lld seq=%lld threads=%d params=%td precision=%s\n",
-              f.model.c_str(), f.batch, f.seq, core::threads(),
-              models::ErdModel(config).params().size(),
+  std::printf("model=%s batch=%lld seq=%lld threads=%d params=%td precision=%s\n", f.model.c_str(),
+              f.batch, f.seq, core::threads(), models::ErdModel(config).params().size(),
               std::string(nn::precision_name(nn::precision())).c_str());
   std::printf("train_gflop=%.3f train_gflops=%.1f\n", r.train_gflop,
               r.train_gflop / r.train_step_s);

@@ -2,8 +2,8 @@
 
 #include <iostream>
 
-#include "erd/core/comma_list.h"
 #include "erd/cli/progress.h"
+#include "erd/core/comma_list.h"
 #include "erd/train/corpus.h"
 
 namespace erd::cli {

@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <iostream>
 
-#include "erd/core/comma_list.h"
 #include "erd/cli/progress.h"
 #include "erd/cli/run_log.h"
+#include "erd/core/comma_list.h"
 #include "erd/core/dist.h"
 #include "erd/core/error.h"
 #include "erd/data/training_set.h"
@@ -82,8 +82,9 @@ CLI::App* add_eval(CLI::App& app, EvalFlags& flags) {
   cmd->add_option("--compare", flags.compare,
                   "Published models (e.g. hisrepitself,ltd) whose per-action numbers of the same "
                   "protocol are printed under every model's own");
-  cmd->add_option("--note", flags.notes,
-                  "A sentence printed with the tables (repeatable), e.g. what was left out and why");
+  cmd->add_option(
+      "--note", flags.notes,
+      "A sentence printed with the tables (repeatable), e.g. what was left out and why");
   cmd->add_flag("--per-joint", flags.per_joint,
                 "Instead of the action table: every joint's share of the Euler error, per model, "
                 "action and horizon (its RMS over the windows and its share of the squared error)");
@@ -197,8 +198,8 @@ int run_eval(const EvalFlags& flags, bool quiet) {
   if (flags.holds_out()) window_protocols = {eval::WindowProtocol::kHoldout};
   std::vector<eval::Metric> metrics;
   for (const auto& m : split_commas(flags.metric)) metrics.push_back(eval::parse_metric(m));
-  ERD_CHECK(!flags.per_joint || (metrics == std::vector{eval::Metric::kEuler} &&
-                                 window_protocols.size() == 1),
+  ERD_CHECK(!flags.per_joint ||
+                (metrics == std::vector{eval::Metric::kEuler} && window_protocols.size() == 1),
             ErrorKind::kInvalidArgument,
             "--per-joint splits the Euler error of one protocol: it goes with --metric euler and "
             "one --protocol");
@@ -243,7 +244,8 @@ int run_eval(const EvalFlags& flags, bool quiet) {
     // which protocols ran before it. Notes are kept once.
     std::vector<Entry> entries;
     for (const auto& name : models) {
-      zoo::MadePredictor made = zoo::make_predictor(name, dataset ? &*dataset : nullptr, flags.predictor, progress);
+      zoo::MadePredictor made =
+          zoo::make_predictor(name, dataset ? &*dataset : nullptr, flags.predictor, progress);
       for (const auto& note : made.notes) add_note(note);
       if (!made.stochastic || flags.seeds <= 1) {
         const std::string label = made.label;
@@ -254,7 +256,8 @@ int run_eval(const EvalFlags& flags, bool quiet) {
       for (int s = 1; s <= flags.seeds; ++s) {
         zoo::PredictorOptions po = flags.predictor;
         po.seed = static_cast<std::uint64_t>(s);
-        zoo::MadePredictor seeded = zoo::make_predictor(name, dataset ? &*dataset : nullptr, po, progress);
+        zoo::MadePredictor seeded =
+            zoo::make_predictor(name, dataset ? &*dataset : nullptr, po, progress);
         const std::string label = seeded.label + " seed " + std::to_string(s);
         entries.push_back({std::move(seeded), label, made.published_as, s});
       }
@@ -269,10 +272,10 @@ int run_eval(const EvalFlags& flags, bool quiet) {
     protocol.windows = windows;
     protocol.stride = flags.holds_out() ? eval::kHoldoutStride : flags.stride;
     std::vector<std::string> left_out;
-    const eval::TestSet test =
-        store            ? eval::load_store_test_set(*store, flags.stride, &left_out)
-        : flags.holds_out() ? holdout_windows(*dataset, actions, flags, progress)
-                         : eval::load_test_set(*dataset, actions, progress, protocol);
+    const eval::TestSet test = store ? eval::load_store_test_set(*store, flags.stride, &left_out)
+                               : flags.holds_out()
+                                   ? holdout_windows(*dataset, actions, flags, progress)
+                                   : eval::load_test_set(*dataset, actions, progress, protocol);
     if (!left_out.empty()) {
       options.notes.push_back(std::to_string(left_out.size()) +
                               " held-out streams are shorter than 150 frames and not scored");
@@ -299,14 +302,16 @@ int run_eval(const EvalFlags& flags, bool quiet) {
     }
     std::vector<std::vector<eval::ModelResults>> seeds(metrics.size());
     for (const auto& e : entries) {
-      auto per_metric = eval::evaluate_metrics(e.made.predict, test, metrics, progress, e.made.predict_batch);
+      auto per_metric =
+          eval::evaluate_metrics(e.made.predict, test, metrics, progress, e.made.predict_batch);
       // The one number erd train selects on, so that a model file can be ranked against the
       // run's holdout.csv without adding up the table.
       for (std::size_t m = 0; flags.holds_out() && m < metrics.size(); ++m) {
         if (metrics[m] != eval::Metric::kEuler) continue;
         char line[64];
         std::snprintf(line, sizeof line, "%.4f", HoldoutLog::measure(per_metric[m]).score);
-        add_note(e.label + ": held-out score " + line + " (erd train's: the mean over the "
+        add_note(e.label + ": held-out score " + line +
+                 " (erd train's: the mean over the "
                  "actions of their mean Euler error at the six horizons)");
       }
       for (std::size_t m = 0; m < metrics.size(); ++m) {
@@ -316,9 +321,9 @@ int run_eval(const EvalFlags& flags, bool quiet) {
         seeds[m].push_back(evs[m].results.back());
         if (e.seed_of == flags.seeds) {
           const std::string base = e.label.substr(0, e.label.rfind(" seed "));
-          evs[m].results.push_back(mean_of_seeds(
-              seeds[m], base + " (mean of " + std::to_string(flags.seeds) + " seeds)",
-              e.published_as));
+          evs[m].results.push_back(
+              mean_of_seeds(seeds[m], base + " (mean of " + std::to_string(flags.seeds) + " seeds)",
+                            e.published_as));
           seeds[m].clear();
         }
       }

@@ -39,7 +39,7 @@ struct EvalFlags {
   zoo::PredictorOptions predictor;
   int seeds = 1;
   std::vector<std::string> notes;
-  std::string compare;  // published models printed per action beside every model
+  std::string compare;     // published models printed per action beside every model
   bool per_joint = false;  // the Euler error split over the joints instead of the action table
 };
 

@@ -11,9 +11,9 @@
 #include "erd/io/bvh_h36m.h"
 #include "erd/kinematics/skeleton.h"
 #include "erd/train/checkpoint.h"
+#include "erd/train/mlp_training.h"
 #include "erd/train/pose_training.h"
 #include "erd/train/video_erd_training.h"
-#include "erd/train/mlp_training.h"
 
 namespace erd::cli {
 
@@ -93,10 +93,10 @@ Index export_average(const std::vector<std::string>& files, const std::string& o
       first = std::move(m);
       continue;
     }
-    ERD_CHECK(train::config_to_json(m.model->config()) ==
-                  train::config_to_json(first->model->config()),
-              ErrorKind::kInvalidArgument, "export --average: ", file,
-              " has another configuration than ", files.front(), "; averaged files must share it");
+    ERD_CHECK(
+        train::config_to_json(m.model->config()) == train::config_to_json(first->model->config()),
+        ErrorKind::kInvalidArgument, "export --average: ", file, " has another configuration than ",
+        files.front(), "; averaged files must share it");
     ERD_CHECK(m.norm.mean == first->norm.mean && m.norm.std == first->norm.std &&
                   m.norm.used == first->norm.used,
               ErrorKind::kInvalidArgument, "export --average: ", file,

@@ -3,8 +3,8 @@
 // `erd export`: turns a training checkpoint into a model file to ship or share (the
 // parameters, optionally as F16, the normalisation statistics and the configuration,
 // without the optimiser buffers and training state); several MLP files make an ensemble,
-// several ERD-family files with --average one network of their mean parameters; or, with --motion, writes Human3.6M
-// exp-map text as BVH that Blender, three.js and assimp import (io/bvh_h36m.h).
+// several ERD-family files with --average one network of their mean parameters; or, with --motion,
+// writes Human3.6M exp-map text as BVH that Blender, three.js and assimp import (io/bvh_h36m.h).
 #pragma once
 
 #include <string>

@@ -1,27 +1,26 @@
 #include "erd/cli/cmd_generate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <iostream>
-
-#include <algorithm>
 #include <filesystem>
+#include <iostream>
 #include <map>
 
 #include "erd/cli/cmd_predict.h"
-#include "erd/core/comma_list.h"
 #include "erd/cli/data_flags.h"
-#include "erd/zoo/predictors.h"
 #include "erd/cli/progress.h"
-#include "erd/core/progress.h"
-#include "erd/eval/synthesis.h"
-#include "erd/io/table.h"
+#include "erd/core/comma_list.h"
 #include "erd/core/error.h"
+#include "erd/core/progress.h"
 #include "erd/data/expmap_writer.h"
 #include "erd/data/training_set.h"
 #include "erd/eval/motion_stats.h"
+#include "erd/eval/synthesis.h"
 #include "erd/io/atomic_file.h"
+#include "erd/io/table.h"
 #include "erd/train/checkpoint.h"
+#include "erd/zoo/predictors.h"
 
 namespace erd::cli {
 namespace {
@@ -94,8 +93,8 @@ int run_synthesis_report(const GenerateFlags& f, bool quiet) {
   std::map<std::string, ActionCase> cases;
   std::vector<std::pair<std::string, eval::SynthesisSummary>> summaries;
   std::vector<std::pair<std::string, std::vector<eval::SynthesisJudgement>>> judged;
-  const std::string real_label = f.prefixes == "test" ? "real motion (subject 5)"
-                                                      : "real motion (" + f.prefixes + ")";
+  const std::string real_label =
+      f.prefixes == "test" ? "real motion (subject 5)" : "real motion (" + f.prefixes + ")";
   for (const std::string& name : models) {
     zoo::PredictorOptions options;
     options.seed = f.seed;
@@ -106,9 +105,8 @@ int run_synthesis_report(const GenerateFlags& f, bool quiet) {
     zoo::MadePredictor made = zoo::make_predictor(name, &dataset, options, progress);
     std::vector<eval::SynthesisJudgement> model_judged;
     for (const std::string& action : actions) {
-      if (!made.trained_on.empty() &&
-          std::find(made.trained_on.begin(), made.trained_on.end(), action) ==
-              made.trained_on.end()) {
+      if (!made.trained_on.empty() && std::find(made.trained_on.begin(), made.trained_on.end(),
+                                                action) == made.trained_on.end()) {
         continue;  // an action the model never saw says nothing about its synthesis
       }
       if (!cases.contains(action)) cases.emplace(action, action_case(dataset, action, f, progress));
@@ -203,15 +201,19 @@ CLI::App* add_generate(CLI::App& app, GenerateFlags& f) {
                   "Write the long-synthesis report NAME.{md,csv,speed.csv} to --results instead: "
                   "every --model (comma-separated) continues every prefix for --seconds");
   cmd->add_option("--results", f.results, "Directory of --report")->capture_default_str();
-  cmd->add_option("--actions", f.actions, "--report: the actions (each model gets those it "
-                  "was trained on)")->capture_default_str();
+  cmd->add_option("--actions", f.actions,
+                  "--report: the actions (each model gets those it "
+                  "was trained on)")
+      ->capture_default_str();
   cmd->add_option("--prefixes", f.prefixes,
                   "--report: test (subject 5's 8 test windows per action) or subject:S (the "
                   "even-phase files of training subject S, held out of the reference data, "
                   "prefixes ending before --starts)")
       ->capture_default_str();
-  cmd->add_option("--starts", f.starts, "--prefixes subject:S: 25 fps frames the prefixes end "
-                  "before")->capture_default_str();
+  cmd->add_option("--starts", f.starts,
+                  "--prefixes subject:S: 25 fps frames the prefixes end "
+                  "before")
+      ->capture_default_str();
   return cmd;
 }
 
@@ -220,9 +222,9 @@ int run_generate(const GenerateFlags& f, bool quiet) {
   const double fps = model_fps(f.model);
   const Index frames = std::lround(f.seconds * fps);
   const Prefix prefix = load_prefix(f.prefix, frames, fps);
-  const Frames motion = continue_and_write(f.model, prefix, frames, f.sample, f.seed, f.out,
-                                           f.prefix.data,
-                                           gmm_temperature(f.temperature, f.variance_temperature));
+  const Frames motion =
+      continue_and_write(f.model, prefix, frames, f.sample, f.seed, f.out, f.prefix.data,
+                         gmm_temperature(f.temperature, f.variance_temperature));
   if (quiet) return 0;
   if (prefix.skeleton) {
     // The freeze and drift checks below compare with Human3.6M poses.

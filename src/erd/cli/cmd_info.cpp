@@ -2,21 +2,21 @@
 
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <iostream>
+#include <iterator>
 #include <map>
 #include <string>
 #include <vector>
 
-#include "erd/core/comma_list.h"
-#include "erd/zoo/predictors.h"
 #include "erd/cli/progress.h"
+#include "erd/core/comma_list.h"
 #include "erd/core/error.h"
 #include "erd/data/h36m.h"
 #include "erd/data/normalization.h"
 #include "erd/data/test_windows.h"
 #include "erd/io/json.h"
 #include "erd/io/safetensors.h"
+#include "erd/zoo/predictors.h"
 
 namespace erd::cli {
 namespace {

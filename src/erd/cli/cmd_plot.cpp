@@ -47,23 +47,29 @@ io::Table read_csv(const std::string& path) {
 
 render::LinePlot results_plot(const PlotFlags& f) {
   const io::Table t = read_csv(f.results);
-  const Index model_col = column_of(t, "model", f.results), action_col = column_of(t, "action", f.results);
+  const Index model_col = column_of(t, "model", f.results),
+              action_col = column_of(t, "action", f.results);
   const Index status_col = column_of(t, "status", f.results);
   ERD_CHECK(!t.rows.empty(), ErrorKind::kInvalidArgument, f.results, ": no result rows");
-  const std::string action = f.action.empty() ? t.rows[0][static_cast<std::size_t>(action_col)] : f.action;
+  const std::string action =
+      f.action.empty() ? t.rows[0][static_cast<std::size_t>(action_col)] : f.action;
   // Horizon columns are the numeric ones after "status".
   std::vector<std::pair<Index, double>> horizons;
   for (std::size_t k = static_cast<std::size_t>(status_col) + 1; k < t.header.size(); ++k)
     horizons.emplace_back(static_cast<Index>(k), cell_number(t.header[k], f.results, "header"));
-  render::LinePlot p{f.title.empty() ? action : f.title, "ms after the last observed frame",
-                     "Euler-angle error (rad)", {}, false};
+  render::LinePlot p{f.title.empty() ? action : f.title,
+                     "ms after the last observed frame",
+                     "Euler-angle error (rad)",
+                     {},
+                     false};
   for (const auto& row : t.rows) {
     if (row[static_cast<std::size_t>(action_col)] != action) continue;
     if (row[static_cast<std::size_t>(status_col)] != "ok") continue;
     render::PlotSeries s{row[static_cast<std::size_t>(model_col)], {}, {}, false};
     for (const auto& [col, ms] : horizons) {
       s.x.push_back(ms);
-      s.y.push_back(cell_number(row[static_cast<std::size_t>(col)], f.results, t.header[static_cast<std::size_t>(col)]));
+      s.y.push_back(cell_number(row[static_cast<std::size_t>(col)], f.results,
+                                t.header[static_cast<std::size_t>(col)]));
     }
     p.series.push_back(std::move(s));
   }
@@ -71,8 +77,8 @@ render::LinePlot results_plot(const PlotFlags& f) {
             action, "\"");
   for (const std::string& name : split_commas(f.published)) {
     const auto row = eval::find_published(name, action);
-    ERD_CHECK(row.has_value(), ErrorKind::kInvalidArgument, "--published: no published numbers of \"",
-              name, "\" for ", action);
+    ERD_CHECK(row.has_value(), ErrorKind::kInvalidArgument,
+              "--published: no published numbers of \"", name, "\" for ", action);
     render::PlotSeries s{name + " (published)", {}, {}, true};
     for (std::size_t k = 0; k < row->values.size(); ++k) {
       s.x.push_back(eval::kStandardHorizonsMs[k]);
@@ -106,12 +112,13 @@ render::LinePlot log_plot(const PlotFlags& f) {
     p.x_label = t.header[0];
     p.y_label = validation ? "Euler-angle error at " + column + " ms (rad)" : column;
     p.log_y = !validation && column == "loss";
-    p.title = f.title.empty() ? (validation ? "validation, " + action : "training " + column) : f.title;
+    p.title =
+        f.title.empty() ? (validation ? "validation, " + action : "training " + column) : f.title;
     p.series.push_back(std::move(s));
   }
   const std::vector<std::string> names = split_commas(f.names);
-  ERD_CHECK(names.empty() || names.size() == p.series.size(), ErrorKind::kInvalidArgument, "--names: ",
-            names.size(), " names for ", p.series.size(), " logs");
+  ERD_CHECK(names.empty() || names.size() == p.series.size(), ErrorKind::kInvalidArgument,
+            "--names: ", names.size(), " names for ", p.series.size(), " logs");
   for (std::size_t k = 0; k < names.size(); ++k) p.series[k].name = names[k];
   return p;
 }
@@ -120,12 +127,17 @@ render::LinePlot log_plot(const PlotFlags& f) {
 // for one joint group, in percent against the normalised radius (the paper's Figures 4, 6).
 render::LinePlot pck_plot(const PlotFlags& f) {
   const io::Table t = read_csv(f.pck);
-  const Index method_col = column_of(t, "method", f.pck), joints_col = column_of(t, "joints", f.pck);
+  const Index method_col = column_of(t, "method", f.pck),
+              joints_col = column_of(t, "joints", f.pck);
   const Index radius_col = column_of(t, "radius", f.pck), pck_col = column_of(t, "pck", f.pck);
   const std::string joints = f.joints.empty() ? "all" : f.joints;
   const std::vector<std::string> only = split_commas(f.methods);
   render::LinePlot p{f.title.empty() ? "PCK, " + joints + " joints" : f.title,
-                     "radius / (left hip to right shoulder distance)", "joints within the radius (%)", {}, false, true};
+                     "radius / (left hip to right shoulder distance)",
+                     "joints within the radius (%)",
+                     {},
+                     false,
+                     true};
   for (const auto& row : t.rows) {
     if (row[static_cast<std::size_t>(joints_col)] != joints) continue;
     const std::string& method = row[static_cast<std::size_t>(method_col)];
@@ -135,10 +147,13 @@ render::LinePlot pck_plot(const PlotFlags& f) {
       const bool reference = method == "Oracle" || method.ends_with("-exact");
       p.series.push_back({method, {}, {}, reference});
     }
-    p.series.back().x.push_back(cell_number(row[static_cast<std::size_t>(radius_col)], f.pck, "radius"));
-    p.series.back().y.push_back(100.0 * cell_number(row[static_cast<std::size_t>(pck_col)], f.pck, "pck"));
+    p.series.back().x.push_back(
+        cell_number(row[static_cast<std::size_t>(radius_col)], f.pck, "radius"));
+    p.series.back().y.push_back(100.0 *
+                                cell_number(row[static_cast<std::size_t>(pck_col)], f.pck, "pck"));
   }
-  ERD_CHECK(!p.series.empty(), ErrorKind::kInvalidArgument, f.pck, ": no rows for the joints \"", joints, "\"");
+  ERD_CHECK(!p.series.empty(), ErrorKind::kInvalidArgument, f.pck, ": no rows for the joints \"",
+            joints, "\"");
   return p;
 }
 
@@ -156,7 +171,9 @@ render::LinePlot speed_plot(const PlotFlags& f) {
                        : f.action;
   render::LinePlot p{f.title.empty() ? action + ": speed over the synthesis" : f.title,
                      "s of synthesis (2 s windows, at their centres)",
-                     "mean joint speed / real motion's", {}, false};
+                     "mean joint speed / real motion's",
+                     {},
+                     false};
   std::vector<double> time;
   for (const auto& row : t.rows) {
     time.push_back(cell_number(row[static_cast<std::size_t>(time_col)], f.speed, "time_s"));
@@ -169,8 +186,8 @@ render::LinePlot speed_plot(const PlotFlags& f) {
   }
   ERD_CHECK(!p.series.empty(), ErrorKind::kInvalidArgument, f.speed, ": no curve of ", action);
   for (const double bound : {0.5, 1.5}) {
-    p.series.push_back({"bound " + io::format_fixed(bound, 1), {time.front(), time.back()},
-                        {bound, bound}, true});
+    p.series.push_back(
+        {"bound " + io::format_fixed(bound, 1), {time.front(), time.back()}, {bound, bound}, true});
   }
   return p;
 }
@@ -185,18 +202,27 @@ CLI::App* add_plot(CLI::App& app, PlotFlags& f) {
   cmd->add_option("--speed", f.speed,
                   "An erd generate --report NAME.speed.csv: speed against time, one curve per "
                   "model, of --action");
-  cmd->add_option("--joints", f.joints, "--pck: the joint group (all, head, shoulders, ..., ankles)");
-  cmd->add_option("--methods", f.methods, "--pck: the methods to draw, comma-separated (default all)");
-  cmd->add_option("--names", f.names, "--log: the curves' names, comma-separated (default the run folders)");
-  cmd->add_option("--log", f.logs, "erd train logs (run/log.csv or run/validation.csv), comma-separated");
-  cmd->add_option("--column", f.column, "--log: the column to draw (default loss; 80 for validation.csv)");
+  cmd->add_option("--joints", f.joints,
+                  "--pck: the joint group (all, head, shoulders, ..., ankles)");
+  cmd->add_option("--methods", f.methods,
+                  "--pck: the methods to draw, comma-separated (default all)");
+  cmd->add_option("--names", f.names,
+                  "--log: the curves' names, comma-separated (default the run folders)");
+  cmd->add_option("--log", f.logs,
+                  "erd train logs (run/log.csv or run/validation.csv), comma-separated");
+  cmd->add_option("--column", f.column,
+                  "--log: the column to draw (default loss; 80 for validation.csv)");
   cmd->add_option("--action", f.action, "The action to draw (default: the first in the file)");
   cmd->add_option("--published", f.published,
                   "--results: published rows to draw dashed, e.g. zero-velocity,erd,lstm-3lr");
   cmd->add_option("--title", f.title, "Plot title");
   cmd->add_option("--out", f.out, "Output file, .svg or .png")->required();
-  cmd->add_option("--width", f.width, "Width in pixels")->check(CLI::Range(200LL, 4000LL))->capture_default_str();
-  cmd->add_option("--height", f.height, "Height in pixels")->check(CLI::Range(150LL, 4000LL))->capture_default_str();
+  cmd->add_option("--width", f.width, "Width in pixels")
+      ->check(CLI::Range(200LL, 4000LL))
+      ->capture_default_str();
+  cmd->add_option("--height", f.height, "Height in pixels")
+      ->check(CLI::Range(150LL, 4000LL))
+      ->capture_default_str();
   return cmd;
 }
 

@@ -7,9 +7,9 @@
 #include "erd/eval/protocol.h"
 #include "erd/io/atomic_file.h"
 #include "erd/io/bvh_h36m.h"
-#include "erd/zoo/predictors.h"
 #include "erd/io/safetensors.h"
 #include "erd/train/checkpoint.h"
+#include "erd/zoo/predictors.h"
 
 namespace erd::cli {
 
@@ -49,8 +49,9 @@ CLI::App* add_predict(CLI::App& app, PredictFlags& f) {
 Frames continue_and_write(const std::string& model, const Prefix& prefix, Index frames, bool sample,
                           unsigned long long seed, const std::string& out, const DataFlags& data,
                           nn::GmmTemperature temperature) {
-  const std::optional<std::string> kind =
-      model.ends_with(".safetensors") ? io::read_safetensors(model).meta("erd.model") : std::nullopt;
+  const std::optional<std::string> kind = model.ends_with(".safetensors")
+                                              ? io::read_safetensors(model).meta("erd.model")
+                                              : std::nullopt;
   Frames future;
   if (model.ends_with(".safetensors") && kind != std::optional<std::string>("crbm") &&
       kind != std::optional<std::string>("gpdm") && kind != std::optional<std::string>("mlp")) {
@@ -80,7 +81,8 @@ Frames continue_and_write(const std::string& model, const Prefix& prefix, Index 
   if (!out.ends_with(".bvh")) {
     text = data::format_expmap_text(future);
   } else if (prefix.skeleton) {
-    text = io::format_bvh(io::motion_to_bvh(*prefix.skeleton, future, {prefix.fps, true, 1.0, 1.0}));
+    text =
+        io::format_bvh(io::motion_to_bvh(*prefix.skeleton, future, {prefix.fps, true, 1.0, 1.0}));
   } else {
     text = io::format_bvh(io::h36m_to_bvh(future, {25.0, true, 1.0, 2.0}));
   }

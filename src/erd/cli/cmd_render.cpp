@@ -11,11 +11,11 @@
 #include "erd/core/error.h"
 #include "erd/data/expmap_reader.h"
 #include "erd/data/motion.h"
+#include "erd/io/bvh.h"
+#include "erd/io/bvh_motion.h"
 #include "erd/io/gif.h"
 #include "erd/io/video.h"
 #include "erd/kinematics/forward_kinematics.h"
-#include "erd/io/bvh.h"
-#include "erd/io/bvh_motion.h"
 #include "erd/render/font.h"
 #include "erd/render/skeleton_renderer.h"
 
@@ -37,14 +37,19 @@ Row bvh_row(const std::string& file) {
   const io::Bvh bvh = io::read_bvh(file);
   const io::BvhMotion unit = io::bvh_to_motion(bvh, {25.0, 1.0});
   double low = 0.0, high = 0.0;
-  for (const auto& q : kinematics::joint_positions_root_relative(unit.skeleton, unit.frames.row(0))) {
+  for (const auto& q :
+       kinematics::joint_positions_root_relative(unit.skeleton, unit.frames.row(0))) {
     low = std::min(low, q.y());
     high = std::max(high, q.y());
   }
   ERD_CHECK(high - low > 0, ErrorKind::kInvalidArgument, file, ": its first pose has no height");
   io::BvhMotion m = io::bvh_to_motion(bvh, {25.0, 1700.0 / (high - low)});
-  Row row{std::move(m.frames), 0, std::filesystem::path(file).filename().string(), nullptr,
-          std::make_shared<const kinematics::Skeleton>(std::move(m.skeleton)), 1.0};
+  Row row{std::move(m.frames),
+          0,
+          std::filesystem::path(file).filename().string(),
+          nullptr,
+          std::make_shared<const kinematics::Skeleton>(std::move(m.skeleton)),
+          1.0};
   return row;
 }
 
@@ -229,7 +234,8 @@ int run_render(const RenderFlags& f, bool quiet) {
       if (gif) {
         frames[k].paste(tile, static_cast<Index>(r) * tile_w, 0);
         std::string text = row.label;
-        while (text.size() > 1 && render::text_width(text, label_scale) > label_room) text.pop_back();
+        while (text.size() > 1 && render::text_width(text, label_scale) > label_room)
+          text.pop_back();
         render::draw_text(frames[k], static_cast<Index>(r) * tile_w + 6, 6, text, {60, 60, 60},
                           label_scale);
       } else {

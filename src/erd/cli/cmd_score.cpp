@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <iostream>
 
-#include "erd/core/comma_list.h"
 #include "erd/cli/progress.h"
+#include "erd/core/comma_list.h"
 #include "erd/core/dist.h"
 #include "erd/core/error.h"
 #include "erd/eval/recorded_predictions.h"
@@ -87,16 +87,16 @@ int run_score(const ScoreFlags& flags, bool quiet) {
     options.notes.push_back(note);
   };
   add_note(label + ": predictions of another program read from " + flags.predictions + " (" +
-           std::to_string(recorded.frames()) +
-           " frames a window" + (recorded.positions() ? " of 3-D positions" : "") +
+           std::to_string(recorded.frames()) + " frames a window" +
+           (recorded.positions() ? " of 3-D positions" : "") +
            "), scored as erd eval scores its models");
   if (!recorded.ignored().empty())
     add_note(flags.predictions + " also holds " + join_commas(recorded.ignored()) +
              ", not scored (not asked for, or not testable)");
 
-  const auto per_metric = recorded.positions()
-                              ? recorded.score_positions(metrics)
-                              : eval::evaluate_metrics(recorded.predictor(), test, metrics, progress);
+  const auto per_metric =
+      recorded.positions() ? recorded.score_positions(metrics)
+                           : eval::evaluate_metrics(recorded.predictor(), test, metrics, progress);
   std::vector<eval::Evaluation> evaluations;
   for (std::size_t m = 0; m < metrics.size(); ++m) {
     eval::TestProtocol p = protocol;

@@ -12,10 +12,9 @@
 #include <functional>
 #include <iostream>
 
-#include "erd/core/comma_list.h"
-#include "erd/zoo/predictors.h"
 #include "erd/cli/progress.h"
 #include "erd/cli/run_log.h"
+#include "erd/core/comma_list.h"
 #include "erd/core/dist.h"
 #include "erd/core/error.h"
 #include "erd/data/expmap_reader.h"
@@ -26,9 +25,10 @@
 #include "erd/nn/precision.h"
 #include "erd/train/checkpoint.h"
 #include "erd/train/crbm_training.h"
-#include "erd/train/mlp_training.h"
 #include "erd/train/gpdm_training.h"
+#include "erd/train/mlp_training.h"
 #include "erd/train/store_streams.h"
+#include "erd/zoo/predictors.h"
 
 namespace erd::cli {
 namespace {
@@ -204,8 +204,7 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
   cmd->add_flag("--mlp-no-norm", f.mlp_no_norm, "mlp: no layer norm in the blocks");
   cmd->add_flag("--mlp-no-residual", f.mlp_no_residual,
                 "mlp: predict frames, not offsets from the last observed frame");
-  cmd->add_flag("--mlp-no-reverse", f.mlp_no_reverse,
-                "mlp: no time-reversed training windows");
+  cmd->add_flag("--mlp-no-reverse", f.mlp_no_reverse, "mlp: no time-reversed training windows");
   cmd->add_option("--mlp-velocity-weight", f.mlp_velocity_weight,
                   "mlp: weight of the velocity term of the loss")
       ->check(CLI::Range(0.0, 100.0))
@@ -225,14 +224,15 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
   cmd->add_option("--validate-every", f.validate_every,
                   "Iterations between validations on the --validate-on data (0: never)")
       ->capture_default_str();
-  cmd->add_option("--validate-on", f.validate_on,
-                  "erd, erd-gmm, lstm3lr, mlp: what to validate on. tails:N holds out the last N "
-                  "frames (25 fps, N >= 150) of every training file; subject:S holds out training "
-                  "subject S whole (its files neither trained on nor in the statistics); both keep "
-                  "the parameters of the lowest held-out error as best.safetensors (holdout.csv). "
-                  "test scores the test subject's (subject 5's) windows in test.csv, reported only, "
-                  "never selecting a model; none: no validation. Default: subject:9 when "
-                  "--validate-every > 0, else none (docs/spec/validation.md)");
+  cmd->add_option(
+      "--validate-on", f.validate_on,
+      "erd, erd-gmm, lstm3lr, mlp: what to validate on. tails:N holds out the last N "
+      "frames (25 fps, N >= 150) of every training file; subject:S holds out training "
+      "subject S whole (its files neither trained on nor in the statistics); both keep "
+      "the parameters of the lowest held-out error as best.safetensors (holdout.csv). "
+      "test scores the test subject's (subject 5's) windows in test.csv, reported only, "
+      "never selecting a model; none: no validation. Default: subject:9 when "
+      "--validate-every > 0, else none (docs/spec/validation.md)");
   cmd->add_option("--holdout", f.holdout, "The older spelling of --validate-on tails:N")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--holdout-subject", f.holdout_subject,
@@ -244,27 +244,28 @@ CLI::App* add_train(CLI::App& app, TrainFlags& f) {
                   "erd export --average; 0: none)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  cmd->add_option("--patience", f.patience,
-                  "On held-out data (--validate-on tails:N or subject:S): stop once this many "
-                  "iterations have passed without a lower held-out error (0: train all --iterations)")
+  cmd->add_option(
+         "--patience", f.patience,
+         "On held-out data (--validate-on tails:N or subject:S): stop once this many "
+         "iterations have passed without a lower held-out error (0: train all --iterations)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   // What a resumed run cannot change: the recipe comes from its checkpoint, so that the
   // resumed run is the run it continues. Only the length and the cadence may change.
   for (const char* name :
        {"--actions", "--batch", "--seq", "--stride", "--optimizer", "--lr", "--lr-drops",
-        "--momentum", "--clip", "--noise", "--posture-jitter", "--auto-condition", "--encoder", "--lstm", "--decoder", "--bptt-truncate",
-        "--gmm-components",
-        "--gmm-pad", "--seed", "--crbm-hidden", "--crbm-order", "--gpdm-frames", "--gpdm-start",
-        "--gpdm-balance",
+        "--momentum", "--clip", "--noise", "--posture-jitter", "--auto-condition", "--encoder",
+        "--lstm", "--decoder", "--bptt-truncate", "--gmm-components", "--gmm-pad", "--seed",
+        "--crbm-hidden", "--crbm-order", "--gpdm-frames", "--gpdm-start", "--gpdm-balance",
         "--mlp-blocks", "--mlp-observed", "--mlp-predicted", "--mlp-no-dct", "--mlp-no-norm",
-        "--mlp-no-residual", "--mlp-no-reverse", "--mlp-velocity-weight", "--mlp-rollout",
-        "--init", "--weight-decay",
+        "--mlp-no-residual", "--mlp-no-reverse", "--mlp-velocity-weight", "--mlp-rollout", "--init",
+        "--weight-decay",
         // Not part of the recipe, but --model mlp must know whether it was given (its
         // default differs); check_resumed_recipe never lists it as changed.
         "--iterations"}) {
-    cmd->get_option(name)->each(
-        [&f, flag = std::string(name)](const std::string&) { f.recipe_flags_given.push_back(flag); });
+    cmd->get_option(name)->each([&f, flag = std::string(name)](const std::string&) {
+      f.recipe_flags_given.push_back(flag);
+    });
   }
   return cmd;
 }
@@ -349,8 +350,9 @@ data::ValidationSplit resolve_validation(const TrainFlags& f) {
   } else {
     return v;
   }
-  const std::string flag = f.validate_on.empty() ? (f.holdout > 0 ? "--holdout" : "--holdout-subject")
-                                                 : "--validate-on " + f.validate_on;
+  const std::string flag = f.validate_on.empty()
+                               ? (f.holdout > 0 ? "--holdout" : "--holdout-subject")
+                               : "--validate-on " + f.validate_on;
   ERD_CHECK(validates || v.kind == ValidationKind::kNone, ErrorKind::kInvalidArgument, flag,
             ": the ", f.model, " does not validate");
   ERD_CHECK(f.store.empty() || v.kind == ValidationKind::kNone, ErrorKind::kInvalidArgument, flag,
@@ -387,7 +389,8 @@ std::string training_provenance(const TrainFlags& f, double fps, const char* ste
   members.emplace_back("validated_on", JsonValue::string(validated_on(f)));
   members.emplace_back("selected", JsonValue::string(selected));
   // Only a run whose products ran in BF16 says so (nn/precision.h), as F32 runs never did.
-  if (nn::precision() == nn::Precision::kBf16) members.emplace_back("precision", JsonValue::string("bf16"));
+  if (nn::precision() == nn::Precision::kBf16)
+    members.emplace_back("precision", JsonValue::string("bf16"));
   members.emplace_back(step, JsonValue::integer(done));
   return io::to_json(JsonValue::object(std::move(members)));
 }
@@ -400,8 +403,8 @@ struct NetworkData {
   data::NormStats norm;  // of the training frames
   std::shared_ptr<const io::MotionStore> store;
   std::optional<data::TrainingSet> set;  // Human3.6M
-  eval::TestSet validation;  // --validate-on test, or a store's held-out streams
-  eval::TestSet holdout;     // the held-out tails or subject, empty without
+  eval::TestSet validation;              // --validate-on test, or a store's held-out streams
+  eval::TestSet holdout;                 // the held-out tails or subject, empty without
   Index streams = 0;
   std::vector<std::string> notes;  // for the start-up line
 };
@@ -432,8 +435,10 @@ NetworkData load_network_data(const TrainFlags& f, ProgressSink& progress) {
   const data::H36mDataset dataset(data::resolve_data_dir(f.data.data));
   data::TrainingSetSpec spec;
   spec.actions = data::parse_actions(training_actions(f));
-  if (f.validation.kind == data::ValidationKind::kTails) spec.holdout_frames = f.validation.tail_frames;
-  if (f.validation.kind == data::ValidationKind::kSubject) spec.holdout_subject = f.validation.subject;
+  if (f.validation.kind == data::ValidationKind::kTails)
+    spec.holdout_frames = f.validation.tail_frames;
+  if (f.validation.kind == data::ValidationKind::kSubject)
+    spec.holdout_subject = f.validation.subject;
   d.set = data::build_training_set(dataset, spec, progress);
   if (holds_out(f)) {
     d.holdout = eval::holdout_test_set(d.set->holdout, eval::kHoldoutStride);
@@ -490,9 +495,12 @@ struct HeldOutPart {
 
 HeldOutPart held_out_part(const TrainFlags& f) {
   switch (f.validation.kind) {
-    case data::ValidationKind::kTails: return {f.validation.tail_frames, 0};
-    case data::ValidationKind::kSubject: return {0, f.validation.subject};
-    default: return {};
+    case data::ValidationKind::kTails:
+      return {f.validation.tail_frames, 0};
+    case data::ValidationKind::kSubject:
+      return {0, f.validation.subject};
+    default:
+      return {};
   }
 }
 
@@ -546,7 +554,10 @@ class RunValidation {
 
   RunValidation(const TrainFlags& f, const NetworkData& d, const fs::path& out,
                 std::optional<long long> resumed_at, bool quiet)
-      : f_(f), data_(d), best_(out / "best.safetensors"), quiet_(quiet),
+      : f_(f),
+        data_(d),
+        best_(out / "best.safetensors"),
+        quiet_(quiet),
         tty_(::isatty(STDERR_FILENO) == 1) {
     if (f.validate_every <= 0) return;
     if (holds_out(f)) {
@@ -717,7 +728,8 @@ int run_gpdm_train(const TrainFlags& f, bool quiet) {
     state = train::load_gpdm(file);
     const baselines::GpdmState& s = state.model->state();
     std::vector<std::string> changed;
-    if (s.N != static_cast<Index>(s.starts.size()) * f.gpdm_frames) changed.push_back("--gpdm-frames");
+    if (s.N != static_cast<Index>(s.starts.size()) * f.gpdm_frames)
+      changed.push_back("--gpdm-frames");
     if (state.model->config().balance != f.gpdm_balance) changed.push_back("--gpdm-balance");
     check_resumed_recipe(f, changed);
     state.model->set_outer_iterations(f.gpdm_iterations);
@@ -743,10 +755,9 @@ int run_gpdm_train(const TrainFlags& f, bool quiet) {
   if (!f.resume) log << "outer,objective,scg_cycles,seconds\n";
   const baselines::GpdmState& s = state.model->state();
   if (!quiet) {
-    std::cerr << "train: gpdm, " << s.N << " frames in " << s.starts.size() << " sequences, "
-              << s.D << " dims, latent " << s.q << ", dynamics weight "
-              << state.model->config().balance << ", up to "
-              << state.model->config().outer_iterations << " outer iterations"
+    std::cerr << "train: gpdm, " << s.N << " frames in " << s.starts.size() << " sequences, " << s.D
+              << " dims, latent " << s.q << ", dynamics weight " << state.model->config().balance
+              << ", up to " << state.model->config().outer_iterations << " outer iterations"
               << (f.resume ? ", resuming after " + std::to_string(state.fit.outer) : "") << "\n";
   }
   const auto start = std::chrono::steady_clock::now();
@@ -754,8 +765,8 @@ int run_gpdm_train(const TrainFlags& f, bool quiet) {
   progress.begin("outer iterations", state.model->config().outer_iterations);
   while (!state.model->fit_finished(state.fit)) {
     const baselines::GpdmStepResult r = state.model->fit_step(state.fit);
-    ERD_CHECK(std::isfinite(r.value), ErrorKind::kNumeric, "gpdm outer iteration ",
-              state.fit.outer, ": the objective is not finite");
+    ERD_CHECK(std::isfinite(r.value), ErrorKind::kNumeric, "gpdm outer iteration ", state.fit.outer,
+              ": the objective is not finite");
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     log << state.fit.outer << "," << r.value << "," << r.cycles_run << "," << seconds << "\n";
@@ -793,8 +804,8 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
   const fs::path file = out / "checkpoint.safetensors";
   ERD_CHECK(f.resume || !fs::exists(file), ErrorKind::kInvalidArgument, file.string(),
             " exists: pass --resume to continue that run, or choose another --out");
-  ERD_CHECK(!f.resume || fs::exists(file), ErrorKind::kInvalidArgument, "--resume: ",
-            file.string(), " does not exist");
+  ERD_CHECK(!f.resume || fs::exists(file), ErrorKind::kInvalidArgument, "--resume: ", file.string(),
+            " does not exist");
   models::MotionMlpConfig mc;
   mc.observed = f.mlp_observed;
   mc.predicted = f.mlp_predicted;
@@ -946,7 +957,8 @@ HeldOutPart saved_holdout(const train::LoadedModel& m, const std::string& source
 
 // The architecture flags, all of them when `config` (a file's) is not what this command's
 // flags make: one JSON comparison cannot say which flag differs, so callers name those given.
-std::vector<std::string> architecture_changes(const TrainFlags& f, const models::ErdConfig& config) {
+std::vector<std::string> architecture_changes(const TrainFlags& f,
+                                              const models::ErdConfig& config) {
   if (train::config_to_json(model_config(f, config.input_dims)) == train::config_to_json(config))
     return {};
   return {"--encoder", "--lstm", "--decoder", "--bptt-truncate", "--gmm-components", "--gmm-pad"};
@@ -976,9 +988,10 @@ void start_fine_tune(const TrainFlags& f, const train::LoadedModel& start, Netwo
 }  // namespace
 
 int run_train(const TrainFlags& given_flags, bool quiet) {
-  ERD_CHECK(given_flags.store.empty() || (given_flags.model != "crbm" && given_flags.model != "gpdm"),
-            ErrorKind::kInvalidArgument, "--store: the ", given_flags.model,
-            " trains on Human3.6M only (its reference recipe); use erd, erd-gmm, lstm3lr or mlp");
+  ERD_CHECK(
+      given_flags.store.empty() || (given_flags.model != "crbm" && given_flags.model != "gpdm"),
+      ErrorKind::kInvalidArgument, "--store: the ", given_flags.model,
+      " trains on Human3.6M only (its reference recipe); use erd, erd-gmm, lstm3lr or mlp");
   TrainFlags f = given_flags;
   f.validation = resolve_validation(given_flags);
   ERD_CHECK(f.patience == 0 || holds_out(f), ErrorKind::kInvalidArgument,
@@ -993,8 +1006,10 @@ int run_train(const TrainFlags& given_flags, bool quiet) {
             " needs --validate-every to be a multiple of --checkpoint-every (now ",
             f.validate_every, " and ", f.checkpoint_every, ")");
   ERD_CHECK(f.keep_every == 0 || (f.model != "crbm" && f.model != "gpdm" && f.model != "mlp"),
-            ErrorKind::kInvalidArgument, "--keep-every: snapshots are for erd, erd-gmm and "
-            "lstm3lr (the ", f.model, " writes its checkpoints only)");
+            ErrorKind::kInvalidArgument,
+            "--keep-every: snapshots are for erd, erd-gmm and "
+            "lstm3lr (the ",
+            f.model, " writes its checkpoints only)");
   ERD_CHECK(f.posture_jitter == 0.0 || (f.model != "crbm" && f.model != "gpdm" && f.model != "mlp"),
             ErrorKind::kInvalidArgument, "--posture-jitter: for erd, erd-gmm and lstm3lr (the ",
             f.model, " trains without it)");
@@ -1120,12 +1135,14 @@ int run_train(const TrainFlags& given_flags, bool quiet) {
   };
   const double fps = net_data.store ? net_data.store->info().fps : 25.0;
   auto save = [&](const fs::path& path) {
-    train::save_model(path, *model, norm,
-                      {&trainer, training_provenance(f, fps, "iteration", trainer.state().iteration)});
+    train::save_model(
+        path, *model, norm,
+        {&trainer, training_provenance(f, fps, "iteration", trainer.state().iteration)});
   };
   const RunValidation::SaveBest save_best = [&](const fs::path& path, long long iteration) {
-    train::save_model(path, *model, norm,
-                      {nullptr, training_provenance(f, fps, "iteration", iteration, kBestSelected)});
+    train::save_model(
+        path, *model, norm,
+        {nullptr, training_provenance(f, fps, "iteration", iteration, kBestSelected)});
   };
   RunValidation validation(
       f, net_data, out,

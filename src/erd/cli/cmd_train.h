@@ -49,8 +49,8 @@ struct TrainFlags {
   // What a network validates on every --validate-every iterations (data/validation_split.h,
   // docs/spec/validation.md): empty is the default, held-out subject 9 for the Human3.6M
   // networks. --holdout N and --holdout-subject S are the older spellings of tails:N and
-  // subject:S. run_train resolves the three into `validation`. On held-out data, best.safetensors keeps
-  // the parameters of the lowest held-out score, and patience > 0 stops the run that many
+  // subject:S. run_train resolves the three into `validation`. On held-out data, best.safetensors
+  // keeps the parameters of the lowest held-out score, and patience > 0 stops the run that many
   // iterations after the last improvement.
   std::string validate_on;
   long long holdout = 0;

@@ -8,8 +8,8 @@
 #include "erd/baselines/optical_flow.h"
 #include "erd/baselines/viterbi.h"
 #include "erd/cli/cmd_video.h"
-#include "erd/core/comma_list.h"
 #include "erd/cli/progress.h"
+#include "erd/core/comma_list.h"
 #include "erd/core/error.h"
 #include "erd/core/parallel.h"
 #include "erd/data/h36m.h"
@@ -31,19 +31,23 @@ constexpr Index kBootstrapDraws = 2000;
 
 // Figure 5's counts: the outcome of limb joint `slot` of `predicted` against the truth of the
 // frame scored (eval/video_scores.h).
-eval::LimbOutcome outcome(const std::vector<Eigen::Vector2d>& predicted, const train::VideoSample& s,
-                          Index slot) {
+eval::LimbOutcome outcome(const std::vector<Eigen::Vector2d>& predicted,
+                          const train::VideoSample& s, Index slot) {
   const auto k = static_cast<std::size_t>(slot);
   return eval::limb_outcome(predicted[k], s.joints[k],
                             s.joints[static_cast<std::size_t>(eval::left_right_partner(slot))],
                             s.normaliser);
 }
-bool correct(const std::vector<Eigen::Vector2d>& predicted, const train::VideoSample& s, Index slot) {
-  return eval::left_right_partner(slot) >= 0 ? outcome(predicted, s, slot) == eval::LimbOutcome::kCorrect
-                                             : false;
+bool correct(const std::vector<Eigen::Vector2d>& predicted, const train::VideoSample& s,
+             Index slot) {
+  return eval::left_right_partner(slot) >= 0
+             ? outcome(predicted, s, slot) == eval::LimbOutcome::kCorrect
+             : false;
 }
-bool confused(const std::vector<Eigen::Vector2d>& predicted, const train::VideoSample& s, Index slot) {
-  return eval::left_right_partner(slot) >= 0 && outcome(predicted, s, slot) == eval::LimbOutcome::kConfused;
+bool confused(const std::vector<Eigen::Vector2d>& predicted, const train::VideoSample& s,
+              Index slot) {
+  return eval::left_right_partner(slot) >= 0 &&
+         outcome(predicted, s, slot) == eval::LimbOutcome::kConfused;
 }
 // How often one event happens among the limb joints scored.
 struct Tally {
@@ -65,25 +69,41 @@ io::Image stick_panel(const float* planes, Index S, const video::PersonBox& box,
     for (Index x = 0; x < S * kZoom; ++x) {
       const Index i = (y / kZoom) * S + x / kZoom;
       const auto channel = [&](Index c) {
-        return static_cast<std::uint8_t>(std::clamp(std::lround((planes[c * S * S + i] + 0.5) * 255.0), 0L, 255L));
+        return static_cast<std::uint8_t>(
+            std::clamp(std::lround((planes[c * S * S + i] + 0.5) * 255.0), 0L, 255L));
       };
       img.at(x, y) = {channel(0), channel(1), channel(2)};
     }
   const video::PersonBox window = video::crop_of(box);
   const auto at = [&](Index slot) {
-    return Eigen::Vector2d((joints[static_cast<std::size_t>(slot)] - Eigen::Vector2d(window.x0, window.y0)) *
-                           static_cast<double>(S * kZoom) / window.side);
+    return Eigen::Vector2d(
+        (joints[static_cast<std::size_t>(slot)] - Eigen::Vector2d(window.x0, window.y0)) *
+        static_cast<double>(S * kZoom) / window.side);
   };
   const auto colour = [](Index slot) -> io::Rgb {
-    return slot < 2 ? io::Rgb{255, 255, 255} : slot % 2 == 0 ? io::Rgb{40, 110, 255} : io::Rgb{255, 140, 0};
+    return slot < 2        ? io::Rgb{255, 255, 255}
+           : slot % 2 == 0 ? io::Rgb{40, 110, 255}
+                           : io::Rgb{255, 140, 0};
   };
-  static constexpr std::array<std::array<Index, 2>, 13> kBones = {
-      {{0, 1}, {1, 2}, {1, 3}, {2, 4}, {3, 5}, {4, 6}, {5, 7}, {1, 8}, {1, 9}, {8, 10}, {9, 11}, {10, 12}, {11, 13}}};
+  static constexpr std::array<std::array<Index, 2>, 13> kBones = {{{0, 1},
+                                                                   {1, 2},
+                                                                   {1, 3},
+                                                                   {2, 4},
+                                                                   {3, 5},
+                                                                   {4, 6},
+                                                                   {5, 7},
+                                                                   {1, 8},
+                                                                   {1, 9},
+                                                                   {8, 10},
+                                                                   {9, 11},
+                                                                   {10, 12},
+                                                                   {11, 13}}};
   for (const auto& [a, b] : kBones) {
     const Eigen::Vector2d p = at(a), q = at(b);
     render::draw_line(img, p.x(), p.y(), q.x(), q.y(), colour(b), 3);
   }
-  for (Index k = 0; k < static_cast<Index>(joints.size()); ++k) render::draw_disc(img, at(k).x(), at(k).y(), 4, colour(k));
+  for (Index k = 0; k < static_cast<Index>(joints.size()); ++k)
+    render::draw_disc(img, at(k).x(), at(k).y(), 4, colour(k));
   render::draw_text(img, 6, 6, label, {255, 255, 255}, 2);
   return img;
 }
@@ -97,12 +117,16 @@ CLI::App* add_video_eval(CLI::App& app, VideoEvalFlags& f) {
   cmd->add_option("--task", f.task, "label (the frame seen) or forecast (400 ms ahead)")
       ->check(CLI::IsMember({"label", "forecast"}))
       ->capture_default_str();
-  cmd->add_option("--model", f.model, "A per-frame detector of erd video-train (else the Oracle only)");
+  cmd->add_option("--model", f.model,
+                  "A per-frame detector of erd video-train (else the Oracle only)");
   cmd->add_option("--erd", f.erd,
-                  "Video ERDs of erd video-train, comma-separated (labellers, or forecasters with --task forecast)");
-  cmd->add_option("--erd-names", f.erd_names, "Their method names, comma-separated (default ERD, ERD-2, ...)");
+                  "Video ERDs of erd video-train, comma-separated (labellers, or forecasters with "
+                  "--task forecast)");
+  cmd->add_option("--erd-names", f.erd_names,
+                  "Their method names, comma-separated (default ERD, ERD-2, ...)");
   cmd->add_option("--confusions", f.confusions,
-                  "With --model and --erd: a PNG of frames where the (first) ERD fixes the PF's left/right confusions");
+                  "With --model and --erd: a PNG of frames where the (first) ERD fixes the PF's "
+                  "left/right confusions");
   cmd->add_option("--actions", f.actions, "Test actions, or all")->capture_default_str();
   cmd->add_option("--subject", f.subject,
                   "Subject scored: 5 for results; a training subject to tune --viterbi-lambda")
@@ -119,7 +143,9 @@ CLI::App* add_video_eval(CLI::App& app, VideoEvalFlags& f) {
       ->capture_default_str();
   cmd->add_option("--seed", f.seed, "Seed of the looks, rooms and noise of the test crops")
       ->capture_default_str();
-  cmd->add_option("--batch", f.batch, "Crops per forward pass")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--batch", f.batch, "Crops per forward pass")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--results", f.results, "Write NAME.md and NAME.csv into this folder");
   cmd->add_option("--name", f.name, "File stem for --results")->capture_default_str();
   add_render_options(*cmd, f.render);
@@ -130,7 +156,8 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
   const auto data_dir = data::resolve_data_dir(f.data.data);
   const data::H36mDataset dataset(data_dir);
   StderrProgress progress(quiet);
-  const train::VideoData test(dataset, {f.subject}, data::parse_actions(f.actions), f.seed, progress, f.render);
+  const train::VideoData test(dataset, {f.subject}, data::parse_actions(f.actions), f.seed,
+                              progress, f.render);
   const bool forecast = f.task == "forecast";
   constexpr Index kAhead = 10;  // 400 ms at 25 fps
   std::optional<train::PoseFile> pf;
@@ -146,16 +173,17 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
     Tally fixes, adds;
   };
   std::vector<ErdRun> erds;
-  const std::vector<std::string> erd_paths = split_commas(f.erd), erd_names = split_commas(f.erd_names);
-  ERD_CHECK(erd_names.empty() || erd_names.size() == erd_paths.size(), ErrorKind::kInvalidArgument, "--erd-names: ",
-            erd_names.size(), " names for ", erd_paths.size(), " --erd files");
+  const std::vector<std::string> erd_paths = split_commas(f.erd),
+                                 erd_names = split_commas(f.erd_names);
+  ERD_CHECK(erd_names.empty() || erd_names.size() == erd_paths.size(), ErrorKind::kInvalidArgument,
+            "--erd-names: ", erd_names.size(), " names for ", erd_paths.size(), " --erd files");
   for (std::size_t e = 0; e < erd_paths.size(); ++e) {
     ErdRun run;
     run.path = erd_paths[e];
     run.name = !erd_names.empty() ? erd_names[e] : e == 0 ? "ERD" : "ERD-" + std::to_string(e + 1);
     run.file = train::load_video_erd(run.path);
-    ERD_CHECK(run.file.ahead == (forecast ? kAhead : 0), ErrorKind::kInvalidArgument, run.path, " predicts ",
-              run.file.ahead, " frames ahead; --task ", f.task, " needs a ",
+    ERD_CHECK(run.file.ahead == (forecast ? kAhead : 0), ErrorKind::kInvalidArgument, run.path,
+              " predicts ", run.file.ahead, " frames ahead; --task ", f.task, " needs a ",
               forecast ? "forecaster (10)" : "labeller (0)");
     erds.push_back(std::move(run));
   }
@@ -164,8 +192,9 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
   const Index S = pf ? pf->model->fine().config().input : erd ? first_erd->config().input : 128;
   const Index G = pf ? pf->model->grid() : erd ? first_erd->grid() : 12;
   for (const ErdRun& r : erds)
-    ERD_CHECK(r.file.model->config().input == S && r.file.model->grid() == G, ErrorKind::kInvalidArgument, r.path,
-              " reads ", r.file.model->config().input, " px crops, not ", S, " px as the others");
+    ERD_CHECK(r.file.model->config().input == S && r.file.model->grid() == G,
+              ErrorKind::kInvalidArgument, r.path, " reads ", r.file.model->config().input,
+              " px crops, not ", S, " px as the others");
   struct Clip {
     Index sequence, start;
     int camera;
@@ -183,7 +212,8 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
   eval::LeftRightCounts pf_confused, viterbi_confused;
   const Index K = video::kVideoJointCount, L = f.clip, GG = G * G;
   const bool images = pf || erd;
-  std::vector<float> fine(images ? static_cast<std::size_t>(L * 3 * S * S) : 0), coarse(fine.size() / 4);
+  std::vector<float> fine(images ? static_cast<std::size_t>(L * 3 * S * S) : 0),
+      coarse(fine.size() / 4);
   std::vector<float> pf_maps(static_cast<std::size_t>(L * K * GG));
   for (ErdRun& r : erds) {
     r.maps.resize(pf_maps.size());
@@ -200,8 +230,8 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
   for (std::size_t i = 0; i < clips.size(); ++i) {
     const Clip& clip = clips[i];
     // Each clip is one unit of the paired bootstrap.
-    for (eval::MethodScore* m : {&pf_acc, &viterbi_acc, &oracle_acc, &nm_exact_acc, &cv_exact_acc, &of_acc,
-                                 &of_continuous_acc, &of_exact_acc})
+    for (eval::MethodScore* m : {&pf_acc, &viterbi_acc, &oracle_acc, &nm_exact_acc, &cv_exact_acc,
+                                 &of_acc, &of_continuous_acc, &of_exact_acc})
       m->next_clip();
     for (ErdRun& r : erds) r.score.next_clip();
     core::parallel_for(L, [&](Index b) {
@@ -219,7 +249,9 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
       }
     }
     // The ERD reads the clip causally from its first frame (state reset per clip, B = 1).
-    for (ErdRun& r : erds) std::copy_n(r.file.model->forward(fine.data(), coarse.data(), L, 1), L * K * GG, r.maps.begin());
+    for (ErdRun& r : erds)
+      std::copy_n(r.file.model->forward(fine.data(), coarse.data(), L, 1), L * K * GG,
+                  r.maps.begin());
     if (pf && forecast) {
       // OF (docs/spec/video.md 7.2): the flow at the PF's detection between frame t and frame t - 1
       // rendered in t's window, extrapolated 10 frames; and the same with the exact motion of
@@ -230,14 +262,15 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
         std::vector<float> before(static_cast<std::size_t>(3 * S * S));
         train::RenderSpec spec{S, 0.0, G};
         spec.box = now.box;
-        const train::VideoSample prev =
-            test.render(clip.sequence, clip.camera, clip.start + t - 1, spec, before.data(), nullptr, nullptr);
+        const train::VideoSample prev = test.render(clip.sequence, clip.camera, clip.start + t - 1,
+                                                    spec, before.data(), nullptr, nullptr);
         const baselines::FlowField flow(fine.data() + t * 3 * S * S, before.data(), S);
         const video::PersonBox window = video::crop_of(now.box);
         const double scale = static_cast<double>(S) / window.side;  // crop px per image px
         for (Index k = 0; k < K; ++k) {
           const auto kk = static_cast<std::size_t>(k), at = static_cast<std::size_t>(t * K + k);
-          const Eigen::Vector2d x = video::map_argmax(pf_maps.data() + (t * K + k) * GG, G, now.box);
+          const Eigen::Vector2d x =
+              video::map_argmax(pf_maps.data() + (t * K + k) * GG, G, now.box);
           const Eigen::Vector2d v =
               flow.velocity_at((x - Eigen::Vector2d(window.x0, window.y0)) * scale) / scale;
           of_at[at] = x + static_cast<double>(kAhead) * v;
@@ -249,30 +282,33 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
       for (Index k = 0; k < K; ++k) {
         for (Index t = 0; t < L; ++t)
           std::copy_n(pf_maps.begin() + (t * K + k) * GG, GG, joint_maps.begin() + t * GG);
-        paths[static_cast<std::size_t>(k)] = baselines::viterbi_cells(joint_maps.data(), L, G, f.viterbi_lambda);
+        paths[static_cast<std::size_t>(k)] =
+            baselines::viterbi_cells(joint_maps.data(), L, G, f.viterbi_lambda);
       }
     }
     for (Index t = 0; t < L; ++t) {
       const train::VideoSample& now = samples[static_cast<std::size_t>(t)];
       // Forecasting scores frame t + 10 on the grid of the box at t.
       const train::VideoSample scored =
-          forecast ? test.render(clip.sequence, clip.camera, clip.start + t + kAhead, {S, 0.0, G}, nullptr, nullptr,
-                                 nullptr)
+          forecast ? test.render(clip.sequence, clip.camera, clip.start + t + kAhead, {S, 0.0, G},
+                                 nullptr, nullptr, nullptr)
                    : now;
       for (Index k = 0; k < K; ++k) {
         const auto kk = static_cast<std::size_t>(k);
         const Eigen::Vector2d truth = scored.joints[kk];
         oracle_acc.add(k, video::cell_centre(truth, now.box, G), truth, scored.normaliser);
         if (pf) pf_at[kk] = video::map_argmax(pf_maps.data() + (t * K + k) * GG, G, now.box);
-        if (pf && !forecast) viterbi_at[kk] = video::cell_pixel(paths[kk][static_cast<std::size_t>(t)], G, now.box);
-        for (ErdRun& r : erds) r.at[kk] = video::map_argmax(r.maps.data() + (t * K + k) * GG, G, now.box);
+        if (pf && !forecast)
+          viterbi_at[kk] = video::cell_pixel(paths[kk][static_cast<std::size_t>(t)], G, now.box);
+        for (ErdRun& r : erds)
+          r.at[kk] = video::map_argmax(r.maps.data() + (t * K + k) * GG, G, now.box);
         if (pf) pf_acc.add(k, pf_at[kk], truth, scored.normaliser);
         if (pf && !forecast) viterbi_acc.add(k, viterbi_at[kk], truth, scored.normaliser);
         for (ErdRun& r : erds) r.score.add(k, r.at[kk], truth, scored.normaliser);
       }
       if (forecast) {
-        const train::VideoSample before =
-            test.render(clip.sequence, clip.camera, clip.start + t - 1, {S, 0.0, G}, nullptr, nullptr, nullptr);
+        const train::VideoSample before = test.render(
+            clip.sequence, clip.camera, clip.start + t - 1, {S, 0.0, G}, nullptr, nullptr, nullptr);
         for (Index k = 0; k < K; ++k) {
           const auto kk = static_cast<std::size_t>(k);
           nm_exact_acc.add(k, now.joints[kk], scored.joints[kk], scored.normaliser);
@@ -283,14 +319,16 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
             of_exact_acc.add(k, of_exact_at[static_cast<std::size_t>(t * K + k)], scored.joints[kk],
                              scored.normaliser);
           }
-          cv_exact_acc.add(k,
-                           now.joints[kk] + static_cast<double>(kAhead) * (now.joints[kk] - before.joints[kk]),
-                           scored.joints[kk], scored.normaliser);
+          cv_exact_acc.add(
+              k,
+              now.joints[kk] + static_cast<double>(kAhead) * (now.joints[kk] - before.joints[kk]),
+              scored.joints[kk], scored.normaliser);
         }
       }
       Index fixed_here = 0;
       for (Index k = 0; k < K; ++k)
-        fixed_here += pf && erd && confused(pf_at, scored, k) && correct(erds.front().at, scored, k) ? 1 : 0;
+        fixed_here +=
+            pf && erd && confused(pf_at, scored, k) && correct(erds.front().at, scored, k) ? 1 : 0;
       // One example per clip, of a frame where the ERD fixes at least two of the PF's confusions.
       if (!f.confusions.empty() && !forecast && fixed_here >= 2 && examples.size() < 6 &&
           (example_clips.empty() || example_clips.back() != i)) {
@@ -342,10 +380,11 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
   for (const auto& [name, score] : methods) {
     for (const eval::JointGroup& g : eval::video_joint_groups()) {
       const std::vector<double> c = score->pck.curve(radii, g.slots);
-      md.rows.push_back({name, g.name, io::format_fixed(100 * c[10], 1), io::format_fixed(100 * c[20], 1),
-                         io::format_fixed(100 * c[30], 1)});
+      md.rows.push_back({name, g.name, io::format_fixed(100 * c[10], 1),
+                         io::format_fixed(100 * c[20], 1), io::format_fixed(100 * c[30], 1)});
       for (std::size_t r = 0; r < radii.size(); ++r)
-        csv.rows.push_back({name, g.name, io::format_fixed(radii[r], 2), io::format_fixed(c[r], 5)});
+        csv.rows.push_back(
+            {name, g.name, io::format_fixed(radii[r], 2), io::format_fixed(c[r], 5)});
     }
   }
   std::string text = std::string(forecast ? "# Video forecasting (400 ms)" : "# Video labelling") +
@@ -354,11 +393,15 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
           " sequences x 4 cameras, clips of " + std::to_string(L) + " frames at 25 fps every " +
           std::to_string(f.clip_every) + " frames, seed " + std::to_string(f.seed) +
           (f.render.is_default() ? std::string() : ", rendering: " + f.render.describe()) +
-          (forecast ? std::string("; scored 10 frames (400 ms) after each frame, on the grid of the box of the frame seen; "
-                                "OF: Farneback flow at the PF's detection from the frame before, times 10, snapped "
-                                "to the cell (OF) or not (OF-continuous); OF-exact-flow: the same with the joint's "
-                                "exact motion")
-                    : "; VITERBI lambda " + io::format_fixed(f.viterbi_lambda, 3) + " per cell over each clip") +
+          (forecast ? std::string("; scored 10 frames (400 ms) after each frame, on the grid of "
+                                  "the box of the frame seen; "
+                                  "OF: Farneback flow at the PF's detection from the frame before, "
+                                  "times 10, snapped "
+                                  "to the cell (OF) or not (OF-continuous); OF-exact-flow: the "
+                                  "same with the joint's "
+                                  "exact motion")
+                    : "; VITERBI lambda " + io::format_fixed(f.viterbi_lambda, 3) +
+                          " per cell over each clip") +
           "); radius normalised by the left-hip to right-shoulder distance; the predicted location "
           "is the centre of the highest cell of the 12 x 12 map; the Oracle scores the true cell's "
           "centre (the grid's bound).\n\n" +
@@ -370,8 +413,8 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
                   "confused / (correct + confused), %"},
                  {}};
     const auto row = [&](const std::string& name, const eval::LeftRightCounts& c) {
-      lr.rows.push_back({name, std::to_string(c.correct), std::to_string(c.confused), std::to_string(c.neither),
-                         io::format_fixed(100.0 * c.confused_share(), 2),
+      lr.rows.push_back({name, std::to_string(c.correct), std::to_string(c.confused),
+                         std::to_string(c.neither), io::format_fixed(100.0 * c.confused_share(), 2),
                          io::format_fixed(100.0 * c.conditional_rate(), 2)});
     };
     row("PF", pf_confused);
@@ -379,21 +422,28 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
     for (const ErdRun& r : erds) row(r.name, r.left_right);
     io::Table changes{{"change against the PF", "limb joints", "%"}, {}};
     for (const ErdRun& r : erds) {
-      for (const auto& [what, t] : {std::pair<std::string, const Tally*>{"PF confused, " + r.name + " right", &r.fixes},
-                                    {r.name + " confused, PF right", &r.adds}}) {
-        changes.rows.push_back({what, std::to_string(t->hits),
-                                io::format_fixed(100.0 * static_cast<double>(t->hits) /
-                                                     static_cast<double>(std::max<Index>(1, t->limb_joints)),
-                                                 2)});
+      for (const auto& [what, t] :
+           {std::pair<std::string, const Tally*>{"PF confused, " + r.name + " right", &r.fixes},
+            {r.name + " confused, PF right", &r.adds}}) {
+        changes.rows.push_back(
+            {what, std::to_string(t->hits),
+             io::format_fixed(100.0 * static_cast<double>(t->hits) /
+                                  static_cast<double>(std::max<Index>(1, t->limb_joints)),
+                              2)});
       }
     }
-    text += "\nLeft/right confusions (Figure 5): a limb joint (shoulder, elbow, wrist, hip, knee, ankle) is "
-            "correct within 0.2 of its own truth, confused within 0.2 of the other side's same joint and not "
-            "of its own, else on neither limb; " +
-            std::to_string(pf_confused.total()) +
-            " limb joints scored. A method can lower the share of confused limb joints by landing on neither "
-            "limb more often; the last column, the wrong side's share among the joints on a limb, it cannot.\n\n" +
-            io::to_markdown(lr) + "\n" + io::to_markdown(changes);
+    text +=
+        "\nLeft/right confusions (Figure 5): a limb joint (shoulder, elbow, wrist, hip, knee, "
+        "ankle) is "
+        "correct within 0.2 of its own truth, confused within 0.2 of the other side's same joint "
+        "and not "
+        "of its own, else on neither limb; " +
+        std::to_string(pf_confused.total()) +
+        " limb joints scored. A method can lower the share of confused limb joints by landing on "
+        "neither "
+        "limb more often; the last column, the wrong side's share among the joints on a limb, it "
+        "cannot.\n\n" +
+        io::to_markdown(lr) + "\n" + io::to_markdown(changes);
   }
   // Every ERD against the baselines and against each other (its control), over all joints and the
   // lower limbs: the PCK@0.2 difference with a paired bootstrap over the clips.
@@ -401,31 +451,38 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
     std::vector<std::pair<std::string, const eval::MethodScore*>> others;
     if (pf && !forecast) others = {{"PF", &pf_acc}, {"VITERBI", &viterbi_acc}};
     if (pf && forecast) others = {{"NM", &pf_acc}, {"OF", &of_acc}};
-    io::Table diff{{"difference", "joints", "PCK@0.2 (points)", "95 % interval", "share of draws <= 0"}, {}};
+    io::Table diff{
+        {"difference", "joints", "PCK@0.2 (points)", "95 % interval", "share of draws <= 0"}, {}};
     for (std::size_t e = 0; e < erds.size(); ++e) {
       std::vector<std::pair<std::string, const eval::MethodScore*>> against = others;
       for (std::size_t o = 0; o < erds.size(); ++o)
         if (o != e) against.push_back({erds[o].name, &erds[o].score});
       for (const auto& [name, score] : against) {
         for (const char* group : {"all", "lower limbs"}) {
-          const eval::BootstrapInterval b = eval::paired_bootstrap(
-              erds[e].score.clips, score->clips, eval::video_joint_group(group), kBootstrapDraws, f.seed);
-          diff.rows.push_back({erds[e].name + " - " + name, group, io::format_fixed(100.0 * b.difference, 1),
-                               io::format_fixed(100.0 * b.low, 1) + " to " + io::format_fixed(100.0 * b.high, 1),
-                               io::format_fixed(b.p_not_above, 3)});
+          const eval::BootstrapInterval b =
+              eval::paired_bootstrap(erds[e].score.clips, score->clips,
+                                     eval::video_joint_group(group), kBootstrapDraws, f.seed);
+          diff.rows.push_back(
+              {erds[e].name + " - " + name, group, io::format_fixed(100.0 * b.difference, 1),
+               io::format_fixed(100.0 * b.low, 1) + " to " + io::format_fixed(100.0 * b.high, 1),
+               io::format_fixed(b.p_not_above, 3)});
         }
       }
     }
-    text += "\nDifferences of PCK@0.2 with a paired bootstrap over the " + std::to_string(clips.size()) +
-            " clips (" + std::to_string(kBootstrapDraws) + " draws of the clips with replacement, seed " +
-            std::to_string(f.seed) + "; percentile interval):\n\n" + io::to_markdown(diff);
+    text += "\nDifferences of PCK@0.2 with a paired bootstrap over the " +
+            std::to_string(clips.size()) + " clips (" + std::to_string(kBootstrapDraws) +
+            " draws of the clips with replacement, seed " + std::to_string(f.seed) +
+            "; percentile interval):\n\n" + io::to_markdown(diff);
   }
   std::cout << text;
   if (!f.confusions.empty()) {
-    ERD_CHECK(!examples.empty(), ErrorKind::kInvalidArgument, "--confusions: no frame where the ERD fixes two of "
+    ERD_CHECK(!examples.empty(), ErrorKind::kInvalidArgument,
+              "--confusions: no frame where the ERD fixes two of "
               "the PF's left/right confusions (needs --model, --erd and --task label)");
-    io::Image sheet(examples.front().width(), examples.front().height() * static_cast<Index>(examples.size()));
-    for (std::size_t k = 0; k < examples.size(); ++k) sheet.paste(examples[k], 0, static_cast<Index>(k) * examples[k].height());
+    io::Image sheet(examples.front().width(),
+                    examples.front().height() * static_cast<Index>(examples.size()));
+    for (std::size_t k = 0; k < examples.size(); ++k)
+      sheet.paste(examples[k], 0, static_cast<Index>(k) * examples[k].height());
     io::write_png(f.confusions, sheet);
     if (!quiet) std::cerr << "wrote " << f.confusions << " (" << examples.size() << " examples)\n";
   }

@@ -36,14 +36,14 @@ namespace erd::cli {
 struct VideoEvalFlags {
   DataFlags data;
   std::string task = "label";  // label: frame t; forecast: frame t + 10 (400 ms)
-  std::string model;  // a pose-cnn file (PF, VITERBI, NM)
-  std::string erd;    // video-erd files, comma-separated
-  std::string erd_names;  // their method names, comma-separated
-  std::string confusions;  // a PNG of Figure 5's examples
+  std::string model;           // a pose-cnn file (PF, VITERBI, NM)
+  std::string erd;             // video-erd files, comma-separated
+  std::string erd_names;       // their method names, comma-separated
+  std::string confusions;      // a PNG of Figure 5's examples
   std::string actions = "all";
-  int subject = 5;            // 5 reports; a training subject tunes --viterbi-lambda
-  long long clip = 50;        // consecutive 25 fps frames scored together (VITERBI's horizon)
-  long long clip_every = 500; // 25 fps frames between clip starts
+  int subject = 5;             // 5 reports; a training subject tunes --viterbi-lambda
+  long long clip = 50;         // consecutive 25 fps frames scored together (VITERBI's horizon)
+  long long clip_every = 500;  // 25 fps frames between clip starts
   double viterbi_lambda = 0.5;
   unsigned long long seed = 1;
   long long batch = 32;

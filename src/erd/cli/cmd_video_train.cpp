@@ -8,9 +8,9 @@
 #include <iostream>
 
 #include "erd/cli/cmd_video.h"
-#include "erd/core/comma_list.h"
 #include "erd/cli/progress.h"
 #include "erd/cli/run_log.h"
+#include "erd/core/comma_list.h"
 #include "erd/core/error.h"
 #include "erd/data/h36m.h"
 #include "erd/data/validation_split.h"
@@ -24,34 +24,41 @@ CLI::App* add_video_train(CLI::App& app, VideoTrainFlags& f) {
   CLI::App* cmd = app.add_subcommand(
       "video-train", "Train the video tasks' per-frame detector on crops rendered from the mocap");
   add_data_flags(*cmd, f.data);
-  cmd->add_option("--task", f.task,
-                  "pf: the two-scale per-frame detector; label / forecast: the video ERD labeller / "
-                  "400 ms forecaster")
+  cmd->add_option(
+         "--task", f.task,
+         "pf: the two-scale per-frame detector; label / forecast: the video ERD labeller / "
+         "400 ms forecaster")
       ->check(CLI::IsMember({"pf", "label", "forecast"}))
       ->capture_default_str();
-  cmd->add_option("--init", f.init,
-                  "ERD: what the network starts from: a PF file (its conv1-5 copied), a video-ERD "
-                  "labeller file (all its weights copied; its architecture flags must be repeated), "
-                  "or random")
+  cmd->add_option(
+         "--init", f.init,
+         "ERD: what the network starts from: a PF file (its conv1-5 copied), a video-ERD "
+         "labeller file (all its weights copied; its architecture flags must be repeated), "
+         "or random")
       ->capture_default_str();
-  cmd->add_option("--clips", f.clips, "ERD: clips per step")->check(CLI::Range(1LL, 1000LL))->capture_default_str();
+  cmd->add_option("--clips", f.clips, "ERD: clips per step")
+      ->check(CLI::Range(1LL, 1000LL))
+      ->capture_default_str();
   cmd->add_option("--clip-steps", f.clip_steps, "ERD: 25 fps frames per training clip")
       ->check(CLI::Range(1LL, 1000LL))
       ->capture_default_str();
-  cmd->add_option("--hidden", f.hidden, "ERD: LSTM units (1024 with --reduce 64: 84M input weights)")
+  cmd->add_option("--hidden", f.hidden,
+                  "ERD: LSTM units (1024 with --reduce 64: 84M input weights)")
       ->check(CLI::Range(1LL, 8192LL))
       ->capture_default_str();
   cmd->add_option("--decoder", f.decoder, "ERD: first decoder layer")
       ->check(CLI::Range(1LL, 8192LL))
       ->capture_default_str();
-  cmd->add_option("--test-clips", f.test_clips,
-                  "Subject-5 (the test subject's) clips of --clip-steps frames whose loss is logged every "
-                  "--validate-every in test.csv, reported only, never selecting a model (Figure 3); 0: off")
+  cmd->add_option(
+         "--test-clips", f.test_clips,
+         "Subject-5 (the test subject's) clips of --clip-steps frames whose loss is logged every "
+         "--validate-every in test.csv, reported only, never selecting a model (Figure 3); 0: off")
       ->check(CLI::Range(0LL, 1000LL))
       ->capture_default_str();
-  cmd->add_option("--validate-every", f.validate_every,
-                  "Iterations between scorings of the held-out and test clips; with --holdout-subject "
-                  "a multiple of --checkpoint-every")
+  cmd->add_option(
+         "--validate-every", f.validate_every,
+         "Iterations between scorings of the held-out and test clips; with --holdout-subject "
+         "a multiple of --checkpoint-every")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_option("--validate-on", f.validate_on,
@@ -68,29 +75,34 @@ CLI::App* add_video_train(CLI::App& app, VideoTrainFlags& f) {
                   "without jitter (the PF scores their frames one by one, the same crops)")
       ->check(CLI::Range(1LL, 1000LL))
       ->capture_default_str();
-  cmd->add_flag("--head", f.head,
-               "ERD: add the detector's own conv6 maps to the decoder's, so that the LSTM learns a "
-               "correction of the per-frame maps (ours, not the paper's; default off)");
+  cmd->add_flag(
+      "--head", f.head,
+      "ERD: add the detector's own conv6 maps to the decoder's, so that the LSTM learns a "
+      "correction of the per-frame maps (ours, not the paper's; default off)");
   cmd->add_option("--freeze-encoder", f.freeze_encoder,
                   "ERD: the first N iterations train only the new layers (conv1-5 of both scales "
                   "kept as they are), then everything")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  cmd->add_option("--encoder-lr-scale", f.encoder_lr_scale,
-                  "ERD: the encoder's (conv1-5's) learning rate as a multiple of the new layers' (0: "
-                  "frozen throughout)")
+  cmd->add_option(
+         "--encoder-lr-scale", f.encoder_lr_scale,
+         "ERD: the encoder's (conv1-5's) learning rate as a multiple of the new layers' (0: "
+         "frozen throughout)")
       ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
-  cmd->add_option("--reduce", f.reduce,
-                  "ERD: a learned 1x1 convolution of each scale's CONV5 to this many channels at its "
-                  "full resolution as the LSTM's input, instead of 2x2 max pooling (0: pooling)")
+  cmd->add_option(
+         "--reduce", f.reduce,
+         "ERD: a learned 1x1 convolution of each scale's CONV5 to this many channels at its "
+         "full resolution as the LSTM's input, instead of 2x2 max pooling (0: pooling)")
       ->check(CLI::Range(0LL, 4096LL))
       ->capture_default_str();
-  cmd->add_flag("--no-context", f.no_context,
-                "ERD: reset the LSTM state at every frame instead of every clip: the control without "
-                "temporal context, the same network and recipe (default off)");
-  cmd->add_option("--pool", f.pool,
-                  "ERD: train on this many fixed videos only (the paper's FlicMotion run: 170), 0: all")
+  cmd->add_flag(
+      "--no-context", f.no_context,
+      "ERD: reset the LSTM state at every frame instead of every clip: the control without "
+      "temporal context, the same network and recipe (default off)");
+  cmd->add_option(
+         "--pool", f.pool,
+         "ERD: train on this many fixed videos only (the paper's FlicMotion run: 170), 0: all")
       ->check(CLI::Range(0LL, 1000000LL))
       ->capture_default_str();
   cmd->add_option("--pool-frames", f.pool_frames, "ERD: frames of each --pool video")
@@ -100,7 +112,9 @@ CLI::App* add_video_train(CLI::App& app, VideoTrainFlags& f) {
   cmd->add_option("--out", f.out, "Run folder")->capture_default_str();
   cmd->add_flag("--resume", f.resume, "Continue the run in --out from its last checkpoint");
   cmd->add_option("--iterations", f.iterations, "Adam steps")->capture_default_str();
-  cmd->add_option("--batch", f.batch, "PF: crops per step")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--batch", f.batch, "PF: crops per step")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--lr", f.lr, "Adam learning rate")->capture_default_str();
   cmd->add_option("--lr-drops", f.lr_drops, "ITERATION:FACTOR,...")->capture_default_str();
   cmd->add_option("--jitter", f.jitter, "Person-box jitter (fraction of its side)")
@@ -126,7 +140,8 @@ nn::StepSchedule schedule_from(double lr, const std::string& drops) {
     const auto colon = item.find(':');
     ERD_CHECK(colon != std::string::npos, ErrorKind::kInvalidArgument,
               "--lr-drops: expected ITERATION:FACTOR, got \"", item, "\"");
-    out.boundaries.emplace_back(std::stoll(item.substr(0, colon)), std::stod(item.substr(colon + 1)));
+    out.boundaries.emplace_back(std::stoll(item.substr(0, colon)),
+                                std::stod(item.substr(colon + 1)));
   }
   return out;
 }
@@ -145,7 +160,9 @@ class VideoHoldoutLog {
     ERD_CHECK(out_.good(), ErrorKind::kIo, path.string(), ": cannot open for writing");
     if (fresh) out_ << kHeader << "\n";
   }
-  bool improves(const train::ClipScore& s) const { return best_iteration_ < 0 || train::better_score(s, best_); }
+  bool improves(const train::ClipScore& s) const {
+    return best_iteration_ < 0 || train::better_score(s, best_);
+  }
   // Logs one validation (its row reaches the disk before this returns).
   void record(long long iteration, const train::ClipScore& s) {
     char row[96];
@@ -207,14 +224,18 @@ struct RunData {
   train::VideoData train;
   Scored scored;
 };
-RunData load_run_data(const VideoTrainFlags& f, std::uint64_t seed, int holdout_subject, long long holdout_clips,
-                      Index steps, Index ahead, Index input, Index grid, ProgressSink& progress) {
+RunData load_run_data(const VideoTrainFlags& f, std::uint64_t seed, int holdout_subject,
+                      long long holdout_clips, Index steps, Index ahead, Index input, Index grid,
+                      ProgressSink& progress) {
   const data::H36mDataset dataset(data::resolve_data_dir(f.data.data));
   const auto actions = data::parse_actions(f.actions);
-  RunData d{train::VideoData(dataset, train::training_subjects(holdout_subject), actions, seed, progress, f.render),
+  RunData d{train::VideoData(dataset, train::training_subjects(holdout_subject), actions, seed,
+                             progress, f.render),
             {}};
-  if (f.test_clips > 0) {  // Figure 3's test loss: fixed clips of the test subject, the same every run
-    const train::VideoData test(dataset, data::standard_split().test, actions, seed, progress, f.render);
+  if (f.test_clips >
+      0) {  // Figure 3's test loss: fixed clips of the test subject, the same every run
+    const train::VideoData test(dataset, data::standard_split().test, actions, seed, progress,
+                                f.render);
     d.scored.test = train::fixed_clips(test, f.test_clips, steps, ahead, input, grid);
   }
   if (holdout_subject > 0) {
@@ -234,8 +255,9 @@ RunData load_run_data(const VideoTrainFlags& f, std::uint64_t seed, int holdout_
 // agree. `resumed_end`: the iterations the resumed run was asked for (it validated there).
 // save(path, iteration, with_state): a checkpoint, or (without the trainer's state) the best.
 template <typename Trainer, typename Save>
-void train_loop(Trainer& trainer, const VideoTrainFlags& f, const std::filesystem::path& out, const Scored& scored,
-                std::optional<long long> resumed_end, Index frames_per_step, bool quiet, const Save& save) {
+void train_loop(Trainer& trainer, const VideoTrainFlags& f, const std::filesystem::path& out,
+                const Scored& scored, std::optional<long long> resumed_end, Index frames_per_step,
+                bool quiet, const Save& save) {
   const bool resume = resumed_end.has_value();
   for (const char* name : {"log.csv", "test.csv", "holdout.csv"})
     if (resume) trim_log(out / name, trainer.iteration());
@@ -252,7 +274,8 @@ void train_loop(Trainer& trainer, const VideoTrainFlags& f, const std::filesyste
   const auto validate_test = [&](long long it) {
     const double loss = trainer.score(*scored.test).loss;
     test_log << it << "," << loss << "\n" << std::flush;
-    if (!quiet) std::cerr << "test subject 5 loss at " << it << ": " << loss << " (reported only)\n";
+    if (!quiet)
+      std::cerr << "test subject 5 loss at " << it << ": " << loss << " (reported only)\n";
   };
   const auto validate_holdout = [&](long long it) {
     const train::ClipScore s = trainer.score(*scored.holdout);
@@ -260,10 +283,11 @@ void train_loop(Trainer& trainer, const VideoTrainFlags& f, const std::filesyste
     holdout->record(it, s);
     if (!quiet) {
       char line[200];
-      std::snprintf(line, sizeof line,
-                    "held-out subject %d at %lld: loss %.4g, PCK@0.2 %.2f %%; best %.2f %% at %lld\n",
-                    scored.holdout_subject, it, s.loss, 100.0 * s.pck, 100.0 * holdout->best().pck,
-                    holdout->best_iteration());
+      std::snprintf(
+          line, sizeof line,
+          "held-out subject %d at %lld: loss %.4g, PCK@0.2 %.2f %%; best %.2f %% at %lld\n",
+          scored.holdout_subject, it, s.loss, 100.0 * s.pck, 100.0 * holdout->best().pck,
+          holdout->best_iteration());
       std::cerr << line;
     }
   };
@@ -276,13 +300,16 @@ void train_loop(Trainer& trainer, const VideoTrainFlags& f, const std::filesyste
   progress.begin("iterations", total);
   while (!trainer.done()) {
     const auto r = trainer.step();
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    log << r.iteration << "," << r.loss << "," << r.grad_norm << "," << r.lr << "," << elapsed << "\n";
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    log << r.iteration << "," << r.loss << "," << r.grad_norm << "," << r.lr << "," << elapsed
+        << "\n";
     progress.advance(r.iteration);
     if (!quiet && r.iteration % 50 == 0) {
       char line[160];
-      std::snprintf(line, sizeof line, "iter %lld/%lld  loss %.4g  |g| %.3g  %.2f crops/s\n", r.iteration, total,
-                    r.loss, r.grad_norm, static_cast<double>((r.iteration - first) * frames_per_step) / elapsed);
+      std::snprintf(line, sizeof line, "iter %lld/%lld  loss %.4g  |g| %.3g  %.2f crops/s\n",
+                    r.iteration, total, r.loss, r.grad_norm,
+                    static_cast<double>((r.iteration - first) * frames_per_step) / elapsed);
       std::cerr << line;
     }
     const bool validation = r.iteration % f.validate_every == 0 || trainer.done();
@@ -311,7 +338,8 @@ std::string provenance_json(const VideoTrainFlags& f, std::uint64_t seed, long l
                                {"actions", JsonValue::string(f.actions)},
                                {"init", JsonValue::string(f.init)},
                                {"iteration", JsonValue::integer(iteration)}};
-  if (!f.render.is_default()) members.emplace_back("render", JsonValue::string(f.render.describe()));
+  if (!f.render.is_default())
+    members.emplace_back("render", JsonValue::string(f.render.describe()));
   if (f.holdout_subject > 0) {
     members.emplace_back("holdout_subject", JsonValue::integer(f.holdout_subject));
     members.emplace_back("holdout_clips", JsonValue::integer(f.holdout_clips));
@@ -323,8 +351,10 @@ std::string provenance_json(const VideoTrainFlags& f, std::uint64_t seed, long l
                             : data::ValidationSplit{};
   members.emplace_back("validated_on", JsonValue::string(validated.spec()));
   if (f.task != "pf") {
-    if (f.freeze_encoder > 0) members.emplace_back("freeze_encoder", JsonValue::integer(f.freeze_encoder));
-    if (f.encoder_lr_scale != 1.0) members.emplace_back("encoder_lr_scale", JsonValue::number(f.encoder_lr_scale));
+    if (f.freeze_encoder > 0)
+      members.emplace_back("freeze_encoder", JsonValue::integer(f.freeze_encoder));
+    if (f.encoder_lr_scale != 1.0)
+      members.emplace_back("encoder_lr_scale", JsonValue::number(f.encoder_lr_scale));
     if (f.reduce > 0) members.emplace_back("reduce", JsonValue::integer(f.reduce));
     if (f.no_context) members.emplace_back("no_context", JsonValue::boolean(true));
   }
@@ -339,8 +369,9 @@ void check_resumed_rendering(const VideoTrainFlags& f, const std::string& proven
     const io::JsonValue p = io::parse_json(provenance, file.string());
     if (const io::JsonValue* r = p.find("render")) recorded = r->as_string();
   }
-  ERD_CHECK(recorded == f.render.describe(), ErrorKind::kInvalidArgument, "--resume: ", file.string(),
-            " was rendered with \"", recorded, "\", the flags ask for \"", f.render.describe(), "\"");
+  ERD_CHECK(recorded == f.render.describe(), ErrorKind::kInvalidArgument,
+            "--resume: ", file.string(), " was rendered with \"", recorded,
+            "\", the flags ask for \"", f.render.describe(), "\"");
 }
 
 // A resumed run also keeps its held-out subject and its recipe options: each flag must ask
@@ -351,13 +382,15 @@ struct KeptFlag {
 };
 void check_kept_flags(const std::vector<KeptFlag>& kept, const std::filesystem::path& file) {
   for (const KeptFlag& k : kept)
-    ERD_CHECK(k.recorded == k.asked, ErrorKind::kInvalidArgument, "--resume: ", file.string(), " was trained with ",
-              k.flag, " ", k.recorded, ", the flags ask for ", k.asked);
+    ERD_CHECK(k.recorded == k.asked, ErrorKind::kInvalidArgument, "--resume: ", file.string(),
+              " was trained with ", k.flag, " ", k.recorded, ", the flags ask for ", k.asked);
 }
-std::vector<KeptFlag> kept_holdout(int recorded_subject, Index recorded_clips, const VideoTrainFlags& f) {
-  return {{"--holdout-subject", std::to_string(recorded_subject), std::to_string(f.holdout_subject)},
-          {"--holdout-clips", std::to_string(recorded_clips),
-           std::to_string(f.holdout_subject > 0 ? f.holdout_clips : 0)}};
+std::vector<KeptFlag> kept_holdout(int recorded_subject, Index recorded_clips,
+                                   const VideoTrainFlags& f) {
+  return {
+      {"--holdout-subject", std::to_string(recorded_subject), std::to_string(f.holdout_subject)},
+      {"--holdout-clips", std::to_string(recorded_clips),
+       std::to_string(f.holdout_subject > 0 ? f.holdout_clips : 0)}};
 }
 
 int run_pf(const VideoTrainFlags& f, const std::filesystem::path& out, bool quiet) {
@@ -400,15 +433,17 @@ int run_pf(const VideoTrainFlags& f, const std::filesystem::path& out, bool quie
   if (resumed) trainer.restore(resumed->iteration, std::move(resumed->adam));
   std::filesystem::create_directories(out);
   if (!quiet) {
-    std::cerr << "video-train: pf, " << model->params().size() << " parameters, " << d.train.sequences()
-              << " sequences x 4 cameras, batch " << tc.batch << ", " << tc.iterations << " iterations"
+    std::cerr << "video-train: pf, " << model->params().size() << " parameters, "
+              << d.train.sequences() << " sequences x 4 cameras, batch " << tc.batch << ", "
+              << tc.iterations << " iterations"
               << (resumed ? ", resuming at " + std::to_string(trainer.iteration()) : "")
               << (f.render.is_default() ? "" : "; rendering: " + f.render.describe()) << "\n";
   }
   train_loop(trainer, f, out, d.scored, resumed_end, tc.batch, quiet,
              [&](const std::filesystem::path& path, long long it, bool with_state) {
-               train::save_pose_model(path, *model,
-                                      {with_state ? &trainer : nullptr, provenance_json(f, tc.seed, it)});
+               train::save_pose_model(
+                   path, *model,
+                   {with_state ? &trainer : nullptr, provenance_json(f, tc.seed, it)});
              });
   if (!quiet) std::cerr << "video-train: done; " << file.string() << "\n";
   return 0;
@@ -441,8 +476,10 @@ int run_erd(const VideoTrainFlags& f, const std::filesystem::path& out, bool qui
     const train::VideoErdTrainConfig& r = *resumed->train_config;
     const models::VideoErdConfig& m = resumed->model->config();
     std::vector<KeptFlag> kept = kept_holdout(r.holdout_subject, r.holdout_clips, f);
-    kept.push_back({"--freeze-encoder", std::to_string(r.freeze_encoder), std::to_string(f.freeze_encoder)});
-    kept.push_back({"--encoder-lr-scale", flag_value(r.encoder_lr_scale), flag_value(f.encoder_lr_scale)});
+    kept.push_back(
+        {"--freeze-encoder", std::to_string(r.freeze_encoder), std::to_string(f.freeze_encoder)});
+    kept.push_back(
+        {"--encoder-lr-scale", flag_value(r.encoder_lr_scale), flag_value(f.encoder_lr_scale)});
     kept.push_back({"--reduce", std::to_string(m.reduce), std::to_string(f.reduce)});
     kept.push_back({"--no-context", m.no_context ? "on" : "off", f.no_context ? "on" : "off"});
     check_kept_flags(kept, file);
@@ -463,31 +500,35 @@ int run_erd(const VideoTrainFlags& f, const std::filesystem::path& out, bool qui
     tc.init = start.init;
   }
   StderrProgress progress(quiet);
-  const RunData d = load_run_data(f, tc.seed, tc.holdout_subject, tc.holdout_clips, tc.steps, tc.ahead,
-                                  model->config().input, model->grid(), progress);
+  const RunData d = load_run_data(f, tc.seed, tc.holdout_subject, tc.holdout_clips, tc.steps,
+                                  tc.ahead, model->config().input, model->grid(), progress);
   train::VideoErdTrainer trainer(*model, d.train, tc);
   if (resumed) trainer.restore(resumed->iteration, std::move(resumed->adam));
   std::filesystem::create_directories(out);
   if (!quiet) {
     const models::VideoErdConfig& mc = model->config();
-    std::cerr << "video-train: " << f.task << " ERD (from " << tc.init << (mc.head ? ", with the per-frame head" : "")
-              << (mc.reduce > 0 ? ", CONV5 reduced to " + std::to_string(mc.reduce) + " channels" : "")
-              << (mc.no_context ? ", no temporal context" : "") << "), " << model->params().size()
-              << " parameters, " << d.train.sequences() << " sequences x 4 cameras, " << tc.batch << " clips of "
-              << tc.steps << " frames"
-              << (tc.pool > 0 ? " cut from " + std::to_string(tc.pool) + " videos of " +
-                                    std::to_string(tc.pool_frames) + " frames"
-                              : std::string())
-              << ", " << tc.iterations << " iterations"
-              << (tc.freeze_encoder > 0 ? ", encoder frozen for " + std::to_string(tc.freeze_encoder) : "")
-              << (tc.encoder_lr_scale != 1.0 ? ", encoder lr x " + flag_value(tc.encoder_lr_scale) : "")
-              << (resumed ? ", resuming at " + std::to_string(trainer.iteration()) : "")
-              << (f.render.is_default() ? "" : "; rendering: " + f.render.describe()) << "\n";
+    std::cerr
+        << "video-train: " << f.task << " ERD (from " << tc.init
+        << (mc.head ? ", with the per-frame head" : "")
+        << (mc.reduce > 0 ? ", CONV5 reduced to " + std::to_string(mc.reduce) + " channels" : "")
+        << (mc.no_context ? ", no temporal context" : "") << "), " << model->params().size()
+        << " parameters, " << d.train.sequences() << " sequences x 4 cameras, " << tc.batch
+        << " clips of " << tc.steps << " frames"
+        << (tc.pool > 0 ? " cut from " + std::to_string(tc.pool) + " videos of " +
+                              std::to_string(tc.pool_frames) + " frames"
+                        : std::string())
+        << ", " << tc.iterations << " iterations"
+        << (tc.freeze_encoder > 0 ? ", encoder frozen for " + std::to_string(tc.freeze_encoder)
+                                  : "")
+        << (tc.encoder_lr_scale != 1.0 ? ", encoder lr x " + flag_value(tc.encoder_lr_scale) : "")
+        << (resumed ? ", resuming at " + std::to_string(trainer.iteration()) : "")
+        << (f.render.is_default() ? "" : "; rendering: " + f.render.describe()) << "\n";
   }
   train_loop(trainer, f, out, d.scored, resumed_end, tc.batch * tc.steps, quiet,
              [&](const std::filesystem::path& path, long long it, bool with_state) {
-               train::save_video_erd(path, *model,
-                                     {with_state ? &trainer : nullptr, tc.ahead, provenance_json(f, tc.seed, it)});
+               train::save_video_erd(
+                   path, *model,
+                   {with_state ? &trainer : nullptr, tc.ahead, provenance_json(f, tc.seed, it)});
              });
   if (!quiet) std::cerr << "video-train: done; " << file.string() << "\n";
   return 0;
@@ -501,15 +542,17 @@ namespace {
 // read: holdout_subject (0: none) and test_clips (docs/spec/validation.md).
 VideoTrainFlags resolve_validation(const VideoTrainFlags& given) {
   VideoTrainFlags f = given;
-  ERD_CHECK(given.validate_on.empty() || given.holdout_subject == 0, ErrorKind::kInvalidArgument,
-            "--validate-on and --holdout-subject: one validation choice at a time (--holdout-subject "
-            "S is --validate-on subject:S)");
+  ERD_CHECK(
+      given.validate_on.empty() || given.holdout_subject == 0, ErrorKind::kInvalidArgument,
+      "--validate-on and --holdout-subject: one validation choice at a time (--holdout-subject "
+      "S is --validate-on subject:S)");
   if (given.holdout_subject > 0) return f;
   const data::ValidationSplit v = given.validate_on.empty()
                                       ? data::default_validation_split()
                                       : data::parse_validation_split(given.validate_on);
   ERD_CHECK(v.kind != data::ValidationKind::kTails, ErrorKind::kInvalidArgument, "--validate-on ",
-            given.validate_on, ": video-train holds out subjects, not tails (its clips are drawn "
+            given.validate_on,
+            ": video-train holds out subjects, not tails (its clips are drawn "
             "from whole sequences); subject:S, test or none");
   if (v.kind == data::ValidationKind::kSubject) f.holdout_subject = v.subject;
   if (v.kind == data::ValidationKind::kTest && f.test_clips == 0) f.test_clips = f.holdout_clips;
@@ -527,15 +570,17 @@ int run_video_train(const VideoTrainFlags& given, bool quiet) {
   ERD_CHECK(!f.resume || fs::exists(file), ErrorKind::kInvalidArgument, "--resume: ", file.string(),
             " does not exist");
   if (f.task == "pf") {
-    for (const auto& [flag, set] : {std::pair{"--freeze-encoder", f.freeze_encoder > 0},
-                                    std::pair{"--encoder-lr-scale", f.encoder_lr_scale != 1.0},
-                                    std::pair{"--reduce", f.reduce > 0}, std::pair{"--no-context", f.no_context}})
-      ERD_CHECK(!set, ErrorKind::kInvalidArgument, flag, " is for --task label or forecast (the video ERD), not pf");
+    for (const auto& [flag, set] :
+         {std::pair{"--freeze-encoder", f.freeze_encoder > 0},
+          std::pair{"--encoder-lr-scale", f.encoder_lr_scale != 1.0},
+          std::pair{"--reduce", f.reduce > 0}, std::pair{"--no-context", f.no_context}})
+      ERD_CHECK(!set, ErrorKind::kInvalidArgument, flag,
+                " is for --task label or forecast (the video ERD), not pf");
   }
   // best.safetensors is written only where a checkpoint is, so that a resumed run can always
   // redo the last validation from its checkpoint (see train_loop).
-  ERD_CHECK(f.holdout_subject == 0 || f.validate_every % f.checkpoint_every == 0, ErrorKind::kInvalidArgument,
-            "--validate-on subject:", f.holdout_subject,
+  ERD_CHECK(f.holdout_subject == 0 || f.validate_every % f.checkpoint_every == 0,
+            ErrorKind::kInvalidArgument, "--validate-on subject:", f.holdout_subject,
             " needs --validate-every to be a multiple of --checkpoint-every (now ",
             f.validate_every, " and ", f.checkpoint_every, ")");
   return f.task == "pf" ? run_pf(f, out, quiet) : run_erd(f, out, quiet);

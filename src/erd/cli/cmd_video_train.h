@@ -42,8 +42,8 @@ struct VideoTrainFlags {
   long long clip_steps = 25;
   long long hidden = 256;
   long long decoder = 512;
-  bool head = false;  // the PF's conv6 maps added to the decoder's (ours)
-  long long test_clips = 0;  // the test subject's loss, reported only (0: off)
+  bool head = false;               // the PF's conv6 maps added to the decoder's (ours)
+  long long test_clips = 0;        // the test subject's loss, reported only (0: off)
   long long validate_every = 250;  // = --checkpoint-every: validations fall on checkpoints
   long long pool = 0;  // the small-data run: training clips cut from this many fixed videos
   long long pool_frames = 50;

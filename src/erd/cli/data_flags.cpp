@@ -21,8 +21,8 @@ void add_data_flags(CLI::App& app, DataFlags& flags) {
 }
 
 void add_report_output_flags(CLI::App& cmd, std::string& format, int& decimals,
-                             std::optional<std::string>& out,
-                             std::optional<std::string>& results, std::string& name) {
+                             std::optional<std::string>& out, std::optional<std::string>& results,
+                             std::string& name) {
   cmd.add_option("--format", format, "Output on stdout: md, csv or json")
       ->check(CLI::IsMember({"md", "csv", "json"}))
       ->capture_default_str();

@@ -20,8 +20,8 @@ void add_data_flags(CLI::App& app, DataFlags& flags);
 // The flags of how a scoring command (erd eval, erd score) writes its report: --format,
 // --decimals, --out, --results, --name.
 void add_report_output_flags(CLI::App& cmd, std::string& format, int& decimals,
-                             std::optional<std::string>& out,
-                             std::optional<std::string>& results, std::string& name);
+                             std::optional<std::string>& out, std::optional<std::string>& results,
+                             std::string& name);
 
 // Set by main before dispatch.
 void set_command_line(int argc, char** argv);

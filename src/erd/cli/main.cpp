@@ -95,9 +95,9 @@ int main(int argc, char** argv) {
   CLI::App* video_eval_cmd = erd::cli::add_video_eval(app, video_eval);
   CLI::App* windows_cmd = erd::cli::add_windows(app, windows);
   CLI::App* score_cmd = erd::cli::add_score(app, score);
-  for (CLI::App* sub : {info_cmd, eval_cmd, train_cmd, predict_cmd, generate_cmd, export_cmd,
-                        render_cmd, bench_cmd, dataset_cmd, video_render_cmd, video_train_cmd, video_eval_cmd,
-                        windows_cmd, score_cmd}) {
+  for (CLI::App* sub :
+       {info_cmd, eval_cmd, train_cmd, predict_cmd, generate_cmd, export_cmd, render_cmd, bench_cmd,
+        dataset_cmd, video_render_cmd, video_train_cmd, video_eval_cmd, windows_cmd, score_cmd}) {
     sub->fallthrough();
   }
 

@@ -47,8 +47,7 @@ Prefix load_prefix(const PrefixFlags& f, Index future_frames, double fps) {
     ERD_CHECK(m.frames.rows() >= f.observe, ErrorKind::kInvalidArgument, *f.input, ": ",
               m.frames.rows(), " frames at ", fps, " fps, fewer than --observe ", f.observe);
     Prefix p{m.frames.slice_rows(m.frames.rows() - f.observe, f.observe), std::nullopt,
-             "the last " + std::to_string(f.observe) + " frames of " + *f.input, std::nullopt,
-             fps};
+             "the last " + std::to_string(f.observe) + " frames of " + *f.input, std::nullopt, fps};
     p.skeleton.emplace(std::move(m.skeleton));
     return p;
   }

@@ -24,8 +24,8 @@ void trim_log(const std::filesystem::path& path, long long last) {
     const std::string_view line(text.data() + pos, nl - pos);
     long long first = 0;
     const auto [end, ec] = std::from_chars(line.data(), line.data() + line.size(), first);
-    if (header || (ec == std::errc() && end < line.data() + line.size() && *end == ',' &&
-                   first <= last))
+    if (header ||
+        (ec == std::errc() && end < line.data() + line.size() && *end == ',' && first <= last))
       kept.append(line).push_back('\n');
     header = false;
     pos = nl + 1;

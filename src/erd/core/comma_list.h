@@ -4,8 +4,8 @@
 // dropped; and names joined for a message ("walking, eating, smoking").
 #pragma once
 
-#include <string_view>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace erd {

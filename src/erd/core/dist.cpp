@@ -32,7 +32,8 @@ void allreduce_chunks(std::span<T> values, MPI_Datatype type) {
   constexpr std::size_t kChunk = std::numeric_limits<int>::max() / 2;
   for (std::size_t off = 0; off < values.size(); off += kChunk) {
     const auto n = static_cast<int>(std::min(kChunk, values.size() - off));
-    const int rc = MPI_Allreduce(MPI_IN_PLACE, values.data() + off, n, type, MPI_SUM, MPI_COMM_WORLD);
+    const int rc =
+        MPI_Allreduce(MPI_IN_PLACE, values.data() + off, n, type, MPI_SUM, MPI_COMM_WORLD);
     ERD_CHECK(rc == MPI_SUCCESS, ErrorKind::kIo, "MPI_Allreduce failed with code ", rc);
   }
 }

@@ -21,9 +21,9 @@ class Rng {
   explicit Rng(std::uint64_t seed, std::uint64_t stream = 0);
 
   std::uint32_t next32();
-  double uniform();                    // [0, 1), 53 random bits
+  double uniform();  // [0, 1), 53 random bits
   double uniform(double lo, double hi);
-  double normal();                     // standard normal (Box-Muller)
+  double normal();                       // standard normal (Box-Muller)
   std::uint64_t below(std::uint64_t n);  // uniform integer in [0, n), unbiased
 
   // A generator for one purpose, determined by this generator's seed and the name only.

@@ -9,9 +9,9 @@
 #include <bit>
 #include <charconv>
 #include <cmath>
-#include <limits>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <memory>
 
 #include <sys/mman.h>
@@ -183,8 +183,7 @@ Frames parse_expmap_text(std::string_view text, std::string_view source_name, In
   // Trailing blank lines (and a final newline) are not frames.
   while (end > p && (end[-1] == '\n' || end[-1] == '\r' || is_blank(end[-1]))) --end;
   // Whether the last line had its line break (a file cut off mid-line has none).
-  const bool last_terminated =
-      end < text.data() + text.size() && (*end == '\n' || *end == '\r');
+  const bool last_terminated = end < text.data() + text.size() && (*end == '\n' || *end == '\r');
   ERD_CHECK(end > p, ErrorKind::kParse, source_name, ": empty file, expected lines of ",
             cols > 0 ? std::to_string(cols) : std::string("comma-separated"), " values");
   const char* first_nl =
@@ -232,8 +231,8 @@ TextBuffer decompress_zstd(std::string_view raw, std::string_view name, std::siz
             "-byte limit of a motion text");
   // No zstd data expands more than 32768-fold (a 4-byte RLE block holds at most 128 KiB), so
   // a larger announcement is a lie, found before a buffer is sized from it.
-  ERD_CHECK(size == ZSTD_CONTENTSIZE_UNKNOWN || size / 32768 <= raw.size(), ErrorKind::kParse,
-            name, ": the zstd header announces ", size, " bytes, more than ", raw.size(),
+  ERD_CHECK(size == ZSTD_CONTENTSIZE_UNKNOWN || size / 32768 <= raw.size(), ErrorKind::kParse, name,
+            ": the zstd header announces ", size, " bytes, more than ", raw.size(),
             " bytes of zstd data can hold (corrupt or truncated)");
   std::unique_ptr<ZSTD_DCtx, std::size_t (*)(ZSTD_DCtx*)> ctx(ZSTD_createDCtx(), &ZSTD_freeDCtx);
   // The streaming decoder allocates the window the frame header asks for; a window larger

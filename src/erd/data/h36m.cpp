@@ -139,8 +139,10 @@ std::vector<std::size_t> find_duplicates(const std::vector<Motion>& train,
 }
 
 const std::vector<SequenceId>& known_test_duplicates() {
-  static const std::vector<SequenceId> kList = {{6, "posing", 1},   {6, "posing", 2},
-                                                {8, "smoking", 1},  {8, "smoking", 2},
+  static const std::vector<SequenceId> kList = {{6, "posing", 1},
+                                                {6, "posing", 2},
+                                                {8, "smoking", 1},
+                                                {8, "smoking", 2},
                                                 {11, "sittingdown", 2}};
   return kList;
 }

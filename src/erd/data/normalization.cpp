@@ -42,7 +42,8 @@ NormStats compute_norm_stats(std::span<const Frames* const> sequences, double mi
   }
   std::vector<double> sd(static_cast<std::size_t>(dims));
   for (Index d = 0; d < dims; ++d)
-    sd[static_cast<std::size_t>(d)] = std::sqrt(ss[static_cast<std::size_t>(d)] / static_cast<double>(count));
+    sd[static_cast<std::size_t>(d)] =
+        std::sqrt(ss[static_cast<std::size_t>(d)] / static_cast<double>(count));
   return norm_stats_from(std::move(s.mean), sd, min_std);
 }
 
@@ -92,7 +93,8 @@ void RunningMoments::add(const Frames& frames) {
 std::vector<double> RunningMoments::std() const {
   ERD_CHECK(count_ > 0, ErrorKind::kInvalidArgument, "RunningMoments: no frames added");
   std::vector<double> out(m2_.size());
-  for (std::size_t d = 0; d < m2_.size(); ++d) out[d] = std::sqrt(m2_[d] / static_cast<double>(count_));
+  for (std::size_t d = 0; d < m2_.size(); ++d)
+    out[d] = std::sqrt(m2_[d] / static_cast<double>(count_));
   return out;
 }
 

@@ -23,9 +23,8 @@ TrainingSet build_training_set(const H36mDataset& dataset, const TrainingSetSpec
             "training set: holdout_frames must be >= 0, got ", spec.holdout_frames);
   ERD_CHECK(spec.holdout_subject == 0 || spec.holdout_frames == 0, ErrorKind::kInvalidArgument,
             "training set: hold out the tails of every file or a whole subject, not both");
-  ERD_CHECK(spec.holdout_subject == 0 ||
-                std::find(spec.subjects.begin(), spec.subjects.end(), spec.holdout_subject) !=
-                    spec.subjects.end(),
+  ERD_CHECK(spec.holdout_subject == 0 || std::find(spec.subjects.begin(), spec.subjects.end(),
+                                                   spec.holdout_subject) != spec.subjects.end(),
             ErrorKind::kInvalidArgument, "training set: subject ", spec.holdout_subject,
             " is not a training subject");
   if (spec.drop_test_duplicates) {

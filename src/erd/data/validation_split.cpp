@@ -10,10 +10,14 @@ namespace erd::data {
 
 std::string ValidationSplit::spec() const {
   switch (kind) {
-    case ValidationKind::kTails: return "tails:" + std::to_string(tail_frames);
-    case ValidationKind::kSubject: return "subject:" + std::to_string(subject);
-    case ValidationKind::kTest: return "test";
-    case ValidationKind::kNone: break;
+    case ValidationKind::kTails:
+      return "tails:" + std::to_string(tail_frames);
+    case ValidationKind::kSubject:
+      return "subject:" + std::to_string(subject);
+    case ValidationKind::kTest:
+      return "test";
+    case ValidationKind::kNone:
+      break;
   }
   return "none";
 }
@@ -23,9 +27,12 @@ std::string ValidationSplit::words() const {
     case ValidationKind::kTails:
       return "held-out tails (the last " + std::to_string(tail_frames) +
              " frames of every training file)";
-    case ValidationKind::kSubject: return "held-out subject " + std::to_string(subject);
-    case ValidationKind::kTest: return "test subject " + std::to_string(kTestSubject);
-    case ValidationKind::kNone: break;
+    case ValidationKind::kSubject:
+      return "held-out subject " + std::to_string(subject);
+    case ValidationKind::kTest:
+      return "test subject " + std::to_string(kTestSubject);
+    case ValidationKind::kNone:
+      break;
   }
   return "nothing";
 }
@@ -43,8 +50,9 @@ long long whole_number(std::string_view text) {
 
 ValidationSplit parse_validation_split(std::string_view text, std::string_view flag) {
   const auto fail = [&](std::string_view why) {
-    throw Error(ErrorKind::kInvalidArgument,
-                detail::concat(flag, " ", text, ": ", why, " (expected tails:N, subject:S, test or none)"));
+    throw Error(
+        ErrorKind::kInvalidArgument,
+        detail::concat(flag, " ", text, ": ", why, " (expected tails:N, subject:S, test or none)"));
   };
   if (text == "test") return {ValidationKind::kTest, 0, 0};
   if (text == "none") return {ValidationKind::kNone, 0, 0};

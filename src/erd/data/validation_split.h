@@ -26,7 +26,9 @@ struct ValidationSplit {
   Index tail_frames = 0;  // kTails
   int subject = 0;        // kSubject
 
-  bool held_out() const { return kind == ValidationKind::kTails || kind == ValidationKind::kSubject; }
+  bool held_out() const {
+    return kind == ValidationKind::kTails || kind == ValidationKind::kSubject;
+  }
   // What parse_validation_split reads back: "tails:150", "subject:9", "test" or "none".
   std::string spec() const;
   // For progress lines and logs: "held-out subject 9", "held-out tails (the last 150 frames
@@ -46,6 +48,7 @@ inline ValidationSplit default_validation_split() {
 // Parses a --validate-on value; kInvalidArgument naming `flag`, the value and what was
 // expected. A subject must be a training subject (1, 6, 7, 8, 9 or 11) and tails at least
 // 150 frames (one window of 50 observed and 100 predicted).
-ValidationSplit parse_validation_split(std::string_view text, std::string_view flag = "--validate-on");
+ValidationSplit parse_validation_split(std::string_view text,
+                                       std::string_view flag = "--validate-on");
 
 }  // namespace erd::data

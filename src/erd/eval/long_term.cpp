@@ -313,10 +313,14 @@ SegmentReport find_bad_segments(const Frames& motion, double fps, const MotionRe
 bool window_breaks(SegmentKind kind, const WindowStats& w, const MotionReference& reference,
                    const SegmentThresholds& th) {
   switch (kind) {
-    case SegmentKind::kFrozen: return w.speed < th.min_speed * reference.speed;
-    case SegmentKind::kTooFast: return w.speed > th.max_speed * reference.speed;
-    case SegmentKind::kJitter: return w.acceleration > th.max_acceleration * reference.acceleration;
-    case SegmentKind::kDrift: return w.nearest_pose > th.max_nearest_pose * reference.nearest_pose;
+    case SegmentKind::kFrozen:
+      return w.speed < th.min_speed * reference.speed;
+    case SegmentKind::kTooFast:
+      return w.speed > th.max_speed * reference.speed;
+    case SegmentKind::kJitter:
+      return w.acceleration > th.max_acceleration * reference.acceleration;
+    case SegmentKind::kDrift:
+      return w.nearest_pose > th.max_nearest_pose * reference.nearest_pose;
   }
   return false;
 }

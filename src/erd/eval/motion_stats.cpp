@@ -51,7 +51,8 @@ auto step_of(const std::vector<double>& p) {
 // p(t+1) - 2 p(t) + p(t-1) of coordinate k, for t = 1 .. T-2.
 auto second_difference_of(const std::vector<double>& p) {
   return [&p](Index t, Index k) {
-    return p[(t + 1) * kFrameWidth + k] - 2.0 * p[t * kFrameWidth + k] + p[(t - 1) * kFrameWidth + k];
+    return p[(t + 1) * kFrameWidth + k] - 2.0 * p[t * kFrameWidth + k] +
+           p[(t - 1) * kFrameWidth + k];
   };
 }
 

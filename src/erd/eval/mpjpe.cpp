@@ -30,15 +30,15 @@ double mpjpe22(const std::vector<Eigen::Vector3d>& gt, const std::vector<Eigen::
 
 namespace {
 
-using FrameError = std::function<double(const std::vector<Eigen::Vector3d>&,
-                                        const std::vector<Eigen::Vector3d>&)>;
+using FrameError =
+    std::function<double(const std::vector<Eigen::Vector3d>&, const std::vector<Eigen::Vector3d>&)>;
 
 std::vector<double> frame_errors(const Frames& gt, const Frames& pred, const FrameError& error) {
   ERD_CHECK(gt.rows() == pred.rows() && gt.cols() == pred.cols(), ErrorKind::kShape,
             "MPJPE: prediction is ", pred.rows(), "x", pred.cols(), ", ground truth ", gt.rows(),
             "x", gt.cols());
-  ERD_CHECK(gt.cols() == kinematics::kH36mDims, ErrorKind::kShape, "MPJPE: frames have ",
-            gt.cols(), " dims, expected ", kinematics::kH36mDims);
+  ERD_CHECK(gt.cols() == kinematics::kH36mDims, ErrorKind::kShape, "MPJPE: frames have ", gt.cols(),
+            " dims, expected ", kinematics::kH36mDims);
   const kinematics::Skeleton& skeleton = kinematics::h36m_skeleton();
   std::vector<double> e(static_cast<std::size_t>(gt.rows()));
   for (Index t = 0; t < gt.rows(); ++t) {

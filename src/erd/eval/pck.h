@@ -29,7 +29,8 @@ class PckAccumulator {
   void add(Index slot, const Eigen::Vector2d& predicted, const Eigen::Vector2d& truth,
            double normaliser);
   // Fraction of the joints of `slots` (all when empty) within each radius.
-  std::vector<double> curve(const std::vector<double>& radii, const std::vector<Index>& slots = {}) const;
+  std::vector<double> curve(const std::vector<double>& radii,
+                            const std::vector<Index>& slots = {}) const;
   Index count() const;
 
  private:

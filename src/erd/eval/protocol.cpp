@@ -38,15 +38,19 @@ WindowProtocol parse_window_protocol(const std::string& name) {
     if (window_protocol_name(p) == name) return p;
   }
   throw Error(ErrorKind::kInvalidArgument,
-              "protocol \"" + name + "\": expected srnn8 (8 windows per action, the standard), "
-              "w256 (256 windows, HisRepItself) or all (every start, --stride apart)");
+              "protocol \"" + name +
+                  "\": expected srnn8 (8 windows per action, the standard), "
+                  "w256 (256 windows, HisRepItself) or all (every start, --stride apart)");
 }
 
 std::string metric_name(Metric m) {
   switch (m) {
-    case Metric::kEuler: return "euler";
-    case Metric::kMpjpe: return "mpjpe";
-    case Metric::kMpjpe22: break;
+    case Metric::kEuler:
+      return "euler";
+    case Metric::kMpjpe:
+      return "mpjpe";
+    case Metric::kMpjpe22:
+      break;
   }
   return "mpjpe22";
 }
@@ -63,11 +67,11 @@ Metric parse_metric(const std::string& name) {
 }
 
 std::string describe(const TestProtocol& p) {
-  std::string out =
-      p.metric == Metric::kEuler   ? "Euler-angle error (radians)"
-      : p.metric == Metric::kMpjpe ? "MPJPE (mm, the literature's form: 32 joints, the 10 not "
-                                     "predicted filled as its code fills them; root-relative)"
-                                   : "MPJPE22 (mm, the mean over the 22 predicted joints, root-relative)";
+  std::string out = p.metric == Metric::kEuler ? "Euler-angle error (radians)"
+                    : p.metric == Metric::kMpjpe
+                        ? "MPJPE (mm, the literature's form: 32 joints, the 10 not "
+                          "predicted filled as its code fills them; root-relative)"
+                        : "MPJPE22 (mm, the mean over the 22 predicted joints, root-relative)";
   switch (p.windows) {
     case WindowProtocol::kSrnn8:
       out += ", standard protocol (srnn8): subject 5, 8 windows per action";
@@ -76,17 +80,19 @@ std::string describe(const TestProtocol& p) {
       out += ", 256-window protocol (w256, HisRepItself): subject 5, 256 windows per action";
       break;
     case WindowProtocol::kAll:
-      out += ", every-window protocol (all): subject 5, every start " +
-             std::to_string(p.stride) + " frames apart";
+      out += ", every-window protocol (all): subject 5, every start " + std::to_string(p.stride) +
+             " frames apart";
       break;
     case WindowProtocol::kStore:
       out += ", the held-out streams of a data set (erd dataset), every start " +
              std::to_string(p.stride) + " frames apart";
       break;
     case WindowProtocol::kHoldout:
-      out += ", the held-out data of the training set (erd train --holdout: the tails of the "
-             "training files, or --holdout-subject: all files of one subject; not subject 5), "
-             "every start " + std::to_string(p.stride) + " frames apart inside each held-out part";
+      out +=
+          ", the held-out data of the training set (erd train --holdout: the tails of the "
+          "training files, or --holdout-subject: all files of one subject; not subject 5), "
+          "every start " +
+          std::to_string(p.stride) + " frames apart inside each held-out part";
       break;
   }
   return out + ", 50 observed frames at 25 fps.";
@@ -154,8 +160,9 @@ double ActionResult::mean_cumulative(Index frames) const {
 TestSet load_store_test_set(const io::MotionStore& store, Index stride,
                             std::vector<std::string>* left_out) {
   ERD_CHECK(std::abs(store.info().fps - 1000.0 / kFrameMs) < 1e-9, ErrorKind::kInvalidArgument,
-            store.folder().string(), ": the test horizons are defined at 25 fps and this data set is at ",
-            store.info().fps, " fps (make it with erd dataset --fps 25)");
+            store.folder().string(),
+            ": the test horizons are defined at 25 fps and this data set is at ", store.info().fps,
+            " fps (make it with erd dataset --fps 25)");
   ERD_CHECK(stride >= 1, ErrorKind::kInvalidArgument, "store test: stride must be >= 1");
   TestSet out;
   out.protocol.windows = WindowProtocol::kStore;
@@ -345,8 +352,8 @@ std::vector<std::vector<ActionResult>> evaluate_metrics(const Predictor& predict
   const auto tick = [&] { progress.advance(++done); };
   Index first_group = 0;
   for (const auto& a : test.actions) {
-    auto rs = evaluate_action_metrics(predictor, batch, a, metrics, tick,
-                                      ranks > 1 ? first_group : -1);
+    auto rs =
+        evaluate_action_metrics(predictor, batch, a, metrics, tick, ranks > 1 ? first_group : -1);
     first_group += (static_cast<Index>(a.windows.size()) + unit - 1) / unit;
     for (std::size_t m = 0; m < metrics.size(); ++m) out[m].push_back(std::move(rs[m]));
   }

@@ -51,7 +51,8 @@ struct TestProtocol {
   Metric metric = Metric::kEuler;
 };
 
-// "srnn8", "w256", "all"; "euler", "mpjpe", "mpjpe22". parse_* throw kInvalidArgument naming the choices.
+// "srnn8", "w256", "all"; "euler", "mpjpe", "mpjpe22". parse_* throw kInvalidArgument naming the
+// choices.
 std::string window_protocol_name(WindowProtocol p);
 WindowProtocol parse_window_protocol(const std::string& name);
 std::string metric_name(Metric m);

@@ -28,6 +28,8 @@ constexpr std::string_view kLtd =
     "Mao et al. 2019 (LTD), angle model, the paper's short-term (80-400 ms) and long-term "
     "(560, 1000 ms) tables";
 
+// One published row a line, as the papers print them (clang-format would break each in seven).
+// clang-format off
 constexpr PublishedRow kRows[] = {
     {"zero-velocity", "walking", {0.39, 0.68, 0.99, 1.15, 1.35, 1.32}, kZvSource, ""},
     {"zero-velocity", "eating", {0.27, 0.48, 0.73, 0.86, 1.04, 1.38}, kZvSource, ""},
@@ -143,6 +145,7 @@ constexpr Table1Row kTable1[] = {
     {"6-gram", "6GRAM", {1.67, 2.36, 2.94, 3.43, 3.83, 4.19, 4.53}},
     {"gpdm", "GPDM [44]", {1.76, 2.50, 3.04, 3.52, 3.92, 4.28, 4.61}},
 };
+// clang-format on
 
 }  // namespace
 

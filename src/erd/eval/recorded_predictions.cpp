@@ -184,17 +184,18 @@ RecordedPredictions::RecordedPredictions(const TestSet& test, std::vector<io::Np
     const io::NpyArray& p = it->array;
     // Exp maps [W, F, 99], or positions [W, F, 32, 3] / [W, F, 96]: the first array decides,
     // the others must agree.
-    const bool positions = p.shape.size() == 4 || (p.shape.size() == 3 && p.shape[2] == kPositionDims);
+    const bool positions =
+        p.shape.size() == 4 || (p.shape.size() == 3 && p.shape[2] == kPositionDims);
     ERD_CHECK(frames_ == 0 || positions == positions_, ErrorKind::kShape, source, ": ", a.action,
               " holds ", positions ? "positions" : "exp maps", " and the arrays before it ",
               positions_ ? "positions" : "exp maps", "; expected one kind for every action");
     positions_ = positions;
     const Index dims = positions ? kPositionDims : a.sequences[0].cols();
-    const std::string want =
-        "[" + std::to_string(windows) + ", F, " +
-        (positions ? std::string("32, 3] (positions, mm)") : std::to_string(dims) + "] (exp maps)") +
-        " with F from " + std::to_string(min_frames) + " to " +
-        std::to_string(data::kFutureFrames) + " predicted frames";
+    const std::string want = "[" + std::to_string(windows) + ", F, " +
+                             (positions ? std::string("32, 3] (positions, mm)")
+                                        : std::to_string(dims) + "] (exp maps)") +
+                             " with F from " + std::to_string(min_frames) + " to " +
+                             std::to_string(data::kFutureFrames) + " predicted frames";
     const std::string what = source + ": " + a.action + " has shape " + p.shape_string();
     ERD_CHECK(p.shape.size() == 3 || (p.shape.size() == 4 && p.shape[2] == 32 && p.shape[3] == 3),
               ErrorKind::kShape, what, "; expected ", want);
@@ -221,10 +222,11 @@ RecordedPredictions::RecordedPredictions(const TestSet& test, std::vector<io::Np
       const double value = p.dtype == io::NpyDtype::kFloat32 ? p.f32[k] : p.f64[k];
       throw Error(
           ErrorKind::kNumeric,
-          detail::concat(source, ": ", a.action, " window ", w, " (sub-action ", tw.subaction,
-                         ", first predicted frame ", tw.start + data::kObservedFrames, "), frame ",
-                         t, " (", 40 * (t + 1), " ms), value ", d, ": ", value,
-                         positions_ ? "; expected finite positions" : "; expected finite exp-map values"));
+          detail::concat(
+              source, ": ", a.action, " window ", w, " (sub-action ", tw.subaction,
+              ", first predicted frame ", tw.start + data::kObservedFrames, "), frame ", t, " (",
+              40 * (t + 1), " ms), value ", d, ": ", value,
+              positions_ ? "; expected finite positions" : "; expected finite exp-map values"));
     }
     l.values[ai] = std::move(v);
     for (Index w = 0; w < windows; ++w) {
@@ -262,12 +264,13 @@ std::vector<std::vector<ActionResult>> RecordedPredictions::score_positions(
           const auto truth = kinematics::joint_positions_root_relative(
               skeleton, seq.row(tw.start + data::kObservedFrames + t));
           // Frames past the recorded ones repeat the last, which no report reads (frames_read).
-          const float* row = values.data() + (static_cast<Index>(w) * frames_ +
-                                              std::min(t, frames_ - 1)) * kPositionDims;
+          const float* row =
+              values.data() +
+              (static_cast<Index>(w) * frames_ + std::min(t, frames_ - 1)) * kPositionDims;
           std::vector<Eigen::Vector3d> pred(32);
           for (Index j = 0; j < 32; ++j) pred[j] = {row[3 * j], row[3 * j + 1], row[3 * j + 2]};
-          e[static_cast<std::size_t>(t)] = m == Metric::kMpjpe ? mpjpe_literature(truth, pred)
-                                                               : mpjpe22(truth, pred);
+          e[static_cast<std::size_t>(t)] =
+              m == Metric::kMpjpe ? mpjpe_literature(truth, pred) : mpjpe22(truth, pred);
           r.mean_errors[static_cast<std::size_t>(t)] += e[static_cast<std::size_t>(t)];
         }
         r.window_errors.push_back(std::move(e));

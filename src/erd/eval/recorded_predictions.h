@@ -13,7 +13,8 @@
 // - Prefixes (erd windows --prefixes): float32 [windows, observe, 99], the frames
 //   first_predicted - observe .. first_predicted - 1 as the data set holds them: raw exp
 //   maps, dims 0-2 the root position, 3-5 the root rotation, then 3 per joint
-//   (docs/spec/motion_data.md 1). With observe = 50 they are exactly what erd eval gives its predictors.
+//   (docs/spec/motion_data.md 1). With observe = 50 they are exactly what erd eval gives its
+//   predictors.
 // - Predictions (erd score --predictions): float32 or float64 [windows, F, 99], the frames
 //   first_predicted .. first_predicted + F - 1 in the same layout, F from the frames the
 //   report reads (frames_read) to 100. float64 values are rounded to float32, the precision

@@ -490,25 +490,25 @@ std::string report_joints_markdown(const std::vector<ModelResults>& results,
   if (!options.provenance.empty()) out += "\n";
   std::vector<std::string> header = {"joint"};
   for (int ms : options.horizons_ms) header.push_back(std::to_string(ms));
-  for_each_joint_table(results, options, joint_names, [&](const ModelResults& m,
-                                                         const ActionResult& a,
-                                                         const std::vector<JointRow>& rows) {
-    io::Table table{header, {}};
-    for (const auto& r : rows) {
-      std::vector<std::string> row = {r.joint};
-      for (std::size_t h = 0; h < r.rms.size(); ++h) {
-        row.push_back(io::format_fixed(r.rms[h], options.decimals) + " (" +
-                      io::format_fixed(100.0 * r.share[h], 0) + "%)");
-      }
-      table.rows.push_back(std::move(row));
-    }
-    out += "## " + m.model + ", " + a.action + ": per joint\n\n" + describe(options.protocol) +
-           " Each joint's RMS Euler-angle error over the " +
-           std::to_string(a.window_errors.size()) +
-           " windows (radians) and, in brackets, its share of the mean squared error; "
-           "\"all joints\" is the RMS of the per-window error.\n\n" +
-           io::to_markdown(table) + "\n";
-  });
+  for_each_joint_table(
+      results, options, joint_names,
+      [&](const ModelResults& m, const ActionResult& a, const std::vector<JointRow>& rows) {
+        io::Table table{header, {}};
+        for (const auto& r : rows) {
+          std::vector<std::string> row = {r.joint};
+          for (std::size_t h = 0; h < r.rms.size(); ++h) {
+            row.push_back(io::format_fixed(r.rms[h], options.decimals) + " (" +
+                          io::format_fixed(100.0 * r.share[h], 0) + "%)");
+          }
+          table.rows.push_back(std::move(row));
+        }
+        out += "## " + m.model + ", " + a.action + ": per joint\n\n" + describe(options.protocol) +
+               " Each joint's RMS Euler-angle error over the " +
+               std::to_string(a.window_errors.size()) +
+               " windows (radians) and, in brackets, its share of the mean squared error; "
+               "\"all joints\" is the RMS of the per-window error.\n\n" +
+               io::to_markdown(table) + "\n";
+      });
   for (const auto& n : options.notes) out += "Note: " + n + ".\n\n";
   return out;
 }
@@ -519,16 +519,17 @@ std::string report_joints_csv(const std::vector<ModelResults>& results,
   std::string out;
   for (const auto& line : options.provenance) out += "# " + line + "\n";
   io::Table table{{"model", "action", "joint", "horizon_ms", "rms", "share"}, {}};
-  for_each_joint_table(results, options, joint_names, [&](const ModelResults& m,
-                                                         const ActionResult& a,
-                                                         const std::vector<JointRow>& rows) {
-    for (const auto& r : rows) {
-      for (std::size_t h = 0; h < r.rms.size(); ++h) {
-        table.rows.push_back({m.model, a.action, r.joint, std::to_string(options.horizons_ms[h]),
-                              io::format_shortest(r.rms[h]), io::format_shortest(r.share[h])});
-      }
-    }
-  });
+  for_each_joint_table(
+      results, options, joint_names,
+      [&](const ModelResults& m, const ActionResult& a, const std::vector<JointRow>& rows) {
+        for (const auto& r : rows) {
+          for (std::size_t h = 0; h < r.rms.size(); ++h) {
+            table.rows.push_back({m.model, a.action, r.joint,
+                                  std::to_string(options.horizons_ms[h]),
+                                  io::format_shortest(r.rms[h]), io::format_shortest(r.share[h])});
+          }
+        }
+      });
   return out + io::to_csv(table);
 }
 
@@ -539,18 +540,18 @@ std::string report_joints_json(const std::vector<ModelResults>& results,
   for (const auto& p : options.provenance) prov.push_back(io::json_string(p));
   for (int ms : options.horizons_ms) horizons.push_back(std::to_string(ms));
   for (const auto& n : options.notes) notes.push_back(io::json_string(n));
-  for_each_joint_table(results, options, joint_names, [&](const ModelResults& m,
-                                                         const ActionResult& a,
-                                                         const std::vector<JointRow>& joints) {
-    for (const auto& r : joints) {
-      rows.push_back("    {\"model\": " + io::json_string(m.model) +
-                     ", \"action\": " + io::json_string(a.action) +
-                     ", \"joint\": " + io::json_string(r.joint) + ", \"rms\": " +
-                     json_numbers(r.rms) + ", \"share\": " + json_numbers(r.share) + "}");
-    }
-  });
-  return "{\n  \"provenance\": [" + join(prov, ", ") + "],\n  \"protocol\": " +
-         io::json_string(window_protocol_name(options.protocol.windows)) +
+  for_each_joint_table(
+      results, options, joint_names,
+      [&](const ModelResults& m, const ActionResult& a, const std::vector<JointRow>& joints) {
+        for (const auto& r : joints) {
+          rows.push_back("    {\"model\": " + io::json_string(m.model) + ", \"action\": " +
+                         io::json_string(a.action) + ", \"joint\": " + io::json_string(r.joint) +
+                         ", \"rms\": " + json_numbers(r.rms) +
+                         ", \"share\": " + json_numbers(r.share) + "}");
+        }
+      });
+  return "{\n  \"provenance\": [" + join(prov, ", ") +
+         "],\n  \"protocol\": " + io::json_string(window_protocol_name(options.protocol.windows)) +
          ",\n  \"description\": " + io::json_string(describe(options.protocol)) +
          ",\n  \"horizons_ms\": [" + join(horizons, ", ") + "],\n  \"notes\": [" +
          join(notes, ", ") + "],\n  \"joints\": [\n" + join(rows, ",\n") + "\n  ]\n}\n";

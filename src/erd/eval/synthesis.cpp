@@ -48,8 +48,7 @@ ActionReference make_action_reference(const std::string& action, std::vector<Fra
                                       const std::vector<Frames>& test,
                                       const SynthesisOptions& options) {
   ERD_CHECK(!train.empty() && !test.empty(), ErrorKind::kInvalidArgument, "synthesis: ", action,
-            " needs training and test motion (", train.size(), " and ", test.size(),
-            " streams)");
+            " needs training and test motion (", train.size(), " and ", test.size(), " streams)");
   ActionReference r;
   r.action = action;
   r.database = std::move(train);
@@ -127,7 +126,8 @@ std::vector<SynthesisJudgement> judge_real_motion(const std::vector<Frames>& tes
       SynthesisPrefix piece{reference.action,
                             "test stream " + std::to_string(s) + " frames " +
                                 std::to_string(p * len) + ".." + std::to_string(p * len + len - 1),
-                            {}, {}};
+                            {},
+                            {}};
       out.push_back(judge_synthesis(piece, test[s].slice_rows(p * len, len), reference, options));
     }
   }
@@ -138,9 +138,9 @@ SynthesisSummary summarize_synthesis(const std::vector<SynthesisJudgement>& judg
                                      const std::vector<Frames>& motions,
                                      const ActionReference& reference,
                                      const SynthesisOptions& options) {
-  ERD_CHECK(judgements.size() == motions.size() && !judgements.empty(),
-            ErrorKind::kInvalidArgument, "synthesis summary: ", judgements.size(),
-            " judgements for ", motions.size(), " motions");
+  ERD_CHECK(judgements.size() == motions.size() && !judgements.empty(), ErrorKind::kInvalidArgument,
+            "synthesis summary: ", judgements.size(), " judgements for ", motions.size(),
+            " motions");
   SynthesisSummary s;
   s.action = reference.action;
   s.continuations = static_cast<Index>(judgements.size());
@@ -170,17 +170,20 @@ SynthesisSummary summarize_synthesis(const std::vector<SynthesisJudgement>& judg
   }
   s.ratios = window_ratios(all_windows, reference.stats);
   if (!all_windows.empty()) {
-    const auto out = std::count_if(all_windows.begin(), all_windows.end(), [&](const WindowStats& w) {
-      return window_out_of_bounds(w, reference.stats, options.thresholds);
-    });
+    const auto out =
+        std::count_if(all_windows.begin(), all_windows.end(), [&](const WindowStats& w) {
+          return window_out_of_bounds(w, reference.stats, options.thresholds);
+        });
     s.windows_out = static_cast<double>(out) / static_cast<double>(all_windows.size());
   }
   for (auto& v : by_time) s.speed_by_time.push_back(median(std::move(v)));
   if (npss_count > 0) s.npss = npss_sum / static_cast<double>(npss_count);
   std::vector<Frames> clips;
   for (const Frames& m : motions) append_clips(m, options.clip_frames, clips);
-  if (!clips.empty()) s.pskl = pskl_expmap(reference.test_clips, clips);
-  else s.pskl = {std::nan(""), std::nan(""), std::nan(""), std::nan("")};
+  if (!clips.empty())
+    s.pskl = pskl_expmap(reference.test_clips, clips);
+  else
+    s.pskl = {std::nan(""), std::nan(""), std::nan(""), std::nan("")};
   return s;
 }
 
@@ -189,31 +192,40 @@ std::string describe_segments(const SegmentReport& report) {
   std::string out;
   for (const Segment& seg : report.segments) {
     if (!out.empty()) out += "; ";
-    out += std::string(segment_kind_name(seg.kind)) + " " + io::format_fixed(seg.start_s, 1) +
-           "-" + io::format_fixed(seg.end_s, 1) + " s";
+    out += std::string(segment_kind_name(seg.kind)) + " " + io::format_fixed(seg.start_s, 1) + "-" +
+           io::format_fixed(seg.end_s, 1) + " s";
   }
   return out;
 }
 
 io::Table summary_table(const std::vector<std::pair<std::string, SynthesisSummary>>& rows) {
   io::Table t;
-  t.header = {"model",           "action",      "alive",        "frozen",
-              "too fast",        "jitter",      "drift",        "2 s windows out of bounds",
+  t.header = {"model",
+              "action",
+              "alive",
+              "frozen",
+              "too fast",
+              "jitter",
+              "drift",
+              "2 s windows out of bounds",
               "speed ratio: min",
-              "median",          "max",         "acceleration ratio: max",
-              "nearest-pose ratio: max",        "NPSS (first 4 s)",
-              "PSKL (synthesis | test)",        "PSKL (test | synthesis)"};
+              "median",
+              "max",
+              "acceleration ratio: max",
+              "nearest-pose ratio: max",
+              "NPSS (first 4 s)",
+              "PSKL (synthesis | test)",
+              "PSKL (test | synthesis)"};
   for (const auto& [model, s] : rows) {
     const std::string n = " of " + std::to_string(s.continuations);
-    t.rows.push_back({model, s.action, std::to_string(s.alive) + n, std::to_string(s.frozen),
-                      std::to_string(s.too_fast), std::to_string(s.jitter),
-                      std::to_string(s.drift), io::format_fixed(100.0 * s.windows_out, 1) + " %",
-                      io::format_fixed(s.ratios.speed_min, 2),
-                      io::format_fixed(s.ratios.speed_median, 2),
-                      io::format_fixed(s.ratios.speed_max, 2),
-                      io::format_fixed(s.ratios.acceleration_max, 2),
-                      io::format_fixed(s.ratios.pose_max, 2), fixed_or_dash(s.npss, 3),
-                      fixed_or_dash(s.pskl.kl_pred_gt, 4), fixed_or_dash(s.pskl.kl_gt_pred, 4)});
+    t.rows.push_back(
+        {model, s.action, std::to_string(s.alive) + n, std::to_string(s.frozen),
+         std::to_string(s.too_fast), std::to_string(s.jitter), std::to_string(s.drift),
+         io::format_fixed(100.0 * s.windows_out, 1) + " %", io::format_fixed(s.ratios.speed_min, 2),
+         io::format_fixed(s.ratios.speed_median, 2), io::format_fixed(s.ratios.speed_max, 2),
+         io::format_fixed(s.ratios.acceleration_max, 2), io::format_fixed(s.ratios.pose_max, 2),
+         fixed_or_dash(s.npss, 3), fixed_or_dash(s.pskl.kl_pred_gt, 4),
+         fixed_or_dash(s.pskl.kl_gt_pred, 4)});
   }
   return t;
 }
@@ -221,17 +233,25 @@ io::Table summary_table(const std::vector<std::pair<std::string, SynthesisSummar
 io::Table continuation_table(
     const std::vector<std::pair<std::string, std::vector<SynthesisJudgement>>>& models) {
   io::Table t;
-  t.header = {"model", "action", "prefix", "alive", "segments", "speed_min", "speed_median",
-              "speed_max", "acceleration_max", "nearest_pose_max", "npss"};
+  t.header = {"model",
+              "action",
+              "prefix",
+              "alive",
+              "segments",
+              "speed_min",
+              "speed_median",
+              "speed_max",
+              "acceleration_max",
+              "nearest_pose_max",
+              "npss"};
   for (const auto& [model, judgements] : models) {
     for (const SynthesisJudgement& j : judgements) {
-      t.rows.push_back({model, j.action, j.label, j.alive() ? "1" : "0",
-                        describe_segments(j.report), io::format_shortest(j.ratios.speed_min),
-                        io::format_shortest(j.ratios.speed_median),
-                        io::format_shortest(j.ratios.speed_max),
-                        io::format_shortest(j.ratios.acceleration_max),
-                        io::format_shortest(j.ratios.pose_max),
-                        std::isfinite(j.npss) ? io::format_shortest(j.npss) : ""});
+      t.rows.push_back(
+          {model, j.action, j.label, j.alive() ? "1" : "0", describe_segments(j.report),
+           io::format_shortest(j.ratios.speed_min), io::format_shortest(j.ratios.speed_median),
+           io::format_shortest(j.ratios.speed_max), io::format_shortest(j.ratios.acceleration_max),
+           io::format_shortest(j.ratios.pose_max),
+           std::isfinite(j.npss) ? io::format_shortest(j.npss) : ""});
     }
   }
   return t;
@@ -249,8 +269,7 @@ io::Table speed_curve_table(const std::vector<std::pair<std::string, SynthesisSu
   for (std::size_t i = 0; i < longest; ++i) {
     // A window stands for its centre.
     std::vector<std::string> row = {io::format_fixed(
-        static_cast<double>(i) * options.thresholds.hop_s + 0.5 * options.thresholds.window_s,
-        1)};
+        static_cast<double>(i) * options.thresholds.hop_s + 0.5 * options.thresholds.window_s, 1)};
     for (const auto& [model, s] : rows) {
       row.push_back(i < s.speed_by_time.size() ? io::format_shortest(s.speed_by_time[i]) : "");
     }

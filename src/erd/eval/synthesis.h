@@ -31,9 +31,9 @@ namespace erd::eval {
 
 struct SynthesisOptions {
   double fps = 25.0;
-  Index stride = 5;          // every stride-th training frame is a pose of the database
-  Index npss_frames = 100;   // NPSS over the first 4 s at 25 fps, as the test windows score
-  Index clip_frames = 250;   // PSKL clips: 10 s at 25 fps
+  Index stride = 5;         // every stride-th training frame is a pose of the database
+  Index npss_frames = 100;  // NPSS over the first 4 s at 25 fps, as the test windows score
+  Index clip_frames = 250;  // PSKL clips: 10 s at 25 fps
   SegmentThresholds thresholds;
 };
 

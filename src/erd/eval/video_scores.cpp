@@ -10,9 +10,9 @@ namespace erd::eval {
 
 const std::vector<JointGroup>& video_joint_groups() {
   static const std::vector<JointGroup> g = {
-      {"all", {}},           {"head", {0}},        {"shoulders", {2, 3}},
-      {"elbows", {4, 5}},    {"wrists", {6, 7}},   {"hips", {8, 9}},
-      {"knees", {10, 11}},   {"ankles", {12, 13}}, {"lower limbs", {8, 9, 10, 11, 12, 13}}};
+      {"all", {}},         {"head", {0}},        {"shoulders", {2, 3}},
+      {"elbows", {4, 5}},  {"wrists", {6, 7}},   {"hips", {8, 9}},
+      {"knees", {10, 11}}, {"ankles", {12, 13}}, {"lower limbs", {8, 9, 10, 11, 12, 13}}};
   return g;
 }
 
@@ -114,9 +114,8 @@ BootstrapInterval paired_bootstrap(const ClipHits& a, const ClipHits& b, std::si
   std::sort(draws.begin(), draws.end());
   // Percentile interval: the draws at (1 - level) / 2 and (1 + level) / 2, nearest rank.
   auto at = [&](double q) {
-    const auto i = static_cast<std::size_t>(
-        std::clamp(std::lround(q * static_cast<double>(resamples - 1)), 0L,
-                   static_cast<long>(resamples - 1)));
+    const auto i = static_cast<std::size_t>(std::clamp(
+        std::lround(q * static_cast<double>(resamples - 1)), 0L, static_cast<long>(resamples - 1)));
     return draws[i];
   };
   r.low = at(0.5 * (1.0 - level));

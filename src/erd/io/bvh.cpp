@@ -1,13 +1,11 @@
 #include "erd/io/bvh.h"
 
 #include <fcntl.h>
-#include <sys/mman.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +13,8 @@
 #include <optional>
 
 #include <Eigen/Geometry>
+#include <sys/mman.h>
+#include <sys/stat.h>
 
 #include "erd/core/error.h"
 
@@ -281,8 +281,8 @@ Bvh read_bvh(const std::filesystem::path& path) {
 std::string format_bvh(const Bvh& bvh) {
   // Written with 7 decimals (docs/spec/formats.md 2.6): anything shorter than a microsecond, which
   // no capture system records, would come back as 0 and not read again.
-  ERD_CHECK(bvh.frame_time >= 1e-6, ErrorKind::kInvalidArgument, "BVH: frame time ",
-            bvh.frame_time, " s is below the 1e-6 s the writer's 7 decimals can express");
+  ERD_CHECK(bvh.frame_time >= 1e-6, ErrorKind::kInvalidArgument, "BVH: frame time ", bvh.frame_time,
+            " s is below the 1e-6 s the writer's 7 decimals can express");
   ERD_CHECK(bvh.frames >= 1 && !bvh.nodes.empty(), ErrorKind::kInvalidArgument,
             "BVH: needs a root and at least 1 frame");
   ERD_CHECK(static_cast<Index>(bvh.values.size()) == bvh.frames * bvh.channels, ErrorKind::kShape,

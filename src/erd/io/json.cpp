@@ -583,7 +583,8 @@ std::optional<std::size_t> find_invalid_utf8(std::string_view text) {
   return std::nullopt;
 }
 
-const JsonValue& json_member(const JsonValue& obj, std::string_view key, const std::string& source) {
+const JsonValue& json_member(const JsonValue& obj, std::string_view key,
+                             const std::string& source) {
   const JsonValue* v = obj.find(key);
   ERD_CHECK(v != nullptr, ErrorKind::kParse, source, ": configuration lacks \"", key, "\"");
   return *v;

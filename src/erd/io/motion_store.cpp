@@ -48,8 +48,8 @@ std::vector<double> numbers_from(const JsonValue& v, Index expected, const std::
   std::vector<double> out;
   out.reserve(v.as_array().size());
   for (const JsonValue& x : v.as_array()) {
-    ERD_CHECK(x.is_number() && std::isfinite(x.as_double()), ErrorKind::kParse, source, ": \"",
-              key, "\" holds a value that is not a finite number");
+    ERD_CHECK(x.is_number() && std::isfinite(x.as_double()), ErrorKind::kParse, source, ": \"", key,
+              "\" holds a value that is not a finite number");
     out.push_back(x.as_double());
   }
   return out;
@@ -177,9 +177,9 @@ void MotionStoreWriter::add(StoreStream stream, const Frames& frames) {
 
 void MotionStoreWriter::finish(const std::vector<double>& mean, const std::vector<double>& std) {
   ERD_CHECK(!finished_, ErrorKind::kInvalidArgument, "motion store: finish called twice");
-  ERD_CHECK(static_cast<Index>(mean.size()) == info_.dims &&
-                static_cast<Index>(std.size()) == info_.dims,
-            ErrorKind::kShape, "motion store: statistics need ", info_.dims, " values each");
+  ERD_CHECK(
+      static_cast<Index>(mean.size()) == info_.dims && static_cast<Index>(std.size()) == info_.dims,
+      ErrorKind::kShape, "motion store: statistics need ", info_.dims, " values each");
   ERD_CHECK(::close(fd_) == 0, ErrorKind::kIo, (folder_ / kFramesFile).string(),
             ": close failed: ", std::strerror(errno));
   fd_ = -1;
@@ -206,14 +206,14 @@ MotionStore::MotionStore(const fs::path& folder) : folder_(folder) {
   std::error_code ec;
   const auto size = fs::file_size(frames_path, ec);
   ERD_CHECK(!ec, ErrorKind::kNotFound, frames_path.string(), ": ", ec.message());
-  const auto expected = static_cast<std::uintmax_t>(rows) *
-                        static_cast<std::uintmax_t>(info_.dims) * sizeof(float);
+  const auto expected =
+      static_cast<std::uintmax_t>(rows) * static_cast<std::uintmax_t>(info_.dims) * sizeof(float);
   ERD_CHECK(size == expected, ErrorKind::kParse, frames_path.string(), ": ", size,
             " bytes, the index describes ", rows, " rows of ", info_.dims, " floats (", expected,
             " bytes)");
   fd_ = ::open(frames_path.c_str(), O_RDONLY | O_CLOEXEC);
-  ERD_CHECK(fd_ >= 0, ErrorKind::kIo, frames_path.string(), ": cannot open: ",
-            std::strerror(errno));
+  ERD_CHECK(fd_ >= 0, ErrorKind::kIo, frames_path.string(),
+            ": cannot open: ", std::strerror(errno));
 }
 
 MotionStore::~MotionStore() {
@@ -232,12 +232,12 @@ void MotionStore::read(Index s, Index first, Index rows, float* out) const {
             folder_.string(), ": no stream ", s);
   const StoreStream& st = streams_[static_cast<std::size_t>(s)];
   ERD_CHECK(first >= 0 && rows >= 0 && first + rows <= st.frames, ErrorKind::kInvalidArgument,
-            folder_.string(), ": rows [", first, ", ", first + rows, ") outside stream \"",
-            st.name, "\" of ", st.frames, " frames");
+            folder_.string(), ": rows [", first, ", ", first + rows, ") outside stream \"", st.name,
+            "\" of ", st.frames, " frames");
   auto* dst = reinterpret_cast<char*>(out);
   std::size_t left = static_cast<std::size_t>(rows * info_.dims) * sizeof(float);
-  auto offset = static_cast<off_t>((st.first_row + first) * info_.dims) *
-                static_cast<off_t>(sizeof(float));
+  auto offset =
+      static_cast<off_t>((st.first_row + first) * info_.dims) * static_cast<off_t>(sizeof(float));
   while (left > 0) {
     const ssize_t n = ::pread(fd_, dst, left, offset);
     if (n < 0 && errno == EINTR) continue;

@@ -233,7 +233,6 @@ std::string inflate_raw(std::string_view in, std::uint64_t expected, const std::
   return out;
 }
 
-
 struct CentralEntry {
   std::string name;
   std::uint16_t flags = 0, method = 0;

@@ -2,7 +2,6 @@
 
 #include <fcntl.h>
 #include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -11,6 +10,8 @@
 #include <cstring>
 #include <fstream>
 #include <string>
+
+#include <sys/wait.h>
 
 #include "erd/core/error.h"
 #include "erd/io/atomic_file.h"
@@ -36,18 +37,40 @@ void write_mp4(const std::filesystem::path& path, const std::vector<Image>& fram
     ERD_CHECK(f.width() == w && f.height() == h, ErrorKind::kInvalidArgument, path.string(),
               ": frames of different sizes (", f.width(), "x", f.height(), " and ", w, "x", h, ")");
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
-  const std::string tmp = (dir / ("." + path.filename().string() + ".tmp-" +
-                                  std::to_string(::getpid()) + ".mp4"))
-                              .string();
+  const std::string tmp =
+      (dir / ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()) + ".mp4"))
+          .string();
   const std::string log = tmp + ".log";
   const std::string size = std::to_string(w) + "x" + std::to_string(h);
   const std::string rate = std::to_string(fps);
-  std::vector<std::string> args = {"ffmpeg", "-hide_banner", "-loglevel", "error", "-y",
-                                   "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", size,
-                                   "-r", rate, "-i", "-",
-                                   "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
-                                   "-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "18",
-                                   "-movflags", "+faststart", "-f", "mp4", tmp};
+  std::vector<std::string> args = {"ffmpeg",
+                                   "-hide_banner",
+                                   "-loglevel",
+                                   "error",
+                                   "-y",
+                                   "-f",
+                                   "rawvideo",
+                                   "-pix_fmt",
+                                   "rgb24",
+                                   "-s",
+                                   size,
+                                   "-r",
+                                   rate,
+                                   "-i",
+                                   "-",
+                                   "-vf",
+                                   "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                                   "-c:v",
+                                   "libx264",
+                                   "-pix_fmt",
+                                   "yuv420p",
+                                   "-crf",
+                                   "18",
+                                   "-movflags",
+                                   "+faststart",
+                                   "-f",
+                                   "mp4",
+                                   tmp};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -57,8 +80,8 @@ void write_mp4(const std::filesystem::path& path, const std::vector<Image>& fram
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid = 0;
   const int spawned = ::posix_spawnp(&pid, "ffmpeg", &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
@@ -71,7 +94,8 @@ void write_mp4(const std::filesystem::path& path, const std::vector<Image>& fram
                     "); MP4 needs the Debian package ffmpeg (apt install ffmpeg)");
   }
   // A dead ffmpeg must give an error, not kill us with SIGPIPE.
-  struct sigaction ignore {}, previous {};
+  struct sigaction ignore {
+  }, previous{};
   ignore.sa_handler = SIG_IGN;
   ::sigaction(SIGPIPE, &ignore, &previous);
   bool written = true;

@@ -231,8 +231,8 @@ const float* ErdModel::forward(const float* x, Index steps, Index batch) {
   return out_layer_.y.data();
 }
 
-const float* ErdModel::forward_fed_back(const float* x, std::span<const char> feedback,
-                                        Index steps, Index batch) {
+const float* ErdModel::forward_fed_back(const float* x, std::span<const char> feedback, Index steps,
+                                        Index batch) {
   ERD_CHECK(steps > 0 && batch > 0, ErrorKind::kShape, "ERD forward: T = ", steps, ", B = ", batch);
   ERD_CHECK(config_.output == OutputKind::kEuclidean, ErrorKind::kInvalidArgument,
             "ERD: auto-conditioning feeds back output frames, which a GMM output is not");
@@ -422,9 +422,9 @@ void ErdModel::backward_fed_back() {
       const Index H = l.hidden;
       const nn::LstmParams<float> p = lstm_params(l);
       nn::lstm_backward_step<float>(l.dh.data() + r0 * H, t, p, T, B, H, nullptr,
-                             {l.gates.data(), l.c.data(), l.tanh_c.data(), l.h.data()},
-                             static_cast<float>(config_.recurrent_clip), t == first,
-                             l.scratch.data(), lstm_grads(l));
+                                    {l.gates.data(), l.c.data(), l.tanh_c.data(), l.h.data()},
+                                    static_cast<float>(config_.recurrent_clip), t == first,
+                                    l.scratch.data(), lstm_grads(l));
       float* dinput = nullptr;
       if (k == 0) {
         dinput = dstack_in;
@@ -450,8 +450,8 @@ void ErdModel::backward_fed_back() {
     const float* input =
         k == 0 ? stack_in : (config_.skip_input ? l.input.data() : lstm_[k - 1].h.data());
     nn::lstm_backward_weights<float>(input, lstm_params(l), T, first, B, l.in, l.hidden, nullptr,
-                              {l.gates.data(), l.c.data(), l.tanh_c.data(), l.h.data()},
-                              l.scratch.data(), lstm_grads(l), nullptr);
+                                     {l.gates.data(), l.c.data(), l.tanh_c.data(), l.h.data()},
+                                     l.scratch.data(), lstm_grads(l), nullptr);
   }
   dense_backward_weights(encoder_, x_);
 }

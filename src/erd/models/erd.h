@@ -148,7 +148,7 @@ class ErdModel {
   std::vector<Lstm> lstm_;
   Index stack_in_dims_ = 0, stack_out_dims_ = 0;
   Index steps_ = 0, batch_ = 0, capacity_ = 0;
-  const float* x_ = nullptr;  // input of the last forward (caller-owned, or xin_)
+  const float* x_ = nullptr;    // input of the last forward (caller-owned, or xin_)
   std::vector<char> feedback_;  // of the last forward; empty: every input from x
   FloatBuffer xin_, dxin_;      // forward_fed_back's inputs [T*B, D] and their gradient
   FloatBuffer stack_out_, dstack_out_, dloss_;

@@ -107,8 +107,8 @@ const float* MotionMlp::forward(const float* x, Index batch) {
   } else {
     std::memcpy(xc_.data(), x, sizeof(float) * static_cast<std::size_t>(T * N));
   }
-  nn::linear_forward<float>(xc_.data(), params_.param(w_in_), params_.param(b_in_), T * batch, D,
-                            D, h_[0].data());
+  nn::linear_forward<float>(xc_.data(), params_.param(w_in_), params_.param(b_in_), T * batch, D, D,
+                            h_[0].data());
   for (std::size_t l = 0; l < w_t_.size(); ++l) {
     float* a = a_[l].data();
     const float* bias = params_.param(b_t_[l]);
@@ -117,8 +117,8 @@ const float* MotionMlp::forward(const float* x, Index batch) {
                     a, N);
     float* next = h_[l + 1].data();
     if (config_.layer_norm) {
-      nn::layer_norm_forward<float>(a, params_.param(gamma_[l]), params_.param(beta_[l]),
-                                    T * batch, D, next, mean_[l].data(), rstd_[l].data());
+      nn::layer_norm_forward<float>(a, params_.param(gamma_[l]), params_.param(beta_[l]), T * batch,
+                                    D, next, mean_[l].data(), rstd_[l].data());
     } else {
       std::memcpy(next, a, sizeof(float) * static_cast<std::size_t>(T * N));
     }
@@ -128,11 +128,11 @@ const float* MotionMlp::forward(const float* x, Index batch) {
   const float* first = h_[0].data();
   const float* last = h_.back().data();
   for (Index i = 0; i < T * N; ++i) sum_[i] = first[i] + last[i];
-  nn::linear_forward<float>(sum_.data(), params_.param(w_out_), params_.param(b_out_), T * batch,
-                            D, D, y1_.data());
+  nn::linear_forward<float>(sum_.data(), params_.param(w_out_), params_.param(b_out_), T * batch, D,
+                            D, y1_.data());
   if (config_.dct) {
-    nn::gemm<float>(false, false, P, N, T, 1.0f, idct_.data(), T, y1_.data(), N, 0.0f,
-                    pred_.data(), N);
+    nn::gemm<float>(false, false, P, N, T, 1.0f, idct_.data(), T, y1_.data(), N, 0.0f, pred_.data(),
+                    N);
   } else {
     std::memcpy(pred_.data(), y1_.data(), sizeof(float) * static_cast<std::size_t>(P * N));
   }
@@ -214,16 +214,16 @@ void MotionMlp::backward() {
     } else {
       std::copy(dh_.begin(), dh_.begin() + T * N, da_.begin());
     }
-    nn::gemm<float>(false, true, T, T, N, 1.0f, da, N, h_[l].data(), N, 1.0f,
-                    params_.grad(w_t_[l]), T);
+    nn::gemm<float>(false, true, T, T, N, 1.0f, da, N, h_[l].data(), N, 1.0f, params_.grad(w_t_[l]),
+                    T);
     float* db = params_.grad(b_t_[l]);
     for (Index t = 0; t < T; ++t) {
       const float* row = da + t * N;
       db[t] += static_cast<float>(
           nn::lane_sum<double>(N, [row](Index i) { return static_cast<double>(row[i]); }));
     }
-    nn::gemm<float>(true, false, T, N, T, 1.0f, params_.param(w_t_[l]), T, da, N, 1.0f,
-                    dh_.data(), N);
+    nn::gemm<float>(true, false, T, N, T, 1.0f, params_.param(w_t_[l]), T, da, N, 1.0f, dh_.data(),
+                    N);
   }
   for (Index i = 0; i < T * N; ++i) dh_[i] += dsum_[i];  // the outer residual
   nn::linear_backward<float>(dh_.data(), xc_.data(), params_.param(w_in_), T * B, D, D, nullptr,

@@ -12,7 +12,8 @@ namespace {
 // Zeroes dx where the layer's ReLU output was not positive (in place, after the
 // accumulation into it is complete).
 void relu_mask(std::vector<float>& d, const std::vector<float>& y) {
-  for (std::size_t i = 0; i < d.size(); ++i) d[i] = y[i] > 0.0f ? d[i] : 0.0f;  // a select: vectorises
+  for (std::size_t i = 0; i < d.size(); ++i)
+    d[i] = y[i] > 0.0f ? d[i] : 0.0f;  // a select: vectorises
 }
 
 }  // namespace
@@ -22,8 +23,8 @@ PoseCnn::PoseCnn(PoseCnnConfig config, std::string prefix, nn::ParamStore& store
   ERD_CHECK(config_.input >= 16 && config_.input % 8 == 0 && config_.joints >= 1 &&
                 config_.head_kernel >= 1 && config_.grid() >= 1,
             ErrorKind::kInvalidArgument, "pose cnn: input ", config_.input,
-            " must be a multiple of 8 and leave a grid for a ", config_.head_kernel,
-            "x", config_.head_kernel, " conv6");
+            " must be a multiple of 8 and leave a grid for a ", config_.head_kernel, "x",
+            config_.head_kernel, " conv6");
   Index in = 3;
   for (Index l = 0; l < config_.layers(); ++l) {
     const Index out = l < 5 ? config_.channels[static_cast<std::size_t>(l)] : config_.joints;
@@ -37,7 +38,8 @@ PoseCnn::PoseCnn(PoseCnnConfig config, std::string prefix, nn::ParamStore& store
 
 Index PoseCnn::parameters() const {
   Index n = 0;
-  for (std::size_t l = 0; l < static_cast<std::size_t>(config_.layers()); ++l) n += params_.entry(w_[l]).size + params_.entry(b_[l]).size;
+  for (std::size_t l = 0; l < static_cast<std::size_t>(config_.layers()); ++l)
+    n += params_.entry(w_[l]).size + params_.entry(b_[l]).size;
   return n;
 }
 
@@ -54,12 +56,18 @@ nn::Conv2dShape PoseCnn::layer(Index l, Index N) const {
   const Index S = config_.input;
   const auto& c = config_.channels;
   switch (l) {
-    case 0: return {N, 3, S, S, c[0], 5, 2, 2};
-    case 1: return {N, c[0], S / 4, S / 4, c[1], 5, 1, 2};
-    case 2: return {N, c[1], S / 8, S / 8, c[2], 3, 1, 1};
-    case 3: return {N, c[2], S / 8, S / 8, c[3], 3, 1, 1};
-    case 4: return {N, c[3], S / 8, S / 8, c[4], 3, 1, 1};
-    default: return {N, c[4], S / 8, S / 8, config_.joints, config_.head_kernel, 1, 0};
+    case 0:
+      return {N, 3, S, S, c[0], 5, 2, 2};
+    case 1:
+      return {N, c[0], S / 4, S / 4, c[1], 5, 1, 2};
+    case 2:
+      return {N, c[1], S / 8, S / 8, c[2], 3, 1, 1};
+    case 3:
+      return {N, c[2], S / 8, S / 8, c[3], 3, 1, 1};
+    case 4:
+      return {N, c[3], S / 8, S / 8, c[4], 3, 1, 1};
+    default:
+      return {N, c[4], S / 8, S / 8, config_.joints, config_.head_kernel, 1, 0};
   }
 }
 
@@ -89,12 +97,15 @@ const float* PoseCnn::forward(const float* images, Index N) {
   images_ = images;
   for (Index l = 0; l < config_.layers(); ++l) {
     const auto k = static_cast<std::size_t>(l);
-    const float* in = l == 0 ? images : (l == 1 ? p_[0].data() : (l == 2 ? p_[1].data() : a_[k - 1].data()));
+    const float* in =
+        l == 0 ? images : (l == 1 ? p_[0].data() : (l == 2 ? p_[1].data() : a_[k - 1].data()));
     const nn::Conv2dShape s = layer(l, N);
-    nn::conv2d_forward(in, params_.param(w_[k]), params_.param(b_[k]), s, col_.data(), a_[k].data());
+    nn::conv2d_forward(in, params_.param(w_[k]), params_.param(b_[k]), s, col_.data(),
+                       a_[k].data());
     if (l == 5) break;
     nn::relu_forward(a_[k].data(), static_cast<Index>(a_[k].size()), a_[k].data());
-    if (l < 2) nn::max_pool2_forward(a_[k].data(), N, s.O, s.Ho(), s.Wo(), p_[k].data(), argmax_[k].data());
+    if (l < 2)
+      nn::max_pool2_forward(a_[k].data(), N, s.O, s.Ho(), s.Wo(), p_[k].data(), argmax_[k].data());
   }
   return a_[static_cast<std::size_t>(config_.layers() - 1)].data();
 }
@@ -106,19 +117,22 @@ void PoseCnn::backward(const float* dmaps, const float* dfeatures) {
   if (config_.maps) {
     std::copy_n(dmaps, da_[5].size(), da_[5].begin());
   } else {
-    ERD_CHECK(dfeatures != nullptr, ErrorKind::kInvalidArgument, "pose cnn encoder: backward needs dfeatures");
+    ERD_CHECK(dfeatures != nullptr, ErrorKind::kInvalidArgument,
+              "pose cnn encoder: backward needs dfeatures");
     std::copy_n(dfeatures, da_[4].size(), da_[4].begin());
     relu_mask(da_[4], a_[4]);
   }
   for (Index l = config_.layers() - 1; l >= 0; --l) {
     const auto k = static_cast<std::size_t>(l);
     const nn::Conv2dShape s = layer(l, N);
-    const float* in = l == 0 ? images_ : (l == 1 ? p_[0].data() : (l == 2 ? p_[1].data() : a_[k - 1].data()));
+    const float* in =
+        l == 0 ? images_ : (l == 1 ? p_[0].data() : (l == 2 ? p_[1].data() : a_[k - 1].data()));
     // Where this layer's input gradient goes: the pool before it, the layer before, or nowhere.
-    std::vector<float>* din = l == 0 ? nullptr : (l == 1 ? &dp_[0] : (l == 2 ? &dp_[1] : &da_[k - 1]));
+    std::vector<float>* din =
+        l == 0 ? nullptr : (l == 1 ? &dp_[0] : (l == 2 ? &dp_[1] : &da_[k - 1]));
     if (din != nullptr) std::fill(din->begin(), din->end(), 0.0f);
-    nn::conv2d_backward(da_[k].data(), in, params_.param(w_[k]), s, col_.data(), din ? din->data() : nullptr,
-                        params_.grad(w_[k]), params_.grad(b_[k]));
+    nn::conv2d_backward(da_[k].data(), in, params_.param(w_[k]), s, col_.data(),
+                        din ? din->data() : nullptr, params_.grad(w_[k]), params_.grad(b_[k]));
     if (l == 0) break;
     const auto prev = k - 1;
     if (l == 1 || l == 2) {
@@ -162,7 +176,8 @@ void TwoScalePoseCnn::init(Rng& rng) {
   coarse_.init(c);
 }
 
-const float* TwoScalePoseCnn::forward(const float* fine_images, const float* coarse_images, Index N) {
+const float* TwoScalePoseCnn::forward(const float* fine_images, const float* coarse_images,
+                                      Index N) {
   N_ = N;
   const Index K = fine_.config().joints, G = grid();
   const float* f = fine_.forward(fine_images, N);

@@ -19,7 +19,9 @@ PoseCnnConfig encoder_config(const VideoErdConfig& c, Index input, Index head_ke
 }
 
 // The reduction of one scale's CONV5 [N, C, side, side] to R channels, 1 x 1.
-nn::Conv2dShape reduce_shape(Index N, Index C, Index side, Index R) { return {N, C, side, side, R, 1, 1, 0}; }
+nn::Conv2dShape reduce_shape(Index N, Index C, Index side, Index R) {
+  return {N, C, side, side, R, 1, 1, 0};
+}
 
 }  // namespace
 
@@ -27,13 +29,15 @@ VideoErd::VideoErd(VideoErdConfig config)
     : config_(config),
       fine_(encoder_config(config, config.input, 5), "fine.", params_),
       coarse_(encoder_config(config, config.input / 2, 3), "coarse.", params_) {
-  ERD_CHECK(config_.input >= 64 && config_.input % 32 == 0 && config_.hidden >= 1 && config_.decoder >= 1,
-            ErrorKind::kInvalidArgument, "video erd: the input ", config_.input,
-            " must be a multiple of 32 (two poolings of the coarse features), sizes >= 1");
+  ERD_CHECK(
+      config_.input >= 64 && config_.input % 32 == 0 && config_.hidden >= 1 && config_.decoder >= 1,
+      ErrorKind::kInvalidArgument, "video erd: the input ", config_.input,
+      " must be a multiple of 32 (two poolings of the coarse features), sizes >= 1");
   ERD_CHECK(config_.reduce >= 0, ErrorKind::kInvalidArgument, "video erd: reduce ", config_.reduce,
             ", expected 0 (pooling) or a channel count >= 1");
   const Index H = config_.hidden, D = config_.lstm_input(), G = grid(), C = config_.channels[4];
-  if (config_.reduce > 0) {  // registered only then, so that the pooled network's files stay as they were
+  if (config_.reduce >
+      0) {  // registered only then, so that the pooled network's files stay as they were
     reduce_fine_w_ = params_.add("reduce.fine.weight", {config_.reduce, C, 1, 1});
     reduce_fine_b_ = params_.add("reduce.fine.bias", {config_.reduce});
     reduce_coarse_w_ = params_.add("reduce.coarse.weight", {config_.reduce, C, 1, 1});
@@ -50,13 +54,16 @@ VideoErd::VideoErd(VideoErdConfig config)
 }
 
 void VideoErd::init(Rng& rng) {
-  Rng f = rng.split("fine"), c = rng.split("coarse"), l = rng.split("lstm"), d = rng.split("decoder");
+  Rng f = rng.split("fine"), c = rng.split("coarse"), l = rng.split("lstm"),
+      d = rng.split("decoder");
   fine_.init(f);
   coarse_.init(c);
-  if (config_.reduce > 0) {  // nn.Conv2d's default, fan-in C; its own stream leaves the others as they were
+  if (config_.reduce >
+      0) {  // nn.Conv2d's default, fan-in C; its own stream leaves the others as they were
     Rng r = rng.split("reduce");
     const double a0 = 1.0 / std::sqrt(static_cast<double>(config_.channels[4]));
-    for (Index t : {reduce_fine_w_, reduce_fine_b_, reduce_coarse_w_, reduce_coarse_b_}) params_.init_uniform(t, a0, r);
+    for (Index t : {reduce_fine_w_, reduce_fine_b_, reduce_coarse_w_, reduce_coarse_b_})
+      params_.init_uniform(t, a0, r);
   }
   const double a = 1.0 / std::sqrt(static_cast<double>(config_.hidden));
   for (Index h : {w_ih_, w_hh_, b_}) params_.init_uniform(h, a, l);
@@ -73,28 +80,32 @@ void VideoErd::init(Rng& rng) {
 }
 
 void VideoErd::copy_encoder(const TwoScalePoseCnn& pf) {
-  ERD_CHECK(pf.fine().config().input == config_.input && pf.fine().config().channels == config_.channels,
-            ErrorKind::kInvalidArgument, "video erd: the detector's input ", pf.fine().config().input,
-            " or channels differ from the ERD's encoder");
+  ERD_CHECK(
+      pf.fine().config().input == config_.input && pf.fine().config().channels == config_.channels,
+      ErrorKind::kInvalidArgument, "video erd: the detector's input ", pf.fine().config().input,
+      " or channels differ from the ERD's encoder");
   Index copied = 0;
   for (const auto& e : params_.entries()) {
-    if (e.name.rfind("fine.conv", 0) != 0 && e.name.rfind("coarse.conv", 0) != 0) continue;  // conv1-6
+    if (e.name.rfind("fine.conv", 0) != 0 && e.name.rfind("coarse.conv", 0) != 0)
+      continue;  // conv1-6
     const auto src = pf.params().find(e.name);
-    ERD_CHECK(src.has_value() && pf.params().entry(*src).shape == e.shape, ErrorKind::kInvalidArgument,
-              "video erd: the detector has no tensor ", e.name, " of the encoder's shape");
+    ERD_CHECK(src.has_value() && pf.params().entry(*src).shape == e.shape,
+              ErrorKind::kInvalidArgument, "video erd: the detector has no tensor ", e.name,
+              " of the encoder's shape");
     std::copy_n(pf.params().param(*src), e.size, params_.params().data() + e.offset);
     ++copied;
   }
   const Index expected = config_.head ? 24 : 20;
-  ERD_CHECK(copied == expected, ErrorKind::kInternal, "video erd: copied ", copied, " encoder tensors, not ",
-            expected);
+  ERD_CHECK(copied == expected, ErrorKind::kInternal, "video erd: copied ", copied,
+            " encoder tensors, not ", expected);
 }
 
 void VideoErd::copy_weights(const VideoErd& other) {
   ERD_CHECK(other.config_ == config_, ErrorKind::kInvalidArgument,
-            "video erd: copying the weights of a network of another configuration (hidden ", other.config_.hidden,
-            ", decoder ", other.config_.decoder, ", reduce ", other.config_.reduce, "; expected ", config_.hidden,
-            ", ", config_.decoder, ", ", config_.reduce, ", and the same input, channels, head and context)");
+            "video erd: copying the weights of a network of another configuration (hidden ",
+            other.config_.hidden, ", decoder ", other.config_.decoder, ", reduce ",
+            other.config_.reduce, "; expected ", config_.hidden, ", ", config_.decoder, ", ",
+            config_.reduce, ", and the same input, channels, head and context)");
   std::copy(other.params_.params().begin(), other.params_.params().end(), params_.params().begin());
 }
 
@@ -123,7 +134,8 @@ std::pair<Index, Index> VideoErd::lstm_steps() const {
   return config_.no_context ? std::pair<Index, Index>{1, T_ * B_} : std::pair<Index, Index>{T_, B_};
 }
 
-const float* VideoErd::forward(const float* fine_images, const float* coarse_images, Index steps, Index B) {
+const float* VideoErd::forward(const float* fine_images, const float* coarse_images, Index steps,
+                               Index B) {
   ERD_CHECK(steps >= 1 && B >= 1, ErrorKind::kInvalidArgument, "video erd: empty clip batch");
   T_ = steps;
   B_ = B;
@@ -151,7 +163,8 @@ const float* VideoErd::forward(const float* fine_images, const float* coarse_ima
     nn::max_pool2_forward(f5, N, C, S, S, feat_fine_.data(), argmax_fine_.data());
     nn::max_pool2_forward(c5, N, C, s, s, feat_coarse_.data(), argmax_coarse_.data());
   }
-  const Index pf = static_cast<Index>(feat_fine_.size()) / N, pc = static_cast<Index>(feat_coarse_.size()) / N;
+  const Index pf = static_cast<Index>(feat_fine_.size()) / N,
+              pc = static_cast<Index>(feat_coarse_.size()) / N;
   x_.resize(n(N * D));
   for (Index i = 0; i < N; ++i) {
     std::copy_n(feat_fine_.begin() + i * pf, pf, x_.begin() + i * D);
@@ -162,14 +175,16 @@ const float* VideoErd::forward(const float* fine_images, const float* coarse_ima
   tanh_c_.resize(c_.size());
   h_.resize(c_.size());
   const auto [lt, lb] = lstm_steps();
-  nn::lstm_forward<float>(x_.data(), {params_.param(w_ih_), params_.param(w_hh_), params_.param(b_), nullptr},
-                          lt, lb, D, H, nullptr, nullptr, {gates_.data(), c_.data(), tanh_c_.data(), h_.data()});
+  nn::lstm_forward<float>(
+      x_.data(), {params_.param(w_ih_), params_.param(w_hh_), params_.param(b_), nullptr}, lt, lb,
+      D, H, nullptr, nullptr, {gates_.data(), c_.data(), tanh_c_.data(), h_.data()});
   z_.resize(n(N * config_.decoder));
-  nn::linear_forward(h_.data(), params_.param(fc1_w_), params_.param(fc1_b_), N, H, config_.decoder, z_.data());
+  nn::linear_forward(h_.data(), params_.param(fc1_w_), params_.param(fc1_b_), N, H, config_.decoder,
+                     z_.data());
   nn::relu_forward(z_.data(), static_cast<Index>(z_.size()), z_.data());
   maps_.resize(n(N * K * G * G));
-  nn::linear_forward(z_.data(), params_.param(fc2_w_), params_.param(fc2_b_), N, config_.decoder, K * G * G,
-                     maps_.data());
+  nn::linear_forward(z_.data(), params_.param(fc2_w_), params_.param(fc2_b_), N, config_.decoder,
+                     K * G * G, maps_.data());
   if (config_.head) {
     // The per-frame maps of the two scales (exactly TwoScalePoseCnn's), then the correction.
     head_maps_.resize(maps_.size());
@@ -204,17 +219,19 @@ void VideoErd::backward() {
   for (std::size_t i = 0; i < dz_.size(); ++i)
     if (!(z_[i] > 0.0f)) dz_[i] = 0.0f;
   dh_.assign(n(N * H), 0.0f);
-  nn::linear_backward(dz_.data(), h_.data(), params_.param(fc1_w_), N, H, F, dh_.data(), params_.grad(fc1_w_),
-                      params_.grad(fc1_b_));
+  nn::linear_backward(dz_.data(), h_.data(), params_.param(fc1_w_), N, H, F, dh_.data(),
+                      params_.grad(fc1_w_), params_.grad(fc1_b_));
   dx_.assign(n(N * D), 0.0f);
   const auto [lt, lb] = lstm_steps();
   scratch_.resize(n(nn::lstm_scratch_size(lt, lb, H)));
-  nn::lstm_backward<float>(dh_.data(), x_.data(),
-                           {params_.param(w_ih_), params_.param(w_hh_), params_.param(b_), nullptr}, lt, lb, D,
-                           H, nullptr, nullptr, {gates_.data(), c_.data(), tanh_c_.data(), h_.data()}, 0.0f, 0,
-                           scratch_.data(),
-                           {params_.grad(w_ih_), params_.grad(w_hh_), params_.grad(b_), nullptr}, dx_.data());
-  const Index pf = static_cast<Index>(feat_fine_.size()) / N, pc = static_cast<Index>(feat_coarse_.size()) / N;
+  nn::lstm_backward<float>(
+      dh_.data(), x_.data(),
+      {params_.param(w_ih_), params_.param(w_hh_), params_.param(b_), nullptr}, lt, lb, D, H,
+      nullptr, nullptr, {gates_.data(), c_.data(), tanh_c_.data(), h_.data()}, 0.0f, 0,
+      scratch_.data(), {params_.grad(w_ih_), params_.grad(w_hh_), params_.grad(b_), nullptr},
+      dx_.data());
+  const Index pf = static_cast<Index>(feat_fine_.size()) / N,
+              pc = static_cast<Index>(feat_coarse_.size()) / N;
   dfeat_fine_.resize(feat_fine_.size());
   dfeat_coarse_.resize(feat_coarse_.size());
   for (Index i = 0; i < N; ++i) {
@@ -225,14 +242,16 @@ void VideoErd::backward() {
   dcoarse_.assign(n(N * C * s * s), 0.0f);
   if (const Index R = config_.reduce; R > 0) {
     nn::conv2d_backward<float>(dfeat_fine_.data(), fine_.features(), params_.param(reduce_fine_w_),
-                               reduce_shape(N, C, S, R), nullptr, dfine_.data(), params_.grad(reduce_fine_w_),
-                               params_.grad(reduce_fine_b_));
-    nn::conv2d_backward<float>(dfeat_coarse_.data(), coarse_.features(), params_.param(reduce_coarse_w_),
-                               reduce_shape(N, C, s, R), nullptr, dcoarse_.data(), params_.grad(reduce_coarse_w_),
+                               reduce_shape(N, C, S, R), nullptr, dfine_.data(),
+                               params_.grad(reduce_fine_w_), params_.grad(reduce_fine_b_));
+    nn::conv2d_backward<float>(dfeat_coarse_.data(), coarse_.features(),
+                               params_.param(reduce_coarse_w_), reduce_shape(N, C, s, R), nullptr,
+                               dcoarse_.data(), params_.grad(reduce_coarse_w_),
                                params_.grad(reduce_coarse_b_));
   } else {
     nn::max_pool2_backward(dfeat_fine_.data(), argmax_fine_.data(), N, C, S, S, dfine_.data());
-    nn::max_pool2_backward(dfeat_coarse_.data(), argmax_coarse_.data(), N, C, s, s, dcoarse_.data());
+    nn::max_pool2_backward(dfeat_coarse_.data(), argmax_coarse_.data(), N, C, s, s,
+                           dcoarse_.data());
   }
   if (config_.head) {
     // The maps' gradient reaches each scale's conv6 as the two-scale sum routes it.

@@ -54,16 +54,17 @@ struct VideoErdConfig {
   Index joints = 14;
   Index input = 128;  // fine crop side; the coarse crop is half
   std::array<Index, 5> channels = {32, 64, 96, 96, 64};
-  Index hidden = 256;   // LSTM units
-  Index decoder = 512;  // the first decoder layer
-  bool head = false;    // the per-frame maps added to the decoder's (see above)
-  Index reduce = 0;     // 0: CONV5 max-pooled 2 x 2; R > 0: a 1x1 conv to R channels, unpooled
+  Index hidden = 256;       // LSTM units
+  Index decoder = 512;      // the first decoder layer
+  bool head = false;        // the per-frame maps added to the decoder's (see above)
+  Index reduce = 0;         // 0: CONV5 max-pooled 2 x 2; R > 0: a 1x1 conv to R channels, unpooled
   bool no_context = false;  // the LSTM state reset at every frame instead of per clip
   Index grid() const { return input / 8 - 4; }  // 12 for 128 (the PF's fine grid)
   // D: the two scales' features per frame (CONV5 sides input / 8 and input / 16).
   Index lstm_input() const {
     const Index f = input / 8, c = input / 16;
-    return reduce > 0 ? reduce * (f * f + c * c) : channels[4] * ((f / 2) * (f / 2) + (c / 2) * (c / 2));
+    return reduce > 0 ? reduce * (f * f + c * c)
+                      : channels[4] * ((f / 2) * (f / 2) + (c / 2) * (c / 2));
   }
   bool operator==(const VideoErdConfig&) const = default;
 };

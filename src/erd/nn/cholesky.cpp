@@ -19,8 +19,8 @@ namespace erd::nn {
 namespace {
 
 int lapack_int(Index v) {
-  ERD_CHECK(v >= 0 && v <= std::numeric_limits<int>::max(), ErrorKind::kShape, "cholesky: n = ",
-            v, " does not fit a LAPACK int");
+  ERD_CHECK(v >= 0 && v <= std::numeric_limits<int>::max(), ErrorKind::kShape, "cholesky: n = ", v,
+            " does not fit a LAPACK int");
   return static_cast<int>(v);
 }
 
@@ -66,8 +66,8 @@ void Cholesky::factor(std::span<const double> K, Index n, std::string_view what)
     }
     jitter = jitter == 0.0 ? 1e-8 * mean_diag : jitter * 10.0;
   }
- throw Error(ErrorKind::kNumeric, "cholesky(" + std::string(what) + "): the " + std::to_string(n) + "x" +
-                                       std::to_string(n) +
+  throw Error(ErrorKind::kNumeric, "cholesky(" + std::string(what) + "): the " + std::to_string(n) +
+                                       "x" + std::to_string(n) +
                                        " matrix is not positive definite, even with diagonal "
                                        "jitter up to 1e-3 * mean(diag)");
 }
@@ -79,8 +79,8 @@ double Cholesky::log_det() const {
 }
 
 void Cholesky::solve(std::span<double> b, Index n_rhs) const {
-  ERD_CHECK(static_cast<Index>(b.size()) == n_ * n_rhs, ErrorKind::kShape, "Cholesky::solve: ",
-            b.size(), " values, expected ", n_, "*", n_rhs);
+  ERD_CHECK(static_cast<Index>(b.size()) == n_ * n_rhs, ErrorKind::kShape,
+            "Cholesky::solve: ", b.size(), " values, expected ", n_, "*", n_rhs);
   if (n_ == 0 || n_rhs == 0) return;
   const int ni = lapack_int(n_), ri = lapack_int(n_rhs);
   // K^-1 b = L^-T (L^-1 b).

@@ -9,9 +9,9 @@
 // 1e-8 * mean(diag K), multiplied by 10 up to five times; the jitter used is returned so
 // the caller can report it, and a matrix that still fails throws kNumeric.
 //
-//   const nn::Cholesky c = nn::cholesky(K, n, "K_Y");   // or c.factor(K, n, "K_Y") to reuse storage
-//   double logdet = c.log_det();
-//   c.solve(B, n_rhs);            // B <- K^-1 B, B row-major [n, n_rhs]
+//   const nn::Cholesky c = nn::cholesky(K, n, "K_Y");   // or c.factor(K, n, "K_Y") to reuse
+//   storage double logdet = c.log_det(); c.solve(B, n_rhs);            // B <- K^-1 B, B row-major
+//   [n, n_rhs]
 #pragma once
 
 #include <span>

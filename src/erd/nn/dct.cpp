@@ -15,7 +15,8 @@ std::vector<double> dct_matrix(Index n) {
     const double w = std::sqrt((k == 0 ? 1.0 : 2.0) / nd);
     for (Index i = 0; i < n; ++i) {
       c[static_cast<std::size_t>(k * n + i)] =
-          w * std::cos(std::numbers::pi * (static_cast<double>(i) + 0.5) * static_cast<double>(k) / nd);
+          w *
+          std::cos(std::numbers::pi * (static_cast<double>(i) + 0.5) * static_cast<double>(k) / nd);
     }
   }
   return c;

@@ -37,7 +37,8 @@ SgemmBackend sgemm_backend() {
       return SgemmBackend::kOneDnn;
     }
     ERD_CHECK(std::string_view(v) == "openblas", ErrorKind::kInvalidArgument,
-              "environment variable ERD_SGEMM = '", v, "': expected onednn (the default) or openblas");
+              "environment variable ERD_SGEMM = '", v,
+              "': expected onednn (the default) or openblas");
     return SgemmBackend::kOpenBlas;
   }();
   return backend;

@@ -38,11 +38,15 @@ __attribute__((target("avx512f"))) void block(Index r0, Index n0, int vectors, _
   const __mmask16 m2 = vectors > 3 ? __mmask16{0xffff} : vectors == 3 ? tail : __mmask16{0};
   const __mmask16 m3 = vectors == 4 ? tail : __mmask16{0};
 #define ERD_ROW_DECL(r) \
-  __m512 c##r##0 = _mm512_setzero_ps(), c##r##1 = c##r##0, c##r##2 = c##r##0, c##r##3 = c##r##0;
-  ERD_ROW_DECL(0)
-  ERD_ROW_DECL(1) ERD_ROW_DECL(2) ERD_ROW_DECL(3) ERD_ROW_DECL(4) ERD_ROW_DECL(5)
+  __m512 c##r##0 = _mm512_setzero_ps(), c##r##1 = c##r##0, c##r##2 = c##r##0, c##r##3 = c##r##0
+  ERD_ROW_DECL(0);
+  ERD_ROW_DECL(1);
+  ERD_ROW_DECL(2);
+  ERD_ROW_DECL(3);
+  ERD_ROW_DECL(4);
+  ERD_ROW_DECL(5);
 #undef ERD_ROW_DECL
-      for (Index k = 0; k < K; ++k) {
+  for (Index k = 0; k < K; ++k) {
     const float* b_row = B + k * ldb + n0;
     const __m512 b0 = _mm512_maskz_loadu_ps(m0, b_row);
     const __m512 b1 = _mm512_maskz_loadu_ps(m1, b_row + 16);
@@ -56,7 +60,12 @@ __attribute__((target("avx512f"))) void block(Index r0, Index n0, int vectors, _
     c##r##2 = _mm512_fmadd_ps(a, b2, c##r##2);                                              \
     c##r##3 = _mm512_fmadd_ps(a, b3, c##r##3);                                              \
   }
-    ERD_ROW_FMA(0) ERD_ROW_FMA(1) ERD_ROW_FMA(2) ERD_ROW_FMA(3) ERD_ROW_FMA(4) ERD_ROW_FMA(5)
+    ERD_ROW_FMA(0);
+    ERD_ROW_FMA(1);
+    ERD_ROW_FMA(2);
+    ERD_ROW_FMA(3);
+    ERD_ROW_FMA(4);
+    ERD_ROW_FMA(5);
 #undef ERD_ROW_FMA
   }
   const __m512 va = _mm512_set1_ps(alpha);
@@ -76,7 +85,12 @@ __attribute__((target("avx512f"))) void block(Index r0, Index n0, int vectors, _
     ERD_OUT(c + 32, m2, c##r##2)        \
     ERD_OUT(c + 48, m3, c##r##3)        \
   }
-  ERD_ROW_OUT(0) ERD_ROW_OUT(1) ERD_ROW_OUT(2) ERD_ROW_OUT(3) ERD_ROW_OUT(4) ERD_ROW_OUT(5)
+  ERD_ROW_OUT(0);
+  ERD_ROW_OUT(1);
+  ERD_ROW_OUT(2);
+  ERD_ROW_OUT(3);
+  ERD_ROW_OUT(4);
+  ERD_ROW_OUT(5);
 #undef ERD_ROW_OUT
 #undef ERD_OUT
 }
@@ -132,11 +146,13 @@ __attribute__((target("avx512f"))) void dot_block(Index i0, Index j0, Index K, f
   if constexpr (i < I && j < J) acc[i][j] = _mm512_setzero_ps();
 #define ERD_ZERO_ROW(i) \
   ERD_ZERO(i, 0) ERD_ZERO(i, 1) ERD_ZERO(i, 2) ERD_ZERO(i, 3) ERD_ZERO(i, 4) ERD_ZERO(i, 5)
-  ERD_ZERO_ROW(0)
-  ERD_ZERO_ROW(1) ERD_ZERO_ROW(2) ERD_ZERO_ROW(3)
+  ERD_ZERO_ROW(0);
+  ERD_ZERO_ROW(1);
+  ERD_ZERO_ROW(2);
+  ERD_ZERO_ROW(3);
 #undef ERD_ZERO_ROW
 #undef ERD_ZERO
-      const Index full = K / 16 * 16;
+  const Index full = K / 16 * 16;
   const auto tail = static_cast<__mmask16>(K == full ? 0 : (1u << (K - full)) - 1);
   for (Index k = 0; k < K; k += 16) {
     const __mmask16 m = k < full ? __mmask16{0xffff} : tail;
@@ -145,16 +161,26 @@ __attribute__((target("avx512f"))) void dot_block(Index i0, Index j0, Index K, f
   if constexpr (i < I) a[i] = _mm512_maskz_loadu_ps(m, A + (i0 + i) * lda + k);
 #define ERD_LOAD_B(j) \
   if constexpr (j < J) b[j] = _mm512_maskz_loadu_ps(m, B + (j0 + j) * ldb + k);
-    ERD_LOAD_A(0)
-    ERD_LOAD_A(1) ERD_LOAD_A(2) ERD_LOAD_A(3) ERD_LOAD_B(0) ERD_LOAD_B(1) ERD_LOAD_B(2)
-        ERD_LOAD_B(3) ERD_LOAD_B(4) ERD_LOAD_B(5)
+    ERD_LOAD_A(0);
+    ERD_LOAD_A(1);
+    ERD_LOAD_A(2);
+    ERD_LOAD_A(3);
+    ERD_LOAD_B(0);
+    ERD_LOAD_B(1);
+    ERD_LOAD_B(2);
+    ERD_LOAD_B(3);
+    ERD_LOAD_B(4);
+    ERD_LOAD_B(5);
 #undef ERD_LOAD_A
 #undef ERD_LOAD_B
 #define ERD_FMA(i, j) \
   if constexpr (i < I && j < J) acc[i][j] = _mm512_fmadd_ps(a[i], b[j], acc[i][j]);
 #define ERD_FMA_ROW(i) \
   ERD_FMA(i, 0) ERD_FMA(i, 1) ERD_FMA(i, 2) ERD_FMA(i, 3) ERD_FMA(i, 4) ERD_FMA(i, 5)
-            ERD_FMA_ROW(0) ERD_FMA_ROW(1) ERD_FMA_ROW(2) ERD_FMA_ROW(3)
+    ERD_FMA_ROW(0);
+    ERD_FMA_ROW(1);
+    ERD_FMA_ROW(2);
+    ERD_FMA_ROW(3);
 #undef ERD_FMA_ROW
 #undef ERD_FMA
   }

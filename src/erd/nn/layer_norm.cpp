@@ -45,9 +45,8 @@ void layer_norm_backward(const T* dy, const T* x, const T* gamma, const T* mean,
     // With xhat = (x - m) r and g = dy * gamma:
     //   dx = r (g - mean(g) - xhat mean(g xhat)).
     const T mg = lane_sum<T>(D, [gr, gamma](Index d) { return gr[d] * gamma[d]; }) * inv_d;
-    const T mgx = lane_sum<T>(D, [gr, gamma, xr, m, r](Index d) {
-                    return gr[d] * gamma[d] * ((xr[d] - m) * r);
-                  }) *
+    const T mgx = lane_sum<T>(D, [gr, gamma, xr, m,
+                                  r](Index d) { return gr[d] * gamma[d] * ((xr[d] - m) * r); }) *
                   inv_d;
     T* dr = dx + n * D;
     for (Index d = 0; d < D; ++d) dr[d] += r * (gr[d] * gamma[d] - mg - (xr[d] - m) * r * mgx);

@@ -155,13 +155,13 @@ template void lstm_backward<double>(const double*, const double*, const LstmPara
                                     const LstmCache<double>&, double, Index, double*,
                                     const LstmGrads<double>&, double*);
 
-#define ERD_LSTM_STEPWISE(T)                                                                    \
-  template void lstm_backward_begin<T>(Index, Index, Index, T*);                                \
+#define ERD_LSTM_STEPWISE(T)                                                                      \
+  template void lstm_backward_begin<T>(Index, Index, Index, T*);                                  \
   template void lstm_backward_step<T>(const T*, Index, const LstmParams<T>&, Index, Index, Index, \
-                                      const T*, const LstmCache<T>&, T, bool, T*,               \
-                                      const LstmGrads<T>&);                                     \
-  template void lstm_backward_weights<T>(const T*, const LstmParams<T>&, Index, Index, Index,   \
-                                         Index, Index, const T*, const LstmCache<T>&, const T*, \
+                                      const T*, const LstmCache<T>&, T, bool, T*,                 \
+                                      const LstmGrads<T>&);                                       \
+  template void lstm_backward_weights<T>(const T*, const LstmParams<T>&, Index, Index, Index,     \
+                                         Index, Index, const T*, const LstmCache<T>&, const T*,   \
                                          const LstmGrads<T>&, T*);
 ERD_LSTM_STEPWISE(float)
 ERD_LSTM_STEPWISE(double)

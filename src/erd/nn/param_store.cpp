@@ -1,9 +1,8 @@
 #include "erd/nn/param_store.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
-
-#include <algorithm>
 #include <limits>
 
 #include "erd/core/error.h"

@@ -24,8 +24,9 @@ ScgResult scg_minimize(const ScgObjective& f, std::vector<double>& x, const ScgO
   std::vector<double> grad_new(n), grad_old(n), d(n), probe(n), grad_probe(n), x_new(n);
   ScgResult result;
   double f_old = f(x, grad_new);
-  ERD_CHECK(std::isfinite(f_old), ErrorKind::kNumeric, "scg: the objective is not finite at the "
-                                                       "starting point");
+  ERD_CHECK(std::isfinite(f_old), ErrorKind::kNumeric,
+            "scg: the objective is not finite at the "
+            "starting point");
   result.first_value = result.value = f_old;
   for (std::size_t i = 0; i < n; ++i) d[i] = -grad_new[i];
   bool success = true;

@@ -32,8 +32,8 @@ struct ScgOptions {
 
 struct ScgResult {
   double first_value = 0.0;
-  double value = 0.0;  // the last accepted value
-  Index cycles = 0;    // cycles run, accepted or not
+  double value = 0.0;      // the last accepted value
+  Index cycles = 0;        // cycles run, accepted or not
   bool converged = false;  // stopped on the tolerances (or a zero gradient) before the limit
 };
 

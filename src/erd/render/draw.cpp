@@ -5,8 +5,8 @@
 
 namespace erd::render {
 
-void draw_line(io::Image& img, double x0, double y0, double x1, double y1, io::Rgb c, Index thickness, bool dashed,
-               double& dash_phase) {
+void draw_line(io::Image& img, double x0, double y0, double x1, double y1, io::Rgb c,
+               Index thickness, bool dashed, double& dash_phase) {
   const double len = std::hypot(x1 - x0, y1 - y0);
   const Index steps = std::max<Index>(1, static_cast<Index>(std::ceil(len * 2)));
   for (Index k = 0; k <= steps; ++k) {
@@ -32,7 +32,8 @@ void draw_disc(io::Image& img, double x, double y, double radius, io::Rgb c) {
   const Index y1 = std::min<Index>(img.height() - 1, static_cast<Index>(std::ceil(y + radius)));
   for (Index py = y0; py <= y1; ++py)
     for (Index px = x0; px <= x1; ++px)
-      if (std::hypot(static_cast<double>(px) + 0.5 - x, static_cast<double>(py) + 0.5 - y) <= radius)
+      if (std::hypot(static_cast<double>(px) + 0.5 - x, static_cast<double>(py) + 0.5 - y) <=
+          radius)
         img.at(px, py) = c;
 }
 

@@ -10,9 +10,10 @@
 
 namespace erd::render {
 
-void draw_line(io::Image& img, double x0, double y0, double x1, double y1, io::Rgb c, Index thickness, bool dashed,
-               double& dash_phase);
-inline void draw_line(io::Image& img, double x0, double y0, double x1, double y1, io::Rgb c, Index thickness = 1) {
+void draw_line(io::Image& img, double x0, double y0, double x1, double y1, io::Rgb c,
+               Index thickness, bool dashed, double& dash_phase);
+inline void draw_line(io::Image& img, double x0, double y0, double x1, double y1, io::Rgb c,
+                      Index thickness = 1) {
   double phase = 0.0;
   draw_line(img, x0, y0, x1, y1, c, thickness, false, phase);
 }

@@ -15,7 +15,7 @@ namespace erd::render {
 namespace {
 
 // Tableau 10: distinguishable, and readable by most colour-blind viewers.
-constexpr io::Rgb kPalette[] = {{31, 119, 180},  {255, 127, 14}, {44, 160, 44},  {214, 39, 40},
+constexpr io::Rgb kPalette[] = {{31, 119, 180},  {255, 127, 14}, {44, 160, 44},   {214, 39, 40},
                                 {148, 103, 189}, {140, 86, 75},  {227, 119, 194}, {127, 127, 127},
                                 {188, 189, 34},  {23, 190, 207}};
 constexpr Index kPaletteSize = sizeof kPalette / sizeof kPalette[0];
@@ -51,7 +51,8 @@ std::vector<double> nice_ticks(double& lo, double& hi, int target) {
   lo = std::floor(lo / step) * step;
   hi = std::ceil(hi / step) * step;
   std::vector<double> ticks;
-  for (double t = lo; t <= hi + step * 1e-9; t += step) ticks.push_back(std::abs(t) < step * 1e-9 ? 0 : t);
+  for (double t = lo; t <= hi + step * 1e-9; t += step)
+    ticks.push_back(std::abs(t) < step * 1e-9 ? 0 : t);
   return ticks;
 }
 
@@ -96,7 +97,8 @@ Layout layout(const LinePlot& plot, Index width, Index height) {
     l.y_ticks = nice_ticks(l.y_min, l.y_max, 6);
   }
   Index label_width = 0;
-  for (double t : l.y_ticks) label_width = std::max(label_width, text_width(tick_label(t, l.log_y)));
+  for (double t : l.y_ticks)
+    label_width = std::max(label_width, text_width(tick_label(t, l.log_y)));
   l.left = 2 * label_width + 24;
   l.right = width - 40;
   l.top = 64;
@@ -113,11 +115,16 @@ Index legend_chars(const LinePlot& plot) {
 std::string svg_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else if (c == '"')
+      out += "&quot;";
+    else
+      out += c;
   }
   return out;
 }
@@ -135,10 +142,12 @@ std::string plot_svg(const LinePlot& plot, Index width, Index height) {
   std::string out;
   auto num = [](double v) { return io::format_fixed(v, 1); };
   out += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(width) +
-         "\" height=\"" + std::to_string(height) + "\" font-family=\"sans-serif\" font-size=\"13\">\n";
+         "\" height=\"" + std::to_string(height) +
+         "\" font-family=\"sans-serif\" font-size=\"13\">\n";
   out += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  out += "<text x=\"" + std::to_string(width / 2) + "\" y=\"28\" text-anchor=\"middle\" font-size=\"17\">" +
-         svg_escape(plot.title) + "</text>\n";
+  out += "<text x=\"" + std::to_string(width / 2) +
+         "\" y=\"28\" text-anchor=\"middle\" font-size=\"17\">" + svg_escape(plot.title) +
+         "</text>\n";
   for (double t : l.x_ticks) {
     const std::string x = num(l.px(t));
     out += "<line x1=\"" + x + "\" y1=\"" + std::to_string(l.top) + "\" x2=\"" + x + "\" y2=\"" +
@@ -183,10 +192,9 @@ std::string plot_svg(const LinePlot& plot, Index width, Index height) {
     const auto n = static_cast<Index>(plot.series.size()), row = static_cast<Index>(k);
     const Index ly = plot.legend_below ? l.bottom - 10 - (n - 1 - row) * 18 : l.top + 18 + row * 18;
     const Index lx = l.right - 50 - 8 * legend_chars(plot);  // ~8 px a character at 13 px
-    out += "<line x1=\"" + std::to_string(lx) + "\" y1=\"" + std::to_string(ly - 4) +
-           "\" x2=\"" + std::to_string(lx + 30) + "\" y2=\"" + std::to_string(ly - 4) +
-           "\" stroke=\"" + color + "\" stroke-width=\"2\"" +
-           (s.dashed ? " stroke-dasharray=\"8,6\"" : "") + "/>\n";
+    out += "<line x1=\"" + std::to_string(lx) + "\" y1=\"" + std::to_string(ly - 4) + "\" x2=\"" +
+           std::to_string(lx + 30) + "\" y2=\"" + std::to_string(ly - 4) + "\" stroke=\"" + color +
+           "\" stroke-width=\"2\"" + (s.dashed ? " stroke-dasharray=\"8,6\"" : "") + "/>\n";
     out += "<text x=\"" + std::to_string(lx + 36) + "\" y=\"" + std::to_string(ly) + "\">" +
            svg_escape(s.name) + "</text>\n";
   }
@@ -230,8 +238,8 @@ io::Image plot_image(const LinePlot& plot, Index width, Index height) {
       if (!std::isfinite(s.x[i - 1]) || !std::isfinite(s.y[i - 1]) || !std::isfinite(s.x[i]) ||
           !std::isfinite(s.y[i]))
         continue;
-      draw_line(img, l.px(s.x[i - 1]), l.py(s.y[i - 1]), l.px(s.x[i]), l.py(s.y[i]), c, 3,
-                s.dashed, phase);
+      draw_line(img, l.px(s.x[i - 1]), l.py(s.y[i - 1]), l.px(s.x[i]), l.py(s.y[i]), c, 3, s.dashed,
+                phase);
     }
     const auto n = static_cast<Index>(plot.series.size()), row = static_cast<Index>(k);
     const Index ly = plot.legend_below ? l.bottom - 14 - (n - row) * 22 : l.top + 14 + row * 22;

@@ -26,8 +26,8 @@ struct PlotSeries {
 struct LinePlot {
   std::string title, x_label, y_label;
   std::vector<PlotSeries> series;
-  bool log_y = false;          // training losses span decades
-  bool legend_below = false;   // the legend at the lower right (curves that rise, as PCK's)
+  bool log_y = false;         // training losses span decades
+  bool legend_below = false;  // the legend at the lower right (curves that rise, as PCK's)
 };
 
 // Both throw kInvalidArgument for a plot with no finite point, mismatched x/y lengths, or a

@@ -119,8 +119,8 @@ CorpusSummary build_corpus(const CorpusOptions& options, ProgressSink& progress)
                   " (a data set has one skeleton: the same joint names and parents)");
       }
       if (summary.fps == 0.0) {
-        summary.fps = options.fps > 0 ? options.fps
-                                      : io::bvh_to_motion(bvh, {0.0, options.scale}).fps;
+        summary.fps =
+            options.fps > 0 ? options.fps : io::bvh_to_motion(bvh, {0.0, options.scale}).fps;
       }
       frames = io::bvh_to_motion(bvh, {summary.fps, options.scale}).frames;
     } else {
@@ -130,8 +130,7 @@ CorpusSummary build_corpus(const CorpusOptions& options, ProgressSink& progress)
         step = static_cast<Index>(std::llround(ratio));
         ERD_CHECK(step >= 1 && std::abs(ratio - static_cast<double>(step)) < 1e-9,
                   ErrorKind::kInvalidArgument, "dataset: exp-map files at ", options.expmap_fps,
-                  " fps can be thinned to ", options.expmap_fps, "/N fps only, not ",
-                  summary.fps);
+                  " fps can be thinned to ", options.expmap_fps, "/N fps only, not ", summary.fps);
       }
       Frames raw = data::read_expmap_file(f.path, writer ? summary.dims : -1);
       frames = Frames((raw.rows() + step - 1) / step, raw.cols());

@@ -13,7 +13,8 @@
 //
 // The file is safetensors, F64: the centred data, latents, hyperparameters and scales, the
 // mean, the sequence starts, norm.* (which dims), and the fit state (outer iteration, cycle
-// budget, last value, settled), so the checkpoint is also the model and a killed fit resumes exactly.
+// budget, last value, settled), so the checkpoint is also the model and a killed fit resumes
+// exactly.
 #pragma once
 
 #include <filesystem>
@@ -36,10 +37,10 @@ struct GpdmSubsetSpec {
 };
 
 struct GpdmSubset {
-  std::vector<Frames> sequences;       // used dims only
-  std::vector<std::string> names;      // "S1/walking_1 (even) [16, 116)"
-  data::NormStats norm;                // mean/std over the subset; used = varying dims
-  std::vector<std::string> missing;    // training files not in the data set
+  std::vector<Frames> sequences;     // used dims only
+  std::vector<std::string> names;    // "S1/walking_1 (even) [16, 116)"
+  data::NormStats norm;              // mean/std over the subset; used = varying dims
+  std::vector<std::string> missing;  // training files not in the data set
 };
 
 GpdmSubset build_gpdm_subset(const data::H36mDataset& dataset, const GpdmSubsetSpec& spec,

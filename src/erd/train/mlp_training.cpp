@@ -259,7 +259,8 @@ MlpFile load_mlp(const io::Safetensors& st, const std::string& source) {
   const std::optional<std::string> ensemble = st.meta("erd.ensemble");
   if (ensemble) {
     const std::string what = source + " erd.ensemble";
-    n = static_cast<std::size_t>(io::json_index(io::parse_json(*ensemble, what), "erd.ensemble", what));
+    n = static_cast<std::size_t>(
+        io::json_index(io::parse_json(*ensemble, what), "erd.ensemble", what));
     ERD_CHECK(n >= 2 && n <= kMaxEnsemble, ErrorKind::kParse, source, ": erd.ensemble is ", n,
               ", expected 2 to ", kMaxEnsemble, " members");
     ERD_CHECK(!st.meta("erd.train_config"), ErrorKind::kParse, source,

@@ -46,13 +46,15 @@ PoseTrainConfig train_config_from(const std::string& json, const std::string& so
   t.jitter = io::json_member(v, "jitter", source).as_double();
   t.seed = io::json_member(v, "seed", source).as_uint64().value_or(1);
   if (v.find("holdout_subject")) {  // absent in files from before held-out selection
-    t.holdout_subject = static_cast<int>(io::json_index(io::json_member(v, "holdout_subject", source),
-                                                        "holdout_subject", source));
-    t.holdout_clips = io::json_index(io::json_member(v, "holdout_clips", source), "holdout_clips", source);
-    t.holdout_steps = io::json_index(io::json_member(v, "holdout_steps", source), "holdout_steps", source);
+    t.holdout_subject = static_cast<int>(
+        io::json_index(io::json_member(v, "holdout_subject", source), "holdout_subject", source));
+    t.holdout_clips =
+        io::json_index(io::json_member(v, "holdout_clips", source), "holdout_clips", source);
+    t.holdout_steps =
+        io::json_index(io::json_member(v, "holdout_steps", source), "holdout_steps", source);
   }
-  ERD_CHECK(t.holdout_subject <= 100, ErrorKind::kParse, source, ": holdout_subject ", t.holdout_subject,
-            " out of range");
+  ERD_CHECK(t.holdout_subject <= 100, ErrorKind::kParse, source, ": holdout_subject ",
+            t.holdout_subject, " out of range");
   return t;
 }
 

@@ -42,8 +42,7 @@ void StoreStreams::read(Index stream, Index first, Index rows, float* out) const
     for (Index k = 0; k < K; ++k) {
       const auto d = static_cast<std::size_t>(dims_[static_cast<std::size_t>(k)]);
       const float v = raw[static_cast<std::size_t>(t * D) + d];
-      out[t * K + k] =
-          norm_ ? static_cast<float>((v - norm_->mean[d]) / norm_->std[d]) : v;
+      out[t * K + k] = norm_ ? static_cast<float>((v - norm_->mean[d]) / norm_->std[d]) : v;
     }
   }
 }

@@ -33,8 +33,8 @@ Trainer::Trainer(models::ErdModel& model, std::shared_ptr<const data::Streams> s
   ERD_CHECK(config_.ac_condition == 0 || config_.ac_ground_truth >= 1, ErrorKind::kInvalidArgument,
             "train: auto-conditioning needs at least one ground-truth step per cycle");
   if (config_.ac_condition > 0) {
-    feedback_ = auto_condition_flags(config_.windows.length, config_.ac_ground_truth,
-                                     config_.ac_condition);
+    feedback_ =
+        auto_condition_flags(config_.windows.length, config_.ac_ground_truth, config_.ac_condition);
   }
   sgd_.momentum = config_.momentum;
   start_epoch();

@@ -1,11 +1,10 @@
 #include "erd/train/video_data.h"
 
 #include <algorithm>
-#include <cmath>
-#include <numbers>
-
 #include <array>
 #include <atomic>
+#include <cmath>
+#include <numbers>
 #include <span>
 
 #include "erd/core/error.h"
@@ -34,13 +33,13 @@ VideoData::VideoData(const data::H36mDataset& dataset, const std::vector<int>& s
                      const std::vector<std::string>& actions, std::uint64_t seed,
                      ProgressSink& progress, const video::RenderOptions& options)
     : seed_(seed), options_(options) {
-  ERD_CHECK(options.blur_samples >= 1, ErrorKind::kInvalidArgument, "video data: ", options.blur_samples,
-            " blur samples, expected at least 1");
+  ERD_CHECK(options.blur_samples >= 1, ErrorKind::kInvalidArgument,
+            "video data: ", options.blur_samples, " blur samples, expected at least 1");
   std::vector<data::SequenceId> ids;
   for (const auto& id : data::H36mDataset::sequences(subjects, actions))
     if (dataset.has(id)) ids.push_back(id);
-  ERD_CHECK(!ids.empty(), ErrorKind::kNotFound, "video data: no files for these subjects and actions in ",
-            dataset.root().string());
+  ERD_CHECK(!ids.empty(), ErrorKind::kNotFound,
+            "video data: no files for these subjects and actions in ", dataset.root().string());
   sequences_.resize(ids.size());
   progress.begin("placing sequences", static_cast<Index>(ids.size()));
   std::atomic<Index> done{0};
@@ -51,9 +50,9 @@ VideoData::VideoData(const data::H36mDataset& dataset, const std::vector<int>& s
     s.name = data::sequence_name(id);
     s.subject = id.subject;
     const std::array<double, 32> bones = video::bone_scales(seed, id.subject, options.bone_scale);
-    video::WorldMotion w = video::place_in_world(m.frames, seed, 40.0,
-                                                 options.bone_scale > 0 ? std::span<const double>(bones)
-                                                                        : std::span<const double>());
+    video::WorldMotion w = video::place_in_world(
+        m.frames, seed, 40.0,
+        options.bone_scale > 0 ? std::span<const double>(bones) : std::span<const double>());
     // Placed from the 50 fps motion, as erd video-render places it.
     if (options.furniture) s.furniture = video::furniture_for(w.joints, seed, s.name);
     // 25 fps: the even frames, the stream the motion experiments also use.
@@ -76,9 +75,11 @@ VideoSample VideoData::render(Index s, int camera, Index frame, const RenderSpec
   const auto& joints = seq.joints[static_cast<std::size_t>(frame)];
   const video::Camera cam = video::h36m_camera(seq.subject, camera);
   VideoSample out;
-  for (Index j : video::kVideoJoints) out.joints.push_back(cam.project(joints[static_cast<std::size_t>(j)]));
+  for (Index j : video::kVideoJoints)
+    out.joints.push_back(cam.project(joints[static_cast<std::size_t>(j)]));
   out.box = options_.tracker_box
-                ? video::tracker_box(seq.joints, frame, 1, cam, video::tracker_stream(seed_, seq.name, camera))
+                ? video::tracker_box(seq.joints, frame, 1, cam,
+                                     video::tracker_stream(seed_, seq.name, camera))
                 : video::person_box(out.joints);
   if (spec.box) {
     out.box = *spec.box;
@@ -86,18 +87,21 @@ VideoSample VideoData::render(Index s, int camera, Index frame, const RenderSpec
     Rng rng = Rng(seed_).split("smooth-jitter/" + seq.name + "/" + std::to_string(camera));
     double u[3];
     for (double& v : u) {
-      const double period = rng.uniform(25.0, 75.0), phase = rng.uniform(0.0, 2.0 * std::numbers::pi);
+      const double period = rng.uniform(25.0, 75.0),
+                   phase = rng.uniform(0.0, 2.0 * std::numbers::pi);
       v = std::sin(2.0 * std::numbers::pi * static_cast<double>(frame) / period + phase);
     }
     const double side = out.box.side * (1.0 + spec.jitter * u[0]);
-    const Eigen::Vector2d c = out.box.centre() + out.box.side * spec.jitter * Eigen::Vector2d(u[1], u[2]);
+    const Eigen::Vector2d c =
+        out.box.centre() + out.box.side * spec.jitter * Eigen::Vector2d(u[1], u[2]);
     out.box = {c.x() - side / 2, c.y() - side / 2, side};
   } else if (spec.jitter > 0) {
     Rng rng = Rng(seed_).split("jitter/" + seq.name + "/" + std::to_string(camera) + "/" +
                                std::to_string(frame));
     const double side = out.box.side * (1.0 + spec.jitter * rng.uniform(-1.0, 1.0));
-    const Eigen::Vector2d c = out.box.centre() + out.box.side * spec.jitter *
-                                                     Eigen::Vector2d(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
+    const Eigen::Vector2d c =
+        out.box.centre() + out.box.side * spec.jitter *
+                               Eigen::Vector2d(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
     out.box = {c.x() - side / 2, c.y() - side / 2, side};
   }
   out.normaliser = (out.joints[video::kLeftHipSlot] - out.joints[video::kRightShoulderSlot]).norm();
@@ -106,14 +110,16 @@ VideoSample VideoData::render(Index s, int camera, Index frame, const RenderSpec
   const video::Camera crop = cam.crop(window.x0, window.y0, window.side, spec.size);
   const video::Look look = video::look_for(seed_, seq.name, camera);
   // Blur over the 40 ms before the frame: from the frame before (the first frame has none).
-  const video::Scene scene{seq.furniture, &seq.joints[static_cast<std::size_t>(std::max<Index>(frame - 1, 0))],
+  const video::Scene scene{seq.furniture,
+                           &seq.joints[static_cast<std::size_t>(std::max<Index>(frame - 1, 0))],
                            options_.blur_samples};
   const video::RenderedCrop r =
       video::render_person(joints, crop, look, video::frame_noise_seed(look, frame), scene);
   for (std::size_t k = 0; k < out.joints.size(); ++k) {
     const Index j = video::kVideoJoints[k];
     const Eigen::Vector3d& p = joints[static_cast<std::size_t>(j)];
-    out.visible.push_back(video::joint_visible(r.depth, spec.size, crop.project(p), crop.to_camera(p).z(), j,
+    out.visible.push_back(video::joint_visible(r.depth, spec.size, crop.project(p),
+                                               crop.to_camera(p).z(), j,
                                                look.radius_scale * look.torso_width));
   }
   if (fine != nullptr) to_planes(r.image, fine);
@@ -130,10 +136,10 @@ void VideoData::maps_on(Index s, int camera, Index frame, const video::PersonBox
                         float* maps) const {
   VideoSample target = render(s, camera, frame, {128, 0.0, grid}, nullptr, nullptr, nullptr);
   for (auto& p : target.joints) p = video::clamp_to_box(p, box);
-  const std::vector<float> h = video::heat_maps(target.joints, box, grid, static_cast<double>(grid) / 12.0);
+  const std::vector<float> h =
+      video::heat_maps(target.joints, box, grid, static_cast<double>(grid) / 12.0);
   std::copy(h.begin(), h.end(), maps);
 }
-
 
 std::vector<int> training_subjects(int holdout) {
   std::vector<int> out;
@@ -150,8 +156,9 @@ std::vector<int> training_subjects(int holdout) {
   return out;
 }
 
-void render_clips(const VideoData& data, const std::vector<ClipPick>& picks, Index steps, Index ahead,
-                  const RenderSpec& spec, float* fine, float* coarse, float* maps, VideoSample* truth) {
+void render_clips(const VideoData& data, const std::vector<ClipPick>& picks, Index steps,
+                  Index ahead, const RenderSpec& spec, float* fine, float* coarse, float* maps,
+                  VideoSample* truth) {
   const Index B = static_cast<Index>(picks.size()), S = spec.size, K = video::kVideoJointCount;
   const Index G = spec.grid;
   core::parallel_for(B * steps, [&](Index n) {
@@ -165,8 +172,8 @@ void render_clips(const VideoData& data, const std::vector<ClipPick>& picks, Ind
     if (truth == nullptr) return;
     VideoSample& scored = truth[n];
     scored = ahead == 0 ? now
-                        : data.render(p.sequence, p.camera, p.start + t + ahead, {S, 0.0, G}, nullptr,
-                                      nullptr, nullptr);
+                        : data.render(p.sequence, p.camera, p.start + t + ahead, {S, 0.0, G},
+                                      nullptr, nullptr, nullptr);
     scored.box = now.box;
   });
 }
@@ -217,7 +224,8 @@ VideoClipSet seeded_clips(const VideoData& data, Index count, Index steps, Index
     const Index room = data.frames(s) - steps - ahead;
     ERD_CHECK(room >= 0, ErrorKind::kInvalidArgument, data.name(s), " has ", data.frames(s),
               " frames, fewer than a clip of ", steps + ahead);
-    picks.push_back({s, static_cast<Index>(rng.below(static_cast<std::uint64_t>(room + 1))), camera});
+    picks.push_back(
+        {s, static_cast<Index>(rng.below(static_cast<std::uint64_t>(room + 1))), camera});
   }
   return render_clip_set(data, picks, steps, ahead, input, grid);
 }

@@ -41,11 +41,11 @@ struct VideoSample {
 };
 
 struct RenderSpec {
-  Index size = 128;     // fine crop side; the coarse crop is its 2 x 2 average
+  Index size = 128;  // fine crop side; the coarse crop is its 2 x 2 average
   // Box jitter (training); 0 at test time. It moves the data's box: the tight one, or the
   // tracker's with RenderOptions::tracker_box.
   double jitter = 0.0;
-  Index grid = 12;      // heat-map grid (sigma: one cell at 12 x 12, scaled alike)
+  Index grid = 12;  // heat-map grid (sigma: one cell at 12 x 12, scaled alike)
   // Clips: the jitter varies smoothly in time like a tracker's drift (three sinusoids of
   // periods 1-3 s per sequence and camera) instead of independently per frame.
   bool smooth_jitter = false;
@@ -73,7 +73,8 @@ class VideoData {
 
   // The heat maps [14, G, G] of `frame` drawn on another frame's box (forecasting: the target
   // 400 ms ahead on the grid of the frame seen), joints outside it clamped to its border.
-  void maps_on(Index s, int camera, Index frame, const video::PersonBox& box, Index grid, float* maps) const;
+  void maps_on(Index s, int camera, Index frame, const video::PersonBox& box, Index grid,
+               float* maps) const;
 
   // fine [3, S, S] and coarse [3, S/2, S/2] in [-0.5, 0.5] (RGB / 255 - 0.5), maps [14, G, G];
   // any output may be nullptr; with all three nullptr nothing is rendered and only the geometry
@@ -109,8 +110,8 @@ struct ClipPick {
 // frames later on the frame's box. With `truth`, each slot's scoring geometry too: the joints
 // and normaliser of the frame scored (t + ahead) with the box of the frame seen (the grid the
 // maps are read on).
-void render_clips(const VideoData& data, const std::vector<ClipPick>& picks, Index steps, Index ahead,
-                  const RenderSpec& spec, float* fine, float* coarse, float* maps,
+void render_clips(const VideoData& data, const std::vector<ClipPick>& picks, Index steps,
+                  Index ahead, const RenderSpec& spec, float* fine, float* coarse, float* maps,
                   VideoSample* truth = nullptr);
 
 // A fixed set of clips, their targets and their scoring geometry: the test subject's loss of
@@ -121,7 +122,8 @@ struct VideoClipSet {
   std::vector<VideoSample> truth;         // [steps * clips], see render_clips
 };
 // `count` clips spread evenly over the sequences and cameras, without jitter (the test loss).
-VideoClipSet fixed_clips(const VideoData& data, Index count, Index steps, Index ahead, Index input, Index grid);
+VideoClipSet fixed_clips(const VideoData& data, Index count, Index steps, Index ahead, Index input,
+                         Index grid);
 // `count` clips drawn from Rng(seed).split("held-out clips"): a sequence, a camera and a start
 // each, without jitter; the same set for the PF and the ERDs of a seed, clip length and horizon.
 VideoClipSet seeded_clips(const VideoData& data, Index count, Index steps, Index ahead, Index input,

@@ -31,9 +31,10 @@ std::string model_config_json(const models::VideoErd& m, Index ahead) {
 std::string describe(const models::VideoErdConfig& c) {
   std::string channels;
   for (Index ch : c.channels) channels += (channels.empty() ? "" : " ") + std::to_string(ch);
-  return "input " + std::to_string(c.input) + ", channels " + channels + ", hidden " + std::to_string(c.hidden) +
-         ", decoder " + std::to_string(c.decoder) + (c.head ? ", head" : ", no head") + ", reduce " +
-         std::to_string(c.reduce) + (c.no_context ? ", no context" : ", context");
+  return "input " + std::to_string(c.input) + ", channels " + channels + ", hidden " +
+         std::to_string(c.hidden) + ", decoder " + std::to_string(c.decoder) +
+         (c.head ? ", head" : ", no head") + ", reduce " + std::to_string(c.reduce) +
+         (c.no_context ? ", no context" : ", context");
 }
 
 std::string train_config_json(const VideoErdTrainConfig& t) {
@@ -76,7 +77,8 @@ VideoErdTrainConfig train_config_from(const std::string& json, const std::string
     t.pool = index("pool");
     t.pool_frames = index("pool_frames");
   }
-  if (v.find("freeze_encoder")) {  // nor these, from before the recipe options and held-out selection
+  if (v.find(
+          "freeze_encoder")) {  // nor these, from before the recipe options and held-out selection
     t.freeze_encoder = index("freeze_encoder");
     t.encoder_lr_scale = io::json_member(v, "encoder_lr_scale", source).as_double();
     t.holdout_subject = static_cast<int>(index("holdout_subject"));
@@ -85,7 +87,8 @@ VideoErdTrainConfig train_config_from(const std::string& json, const std::string
   ERD_CHECK(t.batch >= 1 && t.steps >= 1 && t.ahead <= 1000 && t.pool <= 1000000 &&
                 (t.pool == 0 || t.pool_frames >= t.steps + t.ahead) && t.encoder_lr_scale >= 0.0 &&
                 t.holdout_subject <= 100,
-            ErrorKind::kParse, source, ": batch, steps, ahead, pool, encoder_lr_scale or holdout_subject out of range");
+            ErrorKind::kParse, source,
+            ": batch, steps, ahead, pool, encoder_lr_scale or holdout_subject out of range");
   return t;
 }
 
@@ -104,9 +107,10 @@ VideoErdTrainer::VideoErdTrainer(models::VideoErd& model, const VideoData& data,
   fine_.assign(static_cast<std::size_t>(N * 3 * S * S), 0.0f);
   coarse_.assign(fine_.size() / 4, 0.0f);
   maps_.assign(static_cast<std::size_t>(N * model_.config().joints * G * G), 0.0f);
-  ERD_CHECK(config_.freeze_encoder >= 0 && config_.encoder_lr_scale >= 0.0, ErrorKind::kInvalidArgument,
-            "video erd training: freeze_encoder ", config_.freeze_encoder, " and encoder_lr_scale ",
-            config_.encoder_lr_scale, ", expected both >= 0");
+  ERD_CHECK(config_.freeze_encoder >= 0 && config_.encoder_lr_scale >= 0.0,
+            ErrorKind::kInvalidArgument, "video erd training: freeze_encoder ",
+            config_.freeze_encoder, " and encoder_lr_scale ", config_.encoder_lr_scale,
+            ", expected both >= 0");
   encoder_ = model_.encoder_ranges();
   if (config_.pool > 0) {
     const Index F = config_.pool_frames;
@@ -178,7 +182,8 @@ VideoErdStepReport VideoErdTrainer::step() {
   if (scale != 1.0) {
     before_.clear();
     for (const auto& [offset, size] : encoder_)
-      before_.insert(before_.end(), ps.params().begin() + offset, ps.params().begin() + offset + size);
+      before_.insert(before_.end(), ps.params().begin() + offset,
+                     ps.params().begin() + offset + size);
   }
   adam_.step(ps.params(), ps.grads(), lr);
   if (scale != 1.0) {
@@ -186,7 +191,8 @@ VideoErdStepReport VideoErdTrainer::step() {
     std::size_t k = 0;
     for (const auto& [offset, size] : encoder_) {
       float* p = ps.params().data() + offset;
-      for (Index i = 0; i < size; ++i, ++k) p[i] = scale == 0.0 ? before_[k] : before_[k] + f * (p[i] - before_[k]);
+      for (Index i = 0; i < size; ++i, ++k)
+        p[i] = scale == 0.0 ? before_[k] : before_[k] + f * (p[i] - before_[k]);
     }
   }
   ++iteration_;
@@ -201,17 +207,20 @@ ClipScore VideoErdTrainer::score(const VideoClipSet& set) {
   return {loss, static_cast<double>(hits) / static_cast<double>(N * model_.config().joints)};
 }
 
-VideoErdStart start_video_erd(models::VideoErdConfig config, const std::string& init, std::uint64_t seed) {
+VideoErdStart start_video_erd(models::VideoErdConfig config, const std::string& init,
+                              std::uint64_t seed) {
   VideoErdStart out;
   std::optional<PoseFile> pf;
   if (init != "random") {
     const io::Safetensors st = io::read_safetensors(init);
     if (st.meta("erd.model") == "video-erd") {
       const VideoErdFile from = load_video_erd(st, init);
-      ERD_CHECK(from.ahead == 0, ErrorKind::kInvalidArgument, init, " is a forecaster (", from.ahead,
+      ERD_CHECK(from.ahead == 0, ErrorKind::kInvalidArgument, init, " is a forecaster (",
+                from.ahead,
                 " frames ahead); a run starts from a PF, a labeller (0 frames ahead) or random");
-      ERD_CHECK(from.model->config() == config, ErrorKind::kInvalidArgument, init, " is a labeller of ",
-                describe(from.model->config()), "; the run asks for ", describe(config),
+      ERD_CHECK(from.model->config() == config, ErrorKind::kInvalidArgument, init,
+                " is a labeller of ", describe(from.model->config()), "; the run asks for ",
+                describe(config),
                 ": its weights are copied whole, so the architecture must be the same");
       out.model = std::make_unique<models::VideoErd>(config);
       out.model->copy_weights(*from.model);
@@ -266,7 +275,8 @@ VideoErdFile load_video_erd(const io::Safetensors& st, const std::string& source
   if (c.find("reduce")) {  // absent in files from before the option, like no_context
     config.reduce = index("reduce");
     const JsonValue& nc = io::json_member(c, "no_context", source);
-    ERD_CHECK(nc.is_bool(), ErrorKind::kParse, source, ": erd.config no_context is not true or false");
+    ERD_CHECK(nc.is_bool(), ErrorKind::kParse, source,
+              ": erd.config no_context is not true or false");
     config.no_context = nc.as_bool();
   }
   if (const JsonValue* head = c.find("head")) {  // absent in files from before the option
@@ -275,10 +285,11 @@ VideoErdFile load_video_erd(const io::Safetensors& st, const std::string& source
   }
   VideoErdFile out;
   out.ahead = index("ahead");
-  ERD_CHECK(config.joints >= 1 && config.joints <= 256 && config.input >= 64 &&
-                config.input <= 1024 && config.hidden >= 1 && config.hidden <= 65536 &&
-                config.decoder >= 1 && config.decoder <= 65536 && out.ahead <= 1000 && config.reduce <= 4096,
-            ErrorKind::kParse, source, ": joints, input, hidden, decoder, reduce or ahead out of range");
+  ERD_CHECK(
+      config.joints >= 1 && config.joints <= 256 && config.input >= 64 && config.input <= 1024 &&
+          config.hidden >= 1 && config.hidden <= 65536 && config.decoder >= 1 &&
+          config.decoder <= 65536 && out.ahead <= 1000 && config.reduce <= 4096,
+      ErrorKind::kParse, source, ": joints, input, hidden, decoder, reduce or ahead out of range");
   // Bound the allocation by what the file holds before building the model.
   const Index H = config.hidden, D = config.lstm_input(), G = config.grid();
   ERD_CHECK(

@@ -30,15 +30,16 @@
 namespace erd::train {
 
 struct VideoErdTrainConfig {
-  Index batch = 4;    // clips per step
-  Index steps = 25;   // 25 fps frames per clip (1 s), the LSTM's state reset per clip
-  Index ahead = 0;    // 0: labelling; 10: forecasting 400 ms
+  Index batch = 4;   // clips per step
+  Index steps = 25;  // 25 fps frames per clip (1 s), the LSTM's state reset per clip
+  Index ahead = 0;   // 0: labelling; 10: forecasting 400 ms
   long long iterations = 1500;
   nn::StepSchedule lr{3e-4, {{1200, 0.1}}};
   double clip = 25.0;
   double jitter = 0.05;
   std::uint64_t seed = 1;
-  std::string init = "pf";  // how the network started: "pf", "random" (Figure 3) or "labeller" (recorded)
+  std::string init =
+      "pf";  // how the network started: "pf", "random" (Figure 3) or "labeller" (recorded)
   // The small-data setting (the paper's FlicMotion run: 170 videos of about 50 frames). With
   // pool > 0 every training clip is cut from one of `pool` fixed videos of `pool_frames`
   // frames (a sequence, a camera and a start drawn once from the seed); 0 draws anywhere.
@@ -83,7 +84,7 @@ class VideoErdTrainer {
   long long iteration_ = 0;
   nn::Adam adam_;
   std::vector<float> fine_, coarse_, maps_;
-  std::vector<ClipPick> pool_;  // the small-data videos (their first frames)
+  std::vector<ClipPick> pool_;                    // the small-data videos (their first frames)
   std::vector<std::pair<Index, Index>> encoder_;  // models::VideoErd::encoder_ranges
   std::vector<float> before_;                     // the encoder before a step of another rate
 };
@@ -96,7 +97,8 @@ struct VideoErdStart {
   std::unique_ptr<models::VideoErd> model;
   std::string init;  // "random", "pf" or "labeller" (VideoErdTrainConfig::init)
 };
-VideoErdStart start_video_erd(models::VideoErdConfig config, const std::string& init, std::uint64_t seed);
+VideoErdStart start_video_erd(models::VideoErdConfig config, const std::string& init,
+                              std::uint64_t seed);
 
 struct VideoErdFileExtras {
   const VideoErdTrainer* trainer = nullptr;  // adds the Adam buffers and the training state

@@ -95,8 +95,9 @@ Camera h36m_camera(int subject, int camera) {
     c.height = in.height;
     return c;
   }
-  throw Error(ErrorKind::kInvalidArgument, "subject " + std::to_string(subject) +
-                                               ": Human3.6M calibrates subjects 1, 5, 6, 7, 8, 9, 11");
+  throw Error(ErrorKind::kInvalidArgument,
+              "subject " + std::to_string(subject) +
+                  ": Human3.6M calibrates subjects 1, 5, 6, 7, 8, 9, 11");
 }
 
 }  // namespace erd::video

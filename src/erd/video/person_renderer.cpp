@@ -236,10 +236,12 @@ PixelRect rect_around(const Camera& crop, double x_lo, double x_hi, double y_lo,
 PixelRect rect_of(const Camera& crop, const Solid& s) {
   double x_lo = kInf, x_hi = -kInf, y_lo = kInf, y_hi = -kInf;
   for (int k = 0; k < 8; ++k) {
-    const Eigen::Vector3d corner((k & 1) != 0 ? 1 : -1, (k & 2) != 0 ? 1 : -1, (k & 4) != 0 ? 1 : -1);
+    const Eigen::Vector3d corner((k & 1) != 0 ? 1 : -1, (k & 2) != 0 ? 1 : -1,
+                                 (k & 4) != 0 ? 1 : -1);
     const Eigen::Vector3d local = s.shape == Solid::Shape::kBox
                                       ? Eigen::Vector3d(corner.cwiseProduct(s.half))
-                                      : Eigen::Vector3d(corner.cwiseProduct(Eigen::Vector3d(s.half.x(), s.half.x(), s.half.z())));
+                                      : Eigen::Vector3d(corner.cwiseProduct(
+                                            Eigen::Vector3d(s.half.x(), s.half.x(), s.half.z())));
     const Eigen::Vector3d w = s.centre + to_world(s, local);
     if (crop.to_camera(w).z() <= 1.0) return {0, crop.width - 1, 0, crop.height - 1};
     const Eigen::Vector2d p = crop.project(w);
@@ -253,11 +255,12 @@ PixelRect rect_of(const Camera& crop, const Solid& s) {
 
 // Every pixel of the rectangle keeps the nearer of its hit so far and `hit(ray)`, labelled k.
 template <typename Hit>
-void z_test(const Camera& crop, const PixelRect& r, int k, const Hit& hit, std::vector<double>& t_hit,
-            std::vector<int>& which) {
+void z_test(const Camera& crop, const PixelRect& r, int k, const Hit& hit,
+            std::vector<double>& t_hit, std::vector<int>& which) {
   for (Index y = r.y0; y <= r.y1; ++y) {
     for (Index x = r.x0; x <= r.x1; ++x) {
-      const Eigen::Vector3d d = crop.ray(static_cast<double>(x) + 0.5, static_cast<double>(y) + 0.5);
+      const Eigen::Vector3d d =
+          crop.ray(static_cast<double>(x) + 0.5, static_cast<double>(y) + 0.5);
       const double t = hit(d);
       const auto i = static_cast<std::size_t>(y * crop.width + x);
       if (t < t_hit[i]) {
@@ -283,20 +286,25 @@ Radiance cast(const std::vector<Eigen::Vector3d>& joints, const Camera& crop, co
     if (std::min(za, zb) <= c.radius) continue;  // behind or around the camera
     const Eigen::Vector2d pa = crop.project(c.a), pb = crop.project(c.b);
     const double pr = c.radius * std::max(crop.fx, crop.fy) / (std::min(za, zb) - c.radius) + 1.0;
-    z_test(crop,
-           rect_around(crop, std::min(pa.x(), pb.x()) - pr, std::max(pa.x(), pb.x()) + pr,
-                       std::min(pa.y(), pb.y()) - pr, std::max(pa.y(), pb.y()) + pr),
-           static_cast<int>(k), [&](const Eigen::Vector3d& d) { return intersect(o, d, c); }, t_hit, which);
+    z_test(
+        crop,
+        rect_around(crop, std::min(pa.x(), pb.x()) - pr, std::max(pa.x(), pb.x()) + pr,
+                    std::min(pa.y(), pb.y()) - pr, std::max(pa.y(), pb.y()) + pr),
+        static_cast<int>(k), [&](const Eigen::Vector3d& d) { return intersect(o, d, c); }, t_hit,
+        which);
   }
   for (std::size_t k = 0; k < solids.size(); ++k) {
-    z_test(crop, rect_of(crop, solids[k]), static_cast<int>(body.size() + k),
-           [&](const Eigen::Vector3d& d) { return intersect(o, d, solids[k], nullptr); }, t_hit, which);
+    z_test(
+        crop, rect_of(crop, solids[k]), static_cast<int>(body.size() + k),
+        [&](const Eigen::Vector3d& d) { return intersect(o, d, solids[k], nullptr); }, t_hit,
+        which);
   }
   Radiance out{std::vector<Eigen::Vector3d>(n), std::vector<double>(n, kInf)};
   for (Index y = 0; y < H; ++y) {
     for (Index x = 0; x < W; ++x) {
       const auto i = static_cast<std::size_t>(y * W + x);
-      const Eigen::Vector3d d = crop.ray(static_cast<double>(x) + 0.5, static_cast<double>(y) + 0.5);
+      const Eigen::Vector3d d =
+          crop.ray(static_cast<double>(x) + 0.5, static_cast<double>(y) + 0.5);
       Eigen::Vector3d albedo, normal;
       if (which[i] >= static_cast<int>(body.size())) {
         const Solid& s = solids[static_cast<std::size_t>(which[i]) - body.size()];
@@ -367,8 +375,8 @@ RenderedCrop render_person(const std::vector<Eigen::Vector3d>& joints, const Cam
                            const Look& look, std::uint64_t noise_seed, const Scene& scene) {
   const Index W = crop.width, H = crop.height;
   ERD_CHECK(W >= 1 && H >= 1, ErrorKind::kInvalidArgument, "render_person: empty crop");
-  ERD_CHECK(scene.blur_samples >= 1, ErrorKind::kInvalidArgument, "render_person: ",
-            scene.blur_samples, " blur samples, expected at least 1");
+  ERD_CHECK(scene.blur_samples >= 1, ErrorKind::kInvalidArgument,
+            "render_person: ", scene.blur_samples, " blur samples, expected at least 1");
   ERD_CHECK(scene.before == nullptr || scene.before->size() == joints.size(), ErrorKind::kShape,
             "render_person: the pose before has ", scene.before ? scene.before->size() : 0,
             " joints, this one ", joints.size());
@@ -380,7 +388,8 @@ RenderedCrop render_person(const std::vector<Eigen::Vector3d>& joints, const Cam
     std::vector<Eigen::Vector3d> pose(joints.size());
     for (Index k = 1; k < samples; ++k) {
       const double s = static_cast<double>(k) / static_cast<double>(samples);
-      for (std::size_t j = 0; j < joints.size(); ++j) pose[j] = (*scene.before)[j] + s * (joints[j] - (*scene.before)[j]);
+      for (std::size_t j = 0; j < joints.size(); ++j)
+        pose[j] = (*scene.before)[j] + s * (joints[j] - (*scene.before)[j]);
       const Radiance sub = cast(pose, crop, look, scene.solids);
       for (std::size_t i = 0; i < r.light.size(); ++i) r.light[i] += sub.light[i];
     }
@@ -414,7 +423,8 @@ io::Image downsample2(const io::Image& image) {
           b += p.b;
         }
       }
-      out.at(x, y) = {static_cast<std::uint8_t>((r + 2) / 4), static_cast<std::uint8_t>((g + 2) / 4),
+      out.at(x, y) = {static_cast<std::uint8_t>((r + 2) / 4),
+                      static_cast<std::uint8_t>((g + 2) / 4),
                       static_cast<std::uint8_t>((b + 2) / 4)};
     }
   }

@@ -36,7 +36,7 @@
 namespace erd::video {
 
 struct Garment {
-  Eigen::Vector3d colour;  // linear RGB in [0, 1]
+  Eigen::Vector3d colour;    // linear RGB in [0, 1]
   double stripe_period = 0;  // mm along the limb; 0: plain
   double stripe_contrast = 0;
 };
@@ -49,8 +49,8 @@ struct Look {
   Eigen::Vector3d light;  // unit vector towards the light
   double light_intensity = 0.8, ambient = 0.25;
   Eigen::Vector3d floor_a, floor_b, wall;  // room colours
-  double floor_tile = 500;                  // mm
-  double noise_sigma = 3;                   // on 0..255
+  double floor_tile = 500;                 // mm
+  double noise_sigma = 3;                  // on 0..255
   std::uint64_t background_seed = 0, noise_seed = 0;
 };
 

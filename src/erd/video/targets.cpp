@@ -21,16 +21,19 @@ PersonBox person_box(const std::vector<Eigen::Vector2d>& joints) {
 }
 
 PersonBox person_box(const std::vector<Eigen::Vector3d>& pose, const Camera& camera) {
-  ERD_CHECK(pose.size() == 32, ErrorKind::kShape, "person_box: ", pose.size(), " joints, expected 32");
+  ERD_CHECK(pose.size() == 32, ErrorKind::kShape, "person_box: ", pose.size(),
+            " joints, expected 32");
   std::vector<Eigen::Vector2d> joints;
   for (Index j : kVideoJoints) joints.push_back(camera.project(pose[static_cast<std::size_t>(j)]));
   return person_box(joints);
 }
 
-PersonBox tracker_box(const std::vector<std::vector<Eigen::Vector3d>>& poses, Index frame, Index step,
-                      const Camera& camera, std::uint64_t stream, const TrackerModel& model) {
-  ERD_CHECK(frame >= 0 && frame < static_cast<Index>(poses.size()) && step >= 1, ErrorKind::kInvalidArgument,
-            "tracker_box: frame ", frame, " of ", poses.size(), ", step ", step);
+PersonBox tracker_box(const std::vector<std::vector<Eigen::Vector3d>>& poses, Index frame,
+                      Index step, const Camera& camera, std::uint64_t stream,
+                      const TrackerModel& model) {
+  ERD_CHECK(frame >= 0 && frame < static_cast<Index>(poses.size()) && step >= 1,
+            ErrorKind::kInvalidArgument, "tracker_box: frame ", frame, " of ", poses.size(),
+            ", step ", step);
   ERD_CHECK(model.lag > 0 && model.drift_steps > 0, ErrorKind::kInvalidArgument,
             "tracker_box: lag and drift_steps must be positive");
   // Weights below 1 % of the first are dropped: 5 time constants back.
@@ -86,7 +89,8 @@ std::vector<float> heat_maps(const std::vector<Eigen::Vector2d>& joints, const P
     const Eigen::Vector2d g = to_grid(joints[k], box, n);
     for (Index i = 0; i < n; ++i) {
       for (Index j = 0; j < n; ++j) {
-        const double dx = static_cast<double>(j) + 0.5 - g.x(), dy = static_cast<double>(i) + 0.5 - g.y();
+        const double dx = static_cast<double>(j) + 0.5 - g.x(),
+                     dy = static_cast<double>(i) + 0.5 - g.y();
         out[k * static_cast<std::size_t>(n * n) + static_cast<std::size_t>(i * n + j)] =
             static_cast<float>(std::exp(-(dx * dx + dy * dy) / (2 * sigma * sigma)));
       }
@@ -96,12 +100,14 @@ std::vector<float> heat_maps(const std::vector<Eigen::Vector2d>& joints, const P
 }
 
 Eigen::Vector2d clamp_to_box(const Eigen::Vector2d& p, const PersonBox& box) {
-  return {std::clamp(p.x(), box.x0, box.x0 + box.side), std::clamp(p.y(), box.y0, box.y0 + box.side)};
+  return {std::clamp(p.x(), box.x0, box.x0 + box.side),
+          std::clamp(p.y(), box.y0, box.y0 + box.side)};
 }
 
 Eigen::Vector2d cell_pixel(Index cell, Index n, const PersonBox& box) {
   const double side = box.side / static_cast<double>(n);
-  return {box.x0 + (static_cast<double>(cell % n) + 0.5) * side, box.y0 + (static_cast<double>(cell / n) + 0.5) * side};
+  return {box.x0 + (static_cast<double>(cell % n) + 0.5) * side,
+          box.y0 + (static_cast<double>(cell / n) + 0.5) * side};
 }
 
 Eigen::Vector2d map_argmax(const float* map, Index n, const PersonBox& box) {
@@ -119,15 +125,30 @@ Eigen::Vector2d cell_centre(const Eigen::Vector2d& p, const PersonBox& box, Inde
 
 bool joint_visible(const std::vector<double>& depth, Index size, const Eigen::Vector2d& pixel,
                    double joint_depth, Index skeleton_joint, double body_scale) {
-  const auto x = static_cast<Index>(std::floor(pixel.x())), y = static_cast<Index>(std::floor(pixel.y()));
+  const auto x = static_cast<Index>(std::floor(pixel.x())),
+             y = static_cast<Index>(std::floor(pixel.y()));
   if (x < 0 || y < 0 || x >= size || y >= size) return true;  // outside the crop: nothing hides it
   // The local body radius around the joint: hips, shoulders and neck sit inside the torso.
   double tau = 50;
   switch (skeleton_joint) {
-    case 1: case 6: case 13: case 17: case 25: tau = 140; break;
-    case 15: tau = 95; break;
-    case 2: case 7: case 18: case 26: tau = 65; break;
-    default: break;
+    case 1:
+    case 6:
+    case 13:
+    case 17:
+    case 25:
+      tau = 140;
+      break;
+    case 15:
+      tau = 95;
+      break;
+    case 2:
+    case 7:
+    case 18:
+    case 26:
+      tau = 65;
+      break;
+    default:
+      break;
   }
   return depth[static_cast<std::size_t>(y * size + x)] >= joint_depth - tau * body_scale - 20.0;
 }

@@ -62,8 +62,9 @@ struct TrackerModel {
 // poses: the sequence's [T][32] world joints; frame: the one boxed; step: frames between two
 // tracker steps (1 for 25 fps poses, 2 for 50 fps); stream: the noise key of the sequence and
 // camera. Near the start only the frames there are enter the means.
-PersonBox tracker_box(const std::vector<std::vector<Eigen::Vector3d>>& poses, Index frame, Index step,
-                      const Camera& camera, std::uint64_t stream, const TrackerModel& model = {});
+PersonBox tracker_box(const std::vector<std::vector<Eigen::Vector3d>>& poses, Index frame,
+                      Index step, const Camera& camera, std::uint64_t stream,
+                      const TrackerModel& model = {});
 // The noise key of the tracker of a sequence ("S5/walking_1") seen by a camera.
 std::uint64_t tracker_stream(std::uint64_t seed, const std::string& sequence, int camera);
 

@@ -44,7 +44,8 @@ std::vector<double> lowest_feet(const std::vector<std::vector<Eigen::Vector3d>>&
 
 // The spread between the 5th and 40th percentiles of the lowest foot point: small when at
 // least 40 % of frames have a foot on a floor perpendicular to u (docs/spec/video.md 2.4 step 2).
-double floor_cost(const std::vector<std::vector<Eigen::Vector3d>>& sample, const Eigen::Vector3d& u) {
+double floor_cost(const std::vector<std::vector<Eigen::Vector3d>>& sample,
+                  const Eigen::Vector3d& u) {
   const std::vector<double> low = lowest_feet(sample, u);
   return percentile(low, 0.40) - percentile(low, 0.05);
 }
@@ -83,7 +84,9 @@ std::array<double, 32> bone_scales(std::uint64_t seed, int subject, double amoun
   std::array<double, 32> u{};
   for (double& v : u) v = rng.uniform(-1.0, 1.0);
   // Left bones take their right twin's draw (right 1-5 and 24-31, left 6-10 and 16-23).
-  const auto twin = [](std::size_t j) { return j >= 6 && j <= 10 ? j - 5 : j >= 16 && j <= 23 ? j + 8 : j; };
+  const auto twin = [](std::size_t j) {
+    return j >= 6 && j <= 10 ? j - 5 : j >= 16 && j <= 23 ? j + 8 : j;
+  };
   std::array<double, 32> out{};
   out[0] = 1.0;
   for (std::size_t j = 1; j < out.size(); ++j) out[j] = 1.0 + amount * (body + u[twin(j)]) / 2.0;
@@ -93,8 +96,7 @@ std::array<double, 32> bone_scales(std::uint64_t seed, int subject, double amoun
 WorldMotion place_in_world(const Frames& raw, std::uint64_t seed, double foot_radius,
                            std::span<const double> bone_scale) {
   ERD_CHECK(raw.cols() == kinematics::kH36mDims && raw.rows() >= 2, ErrorKind::kShape,
-            "place_in_world: needs [T >= 2, 99] exp-map frames, got ", raw.rows(), "x",
-            raw.cols());
+            "place_in_world: needs [T >= 2, 99] exp-map frames, got ", raw.rows(), "x", raw.cols());
   const auto& skeleton = kinematics::h36m_skeleton();
   ERD_CHECK(bone_scale.empty() || static_cast<Index>(bone_scale.size()) == skeleton.size(),
             ErrorKind::kShape, "place_in_world: ", bone_scale.size(), " bone scales, expected ",
@@ -105,7 +107,8 @@ WorldMotion place_in_world(const Frames& raw, std::uint64_t seed, double foot_ra
   for (Index t = 0; t < T; ++t) {
     auto& p = joints[static_cast<std::size_t>(t)];
     p.resize(static_cast<std::size_t>(J));
-    for (Index j = 0; j < J; ++j) p[static_cast<std::size_t>(j)] = {fk(t, 3 * j), fk(t, 3 * j + 1), fk(t, 3 * j + 2)};
+    for (Index j = 0; j < J; ++j)
+      p[static_cast<std::size_t>(j)] = {fk(t, 3 * j), fk(t, 3 * j + 1), fk(t, 3 * j + 2)};
   }
   // Every 10th frame is enough for the fit (docs/spec/video.md 2.4 step 1).
   std::vector<std::vector<Eigen::Vector3d>> sample;
@@ -124,7 +127,8 @@ WorldMotion place_in_world(const Frames& raw, std::uint64_t seed, double foot_ra
   };
   std::vector<Candidate> candidates;
   for (double tilt = 0.0; tilt <= 35.0 + 1e-9; tilt += 0.5) {
-    const int steps = tilt == 0.0 ? 1 : static_cast<int>(std::ceil(360.0 * std::sin(tilt * kDeg) / 0.5));
+    const int steps =
+        tilt == 0.0 ? 1 : static_cast<int>(std::ceil(360.0 * std::sin(tilt * kDeg) / 0.5));
     for (int k = 0; k < steps; ++k) {
       const Eigen::Vector3d u = around(m, a, b, tilt * kDeg, 2.0 * std::numbers::pi * k / steps);
       candidates.push_back({u, tilt, floor_cost(sample, u)});
@@ -142,7 +146,8 @@ WorldMotion place_in_world(const Frames& raw, std::uint64_t seed, double foot_ra
   const Eigen::Vector3d ua = up.unitOrthogonal(), ub = up.cross(ua);
   for (double tilt = 0.1; tilt <= 0.5 + 1e-9; tilt += 0.1) {
     for (int k = 0; k < 16; ++k) {
-      const Eigen::Vector3d u = around(chosen->u, ua, ub, tilt * kDeg, 2.0 * std::numbers::pi * k / 16);
+      const Eigen::Vector3d u =
+          around(chosen->u, ua, ub, tilt * kDeg, 2.0 * std::numbers::pi * k / 16);
       const double cost = floor_cost(sample, u);
       if (cost < up_cost - 1e-9) {
         up = u;
@@ -157,7 +162,8 @@ WorldMotion place_in_world(const Frames& raw, std::uint64_t seed, double foot_ra
   out.yaw = 2.0 * std::numbers::pi * rng.uniform();
   const Eigen::Matrix3d level =
       Eigen::Quaterniond::FromTwoVectors(up, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(out.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * level;
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(out.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * level;
   double floor = percentile(lowest_feet(sample, up), 0.05);
   for (auto& p : joints)
     for (auto& q : p) q = R * q;
@@ -193,7 +199,8 @@ bool seated(const std::vector<Eigen::Vector3d>& p) {
 
 // The frames [first, last] of the longest seated stretch, gaps up to 0.5 s bridged (the actor
 // shifting on the seat); last < first when there is none.
-std::pair<std::size_t, std::size_t> longest_seated(const std::vector<std::vector<Eigen::Vector3d>>& joints) {
+std::pair<std::size_t, std::size_t> longest_seated(
+    const std::vector<std::vector<Eigen::Vector3d>>& joints) {
   constexpr std::size_t kGap = 25;  // 50 fps frames
   std::pair<std::size_t, std::size_t> best{1, 0};
   std::size_t first = 0, last = 0;
@@ -215,11 +222,13 @@ std::pair<std::size_t, std::size_t> longest_seated(const std::vector<std::vector
 // a median knee angle of 86-124 degrees and the ankles 230-480 mm (horizontally) from the
 // pelvis; crouches in takingphoto, waiting, purchases and walkingdog 36-62 degrees and
 // 115-220 mm.
-bool chair_like(const std::vector<std::vector<Eigen::Vector3d>>& joints, std::size_t first, std::size_t last) {
+bool chair_like(const std::vector<std::vector<Eigen::Vector3d>>& joints, std::size_t first,
+                std::size_t last) {
   std::vector<double> angle, reach;
   for (std::size_t t = first; t <= last; ++t) {
     const auto& p = joints[t];
-    for (const auto& [hip, knee, ankle] : {std::array<std::size_t, 3>{1, 2, 3}, std::array<std::size_t, 3>{6, 7, 8}}) {
+    for (const auto& [hip, knee, ankle] :
+         {std::array<std::size_t, 3>{1, 2, 3}, std::array<std::size_t, 3>{6, 7, 8}}) {
       const double c = (p[hip] - p[knee]).normalized().dot((p[ankle] - p[knee]).normalized());
       angle.push_back(std::acos(std::clamp(c, -1.0, 1.0)) / kDeg);
       reach.push_back((p[ankle] - p[0]).head<2>().norm());
@@ -230,31 +239,42 @@ bool chair_like(const std::vector<std::vector<Eigen::Vector3d>>& joints, std::si
 
 // A box of the given size with its base centre at (forward, left) of `origin` in the seat's
 // frame (f forward, l left) and its bottom at height z0.
-Solid box_at(const Eigen::Vector3d& origin, const Eigen::Vector2d& f, double forward, double left, double z0,
-             const Eigen::Vector3d& size, const Eigen::Vector3d& colour) {
+Solid box_at(const Eigen::Vector3d& origin, const Eigen::Vector2d& f, double forward, double left,
+             double z0, const Eigen::Vector3d& size, const Eigen::Vector3d& colour) {
   const Eigen::Vector2d l(-f.y(), f.x());
   const Eigen::Vector2d c = origin.head<2>() + forward * f + left * l;
-  return {Solid::Shape::kBox, {c.x(), c.y(), z0 + size.z() / 2}, size / 2, std::atan2(f.y(), f.x()), colour};
+  return {Solid::Shape::kBox,
+          {c.x(), c.y(), z0 + size.z() / 2},
+          size / 2,
+          std::atan2(f.y(), f.x()),
+          colour};
 }
 
-Solid cylinder_at(const Eigen::Vector3d& origin, const Eigen::Vector2d& f, double forward, double left, double z0,
-                  double radius, double height, const Eigen::Vector3d& colour) {
+Solid cylinder_at(const Eigen::Vector3d& origin, const Eigen::Vector2d& f, double forward,
+                  double left, double z0, double radius, double height,
+                  const Eigen::Vector3d& colour) {
   const Eigen::Vector2d l(-f.y(), f.x());
   const Eigen::Vector2d c = origin.head<2>() + forward * f + left * l;
-  return {Solid::Shape::kCylinder, {c.x(), c.y(), z0 + height / 2}, {radius, radius, height / 2}, 0.0, colour};
+  return {Solid::Shape::kCylinder,
+          {c.x(), c.y(), z0 + height / 2},
+          {radius, radius, height / 2},
+          0.0,
+          colour};
 }
 
 // The frames in which some joint lies inside one of the solids grown by `margin`; frames in
 // [skip_first, skip_last] do not count for the first `skipped` solids.
-std::size_t collisions(const std::vector<std::vector<Eigen::Vector3d>>& joints, std::span<const Solid> solids,
-                       std::span<const Index> points, double margin, std::size_t skipped = 0,
-                       std::size_t skip_first = 1, std::size_t skip_last = 0) {
+std::size_t collisions(const std::vector<std::vector<Eigen::Vector3d>>& joints,
+                       std::span<const Solid> solids, std::span<const Index> points, double margin,
+                       std::size_t skipped = 0, std::size_t skip_first = 1,
+                       std::size_t skip_last = 0) {
   std::size_t frames = 0;
   for (std::size_t t = 0; t < joints.size(); ++t) {
     const bool skip = t >= skip_first && t <= skip_last;
     bool hit = false;
     for (std::size_t k = skip ? skipped : 0; k < solids.size() && !hit; ++k)
-      for (const Index j : points) hit = hit || solids[k].contains(joints[t][static_cast<std::size_t>(j)], margin);
+      for (const Index j : points)
+        hit = hit || solids[k].contains(joints[t][static_cast<std::size_t>(j)], margin);
     frames += hit ? 1 : 0;
   }
   return frames;
@@ -275,13 +295,16 @@ std::vector<Solid> furniture_for(const std::vector<std::vector<Eigen::Vector3d>>
             "furniture_for: needs [T >= 1][32] joints");
   // Every draw is made up front, in one order, so that the choices do not shift each other.
   Rng rng = Rng(seed).split("furniture/" + sequence);
-  const bool stool_first = rng.uniform() < 0.5, table = rng.uniform() < 0.5, painted = rng.uniform() < 0.5;
+  const bool stool_first = rng.uniform() < 0.5, table = rng.uniform() < 0.5,
+             painted = rng.uniform() < 0.5;
   const double wood = rng.uniform(0.4, 1.0);
   const Eigen::Vector3d paint = random_colour(rng, 0.1, 0.8);
   const Eigen::Vector3d seat_colour = painted ? paint : Eigen::Vector3d(0.45, 0.27, 0.12) * wood;
-  const Eigen::Vector3d table_colour(rng.uniform(0.3, 0.85), rng.uniform(0.25, 0.7), rng.uniform(0.15, 0.6));
+  const Eigen::Vector3d table_colour(rng.uniform(0.3, 0.85), rng.uniform(0.25, 0.7),
+                                     rng.uniform(0.15, 0.6));
   const auto [first, last] = longest_seated(joints);
-  if (last < first || last - first < 100 || !chair_like(joints, first, last)) return {};  // 2 s at 50 fps
+  if (last < first || last - first < 100 || !chair_like(joints, first, last))
+    return {};  // 2 s at 50 fps
   // The seat's frame: the median pelvis of the stretch, facing along the thighs.
   std::vector<double> xs, ys, hip_z, knee_z;
   Eigen::Vector2d thighs = Eigen::Vector2d::Zero();
@@ -303,7 +326,8 @@ std::vector<Solid> furniture_for(const std::vector<std::vector<Eigen::Vector3d>>
   double back = 0.0;
   for (std::size_t t = first; t <= last; ++t)
     for (const Index j : kTorsoPoints)
-      back = std::min(back, (joints[t][static_cast<std::size_t>(j)].head<2>() - origin.head<2>()).dot(f));
+      back = std::min(back,
+                      (joints[t][static_cast<std::size_t>(j)].head<2>() - origin.head<2>()).dot(f));
   back -= 190.0;
   // The seat slab first: a foot drawn up onto the seat while sitting is no collision, so the
   // slab is tested only outside the stretch. A glitch of under 1 % of the frames is let pass
@@ -324,13 +348,15 @@ std::vector<Solid> furniture_for(const std::vector<std::vector<Eigen::Vector3d>>
       s.push_back(cylinder_at(origin, f, 40, 0, 0, 210, 20, seat_colour));
     } else {
       const double front = 240.0, width = 460.0;
-      s.push_back(box_at(origin, f, (front + back) / 2, 0, seat - 40, {front - back, width, 40}, seat_colour));
+      s.push_back(box_at(origin, f, (front + back) / 2, 0, seat - 40, {front - back, width, 40},
+                         seat_colour));
       for (const double fw : {back + 25, front - 25})
         for (const double lw : {-width / 2 + 25, width / 2 - 25})
           s.push_back(box_at(origin, f, fw, lw, 0, {36, 36, seat - 40}, seat_colour));
       // A backrest the torso leans into would cut it: then the chair goes without one.
       const Solid rest = box_at(origin, f, back + 15, 0, seat, {30, width, 420}, seat_colour);
-      if (collisions(joints, std::span<const Solid>(&rest, 1), kTorsoPoints, 120.0) <= allowed) s.push_back(rest);
+      if (collisions(joints, std::span<const Solid>(&rest, 1), kTorsoPoints, 120.0) <= allowed)
+        s.push_back(rest);
     }
     // A seat the actor walks through is none; try the other kind, whose legs stand elsewhere.
     if (fits(s, 1)) {
@@ -343,10 +369,12 @@ std::vector<Solid> furniture_for(const std::vector<std::vector<Eigen::Vector3d>>
   // of the chest, pushed away until no leg, torso or head joint comes within 40 mm of it.
   const double top = std::max(720.0, percentile(knee_z, 0.95) + 150.0);
   double chest = 0.0;
-  for (std::size_t t = first; t <= last; ++t) chest = std::max(chest, (joints[t][13].head<2>() - origin.head<2>()).dot(f));
+  for (std::size_t t = first; t <= last; ++t)
+    chest = std::max(chest, (joints[t][13].head<2>() - origin.head<2>()).dot(f));
   const double depth = 800.0, width = 1200.0;
   for (double near = std::max(250.0, chest + 200.0); near <= 850.0; near += 100.0) {
-    std::vector<Solid> t{box_at(origin, f, near + depth / 2, 0, top - 35, {depth, width, 35}, table_colour)};
+    std::vector<Solid> t{
+        box_at(origin, f, near + depth / 2, 0, top - 35, {depth, width, 35}, table_colour)};
     for (const double fw : {near + 60, near + depth - 60})
       for (const double lw : {-width / 2 + 60, width / 2 - 60})
         t.push_back(cylinder_at(origin, f, fw, lw, 0, 25, top - 35, table_colour));

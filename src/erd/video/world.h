@@ -59,11 +59,11 @@ std::array<double, 32> bone_scales(std::uint64_t seed, int subject, double amoun
 // the actor sits on something for at least 2 s (pelvis 300-850 mm above the floor and both
 // thighs within about 43 degrees of horizontal, the hips at most 300 mm above the knees;
 // docs/spec/video_rendering.md 3: chair sitting at a 650-700 mm pelvis height, floor sitting at
-// 180-210 mm, which this leaves out), a chair or a stool under the pelvis of the longest such stretch, facing where
-// the thighs point, and, for half of the sequences, a table in front whose top is above the
-// knees. A piece that some joint of the motion passes through (the actor walking where it
-// stands, or crouching, feet under the pelvis) is left out, and the table with the seat. The
-// choices come from (sequence, seed), so the room is a pure function of them. Empty when the
+// 180-210 mm, which this leaves out), a chair or a stool under the pelvis of the longest such
+// stretch, facing where the thighs point, and, for half of the sequences, a table in front whose
+// top is above the knees. A piece that some joint of the motion passes through (the actor walking
+// where it stands, or crouching, feet under the pelvis) is left out, and the table with the seat.
+// The choices come from (sequence, seed), so the room is a pure function of them. Empty when the
 // actor never sits.
 std::vector<Solid> furniture_for(const std::vector<std::vector<Eigen::Vector3d>>& joints,
                                  std::uint64_t seed, const std::string& sequence);

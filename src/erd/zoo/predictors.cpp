@@ -4,15 +4,15 @@
 #include <memory>
 
 #include "erd/baselines/constant_velocity.h"
-#include "erd/core/comma_list.h"
 #include "erd/baselines/ngram.h"
 #include "erd/baselines/zero_velocity.h"
+#include "erd/core/comma_list.h"
 #include "erd/core/error.h"
 #include "erd/core/rng.h"
 #include "erd/data/training_set.h"
 #include "erd/io/json.h"
-#include "erd/io/table.h"
 #include "erd/io/safetensors.h"
+#include "erd/io/table.h"
 #include "erd/train/checkpoint.h"
 #include "erd/train/crbm_training.h"
 #include "erd/train/gpdm_training.h"
@@ -83,10 +83,10 @@ eval::BatchPredictor model_batch_predictor(models::ErdModel& model, const data::
                                            double temperature, std::uint64_t seed,
                                            double variance_temperature) {
   const bool sample = temperature > 0.0 && model.config().output == models::OutputKind::kGmm;
-  const nn::GmmTemperature t(sample ? temperature : 1.0,
-                             !sample                     ? 1.0
-                             : variance_temperature >= 0 ? variance_temperature
-                                                         : temperature);
+  const nn::GmmTemperature t(sample ? temperature : 1.0, !sample ? 1.0
+                                                         : variance_temperature >= 0
+                                                             ? variance_temperature
+                                                             : temperature);
   return [&model, &norm, sample, t, seed](std::span<const Frames> observed, Index n_future) {
     std::vector<Frames> in;
     in.reserve(observed.size());
@@ -200,7 +200,8 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset* dat
               gpdm->model->config().outer_iterations,
               " outer iterations); resume it with erd train --model gpdm --resume");
     const bool map = options.gpdm_conditioning == "map";
-    const auto mode = map ? baselines::GpdmConditioning::kMap : baselines::GpdmConditioning::kNearest;
+    const auto mode =
+        map ? baselines::GpdmConditioning::kMap : baselines::GpdmConditioning::kNearest;
     return {[gpdm, mode](const Frames& observed, Index n_future) {
               return train::gpdm_predict_frames(*gpdm, observed, n_future, mode);
             },
