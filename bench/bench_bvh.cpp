@@ -58,8 +58,9 @@ int main(int argc, char** argv) {
   std::filesystem::remove(file);
   std::sort(seconds.begin(), seconds.end());
   const double median = seconds[seconds.size() / 2], mb = static_cast<double>(text.size()) / 1e6;
-  std::printf("bvh read: %ld frames x %ld channels, %.1f MB, median of %d: %.3f s, %.0f MB/s (%s)\n",
-              static_cast<long>(big.frames), static_cast<long>(big.channels), mb, runs, median,
-              mb / median, ERD_BUILD_TYPE);
+  std::printf(
+      "bvh read: %ld frames x %ld channels, %.1f MB, median of %d: %.3f s, %.0f MB/s (%s)\n",
+      static_cast<long>(big.frames), static_cast<long>(big.channels), mb, runs, median, mb / median,
+      ERD_BUILD_TYPE);
   return 0;
 }

@@ -21,10 +21,11 @@
 #include <string>
 #include <vector>
 
-#include "bench/bench_util.h"
 #include "erd/core/parallel.h"
 #include "erd/data/expmap_reader.h"
 #include "erd/data/h36m.h"
+
+#include "bench/bench_util.h"
 
 namespace {
 

@@ -12,9 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "bench/bench_util.h"
 #include "erd/core/parallel.h"
 #include "erd/nn/gemm.h"
+
+#include "bench/bench_util.h"
 
 namespace {
 
@@ -70,8 +71,8 @@ int main(int argc, char** argv) {
   std::mt19937 gen(1);
   std::uniform_real_distribution<float> u(-1, 1);
   for (const Shape& s : shapes) {
-    std::vector<float> a(static_cast<std::size_t>(s.M * s.K)), b(static_cast<std::size_t>(s.K * s.N)),
-        c(static_cast<std::size_t>(s.M * s.N));
+    std::vector<float> a(static_cast<std::size_t>(s.M * s.K)),
+        b(static_cast<std::size_t>(s.K * s.N)), c(static_cast<std::size_t>(s.M * s.N));
     for (float& v : a) v = u(gen);
     for (float& v : b) v = u(gen);
     const Index lda = s.trans_a ? s.M : s.K, ldb = s.trans_b ? s.K : s.N;

@@ -12,12 +12,13 @@
 #include <string>
 #include <vector>
 
-#include "bench/bench_util.h"
 #include "erd/core/parallel.h"
 #include "erd/core/rng.h"
 #include "erd/models/motion_mlp.h"
 #include "erd/nn/gemm.h"
 #include "erd/nn/optim.h"
+
+#include "bench/bench_util.h"
 
 namespace {
 
@@ -94,18 +95,22 @@ int main(int argc, char** argv) {
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() * 1e3);
     }
     const double ours_train = median(train), ours_infer = median(infer);
-    const TorchSide torch = python == "none" ? TorchSide{} : run_torch(python + " " + ERD_BENCH_DIR + "/torch_mlp.py " +
-                                      std::to_string(B) + " " + std::to_string(blocks) + " " +
-                                      std::to_string(steps) + " " + std::to_string(threads));
+    const TorchSide torch = python == "none"
+                                ? TorchSide{}
+                                : run_torch(python + " " + ERD_BENCH_DIR + "/torch_mlp.py " +
+                                            std::to_string(B) + " " + std::to_string(blocks) + " " +
+                                            std::to_string(steps) + " " + std::to_string(threads));
     // Matrix products of a forward pass: DCT and inverse DCT, the two spatial FCs and the
     // temporal FCs (2 FLOPs a multiply-add); a training step is three times that.
     const double T = static_cast<double>(c.observed), D = c.dims, P = c.predicted, Bd = B;
-    const double fwd = 2.0 * Bd * D * (T * T + P * T + 2.0 * T * D + static_cast<double>(blocks) * T * T);
+    const double fwd =
+        2.0 * Bd * D * (T * T + P * T + 2.0 * T * D + static_cast<double>(blocks) * T * T);
     const double gflops = 3.0 * fwd / ours_train / 1e9;
-    std::printf("bench_mlp: %lld parameters, batch %lld, %d timed steps (median), %d threads, %s "
-                "build, precision %s, PyTorch %s\n",
-                static_cast<long long>(model.params().size()), static_cast<long long>(B), steps,
-                threads, ERD_BUILD_TYPE, precision.c_str(), torch.version.c_str());
+    std::printf(
+        "bench_mlp: %lld parameters, batch %lld, %d timed steps (median), %d threads, %s "
+        "build, precision %s, PyTorch %s\n",
+        static_cast<long long>(model.params().size()), static_cast<long long>(B), steps, threads,
+        ERD_BUILD_TYPE, precision.c_str(), torch.version.c_str());
     std::printf("%-22s %12s %12s %8s\n", "case", "PyTorch", "erd", "x PyTorch");
     std::printf("%-22s %11.4fs %11.4fs %7.2fx   (erd %.1f GFLOP/s)\n", "training step",
                 torch.train_s, ours_train, torch.train_s / ours_train, gflops);

@@ -13,13 +13,14 @@
 #include <string>
 #include <vector>
 
-#include "bench/bench_util.h"
 #include "erd/core/parallel.h"
 #include "erd/core/rng.h"
 #include "erd/models/pose_cnn.h"
 #include "erd/nn/conv.h"
 #include "erd/nn/gemm.h"
 #include "erd/nn/optim.h"
+
+#include "bench/bench_util.h"
 
 namespace {
 
@@ -95,20 +96,23 @@ int main(int argc, char** argv) {
     }
     const double fwd = 2.0 * static_cast<double>(B) *
                        (forward_macs(net.fine().config()) + forward_macs(net.coarse().config()));
-    std::printf("bench_pose_cnn: %lld parameters, batch %lld, %d timed steps (median), %d threads, "
-                "%s build, PyTorch %s\n",
-                static_cast<long long>(net.params().size()), static_cast<long long>(B), steps, threads,
-                ERD_BUILD_TYPE, version.c_str());
+    std::printf(
+        "bench_pose_cnn: %lld parameters, batch %lld, %d timed steps (median), %d threads, "
+        "%s build, PyTorch %s\n",
+        static_cast<long long>(net.params().size()), static_cast<long long>(B), steps, threads,
+        ERD_BUILD_TYPE, version.c_str());
     const double peak = sgemm_peak_gflops();
     std::printf("SGEMM 2048^3 peak measured here: %.1f GFLOP/s\n", peak);
     std::printf("%-20s %14s %14s %8s\n", "case", "PyTorch", "erd", "x PyTorch");
     const double train_gflops = 3.0 * fwd / ours_train / 1e9, infer_gflops = fwd / ours_infer / 1e9;
-    std::printf("%-20s %10.1f im/s %10.1f im/s %7.2fx   (erd %.1f GFLOP/s, %.0f %% of SGEMM peak)\n",
-                "training step", B / torch_train, B / ours_train, torch_train / ours_train, train_gflops,
-                100.0 * train_gflops / peak);
-    std::printf("%-20s %10.1f im/s %10.1f im/s %7.2fx   (erd %.1f GFLOP/s, %.0f %% of SGEMM peak)\n",
-                "inference", B / torch_infer, B / ours_infer, torch_infer / ours_infer, infer_gflops,
-                100.0 * infer_gflops / peak);
+    std::printf(
+        "%-20s %10.1f im/s %10.1f im/s %7.2fx   (erd %.1f GFLOP/s, %.0f %% of SGEMM peak)\n",
+        "training step", B / torch_train, B / ours_train, torch_train / ours_train, train_gflops,
+        100.0 * train_gflops / peak);
+    std::printf(
+        "%-20s %10.1f im/s %10.1f im/s %7.2fx   (erd %.1f GFLOP/s, %.0f %% of SGEMM peak)\n",
+        "inference", B / torch_infer, B / ours_infer, torch_infer / ours_infer, infer_gflops,
+        100.0 * infer_gflops / peak);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_pose_cnn: %s\n", e.what());

@@ -63,9 +63,10 @@ int main(int argc, char** argv) {
   }
   std::sort(seconds.begin(), seconds.end());
   const double median = seconds[seconds.size() / 2];
-  std::printf("bench_render: %lld frames at 640x480, 1 thread, median of %d runs: %.3f s, %.1f "
-              "frames/s (%s build; fewest body pixels in a frame %lld)\n",
-              static_cast<long long>(clip.rows()), runs, median,
-              static_cast<double>(clip.rows()) / median, ERD_BUILD_TYPE, body_pixels_min);
+  std::printf(
+      "bench_render: %lld frames at 640x480, 1 thread, median of %d runs: %.3f s, %.1f "
+      "frames/s (%s build; fewest body pixels in a frame %lld)\n",
+      static_cast<long long>(clip.rows()), runs, median, static_cast<double>(clip.rows()) / median,
+      ERD_BUILD_TYPE, body_pixels_min);
   return 0;
 }

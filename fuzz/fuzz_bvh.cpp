@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "erd/io/bvh.h"
+
 #include "fuzz/fuzz_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -37,7 +38,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   FUZZ_ASSERT(second.frames == first.frames && second.channels == first.channels);
   for (std::size_t i = 0; i < first.values.size(); ++i)
-    FUZZ_ASSERT(std::abs(second.values[i] - first.values[i]) <= 5e-7 * (1.0 + std::abs(first.values[i])));
+    FUZZ_ASSERT(std::abs(second.values[i] - first.values[i]) <=
+                5e-7 * (1.0 + std::abs(first.values[i])));
   FUZZ_ASSERT(io::format_bvh(second) == written);
   return 0;
 }

@@ -8,12 +8,12 @@
 
 #include "erd/core/error.h"
 
-#define FUZZ_ASSERT(cond)                                                            \
-  do {                                                                               \
-    if (!(cond)) {                                                                   \
+#define FUZZ_ASSERT(cond)                                                               \
+  do {                                                                                  \
+    if (!(cond)) {                                                                      \
       std::fprintf(stderr, "%s:%d: invariant failed: %s\n", __FILE__, __LINE__, #cond); \
-      std::abort();                                                                  \
-    }                                                                                \
+      std::abort();                                                                     \
+    }                                                                                   \
   } while (false)
 
 namespace erd::fuzz {

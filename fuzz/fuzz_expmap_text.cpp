@@ -7,6 +7,7 @@
 
 #include "erd/data/expmap_reader.h"
 #include "erd/data/expmap_writer.h"
+
 #include "fuzz/fuzz_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

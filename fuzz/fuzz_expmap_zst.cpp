@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "erd/data/expmap_reader.h"
+
 #include "fuzz/fuzz_check.h"
 
 // 1 MiB instead of the 1 GiB default: the limit logic is the same, and executions are not

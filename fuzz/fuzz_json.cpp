@@ -4,6 +4,7 @@
 #include <string_view>
 
 #include "erd/io/json.h"
+
 #include "fuzz/fuzz_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -16,6 +16,7 @@
 #include "erd/train/mlp_training.h"
 #include "erd/train/pose_training.h"
 #include "erd/train/video_erd_training.h"
+
 #include "fuzz/fuzz_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -23,14 +24,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string source = "fuzz-model.safetensors";
   io::Safetensors st;
   try {
-    st = io::parse_safetensors(
-        std::string_view(reinterpret_cast<const char*>(data), size), source);
+    st = io::parse_safetensors(std::string_view(reinterpret_cast<const char*>(data), size), source);
   } catch (const Error& e) {
     fuzz::expect_kind(e, {ErrorKind::kParse});
     return 0;
   }
-  const std::initializer_list<ErrorKind> clean = {ErrorKind::kParse, ErrorKind::kShape,
-                                                  ErrorKind::kNotFound, ErrorKind::kInvalidArgument};
+  const std::initializer_list<ErrorKind> clean = {
+      ErrorKind::kParse, ErrorKind::kShape, ErrorKind::kNotFound, ErrorKind::kInvalidArgument};
   // Each loader returns a model or throws one of `kinds`.
   const auto expect_clean = [&](const auto& load, std::initializer_list<ErrorKind> kinds) {
     try {
@@ -43,8 +43,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   expect_clean([&] { return train::load_crbm(st, source); }, clean);
   // The GPDM's Cholesky factorisations may also find a matrix that is not positive definite.
   expect_clean([&] { return train::load_gpdm(st, source); },
-               {ErrorKind::kParse, ErrorKind::kShape, ErrorKind::kNotFound, ErrorKind::kInvalidArgument,
-                ErrorKind::kNumeric});
+               {ErrorKind::kParse, ErrorKind::kShape, ErrorKind::kNotFound,
+                ErrorKind::kInvalidArgument, ErrorKind::kNumeric});
   expect_clean([&] { return train::load_mlp(st, source); }, clean);
   expect_clean([&] { return train::load_pose_model(st, source); }, clean);
   expect_clean([&] { return train::load_video_erd(st, source); }, clean);

@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "erd/io/motion_store.h"
+
 #include "fuzz/fuzz_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -19,7 +19,6 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
-#include "erd/zoo/predictors.h"
 #include "erd/core/comma_list.h"
 #include "erd/core/parallel.h"
 #include "erd/data/h36m.h"
@@ -31,6 +30,7 @@
 #include "erd/eval/report_format.h"
 #include "erd/nn/conv.h"
 #include "erd/nn/gemm.h"
+#include "erd/zoo/predictors.h"
 
 #include "python/arrays.h"
 
