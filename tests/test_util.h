@@ -10,6 +10,7 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -18,6 +19,15 @@
 #include "erd/core/frames.h"
 
 namespace erd::testing {
+
+// n values drawn uniformly from [-scale, scale] by std::mt19937(seed): fixed test inputs.
+inline std::vector<float> random_floats(std::size_t n, unsigned seed, float scale = 1.0f) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<float> u(-scale, scale);
+  std::vector<float> v(n);
+  for (auto& x : v) x = u(gen);
+  return v;
+}
 
 // The data set the way the CLI finds it: $ERD_DATA, else ../shared/data/h3.6m/dataset.
 inline std::optional<std::filesystem::path> real_data_dir() {

@@ -603,9 +603,6 @@ TEST(CliTrain, AHeldOutSubjectIsValidatedOnAndScoredByEvalOnRealData) {
   EXPECT_NE(log.find("one held-out set at a time"), std::string::npos) << log;
 }
 
-// A fine-tune (--init) of the ERD family starts from the file exactly: at learning rate 0 its
-// parameters stay the file's and its first held-out row is the file's own (the same statistics
-// and tails), an average's --holdout is its snapshots', and misuse is named.
 // Under --precision bf16 the products run in BF16 (nn/precision.h): the run trains, its files
 // say so in their provenance (an F32 run's say nothing, as before), and its parameters differ
 // from the F32 run's after the same iterations, by a little. Where the CPU has no BF16 units
@@ -645,6 +642,9 @@ TEST(CliTrain, ABf16RunRecordsItsPrecisionAndStaysNearTheF32RunOnRealData) {
   EXPECT_NE(log.find("fp16"), std::string::npos) << log;
 }
 
+// A fine-tune (--init) of the ERD family starts from the file exactly: at learning rate 0 its
+// parameters stay the file's and its first held-out row is the file's own (the same statistics
+// and tails), an average's --holdout is its snapshots', and misuse is named.
 TEST(CliTrain, AFineTuneStartsFromTheFileItsStatisticsAndItsHeldOutTailsOnRealData) {
   ERD_REQUIRE_DATA(dir);
   erd::testing::TempDir tmp;

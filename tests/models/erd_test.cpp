@@ -7,6 +7,8 @@
 
 #include "erd/nn/optim.h"
 
+#include "tests/test_util.h"
+
 namespace erd::models {
 namespace {
 
@@ -30,13 +32,7 @@ ErdConfig tiny_lstm3lr() {
   return c;
 }
 
-std::vector<float> random_floats(std::size_t n, unsigned seed, float scale = 1.0f) {
-  std::mt19937 gen(seed);
-  std::uniform_real_distribution<float> u(-scale, scale);
-  std::vector<float> v(n);
-  for (auto& x : v) x = u(gen);
-  return v;
-}
+using erd::testing::random_floats;
 
 TEST(ErdConfig, PaperPresetsHaveThePublishedParameterCounts) {
   // docs/spec/protocol.md 7.1-7.2, counted from the reference code.

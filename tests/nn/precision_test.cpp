@@ -18,6 +18,8 @@
 #include "erd/nn/linear.h"
 #include "erd/nn/lstm.h"
 
+#include "tests/test_util.h"
+
 namespace erd::nn {
 namespace {
 
@@ -36,11 +38,7 @@ class PrecisionScope {
   if (!(scope).bf16()) GTEST_SKIP() << "this CPU has no AVX-512 BF16 instructions"
 
 std::vector<float> uniform(std::size_t n, unsigned seed, float a = 1.0f) {
-  std::mt19937 gen(seed);
-  std::uniform_real_distribution<float> u(-a, a);
-  std::vector<float> v(n);
-  for (auto& x : v) x = u(gen);
-  return v;
+  return erd::testing::random_floats(n, seed, a);
 }
 
 std::vector<float> rounded(const std::vector<float>& v) {
