@@ -69,6 +69,29 @@ TEST(RunLog, HoldoutScoresTiesAndResumesExactly) {
   EXPECT_THROW(HoldoutLog::measure({{"walking", {1.0, 2.0}}}), Error);
 }
 
+// The writer of a resumed run cuts the rows after its checkpoint (and a half-written one), so
+// that the iterations validated again are logged once.
+TEST(RunLog, AResumedHoldoutLogCutsTheRowsAfterItsCheckpoint) {
+  erd::testing::TempDir tmp;
+  const auto path = tmp.path() / "holdout.csv";
+  {
+    HoldoutLog log(path, std::nullopt, 0, true);
+    log.record(2, validation(1.0, 1.0));
+    log.record(4, validation(0.5, 0.5));
+  }
+  const std::string two = erd::testing::read_text(path);
+  erd::testing::write_text(path, two + "6,walking,1,1,1,1,1,1\n6,eating,1,1,1,1,1,1\n8,walk");
+  {
+    HoldoutLog resumed(path, 4, 0, true);
+    EXPECT_EQ(erd::testing::read_text(path), two);
+    resumed.record(6, validation(0.25, 0.25));
+    EXPECT_EQ(resumed.best_iteration(), 6);
+  }
+  HoldoutLog again(path, 6, 0, false);
+  EXPECT_EQ(again.best_iteration(), 6);
+  EXPECT_EQ(again.best_score(), 0.25);
+}
+
 TEST(RunLog, AHoldoutRowOfAnotherShapeIsAParseErrorNamingTheFile) {
   erd::testing::TempDir tmp;
   const auto path = tmp.path() / "holdout.csv";

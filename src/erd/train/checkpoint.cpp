@@ -81,10 +81,6 @@ models::ErdConfig config_from_json(const std::string& json, const std::string& s
 }
 
 std::string train_config_to_json(const TrainConfig& t) {
-  JsonValue::Array drops;
-  for (const auto& [it, f] : t.lr.boundaries) {
-    drops.push_back(JsonValue::array({JsonValue::integer(it), JsonValue::number(f)}));
-  }
   JsonValue::Array noise;
   for (const auto& [it, s] : t.noise)
     noise.push_back(JsonValue::array({JsonValue::integer(it), JsonValue::number(s)}));
@@ -97,7 +93,7 @@ std::string train_config_to_json(const TrainConfig& t) {
       {"optimizer", JsonValue::string(t.optimizer)},
       {"momentum", JsonValue::number(t.momentum)},
       {"lr", JsonValue::number(t.lr.base)},
-      {"lr_drops", JsonValue::array(std::move(drops))},
+      {"lr_drops", schedule_drops_json(t.lr)},
       {"clip", JsonValue::number(t.clip)},
       {"noise", JsonValue::array(std::move(noise))},
       {"seed", JsonValue::integer(static_cast<std::int64_t>(t.seed))},

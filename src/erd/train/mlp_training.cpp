@@ -57,16 +57,10 @@ models::MotionMlpConfig model_config_from(const std::string& json, const std::st
 }
 
 std::string train_config_json(const MlpTrainConfig& t) {
-  JsonValue::Object members({
-      {"batch", JsonValue::integer(t.batch)},
-      {"iterations", JsonValue::integer(t.iterations)},
-      {"lr", JsonValue::number(t.lr.base)},
-      {"lr_drops", schedule_drops_json(t.lr)},
-      {"weight_decay", JsonValue::number(t.weight_decay)},
-      {"reverse", JsonValue::boolean(t.reverse)},
-      {"seed", JsonValue::integer(static_cast<std::int64_t>(t.seed))},
-      {"rollout", JsonValue::integer(t.rollout)},
-  });
+  JsonValue::Object members = run_members_json(t);
+  members.insert(members.end(), {{"weight_decay", JsonValue::number(t.weight_decay)},
+                                 {"reverse", JsonValue::boolean(t.reverse)},
+                                 {"rollout", JsonValue::integer(t.rollout)}});
   if (!t.init.empty()) members.emplace_back("init", JsonValue::string(t.init));
   return io::to_json(JsonValue::object(std::move(members)));
 }
@@ -250,10 +244,7 @@ void save_mlp(const std::filesystem::path& path, const models::MotionMlp& model,
   io::Safetensors st = mlp_file_frame(model_config_json(model.config()), extras.provenance);
   add_param_tensors(st, model.params(), extras.half);
   add_norm_tensors(st, norm);
-  if (const MlpTrainer* tr = extras.trainer) {
-    st.metadata.emplace_back("erd.train_config", train_config_json(tr->config()));
-    add_adam_train_state(st, tr->iteration(), tr->adam(), model.params());
-  }
+  add_adam_checkpoint(st, extras.trainer, model.params(), train_config_json);
   io::write_safetensors(path, st);
 }
 
@@ -319,11 +310,7 @@ MlpFile load_mlp(const io::Safetensors& st, const std::string& source) {
                 static_cast<Index>(out.norm.used.size()) == config.dims,
             ErrorKind::kParse, source, ": ", out.norm.used.size(),
             " predicted dims in norm.dims_to_use, the model expects ", config.dims);
-  out.provenance = st.meta("erd.provenance").value_or("");
-  if (const auto tc = st.meta("erd.train_config")) {
-    out.train_config = train_config_from(*tc, source + " erd.train_config");
-    out.iteration = read_adam_train_state(st, out.adam, out.model().params(), source);
-  }
+  read_adam_checkpoint(st, out.model().params(), source, train_config_from, out);
   return out;
 }
 

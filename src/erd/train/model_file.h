@@ -96,5 +96,39 @@ void read_run_members(const io::JsonReader& train_config, Config& config) {
   config.lr = schedule_from(train_config);
   config.seed = seed_from(train_config);
 }
+// The writers' side of read_run_members: those members, for a trainer's erd.train_config to
+// add its own to.
+template <typename Config>
+io::JsonValue::Object run_members_json(const Config& config) {
+  using io::JsonValue;
+  return {{"batch", JsonValue::integer(config.batch)},
+          {"iterations", JsonValue::integer(config.iterations)},
+          {"lr", JsonValue::number(config.lr.base)},
+          {"lr_drops", schedule_drops_json(config.lr)},
+          {"seed", JsonValue::integer(static_cast<std::int64_t>(config.seed))}};
+}
+
+// What the files of the Adam trainers (the MLP, the PF, the video ERD) hold beyond their
+// model: a checkpoint (`trainer` given) adds the trainer's erd.train_config, as
+// `train_config_json(trainer->config())` writes it, and its state (add_adam_train_state).
+template <typename Trainer, typename ConfigJson>
+void add_adam_checkpoint(io::Safetensors& st, const Trainer* trainer, const nn::ParamStore& params,
+                         const ConfigJson& train_config_json) {
+  if (trainer == nullptr) return;
+  st.metadata.emplace_back("erd.train_config", train_config_json(trainer->config()));
+  add_adam_train_state(st, trainer->iteration(), trainer->adam(), params);
+}
+// The readers' side, into a file struct with the members provenance, train_config (an
+// optional), iteration and adam: erd.provenance ("" when absent) and, where the file has
+// erd.train_config, the configuration (`read_config(json, what)`) and the trainer's state.
+template <typename File, typename ReadConfig>
+void read_adam_checkpoint(const io::Safetensors& st, const nn::ParamStore& params,
+                          const std::string& source, const ReadConfig& read_config, File& file) {
+  file.provenance = st.meta("erd.provenance").value_or("");
+  if (const auto tc = st.meta("erd.train_config")) {
+    file.train_config = read_config(*tc, source + " erd.train_config");
+    file.iteration = read_adam_train_state(st, file.adam, params, source);
+  }
+}
 
 }  // namespace erd::train

@@ -22,16 +22,12 @@ std::string model_config_json(const models::TwoScalePoseCnn& m) {
 }
 
 std::string train_config_json(const PoseTrainConfig& t) {
-  JsonValue::Object members({{"batch", JsonValue::integer(t.batch)},
-                             {"iterations", JsonValue::integer(t.iterations)},
-                             {"lr", JsonValue::number(t.lr.base)},
-                             {"lr_drops", schedule_drops_json(t.lr)},
-                             {"clip", JsonValue::number(t.clip)},
-                             {"jitter", JsonValue::number(t.jitter)},
-                             {"seed", JsonValue::integer(static_cast<std::int64_t>(t.seed))},
-                             {"holdout_subject", JsonValue::integer(t.holdout_subject)},
-                             {"holdout_clips", JsonValue::integer(t.holdout_clips)},
-                             {"holdout_steps", JsonValue::integer(t.holdout_steps)}});
+  JsonValue::Object members = run_members_json(t);
+  members.insert(members.end(), {{"clip", JsonValue::number(t.clip)},
+                                 {"jitter", JsonValue::number(t.jitter)},
+                                 {"holdout_subject", JsonValue::integer(t.holdout_subject)},
+                                 {"holdout_clips", JsonValue::integer(t.holdout_clips)},
+                                 {"holdout_steps", JsonValue::integer(t.holdout_steps)}});
   // Files of a run on all the data and from its own initialisation keep their old form.
   if (t.pool > 0) {
     members.emplace_back("pool", JsonValue::integer(t.pool));
@@ -149,10 +145,7 @@ void save_pose_model(const std::filesystem::path& path, const models::TwoScalePo
   io::Safetensors st = model_file("pose-cnn", model_config_json(model));
   if (!extras.provenance.empty()) st.metadata.emplace_back("erd.provenance", extras.provenance);
   add_param_tensors(st, model.params(), extras.half);
-  if (const PoseTrainer* tr = extras.trainer) {
-    st.metadata.emplace_back("erd.train_config", train_config_json(tr->config()));
-    add_adam_train_state(st, tr->iteration(), tr->adam(), model.params());
-  }
+  add_adam_checkpoint(st, extras.trainer, model.params(), train_config_json);
   io::write_safetensors(path, st);
 }
 
@@ -182,11 +175,7 @@ PoseFile load_pose_model(const io::Safetensors& st, const std::string& source) {
   ERD_CHECK(out.model->params().size() <= stored_float_values(st), ErrorKind::kParse, source,
             ": the configuration needs more parameters than the file holds");
   read_param_tensors(st, out.model->params(), source);
-  out.provenance = st.meta("erd.provenance").value_or("");
-  if (const auto tc = st.meta("erd.train_config")) {
-    out.train_config = train_config_from(*tc, source + " erd.train_config");
-    out.iteration = read_adam_train_state(st, out.adam, out.model->params(), source);
-  }
+  read_adam_checkpoint(st, out.model->params(), source, train_config_from, out);
   return out;
 }
 

@@ -95,6 +95,9 @@ HoldoutLog::HoldoutLog(const std::filesystem::path& path, std::optional<long lon
     : patience_(patience) {
   namespace fs = std::filesystem;
   const bool fresh = !resume_at || !fs::exists(path);
+  // The rows after the checkpoint are validated again, so the writer cuts them (and a row
+  // the kill left half-written) before it appends; otherwise they would stand twice.
+  if (!fresh && write) trim_log(path, *resume_at);
   if (!fresh) {
     const std::string text = data::read_text_file(path);
     std::size_t pos = 0;

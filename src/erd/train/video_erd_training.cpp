@@ -38,23 +38,19 @@ std::string describe(const models::VideoErdConfig& c) {
 }
 
 std::string train_config_json(const VideoErdTrainConfig& t) {
-  return io::to_json(
-      JsonValue::object({{"batch", JsonValue::integer(t.batch)},
-                         {"steps", JsonValue::integer(t.steps)},
-                         {"ahead", JsonValue::integer(t.ahead)},
-                         {"iterations", JsonValue::integer(t.iterations)},
-                         {"lr", JsonValue::number(t.lr.base)},
-                         {"lr_drops", schedule_drops_json(t.lr)},
-                         {"clip", JsonValue::number(t.clip)},
-                         {"jitter", JsonValue::number(t.jitter)},
-                         {"seed", JsonValue::integer(static_cast<std::int64_t>(t.seed))},
-                         {"init", JsonValue::string(t.init)},
-                         {"pool", JsonValue::integer(t.pool)},
-                         {"pool_frames", JsonValue::integer(t.pool_frames)},
-                         {"freeze_encoder", JsonValue::integer(t.freeze_encoder)},
-                         {"encoder_lr_scale", JsonValue::number(t.encoder_lr_scale)},
-                         {"holdout_subject", JsonValue::integer(t.holdout_subject)},
-                         {"holdout_clips", JsonValue::integer(t.holdout_clips)}}));
+  JsonValue::Object members = run_members_json(t);
+  members.insert(members.end(), {{"steps", JsonValue::integer(t.steps)},
+                                 {"ahead", JsonValue::integer(t.ahead)},
+                                 {"clip", JsonValue::number(t.clip)},
+                                 {"jitter", JsonValue::number(t.jitter)},
+                                 {"init", JsonValue::string(t.init)},
+                                 {"pool", JsonValue::integer(t.pool)},
+                                 {"pool_frames", JsonValue::integer(t.pool_frames)},
+                                 {"freeze_encoder", JsonValue::integer(t.freeze_encoder)},
+                                 {"encoder_lr_scale", JsonValue::number(t.encoder_lr_scale)},
+                                 {"holdout_subject", JsonValue::integer(t.holdout_subject)},
+                                 {"holdout_clips", JsonValue::integer(t.holdout_clips)}});
+  return io::to_json(JsonValue::object(std::move(members)));
 }
 
 VideoErdTrainConfig train_config_from(const std::string& json, const std::string& source) {
@@ -230,10 +226,7 @@ void save_video_erd(const std::filesystem::path& path, const models::VideoErd& m
   io::Safetensors st = model_file("video-erd", model_config_json(model, ahead));
   if (!extras.provenance.empty()) st.metadata.emplace_back("erd.provenance", extras.provenance);
   add_param_tensors(st, model.params(), extras.half);
-  if (const VideoErdTrainer* tr = extras.trainer) {
-    st.metadata.emplace_back("erd.train_config", train_config_json(tr->config()));
-    add_adam_train_state(st, tr->iteration(), tr->adam(), model.params());
-  }
+  add_adam_checkpoint(st, extras.trainer, model.params(), train_config_json);
   io::write_safetensors(path, st);
 }
 
@@ -277,11 +270,7 @@ VideoErdFile load_video_erd(const io::Safetensors& st, const std::string& source
       ErrorKind::kParse, source, ": the configuration needs more parameters than the file holds");
   out.model = std::make_unique<models::VideoErd>(config);
   read_param_tensors(st, out.model->params(), source);
-  out.provenance = st.meta("erd.provenance").value_or("");
-  if (const auto tc = st.meta("erd.train_config")) {
-    out.train_config = train_config_from(*tc, source + " erd.train_config");
-    out.iteration = read_adam_train_state(st, out.adam, out.model->params(), source);
-  }
+  read_adam_checkpoint(st, out.model->params(), source, train_config_from, out);
   return out;
 }
 
