@@ -289,6 +289,22 @@ TEST(CliTrain, ResumedRunEndsBitwiseWhereAnUninterruptedOneDoesOnRealData) {
   ASSERT_EQ(run("predict -q --action walking --frames 10" + data + " --model " + half, &log), 0)
       << log;
   EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 10);
+  // --dtype bf16 the same in BF16; reading widens it exactly, so the file's values are the
+  // checkpoint's to BF16's 8 significant bits; --half and --dtype together are refused.
+  const auto bf16 = (tmp.path() / "bf16.safetensors").string();
+  ASSERT_EQ(run("export -q --dtype bf16 --model " + model + " --out " + bf16, &log), 0) << log;
+  const io::Safetensors narrow_file = io::read_safetensors(bf16);
+  const io::Tensor& w = narrow_file.at("output.weight");
+  EXPECT_EQ(w.dtype, io::DType::kBF16);
+  const std::vector<float> full = io::read_safetensors(model).at("output.weight").as_f32();
+  const std::vector<float> narrow = w.as_f32();
+  ASSERT_EQ(narrow.size(), full.size());
+  for (std::size_t i = 0; i < full.size(); ++i)
+    ASSERT_LE(std::abs(narrow[i] - full[i]), std::abs(full[i]) / 256.0f) << i;
+  ASSERT_EQ(run("predict -q --action walking --frames 10" + data + " --model " + bf16, &log), 0)
+      << log;
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 10);
+  EXPECT_NE(run("export -q --half --dtype bf16 --model " + model + " --out " + bf16, &log), 0);
 }
 
 // Early stopping on held-out tails (--holdout): a resumed run keeps the same best as an

@@ -85,7 +85,7 @@ TEST(MlpFile, EnsembleRoundTripsItsMembersInOrder) {
   const auto a = random_model(1), b = random_model(2), c = random_model(3);
   const models::MotionMlp* members[] = {a.get(), b.get(), c.get()};
   const auto path = tmp.path() / "ensemble.safetensors";
-  save_mlp_ensemble(path, members, norm_of(3), R"({"actions":"all"})", false);
+  save_mlp_ensemble(path, members, norm_of(3), R"({"actions":"all"})", io::DType::kF32);
   const MlpFile f = load_mlp(path);
   ASSERT_EQ(f.models.size(), 3u);
   for (std::size_t k = 0; k < 3; ++k) {
@@ -154,16 +154,18 @@ TEST(MlpFile, EnsembleRefusesDifferentConfigurationsAndBadCounts) {
   other.blocks = 1;
   const models::MotionMlp b(other);
   const models::MotionMlp* mixed[] = {a.get(), &b};
-  EXPECT_THROW(save_mlp_ensemble(tmp.path() / "x.safetensors", mixed, norm_of(3), "", false),
-               Error);
+  EXPECT_THROW(
+      save_mlp_ensemble(tmp.path() / "x.safetensors", mixed, norm_of(3), "", io::DType::kF32),
+      Error);
   const models::MotionMlp* alone[] = {a.get()};
-  EXPECT_THROW(save_mlp_ensemble(tmp.path() / "x.safetensors", alone, norm_of(3), "", false),
-               Error);
+  EXPECT_THROW(
+      save_mlp_ensemble(tmp.path() / "x.safetensors", alone, norm_of(3), "", io::DType::kF32),
+      Error);
   // A file that claims more members than it holds, or a single one, is refused by name.
   const auto c = random_model(2);
   const models::MotionMlp* two[] = {a.get(), c.get()};
   const auto path = tmp.path() / "two.safetensors";
-  save_mlp_ensemble(path, two, norm_of(3), "", true);
+  save_mlp_ensemble(path, two, norm_of(3), "", io::DType::kF16);
   io::Safetensors st = io::read_safetensors(path);
   for (const char* count : {"3", "1", "x"}) {
     io::Safetensors bad = st;

@@ -144,7 +144,7 @@ TEST(PoseTrainer, AResumedRunContinuesExactlyOnRealData) {
     PoseTrainer tb(*b, d, half);
     tb.step();
     tb.step();
-    save_pose_model(tmp.path() / "ck.safetensors", *b, {&tb, "", false});
+    save_pose_model(tmp.path() / "ck.safetensors", *b, {&tb, ""});
   }
   PoseFile f = load_pose_model(tmp.path() / "ck.safetensors");
   ASSERT_TRUE(f.train_config.has_value());

@@ -223,7 +223,7 @@ TEST_F(SyntheticVideo, AForecasterStartsAsTheLabellerFileItIsGiven) {
   const models::VideoErdConfig c = tiny(3);
   auto labeller = model(c);
   const auto path = tmp_.path() / "label.safetensors";
-  save_video_erd(path, *labeller, {nullptr, 0, "", false});
+  save_video_erd(path, *labeller, {nullptr, 0, ""});
   const VideoErdStart start = start_video_erd(c, path.string(), 9);
   EXPECT_EQ(start.init, "labeller");
   EXPECT_EQ(values(*start.model), values(*labeller));
@@ -232,14 +232,14 @@ TEST_F(SyntheticVideo, AForecasterStartsAsTheLabellerFileItIsGiven) {
   EXPECT_TRUE(erd::testing::throws_error([&] { start_video_erd(other, path.string(), 9); },
                                          ErrorKind::kInvalidArgument, "is a labeller of"));
   const auto forecaster = tmp_.path() / "forecast.safetensors";
-  save_video_erd(forecaster, *labeller, {nullptr, 10, "", false});
+  save_video_erd(forecaster, *labeller, {nullptr, 10, ""});
   EXPECT_TRUE(erd::testing::throws_error([&] { start_video_erd(c, forecaster.string(), 9); },
                                          ErrorKind::kInvalidArgument, "is a forecaster"));
   // The new options survive the file: the reduction and the context.
   models::VideoErdConfig nc = c;
   nc.no_context = true;
   auto control = model(nc);
-  save_video_erd(path, *control, {nullptr, 0, "", false});
+  save_video_erd(path, *control, {nullptr, 0, ""});
   EXPECT_EQ(load_video_erd(path).model->config(), nc);
 }
 

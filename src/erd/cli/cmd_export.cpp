@@ -50,7 +50,7 @@ std::string combined_provenance(const std::vector<std::string>& files,
 // order (an ensemble grows without the members' checkpoints: an F16 member read back and
 // written as F16 again keeps its bits).
 Index export_mlp_ensemble(const std::vector<std::string>& files, const std::string& out,
-                          bool half) {
+                          io::DType dtype) {
   std::vector<train::MlpFile> loaded;
   std::vector<const models::MotionMlp*> members;
   std::vector<std::string> provenances;
@@ -68,7 +68,7 @@ Index export_mlp_ensemble(const std::vector<std::string>& files, const std::stri
     provenances.push_back(m.provenance);
   }
   train::save_mlp_ensemble(out, members, loaded.front().norm,
-                           combined_provenance(files, provenances, "ensemble_of"), half);
+                           combined_provenance(files, provenances, "ensemble_of"), dtype);
   return static_cast<Index>(members.size()) * members.front()->params().size();
 }
 
@@ -77,7 +77,8 @@ Index export_mlp_ensemble(const std::vector<std::string>& files, const std::stri
 // averaging: one network, not an ensemble). The files must share the configuration and the
 // statistics; the sum is kept in double so the order of the files does not matter beyond
 // float rounding of the result.
-Index export_average(const std::vector<std::string>& files, const std::string& out, bool half) {
+Index export_average(const std::vector<std::string>& files, const std::string& out,
+                     io::DType dtype) {
   ERD_CHECK(files.size() >= 2, ErrorKind::kInvalidArgument,
             "export --average: give two or more comma-separated --model files");
   std::optional<train::LoadedModel> first;
@@ -109,15 +110,16 @@ Index export_average(const std::vector<std::string>& files, const std::string& o
   for (std::size_t i = 0; i < sum.size(); ++i)
     mean[i] = static_cast<float>(sum[i] / static_cast<double>(files.size()));
   train::save_model(out, *first->model, first->norm,
-                    {nullptr, combined_provenance(files, provenances, "average_of"), half});
+                    {nullptr, combined_provenance(files, provenances, "average_of"), dtype});
   return first->model->params().size();
 }
 
 }  // namespace
 
 CLI::App* add_export(CLI::App& app, ExportFlags& f) {
-  CLI::App* cmd = app.add_subcommand(
-      "export", "Write a model file from a checkpoint (no training state; --half for F16)");
+  CLI::App* cmd = app.add_subcommand("export",
+                                     "Write a model file from a checkpoint (no training state; "
+                                     "--dtype f16 or bf16 for half the size)");
   auto* model = cmd->add_option(
       "--model", f.model,
       "Checkpoint or model file (.safetensors) to export; several MLP files, comma-separated, "
@@ -128,7 +130,12 @@ CLI::App* add_export(CLI::App& app, ExportFlags& f) {
   model->excludes(motion);
   cmd->add_option("--out", f.out, "File to write (.safetensors for --model, .bvh for --motion)")
       ->required();
-  cmd->add_flag("--half", f.half, "--model: store the parameters as F16");
+  auto* dtype = cmd->add_option("--dtype", f.dtype,
+                                "--model: store the parameters as f32, f16 (shipped models) or "
+                                "bf16 (what --precision bf16 computes with)")
+                    ->check(CLI::IsMember({"f32", "f16", "bf16"}))
+                    ->capture_default_str();
+  cmd->add_flag("--half", f.half, "--model: the same as --dtype f16")->excludes(dtype);
   cmd->add_flag("--average", f.average,
                 "--model: average the parameters of the comma-separated ERD-family files (e.g. "
                 "snapshots of erd train --keep-every) into one network");
@@ -158,36 +165,38 @@ int run_export(const ExportFlags& f, bool quiet) {
       std::cerr << "export: " << f.out << ", " << bvh.frames << " frames at " << f.fps << " fps\n";
     return 0;
   }
+  const io::DType dtype = f.half || f.dtype == "f16" ? io::DType::kF16
+                          : f.dtype == "bf16"        ? io::DType::kBF16
+                                                     : io::DType::kF32;
   Index parameters = 0;
   ERD_CHECK(!f.average || f.model.find(',') != std::string::npos, ErrorKind::kInvalidArgument,
             "export --average: give two or more comma-separated --model files");
   if (f.average) {
-    parameters = export_average(split_commas(f.model), f.out, f.half);
+    parameters = export_average(split_commas(f.model), f.out, dtype);
   } else if (f.model.find(',') != std::string::npos) {
-    parameters = export_mlp_ensemble(split_commas(f.model), f.out, f.half);
+    parameters = export_mlp_ensemble(split_commas(f.model), f.out, dtype);
   } else if (train::is_pose_model_file(f.model)) {
     const train::PoseFile m = train::load_pose_model(f.model);
-    train::save_pose_model(f.out, *m.model, {nullptr, m.provenance, f.half});
+    train::save_pose_model(f.out, *m.model, {nullptr, m.provenance, dtype});
     parameters = m.model->params().size();
   } else if (train::is_video_erd_file(f.model)) {
     const train::VideoErdFile m = train::load_video_erd(f.model);
-    train::save_video_erd(f.out, *m.model, {nullptr, m.ahead, m.provenance, f.half});
+    train::save_video_erd(f.out, *m.model, {nullptr, m.ahead, m.provenance, dtype});
     parameters = m.model->params().size();
   } else if (train::is_mlp_file(f.model)) {
     const train::MlpFile m = train::load_mlp(f.model);
     ERD_CHECK(m.models.size() == 1, ErrorKind::kInvalidArgument, f.model,
               " is an ensemble file already; export its members' files together instead");
-    train::save_mlp(f.out, m.model(), m.norm, {nullptr, m.provenance, f.half});
+    train::save_mlp(f.out, m.model(), m.norm, {nullptr, m.provenance, dtype});
     parameters = m.model().params().size();
   } else {
     const train::LoadedModel m = train::load_model(f.model);
-    train::save_model(f.out, *m.model, m.norm, {nullptr, m.provenance, f.half});
+    train::save_model(f.out, *m.model, m.norm, {nullptr, m.provenance, dtype});
     parameters = m.model->params().size();
   }
   if (!quiet) {
     std::cerr << "export: " << f.out << ", " << parameters << " parameters as "
-              << (f.half ? "F16" : "F32") << ", " << std::filesystem::file_size(f.out)
-              << " bytes\n";
+              << io::dtype_name(dtype) << ", " << std::filesystem::file_size(f.out) << " bytes\n";
   }
   return 0;
 }

@@ -1,7 +1,7 @@
 // File: cli/cmd_export.h
 //
 // `erd export`: turns a training checkpoint into a model file to ship or share (the
-// parameters, optionally as F16, the normalisation statistics and the configuration,
+// parameters as F32, F16 or BF16, the normalisation statistics and the configuration,
 // without the optimiser buffers and training state); several MLP files make an ensemble,
 // several ERD-family files with --average one network of their mean parameters; or, with --motion,
 // writes Human3.6M exp-map text as BVH that Blender, three.js and assimp import (io/bvh_h36m.h).
@@ -21,6 +21,7 @@ struct ExportFlags {
   bool no_lift = false;
   double root_steps = 1.0;
   std::string out;
+  std::string dtype = "f32";  // of the parameters: f32, f16 or bf16 (--half: f16)
   bool half = false;
   bool average = false;  // comma-separated ERD-family files -> their mean parameters
 };

@@ -145,14 +145,13 @@ void save_model(const std::filesystem::path& path, const models::ErdModel& model
       R"({"fps":25,"units":"mm","root":"h36m_delta6","exp_map_convention":"row"})");
   if (!extras.provenance.empty()) st.metadata.emplace_back("erd.provenance", extras.provenance);
   const nn::ParamStore& ps = model.params();
-  add_param_tensors(st, ps, extras.half);
+  add_param_tensors(st, ps, extras.dtype);
   // PyTorch's LSTM has two biases; erd keeps one, so the second is written as zeros.
   for (const auto& e : ps.entries()) {
     if (e.name.find("lstm.bias_ih_l") != 0) continue;
-    const std::vector<std::int64_t> shape(e.shape.begin(), e.shape.end());
     const std::vector<float> zeros(static_cast<std::size_t>(e.size), 0.0f);
-    st.tensors.push_back(extras.half ? io::Tensor::f16(lstm_bias_hh_name(e.name), shape, zeros)
-                                     : io::Tensor::f32(lstm_bias_hh_name(e.name), shape, zeros));
+    st.tensors.push_back(param_tensor(lstm_bias_hh_name(e.name), {e.shape.begin(), e.shape.end()},
+                                      zeros, extras.dtype));
   }
   add_norm_tensors(st, norm);
   if (const Trainer* tr = extras.trainer) {

@@ -27,9 +27,10 @@
 namespace erd::train {
 
 struct CheckpointExtras {
-  const Trainer* trainer = nullptr;  // training state and optimiser buffers, if any
-  std::string provenance;            // JSON text (command, commit, seed, ...), optional
-  bool half = false;                 // parameters as F16 (shipped models; statistics stay F64)
+  const Trainer* trainer = nullptr;   // training state and optimiser buffers, if any
+  std::string provenance;             // JSON text (command, commit, seed, ...), optional
+  io::DType dtype = io::DType::kF32;  // of the parameters (F16/BF16 for shipped models;
+                                      // statistics stay F64)
 };
 
 void save_model(const std::filesystem::path& path, const models::ErdModel& model,

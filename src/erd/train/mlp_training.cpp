@@ -242,7 +242,7 @@ Frames mlp_predict(std::span<models::MotionMlp* const> members, const data::Norm
 void save_mlp(const std::filesystem::path& path, const models::MotionMlp& model,
               const data::NormStats& norm, const MlpFileExtras& extras) {
   io::Safetensors st = mlp_file_frame(model_config_json(model.config()), extras.provenance);
-  add_param_tensors(st, model.params(), extras.half);
+  add_param_tensors(st, model.params(), extras.dtype);
   add_norm_tensors(st, norm);
   add_adam_checkpoint(st, extras.trainer, model.params(), train_config_json);
   io::write_safetensors(path, st);
@@ -250,7 +250,8 @@ void save_mlp(const std::filesystem::path& path, const models::MotionMlp& model,
 
 void save_mlp_ensemble(const std::filesystem::path& path,
                        std::span<const models::MotionMlp* const> members,
-                       const data::NormStats& norm, const std::string& provenance, bool half) {
+                       const data::NormStats& norm, const std::string& provenance,
+                       io::DType dtype) {
   ERD_CHECK(members.size() >= 2 && members.size() <= kMaxEnsemble, ErrorKind::kInvalidArgument,
             "an MLP ensemble needs 2 to ", kMaxEnsemble, " models, got ", members.size());
   const std::string config_json = model_config_json(members.front()->config());
@@ -262,7 +263,7 @@ void save_mlp_ensemble(const std::filesystem::path& path,
   io::Safetensors st = mlp_file_frame(config_json, provenance);
   st.metadata.emplace_back("erd.ensemble", std::to_string(members.size()));
   for (std::size_t k = 0; k < members.size(); ++k)
-    add_param_tensors(st, members[k]->params(), half, "member" + std::to_string(k) + ".");
+    add_param_tensors(st, members[k]->params(), dtype, "member" + std::to_string(k) + ".");
   add_norm_tensors(st, norm);
   io::write_safetensors(path, st);
 }

@@ -116,7 +116,7 @@ Frames mlp_predict(std::span<models::MotionMlp* const> members, const data::Norm
 struct MlpFileExtras {
   const MlpTrainer* trainer = nullptr;  // adds the Adam buffers and the training state
   std::string provenance;               // JSON text, optional
-  bool half = false;                    // parameters as F16 (shipped models)
+  io::DType dtype = io::DType::kF32;    // of the parameters (F16/BF16 for shipped models)
 };
 void save_mlp(const std::filesystem::path& path, const models::MotionMlp& model,
               const data::NormStats& norm, const MlpFileExtras& extras);
@@ -127,7 +127,7 @@ inline constexpr std::size_t kMaxEnsemble = 16;
 // training state; erd export --model a,b,... writes one (save_mlp_ensemble).
 void save_mlp_ensemble(const std::filesystem::path& path,
                        std::span<const models::MotionMlp* const> members,
-                       const data::NormStats& norm, const std::string& provenance, bool half);
+                       const data::NormStats& norm, const std::string& provenance, io::DType dtype);
 
 struct MlpFile {
   // One model, or the members of an ensemble file in their order.

@@ -32,15 +32,29 @@ bool is_model_file(const std::filesystem::path& path, std::string_view model) {
          std::optional<std::string>(std::string(model));
 }
 
-void add_param_tensors(io::Safetensors& st, const nn::ParamStore& ps, bool half,
+io::Tensor param_tensor(std::string name, std::vector<std::int64_t> shape,
+                        std::span<const float> values, io::DType dtype) {
+  switch (dtype) {
+    case io::DType::kF32:
+      return io::Tensor::f32(std::move(name), std::move(shape), values);
+    case io::DType::kF16:
+      return io::Tensor::f16(std::move(name), std::move(shape), values);
+    case io::DType::kBF16:
+      return io::Tensor::bf16(std::move(name), std::move(shape), values);
+    default:
+      break;
+  }
+  throw Error(ErrorKind::kInvalidArgument, "parameters are stored as F32, F16 or BF16, not " +
+                                               std::string(io::dtype_name(dtype)));
+}
+
+void add_param_tensors(io::Safetensors& st, const nn::ParamStore& ps, io::DType dtype,
                        std::string_view prefix) {
   for (const auto& e : ps.entries()) {
-    const std::vector<std::int64_t> shape(e.shape.begin(), e.shape.end());
     const std::span<const float> values{ps.params().data() + e.offset,
                                         static_cast<std::size_t>(e.size)};
-    const std::string name = std::string(prefix) + e.name;
-    st.tensors.push_back(half ? io::Tensor::f16(name, shape, values)
-                              : io::Tensor::f32(name, shape, values));
+    st.tensors.push_back(param_tensor(std::string(prefix) + e.name,
+                                      {e.shape.begin(), e.shape.end()}, values, dtype));
   }
 }
 
@@ -63,7 +77,8 @@ void read_param_tensors(const io::Safetensors& st, nn::ParamStore& ps, const std
 Index stored_float_values(const io::Safetensors& st) {
   Index stored = 0;
   for (const io::Tensor& t : st.tensors)
-    if (t.dtype == io::DType::kF32 || t.dtype == io::DType::kF16) stored += t.numel();
+    if (t.dtype == io::DType::kF32 || t.dtype == io::DType::kF16 || t.dtype == io::DType::kBF16)
+      stored += t.numel();
   return stored;
 }
 

@@ -7,12 +7,13 @@
 // train/checkpoint.h; the CRBM's, GPDM's, MLP's and video networks' are beside their trainers.
 //
 //   io::Safetensors st = model_file("mlp", config_json);
-//   add_param_tensors(st, model.params(), /*half=*/false);
+//   add_param_tensors(st, model.params(), io::DType::kF32);
 //   add_norm_tensors(st, norm);
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -44,13 +45,17 @@ bool is_model_file(const std::filesystem::path& path, std::string_view model);
 void add_norm_tensors(io::Safetensors& st, const data::NormStats& norm);
 data::NormStats read_norm_tensors(const io::Safetensors& st, const std::string& source);
 
-// The parameters of every network file: one tensor per ParamStore entry under its name, F32
-// (or F16 for shipped models); reading checks each shape against the configuration.
-// stored_float_values counts the F32/F16 values a file holds, the bound a configuration read
-// from the same file may not exceed (checked before the model allocates).
+// The parameters of every network file: one tensor per ParamStore entry under its name, as
+// `dtype`: F32 (checkpoints), F16 or BF16 (shipped models, `erd export --dtype`; any other is
+// kInvalidArgument); reading checks each shape against the configuration and widens F16 and
+// BF16 exactly. stored_float_values counts the F32/F16/BF16 values a file holds, the bound a
+// configuration read from the same file may not exceed (checked before the model allocates).
 // `prefix` goes before every name (an ensemble's "member0.", ...).
-void add_param_tensors(io::Safetensors& st, const nn::ParamStore& ps, bool half,
+void add_param_tensors(io::Safetensors& st, const nn::ParamStore& ps, io::DType dtype,
                        std::string_view prefix = "");
+// One such parameter tensor (also for values that are not in a ParamStore).
+io::Tensor param_tensor(std::string name, std::vector<std::int64_t> shape,
+                        std::span<const float> values, io::DType dtype);
 void read_param_tensors(const io::Safetensors& st, nn::ParamStore& ps, const std::string& source,
                         std::string_view prefix = "");
 Index stored_float_values(const io::Safetensors& st);

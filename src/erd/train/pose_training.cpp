@@ -144,7 +144,7 @@ void save_pose_model(const std::filesystem::path& path, const models::TwoScalePo
                      const PoseFileExtras& extras) {
   io::Safetensors st = model_file("pose-cnn", model_config_json(model));
   if (!extras.provenance.empty()) st.metadata.emplace_back("erd.provenance", extras.provenance);
-  add_param_tensors(st, model.params(), extras.half);
+  add_param_tensors(st, model.params(), extras.dtype);
   add_adam_checkpoint(st, extras.trainer, model.params(), train_config_json);
   io::write_safetensors(path, st);
 }

@@ -89,7 +89,7 @@ class PoseTrainer {
 struct PoseFileExtras {
   const PoseTrainer* trainer = nullptr;  // adds the Adam buffers and the training state
   std::string provenance;
-  bool half = false;
+  io::DType dtype = io::DType::kF32;  // of the parameters (F16/BF16 for shipped models)
 };
 void save_pose_model(const std::filesystem::path& path, const models::TwoScalePoseCnn& model,
                      const PoseFileExtras& extras);

@@ -225,7 +225,7 @@ void save_video_erd(const std::filesystem::path& path, const models::VideoErd& m
   const Index ahead = extras.trainer ? extras.trainer->config().ahead : extras.ahead;
   io::Safetensors st = model_file("video-erd", model_config_json(model, ahead));
   if (!extras.provenance.empty()) st.metadata.emplace_back("erd.provenance", extras.provenance);
-  add_param_tensors(st, model.params(), extras.half);
+  add_param_tensors(st, model.params(), extras.dtype);
   add_adam_checkpoint(st, extras.trainer, model.params(), train_config_json);
   io::write_safetensors(path, st);
 }

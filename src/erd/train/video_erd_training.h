@@ -104,7 +104,7 @@ struct VideoErdFileExtras {
   const VideoErdTrainer* trainer = nullptr;  // adds the Adam buffers and the training state
   Index ahead = 0;                           // what the model predicts, when there is no trainer
   std::string provenance;
-  bool half = false;
+  io::DType dtype = io::DType::kF32;  // of the parameters (F16/BF16 for shipped models)
 };
 void save_video_erd(const std::filesystem::path& path, const models::VideoErd& model,
                     const VideoErdFileExtras& extras);
