@@ -2,8 +2,11 @@
 // crops, 5 conv layers each, 12 x 12 maps of 14 joints) against the same network in PyTorch
 // (bench/torch_pose_cnn.py), same thread count, in one invocation: a training step (forward,
 // Euclidean loss, backward, Adam) at batch 16 and batch-16 inference, as images per second.
-// Prints both sides, the ratios, erd's GFLOP/s and their fraction of the SGEMM peak measured
-// on the same threads (the convolutions run on oneDNN, not on that GEMM, so this is a yardstick).
+// Both precisions in the same run: F32, and BF16 (the convolutions' inputs in BF16, F32
+// accumulation, docs/spec/precision.md) beside PyTorch under torch.autocast BF16. Prints both
+// sides, the ratios, erd's GFLOP/s and their fraction of the GEMM peak of the same precision
+// measured on the same threads (the convolutions run on oneDNN's direct kernels, not on that
+// GEMM, so this is a yardstick). BF16 rows are left out, with a line, on a CPU without BF16.
 //
 //   build/bench/bench_pose_cnn [--steps 10] [--threads 1] [--python /usr/bin/python3]
 #include <algorithm>
@@ -19,12 +22,14 @@
 #include "erd/nn/conv.h"
 #include "erd/nn/gemm.h"
 #include "erd/nn/optim.h"
+#include "erd/nn/precision.h"
 
 #include "bench/bench_util.h"
 
 namespace {
 
 using erd::bench::arg;
+using erd::bench::bf16_peak_gflops;
 using erd::bench::median;
 using erd::bench::sgemm_peak_gflops;
 
@@ -59,60 +64,86 @@ int main(int argc, char** argv) {
     for (auto& v : fine) v = static_cast<float>(rng.uniform() - 0.5);
     for (auto& v : coarse) v = static_cast<float>(rng.uniform() - 0.5);
     for (auto& v : target) v = static_cast<float>(rng.uniform());
-    erd::nn::Adam adam;
-    auto step = [&] {
-      net.params().zero_grads();
-      net.forward(fine.data(), coarse.data(), B);
-      net.loss(target.data());
-      net.backward();
-      adam.step(net.params().params(), net.params().grads(), 1e-3);
+    const double fwd = 2.0 * static_cast<double>(B) *
+                       (forward_macs(net.fine().config()) + forward_macs(net.coarse().config()));
+    // The median seconds of a training step and of an inference pass, ours and PyTorch's.
+    struct Times {
+      double train = 0, infer = 0;
     };
-    for (int i = 0; i < 2; ++i) step();
-    std::vector<double> train, infer;
-    for (int i = 0; i < steps; ++i) {
-      auto t0 = std::chrono::steady_clock::now();
-      step();
-      train.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-      t0 = std::chrono::steady_clock::now();
-      net.forward(fine.data(), coarse.data(), B);
-      infer.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    }
-    const double ours_train = median(train), ours_infer = median(infer);
-    double torch_train = 0, torch_infer = 0;
+    const auto ours = [&] {
+      erd::nn::Adam adam;
+      auto step = [&] {
+        net.params().zero_grads();
+        net.forward(fine.data(), coarse.data(), B);
+        net.loss(target.data());
+        net.backward();
+        adam.step(net.params().params(), net.params().grads(), 1e-3);
+      };
+      for (int i = 0; i < 2; ++i) step();
+      std::vector<double> train, infer;
+      for (int i = 0; i < steps; ++i) {
+        auto t0 = std::chrono::steady_clock::now();
+        step();
+        train.push_back(
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        t0 = std::chrono::steady_clock::now();
+        net.forward(fine.data(), coarse.data(), B);
+        infer.push_back(
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      }
+      return Times{median(train), median(infer)};
+    };
     std::string version;
-    {
+    const auto torch = [&](const char* precision) {
+      Times t;
       const std::string cmd = python + " " + ERD_BENCH_DIR + "/torch_pose_cnn.py " +
                               std::to_string(B) + " " + std::to_string(steps) + " " +
-                              std::to_string(threads) + " 2>&1";
+                              std::to_string(threads) + " " + precision + " 2>&1";
       FILE* pipe = ::popen(cmd.c_str(), "r");
       char line[512];
       while (std::fgets(line, sizeof line, pipe)) {
-        std::sscanf(line, "train_step_s=%lf", &torch_train);
-        std::sscanf(line, "infer_s=%lf", &torch_infer);
+        std::sscanf(line, "train_step_s=%lf", &t.train);
+        std::sscanf(line, "infer_s=%lf", &t.infer);
         if (std::string(line).rfind("torch=", 0) == 0)
           version = std::string(line).substr(6, std::string(line).find('\n') - 6);
       }
-      if (::pclose(pipe) != 0 || torch_train == 0) throw std::runtime_error("failed: " + cmd);
-    }
-    const double fwd = 2.0 * static_cast<double>(B) *
-                       (forward_macs(net.fine().config()) + forward_macs(net.coarse().config()));
+      if (::pclose(pipe) != 0 || t.train == 0) throw std::runtime_error("failed: " + cmd);
+      return t;
+    };
+    const Times ours_f32 = ours(), torch_f32 = torch("f32");
+    const bool bf16 =
+        erd::nn::set_precision(erd::nn::Precision::kBf16) == erd::nn::Precision::kBf16;
+    const Times ours_bf16 = bf16 ? ours() : Times{}, torch_bf16 = bf16 ? torch("bf16") : Times{};
+    erd::nn::set_precision(erd::nn::Precision::kF32);
     std::printf(
         "bench_pose_cnn: %lld parameters, batch %lld, %d timed steps (median), %d threads, "
         "%s build, PyTorch %s\n",
         static_cast<long long>(net.params().size()), static_cast<long long>(B), steps, threads,
         ERD_BUILD_TYPE, version.c_str());
-    const double peak = sgemm_peak_gflops();
-    std::printf("SGEMM 2048^3 peak measured here: %.1f GFLOP/s\n", peak);
-    std::printf("%-20s %14s %14s %8s\n", "case", "PyTorch", "erd", "x PyTorch");
-    const double train_gflops = 3.0 * fwd / ours_train / 1e9, infer_gflops = fwd / ours_infer / 1e9;
-    std::printf(
-        "%-20s %10.1f im/s %10.1f im/s %7.2fx   (erd %.1f GFLOP/s, %.0f %% of SGEMM peak)\n",
-        "training step", B / torch_train, B / ours_train, torch_train / ours_train, train_gflops,
-        100.0 * train_gflops / peak);
-    std::printf(
-        "%-20s %10.1f im/s %10.1f im/s %7.2fx   (erd %.1f GFLOP/s, %.0f %% of SGEMM peak)\n",
-        "inference", B / torch_infer, B / ours_infer, torch_infer / ours_infer, infer_gflops,
-        100.0 * infer_gflops / peak);
+    const double peak = sgemm_peak_gflops(), peak_bf16 = bf16 ? bf16_peak_gflops() : 0.0;
+    std::printf("GEMM 2048^3 peak measured here: F32 %.1f GFLOP/s, BF16 %.1f GFLOP/s\n", peak,
+                peak_bf16);
+    std::printf("%-26s %14s %14s %8s\n", "case", "PyTorch", "erd", "x PyTorch");
+    const auto row = [&](const char* name, double flops, double torch_s, double ours_s,
+                         double of_peak) {
+      const double gflops = flops / ours_s / 1e9;
+      std::printf(
+          "%-26s %10.1f im/s %10.1f im/s %7.2fx   (erd %.1f GFLOP/s, %.0f %% of the peak)\n", name,
+          B / torch_s, B / ours_s, torch_s / ours_s, gflops, 100.0 * gflops / of_peak);
+    };
+    row("training step, F32", 3.0 * fwd, torch_f32.train, ours_f32.train, peak);
+    row("inference, F32", fwd, torch_f32.infer, ours_f32.infer, peak);
+    if (bf16) {
+      row("training step, BF16", 3.0 * fwd, torch_bf16.train, ours_bf16.train, peak_bf16);
+      row("inference, BF16", fwd, torch_bf16.infer, ours_bf16.infer, peak_bf16);
+      std::printf(
+          "erd BF16 against erd F32: training step %.2fx, inference %.2fx; erd BF16 "
+          "against PyTorch F32: %.2fx, %.2fx\n",
+          ours_f32.train / ours_bf16.train, ours_f32.infer / ours_bf16.infer,
+          torch_f32.train / ours_bf16.train, torch_f32.infer / ours_bf16.infer);
+    } else {
+      std::printf("BF16: this CPU has no AVX-512 BF16 instructions; no BF16 rows\n");
+    }
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_pose_cnn: %s\n", e.what());

@@ -4,8 +4,10 @@ as nn.Conv2d layers, float32: conv1 5x5/2 -> ReLU -> max pool -> conv2 5x5 -> Re
 conv3-5 3x3 -> ReLU -> conv6 'valid' (5x5 on the 128 crop, 3x3 on the 64 crop), the coarse maps
 upsampled (nearest) and added; a training step (forward, summed squared error / B, backward,
 Adam) and an inference pass at batch B. Prints "train_step_s=<median>" and "infer_s=<median>".
+PRECISION bf16 runs both under torch.autocast("cpu", dtype=torch.bfloat16): BF16 convolutions,
+F32 weights.
 
-Usage: torch_pose_cnn.py BATCH STEPS THREADS
+Usage: torch_pose_cnn.py BATCH STEPS THREADS [f32|bf16]
 """
 import statistics
 import sys
@@ -16,6 +18,12 @@ from torch import nn
 import torch.nn.functional as F
 
 B, steps, threads = (int(a) for a in sys.argv[1:4])
+precision = sys.argv[4] if len(sys.argv) > 4 else "f32"
+assert precision in ("f32", "bf16"), precision
+
+
+def autocast():
+    return torch.autocast("cpu", dtype=torch.bfloat16, enabled=precision == "bf16")
 torch.set_num_threads(threads)
 torch.manual_seed(1)
 
@@ -56,7 +64,9 @@ target = torch.rand(B, 14, 12, 12)
 
 def step():
     opt.zero_grad()
-    loss = ((net(fine, coarse) - target) ** 2).sum() / B
+    with autocast():
+        maps = net(fine, coarse)
+    loss = ((maps.float() - target) ** 2).sum() / B
     loss.backward()
     opt.step()
 
@@ -68,7 +78,7 @@ for _ in range(steps):
     t0 = time.perf_counter()
     step()
     train.append(time.perf_counter() - t0)
-    with torch.no_grad():
+    with torch.no_grad(), autocast():
         t0 = time.perf_counter()
         net(fine, coarse)
         infer.append(time.perf_counter() - t0)

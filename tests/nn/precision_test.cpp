@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "erd/core/error.h"
+#include "erd/nn/conv.h"
 #include "erd/nn/gemm.h"
 #include "erd/nn/linear.h"
 #include "erd/nn/lstm.h"
@@ -241,6 +242,26 @@ TEST(Bf16, LstmForwardAndBackwardStayWithinTheBound) {
         out = {h, c, dx, gw_ih, gw_hh, gb};
       },
       1.5e-2, "lstm");
+}
+
+// The detector's second convolution (docs/spec/video.md 4.6: 32 -> 64 channels, 5 x 5, on the
+// 64 x 64 maps of conv1) for 4 crops: oneDNN's BF16 kernels, F32 accumulation. Each output
+// sums 800 terms, so the bound of one product holds (the same rounding argument as above).
+TEST(Bf16, ConvolutionForwardAndBackwardStayWithinTheBound) {
+  const Conv2dShape s{4, 32, 64, 64, 64, 5, 1, 2};
+  const auto x = uniform(static_cast<std::size_t>(s.N * s.C * s.H * s.W), 1);
+  const auto w = uniform(static_cast<std::size_t>(s.O * s.C * s.K * s.K), 2, 0.05f);
+  const auto b = uniform(static_cast<std::size_t>(s.O), 3, 0.1f);
+  const auto dy = uniform(static_cast<std::size_t>(s.N * s.O * s.Ho() * s.Wo()), 4);
+  expect_close(
+      [&](std::vector<std::vector<float>>& out) {
+        std::vector<float> y(dy.size()), dx(x.size()), dw(w.size()), db(b.size());
+        conv2d_forward<float>(x.data(), w.data(), b.data(), s, nullptr, y.data());
+        conv2d_backward<float>(dy.data(), x.data(), w.data(), s, nullptr, dx.data(), dw.data(),
+                               db.data());
+        out = {y, dx, dw, db};
+      },
+      1e-2, "conv2d");
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <dnnl.hpp>
 
 #include "erd/core/error.h"
+#include "erd/nn/precision.h"
 
 extern "C" void omp_set_num_threads(int n);  // libgomp, the runtime Debian's oneDNN is built on
 
@@ -67,8 +68,13 @@ class Operand {
   std::optional<dnnl::reorder> move_;
 };
 
-// The same sizes in the layout the primitive chooses.
-memory::desc any(const memory::desc& d) { return memory::desc(d.dims(), d.data_type(), Tag::any); }
+// The same sizes in the layout the primitive chooses, of the primitive's type: `input` marks an
+// operand the product reads, which under BF16 is BF16 (the reorder into the working buffer
+// rounds it to nearest even); what it writes stays F32, so the accumulation is F32
+// (docs/spec/precision.md).
+memory::desc any(const memory::desc& d, bool bf16 = false, bool input = false) {
+  return memory::desc(d.dims(), bf16 && input ? memory::data_type::bf16 : d.data_type(), Tag::any);
+}
 
 // Every primitive gets its scratch buffer from us, allocated once with the layer, instead of
 // oneDNN allocating one per call (bench_pose_cnn measured the same speed either way; kept so
@@ -80,9 +86,10 @@ dnnl::primitive_attr own_scratchpad() {
 }
 
 struct Layer {
-  explicit Layer(const Conv2dShape& s);
+  Layer(const Conv2dShape& s, bool bf16);
   void make_backward();
 
+  bool bf16;  // the product's inputs in BF16 (Precision::kBf16 when the layer was made)
   memory::desc x, w, b, y;  // the caller's plain layouts
   memory::dims strides, pad;
   dnnl::convolution_forward::primitive_desc fwd_pd;
@@ -97,8 +104,9 @@ struct Layer {
   std::optional<Operand> dx_dy, dx_w, dx_dx, dw_x, dw_dy, dw_dw, dw_db;
 };
 
-Layer::Layer(const Conv2dShape& s)
-    : x({s.N, s.C, s.H, s.W}, memory::data_type::f32, Tag::nchw),
+Layer::Layer(const Conv2dShape& s, bool bf16_inputs)
+    : bf16(bf16_inputs),
+      x({s.N, s.C, s.H, s.W}, memory::data_type::f32, Tag::nchw),
       w({s.O, s.C, s.K, s.K}, memory::data_type::f32, Tag::oihw),
       b({s.O}, memory::data_type::f32, Tag::x),
       y({s.N, s.O, s.Ho(), s.Wo()}, memory::data_type::f32, Tag::nchw),
@@ -107,8 +115,8 @@ Layer::Layer(const Conv2dShape& s)
       zero_bias(static_cast<std::size_t>(s.O), 0.0f) {
   fwd_pd = dnnl::convolution_forward::primitive_desc(
       dnnl::convolution_forward::desc(dnnl::prop_kind::forward_training,
-                                      dnnl::algorithm::convolution_direct, any(x), any(w), b,
-                                      any(y), strides, pad, pad),
+                                      dnnl::algorithm::convolution_direct, any(x, bf16, true),
+                                      any(w, bf16, true), b, any(y), strides, pad, pad),
       own_scratchpad(), cpu());
   fwd = dnnl::convolution_forward(fwd_pd);
   fwd_scratch = memory(fwd_pd.scratchpad_desc(), cpu());
@@ -120,8 +128,9 @@ Layer::Layer(const Conv2dShape& s)
 void Layer::make_backward() {
   if (bwd_data) return;
   const dnnl::convolution_backward_data::primitive_desc data_pd(
-      dnnl::convolution_backward_data::desc(dnnl::algorithm::convolution_direct, any(x), any(w),
-                                            any(y), strides, pad, pad),
+      dnnl::convolution_backward_data::desc(dnnl::algorithm::convolution_direct, any(x),
+                                            any(w, bf16, true), any(y, bf16, true), strides, pad,
+                                            pad),
       own_scratchpad(), cpu(), fwd_pd);
   bwd_data.emplace(data_pd);
   data_scratch = memory(data_pd.scratchpad_desc(), cpu());
@@ -129,8 +138,9 @@ void Layer::make_backward() {
   dx_w.emplace(w, data_pd.weights_desc(), Operand::Way::kIn);
   dx_dx.emplace(x, data_pd.diff_src_desc(), Operand::Way::kAddOut);
   const dnnl::convolution_backward_weights::primitive_desc weights_pd(
-      dnnl::convolution_backward_weights::desc(dnnl::algorithm::convolution_direct, any(x), any(w),
-                                               b, any(y), strides, pad, pad),
+      dnnl::convolution_backward_weights::desc(dnnl::algorithm::convolution_direct,
+                                               any(x, bf16, true), any(w), b, any(y, bf16, true),
+                                               strides, pad, pad),
       own_scratchpad(), cpu(), fwd_pd);
   bwd_weights.emplace(weights_pd);
   weights_scratch = memory(weights_pd.scratchpad_desc(), cpu());
@@ -140,21 +150,22 @@ void Layer::make_backward() {
   dw_db.emplace(b, weights_pd.diff_bias_desc(), Operand::Way::kAddOut);
 }
 
-// The layers this thread has run, by shape. A model has a handful of shapes (two scales, a
-// training and an evaluation batch); the bound only stops a caller that varies N every call
-// from growing it without end.
+// The layers this thread has run, by shape and precision. A model has a handful of shapes
+// (two scales, a training and an evaluation batch); the bound only stops a caller that varies
+// N every call from growing it without end.
 struct Cache {
   dnnl::stream stream{cpu()};
-  std::map<std::array<Index, 8>, std::unique_ptr<Layer>> layers;
+  std::map<std::array<Index, 9>, std::unique_ptr<Layer>> layers;
 };
 constexpr std::size_t kMaxLayers = 64;
 
 Layer& layer_of(Cache& cache, const Conv2dShape& s) {
-  const std::array<Index, 8> key{s.N, s.C, s.H, s.W, s.O, s.K, s.stride, s.pad};
+  const bool bf16 = precision() == Precision::kBf16;
+  const std::array<Index, 9> key{s.N, s.C, s.H, s.W, s.O, s.K, s.stride, s.pad, bf16 ? 1 : 0};
   auto it = cache.layers.find(key);
   if (it != cache.layers.end()) return *it->second;
   if (cache.layers.size() >= kMaxLayers) cache.layers.clear();
-  return *cache.layers.emplace(key, std::make_unique<Layer>(s)).first->second;
+  return *cache.layers.emplace(key, std::make_unique<Layer>(s, bf16)).first->second;
 }
 
 Cache& cache() {
