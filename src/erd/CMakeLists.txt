@@ -74,12 +74,17 @@ set_target_properties(erd_cli PROPERTIES OUTPUT_NAME erd RUNTIME_OUTPUT_DIRECTOR
 target_link_libraries(erd_cli PRIVATE erd_zoo erd_eval erd_baselines erd_train erd_render erd_video CLI11::CLI11)
 target_compile_definitions(erd_cli PRIVATE ERD_VERSION="${PROJECT_VERSION}")
 
-# The commit goes into every results file's provenance header; scripts/build.sh reconfigures
-# on each build, so it stays current.
-execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} describe --always --dirty --abbrev=12
-                OUTPUT_VARIABLE ERD_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT ERD_GIT_COMMIT)
-  set(ERD_GIT_COMMIT "unknown")
-endif()
-set_source_files_properties(cli/data_flags.cpp PROPERTIES COMPILE_DEFINITIONS
-  "ERD_GIT_COMMIT=\"${ERD_GIT_COMMIT}\";ERD_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
+# The commit goes into every results file's provenance header. It is read at every build, not
+# only when CMake configures, so that a binary built by a plain `make` (and copied to run a
+# training from) names the tree it was built from (cmake/git_commit.cmake).
+set(ERD_COMMIT_HEADER ${PROJECT_BINARY_DIR}/generated/erd_git_commit.h)
+add_custom_target(erd_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${ERD_COMMIT_HEADER}
+          -P ${PROJECT_SOURCE_DIR}/cmake/git_commit.cmake
+  BYPRODUCTS ${ERD_COMMIT_HEADER}
+  COMMENT "Reading the git commit")
+add_dependencies(erd_cli erd_git_commit)
+target_include_directories(erd_cli PRIVATE ${PROJECT_BINARY_DIR}/generated)
+set_source_files_properties(cli/data_flags.cpp PROPERTIES
+  COMPILE_DEFINITIONS "ERD_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\""
+  OBJECT_DEPENDS ${ERD_COMMIT_HEADER})

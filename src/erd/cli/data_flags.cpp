@@ -2,9 +2,8 @@
 
 #include "erd/core/parallel.h"
 
-#ifndef ERD_GIT_COMMIT
-#define ERD_GIT_COMMIT "unknown"
-#endif
+#include "erd_git_commit.h"  // generated at every build: ERD_GIT_COMMIT (cmake/git_commit.cmake)
+
 #ifndef ERD_BUILD_TYPE
 #define ERD_BUILD_TYPE "unknown"
 #endif
