@@ -194,6 +194,16 @@ TEST(VideoErdTrainer, ASmallDataPoolCutsEveryClipFromItsFixedVideosOnRealData) {
   EXPECT_THROW(VideoErdTrainer(model, d, c), Error);
 }
 
+// Whether `length` frames from `first` of a camera's sequence lie inside one of the videos
+// (each `frames` long from its start).
+bool inside_a_video(const std::vector<ClipPick>& videos, Index frames, Index sequence, int camera,
+                    Index first, Index length) {
+  return std::any_of(videos.begin(), videos.end(), [&](const ClipPick& v) {
+    return v.sequence == sequence && v.camera == camera && first >= v.start &&
+           first + length <= v.start + frames;
+  });
+}
+
 // The PF of the small-data run sees the frames of the same videos as the ERD of its seed.
 TEST(PoseTrainer, ASmallDataPoolTakesEveryCropFromTheErdsVideosOnRealData) {
   ERD_REQUIRE_DATA(dir);
@@ -210,11 +220,8 @@ TEST(PoseTrainer, ASmallDataPoolTakesEveryCropFromTheErdsVideosOnRealData) {
   std::set<std::pair<Index, Index>> frames;
   for (long long it = 0; it < 30; ++it) {
     for (const CropPick& p : pooled.picks(it)) {
-      const bool inside = std::any_of(videos.begin(), videos.end(), [&](const ClipPick& v) {
-        return v.sequence == p.sequence && v.camera == p.camera && p.frame >= v.start &&
-               p.frame < v.start + 30;
-      });
-      EXPECT_TRUE(inside) << p.sequence << " " << p.camera << " " << p.frame;
+      EXPECT_TRUE(inside_a_video(videos, 30, p.sequence, p.camera, p.frame, 1))
+          << p.sequence << " " << p.camera << " " << p.frame;
       frames.insert({p.sequence, p.frame});
     }
   }
@@ -227,12 +234,8 @@ TEST(PoseTrainer, ASmallDataPoolTakesEveryCropFromTheErdsVideosOnRealData) {
   e.pool = 3;
   e.pool_frames = 30;
   e.seed = 4;
-  for (const ClipPick& p : VideoErdTrainer(erd, d, e).picks(0)) {
-    EXPECT_TRUE(std::any_of(videos.begin(), videos.end(), [&](const ClipPick& v) {
-      return v.sequence == p.sequence && v.camera == p.camera && p.start >= v.start &&
-             p.start + 10 <= v.start + 30;
-    }));
-  }
+  for (const ClipPick& p : VideoErdTrainer(erd, d, e).picks(0))
+    EXPECT_TRUE(inside_a_video(videos, 30, p.sequence, p.camera, p.start, 10)) << p.start;
 }
 
 }  // namespace
