@@ -1,78 +1,109 @@
 #!/usr/bin/env bash
-# The video tasks end to end (ERD paper section 4.2): trains from the shipped per-frame
-# detector (models/pf.safetensors) the paper's ERD labeller and forecaster, the same with the
-# detector's own conv6 maps added (--head, ours: the LSTM learns a correction of the per-frame
-# maps), a labeller from 170 short videos (Figure 7) and, for Figure 3's loss curves only, a
-# labeller from a random encoder; exports them to models/ as F16, scores everything on
-# subject 5 into results/video_label.md and results/video_forecast.md and draws the figures
-# into docs/images/. A model already in models/ is not trained again (shipped: the detector
-# and the two --head models; the others are trained again); each training resumes from runs/
-# when it was stopped.
+# The video tasks end to end (ERD paper section 4.2) with the recipe of
+# docs/experiments/video_recipe.md, fixed before its runs: the per-frame detector (PF), the
+# paper's ERD labeller and 400 ms forecaster, each beside its no-context control, the
+# small-data pair of Figure 7 (a labeller and a PF fine-tune on the same 170 videos), and the
+# labeller from a random encoder for Figure 3. Subject 9 is held out of every training and
+# chooses every checkpoint (best.safetensors) and VITERBI's weight (0.02); subject 5 is scored
+# once per task, into results/, and the figures are drawn into docs/images/.
 #
-# The recipe is shortened for a 2-core CPU: 500 Adam steps of 4 clips of 25 frames (50,000
-# crops; 20-25 minutes per model on one core of an AVX-512 EPYC, two trainings side by side).
-# writes: results/video_label.{md,csv} results/video_forecast.{md,csv}
+# Every run lives in runs/NAME and is skipped once runs/NAME/done exists; a stopped run
+# resumes from its checkpoint. Two runs go side by side, one thread each (about 2.5 h for
+# each ERD run and 1 h for the PF alone on this 2-core machine; about 15 h from nothing).
+# What ships follows video_recipe.md ("What ships"): the labeller and the PF, in F16 when F16
+# leaves their held-out subject-9 scores unchanged.
+# writes: results/video_label.{md,csv} results/video_forecast.{md,csv} results/video_label_small.{md,csv}
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
-bash scripts/setup.sh
-bash scripts/build.sh
-erd=build/erd
-recipe=(--clips 4 --clip-steps 25 --iterations 500 --lr 1e-3 --lr-drops 400:0.1 --checkpoint-every 50
-        --validate-every 50 --test-clips 8 --seed 1)
-train() {  # name, then video-train flags
-  local name=$1; shift
-  # Done when the model is in models/ (the random labeller, never shipped: when its log is).
-  # The paper's labeller and forecaster and the 170-video labeller are not shipped (models/
-  # has a 150 MB budget), so a run of this script trains them again.
-  if [ "$name" = video-label-random ]; then
-    [ -f "models/$name.log.csv" ] && return 0
-  else
-    [ -f "models/$name.safetensors" ] && return 0
-  fi
+[ "${ERD_SKIP_BUILD:-0}" = 1 ] || { bash scripts/setup.sh; bash scripts/build.sh; }
+erd="${ERD:-build/erd}"
+# The rendering every run and every score uses (video_recipe.md).
+R=(--furniture --bone-scale 0.08 --blur-samples 2 --tracker-box)
+run() {  # NAME, then video-train flags
+  local name=$1
+  shift
+  [ -f "runs/$name/done" ] && return 0
   local resume=()
   [ -f "runs/$name/checkpoint.safetensors" ] && resume=(--resume)
-  $erd --threads 1 video-train "$@" "${recipe[@]}" --out "runs/$name" "${resume[@]}"
-  [ "$name" = video-label-random ] ||
-    $erd export --half --model "runs/$name/checkpoint.safetensors" --out "models/$name.safetensors"
-  cp "runs/$name/log.csv" "models/$name.log.csv"
-  cp "runs/$name/test.csv" "models/$name.test.csv"
+  "$erd" --threads 1 video-train "$@" "${R[@]}" --seed 1 --checkpoint-every 250 \
+    --holdout-subject 9 --out "runs/$name" "${resume[@]}" >> "runs/$name.log" 2>&1
+  touch "runs/$name/done"
 }
-pf=(--init models/pf.safetensors)
-train video-label --task label "${pf[@]}" &
-train video-forecast --task forecast "${pf[@]}" &
+mkdir -p runs
+pf=runs/pf-v2/best.safetensors
+erd_recipe=(--reduce 16 --hidden 512 --clips 4 --clip-steps 50 --encoder-lr-scale 0.1
+            --iterations 3000 --lr 1e-3 --lr-drops 2500:0.1 --holdout-clips 16 --validate-every 250)
+labeller=(--task label --init "$pf" --freeze-encoder 1000 "${erd_recipe[@]}")
+small=(--pool 170 --pool-frames 50)
+
+# 1. The PF, then the labeller and its control, then the forecasters, then the rest.
+run pf-v2 --task pf --iterations 12000 --batch 16 --lr 1e-3 --lr-drops 9000:0.1 \
+  --holdout-clips 32 --validate-every 500
+run label-v2 "${labeller[@]}" &
+run label-v2-noctx "${labeller[@]}" --no-context &
 wait
-train video-label-head --task label "${pf[@]}" --head &
-train video-forecast-head --task forecast "${pf[@]}" --head &
+forecaster=(--task forecast --freeze-encoder 0 "${erd_recipe[@]}")
+run forecast-v2 "${forecaster[@]}" --init runs/label-v2/best.safetensors &
+run forecast-v2-noctx "${forecaster[@]}" --init runs/label-v2-noctx/best.safetensors --no-context &
 wait
-# The small-data run (the paper's FlicMotion experiment, Figure 7): the labeller trained on 170
-# fixed videos of 50 frames (8,500 frames instead of all of the training subjects).
-train video-label-small --task label "${pf[@]}" --pool 170 --pool-frames 50 &
-# Figure 3 needs only the first part of the curve: 200 steps from a random encoder.
-recipe=(--clips 4 --clip-steps 25 --iterations 200 --lr 1e-3 --checkpoint-every 50 --validate-every 50
-        --test-clips 8 --seed 1)
-train video-label-random --task label --init random &
+run pf-v2-small --task pf --init "$pf" "${small[@]}" --iterations 3000 --batch 16 --lr 1e-4 \
+  --lr-drops "" --holdout-clips 32 --validate-every 500
+run label-v2-small "${labeller[@]}" "${small[@]}" &
+# Figure 3's control: the same labeller from a random encoder, trained from the start (a
+# random encoder frozen for 1000 steps would be a handicap, not the absence of pretraining).
+run label-v2-random --task label --init random --freeze-encoder 0 "${erd_recipe[@]}" &
 wait
 
-eval=(--model models/pf.safetensors --clip 50 --clip-every 500 --results results)
-$erd --threads 2 video-eval --task label "${eval[@]}" --viterbi-lambda 0.1 \
-  --erd models/video-label.safetensors,models/video-label-head.safetensors,models/video-label-small.safetensors \
-  --erd-names "ERD,ERD+head,ERD-170-videos" --name video_label --confusions docs/images/video_confusions.png
-$erd --threads 2 video-eval --task forecast "${eval[@]}" \
-  --erd models/video-forecast.safetensors,models/video-forecast-head.safetensors --erd-names "ERD,ERD+head" \
-  --name video_forecast
-$erd plot --pck results/video_label.csv --methods PF,VITERBI,ERD,ERD+head,Oracle --title "Labelling (Figure 4), all joints" \
-  --out docs/images/video_label_pck.png
-$erd plot --pck results/video_label.csv --methods PF,VITERBI,ERD,ERD-170-videos,Oracle \
-  --title "Labelling after training on 170 videos (Figure 7)" --out docs/images/video_label_small_pck.png
-for joints in all ankles knees shoulders; do
-  $erd plot --pck results/video_forecast.csv --joints "$joints" --methods ERD,ERD+head,NM,OF,NM-exact,CV-exact,Oracle \
-    --title "Forecasting 400 ms (Figure 6), $joints" \
-    --out "docs/images/video_forecast_$joints.png"
+# 2. F16 copies of what ships, kept only where F16 leaves subject 9's scores unchanged.
+ship() {  # checkpoint, model file, pf or erd
+  "$erd" -q export --half --model "$1" --out "$2.tmp"
+  local a b
+  if [ "$3" = pf ]; then
+    a=$("$erd" --threads 2 -q video-eval --subject 9 "${R[@]}" --model "$1" | grep '^|')
+    b=$("$erd" --threads 2 -q video-eval --subject 9 "${R[@]}" --model "$2.tmp" | grep '^|')
+  else
+    a=$("$erd" --threads 2 -q video-eval --subject 9 "${R[@]}" --model "$pf" --erd "$1" | grep '^|')
+    b=$("$erd" --threads 2 -q video-eval --subject 9 "${R[@]}" --model "$pf" --erd "$2.tmp" | grep '^|')
+  fi
+  if [ "$a" = "$b" ]; then mv "$2.tmp" "$2"; else rm "$2.tmp"; cp "$1" "$2"; fi
+}
+# Once: the labeller's file is written last.
+if [ ! -f models/video-label-v2.safetensors ]; then
+  ship "$pf" models/pf-v2.safetensors pf
+  ship runs/label-v2/best.safetensors models/video-label-v2.safetensors erd
+fi
+cp runs/label-v2/log.csv models/video-label-v2.log.csv
+cp runs/label-v2/holdout.csv models/video-label-v2.holdout.csv
+
+# 3. Subject 5, once per task.
+eval=(--subject 5 --viterbi-lambda 0.02 --results results "${R[@]}")
+"$erd" --threads 2 video-eval --task label --model models/pf-v2.safetensors "${eval[@]}" \
+  --erd models/video-label-v2.safetensors,runs/label-v2-noctx/best.safetensors \
+  --erd-names "ERD,ERD-no-context" --name video_label --confusions docs/images/video_confusions.png
+"$erd" --threads 2 video-eval --task forecast --model models/pf-v2.safetensors "${eval[@]}" \
+  --erd runs/forecast-v2/best.safetensors,runs/forecast-v2-noctx/best.safetensors \
+  --erd-names "ERD,ERD-no-context" --name video_forecast
+"$erd" --threads 2 video-eval --task label --model runs/pf-v2-small/best.safetensors "${eval[@]}" \
+  --erd runs/label-v2-small/best.safetensors --erd-names "ERD-170-videos" --name video_label_small
+
+# 4. The figures.
+for joints in all "lower limbs"; do
+  tag=${joints// /_}
+  "$erd" -q plot --pck results/video_label.csv --joints "$joints" \
+    --methods PF,VITERBI,ERD,ERD-no-context,Oracle --title "Labelling (Figure 4), $joints" \
+    --out "docs/images/video_label_pck_$tag.png"
+  "$erd" -q plot --pck results/video_forecast.csv --joints "$joints" \
+    --methods ERD,ERD-no-context,NM,OF,Oracle --title "Forecasting 400 ms (Figure 6), $joints" \
+    --out "docs/images/video_forecast_$tag.png"
 done
-$erd plot --log models/video-label.test.csv,models/video-label-random.test.csv --column test_loss \
-  --names "encoder from PF,random encoder" --title "Pretraining (Figure 3): subject-5 test loss" \
-  --out docs/images/video_pretraining_test.png
-$erd plot --log models/video-label.log.csv,models/video-label-random.log.csv \
-  --names "encoder from PF,random encoder" --title "Pretraining (Figure 3): training loss" \
+"$erd" -q plot --pck results/video_label_small.csv --methods PF,VITERBI,ERD-170-videos,Oracle \
+  --title "Labelling after training on 170 videos (Figure 7)" --out docs/images/video_label_small_pck.png
+for column in holdout_pck_0.2 holdout_loss; do
+  "$erd" -q plot --log runs/label-v2/holdout.csv,runs/label-v2-random/holdout.csv --column "$column" \
+    --names "encoder from the PF,random encoder" --title "Pretraining (Figure 3): subject 9, $column" \
+    --out "docs/images/video_pretraining_$column.png"
+done
+"$erd" -q plot --log runs/label-v2/log.csv,runs/label-v2-random/log.csv \
+  --names "encoder from the PF,random encoder" --title "Pretraining (Figure 3): training loss" \
   --out docs/images/video_pretraining_train.png
