@@ -21,6 +21,9 @@
 //
 // The scored frames are clips of --clip consecutive 25 fps frames, one every --clip-every
 // frames of each sequence and camera; VITERBI smooths the PF's maps over each clip.
+//
+// The methods run in train/video_eval.h and are scored and reported in eval/video_eval.h;
+// this command joins the two and writes the files.
 #pragma once
 
 #include <optional>

@@ -1,10 +1,7 @@
 #include "erd/cli/cmd_video_train.h"
 
-#include <charconv>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 
 #include "erd/cli/cmd_video.h"
@@ -15,8 +12,8 @@
 #include "erd/data/validation_split.h"
 #include "erd/io/json.h"
 #include "erd/train/pose_training.h"
-#include "erd/train/run_log.h"
 #include "erd/train/video_erd_training.h"
+#include "erd/train/video_run_loop.h"
 
 namespace erd::cli {
 
@@ -147,83 +144,10 @@ nn::StepSchedule schedule_from(double lr, const std::string& drops) {
   return out;
 }
 
-// holdout.csv: the held-out subject's loss and PCK@0.2 at every validation, written with 17
-// significant digits so that a resumed run reads back exactly the scores it had computed, and
-// with them which iteration best.safetensors holds.
-class VideoHoldoutLog {
- public:
-  static constexpr const char* kHeader = "iteration,holdout_loss,holdout_pck_0.2";
-  // A resumed run reads back the rows (trimmed to its checkpoint first); a new one starts the file.
-  VideoHoldoutLog(const std::filesystem::path& path, bool resume) {
-    const bool fresh = !resume || !std::filesystem::exists(path);
-    if (!fresh) read(path);
-    out_.open(path, fresh ? std::ios::trunc : std::ios::app);
-    ERD_CHECK(out_.good(), ErrorKind::kIo, path.string(), ": cannot open for writing");
-    if (fresh) out_ << kHeader << "\n";
-  }
-  bool improves(const train::ClipScore& s) const {
-    return best_iteration_ < 0 || train::better_score(s, best_);
-  }
-  // Logs one validation (its row reaches the disk before this returns).
-  void record(long long iteration, const train::ClipScore& s) {
-    char row[96];
-    std::snprintf(row, sizeof row, "%lld,%.17g,%.17g\n", iteration, s.loss, s.pck);
-    out_ << row << std::flush;
-    ERD_CHECK(out_.good(), ErrorKind::kIo, "holdout.csv: a write failed");
-    note(iteration, s);
-  }
-  long long last_iteration() const { return last_; }
-  long long best_iteration() const { return best_iteration_; }
-  const train::ClipScore& best() const { return best_; }
-
- private:
-  void note(long long iteration, const train::ClipScore& s) {
-    if (improves(s)) {
-      best_ = s;
-      best_iteration_ = iteration;
-    }
-    last_ = iteration;
-  }
-  void read(const std::filesystem::path& path) {
-    std::ifstream in(path);
-    std::string line;
-    for (long long line_no = 1; std::getline(in, line); ++line_no) {
-      if (line_no == 1) continue;  // the header
-      const auto cells = split_commas(line);
-      long long iteration = 0;
-      train::ClipScore s;
-      bool ok = cells.size() == 3;
-      const auto parse = [&](const std::string& cell, auto& value) {
-        const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), value);
-        ok = ok && ec == std::errc() && end == cell.data() + cell.size();
-      };
-      if (ok) {
-        parse(cells[0], iteration);
-        parse(cells[1], s.loss);
-        parse(cells[2], s.pck);
-      }
-      ERD_CHECK(ok, ErrorKind::kParse, path.string(), ":", line_no, ": expected ", kHeader,
-                " (an iteration, a loss and a PCK), got '", line, "'");
-      note(iteration, s);
-    }
-  }
-
-  std::ofstream out_;
-  long long last_ = -1, best_iteration_ = -1;
-  train::ClipScore best_;
-};
-
-// What a run is scored on besides its training loss: the test subject's clips (reported
-// only) and the held-out subject's (model selection), each when asked for.
-struct Scored {
-  std::optional<train::VideoClipSet> test, holdout;
-  int holdout_subject = 0;
-};
-
 // The run's training data (the training subjects less the held-out one) and its clip sets.
 struct RunData {
   train::VideoData train;
-  Scored scored;
+  train::VideoScoredClips scored;
 };
 RunData load_run_data(const VideoTrainFlags& f, std::uint64_t seed, int holdout_subject,
                       long long holdout_clips, Index steps, Index ahead, Index input, Index grid,
@@ -247,81 +171,20 @@ RunData load_run_data(const VideoTrainFlags& f, std::uint64_t seed, int holdout_
   return d;
 }
 
-// The loop all tasks share: steps, the CSV log, the progress line, the test subject's loss
-// (before the checkpoint of its iteration, as it always was), checkpoints, and the held-out
-// validation. A validation's best.safetensors is written before its row reaches holdout.csv,
-// and both right after the checkpoint of the same iteration (validations fall on
-// checkpoints): a run killed between them resumes from that checkpoint, finds no row for it
-// and validates it again (the same parameters, the same numbers), so the log and the file
-// agree. `resumed_end`: the iterations the resumed run was asked for (it validated there).
-// save(path, iteration, with_state): a checkpoint, or (without the trainer's state) the best.
+// The loop both tasks share (train/video_run_loop.h), with the run folder's flags.
 template <typename Trainer, typename Save>
-void train_loop(Trainer& trainer, const VideoTrainFlags& f, const std::filesystem::path& out,
-                const Scored& scored, std::optional<long long> resumed_end, Index frames_per_step,
-                bool quiet, const Save& save) {
-  const bool resume = resumed_end.has_value();
-  for (const char* name : {"log.csv", "test.csv", "holdout.csv"})
-    if (resume) train::trim_log(out / name, trainer.iteration());
-  std::ofstream log(out / "log.csv", resume ? std::ios::app : std::ios::trunc);
-  if (!resume) log << "iteration,loss,grad_norm,lr,seconds\n";
-  std::ofstream test_log;
-  if (scored.test) {
-    const bool fresh = !resume || !std::filesystem::exists(out / "test.csv");
-    test_log.open(out / "test.csv", fresh ? std::ios::trunc : std::ios::app);
-    if (fresh) test_log << "iteration,test_loss\n";
-  }
-  std::optional<VideoHoldoutLog> holdout;
-  if (scored.holdout) holdout.emplace(out / "holdout.csv", resume);
-  const auto validate_test = [&](long long it) {
-    const double loss = trainer.score(*scored.test).loss;
-    test_log << it << "," << loss << "\n" << std::flush;
-    if (!quiet)
-      std::cerr << "test subject 5 loss at " << it << ": " << loss << " (reported only)\n";
-  };
-  const auto validate_holdout = [&](long long it) {
-    const train::ClipScore s = trainer.score(*scored.holdout);
-    if (holdout->improves(s)) save(out / "best.safetensors", it, false);
-    holdout->record(it, s);
-    if (!quiet) {
-      char line[200];
-      std::snprintf(
-          line, sizeof line,
-          "held-out subject %d at %lld: loss %.4g, PCK@0.2 %.2f %%; best %.2f %% at %lld\n",
-          scored.holdout_subject, it, s.loss, 100.0 * s.pck, 100.0 * holdout->best().pck,
-          holdout->best_iteration());
-      std::cerr << line;
-    }
-  };
-  if (holdout && resume && holdout->last_iteration() < trainer.iteration() &&
-      (trainer.iteration() % f.validate_every == 0 || trainer.iteration() == *resumed_end))
-    validate_holdout(trainer.iteration());
-  StderrProgress progress(quiet);
-  const auto start = std::chrono::steady_clock::now();
-  const long long first = trainer.iteration(), total = trainer.config().iterations;
-  progress.begin("iterations", total);
-  while (!trainer.done()) {
-    const auto r = trainer.step();
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    log << r.iteration << "," << r.loss << "," << r.grad_norm << "," << r.lr << "," << elapsed
-        << "\n";
-    progress.advance(r.iteration);
-    if (!quiet && r.iteration % 50 == 0) {
-      char line[160];
-      std::snprintf(line, sizeof line, "iter %lld/%lld  loss %.4g  |g| %.3g  %.2f crops/s\n",
-                    r.iteration, total, r.loss, r.grad_norm,
-                    static_cast<double>((r.iteration - first) * frames_per_step) / elapsed);
-      std::cerr << line;
-    }
-    const bool validation = r.iteration % f.validate_every == 0 || trainer.done();
-    if (scored.test && validation) validate_test(r.iteration);
-    if (r.iteration % f.checkpoint_every == 0 || trainer.done()) {
-      log.flush();
-      save(out / "checkpoint.safetensors", r.iteration, true);
-    }
-    if (holdout && validation) validate_holdout(r.iteration);
-  }
-  progress.end();
+void run_loop(Trainer& trainer, const VideoTrainFlags& f, const std::filesystem::path& out,
+              const RunData& d, std::optional<long long> resumed_end, Index frames_per_step,
+              bool quiet, ProgressSink& progress, Save save) {
+  train::VideoRunOptions o;
+  o.out = out;
+  o.validate_every = f.validate_every;
+  o.checkpoint_every = f.checkpoint_every;
+  o.resumed_end = resumed_end;
+  o.frames_per_step = frames_per_step;
+  o.console = quiet ? nullptr : &std::cerr;
+  train::VideoTrainerRun<Trainer, Save> model(trainer, std::move(save));
+  train::run_video_training(model, d.scored, o, progress);
 }
 
 std::string flag_value(double v) {
@@ -457,12 +320,11 @@ int run_pf(const VideoTrainFlags& f, const std::filesystem::path& out, bool quie
               << (resumed ? ", resuming at " + std::to_string(trainer.iteration()) : "")
               << (f.render.is_default() ? "" : "; rendering: " + f.render.describe()) << "\n";
   }
-  train_loop(trainer, f, out, d.scored, resumed_end, tc.batch, quiet,
-             [&](const std::filesystem::path& path, long long it, bool with_state) {
-               train::save_pose_model(
-                   path, *model,
-                   {with_state ? &trainer : nullptr, provenance_json(f, tc.seed, it)});
-             });
+  run_loop(trainer, f, out, d, resumed_end, tc.batch, quiet, progress,
+           [&](const std::filesystem::path& path, long long it, bool with_state) {
+             train::save_pose_model(
+                 path, *model, {with_state ? &trainer : nullptr, provenance_json(f, tc.seed, it)});
+           });
   if (!quiet) std::cerr << "video-train: done; " << file.string() << "\n";
   return 0;
 }
@@ -542,12 +404,12 @@ int run_erd(const VideoTrainFlags& f, const std::filesystem::path& out, bool qui
         << (resumed ? ", resuming at " + std::to_string(trainer.iteration()) : "")
         << (f.render.is_default() ? "" : "; rendering: " + f.render.describe()) << "\n";
   }
-  train_loop(trainer, f, out, d.scored, resumed_end, tc.batch * tc.steps, quiet,
-             [&](const std::filesystem::path& path, long long it, bool with_state) {
-               train::save_video_erd(
-                   path, *model,
-                   {with_state ? &trainer : nullptr, tc.ahead, provenance_json(f, tc.seed, it)});
-             });
+  run_loop(trainer, f, out, d, resumed_end, tc.batch * tc.steps, quiet, progress,
+           [&](const std::filesystem::path& path, long long it, bool with_state) {
+             train::save_video_erd(
+                 path, *model,
+                 {with_state ? &trainer : nullptr, tc.ahead, provenance_json(f, tc.seed, it)});
+           });
   if (!quiet) std::cerr << "video-train: done; " << file.string() << "\n";
   return 0;
 }
@@ -596,7 +458,7 @@ int run_video_train(const VideoTrainFlags& given, bool quiet) {
                 " is for --task label or forecast (the video ERD), not pf");
   }
   // best.safetensors is written only where a checkpoint is, so that a resumed run can always
-  // redo the last validation from its checkpoint (see train_loop).
+  // redo the last validation from its checkpoint (train/video_run_loop.h).
   ERD_CHECK(f.holdout_subject == 0 || f.validate_every % f.checkpoint_every == 0,
             ErrorKind::kInvalidArgument, "--validate-on subject:", f.holdout_subject,
             " needs --validate-every to be a multiple of --checkpoint-every (now ",

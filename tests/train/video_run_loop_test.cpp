@@ -1,0 +1,171 @@
+// The loop of video-train (train/video_run_loop.h) driven by a fake trainer: log.csv,
+// test.csv and holdout.csv, the checkpoints and best.safetensors, holdout.csv read back by a
+// resumed run, and a run killed between a checkpoint and its validation's row.
+#include "erd/train/video_run_loop.h"
+
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "erd/core/error.h"
+
+#include "tests/test_util.h"
+
+namespace erd::train {
+namespace {
+
+// Steps whose loss is 1 / iteration; a scoring's PCK is taken from `pcks` by iteration.
+class FakeRun final : public VideoRunModel {
+ public:
+  FakeRun(long long at, long long iterations) : iteration_(at), iterations_(iterations) {}
+  long long iteration() const override { return iteration_; }
+  long long iterations() const override { return iterations_; }
+  bool done() const override { return iteration_ >= iterations_; }
+  VideoRunStep step() override {
+    ++iteration_;
+    return {iteration_, 1.0 / static_cast<double>(iteration_), 0.5, 1e-3};
+  }
+  ClipScore score(const VideoClipSet&) override {
+    ++scorings;
+    return {0.25, pcks.at(static_cast<std::size_t>(iteration_))};
+  }
+  void save(const std::filesystem::path& path, long long iteration, bool with_state) override {
+    saves.emplace_back(path.filename().string() + (with_state ? "@" : "#") +
+                       std::to_string(iteration));
+  }
+  std::vector<double> pcks = {0.0, 0.1, 0.3, 0.2, 0.2, 0.5, 0.1};
+  std::vector<std::string> saves;
+  int scorings = 0;
+
+ private:
+  long long iteration_, iterations_;
+};
+
+// log.csv without its last column (the seconds since the start).
+std::string log_rows(const std::filesystem::path& path) {
+  std::istringstream in(erd::testing::read_text(path));
+  std::string out, line;
+  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+TEST(VideoHoldoutLog, ReadsBackTheBestAndAppendsOnResume) {
+  erd::testing::TempDir tmp;
+  const auto path = tmp.path() / "holdout.csv";
+  {
+    VideoHoldoutLog log(path, false);
+    EXPECT_TRUE(log.improves({9.0, 0.0}));  // the first validation always is the best
+    log.record(2, {0.5, 0.25});
+    log.record(4, {0.4, 0.5});
+    log.record(6, {0.3, 0.375});
+    EXPECT_EQ(log.best_iteration(), 4);
+  }
+  EXPECT_EQ(erd::testing::read_text(path),
+            "iteration,holdout_loss,holdout_pck_0.2\n2,0.5,0.25\n4,0.40000000000000002,0.5\n"
+            "6,0.29999999999999999,0.375\n");
+  VideoHoldoutLog resumed(path, true);
+  EXPECT_EQ(resumed.last_iteration(), 6);
+  EXPECT_EQ(resumed.best_iteration(), 4);
+  EXPECT_EQ(resumed.best().loss, 0.4);  // exactly the score computed
+  EXPECT_FALSE(resumed.improves({0.1, 0.375}));
+  EXPECT_TRUE(resumed.improves({0.1, 0.5}));  // a tie of PCK goes to the lower loss
+  resumed.record(8, {0.2, 0.625});
+  EXPECT_EQ(resumed.best_iteration(), 8);
+  // A new run starts the file again.
+  VideoHoldoutLog fresh(path, false);
+  EXPECT_EQ(fresh.last_iteration(), -1);
+  EXPECT_EQ(erd::testing::read_text(path), "iteration,holdout_loss,holdout_pck_0.2\n");
+}
+
+TEST(VideoHoldoutLog, ARowThatIsNotOneIsAParseError) {
+  erd::testing::TempDir tmp;
+  const auto path = tmp.path() / "holdout.csv";
+  erd::testing::write_text(path, "iteration,holdout_loss,holdout_pck_0.2\n2,0.5\n");
+  try {
+    VideoHoldoutLog log(path, true);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kParse);
+    EXPECT_NE(std::string(e.what()).find("holdout.csv:2"), std::string::npos) << e.what();
+  }
+}
+
+TEST(VideoRunLoop, LogsChecksValidatesAndResumesAfterAKill) {
+  erd::testing::TempDir tmp;
+  VideoScoredClips scored;
+  scored.test.emplace();
+  scored.holdout.emplace();
+  scored.holdout_subject = 9;
+  VideoRunOptions o;
+  o.out = tmp.path();
+  o.validate_every = 2;
+  o.checkpoint_every = 2;
+  std::ostringstream console;
+  o.console = &console;
+  NullProgress progress;
+  FakeRun run(0, 3);
+  run_video_training(run, scored, o, progress);
+  EXPECT_EQ(log_rows(tmp.path() / "log.csv"),
+            "iteration,loss,grad_norm,lr\n1,1,0.5,0.001\n2,0.5,0.5,0.001\n3,0.333333,0.5,0.001\n");
+  EXPECT_EQ(erd::testing::read_text(tmp.path() / "test.csv"),
+            "iteration,test_loss\n2,0.25\n3,0.25\n");
+  // Validations at 2 and at the end; the best is written before its row, after the checkpoint.
+  EXPECT_EQ(run.saves, (std::vector<std::string>{"checkpoint.safetensors@2", "best.safetensors#2",
+                                                 "checkpoint.safetensors@3"}));
+  EXPECT_EQ(erd::testing::read_text(tmp.path() / "holdout.csv"),
+            "iteration,holdout_loss,holdout_pck_0.2\n2,0.25,0.29999999999999999\n"
+            "3,0.25,0.20000000000000001\n");
+  EXPECT_NE(console.str().find("held-out subject 9 at 2: loss 0.25, PCK@0.2 30.00 %; best 30.00 % "
+                               "at 2\n"),
+            std::string::npos)
+      << console.str();
+
+  // Killed after the checkpoint of 2: rows past it were logged, one cut, and holdout.csv
+  // lost the row of 2 (the kill came before it). The resumed run trims the logs, validates 2
+  // again and goes on to 5.
+  erd::testing::write_text(tmp.path() / "holdout.csv", "iteration,holdout_loss,holdout_pck_0.2\n");
+  erd::testing::write_text(tmp.path() / "test.csv", "iteration,test_loss\n2,0.25\n3,0.25\n4,0.");
+  FakeRun resumed(2, 5);
+  o.resumed_end = 3;
+  o.console = nullptr;
+  run_video_training(resumed, scored, o, progress);
+  EXPECT_EQ(log_rows(tmp.path() / "log.csv"),
+            "iteration,loss,grad_norm,lr\n1,1,0.5,0.001\n2,0.5,0.5,0.001\n3,0.333333,0.5,0.001\n"
+            "4,0.25,0.5,0.001\n5,0.2,0.5,0.001\n");
+  EXPECT_EQ(erd::testing::read_text(tmp.path() / "test.csv"),
+            "iteration,test_loss\n2,0.25\n4,0.25\n5,0.25\n");
+  EXPECT_EQ(erd::testing::read_text(tmp.path() / "holdout.csv"),
+            "iteration,holdout_loss,holdout_pck_0.2\n2,0.25,0.29999999999999999\n"
+            "4,0.25,0.20000000000000001\n5,0.25,0.5\n");
+  EXPECT_EQ(resumed.saves,
+            (std::vector<std::string>{"best.safetensors#2", "checkpoint.safetensors@4",
+                                      "checkpoint.safetensors@5", "best.safetensors#5"}));
+  EXPECT_EQ(resumed.scorings, 5);  // 2 again, then 4 and 5 for both sets
+}
+
+TEST(VideoRunLoop, AResumedRunAtItsValidatedCheckpointDoesNotValidateAgain) {
+  erd::testing::TempDir tmp;
+  VideoScoredClips scored;
+  scored.holdout.emplace();
+  VideoRunOptions o;
+  o.out = tmp.path();
+  o.validate_every = 2;
+  o.checkpoint_every = 1;
+  NullProgress progress;
+  FakeRun run(0, 2);
+  run_video_training(run, scored, o, progress);
+  EXPECT_FALSE(std::filesystem::exists(tmp.path() / "test.csv"));
+  FakeRun resumed(2, 3);
+  o.resumed_end = 2;
+  run_video_training(resumed, scored, o, progress);
+  EXPECT_EQ(resumed.scorings, 1);  // only the end, 3
+  EXPECT_EQ(erd::testing::read_text(tmp.path() / "holdout.csv"),
+            "iteration,holdout_loss,holdout_pck_0.2\n2,0.25,0.29999999999999999\n"
+            "3,0.25,0.20000000000000001\n");
+}
+
+}  // namespace
+}  // namespace erd::train
