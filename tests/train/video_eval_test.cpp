@@ -4,7 +4,6 @@
 #include "erd/train/video_eval.h"
 
 #include <algorithm>
-#include <cmath>
 #include <string>
 #include <vector>
 
@@ -30,7 +29,7 @@ struct Frames final : VideoFrameSink {
 };
 
 std::string tiny_pf(const std::filesystem::path& dir) {
-  models::TwoScalePoseCnn model(14, 48);
+  models::TwoScalePoseCnn model(14, 64);
   Rng rng(1);
   model.init(rng);
   const auto path = dir / "pf.safetensors";
@@ -62,19 +61,17 @@ TEST(VideoEvaluation, LabelsWithThePfViterbiAndTheOracleOnRealData) {
   EXPECT_EQ(run.clips() % 4, 0);  // every clip seen by the four cameras
   Frames sink;
   run.run(sink, quiet);
+  const Index grid = models::TwoScalePoseCnn(14, 64).grid();
   EXPECT_EQ(sink.clips, run.clips());
   ASSERT_EQ(static_cast<Index>(sink.frames.size()), run.clips() * o.clip);
   for (const VideoScoredFrame& f : sink.frames) {
     ASSERT_EQ(f.predicted.size(), 3u);
     ASSERT_NE(f.crop, nullptr);
-    EXPECT_EQ(f.crop_side, 48);
+    EXPECT_EQ(f.crop_side, 64);
     EXPECT_GT(f.normaliser, 10.0);
-    // The Oracle is the true cell's centre: within half a cell of the truth on each axis.
-    const double half_cell = f.box.side / 12 / 2 + 1e-9;
-    for (std::size_t k = 0; k < 14; ++k) {
-      EXPECT_LE(std::abs(f.predicted[2][k].x() - f.truth[k].x()), half_cell);
-      EXPECT_LE(std::abs(f.predicted[2][k].y() - f.truth[k].y()), half_cell);
-    }
+    // The Oracle is the true cell's centre on the detector's grid over the frame's box.
+    for (std::size_t k = 0; k < 14; ++k)
+      EXPECT_EQ(f.predicted[2][k], video::cell_centre(f.truth[k], f.box, grid));
   }
   EXPECT_EQ(sink.frames[1].frame, 1);
 }
@@ -84,6 +81,7 @@ TEST(VideoEvaluation, ForecastsScoreTheFrame400MsLaterOnRealData) {
   NullProgress quiet;
   const data::H36mDataset dataset(dir);
   VideoEvalOptions o = options();
+  o.clip_every = 200;  // beyond the first frames, where the subject may stand
   o.forecast = true;
   VideoEvaluation run(dataset, o, quiet);  // no network: the exact bounds and the Oracle
   EXPECT_EQ(run.methods(), (std::vector<std::string>{"NM-exact", "CV-exact", "Oracle"}));
@@ -106,7 +104,7 @@ TEST(VideoEvaluation, RejectsFilesThatDoNotFitTheTaskOnRealData) {
   NullProgress quiet;
   const data::H36mDataset dataset(dir);
   models::VideoErdConfig mc;
-  mc.input = 48;
+  mc.input = 64;
   mc.hidden = 4;
   mc.decoder = 4;
   models::VideoErd labeller(mc);

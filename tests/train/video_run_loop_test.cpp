@@ -75,8 +75,10 @@ TEST(VideoHoldoutLog, ReadsBackTheBestAndAppendsOnResume) {
   resumed.record(8, {0.2, 0.625});
   EXPECT_EQ(resumed.best_iteration(), 8);
   // A new run starts the file again.
-  VideoHoldoutLog fresh(path, false);
-  EXPECT_EQ(fresh.last_iteration(), -1);
+  {
+    const VideoHoldoutLog fresh(path, false);
+    EXPECT_EQ(fresh.last_iteration(), -1);
+  }
   EXPECT_EQ(erd::testing::read_text(path), "iteration,holdout_loss,holdout_pck_0.2\n");
 }
 
