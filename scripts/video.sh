@@ -83,7 +83,7 @@ eval=(--subject 5 --viterbi-lambda 0.02 --results results "${R[@]}")
   --erd-names "ERD,ERD-no-context" --name video_label --confusions docs/images/video_confusions.png
 "$erd" --threads 2 video-eval --task forecast --model models/pf-v2.safetensors "${eval[@]}" \
   --erd runs/forecast-v2/best.safetensors,runs/forecast-v2-noctx/best.safetensors \
-  --erd-names "ERD,ERD-no-context" --name video_forecast
+  --erd-names "ERD,ERD-no-context" --name video_forecast --forecasts docs/images/video_forecast_frames.png
 "$erd" --threads 2 video-eval --task label --model runs/pf-v2-small/best.safetensors "${eval[@]}" \
   --erd runs/label-v2-small/best.safetensors --erd-names "ERD-170-videos" --name video_label_small
 

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "erd/io/image.h"
+
 #include "tests/test_util.h"
 
 namespace erd {
@@ -133,13 +135,26 @@ TEST(CliVideo, VideoErdTrainsResumesExportsAndIsScoredOnRealData) {
                 &log),
             0)
       << log;
-  ASSERT_EQ(erd::testing::run_command(
-                scored + " --task forecast --erd " + forecast + "/checkpoint.safetensors", &log),
+  // Figure 8's frames: one row of four 2x panels (ERD, NM, OF, truth) for each of the clips
+  // (fewer than six here), the middle frame of each.
+  const auto frames = (tmp.path() / "forecasts.png").string();
+  ASSERT_EQ(erd::testing::run_command(scored + " --task forecast --erd " + forecast +
+                                          "/checkpoint.safetensors --forecasts " + frames,
+                                      &log),
             0)
       << log;
   EXPECT_NE(log.find("| ERD | all |"), std::string::npos) << log;
   EXPECT_NE(log.find("| OF | ankles |"), std::string::npos) << log;
   EXPECT_NE(log.find("| OF-exact-flow | all |"), std::string::npos) << log;
+  const io::Image sheet = io::read_png(frames);
+  EXPECT_EQ(sheet.width(), 4 * 2 * 64);
+  EXPECT_GT(sheet.height(), 0);
+  EXPECT_EQ(sheet.height() % (2 * 64), 0);
+  EXPECT_LE(sheet.height(), 6 * 2 * 64);
+  // Only a forecast with a PF and an ERD has them.
+  EXPECT_NE(erd::testing::run_command(scored + " --erd " + half + " --forecasts " + frames, &log),
+            0);
+  EXPECT_NE(log.find("--forecasts needs --task forecast"), std::string::npos) << log;
 }
 
 // The rendering options: video-render takes them, bad values are usage errors (exit 2), and a

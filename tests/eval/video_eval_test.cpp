@@ -87,6 +87,21 @@ TEST(VideoEval, ChoosesOneExampleFrameAClipAtMostSix) {
   EXPECT_THROW(off.add_frame({truth}, truth, 100.0), Error);  // one method's joints for four
 }
 
+// Figure 8's frames: the middle frame of 6 clips spread evenly, or of every clip when fewer.
+TEST(VideoEval, ForecastExamplesAreTheMiddleFramesOfSixEvenlySpreadClips) {
+  std::vector<Index> chosen;
+  for (Index clip = 0; clip < 280; ++clip)
+    for (Index frame = 0; frame < 50; ++frame)
+      if (is_forecast_example(clip, frame, 280, 50)) {
+        EXPECT_EQ(frame, 25);
+        chosen.push_back(clip);
+      }
+  EXPECT_EQ(chosen, (std::vector<Index>{0, 46, 93, 140, 186, 233}));
+  EXPECT_TRUE(is_forecast_example(2, 5, 3, 11));
+  EXPECT_FALSE(is_forecast_example(3, 5, 3, 11));  // no such clip
+  EXPECT_FALSE(is_forecast_example(1, 4, 3, 11));
+}
+
 TEST(VideoEval, ReportsEveryMethodTheLeftRightTablesAndTheBootstrap) {
   VideoScores s(labelling());
   const Joints truth = truth_joints();

@@ -19,30 +19,40 @@ namespace erd::cli {
 namespace {
 
 // The methods run by train/ and scored by eval/ (which train/ may not use): each frame goes
-// to the scores, and Figure 5's example frames are drawn as a row of three panels, the PF, the
-// first ERD and the truth.
+// to the scores. Figure 5's example frames are drawn as a row of three panels, the PF, the
+// first ERD and the truth; Figure 8's (forecasting) as a row of four on the frame seen, the
+// first ERD's forecast, NM's, OF's and the truth 400 ms later.
 class Scoring final : public train::VideoFrameSink {
  public:
-  Scoring(const train::VideoEvaluation& run, bool forecast, bool examples)
+  Scoring(const train::VideoEvaluation& run, bool forecast, Index clip_length, bool confusions,
+          bool forecasts)
       : scores_({run.methods(), run.pf_method(), run.viterbi_method(), run.erd_methods(),
                  run.baseline_methods(), forecast},
-                examples) {}
+                confusions),
+        forecasts_(forecasts),
+        clips_(run.clips()),
+        clip_length_(clip_length) {}
   void next_clip() override { scores_.next_clip(); }
   void add(const train::VideoScoredFrame& f) override {
-    if (!scores_.add_frame(f.predicted, f.truth, f.normaliser)) return;
+    const bool confusion = scores_.add_frame(f.predicted, f.truth, f.normaliser);
     const eval::VideoMethods& m = scores_.methods();
+    std::vector<Index> shown;
+    if (confusion) shown = {m.pf, m.erds.front(), -1};
+    if (forecasts_ && eval::is_forecast_example(f.clip, f.frame, clips_, clip_length_))
+      shown = {m.erds.front(), m.baselines.at(0), m.baselines.at(1), -1};
+    if (shown.empty()) return;
     const Index S = f.crop_side;
     const video::PersonBox window = video::crop_of(f.box);
     const Eigen::Vector2d origin(window.x0, window.y0);
-    const auto panel = [&](Index method, const std::vector<Eigen::Vector2d>& joints) {
-      return render::stick_panel(f.crop, S, origin, window.side, joints,
-                                 method < 0 ? "truth" : m.names[static_cast<std::size_t>(method)]);
-    };
-    io::Image row(3 * 2 * S, 2 * S);
-    row.paste(panel(m.pf, f.predicted[static_cast<std::size_t>(m.pf)]), 0, 0);
-    const Index erd = m.erds.front();
-    row.paste(panel(erd, f.predicted[static_cast<std::size_t>(erd)]), 2 * S, 0);
-    row.paste(panel(-1, f.truth), 4 * S, 0);
+    io::Image row(static_cast<Index>(shown.size()) * 2 * S, 2 * S);
+    for (std::size_t k = 0; k < shown.size(); ++k) {
+      const Index method = shown[k];
+      const auto at = static_cast<std::size_t>(method);
+      const std::string label = method >= 0 ? m.names[at] : m.forecast ? "truth +400 ms" : "truth";
+      row.paste(render::stick_panel(f.crop, S, origin, window.side,
+                                    method >= 0 ? f.predicted[at] : f.truth, label),
+                static_cast<Index>(k) * 2 * S, 0);
+    }
     examples_.push_back(std::move(row));
   }
   const eval::VideoScores& scores() const { return scores_; }
@@ -50,8 +60,19 @@ class Scoring final : public train::VideoFrameSink {
 
  private:
   eval::VideoScores scores_;
-  std::vector<io::Image> examples_;  // Figure 5
+  bool forecasts_;
+  Index clips_, clip_length_;
+  std::vector<io::Image> examples_;  // Figure 5's or Figure 8's rows
 };
+
+// The example rows one under another, as one PNG.
+void write_sheet(const std::string& path, const std::vector<io::Image>& rows, bool quiet) {
+  io::Image sheet(rows.front().width(), rows.front().height() * static_cast<Index>(rows.size()));
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    sheet.paste(rows[k], 0, static_cast<Index>(k) * rows[k].height());
+  io::write_png(path, sheet);
+  if (!quiet) std::cerr << "wrote " << path << " (" << rows.size() << " examples)\n";
+}
 
 }  // namespace
 
@@ -72,6 +93,10 @@ CLI::App* add_video_eval(CLI::App& app, VideoEvalFlags& f) {
   cmd->add_option("--confusions", f.confusions,
                   "With --model and --erd: a PNG of frames where the (first) ERD fixes the PF's "
                   "left/right confusions");
+  cmd->add_option("--forecasts", f.forecasts,
+                  "With --task forecast, --model and --erd: a PNG of Figure 8's frames, the middle "
+                  "frame of 6 clips spread evenly, with the (first) ERD's, NM's and OF's forecasts "
+                  "and the truth 400 ms later drawn on the frame seen");
   cmd->add_option("--actions", f.actions, "Test actions, or all")->capture_default_str();
   cmd->add_option("--subject", f.subject,
                   "Subject scored: 5 for results; a training subject to tune --viterbi-lambda")
@@ -115,25 +140,22 @@ int run_video_eval(const VideoEvalFlags& f, bool quiet) {
   o.pf = f.model;
   o.erds = split_commas(f.erd);
   o.erd_names = split_commas(f.erd_names);
+  ERD_CHECK(f.forecasts.empty() || (forecast && !f.model.empty() && !o.erds.empty()),
+            ErrorKind::kInvalidArgument, "--forecasts needs --task forecast, --model and --erd");
   train::VideoEvaluation run(dataset, o, progress);
-  Scoring scoring(run, forecast, !f.confusions.empty());
+  Scoring scoring(run, forecast, f.clip, !f.confusions.empty(), !f.forecasts.empty());
   run.run(scoring, progress);
   const eval::VideoReport report = eval::video_report(
       scoring.scores(), {f.subject, run.sequences(), f.clip, f.clip_every, f.seed,
                          f.render.is_default() ? "" : f.render.describe(), f.viterbi_lambda});
   std::cout << report.text;
   if (!f.confusions.empty()) {
-    const std::vector<io::Image>& examples = scoring.examples();
-    ERD_CHECK(!examples.empty(), ErrorKind::kInvalidArgument,
+    ERD_CHECK(!scoring.examples().empty(), ErrorKind::kInvalidArgument,
               "--confusions: no frame where the ERD fixes two of "
               "the PF's left/right confusions (needs --model, --erd and --task label)");
-    io::Image sheet(examples.front().width(),
-                    examples.front().height() * static_cast<Index>(examples.size()));
-    for (std::size_t k = 0; k < examples.size(); ++k)
-      sheet.paste(examples[k], 0, static_cast<Index>(k) * examples[k].height());
-    io::write_png(f.confusions, sheet);
-    if (!quiet) std::cerr << "wrote " << f.confusions << " (" << examples.size() << " examples)\n";
+    write_sheet(f.confusions, scoring.examples(), quiet);
   }
+  if (!f.forecasts.empty()) write_sheet(f.forecasts, scoring.examples(), quiet);
   if (f.results) {
     const std::filesystem::path dir(*f.results);
     std::string header;

@@ -43,6 +43,7 @@ struct VideoEvalFlags {
   std::string erd;             // video-erd files, comma-separated
   std::string erd_names;       // their method names, comma-separated
   std::string confusions;      // a PNG of Figure 5's examples
+  std::string forecasts;       // a PNG of Figure 8's examples (--task forecast)
   std::string actions = "all";
   int subject = 5;             // 5 reports; a training subject tunes --viterbi-lambda
   long long clip = 50;         // consecutive 25 fps frames scored together (VITERBI's horizon)

@@ -184,4 +184,12 @@ VideoReport video_report(const VideoScores& scores, const VideoReportInfo& info)
   return report;
 }
 
+bool is_forecast_example(Index clip, Index frame, Index clips, Index clip_length) {
+  if (frame != clip_length / 2 || clip < 0 || clip >= clips) return false;
+  const auto n = std::min<Index>(clips, static_cast<Index>(kVideoExamples));
+  for (Index k = 0; k < n; ++k)
+    if (k * clips / n == clip) return true;
+  return false;
+}
+
 }  // namespace erd::eval

@@ -34,6 +34,11 @@ inline constexpr Index kVideoBootstrapDraws = 2000;
 // Figure 5's example frames, at most.
 inline constexpr std::size_t kVideoExamples = 6;
 
+// Figure 8's forecasting examples: the middle frame of each of kVideoExamples clips spread
+// evenly over the `clips` of the evaluation (clip k * clips / kVideoExamples, or every clip
+// when there are fewer), chosen by position alone, not by how any method did on them.
+bool is_forecast_example(Index clip, Index frame, Index clips, Index clip_length);
+
 // The methods of one evaluation, in the report's order, and what each is (-1: absent).
 struct VideoMethods {
   std::vector<std::string> names;
