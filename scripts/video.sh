@@ -50,9 +50,11 @@ wait
 run pf-v2-small --task pf --init "$pf" "${small[@]}" --iterations 3000 --batch 16 --lr 1e-4 \
   --lr-drops "" --holdout-clips 32 --validate-every 500
 run label-v2-small "${labeller[@]}" "${small[@]}" &
-# Figure 3's control: the same labeller from a random encoder, trained from the start (a
-# random encoder frozen for 1000 steps would be a handicap, not the absence of pretraining).
-run label-v2-random --task label --init random --freeze-encoder 0 "${erd_recipe[@]}" &
+# Figure 3's control: the same labeller from a random encoder, trained from the start at the
+# full learning rate (a random encoder frozen for 1000 steps, or learning at a tenth of the
+# rate, would be a handicap, not the absence of pretraining).
+run label-v2-random --task label --init random --freeze-encoder 0 "${erd_recipe[@]}" \
+  --encoder-lr-scale 1 &
 wait
 
 # 2. F16 copies of what ships, kept only where F16 leaves subject 9's scores unchanged.
