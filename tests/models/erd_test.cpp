@@ -267,6 +267,28 @@ TEST(ErdModel, GmmSamplingIsSeededAndMostProbableMeanIsDeterministic) {
   EXPECT_THROW(model.generate(prefix, 5, GmmDecode::kSample, nullptr), Error);
 }
 
+// Feedback noise perturbs what is fed back, never what is returned: the first predicted
+// frame (made from the clean prefix) is the noiseless one, the later ones differ, a seed gives
+// the same motion twice, and a std of 0 is the plain generation.
+TEST(ErdModel, FeedbackNoiseChangesTheInputsFedBackNotTheFirstFrame) {
+  ErdModel model(tiny(OutputKind::kEuclidean));
+  Rng rng(8);
+  model.init(rng);
+  const Frames prefix(3, 4, random_floats(12, 9));
+  const Frames clean = model.generate(prefix, 6);
+  Rng a(1), b(1), z(1);
+  const Frames noisy = model.generate(prefix, 6, GmmDecode::kMostProbableMean, &a, {}, 0.3);
+  EXPECT_EQ(noisy, model.generate(prefix, 6, GmmDecode::kMostProbableMean, &b, {}, 0.3));
+  EXPECT_EQ(clean, model.generate(prefix, 6, GmmDecode::kMostProbableMean, &z, {}, 0.0));
+  for (Index d = 0; d < 4; ++d) EXPECT_EQ(noisy(0, d), clean(0, d)) << d;
+  double moved = 0;
+  for (Index f = 1; f < 6; ++f)
+    for (Index d = 0; d < 4; ++d) moved += std::abs(noisy(f, d) - clean(f, d));
+  EXPECT_GT(moved, 1e-3);
+  EXPECT_THROW(model.generate(prefix, 6, GmmDecode::kMostProbableMean, nullptr, {}, 0.3), Error);
+  EXPECT_THROW(model.generate(prefix, 6, GmmDecode::kMostProbableMean, &a, {}, -1.0), Error);
+}
+
 TEST(ErdModel, BatchedGenerationEqualsOnePrefixAtATime) {
   // generate_batch runs B prefixes as one [T, B, D] batch; every prediction must be the one
   // generate() gives for that prefix alone (up to the order of float sums), for the

@@ -75,6 +75,12 @@ CLI::App* add_eval(CLI::App& app, EvalFlags& flags) {
                   "latents, model fixed) or nearest (nearest training frames)")
       ->check(CLI::IsMember({"map", "nearest"}))
       ->capture_default_str();
+  cmd->add_option("--feedback-noise", flags.predictor.feedback_noise,
+                  "ERD, ERD-GMM, LSTM-3LR files: the std of Gaussian noise added to each predicted "
+                  "frame fed back as the next input (the training's normalised units), from the "
+                  "seed (--seeds)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
   cmd->add_option("--seeds", flags.seeds,
                   "Stochastic models (crbm): evaluate seeds 1..N, one row each, and their mean")
       ->check(CLI::Range(1, 100))

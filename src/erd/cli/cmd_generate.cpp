@@ -98,6 +98,7 @@ int run_synthesis_report(const GenerateFlags& f, bool quiet) {
   for (const std::string& name : models) {
     zoo::PredictorOptions options;
     options.seed = f.seed;
+    options.feedback_noise = f.feedback_noise;
     if (f.sample) {
       options.gmm_temperature = f.temperature;
       options.gmm_variance_temperature = f.variance_temperature;
@@ -192,7 +193,8 @@ int run_synthesis_report(const GenerateFlags& f, bool quiet) {
 CLI::App* add_generate(CLI::App& app, GenerateFlags& f) {
   CLI::App* cmd = app.add_subcommand(
       "generate", "Synthesise long motion from a prefix; report freezing and drift");
-  add_model_flags(*cmd, f.model, f.sample, f.seed, f.temperature, f.variance_temperature);
+  add_model_flags(*cmd, f.model, f.sample, f.seed, f.temperature, f.variance_temperature,
+                  f.feedback_noise);
   add_prefix_flags(*cmd, f.prefix);
   cmd->add_option("--seconds", f.seconds, "Length of the synthesis")
       ->check(CLI::Range(0.08, 600.0))
@@ -225,7 +227,7 @@ int run_generate(const GenerateFlags& f, bool quiet) {
   const Prefix prefix = load_prefix(f.prefix, frames, fps);
   const Frames motion =
       continue_and_write(f.model, prefix, frames, f.sample, f.seed, f.out, f.prefix.data,
-                         gmm_temperature(f.temperature, f.variance_temperature));
+                         gmm_temperature(f.temperature, f.variance_temperature), f.feedback_noise);
   if (quiet) return 0;
   if (prefix.skeleton) {
     // The freeze and drift checks below compare with Human3.6M poses.

@@ -27,6 +27,7 @@ struct GenerateFlags {
   unsigned long long seed = 1;
   double temperature = 1.0;
   double variance_temperature = -1.0;  // < 0: the same as temperature
+  double feedback_noise = 0.0;         // ERD family: std of the noise on each frame fed back
   // --report
   std::string report;
   std::string results = "results";

@@ -14,7 +14,7 @@
 namespace erd::cli {
 
 void add_model_flags(CLI::App& cmd, std::string& model, bool& sample, unsigned long long& seed,
-                     double& temperature, double& variance_temperature) {
+                     double& temperature, double& variance_temperature, double& feedback_noise) {
   cmd.add_option("--model", model, "Trained model file (.safetensors)")->required();
   cmd.add_flag("--sample", sample,
                "GMM models: sample the mixture instead of taking the most probable mean");
@@ -28,6 +28,12 @@ void add_model_flags(CLI::App& cmd, std::string& model, bool& sample, unsigned l
                  "The variances' own temperature of --sample (default: --temperature's); 0 takes "
                  "the drawn component's mean, so the motion switches modes without per-frame noise")
       ->check(CLI::NonNegativeNumber);
+  cmd.add_option("--feedback-noise", feedback_noise,
+                 "ERD, ERD-GMM, LSTM-3LR: the std of Gaussian noise added to each frame fed back "
+                 "as the next input (in the training's normalised units, as its noise "
+                 "curriculum), not to the frames written; drawn from --seed")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
 }
 
 nn::GmmTemperature gmm_temperature(double temperature, double variance_temperature) {
@@ -37,7 +43,8 @@ nn::GmmTemperature gmm_temperature(double temperature, double variance_temperatu
 CLI::App* add_predict(CLI::App& app, PredictFlags& f) {
   CLI::App* cmd = app.add_subcommand(
       "predict", "Continue a motion prefix with a trained model; write exp-map text");
-  add_model_flags(*cmd, f.model, f.sample, f.seed, f.temperature, f.variance_temperature);
+  add_model_flags(*cmd, f.model, f.sample, f.seed, f.temperature, f.variance_temperature,
+                  f.feedback_noise);
   add_prefix_flags(*cmd, f.prefix);
   cmd->add_option("--frames", f.frames, "Frames to predict (25 fps)")
       ->check(CLI::PositiveNumber)
@@ -48,7 +55,7 @@ CLI::App* add_predict(CLI::App& app, PredictFlags& f) {
 
 Frames continue_and_write(const std::string& model, const Prefix& prefix, Index frames, bool sample,
                           unsigned long long seed, const std::string& out, const DataFlags& data,
-                          nn::GmmTemperature temperature) {
+                          nn::GmmTemperature temperature, double feedback_noise) {
   const std::optional<std::string> kind = model.ends_with(".safetensors")
                                               ? io::read_safetensors(model).meta("erd.model")
                                               : std::nullopt;
@@ -62,10 +69,12 @@ Frames continue_and_write(const std::string& model, const Prefix& prefix, Index 
         loaded.model->generate(
             data::normalize(prefix.observed, loaded.norm), frames,
             sample ? models::GmmDecode::kSample : models::GmmDecode::kMostProbableMean, &rng,
-            temperature),
+            temperature, feedback_noise),
         loaded.norm);
   } else {
     // Only the 6-gram searches the Human3.6M files.
+    ERD_CHECK(feedback_noise == 0.0, ErrorKind::kInvalidArgument,
+              "--feedback-noise: only the ERD family feeds its own frames back, not ", model);
     std::optional<data::H36mDataset> dataset;
     if (model == "6-gram") dataset.emplace(data::resolve_data_dir(data.data));
     zoo::PredictorOptions options;
@@ -99,7 +108,7 @@ int run_predict(const PredictFlags& f, bool quiet) {
   const Prefix prefix = load_prefix(f.prefix, f.frames, model_fps(f.model));
   const Frames future =
       continue_and_write(f.model, prefix, f.frames, f.sample, f.seed, f.out, f.prefix.data,
-                         gmm_temperature(f.temperature, f.variance_temperature));
+                         gmm_temperature(f.temperature, f.variance_temperature), f.feedback_noise);
   if (!quiet) {
     std::cerr << "predict: " << f.frames << " frames after " << prefix.description << "\n";
     if (prefix.truth && prefix.truth->rows() == f.frames) {

@@ -21,6 +21,7 @@ struct PredictFlags {
   unsigned long long seed = 1;
   double temperature = 1.0;
   double variance_temperature = -1.0;  // < 0: the same as temperature
+  double feedback_noise = 0.0;         // ERD family: std of the noise on each frame fed back
 };
 
 CLI::App* add_predict(CLI::App& app, PredictFlags& flags);
@@ -28,16 +29,17 @@ int run_predict(const PredictFlags& flags, bool quiet);
 
 // --temperature and --variance-temperature (< 0: the same) as one nn::GmmTemperature.
 nn::GmmTemperature gmm_temperature(double temperature, double variance_temperature);
-// Shared with `erd generate`: --model, --sample, --seed, --temperature, --variance-temperature.
+// Shared with `erd generate`: --model, --sample, --seed, --temperature, --variance-temperature,
+// --feedback-noise.
 void add_model_flags(CLI::App& cmd, std::string& model, bool& sample, unsigned long long& seed,
-                     double& temperature, double& variance_temperature);
+                     double& temperature, double& variance_temperature, double& feedback_noise);
 // Loads the model (a network checkpoint, a CRBM or GPDM file, or a baseline name),
 // continues the prefix for `frames` frames (raw 99 dims) and writes them as exp-map text to
 // `out` ("-": stdout), or as BVH when `out` ends in .bvh. `data` locates the training data
 // the 6-gram searches.
-// temperature: of sample (nn::gmm_sample).
+// temperature: of sample (nn::gmm_sample); feedback_noise: models::ErdModel::generate's.
 Frames continue_and_write(const std::string& model, const Prefix& prefix, Index frames, bool sample,
                           unsigned long long seed, const std::string& out, const DataFlags& data,
-                          nn::GmmTemperature temperature = {});
+                          nn::GmmTemperature temperature = {}, double feedback_noise = 0.0);
 
 }  // namespace erd::cli

@@ -1,6 +1,7 @@
 #include "erd/models/erd.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "erd/core/error.h"
@@ -457,16 +458,18 @@ void ErdModel::backward_fed_back() {
 }
 
 Frames ErdModel::generate(const Frames& prefix, Index n_future, GmmDecode decode, Rng* rng,
-                          nn::GmmTemperature temperature) {
+                          nn::GmmTemperature temperature, double feedback_noise) {
   Rng* rngs[] = {rng};
   return std::move(generate_batch({&prefix, 1}, n_future, decode,
-                                  rng ? std::span<Rng*>(rngs) : std::span<Rng*>(), temperature)
+                                  rng ? std::span<Rng*>(rngs) : std::span<Rng*>(), temperature,
+                                  feedback_noise)
                        .front());
 }
 
 std::vector<Frames> ErdModel::generate_batch(std::span<const Frames> prefixes, Index n_future,
                                              GmmDecode decode, std::span<Rng*> rngs,
-                                             nn::GmmTemperature temperature) {
+                                             nn::GmmTemperature temperature,
+                                             double feedback_noise) {
   const Index D = config_.input_dims;
   const auto B = static_cast<Index>(prefixes.size());
   ERD_CHECK(B >= 1, ErrorKind::kShape, "ERD generate: no prefix");
@@ -478,8 +481,11 @@ std::vector<Frames> ErdModel::generate_batch(std::span<const Frames> prefixes, I
   }
   const bool sample = config_.output == OutputKind::kGmm && decode == GmmDecode::kSample;
   const nn::Bf16Weights bf16(params_.params());  // one copy for every step's forward()
-  ERD_CHECK(!sample || static_cast<Index>(rngs.size()) == B, ErrorKind::kInvalidArgument,
-            "ERD generate: sampling needs one Rng per prefix");
+  ERD_CHECK((!sample && feedback_noise == 0.0) || static_cast<Index>(rngs.size()) == B,
+            ErrorKind::kInvalidArgument,
+            "ERD generate: sampling and feedback noise need one Rng per prefix");
+  ERD_CHECK(feedback_noise >= 0.0 && std::isfinite(feedback_noise), ErrorKind::kInvalidArgument,
+            "ERD generate: feedback noise ", feedback_noise, ", expected a std >= 0");
   h0_.resize(lstm_.size());
   c0_.resize(lstm_.size());
   std::vector<double> normals(static_cast<std::size_t>(D));
@@ -528,6 +534,14 @@ std::vector<Frames> ErdModel::generate_batch(std::span<const Frames> prefixes, I
                 out[static_cast<std::size_t>(b)].row(f).begin());
     }
     if (f + 1 == n_future) break;
+    if (feedback_noise > 0.0) {  // the input only: the frame returned stays the prediction
+      for (Index b = 0; b < B; ++b) {
+        Rng& rng = *rngs[static_cast<std::size_t>(b)];
+        for (Index d = 0; d < D; ++d)
+          x[static_cast<std::size_t>(b * D + d)] +=
+              static_cast<float>(feedback_noise * rng.normal());
+      }
+    }
     use_state_ = true;
     y = forward(x.data(), 1, B);
     next_frames(y);

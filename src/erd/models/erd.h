@@ -98,18 +98,20 @@ class ErdModel {
 
   // Observes `prefix` ([n, D], normalised) and feeds each prediction back as the next
   // input for n_future frames; returns them [n_future, D]. `rng` is needed for kSample, which
-  // draws at `temperature` (nn::gmm_sample).
+  // draws at `temperature` (nn::gmm_sample), and for feedback_noise > 0: Gaussian noise of
+  // that std (in the normalised units, like the training's noise curriculum) added to each
+  // frame fed back, not to the frame returned (docs/spec/long_synthesis.md 5).
   Frames generate(const Frames& prefix, Index n_future,
                   GmmDecode decode = GmmDecode::kMostProbableMean, Rng* rng = nullptr,
-                  nn::GmmTemperature temperature = {});
+                  nn::GmmTemperature temperature = {}, double feedback_noise = 0.0);
   // The same for B prefixes of one length at once: each layer and step is one GEMM of B rows
   // instead of B matrix-vector products that each read all the weights (3-5x faster per
   // prefix on a 1000-unit LSTM). A prediction equals generate()'s up to float rounding
-  // (the products sum in another order). kSample needs rngs, one per prefix.
+  // (the products sum in another order). kSample and feedback noise need rngs, one per prefix.
   std::vector<Frames> generate_batch(std::span<const Frames> prefixes, Index n_future,
                                      GmmDecode decode = GmmDecode::kMostProbableMean,
-                                     std::span<Rng*> rngs = {},
-                                     nn::GmmTemperature temperature = {});
+                                     std::span<Rng*> rngs = {}, nn::GmmTemperature temperature = {},
+                                     double feedback_noise = 0.0);
 
  private:
   struct Dense {

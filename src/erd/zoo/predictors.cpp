@@ -72,10 +72,10 @@ MadePredictor make_ngram(const data::H36mDataset& dataset, const PredictorOption
 }  // namespace
 
 eval::Predictor model_predictor(models::ErdModel& model, const data::NormStats& norm,
-                                double temperature, std::uint64_t seed,
-                                double variance_temperature) {
+                                double temperature, std::uint64_t seed, double variance_temperature,
+                                double feedback_noise) {
   eval::BatchPredictor batch =
-      model_batch_predictor(model, norm, temperature, seed, variance_temperature);
+      model_batch_predictor(model, norm, temperature, seed, variance_temperature, feedback_noise);
   return [batch](const Frames& observed, Index n_future) {
     return std::move(batch({&observed, 1}, n_future).front());
   };
@@ -83,19 +83,20 @@ eval::Predictor model_predictor(models::ErdModel& model, const data::NormStats& 
 
 eval::BatchPredictor model_batch_predictor(models::ErdModel& model, const data::NormStats& norm,
                                            double temperature, std::uint64_t seed,
-                                           double variance_temperature) {
+                                           double variance_temperature, double feedback_noise) {
   const bool sample = temperature > 0.0 && model.config().output == models::OutputKind::kGmm;
   const nn::GmmTemperature t(sample ? temperature : 1.0, !sample ? 1.0
                                                          : variance_temperature >= 0
                                                              ? variance_temperature
                                                              : temperature);
-  return [&model, &norm, sample, t, seed](std::span<const Frames> observed, Index n_future) {
+  return [&model, &norm, sample, t, seed, feedback_noise](std::span<const Frames> observed,
+                                                          Index n_future) {
     std::vector<Frames> in;
     in.reserve(observed.size());
     for (const Frames& o : observed) in.push_back(data::normalize(o, norm));
     std::vector<Rng> rngs;
     std::vector<Rng*> pointers;
-    if (sample) {
+    if (sample || feedback_noise > 0.0) {
       for (std::size_t i = 0; i < in.size(); ++i) {
         rngs.push_back(Rng(seed).split("sample").split(std::to_string(i)));
       }
@@ -103,7 +104,7 @@ eval::BatchPredictor model_batch_predictor(models::ErdModel& model, const data::
     }
     std::vector<Frames> out = model.generate_batch(
         in, n_future, sample ? models::GmmDecode::kSample : models::GmmDecode::kMostProbableMean,
-        pointers, t);
+        pointers, t, feedback_noise);
     for (Frames& f : out) f = data::unnormalize(f, norm);
     return out;
   };
@@ -265,11 +266,11 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset* dat
     auto loaded = std::make_shared<train::LoadedModel>(train::load_model(std::string(name)));
     const double temperature =
         loaded->model->config().output == models::OutputKind::kGmm ? options.gmm_temperature : 0.0;
-    const double variance = options.gmm_variance_temperature;
+    const double variance = options.gmm_variance_temperature, noise = options.feedback_noise;
     eval::Predictor inner =
-        model_predictor(*loaded->model, loaded->norm, temperature, options.seed, variance);
-    eval::BatchPredictor inner_batch =
-        model_batch_predictor(*loaded->model, loaded->norm, temperature, options.seed, variance);
+        model_predictor(*loaded->model, loaded->norm, temperature, options.seed, variance, noise);
+    eval::BatchPredictor inner_batch = model_batch_predictor(
+        *loaded->model, loaded->norm, temperature, options.seed, variance, noise);
     // Published ERD and LSTM-3LR numbers are of the reference's Euclidean models, filed under
     // the names eval/published.cpp gives them ("lstm-3lr", as the literature writes it).
     const std::string kind = loaded->model->config().name;
@@ -282,10 +283,11 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset* dat
                                          (variance >= 0.0 && variance != temperature
                                               ? " (variances " + io::format_shortest(variance) + ")"
                                               : "")
-                                   : ""),
+                                   : "") +
+                (noise > 0.0 ? " with feedback noise " + io::format_shortest(noise) : ""),
             published,
             {},
-            temperature > 0.0,
+            temperature > 0.0 || noise > 0.0,
             [loaded, inner_batch](std::span<const Frames> observed, Index n_future) {
               return inner_batch(observed, n_future);
             },

@@ -32,6 +32,9 @@ struct PredictorOptions {
   double gmm_temperature = 0.0;
   // The variance's own temperature (nn::GmmTemperature); negative: the same as gmm_temperature.
   double gmm_variance_temperature = -1.0;
+  // ERD-family networks: the std of the Gaussian noise added to each frame fed back
+  // (models::ErdModel::generate), from Rng(seed); 0: none.
+  double feedback_noise = 0.0;
 };
 
 std::vector<std::string> predictor_names();  // zero-velocity, constant-velocity, 6-gram
@@ -63,13 +66,15 @@ std::optional<std::string> unseen_actions_note(const MadePredictor& made,
 // (ignored dims come back as the training mean). The model must outlive the predictor.
 // temperature > 0 samples a GMM network's output (PredictorOptions::gmm_temperature) from
 // Rng(seed).split("sample"), one stream per window of a batch.
-// variance_temperature >= 0 gives the variances their own (nn::GmmTemperature).
+// variance_temperature >= 0 gives the variances their own (nn::GmmTemperature);
+// feedback_noise > 0 adds noise to every frame fed back (PredictorOptions::feedback_noise).
 eval::Predictor model_predictor(models::ErdModel& model, const data::NormStats& norm,
                                 double temperature = 0.0, std::uint64_t seed = 1,
-                                double variance_temperature = -1.0);
+                                double variance_temperature = -1.0, double feedback_noise = 0.0);
 eval::BatchPredictor model_batch_predictor(models::ErdModel& model, const data::NormStats& norm,
                                            double temperature = 0.0, std::uint64_t seed = 1,
-                                           double variance_temperature = -1.0);
+                                           double variance_temperature = -1.0,
+                                           double feedback_noise = 0.0);
 
 // dataset: the Human3.6M files the 6-gram searches; nullptr where there are none (a store),
 // and then asking for the 6-gram is kInvalidArgument.
