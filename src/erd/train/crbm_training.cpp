@@ -55,30 +55,19 @@ CrbmFile load_crbm(const std::filesystem::path& path) {
 }
 
 CrbmFile load_crbm(const io::Safetensors& st, const std::string& source) {
-  const io::JsonValue cfg =
-      io::parse_json(model_config(st, "crbm", "a CRBM model", source), source + " erd.config");
-  auto get_int = [&](const char* key) {
-    const io::JsonValue* v = cfg.find(key);
-    ERD_CHECK(v && v->as_uint64(), ErrorKind::kParse, source, ": erd.config lacks integer \"", key,
-              "\"");
-    return static_cast<Index>(*v->as_uint64());
-  };
-  auto get_num = [&](const char* key) {
-    const io::JsonValue* v = cfg.find(key);
-    ERD_CHECK(v && v->is_number(), ErrorKind::kParse, source, ": erd.config lacks number \"", key,
-              "\"");
-    return v->as_double();
-  };
+  const std::string what = source + " erd.config";
+  const io::JsonValue cfg = io::parse_json(model_config(st, "crbm", "a CRBM model", source), what);
+  const io::JsonReader r(cfg, what);
   baselines::CrbmConfig c;
-  c.hidden = get_int("hidden");
-  c.order = get_int("order");
-  c.learning_rate = get_num("learning_rate");
-  c.weight_decay = get_num("weight_decay");
-  c.momentum = get_num("momentum");
-  c.batch = get_int("batch");
-  c.gibbs = get_int("gibbs");
+  c.hidden = r.index("hidden");
+  c.order = r.index("order");
+  c.learning_rate = r.number("learning_rate");
+  c.weight_decay = r.number("weight_decay");
+  c.momentum = r.number("momentum");
+  c.batch = r.index("batch");
+  c.gibbs = r.index("gibbs");
   // Sizes from the configuration must match the stored W before anything is allocated.
-  const Index dims = get_int("dims");
+  const Index dims = r.index("dims");
   const std::int64_t w_size = st.at("crbm.W").numel();
   const auto dd = static_cast<double>(dims), hd = static_cast<double>(c.hidden),
              nd = static_cast<double>(c.order);
@@ -104,11 +93,12 @@ CrbmFile load_crbm(const io::Safetensors& st, const std::string& source) {
   out.norm = read_norm_tensors(st, source);
   ERD_CHECK(static_cast<Index>(out.norm.used.size()) == out.model->dims(), ErrorKind::kParse,
             source, ": norm.dims_to_use does not match the model");
-  const io::JsonValue state =
-      io::parse_json(st.meta("erd.train_state").value_or("{}"), source + " erd.train_state");
-  if (const io::JsonValue* e = state.find("epochs"); e && e->as_uint64())
-    out.epochs_done = static_cast<Index>(*e->as_uint64());
-  if (const io::JsonValue* s = state.find("seed"); s && s->as_uint64()) out.seed = *s->as_uint64();
+  // Files from before the training state was recorded have none: no epochs, seed 1.
+  const std::string state_what = source + " erd.train_state";
+  const io::JsonValue state = io::parse_json(st.meta("erd.train_state").value_or("{}"), state_what);
+  const io::JsonReader sr(state, state_what);
+  out.epochs_done = sr.index_or("epochs", out.epochs_done);
+  out.seed = static_cast<std::uint64_t>(sr.index_or("seed", static_cast<std::int64_t>(out.seed)));
   out.provenance = st.meta("erd.provenance").value_or("");
   return out;
 }

@@ -95,29 +95,17 @@ GpdmFile load_gpdm(const std::filesystem::path& path) {
 }
 
 GpdmFile load_gpdm(const io::Safetensors& st, const std::string& source) {
-  const io::JsonValue cfg =
-      io::parse_json(model_config(st, "gpdm", "a GPDM model", source), source + " erd.config");
-  auto get = [&](const char* key) -> const io::JsonValue& {
-    const io::JsonValue* v = cfg.find(key);
-    ERD_CHECK(v != nullptr, ErrorKind::kParse, source, ": erd.config lacks \"", key, "\"");
-    return *v;
-  };
-  auto get_int = [&](const char* key) {
-    const auto v = get(key).as_uint64();
-    ERD_CHECK(v.has_value(), ErrorKind::kParse, source, ": erd.config \"", key,
-              "\" is not a non-negative integer");
-    return static_cast<Index>(*v);
-  };
+  const std::string what = source + " erd.config";
+  const io::JsonValue cfg = io::parse_json(model_config(st, "gpdm", "a GPDM model", source), what);
+  const io::JsonReader r(cfg, what);
   baselines::GpdmConfig c;
-  c.latent_dims = get_int("latent_dims");
-  ERD_CHECK(get("second_order").is_bool(), ErrorKind::kParse, source,
-            ": erd.config \"second_order\" is not a boolean");
-  c.second_order = get("second_order").as_bool();
-  c.balance = get("balance").as_double();
-  c.w_variance = get("w_variance").as_double();
-  c.outer_iterations = get_int("outer_iterations");
-  c.cycles = get_int("cycles");
-  c.map_restarts = get_int("map_restarts");
+  c.latent_dims = r.index("latent_dims");
+  c.second_order = r.boolean("second_order");
+  c.balance = r.number("balance");
+  c.w_variance = r.number("w_variance");
+  c.outer_iterations = r.index("outer_iterations");
+  c.cycles = r.index("cycles");
+  c.map_restarts = r.index("map_restarts");
 
   auto tensor = [&](const char* name, const std::vector<std::int64_t>& expected) {
     const io::Tensor& t = st.at(name);
