@@ -129,7 +129,7 @@ train::RunOptions run_options(const TrainFlags& f, const RunData& d, bool resume
 
 // What the two networks' runs share as the loop sees them: the data they validate on, and
 // their files, which differ in their writer only.
-class NetworkRun : public train::RunModel {
+class NetworkRun : public train::NetworkRunModel {
  public:
   NetworkRun(const TrainFlags& f, const RunData& d, const data::NormStats& norm)
       : provenance_(run_provenance(f, data_fps(d))), validation_(d.validation), norm_(norm) {}

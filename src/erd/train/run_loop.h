@@ -1,21 +1,25 @@
 // File: train/run_loop.h
 //
-// The loop of a network run (erd train's ERD family and MLP): training steps until the
-// trainer is done or patience has run out (train/run_validation.h), each logged as a row of
-// log.csv in the run folder; a checkpoint every `checkpoint_every` iterations and at the end,
-// and a snapshot-<iteration>.safetensors model file every `keep_every`; the validations; and
-// progress lines on the console. What is particular to a model (its step, its files, its
-// evaluation) comes in through RunModel.
+// The one loop of a training run, erd train's networks (the ERD family, the MLP) and
+// video-train's (the per-frame detector, the video ERD) alike: training steps until the
+// trainer is done or its validations stop it (patience, train/run_validation.h), each logged as
+// a row of log.csv in the run folder; a checkpoint every `checkpoint_every` iterations and at
+// the end, and a snapshot-<iteration>.safetensors model file every `keep_every`; the
+// validations, through a RunValidator; and progress lines on the console. What is particular
+// to a model (its step, its files) comes in through RunModel, what is particular to its
+// validations through the RunValidator (RunValidation for erd train's networks,
+// train/video_run_loop.h's VideoValidation for video-train's).
 //
 // A resumed run (a trainer restored from checkpoint.safetensors) continues at its
-// checkpoint's iteration: the logs are trimmed to it, and a validation of that iteration that
-// did not reach holdout.csv is done again before the first step. Under MPI every rank steps
-// and validates; rank 0 alone writes.
+// checkpoint's iteration: the logs are trimmed to it, and the validator's resume_at redoes a
+// validation of that iteration that did not reach its log before the first step. Under MPI
+// every rank steps and validates; rank 0 alone writes.
 //
 //   RunOptions o;
 //   o.out = "runs/erd";
 //   o.checkpoint_every = 250;
-//   run_training(model, o, progress);  // model: a RunModel over a Trainer
+//   run_training(model, o, progress);  // model: a NetworkRunModel over a Trainer
+//   run_training(model, validator, o, progress);  // any RunModel and RunValidator
 #pragma once
 
 #include <filesystem>
@@ -42,7 +46,7 @@ struct RunStep {
 // was written at (checkpoints, snapshots).
 inline constexpr const char* kIterationSelected = "the run's parameters at this iteration";
 
-// A trainer and its model, as the loop drives them.
+// A trainer and its model files, as the loop drives them.
 class RunModel {
  public:
   virtual ~RunModel() = default;
@@ -55,6 +59,11 @@ class RunModel {
   // provenance how they were chosen (kIterationSelected, kBestSelected).
   virtual void save_parameters(const std::filesystem::path& path, long long iteration,
                                const char* selected) = 0;
+};
+
+// One of erd train's networks, which RunValidation validates on mocap.
+class NetworkRunModel : public RunModel {
+ public:
   // The present parameters' errors on the validation data, one entry per testable action.
   virtual std::vector<ActionErrors> validate() = 0;
 };
@@ -65,6 +74,9 @@ enum class ProgressStyle {
   kLines,
   // The MLP's: the ProgressSink's bar, and a line every 500 iterations.
   kBar,
+  // video-train's: the ProgressSink's bar, a line every 50 iterations with the crops per
+  // second (RunOptions::frames_per_step), and no closing line.
+  kCrops,
 };
 
 struct RunOptions {
@@ -74,16 +86,23 @@ struct RunOptions {
   long long keep_every = 0;  // snapshots; 0: none
   bool resumed = false;      // the trainer was restored from out/checkpoint.safetensors
   bool log_noise = false;    // log.csv has a noise column
+  // erd train's validations (the run_training that makes a RunValidation of them).
   ValidationOptions validation;
   ProgressStyle progress = ProgressStyle::kLines;
+  long long frames_per_step = 1;  // kCrops: crops per step, for the rate
   // Progress and validation lines, into the caller's stream (erd train's stderr): library
   // code never prints on its own (docs/style.md 3). nullptr: none (--quiet).
   std::ostream* console = nullptr;
   bool tty = false;  // the console is a terminal: lines are redrawn in place
 };
 
-// Runs `model` to its end (or to its stop on patience); `progress` draws kBar's bar.
-void run_training(RunModel& model, const RunOptions& options, ProgressSink& progress);
+// Runs `model` to its end (or to the stop `validator` asks for); `progress` draws the bar of
+// kBar and kCrops.
+void run_training(RunModel& model, RunValidator& validator, const RunOptions& options,
+                  ProgressSink& progress);
+// The same with erd train's validations: RunValidation of options.validation on
+// model.validate().
+void run_training(NetworkRunModel& model, const RunOptions& options, ProgressSink& progress);
 
 // A time left: "1h05m" from an hour on, else "4m07s"; "?" when negative or not finite.
 std::string format_duration(double seconds);

@@ -12,6 +12,10 @@
 // numbers), so the log and the file agree (resume_at).
 //
 // Every MPI rank validates (the windows are shared among them); rank 0 alone writes.
+//
+// RunValidator is what the loop of train/run_loop.h calls at a run's validation points;
+// RunValidation is the mocap networks' (erd train), train/video_run_loop.h's VideoValidation
+// video-train's.
 #pragma once
 
 #include <filesystem>
@@ -46,7 +50,26 @@ inline constexpr const char* kBestSelected =
     "the lowest held-out score of the run (holdout.csv: the mean over the actions of the mean "
     "error at 80, 160, 320, 400, 560 and 1000 ms)";
 
-class RunValidation {
+// The validations of a run as the loop (train/run_loop.h) calls them. Each training step calls
+// before_checkpoint, then (after the step's checkpoint and snapshot) after_step. A row logged
+// before the checkpoint of its iteration is logged again by a run killed between them (it
+// resumes from the checkpoint before and trims the row); one logged after it would be lost,
+// so resume_at redoes a validation of the checkpoint's iteration that did not reach its log.
+class RunValidator {
+ public:
+  virtual ~RunValidator() = default;
+  // Before the first step of a run resumed at its checkpoint's `iteration`.
+  virtual void resume_at(long long iteration) = 0;
+  // After the training step that reached `iteration` (`done`: the run's last), before its
+  // checkpoint.
+  virtual void before_checkpoint(long long /*iteration*/, bool /*done*/) {}
+  // After that step's checkpoint and snapshot.
+  virtual void after_step(long long iteration, bool done) = 0;
+  // Whether the run is to stop before its end (the loop asks before every step).
+  virtual bool stopped_early() const = 0;
+};
+
+class RunValidation final : public RunValidator {
  public:
   // The present parameters' errors on the validation data, one entry per testable action.
   using Validate = std::function<std::vector<ActionErrors>()>;
@@ -59,12 +82,11 @@ class RunValidation {
                 std::optional<long long> resumed_at, Validate validate, SaveBest save_best,
                 std::ostream* console, bool tty);
 
-  // After the training step that reached `iteration` (`done`: the run's last).
-  void after_step(long long iteration, bool done);
+  void after_step(long long iteration, bool done) override;
   // A resumed run whose checkpoint's validation did not reach holdout.csv does it again.
-  void resume_at(long long iteration);
+  void resume_at(long long iteration) override;
   // Whether patience has run out; says so on the console when it has.
-  bool stopped_early() const;
+  bool stopped_early() const override;
 
  private:
   void validate_holdout(long long iteration);

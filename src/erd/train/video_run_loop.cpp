@@ -1,7 +1,6 @@
 #include "erd/train/video_run_loop.h"
 
 #include <charconv>
-#include <chrono>
 #include <cstdio>
 #include <ostream>
 #include <string>
@@ -64,72 +63,65 @@ void VideoHoldoutLog::read(const std::filesystem::path& path) {
   }
 }
 
-void run_video_training(VideoRunModel& model, const VideoScoredClips& scored,
-                        const VideoRunOptions& o, ProgressSink& progress) {
-  const bool resume = o.resumed_end.has_value();
-  const std::filesystem::path& out = o.out;
-  const long long resumed_at = model.iteration();
-  // A resumed run cuts its logs to its checkpoint, also those it no longer writes.
-  std::ofstream log =
-      open_run_log(out, "log.csv", resume, resumed_at, "iteration,loss,grad_norm,lr,seconds");
-  std::ofstream test_log;
-  if (scored.test)
-    test_log = open_run_log(out, "test.csv", resume, resumed_at, "iteration,test_loss");
+VideoValidation::VideoValidation(VideoRunModel& model, const VideoScoredClips& scored,
+                                 const VideoRunOptions& options)
+    : model_(model), scored_(scored), options_(options) {
+  const bool resume = options_.resumed_end.has_value();
+  const std::filesystem::path& out = options_.out;
+  const long long resumed_at = model_.iteration();
+  if (scored_.test)
+    test_log_ = open_run_log(out, "test.csv", resume, resumed_at, "iteration,test_loss");
   else if (resume)
     trim_log(out / "test.csv", resumed_at);
   if (resume) trim_log(out / "holdout.csv", resumed_at);
-  std::optional<VideoHoldoutLog> holdout;
-  if (scored.holdout) holdout.emplace(out / "holdout.csv", resume);
-  std::ostream* console = o.console;
-  const auto validate_test = [&](long long it) {
-    const double loss = model.score(*scored.test).loss;
-    test_log << it << "," << loss << "\n" << std::flush;
-    if (console)
-      *console << "test subject 5 loss at " << it << ": " << loss << " (reported only)\n";
-  };
-  const auto validate_holdout = [&](long long it) {
-    const ClipScore s = model.score(*scored.holdout);
-    if (holdout->improves(s)) model.save(out / "best.safetensors", it, false);
-    holdout->record(it, s);
-    if (console) {
-      char line[200];
-      std::snprintf(
-          line, sizeof line,
-          "held-out subject %d at %lld: loss %.4g, PCK@0.2 %.2f %%; best %.2f %% at %lld\n",
-          scored.holdout_subject, it, s.loss, 100.0 * s.pck, 100.0 * holdout->best().pck,
-          holdout->best_iteration());
-      *console << line;
-    }
-  };
-  if (holdout && resume && holdout->last_iteration() < resumed_at &&
-      (resumed_at % o.validate_every == 0 || resumed_at == *o.resumed_end))
-    validate_holdout(resumed_at);
-  const auto start = std::chrono::steady_clock::now();
-  const long long first = resumed_at, total = model.iterations();
-  progress.begin("iterations", total);
-  while (!model.done()) {
-    const VideoRunStep r = model.step();
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    log << r.iteration << "," << r.loss << "," << r.grad_norm << "," << r.lr << "," << elapsed
-        << "\n";
-    progress.advance(r.iteration);
-    if (console && r.iteration % 50 == 0) {
-      char line[160];
-      std::snprintf(line, sizeof line, "iter %lld/%lld  loss %.4g  |g| %.3g  %.2f crops/s\n",
-                    r.iteration, total, r.loss, r.grad_norm,
-                    static_cast<double>((r.iteration - first) * o.frames_per_step) / elapsed);
-      *console << line;
-    }
-    const bool validation = r.iteration % o.validate_every == 0 || model.done();
-    if (scored.test && validation) validate_test(r.iteration);
-    if (r.iteration % o.checkpoint_every == 0 || model.done()) {
-      log.flush();
-      model.save(out / "checkpoint.safetensors", r.iteration, true);
-    }
-    if (holdout && validation) validate_holdout(r.iteration);
+  if (scored_.holdout) holdout_.emplace(out / "holdout.csv", resume);
+}
+
+void VideoValidation::resume_at(long long iteration) {
+  if (holdout_ && options_.resumed_end && holdout_->last_iteration() < iteration &&
+      (iteration % options_.validate_every == 0 || iteration == *options_.resumed_end))
+    validate_holdout(iteration);
+}
+
+void VideoValidation::before_checkpoint(long long iteration, bool done) {
+  if (!scored_.test || (iteration % options_.validate_every != 0 && !done)) return;
+  const double loss = model_.score(*scored_.test).loss;
+  test_log_ << iteration << "," << loss << "\n" << std::flush;
+  if (options_.console)
+    *options_.console << "test subject 5 loss at " << iteration << ": " << loss
+                      << " (reported only)\n";
+}
+
+void VideoValidation::after_step(long long iteration, bool done) {
+  if (holdout_ && (iteration % options_.validate_every == 0 || done)) validate_holdout(iteration);
+}
+
+void VideoValidation::validate_holdout(long long iteration) {
+  const ClipScore s = model_.score(*scored_.holdout);
+  if (holdout_->improves(s)) model_.save_parameters(options_.out / "best.safetensors", iteration, "");
+  holdout_->record(iteration, s);
+  if (options_.console) {
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "held-out subject %d at %lld: loss %.4g, PCK@0.2 %.2f %%; best %.2f %% at %lld\n",
+                  scored_.holdout_subject, iteration, s.loss, 100.0 * s.pck,
+                  100.0 * holdout_->best().pck, holdout_->best_iteration());
+    *options_.console << line;
   }
-  progress.end();
+}
+
+void run_video_training(VideoRunModel& model, const VideoScoredClips& scored,
+                        const VideoRunOptions& o, ProgressSink& progress) {
+  VideoValidation validation(model, scored, o);
+  RunOptions run;
+  run.out = o.out;
+  run.iterations = model.iterations();
+  run.checkpoint_every = o.checkpoint_every;
+  run.resumed = o.resumed_end.has_value();
+  run.progress = ProgressStyle::kCrops;
+  run.frames_per_step = o.frames_per_step;
+  run.console = o.console;
+  run_training(model, validation, run, progress);
 }
 
 }  // namespace erd::train

@@ -1,16 +1,19 @@
 // File: train/video_run_loop.h
 //
-// The loop of a video-train run (the per-frame detector and the video ERD alike; ERD paper
-// section 3.2, docs/spec/video.md 1.3, 4.6): Adam steps logged in log.csv, the test subject's
-// loss in test.csv (Figure 3, reported only, never selecting a model), checkpoints, and the
+// video-train's runs (the per-frame detector and the video ERD alike; ERD paper section 3.2,
+// docs/spec/video.md 1.3, 4.6) on the one loop of train/run_loop.h: Adam steps logged in
+// log.csv, checkpoints, and VideoValidation, the validator of their scored clips: the test
+// subject's loss in test.csv (Figure 3, reported only, never selecting a model), and the
 // validation on a held-out training subject (docs/spec/validation.md) logged in holdout.csv,
 // whose best PCK@0.2 is kept as best.safetensors. What is particular to a task (its trainer,
 // its model files) comes in through VideoRunModel.
 //
-// A validation's best.safetensors is written before its row reaches holdout.csv, and both
-// right after the checkpoint of the same iteration (validations fall on checkpoints): a run
-// killed between them resumes from that checkpoint, finds no row for it and validates it
-// again (the same parameters, the same numbers), so the log and the file agree.
+// A step's test loss is logged before the checkpoint of its iteration (a run killed between
+// them trims it and logs it again). A validation's best.safetensors is written before its row
+// reaches holdout.csv, and both right after the checkpoint of the same iteration (validations
+// fall on checkpoints): a run killed between them resumes from that checkpoint, finds no row
+// for it and validates it again (the same parameters, the same numbers), so the log and the
+// file agree.
 //
 //   VideoRunOptions o;
 //   o.out = "runs/pf";
@@ -27,6 +30,8 @@
 
 #include "erd/core/progress.h"
 #include "erd/core/types.h"
+#include "erd/train/run_loop.h"
+#include "erd/train/run_validation.h"
 #include "erd/train/video_data.h"
 
 namespace erd::train {
@@ -65,24 +70,11 @@ struct VideoScoredClips {
   int holdout_subject = 0;
 };
 
-// One step as log.csv records it.
-struct VideoRunStep {
-  long long iteration = 0;  // steps done after this one
-  double loss = 0.0, grad_norm = 0.0, lr = 0.0;
-};
-
-// A trainer and its model files, as the loop drives them.
-class VideoRunModel {
+// A trainer and its model files, as the loop drives them, and its scoring of clips.
+class VideoRunModel : public RunModel {
  public:
-  virtual ~VideoRunModel() = default;
-  virtual long long iteration() const = 0;   // steps done
   virtual long long iterations() const = 0;  // the run's length
-  virtual bool done() const = 0;
-  virtual VideoRunStep step() = 0;
   virtual ClipScore score(const VideoClipSet& set) = 0;
-  // A checkpoint (with_state: the trainer's state too, which a resumed run continues from) or
-  // the best model file (without).
-  virtual void save(const std::filesystem::path& path, long long iteration, bool with_state) = 0;
 };
 
 // A VideoRunModel over a PoseTrainer or a VideoErdTrainer (anything with their step, score,
@@ -94,13 +86,18 @@ class VideoTrainerRun final : public VideoRunModel {
   long long iteration() const override { return trainer_.iteration(); }
   long long iterations() const override { return trainer_.config().iterations; }
   bool done() const override { return trainer_.done(); }
-  VideoRunStep step() override {
+  RunStep step() override {
     const auto r = trainer_.step();
-    return {r.iteration, r.loss, r.grad_norm, r.lr};
+    return {r.iteration, r.loss, r.grad_norm, r.lr, 0.0};
   }
   ClipScore score(const VideoClipSet& set) override { return trainer_.score(set); }
-  void save(const std::filesystem::path& path, long long iteration, bool with_state) override {
-    save_(path, iteration, with_state);
+  void save_checkpoint(const std::filesystem::path& path) override {
+    save_(path, trainer_.iteration(), true);
+  }
+  // The task's save writes its own provenance, so `selected` is not needed.
+  void save_parameters(const std::filesystem::path& path, long long iteration,
+                       const char* /*selected*/) override {
+    save_(path, iteration, false);
   }
 
  private:
@@ -120,10 +117,33 @@ struct VideoRunOptions {
   std::ostream* console = nullptr;
 };
 
-// Runs `model` to its end: the logs (a resumed run's trimmed to its checkpoint first), a
-// checkpoint every checkpoint_every iterations and at the end, the test and held-out
-// validations every validate_every and at the end. A resumed run whose checkpoint's
-// validation did not reach holdout.csv does it again before its first step.
+// The test and held-out validations every validate_every iterations and at the end. Made
+// at the run's start (a resumed run's test.csv and holdout.csv are trimmed to its checkpoint
+// then, also those it no longer writes).
+class VideoValidation final : public RunValidator {
+ public:
+  VideoValidation(VideoRunModel& model, const VideoScoredClips& scored,
+                  const VideoRunOptions& options);
+  // Held out: the checkpoint's validation again when it is a validation point (a multiple of
+  // validate_every or the end the run was asked for before) missing from holdout.csv.
+  void resume_at(long long iteration) override;
+  void before_checkpoint(long long iteration, bool done) override;  // the test loss
+  void after_step(long long iteration, bool done) override;         // held out
+  bool stopped_early() const override { return false; }
+
+ private:
+  void validate_holdout(long long iteration);
+
+  VideoRunModel& model_;
+  const VideoScoredClips& scored_;
+  VideoRunOptions options_;
+  std::ofstream test_log_;
+  std::optional<VideoHoldoutLog> holdout_;
+};
+
+// Runs `model` to its end on run_training (train/run_loop.h) with a VideoValidation: the
+// logs (a resumed run's trimmed to its checkpoint first), a checkpoint every checkpoint_every
+// iterations and at the end, the validations, and kCrops's progress lines.
 void run_video_training(VideoRunModel& model, const VideoScoredClips& scored,
                         const VideoRunOptions& options, ProgressSink& progress);
 
