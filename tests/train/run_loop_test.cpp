@@ -2,9 +2,11 @@
 // driven by a fake model whose steps are instant and whose held-out scores the test chooses:
 // the checkpoint and snapshot cadence, log.csv's rows, early stopping on patience with the
 // tie rule of best.safetensors, a resumed run that continues at its checkpoint, the
-// reported-only validations, and the console's lines.
+// reported-only validations, the console's lines, and the order in which the loop calls a
+// validator (a fake one here; the video's is tested in video_run_loop_test.cpp).
 #include "erd/train/run_loop.h"
 
+#include <algorithm>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -23,7 +25,7 @@ namespace fs = std::filesystem;
 
 // A model that steps instantly; each validation scores one action ("walking") with the
 // score of the present iteration (`scores`, 10 where none is given) at all six horizons.
-class FakeRun final : public RunModel {
+class FakeRun final : public NetworkRunModel {
  public:
   FakeRun(long long iterations, long long start = 0) : end_(iterations), iteration_(start) {}
 
@@ -69,6 +71,15 @@ std::vector<long long> first_cells(const fs::path& csv) {
   std::vector<long long> out;
   while (std::getline(in, line)) out.push_back(std::stoll(line.substr(0, line.find(','))));
   return out;
+}
+
+// The "iter N/T" of each progress line in `text`.
+std::vector<std::string> iter_lines(const std::string& text) {
+  std::vector<std::string> iters;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("iter ", 0) == 0) iters.push_back(line.substr(0, line.find("  ")));
+  return iters;
 }
 
 RunOptions options(const fs::path& out, long long iterations, long long checkpoint_every) {
@@ -217,7 +228,7 @@ TEST(RunLoop, AResumedRunRedoesTheValidationItsCheckpointDidNotLog) {
 // end; they never keep a model nor stop a run.
 TEST(RunLoop, ReportedValidationsAreLoggedAndNeverSelectNorStop) {
   erd::testing::TempDir tmp;
-  class Report final : public RunModel {
+  class Report final : public NetworkRunModel {
    public:
     long long iteration() const override { return it; }
     bool done() const override { return it >= 12; }
@@ -259,11 +270,8 @@ TEST(RunLoop, PrintsTheProgressLinesOfEachStyle) {
   o.console = &lines;
   NullProgress none;
   run_training(lines_model, o, none);
-  std::vector<std::string> iters;
-  std::istringstream in(lines.str());
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind("iter ", 0) == 0) iters.push_back(line.substr(0, line.find("  ")));
-  EXPECT_EQ(iters, (std::vector<std::string>{"iter 10/25", "iter 20/25", "iter 25/25"}));
+  EXPECT_EQ(iter_lines(lines.str()),
+            (std::vector<std::string>{"iter 10/25", "iter 20/25", "iter 25/25"}));
   EXPECT_NE(lines.str().find("iter 10/25  loss 110  |g| 2.5  lr 0.001  noise 0.25  "),
             std::string::npos)
       << lines.str();
@@ -292,6 +300,90 @@ TEST(RunLoop, PrintsTheProgressLinesOfEachStyle) {
   EXPECT_EQ(text.find("iter 500/1000  loss 600  |g| 2.5  lr 0.001  "), 0u) << text;
   EXPECT_NE(text.find("\niter 1000/1000  "), std::string::npos) << text;
   EXPECT_EQ(text.find("noise"), std::string::npos) << text;
+}
+
+// A model and a validator that write what the loop asks of them, in order, into one list.
+class Events final : public RunValidator {
+ public:
+  class Model final : public RunModel {
+   public:
+    Model(std::vector<std::string>& events, long long end, long long start)
+        : events_(events), end_(end), iteration_(start) {}
+    long long iteration() const override { return iteration_; }
+    bool done() const override { return iteration_ >= end_; }
+    RunStep step() override {
+      events_.push_back("step " + std::to_string(++iteration_));
+      return {iteration_, 1.0, 1.0, 1.0, 0.0};
+    }
+    void save_checkpoint(const fs::path&) override {
+      events_.push_back("checkpoint " + std::to_string(iteration_));
+    }
+    void save_parameters(const fs::path& path, long long iteration, const char*) override {
+      events_.push_back(path.filename().string() + " " + std::to_string(iteration));
+    }
+
+   private:
+    std::vector<std::string>& events_;
+    long long end_, iteration_;
+  };
+
+  void resume_at(long long iteration) override {
+    events.push_back("resume_at " + std::to_string(iteration));
+  }
+  void before_checkpoint(long long iteration, bool done) override {
+    events.push_back("before " + std::to_string(iteration) + (done ? " done" : ""));
+  }
+  void after_step(long long iteration, bool done) override {
+    events.push_back("after " + std::to_string(iteration) + (done ? " done" : ""));
+    stop = iteration >= stop_at;
+  }
+  bool stopped_early() const override { return stop; }
+
+  std::vector<std::string> events;
+  long long stop_at = 1000;
+  bool stop = false;
+};
+
+// Each step: its validations before its checkpoint, then the checkpoint and the snapshot, then
+// those after them; a resumed run is offered its checkpoint's validation before its first step.
+TEST(RunLoop, CallsTheValidatorAroundEachCheckpointAndAtAResume) {
+  erd::testing::TempDir tmp;
+  Events v;
+  Events::Model model(v.events, 3, 1);
+  RunOptions o = options(tmp.path(), 3, 2);
+  o.keep_every = 2;
+  o.resumed = true;
+  NullProgress progress;
+  run_training(model, v, o, progress);
+  EXPECT_EQ(v.events, (std::vector<std::string>{"resume_at 1", "step 2", "before 2", "checkpoint 2",
+                                                "snapshot-2.safetensors 2", "after 2", "step 3",
+                                                "before 3 done", "checkpoint 3", "after 3 done"}));
+  // A new run is offered no resumption; a validator that stops the run is asked before every
+  // step.
+  Events stopping;
+  stopping.stop_at = 1;
+  Events::Model fresh(stopping.events, 3, 0);
+  run_training(fresh, stopping, options(tmp.path() / "fresh", 3, 5), progress);
+  EXPECT_EQ(stopping.events, (std::vector<std::string>{"step 1", "before 1", "after 1"}));
+}
+
+// video-train's style: the sink's bar and a line every 50 iterations with the crops per
+// second (frames_per_step a step), and no closing line.
+TEST(RunLoop, PrintsTheCropsStyle) {
+  erd::testing::TempDir tmp;
+  FakeRun model(120);
+  RunOptions o = options(tmp.path(), 120, 1000);
+  o.progress = ProgressStyle::kCrops;
+  o.frames_per_step = 4;
+  std::ostringstream console;
+  o.console = &console;
+  NullProgress progress;
+  run_training(model, o, progress);
+  const std::string text = console.str();
+  EXPECT_EQ(iter_lines(text), (std::vector<std::string>{"iter 50/120", "iter 100/120"})) << text;
+  EXPECT_EQ(text.find("iter 50/120  loss 150  |g| 2.5  "), 0u) << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 2) << text;  // no closing line
+  EXPECT_NE(text.find(" crops/s\n"), std::string::npos) << text;
 }
 
 TEST(RunLoop, QuietWritesNoLineButStillLogs) {

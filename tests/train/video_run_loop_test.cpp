@@ -1,8 +1,11 @@
-// The loop of video-train (train/video_run_loop.h) driven by a fake trainer: log.csv,
-// test.csv and holdout.csv, the checkpoints and best.safetensors, holdout.csv read back by a
-// resumed run, and a run killed between a checkpoint and its validation's row.
+// video-train's runs (train/video_run_loop.h) on the one loop, driven by a fake trainer:
+// log.csv, test.csv and holdout.csv, the order of the test loss, the checkpoint and the
+// held-out validation, best.safetensors, holdout.csv read back by a resumed run, and runs
+// killed between a checkpoint and its validation's row (also one at the end of a run).
 #include "erd/train/video_run_loop.h"
 
+#include <array>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -17,30 +20,44 @@
 namespace erd::train {
 namespace {
 
-// Steps whose loss is 1 / iteration; a scoring's PCK is taken from `pcks` by iteration.
+// Steps whose loss is 1 / iteration; a scoring's PCK is taken from kPcks by iteration.
+// `events` lists the steps, scorings (of `scored`'s test or held-out clips) and files saved
+// in the order they came.
 class FakeRun final : public VideoRunModel {
  public:
-  FakeRun(long long at, long long iterations) : iteration_(at), iterations_(iterations) {}
+  FakeRun(const VideoScoredClips& scored, long long at, long long iterations)
+      : scored_(scored), iteration_(at), iterations_(iterations) {}
   long long iteration() const override { return iteration_; }
   long long iterations() const override { return iterations_; }
   bool done() const override { return iteration_ >= iterations_; }
-  VideoRunStep step() override {
+  RunStep step() override {
     ++iteration_;
-    return {iteration_, 1.0 / static_cast<double>(iteration_), 0.5, 1e-3};
+    events.push_back("step " + std::to_string(iteration_));
+    return {iteration_, 1.0 / static_cast<double>(iteration_), 0.5, 1e-3, 0.0};
   }
-  ClipScore score(const VideoClipSet&) override {
+  ClipScore score(const VideoClipSet& set) override {
     ++scorings;
-    return {0.25, pcks.at(static_cast<std::size_t>(iteration_))};
+    events.push_back((&set == &*scored_.test ? "test " : "holdout ") + std::to_string(iteration_));
+    return {0.25, kPcks.at(static_cast<std::size_t>(iteration_))};
   }
-  void save(const std::filesystem::path& path, long long iteration, bool with_state) override {
-    saves.emplace_back(path.filename().string() + (with_state ? "@" : "#") +
-                       std::to_string(iteration));
+  void save_checkpoint(const std::filesystem::path& path) override {
+    save(path.filename().string() + "@" + std::to_string(iteration_));
   }
-  std::vector<double> pcks = {0.0, 0.1, 0.3, 0.2, 0.2, 0.5, 0.1};
-  std::vector<std::string> saves;
+  void save_parameters(const std::filesystem::path& path, long long iteration,
+                       const char*) override {
+    save(path.filename().string() + "#" + std::to_string(iteration));
+  }
+  static constexpr std::array<double, 7> kPcks = {0.0, 0.1, 0.3, 0.2, 0.2, 0.5, 0.1};
+  std::vector<std::string> saves, events;
   int scorings = 0;
 
  private:
+  void save(const std::string& what) {
+    saves.push_back(what);
+    events.push_back(what);
+  }
+
+  const VideoScoredClips& scored_;
   long long iteration_, iterations_;
 };
 
@@ -51,6 +68,35 @@ std::string log_rows(const std::filesystem::path& path) {
   while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
   return out;
 }
+
+// Runs on held-out clips only, validated every 2 iterations and checkpointed at every one, in
+// a fresh folder.
+struct HeldOutOnly {
+  HeldOutOnly() {
+    scored.holdout.emplace();
+    o.out = tmp.path();
+    o.validate_every = 2;
+    o.checkpoint_every = 1;
+  }
+  // A run from `at` to `end`; `resumed_end`: a resumed run's earlier end.
+  FakeRun run(long long at, long long end, std::optional<long long> resumed_end) {
+    FakeRun r(scored, at, end);
+    o.resumed_end = resumed_end;
+    run_video_training(r, scored, o, progress);
+    return r;
+  }
+  // holdout.csv with its row of 2 only (a kill lost the rows after it).
+  void keep_the_row_of_2() const {
+    erd::testing::write_text(
+        tmp.path() / "holdout.csv",
+        "iteration,holdout_loss,holdout_pck_0.2\n2,0.25,0.29999999999999999\n");
+  }
+
+  erd::testing::TempDir tmp;
+  VideoScoredClips scored;
+  VideoRunOptions o;
+  NullProgress progress;
+};
 
 TEST(VideoHoldoutLog, ReadsBackTheBestAndAppendsOnResume) {
   erd::testing::TempDir tmp;
@@ -108,7 +154,7 @@ TEST(VideoRunLoop, LogsChecksValidatesAndResumesAfterAKill) {
   std::ostringstream console;
   o.console = &console;
   NullProgress progress;
-  FakeRun run(0, 3);
+  FakeRun run(scored, 0, 3);
   run_video_training(run, scored, o, progress);
   EXPECT_EQ(log_rows(tmp.path() / "log.csv"),
             "iteration,loss,grad_norm,lr\n1,1,0.5,0.001\n2,0.5,0.5,0.001\n3,0.333333,0.5,0.001\n");
@@ -117,6 +163,11 @@ TEST(VideoRunLoop, LogsChecksValidatesAndResumesAfterAKill) {
   // Validations at 2 and at the end; the best is written before its row, after the checkpoint.
   EXPECT_EQ(run.saves, (std::vector<std::string>{"checkpoint.safetensors@2", "best.safetensors#2",
                                                  "checkpoint.safetensors@3"}));
+  // The test loss before the checkpoint of its iteration, the held-out validation after it.
+  EXPECT_EQ(run.events,
+            (std::vector<std::string>{"step 1", "step 2", "test 2", "checkpoint.safetensors@2",
+                                      "holdout 2", "best.safetensors#2", "step 3", "test 3",
+                                      "checkpoint.safetensors@3", "holdout 3"}));
   EXPECT_EQ(erd::testing::read_text(tmp.path() / "holdout.csv"),
             "iteration,holdout_loss,holdout_pck_0.2\n2,0.25,0.29999999999999999\n"
             "3,0.25,0.20000000000000001\n");
@@ -130,7 +181,7 @@ TEST(VideoRunLoop, LogsChecksValidatesAndResumesAfterAKill) {
   // again and goes on to 5.
   erd::testing::write_text(tmp.path() / "holdout.csv", "iteration,holdout_loss,holdout_pck_0.2\n");
   erd::testing::write_text(tmp.path() / "test.csv", "iteration,test_loss\n2,0.25\n3,0.25\n4,0.");
-  FakeRun resumed(2, 5);
+  FakeRun resumed(scored, 2, 5);
   o.resumed_end = 3;
   o.console = nullptr;
   run_video_training(resumed, scored, o, progress);
@@ -146,27 +197,40 @@ TEST(VideoRunLoop, LogsChecksValidatesAndResumesAfterAKill) {
             (std::vector<std::string>{"best.safetensors#2", "checkpoint.safetensors@4",
                                       "checkpoint.safetensors@5", "best.safetensors#5"}));
   EXPECT_EQ(resumed.scorings, 5);  // 2 again, then 4 and 5 for both sets
+  EXPECT_EQ(std::vector<std::string>(resumed.events.begin(), resumed.events.begin() + 3),
+            (std::vector<std::string>{"holdout 2", "best.safetensors#2", "step 3"}));
 }
 
 TEST(VideoRunLoop, AResumedRunAtItsValidatedCheckpointDoesNotValidateAgain) {
-  erd::testing::TempDir tmp;
-  VideoScoredClips scored;
-  scored.holdout.emplace();
-  VideoRunOptions o;
-  o.out = tmp.path();
-  o.validate_every = 2;
-  o.checkpoint_every = 1;
-  NullProgress progress;
-  FakeRun run(0, 2);
-  run_video_training(run, scored, o, progress);
-  EXPECT_FALSE(std::filesystem::exists(tmp.path() / "test.csv"));
-  FakeRun resumed(2, 3);
-  o.resumed_end = 2;
-  run_video_training(resumed, scored, o, progress);
+  HeldOutOnly h;
+  h.run(0, 2, std::nullopt);
+  EXPECT_FALSE(std::filesystem::exists(h.tmp.path() / "test.csv"));
+  const FakeRun resumed = h.run(2, 3, 2);
   EXPECT_EQ(resumed.scorings, 1);  // only the end, 3
-  EXPECT_EQ(erd::testing::read_text(tmp.path() / "holdout.csv"),
+  EXPECT_EQ(erd::testing::read_text(h.tmp.path() / "holdout.csv"),
             "iteration,holdout_loss,holdout_pck_0.2\n2,0.25,0.29999999999999999\n"
             "3,0.25,0.20000000000000001\n");
+}
+
+// Asked for 3 iterations (validated at 2 and at its end, 3), killed before the row of 3: the
+// run resumed to 5 validates 3 again before its first step, though 3 is no multiple of 2.
+TEST(VideoRunLoop, AResumedRunWhoseEndWasAValidationPointValidatesItAgain) {
+  HeldOutOnly h;
+  h.run(0, 3, std::nullopt);
+  h.keep_the_row_of_2();
+  const FakeRun resumed = h.run(3, 5, 3);
+  EXPECT_EQ(resumed.events,
+            (std::vector<std::string>{"holdout 3", "step 4", "checkpoint.safetensors@4",
+                                      "holdout 4", "step 5", "checkpoint.safetensors@5",
+                                      "holdout 5", "best.safetensors#5"}));
+  EXPECT_EQ(erd::testing::read_text(h.tmp.path() / "holdout.csv"),
+            "iteration,holdout_loss,holdout_pck_0.2\n2,0.25,0.29999999999999999\n"
+            "3,0.25,0.20000000000000001\n4,0.25,0.20000000000000001\n5,0.25,0.5\n");
+  // Had it been asked for 4 before, 3 was no validation point: nothing to redo.
+  h.keep_the_row_of_2();
+  const FakeRun again = h.run(3, 4, 4);
+  EXPECT_EQ(again.events,
+            (std::vector<std::string>{"step 4", "checkpoint.safetensors@4", "holdout 4"}));
 }
 
 }  // namespace

@@ -79,8 +79,7 @@ void run_training(RunModel& model, RunValidator& validator, const RunOptions& o,
     if (o.log_noise) log << r.noise << ",";
     log << elapsed << "\n";
     if (bar) progress.advance(r.iteration);
-    if (o.console != nullptr)
-      progress_line(o, r, r.iteration - first, elapsed);
+    if (o.console != nullptr) progress_line(o, r, r.iteration - first, elapsed);
     validator.before_checkpoint(r.iteration, model.done());
     if (lead && (r.iteration % o.checkpoint_every == 0 || model.done())) {
       log.flush();
@@ -110,8 +109,7 @@ void run_training(NetworkRunModel& model, const RunOptions& o, ProgressSink& pro
   // holdout.csv opens before log.csv would have made the folder.
   if (dist::rank() == 0) fs::create_directories(o.out);
   RunValidation validation(
-      o.validation, o.out,
-      o.resumed ? std::optional<long long>(model.iteration()) : std::nullopt,
+      o.validation, o.out, o.resumed ? std::optional<long long>(model.iteration()) : std::nullopt,
       [&model] { return model.validate(); },
       [&model](const fs::path& path, long long iteration) {
         model.save_parameters(path, iteration, kBestSelected);

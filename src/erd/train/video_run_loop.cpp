@@ -98,7 +98,8 @@ void VideoValidation::after_step(long long iteration, bool done) {
 
 void VideoValidation::validate_holdout(long long iteration) {
   const ClipScore s = model_.score(*scored_.holdout);
-  if (holdout_->improves(s)) model_.save_parameters(options_.out / "best.safetensors", iteration, "");
+  if (holdout_->improves(s))
+    model_.save_parameters(options_.out / "best.safetensors", iteration, "");
   holdout_->record(iteration, s);
   if (options_.console) {
     char line[200];
