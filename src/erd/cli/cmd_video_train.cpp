@@ -171,7 +171,8 @@ RunData load_run_data(const VideoTrainFlags& f, std::uint64_t seed, int holdout_
   return d;
 }
 
-// The loop both tasks share (train/video_run_loop.h), with the run folder's flags.
+// The loop both tasks share with erd train (train/run_loop.h, through train/video_run_loop.h),
+// with the run folder's flags.
 template <typename Trainer, typename Save>
 void run_loop(Trainer& trainer, const VideoTrainFlags& f, const std::filesystem::path& out,
               const RunData& d, std::optional<long long> resumed_end, Index frames_per_step,
