@@ -14,6 +14,7 @@
 # Prints one CSV row per S (std,s9_score,alive,continuations,out_of_bounds_share,eligible) and,
 # on stderr, the chosen S. The reports stay in OUT; a rerun reuses them.
 set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/alive.sh"
 model="${1:?usage: select_feedback_noise.sh MODEL OUT STDS}"
 out="${2:?usage: select_feedback_noise.sh MODEL OUT STDS}"
 stds="${3:?usage: select_feedback_noise.sh MODEL OUT STDS}"
@@ -37,17 +38,16 @@ for s in ${stds//,/ }; do
   # is the mean over those of each row's mean over the six horizons, as erd train's.
   score=$(awk -F, '!/^#/ && $3 == "ok" { a = 0; for (i = 4; i <= 9; ++i) a += $i; s += a / 6; k++ }
     END { if (k) printf "%.4f", s / k }' "$out/eval-$s.csv")
-  read -r alive total < <(grep -v '^#' "$out/s9-$s.csv" | awk -F, 'NR > 1 && $1 !~ /^real motion/ {
-    n++; a += $4 } END { print a + 0, n + 0 }')
+  read -r alive total < <(alive_of "$out/s9-$s.csv")
   share=$(grep '^| erd' "$out/s9-$s.md" | awk -F'|' '{ gsub(/[ %]/, "", $9); s += $9; n++ }
     END { if (n) printf "%.2f", s / n }')
   [ -n "$base" ] || base="$score"
-  eligible=$(awk -v s="$score" -v b="$base" 'BEGIN { print (s <= 1.05 * b) ? 1 : 0 }')
+  eligible=$(within "$score" "$base")
   echo "$s,$score,$alive,$total,$share,$eligible"
   if [ "$eligible" = 1 ]; then
-    better=$(awk -v a="$alive" -v sh="$share" -v ba="$best_alive" -v bs="${best_share:-1e9}" \
-      'BEGIN { print (a > ba || (a == ba && sh < bs)) ? 1 : 0 }')
-    if [ "$better" = 1 ]; then best="$s"; best_alive="$alive"; best_share="$share"; fi
+    if [ "$(beats "$alive" "$share" "$best_alive" "$best_share")" = 1 ]; then
+      best="$s" best_alive="$alive" best_share="$share"
+    fi
   fi
 done
 echo "chosen: feedback noise $best ($best_alive alive, $best_share % of 2 s windows out of bounds)" >&2

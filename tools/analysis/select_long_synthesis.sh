@@ -14,6 +14,7 @@
 # Prints one CSV row per iterate (iteration,s9_score,alive,continuations,eligible) and, on
 # stderr, the chosen iterate. The per-continuation reports stay in RUN/long_synthesis/.
 set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/alive.sh"
 run="${1:?usage: select_long_synthesis.sh RUN BASE_MODEL BASE_SCORE}"
 base="${2:?usage: select_long_synthesis.sh RUN BASE_MODEL BASE_SCORE}"
 base_score="${3:?usage: select_long_synthesis.sh RUN BASE_MODEL BASE_SCORE}"
@@ -39,14 +40,13 @@ for it in 0 $(ls "$run" | sed -n 's/^snapshot-\([0-9]*\)\.safetensors$/\1/p' | s
       --model "$model" --prefixes subject:9 --starts 100,350,600 --actions walking,eating \
       --seconds 60 > /dev/null
   fi
-  read -r alive total < <(awk -F, '!/^#/ && NR > 1 && $1 !~ /^real motion/ { n++; a += $4 }
-    END { print a + 0, n + 0 }' <(grep -v '^#' "$out/s9-$it.csv"))
-  eligible=$(awk -v s="$score" -v b="$base_score" 'BEGIN { print (s <= 1.05 * b) ? 1 : 0 }')
+  read -r alive total < <(alive_of "$out/s9-$it.csv")
+  eligible=$(within "$score" "$base_score")
   echo "$it,$score,$alive,$total,$eligible"
   if [ "$eligible" = 1 ]; then
-    better=$(awk -v a="$alive" -v s="$score" -v ba="$best_alive" -v bs="${best_score:-1e9}" \
-      'BEGIN { print (a > ba || (a == ba && s < bs)) ? 1 : 0 }')
-    if [ "$better" = 1 ]; then best="$it"; best_alive="$alive"; best_score="$score"; fi
+    if [ "$(beats "$alive" "$score" "$best_alive" "$best_score")" = 1 ]; then
+      best="$it" best_alive="$alive" best_score="$score"
+    fi
   fi
 done
 if [ -n "$best" ]; then
