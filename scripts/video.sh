@@ -32,9 +32,10 @@ run() {  # NAME, then video-train flags
 }
 mkdir -p runs
 pf=runs/pf-v2/best.safetensors
-erd_recipe=(--reduce 16 --hidden 512 --clips 4 --clip-steps 50 --encoder-lr-scale 0.1
+# (Each run adds its own --encoder-lr-scale: a flag given twice is a usage error.)
+erd_recipe=(--reduce 16 --hidden 512 --clips 4 --clip-steps 50
             --iterations 3000 --lr 1e-3 --lr-drops 2500:0.1 --holdout-clips 16 --validate-every 250)
-labeller=(--task label --init "$pf" --freeze-encoder 1000 "${erd_recipe[@]}")
+labeller=(--task label --init "$pf" --freeze-encoder 1000 --encoder-lr-scale 0.1 "${erd_recipe[@]}")
 small=(--pool 170 --pool-frames 50)
 
 # 1. The PF, then the labeller and its control, then the forecasters, then the rest.
@@ -43,7 +44,7 @@ run pf-v2 --task pf --iterations 12000 --batch 16 --lr 1e-3 --lr-drops 9000:0.1 
 run label-v2 "${labeller[@]}" &
 run label-v2-noctx "${labeller[@]}" --no-context &
 wait
-forecaster=(--task forecast --freeze-encoder 0 "${erd_recipe[@]}")
+forecaster=(--task forecast --freeze-encoder 0 --encoder-lr-scale 0.1 "${erd_recipe[@]}")
 run forecast-v2 "${forecaster[@]}" --init runs/label-v2/best.safetensors &
 run forecast-v2-noctx "${forecaster[@]}" --init runs/label-v2-noctx/best.safetensors --no-context &
 wait

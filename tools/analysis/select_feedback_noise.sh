@@ -20,6 +20,8 @@ out="${2:?usage: select_feedback_noise.sh MODEL OUT STDS}"
 stds="${3:?usage: select_feedback_noise.sh MODEL OUT STDS}"
 erd="${ERD:-build/erd}"
 threads="${THREADS:-1}"
+# The ceiling is relative to today's generation, so S = 0 must come first.
+[ "${stds%%,*}" = 0 ] || { echo "select_feedback_noise.sh: STDS must start with 0" >&2; exit 2; }
 mkdir -p "$out"
 echo "std,s9_score,alive,continuations,out_of_bounds_share,eligible"
 base="" best="" best_alive=-1 best_share=""
