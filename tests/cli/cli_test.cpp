@@ -49,7 +49,7 @@ TEST(Cli, EvalPrintsOneCsvRowPerModelAndAction) {
 TEST(Cli, AVideoModelIsRefusedAsAMotionModelWithWhatItIs) {
   TinyData data;
   const CliRun r = run("eval " + data.flag() + " --model " + ERD_SOURCE_DIR +
-                       "/models/pf.safetensors --actions walking");
+                       "/models/pf-v2.safetensors --actions walking");
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("is a video model (pose-cnn"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("erd video-eval"), std::string::npos) << r.err;

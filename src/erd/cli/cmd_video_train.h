@@ -13,7 +13,7 @@
 // the data.
 //
 //   erd video-train --task pf --iterations 6000 --holdout-subject 9 --out runs/pf
-//   erd video-train --task label --init models/pf.safetensors --clips 4 --out runs/label
+//   erd video-train --task label --init models/pf-v2.safetensors --clips 4 --out runs/label
 #pragma once
 
 #include <string>
@@ -40,7 +40,7 @@ struct VideoTrainFlags {
   unsigned long long seed = 1;
   long long checkpoint_every = 250;
   // The ERD tasks.
-  std::string init = "models/pf.safetensors";
+  std::string init = "models/pf-v2.safetensors";
   bool init_given = false;  // --task pf fine-tunes a PF file only when --init names one
   long long clips = 4;
   long long clip_steps = 25;
