@@ -3,7 +3,7 @@
 // the checkpoint and snapshot cadence, log.csv's rows, early stopping on patience with the
 // tie rule of best.safetensors, a resumed run that continues at its checkpoint, the
 // reported-only validations, the console's lines, and the order in which the loop calls a
-// validator (a fake one here; the video's is tested in video_run_loop_test.cpp).
+// validator (a fake one here; the video's is tested in video_validation_test.cpp).
 #include "erd/train/run_loop.h"
 
 #include <algorithm>

@@ -13,7 +13,7 @@
 #include "erd/io/json.h"
 #include "erd/train/pose_training.h"
 #include "erd/train/video_erd_training.h"
-#include "erd/train/video_run_loop.h"
+#include "erd/train/video_validation.h"
 
 namespace erd::cli {
 
@@ -171,7 +171,7 @@ RunData load_run_data(const VideoTrainFlags& f, std::uint64_t seed, int holdout_
   return d;
 }
 
-// The loop both tasks share with erd train (train/run_loop.h, through train/video_run_loop.h),
+// The loop both tasks share with erd train (train/run_loop.h, through train/video_validation.h),
 // with the run folder's flags.
 template <typename Trainer, typename Save>
 void run_loop(Trainer& trainer, const VideoTrainFlags& f, const std::filesystem::path& out,
@@ -459,7 +459,7 @@ int run_video_train(const VideoTrainFlags& given, bool quiet) {
                 " is for --task label or forecast (the video ERD), not pf");
   }
   // best.safetensors is written only where a checkpoint is, so that a resumed run can always
-  // redo the last validation from its checkpoint (train/video_run_loop.h).
+  // redo the last validation from its checkpoint (train/video_validation.h).
   ERD_CHECK(f.holdout_subject == 0 || f.validate_every % f.checkpoint_every == 0,
             ErrorKind::kInvalidArgument, "--validate-on subject:", f.holdout_subject,
             " needs --validate-every to be a multiple of --checkpoint-every (now ",

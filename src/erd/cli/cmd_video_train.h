@@ -8,7 +8,7 @@
 // --holdout-subject every task leaves a training subject out and keeps the parameters of its
 // best held-out PCK@0.2 as best.safetensors (holdout.csv); the test subject's loss
 // (--test-clips, test.csv) is reported only, and only when asked for.
-// The loop is erd train's (train/run_loop.h), its validations and logs train/video_run_loop.h's;
+// The loop is erd train's (train/run_loop.h), its validations and logs train/video_validation.h's;
 // this command parses the flags, checks a resumed run against them, and builds the model and
 // the data.
 //

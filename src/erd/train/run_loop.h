@@ -8,7 +8,7 @@
 // validations, through a RunValidator; and progress lines on the console. What is particular
 // to a model (its step, its files) comes in through RunModel, what is particular to its
 // validations through the RunValidator (RunValidation for erd train's networks,
-// train/video_run_loop.h's VideoValidation for video-train's).
+// train/video_validation.h's VideoValidation for video-train's).
 //
 // A resumed run (a trainer restored from checkpoint.safetensors) continues at its
 // checkpoint's iteration: the logs are trimmed to it, and the validator's resume_at redoes a

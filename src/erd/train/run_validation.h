@@ -14,7 +14,7 @@
 // Every MPI rank validates (the windows are shared among them); rank 0 alone writes.
 //
 // RunValidator is what the loop of train/run_loop.h calls at a run's validation points;
-// RunValidation is the mocap networks' (erd train), train/video_run_loop.h's VideoValidation
+// RunValidation is the mocap networks' (erd train), train/video_validation.h's VideoValidation
 // video-train's.
 #pragma once
 

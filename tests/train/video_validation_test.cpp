@@ -1,8 +1,8 @@
-// video-train's runs (train/video_run_loop.h) on the one loop, driven by a fake trainer:
+// video-train's runs (train/video_validation.h) on the one loop, driven by a fake trainer:
 // log.csv, test.csv and holdout.csv, the order of the test loss, the checkpoint and the
 // held-out validation, best.safetensors, holdout.csv read back by a resumed run, and runs
 // killed between a checkpoint and its validation's row (also one at the end of a run).
-#include "erd/train/video_run_loop.h"
+#include "erd/train/video_validation.h"
 
 #include <array>
 #include <optional>

@@ -1,4 +1,4 @@
-// File: train/video_run_loop.h
+// File: train/video_validation.h
 //
 // video-train's runs (the per-frame detector and the video ERD alike; ERD paper section 3.2,
 // docs/spec/video.md 1.3, 4.6) on the one loop of train/run_loop.h: Adam steps logged in

@@ -1,4 +1,4 @@
-#include "erd/train/video_run_loop.h"
+#include "erd/train/video_validation.h"
 
 #include <charconv>
 #include <cstdio>
