@@ -52,7 +52,7 @@ erd_module(models
   SOURCES models/erd.cpp models/motion_mlp.cpp models/pose_cnn.cpp models/video_erd.cpp
   DEPS erd_core erd_nn erd_kinematics)
 erd_module(train
-  SOURCES train/benchmark.cpp train/checkpoint.cpp train/model_file.cpp train/data_parallel.cpp train/crbm_training.cpp train/gpdm_training.cpp train/mlp_training.cpp train/corpus.cpp train/store_streams.cpp train/network_data.cpp train/pose_training.cpp train/provenance.cpp train/run_log.cpp train/run_loop.cpp train/run_validation.cpp train/video_data.cpp train/video_erd_training.cpp train/video_eval.cpp train/video_validation.cpp train/windows.cpp train/trainer.cpp
+  SOURCES train/benchmark.cpp train/checkpoint.cpp train/model_file.cpp train/data_parallel.cpp train/crbm_training.cpp train/gpdm_training.cpp train/mlp_training.cpp train/corpus.cpp train/store_streams.cpp train/network_data.cpp train/pose_training.cpp train/provenance.cpp train/resume_check.cpp train/run_log.cpp train/run_loop.cpp train/run_validation.cpp train/video_data.cpp train/video_erd_training.cpp train/video_eval.cpp train/video_validation.cpp train/windows.cpp train/trainer.cpp
   DEPS erd_core erd_nn erd_models erd_baselines erd_data erd_io erd_video)
 erd_module(baselines
   SOURCES baselines/zero_velocity.cpp baselines/constant_velocity.cpp baselines/crbm.cpp baselines/gpdm.cpp baselines/ngram.cpp baselines/optical_flow.cpp baselines/viterbi.cpp

@@ -1,6 +1,5 @@
 #include "erd/cli/cmd_video_train.h"
 
-#include <cstdio>
 #include <filesystem>
 #include <iostream>
 
@@ -12,6 +11,7 @@
 #include "erd/data/validation_split.h"
 #include "erd/io/json.h"
 #include "erd/train/pose_training.h"
+#include "erd/train/resume_check.h"
 #include "erd/train/video_erd_training.h"
 #include "erd/train/video_validation.h"
 
@@ -188,12 +188,6 @@ void run_loop(Trainer& trainer, const VideoTrainFlags& f, const std::filesystem:
   train::run_video_training(model, d.scored, o, progress);
 }
 
-std::string flag_value(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", v);
-  return text;
-}
-
 // The rendering and the options after it are recorded only when they are not the default, so
 // that the files of a default run read as they did before them.
 std::string provenance_json(const VideoTrainFlags& f, std::uint64_t seed, long long iteration) {
@@ -227,38 +221,6 @@ std::string provenance_json(const VideoTrainFlags& f, std::uint64_t seed, long l
   return io::to_json(JsonValue::object(std::move(members)));
 }
 
-// A resumed run keeps its rendering: the flags must ask for the one its checkpoint records.
-void check_resumed_rendering(const VideoTrainFlags& f, const std::string& provenance,
-                             const std::filesystem::path& file) {
-  std::string recorded = "default";
-  if (!provenance.empty()) {
-    const io::JsonValue p = io::parse_json(provenance, file.string());
-    if (const io::JsonValue* r = p.find("render")) recorded = r->as_string();
-  }
-  ERD_CHECK(recorded == f.render.describe(), ErrorKind::kInvalidArgument,
-            "--resume: ", file.string(), " was rendered with \"", recorded,
-            "\", the flags ask for \"", f.render.describe(), "\"");
-}
-
-// A resumed run also keeps its held-out subject and its recipe options: each flag must ask
-// for what the checkpoint records (flag, recorded, asked).
-struct KeptFlag {
-  const char* flag;
-  std::string recorded, asked;
-};
-void check_kept_flags(const std::vector<KeptFlag>& kept, const std::filesystem::path& file) {
-  for (const KeptFlag& k : kept)
-    ERD_CHECK(k.recorded == k.asked, ErrorKind::kInvalidArgument, "--resume: ", file.string(),
-              " was trained with ", k.flag, " ", k.recorded, ", the flags ask for ", k.asked);
-}
-std::vector<KeptFlag> kept_holdout(int recorded_subject, Index recorded_clips,
-                                   const VideoTrainFlags& f) {
-  return {
-      {"--holdout-subject", std::to_string(recorded_subject), std::to_string(f.holdout_subject)},
-      {"--holdout-clips", std::to_string(recorded_clips),
-       std::to_string(f.holdout_subject > 0 ? f.holdout_clips : 0)}};
-}
-
 int run_pf(const VideoTrainFlags& f, const std::filesystem::path& out, bool quiet) {
   const std::filesystem::path file = out / "checkpoint.safetensors";
   train::PoseTrainConfig tc;
@@ -280,18 +242,9 @@ int run_pf(const VideoTrainFlags& f, const std::filesystem::path& out, bool quie
     resumed = train::load_pose_model(file);
     ERD_CHECK(resumed->train_config.has_value(), ErrorKind::kInvalidArgument, file.string(),
               " holds no training state (a final model?), cannot resume");
-    check_resumed_rendering(f, resumed->provenance, file);
+    train::check_resumed_rendering(resumed->provenance, f.render, file);
     const train::PoseTrainConfig& r = *resumed->train_config;
-    std::vector<KeptFlag> kept = kept_holdout(r.holdout_subject, r.holdout_clips, f);
-    kept.push_back({"--clip-steps (of the held-out clips)", std::to_string(r.holdout_steps),
-                    std::to_string(tc.holdout_steps)});
-    kept.push_back({"--pool", std::to_string(r.pool), std::to_string(tc.pool)});
-    if (r.pool > 0)
-      kept.push_back(
-          {"--pool-frames", std::to_string(r.pool_frames), std::to_string(tc.pool_frames)});
-    kept.push_back(
-        {"--init", r.init.empty() ? "random" : r.init, tc.init.empty() ? "random" : tc.init});
-    check_kept_flags(kept, file);
+    train::check_kept_flags(train::kept_flags(r, tc), file);
     resumed_end = r.iterations;
     tc = r;  // the run continues its own recipe; only its length may change
     tc.iterations = f.iterations;
@@ -353,17 +306,12 @@ int run_erd(const VideoTrainFlags& f, const std::filesystem::path& out, bool qui
     resumed = train::load_video_erd(file);
     ERD_CHECK(resumed->train_config.has_value(), ErrorKind::kInvalidArgument, file.string(),
               " holds no training state (a final model?), cannot resume");
-    check_resumed_rendering(f, resumed->provenance, file);
+    train::check_resumed_rendering(resumed->provenance, f.render, file);
     const train::VideoErdTrainConfig& r = *resumed->train_config;
-    const models::VideoErdConfig& m = resumed->model->config();
-    std::vector<KeptFlag> kept = kept_holdout(r.holdout_subject, r.holdout_clips, f);
-    kept.push_back(
-        {"--freeze-encoder", std::to_string(r.freeze_encoder), std::to_string(f.freeze_encoder)});
-    kept.push_back(
-        {"--encoder-lr-scale", flag_value(r.encoder_lr_scale), flag_value(f.encoder_lr_scale)});
-    kept.push_back({"--reduce", std::to_string(m.reduce), std::to_string(f.reduce)});
-    kept.push_back({"--no-context", m.no_context ? "on" : "off", f.no_context ? "on" : "off"});
-    check_kept_flags(kept, file);
+    models::VideoErdConfig asked;  // the network is the file's; these must be its own
+    asked.reduce = f.reduce;
+    asked.no_context = f.no_context;
+    train::check_kept_flags(train::kept_flags(r, resumed->model->config(), tc, asked), file);
     resumed_end = r.iterations;
     tc = r;
     tc.iterations = f.iterations;
@@ -401,7 +349,8 @@ int run_erd(const VideoTrainFlags& f, const std::filesystem::path& out, bool qui
         << ", " << tc.iterations << " iterations"
         << (tc.freeze_encoder > 0 ? ", encoder frozen for " + std::to_string(tc.freeze_encoder)
                                   : "")
-        << (tc.encoder_lr_scale != 1.0 ? ", encoder lr x " + flag_value(tc.encoder_lr_scale) : "")
+        << (tc.encoder_lr_scale != 1.0 ? ", encoder lr x " + train::flag_text(tc.encoder_lr_scale)
+                                       : "")
         << (resumed ? ", resuming at " + std::to_string(trainer.iteration()) : "")
         << (f.render.is_default() ? "" : "; rendering: " + f.render.describe()) << "\n";
   }

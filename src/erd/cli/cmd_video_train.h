@@ -9,8 +9,8 @@
 // best held-out PCK@0.2 as best.safetensors (holdout.csv); the test subject's loss
 // (--test-clips, test.csv) is reported only, and only when asked for.
 // The loop is erd train's (train/run_loop.h), its validations and logs train/video_validation.h's;
-// this command parses the flags, checks a resumed run against them, and builds the model and
-// the data.
+// this command parses the flags, checks a resumed run against them (train/resume_check.h),
+// and builds the model and the data.
 //
 //   erd video-train --task pf --iterations 6000 --holdout-subject 9 --out runs/pf
 //   erd video-train --task label --init models/pf.safetensors --clips 4 --out runs/label

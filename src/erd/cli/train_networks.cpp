@@ -19,11 +19,13 @@
 #include "erd/train/checkpoint.h"
 #include "erd/train/mlp_training.h"
 #include "erd/train/network_data.h"
+#include "erd/train/resume_check.h"
 #include "erd/train/run_loop.h"
 #include "erd/zoo/predictors.h"
 
 // The networks' runners (the ERD family, the MLP): their data and validation windows, their
-// recipe from the flags, a resumed run's or a fine-tune's checks against its file, and their
+// recipe from the flags, a resumed run's or a fine-tune's checks against its file (the flags
+// it keeps are train/resume_check.h's; which of them were given is the CLI's), and their
 // trainers as the library's run loop (train/run_loop.h) drives them.
 namespace erd::cli {
 namespace {
@@ -281,21 +283,6 @@ void start_fine_tune(const TrainFlags& f, const train::LoadedModel& start, RunDa
   data.data.norm = start.norm;
 }
 
-// The --mlp-* flags whose model-configuration values differ between `saved` and `asked`.
-std::vector<std::string> model_config_changes(const models::MotionMlpConfig& saved,
-                                              const models::MotionMlpConfig& asked) {
-  std::vector<std::string> changed;
-  if (saved.blocks != asked.blocks) changed.push_back("--mlp-blocks");
-  if (saved.observed != asked.observed) changed.push_back("--mlp-observed");
-  if (saved.predicted != asked.predicted) changed.push_back("--mlp-predicted");
-  if (saved.dct != asked.dct) changed.push_back("--mlp-no-dct");
-  if (saved.layer_norm != asked.layer_norm) changed.push_back("--mlp-no-norm");
-  if (saved.residual_output != asked.residual_output) changed.push_back("--mlp-no-residual");
-  if (saved.velocity_weight != asked.velocity_weight) changed.push_back("--mlp-velocity-weight");
-  if (saved.space != asked.space) changed.push_back("--mlp-space");
-  return changed;
-}
-
 }  // namespace
 
 // The ERD family: the reference recipe from the flags, or a resumed run's from its checkpoint.
@@ -345,22 +332,7 @@ int run_network_train(const TrainFlags& f, bool quiet) {
     const train::TrainConfig asked = tc;
     tc = *resumed->train_config;
     tc.iterations = f.iterations;  // a resumed run may be extended
-    std::vector<std::string> changed;
-    if (asked.batch != tc.batch) changed.push_back("--batch");
-    if (asked.windows.length != tc.windows.length) changed.push_back("--seq");
-    if (asked.windows.stride != tc.windows.stride) changed.push_back("--stride");
-    if (asked.optimizer != tc.optimizer) changed.push_back("--optimizer");
-    if (asked.momentum != tc.momentum) changed.push_back("--momentum");
-    if (asked.lr.base != tc.lr.base) changed.push_back("--lr");
-    if (asked.lr.boundaries != tc.lr.boundaries) changed.push_back("--lr-drops");
-    if (asked.clip != tc.clip) changed.push_back("--clip");
-    if (asked.noise != tc.noise) changed.push_back("--noise");
-    if (asked.posture_jitter != tc.posture_jitter) changed.push_back("--posture-jitter");
-    if (asked.ac_ground_truth != tc.ac_ground_truth || asked.ac_condition != tc.ac_condition) {
-      changed.push_back("--auto-condition");
-    }
-    if (asked.seed != tc.seed) changed.push_back("--seed");
-    if (asked.init != tc.init) changed.push_back("--init");
+    std::vector<std::string> changed = train::changed_flags(train::kept_flags(tc, asked));
     check_held_out(f, resumed->provenance, checkpoint.string(), checkpoint.string(),
                    "--resume needs the same");
     for (auto& flag : architecture_changes(f, model->config())) changed.push_back(std::move(flag));
@@ -431,17 +403,10 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
     resumed = train::load_mlp(file);
     ERD_CHECK(resumed->train_config.has_value(), ErrorKind::kInvalidArgument, file.string(),
               " holds no training state (a final model?), cannot resume");
-    std::vector<std::string> changed;
     const train::MlpTrainConfig& saved = *resumed->train_config;
-    if (saved.batch != tc.batch) changed.push_back("--batch");
-    if (saved.lr.base != tc.lr.base) changed.push_back("--lr");
-    if (saved.lr.boundaries != tc.lr.boundaries) changed.push_back("--lr-drops");
-    if (saved.weight_decay != tc.weight_decay) changed.push_back("--weight-decay");
-    if (saved.reverse != tc.reverse) changed.push_back("--mlp-no-reverse");
-    if (saved.seed != tc.seed) changed.push_back("--seed");
-    if (saved.rollout != tc.rollout) changed.push_back("--mlp-rollout");
-    if (saved.init != tc.init) changed.push_back("--init");
-    for (auto& n : model_config_changes(resumed->model().config(), mc)) changed.push_back(n);
+    std::vector<std::string> changed = train::changed_flags(train::kept_flags(saved, tc));
+    for (auto& n : train::changed_flags(train::kept_flags(resumed->model().config(), mc)))
+      changed.push_back(std::move(n));
     check_resumed_recipe(f, changed);
     ERD_CHECK(resumed->norm.used == norm.used, ErrorKind::kInvalidArgument, file.string(),
               ": its predicted dims differ from this data set's");
@@ -455,7 +420,8 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
     train::MlpFile start = train::load_mlp(f.init);
     ERD_CHECK(start.models.size() == 1, ErrorKind::kInvalidArgument, "--init ", f.init,
               ": an ensemble of ", start.models.size(), " models; give one member's file");
-    const std::string names = given_among(f, model_config_changes(start.model().config(), mc));
+    const std::string names =
+        given_among(f, train::changed_flags(train::kept_flags(start.model().config(), mc)));
     ERD_CHECK(names.empty(), ErrorKind::kInvalidArgument, "--init ", f.init,
               ": the model configuration is the file's, and ", names, " differ from it");
     ERD_CHECK(start.norm.used == norm.used, ErrorKind::kInvalidArgument, "--init ", f.init,

@@ -43,7 +43,8 @@ bool given(const TrainFlags& f, std::string_view flag);
 std::string given_among(const TrainFlags& f, const std::vector<std::string>& changed);
 // A resumed run continues the recipe saved in its checkpoint, so that it is the run it
 // continues: a recipe flag of this command that disagrees with it is a usage error, never
-// silently ignored. `changed` lists the flags whose values differ from the saved ones.
+// silently ignored. `changed` lists the flags whose values differ from the saved ones
+// (train::changed_flags).
 void check_resumed_recipe(const TrainFlags& f, const std::vector<std::string>& changed);
 
 // --actions, or the model's default.
