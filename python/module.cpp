@@ -80,11 +80,12 @@ struct Model {
   std::optional<data::H36mDataset> dataset;  // the 6-gram's database
   zoo::PredictorOptions options;
   zoo::MadePredictor made;
-  // generate()'s predictor for a temperature or seed other than `options`' (made again when
-  // they change: MadePredictor keeps the model it reads out of reach).
+  // The predictor for a temperature, seed or feedback noise other than `options`' (made again
+  // when they change: MadePredictor keeps the model it reads out of reach).
   std::optional<zoo::MadePredictor> sampler;
   double sampler_temperature = 0.0;
   std::uint64_t sampler_seed = 0;
+  double sampler_feedback_noise = 0.0;
   // A network's predictor runs in the model's own activation buffers: with the GIL released,
   // two Python threads could otherwise call into one model at once.
   std::mutex mutex;
@@ -99,6 +100,37 @@ std::vector<Frames> predict_all(const zoo::MadePredictor& p, const std::vector<F
   std::vector<Frames> out;
   for (const Frames& o : observed) out.push_back(p.predict(o, n_future));
   return out;
+}
+
+// `x`'s predictor for these options: its own where they are the model's, else the sampler,
+// made again where they are not the last ones. The caller holds x.mutex.
+const zoo::MadePredictor& predictor_for(Model& x, double temperature, std::uint64_t seed,
+                                        double feedback_noise) {
+  if (temperature == x.options.gmm_temperature && seed == x.options.seed &&
+      feedback_noise == x.options.feedback_noise)
+    return x.made;
+  if (!x.sampler || x.sampler_temperature != temperature || x.sampler_seed != seed ||
+      x.sampler_feedback_noise != feedback_noise) {
+    zoo::PredictorOptions options = x.options;
+    options.seed = seed;
+    options.gmm_temperature = temperature;
+    options.feedback_noise = feedback_noise;
+    NullProgress quiet;
+    x.sampler = zoo::make_predictor(x.name, x.database(), options, quiet);
+    x.sampler_temperature = temperature;
+    x.sampler_seed = seed;
+    x.sampler_feedback_noise = feedback_noise;
+  }
+  return *x.sampler;
+}
+
+// feedback_noise as erd predict and generate take --feedback-noise: a std in [0, 10], and
+// only for a network that feeds its own frames back (docs/spec/long_synthesis.md 5).
+void check_feedback_noise(const Model& x, double feedback_noise) {
+  ERD_CHECK(feedback_noise >= 0.0 && feedback_noise <= 10.0, ErrorKind::kInvalidArgument,
+            "feedback_noise ", feedback_noise, ": expected a std in [0, 10]");
+  ERD_CHECK(feedback_noise == 0.0 || x.made.feeds_back, ErrorKind::kInvalidArgument,
+            "feedback_noise: only the ERD family feeds its own frames back, not ", x.name);
 }
 
 std::unique_ptr<Model> load_model(const std::string& name, const data::H36mDataset* dataset,
@@ -631,66 +663,69 @@ void bind_models(py::module_& m) {
       .def_property_readonly("trained_on", [](const Model& x) { return x.made.trained_on; })
       .def(
           "predict",
-          [](Model& x, const FloatArray& observed, Index n_future) {
+          [](Model& x, const FloatArray& observed, Index n_future, double feedback_noise) {
             const Frames o = to_frames(observed, "predict", "observed");
+            check_feedback_noise(x, feedback_noise);
             std::vector<Frames> out;
             {
               py::gil_scoped_release release;
               const std::lock_guard<std::mutex> lock(x.mutex);
-              out = predict_all(x.made, {o}, n_future);
+              out = predict_all(
+                  predictor_for(x, x.options.gmm_temperature, x.options.seed, feedback_noise), {o},
+                  n_future);
             }
             return from_frames(std::move(out.front()));
           },
-          "observed"_a, "n_future"_a = data::kFutureFrames,
+          "observed"_a, "n_future"_a = data::kFutureFrames, "feedback_noise"_a = 0.0,
           "observed [n, 99] raw exp maps at 25 fps -> [n_future, 99]; a GMM network decodes its "
-          "most probable component's mean.")
+          "most probable component's mean. feedback_noise > 0 (the ERD family, erd predict "
+          "--feedback-noise): the std of Gaussian noise, in the training's normalised units, "
+          "added to each predicted frame fed back as the next input, never to the frames "
+          "returned, drawn from the model's seed (load_model's).")
       .def(
           "predict_batch",
-          [](Model& x, const FloatArray& observed, Index n_future) {
+          [](Model& x, const FloatArray& observed, Index n_future, double feedback_noise) {
             const std::vector<Frames> o = to_frames_batch(observed, "predict_batch", "observed");
+            check_feedback_noise(x, feedback_noise);
             std::vector<Frames> out;
             {
               py::gil_scoped_release release;
               const std::lock_guard<std::mutex> lock(x.mutex);
-              out = predict_all(x.made, o, n_future);
+              out = predict_all(
+                  predictor_for(x, x.options.gmm_temperature, x.options.seed, feedback_noise), o,
+                  n_future);
             }
             return from_frames_batch(out);
           },
-          "observed"_a, "n_future"_a = data::kFutureFrames,
-          "[windows, n, 99] -> [windows, n_future, 99] (networks predict them together).")
+          "observed"_a, "n_future"_a = data::kFutureFrames, "feedback_noise"_a = 0.0,
+          "[windows, n, 99] -> [windows, n_future, 99] (networks predict them together); "
+          "feedback_noise as predict's, one stream of the seed per window.")
       .def(
           "generate",
           [](Model& x, const FloatArray& observed, Index n_frames, double temperature,
-             std::optional<std::uint64_t> seed) {
+             std::optional<std::uint64_t> seed, double feedback_noise) {
             const Frames o = to_frames(observed, "generate", "observed");
+            check_feedback_noise(x, feedback_noise);
             std::vector<Frames> out;
             {
               py::gil_scoped_release release;
               const std::lock_guard<std::mutex> lock(x.mutex);
-              const std::uint64_t s = seed.value_or(x.options.seed);
-              const zoo::MadePredictor* p = &x.made;
-              if (temperature != x.options.gmm_temperature || s != x.options.seed) {
-                if (!x.sampler || x.sampler_temperature != temperature || x.sampler_seed != s) {
-                  zoo::PredictorOptions options = x.options;
-                  options.seed = s;
-                  options.gmm_temperature = temperature;
-                  NullProgress quiet;
-                  x.sampler = zoo::make_predictor(x.name, x.database(), options, quiet);
-                  x.sampler_temperature = temperature;
-                  x.sampler_seed = s;
-                }
-                p = &*x.sampler;
-              }
-              out = predict_all(*p, {o}, n_frames);
+              out = predict_all(
+                  predictor_for(x, temperature, seed.value_or(x.options.seed), feedback_noise), {o},
+                  n_frames);
             }
             return from_frames(std::move(out.front()));
           },
           "observed"_a, "n_frames"_a, "temperature"_a = 1.0, "seed"_a = py::none(),
+          "feedback_noise"_a = 0.0,
           "A long continuation, sampled where the model samples: a GMM network draws from its "
           "mixture at `temperature` (0: its most probable mean), the CRBM its hidden units, "
-          "from `seed` (default: the model's); other models continue as predict does. Options "
-          "other than the model's own read its file again (up to a second for the networks); "
-          "the last ones are kept for the next call.");
+          "from `seed` (default: the model's); other models continue as predict does. "
+          "feedback_noise > 0 (the ERD family, erd generate --feedback-noise): the std of "
+          "Gaussian noise, in the training's normalised units, added to each frame fed back as "
+          "the next input, never to the frames returned, drawn from `seed` too. Options other "
+          "than the model's own read its file again (up to a second for the networks); the last "
+          "ones are kept for the next call.");
   m.def(
       "load_model",
       [](const std::filesystem::path& name, const data::H36mDataset* dataset, std::uint64_t seed) {

@@ -118,6 +118,43 @@ class Models(TempDirTest):
         batch = m.predict_batch(self.observed[None], 10)
         np.testing.assert_allclose(batch[0], p, atol=1e-5)  # a batched GEMM: float rounding
 
+    def test_feedback_noise_perturbs_only_the_frames_fed_back(self):
+        # docs/spec/long_synthesis.md 5: the noise goes on the inputs fed back, never on the
+        # frames returned, so the first frame, made from the prefix alone, does not change.
+        m = erd.load_model("models/erd.safetensors")
+        prefix = self.observed.copy()
+        p = m.predict(self.observed, 10)
+        np.testing.assert_array_equal(m.predict(self.observed, 10, feedback_noise=0.0), p)
+        g = m.generate(self.observed, 10, seed=3)
+        np.testing.assert_array_equal(m.generate(self.observed, 10, seed=3, feedback_noise=0.0), g)
+        a = m.generate(self.observed, 10, seed=3, feedback_noise=0.5)
+        np.testing.assert_array_equal(self.observed, prefix)
+        np.testing.assert_array_equal(a[0], g[0])
+        self.assertGreater(np.abs(a[1:] - g[1:]).max(), 0.0)
+        # Drawn from the seed: the same again for it, another for another.
+        np.testing.assert_array_equal(m.generate(self.observed, 10, seed=3, feedback_noise=0.5), a)
+        b = m.generate(self.observed, 10, seed=4, feedback_noise=0.5)
+        self.assertGreater(np.abs(b - a).max(), 0.0)
+        # predict draws from the model's seed (load_model's), one stream per window.
+        q = m.predict(self.observed, 10, feedback_noise=0.5)
+        np.testing.assert_array_equal(q[0], p[0])
+        self.assertGreater(np.abs(q[1:] - p[1:]).max(), 0.0)
+        np.testing.assert_array_equal(m.generate(self.observed, 10, seed=1, feedback_noise=0.5), q)
+        batch = m.predict_batch(self.observed[None], 10, feedback_noise=0.5)
+        np.testing.assert_array_equal(batch[0], q)
+        np.testing.assert_array_equal(m.predict(self.observed, 10), p)  # the model's own again
+
+    def test_feedback_noise_is_refused_as_the_cli_refuses_it(self):
+        mlp = erd.load_model("models/mlp.safetensors")
+        self.assertRaisesErd("invalid argument", "feedback_noise: only the ERD family feeds its "
+                             "own frames back, not models/mlp.safetensors", mlp.generate,
+                             self.observed, 10, feedback_noise=0.5)
+        np.testing.assert_array_equal(mlp.predict(self.observed, 10, feedback_noise=0.0),
+                                      mlp.predict(self.observed, 10))
+        m = erd.load_model("models/erd.safetensors")
+        self.assertRaisesErd("invalid argument", "feedback_noise -1: expected a std in [0, 10]",
+                             m.predict, self.observed, 10, feedback_noise=-1.0)
+
     def test_the_crbm_draws_from_its_seed(self):
         m = erd.load_model("models/crbm.safetensors", seed=3)
         self.assertTrue(m.stochastic)

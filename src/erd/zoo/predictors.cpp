@@ -291,7 +291,8 @@ MadePredictor make_predictor(std::string_view name, const data::H36mDataset* dat
             [loaded, inner_batch](std::span<const Frames> observed, Index n_future) {
               return inner_batch(observed, n_future);
             },
-            trained_actions(loaded->provenance, std::string(name))};
+            trained_actions(loaded->provenance, std::string(name)),
+            true};
   }
   throw Error(ErrorKind::kInvalidArgument, "unknown model \"" + std::string(name) + "\"");
 }

@@ -52,6 +52,9 @@ struct MadePredictor {
   // The actions it was trained on, where the file records them and they are not all 15
   // (empty otherwise): erd eval notes the evaluated actions it never saw.
   std::vector<std::string> trained_on = {};
+  // An ERD-family network: it feeds its own frames back, so PredictorOptions::feedback_noise
+  // applies to it (to nothing else).
+  bool feeds_back = false;
 };
 // The actions of a model file's erd.provenance ("actions"), empty when it records none or
 // all 15; `source` names the file in errors.
