@@ -141,7 +141,7 @@ TEST(VideoHoldoutLog, ARowThatIsNotOneIsAParseError) {
   }
 }
 
-TEST(VideoRunLoop, LogsChecksValidatesAndResumesAfterAKill) {
+TEST(VideoValidation, LogsChecksValidatesAndResumesAfterAKill) {
   erd::testing::TempDir tmp;
   VideoScoredClips scored;
   scored.test.emplace();
@@ -201,7 +201,7 @@ TEST(VideoRunLoop, LogsChecksValidatesAndResumesAfterAKill) {
             (std::vector<std::string>{"holdout 2", "best.safetensors#2", "step 3"}));
 }
 
-TEST(VideoRunLoop, AResumedRunAtItsValidatedCheckpointDoesNotValidateAgain) {
+TEST(VideoValidation, AResumedRunAtItsValidatedCheckpointDoesNotValidateAgain) {
   HeldOutOnly h;
   h.run(0, 2, std::nullopt);
   EXPECT_FALSE(std::filesystem::exists(h.tmp.path() / "test.csv"));
@@ -214,7 +214,7 @@ TEST(VideoRunLoop, AResumedRunAtItsValidatedCheckpointDoesNotValidateAgain) {
 
 // Asked for 3 iterations (validated at 2 and at its end, 3), killed before the row of 3: the
 // run resumed to 5 validates 3 again before its first step, though 3 is no multiple of 2.
-TEST(VideoRunLoop, AResumedRunWhoseEndWasAValidationPointValidatesItAgain) {
+TEST(VideoValidation, AResumedRunWhoseEndWasAValidationPointValidatesItAgain) {
   HeldOutOnly h;
   h.run(0, 3, std::nullopt);
   h.keep_the_row_of_2();
