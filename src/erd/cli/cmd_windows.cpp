@@ -7,60 +7,8 @@
 #include "erd/eval/recorded_predictions.h"
 #include "erd/io/atomic_file.h"
 #include "erd/io/npy.h"
-#include "erd/io/table.h"
 
 namespace erd::cli {
-namespace {
-
-std::string listing_csv(const std::vector<eval::WindowListing>& windows,
-                        const std::vector<std::string>& provenance) {
-  io::Table t;
-  t.header = {"action", "window", "subaction", "first_observed", "first_predicted"};
-  for (const auto& w : windows) {
-    t.rows.push_back({w.action, std::to_string(w.window), std::to_string(w.subaction),
-                      std::to_string(w.first_observed), std::to_string(w.first_predicted)});
-  }
-  std::string out;
-  for (const auto& line : provenance) out += "# " + line + "\n";
-  return out + io::to_csv(t);
-}
-
-std::string listing_json(const eval::TestSet& test, const std::vector<eval::WindowListing>& windows,
-                         Index observe, const std::vector<std::string>& provenance) {
-  std::string out = "{\n  \"provenance\": [";
-  for (std::size_t i = 0; i < provenance.size(); ++i)
-    out += (i ? ", " : "") + io::json_string(provenance[i]);
-  out +=
-      "],\n  \"protocol\": " + io::json_string(eval::window_protocol_name(test.protocol.windows)) +
-      ",\n  \"stride\": " + std::to_string(test.protocol.stride) +
-      ",\n  \"fps\": 25,\n  \"observed_frames\": " + std::to_string(observe) +
-      ",\n  \"predicted_frames\": " + std::to_string(data::kFutureFrames) + ",\n  \"actions\": [";
-  for (std::size_t a = 0; a < test.actions.size(); ++a) {
-    const auto& ta = test.actions[a];
-    out += std::string(a ? "," : "") + "\n    {\"action\": " + io::json_string(ta.action);
-    if (!ta.testable()) {
-      out += ", \"missing\": [";
-      for (std::size_t m = 0; m < ta.missing.size(); ++m)
-        out += (m ? ", " : "") + io::json_string(ta.missing[m]);
-      out += "]}";
-      continue;
-    }
-    out += ", \"windows\": [";
-    bool first = true;
-    for (const auto& w : windows) {
-      if (w.action != ta.action) continue;
-      out += std::string(first ? "" : ", ") + "{\"subaction\": " + std::to_string(w.subaction) +
-             ", \"first_observed\": " + std::to_string(w.first_observed) +
-             ", \"first_predicted\": " + std::to_string(w.first_predicted) + "}";
-      first = false;
-    }
-    out += "]}";
-  }
-  return out + "\n  ]\n}\n";
-}
-
-}  // namespace
-
 CLI::App* add_windows(CLI::App& app, WindowsFlags& flags) {
   CLI::App* cmd = app.add_subcommand(
       "windows",
@@ -114,8 +62,8 @@ int run_windows(const WindowsFlags& flags, bool quiet) {
     }
   }
   const auto render = [&](const std::vector<std::string>& prov) {
-    return flags.format == "csv" ? listing_csv(windows, prov)
-                                 : listing_json(test, windows, flags.observe, prov);
+    return flags.format == "csv" ? eval::listing_csv(windows, prov)
+                                 : eval::listing_json(test, windows, flags.observe, prov);
   };
   std::cout << render({}) << std::flush;
   if (flags.out) io::write_file_atomic(*flags.out, render(provenance(data_dir.string())));

@@ -11,6 +11,8 @@
 #include "erd/core/error.h"
 #include "erd/data/h36m.h"
 #include "erd/eval/mpjpe.h"
+#include "erd/io/json.h"
+#include "erd/io/table.h"
 #include "erd/kinematics/forward_kinematics.h"
 
 namespace erd::eval {
@@ -67,6 +69,57 @@ std::vector<WindowListing> list_windows(const TestSet& test, Index observe) {
     }
   }
   return out;
+}
+
+std::string listing_csv(const std::vector<WindowListing>& windows,
+                        const std::vector<std::string>& provenance) {
+  io::Table t;
+  t.header = {"action", "window", "subaction", "first_observed", "first_predicted"};
+  for (const auto& w : windows) {
+    t.rows.push_back({w.action, std::to_string(w.window), std::to_string(w.subaction),
+                      std::to_string(w.first_observed), std::to_string(w.first_predicted)});
+  }
+  std::string out;
+  for (const auto& line : provenance) out += "# " + line + "\n";
+  return out + io::to_csv(t);
+}
+
+std::string listing_json(const TestSet& test, const std::vector<WindowListing>& windows,
+                         Index observe, const std::vector<std::string>& provenance) {
+  using io::JsonValue;
+  auto strings = [](const std::vector<std::string>& v) {
+    JsonValue::Array out;
+    for (const auto& x : v) out.push_back(JsonValue::string(x));
+    return JsonValue::array(std::move(out));
+  };
+  JsonValue::Array actions;
+  for (const auto& ta : test.actions) {
+    JsonValue::Object a{{"action", JsonValue::string(ta.action)}};
+    if (!ta.testable()) {
+      a.emplace_back("missing", strings(ta.missing));
+    } else {
+      JsonValue::Array listed;
+      for (const auto& w : windows) {
+        if (w.action != ta.action) continue;
+        listed.push_back(
+            JsonValue::object({{"subaction", JsonValue::integer(w.subaction)},
+                               {"first_observed", JsonValue::integer(w.first_observed)},
+                               {"first_predicted", JsonValue::integer(w.first_predicted)}}));
+      }
+      a.emplace_back("windows", JsonValue::array(std::move(listed)));
+    }
+    actions.push_back(JsonValue::object(std::move(a)));
+  }
+  const JsonValue doc = JsonValue::object(
+      {{"provenance", strings(provenance)},
+       {"protocol", JsonValue::string(window_protocol_name(test.protocol.windows))},
+       {"stride", JsonValue::integer(test.protocol.stride)},
+       {"fps", JsonValue::integer(25)},
+       {"observed_frames", JsonValue::integer(observe)},
+       {"predicted_frames", JsonValue::integer(data::kFutureFrames)},
+       {"actions", JsonValue::array(std::move(actions), JsonValue::Layout::kLines)}},
+      JsonValue::Layout::kLines);
+  return io::to_json(doc, io::JsonStyle::kReadable) + "\n";
 }
 
 std::vector<io::NpzMember> prefix_arrays(const TestSet& test, Index observe) {

@@ -53,6 +53,13 @@ struct WindowListing {
 // Every window of the testable actions of `test`; observe >= 1. kInvalidArgument when a
 // window has fewer than `observe` frames before its first predicted one.
 std::vector<WindowListing> list_windows(const TestSet& test, Index observe);
+// The listing as erd windows writes it (docs/cli.md, "erd windows"): CSV (one row per window,
+// after `provenance` as "# " lines), or one JSON document with the protocol, the frame counts
+// and each action's windows (an untestable action named with what it misses instead).
+std::string listing_csv(const std::vector<WindowListing>& windows,
+                        const std::vector<std::string>& provenance);
+std::string listing_json(const TestSet& test, const std::vector<WindowListing>& windows,
+                         Index observe, const std::vector<std::string>& provenance);
 // The observed frames of every window, one float32 array per testable action (the layout
 // above).
 std::vector<io::NpzMember> prefix_arrays(const TestSet& test, Index observe);
