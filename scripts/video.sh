@@ -10,8 +10,8 @@
 # Every run lives in runs/NAME and is skipped once runs/NAME/done exists; a stopped run
 # resumes from its checkpoint. Two runs go side by side, one thread each (about 2.5 h for
 # each ERD run and 1 h for the PF alone on this 2-core machine; about 15 h from nothing).
-# What ships follows video_recipe.md ("What ships"): the labeller and the PF, in F16 when F16
-# leaves their held-out subject-9 scores unchanged.
+# What ships follows video_recipe.md ("What ships"): the PF, and the labeller in F16 only when
+# F16 leaves its held-out subject-9 scores unchanged.
 # writes: results/video_label.{md,csv} results/video_forecast.{md,csv} results/video_label_small.{md,csv}
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -58,33 +58,31 @@ run label-v2-random --task label --init random --freeze-encoder 0 "${erd_recipe[
   --encoder-lr-scale 1 &
 wait
 
-# 2. F16 copies of what ships, kept only where F16 leaves subject 9's scores unchanged.
-ship() {  # checkpoint, model file, pf or erd
-  "$erd" -q export --half --model "$1" --out "$2.tmp"
-  local a b
-  if [ "$3" = pf ]; then
-    a=$("$erd" --threads 2 -q video-eval --subject 9 "${R[@]}" --model "$1" | grep '^|')
-    b=$("$erd" --threads 2 -q video-eval --subject 9 "${R[@]}" --model "$2.tmp" | grep '^|')
-  else
-    a=$("$erd" --threads 2 -q video-eval --subject 9 "${R[@]}" --model "$pf" --erd "$1" | grep '^|')
-    b=$("$erd" --threads 2 -q video-eval --subject 9 "${R[@]}" --model "$pf" --erd "$2.tmp" | grep '^|')
-  fi
-  if [ "$a" = "$b" ]; then mv "$2.tmp" "$2"; else rm "$2.tmp"; cp "$1" "$2"; fi
-}
-# Once: the labeller's file is written last.
-if [ ! -f models/video-label-v2.safetensors ]; then
-  ship "$pf" models/pf-v2.safetensors pf
-  ship runs/label-v2/best.safetensors models/video-label-v2.safetensors erd
+# 2. What ships (video_recipe.md, "What ships"): the PF as the F32 copy of run 1 (F16 changes
+# subject 9's tables: session 35), and the labeller in F16 only where F16 leaves its subject-9
+# tables unchanged, else not at all (models/ has no room for its 53 MB of F32; F16 changes them,
+# so it is scored from runs/).
+pf_file=models/pf-v2.safetensors
+[ -f "$pf_file" ] || cp "$pf" "$pf_file"
+label_file=models/video-label-v2.safetensors
+if [ ! -f "$label_file" ]; then
+  "$erd" -q export --half --model runs/label-v2/best.safetensors --out "$label_file.tmp"
+  a=$("$erd" --threads 2 -q video-eval --subject 9 "${R[@]}" --model "$pf" \
+    --erd runs/label-v2/best.safetensors | grep '^|')
+  b=$("$erd" --threads 2 -q video-eval --subject 9 "${R[@]}" --model "$pf" \
+    --erd "$label_file.tmp" | grep '^|')
+  if [ "$a" = "$b" ]; then mv "$label_file.tmp" "$label_file"; else rm "$label_file.tmp"; fi
 fi
+[ -f "$label_file" ] || label_file=runs/label-v2/best.safetensors
 cp runs/label-v2/log.csv models/video-label-v2.log.csv
 cp runs/label-v2/holdout.csv models/video-label-v2.holdout.csv
 
 # 3. Subject 5, once per task.
 eval=(--subject 5 --viterbi-lambda 0.02 --results results "${R[@]}")
-"$erd" --threads 2 video-eval --task label --model models/pf-v2.safetensors "${eval[@]}" \
-  --erd models/video-label-v2.safetensors,runs/label-v2-noctx/best.safetensors \
+"$erd" --threads 2 video-eval --task label --model "$pf_file" "${eval[@]}" \
+  --erd "$label_file",runs/label-v2-noctx/best.safetensors \
   --erd-names "ERD,ERD-no-context" --name video_label --confusions docs/images/video_confusions.png
-"$erd" --threads 2 video-eval --task forecast --model models/pf-v2.safetensors "${eval[@]}" \
+"$erd" --threads 2 video-eval --task forecast --model "$pf_file" "${eval[@]}" \
   --erd runs/forecast-v2/best.safetensors,runs/forecast-v2-noctx/best.safetensors \
   --erd-names "ERD,ERD-no-context" --name video_forecast --forecasts docs/images/video_forecast_frames.png
 "$erd" --threads 2 video-eval --task label --model runs/pf-v2-small/best.safetensors "${eval[@]}" \
