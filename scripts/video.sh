@@ -74,8 +74,6 @@ if [ ! -f "$label_file" ]; then
   if [ "$a" = "$b" ]; then mv "$label_file.tmp" "$label_file"; else rm "$label_file.tmp"; fi
 fi
 [ -f "$label_file" ] || label_file=runs/label-v2/best.safetensors
-cp runs/label-v2/log.csv models/video-label-v2.log.csv
-cp runs/label-v2/holdout.csv models/video-label-v2.holdout.csv
 
 # 3. Subject 5, once per task.
 eval=(--subject 5 --viterbi-lambda 0.02 --results results "${R[@]}")
