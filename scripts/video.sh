@@ -87,7 +87,7 @@ eval=(--subject 5 --viterbi-lambda 0.02 --results results "${R[@]}")
   --erd runs/label-v2-small/best.safetensors --erd-names "ERD-170-videos" --name video_label_small
 
 # 4. The figures.
-for joints in all "lower limbs"; do
+for joints in all "lower limbs" head shoulders elbows wrists hips knees ankles; do
   tag=${joints// /_}
   "$erd" -q plot --pck results/video_label.csv --joints "$joints" \
     --methods PF,VITERBI,ERD,ERD-no-context,Oracle --title "Labelling (Figure 4), $joints" \
