@@ -44,9 +44,12 @@ if [ "${ERD_SKIP_GENERATE:-0}" != 1 ]; then
       --seed 1 --actions walking,eating,smoking --seconds "$seconds" > /dev/null
   done
 fi
+# Speed against time: every model of the full 60 s report, else the networks' one.
+speed=results/generate_60s.speed.csv
+[ -f "$speed" ] || speed=results/generate_60s_networks.speed.csv
 for action in walking eating smoking; do
-  [ -f results/generate_60s.speed.csv ] || break
-  "$erd" -q plot --speed results/generate_60s.speed.csv --action "$action" \
+  [ -f "$speed" ] || break
+  "$erd" -q plot --speed "$speed" --action "$action" --width 1000 \
     --out "docs/images/generate_speed_$action.png"
 done
 body() {

@@ -52,6 +52,31 @@ TEST(Plot, ImageDrawsEachSeriesInItsColourWhereItsValuesAre) {
   EXPECT_TRUE(found);
 }
 
+// legend_right: the legend's sample lines lie right of the axes' frame, where no curve is.
+TEST(Plot, ALegendOnTheRightLeavesTheAxesToTheCurves) {
+  LinePlot p = two_lines();
+  p.legend_right = true;
+  const io::Image img = plot_image(p, 600, 400);
+  const io::Rgb blue{31, 119, 180};
+  // The frame's right edge: the rightmost column black over 150 rows (taller than any glyph).
+  Index frame = -1;
+  for (Index x = img.width() - 1; x >= 0 && frame < 0; --x) {
+    bool line = true;
+    for (Index y = 100; y < 250; ++y) {
+      const io::Rgb c = img.at(x, y);
+      line = line && c.r < 200 && c.g < 200 && c.b < 200;  // the 1 px frame, antialiased
+    }
+    if (line) frame = x;
+  }
+  ASSERT_GT(frame, 0);
+  bool legend_outside = false;
+  for (Index x = frame + 1; x < img.width(); ++x)
+    for (Index y = 0; y < img.height(); ++y) legend_outside |= img.at(x, y) == blue;
+  EXPECT_TRUE(legend_outside) << "the first series' legend line, right of x = " << frame;
+  const std::string svg = plot_svg(p, 600, 400);
+  EXPECT_NE(svg.find("flat &amp; low"), std::string::npos);
+}
+
 TEST(Plot, RejectsWhatCannotBeDrawn) {
   LinePlot bad{"t", "x", "y", {{"s", {1, 2}, {1}, false}}, false};
   EXPECT_TRUE(testing::throws_error([&] { plot_svg(bad); }, ErrorKind::kInvalidArgument,

@@ -160,6 +160,16 @@ render::LinePlot pck_plot(const PlotFlags& f) {
 // Speed against time of an `erd generate --report` NAME.speed.csv (time_s, then one column
 // "MODEL ACTION" per model and action): the curves of one action, with the bounds of a live
 // synthesis (0.5 and 1.5 times the real motion's speed) dashed.
+// A report names a model "erd (models/erd.safetensors)": the file's stem alone tells the
+// curves apart (two MLP files share the name mlp) and leaves the axes their width.
+std::string curve_name(const std::string& label) {
+  const auto open = label.find(" (");
+  if (open == std::string::npos || label.back() != ')') return label;
+  const std::string inside = label.substr(open + 2, label.size() - open - 3);
+  if (!inside.ends_with(".safetensors")) return label;
+  return std::filesystem::path(inside).stem().string();
+}
+
 render::LinePlot speed_plot(const PlotFlags& f) {
   const io::Table t = read_csv(f.speed);
   const Index time_col = column_of(t, "time_s", f.speed);
@@ -174,20 +184,31 @@ render::LinePlot speed_plot(const PlotFlags& f) {
                      "mean joint speed / real motion's",
                      {},
                      false};
+  p.legend_right = true;  // the curves fill the plot
   std::vector<double> time;
   for (const auto& row : t.rows) {
     time.push_back(cell_number(row[static_cast<std::size_t>(time_col)], f.speed, "time_s"));
   }
   for (std::size_t k = 0; k < t.header.size(); ++k) {
     if (static_cast<Index>(k) == time_col || action_of(t.header[k]) != action) continue;
-    render::PlotSeries s{t.header[k].substr(0, t.header[k].rfind(' ')), time, {}};
+    render::PlotSeries s{curve_name(t.header[k].substr(0, t.header[k].rfind(' '))), time, {}};
     for (const auto& row : t.rows) s.y.push_back(cell_number(row[k], f.speed, t.header[k]));
     p.series.push_back(std::move(s));
   }
   ERD_CHECK(!p.series.empty(), ErrorKind::kInvalidArgument, f.speed, ": no curve of ", action);
+  // The bounds span this action's curves, not the file's rows (other actions' real motion
+  // runs longer).
+  double first = std::numeric_limits<double>::infinity(), last = -first;
+  for (const render::PlotSeries& c : p.series) {
+    for (std::size_t i = 0; i < c.x.size(); ++i) {
+      if (!std::isfinite(c.y[i])) continue;
+      first = std::min(first, c.x[i]);
+      last = std::max(last, c.x[i]);
+    }
+  }
   for (const double bound : {0.5, 1.5}) {
     p.series.push_back(
-        {"bound " + io::format_fixed(bound, 1), {time.front(), time.back()}, {bound, bound}, true});
+        {"bound " + io::format_fixed(bound, 1), {first, last}, {bound, bound}, true});
   }
   return p;
 }

@@ -103,8 +103,10 @@ CLI::App* add_render(CLI::App& app, RenderFlags& f) {
   cmd->add_option("--every", f.every, "Frames (25 fps) between tiles")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  cmd->add_option("--count", f.count, "Tiles per row")
-      ->check(CLI::Range(1, 100))
+  cmd->add_option("--count", f.count,
+                  "Tiles per row; a GIF or MP4 plays them as frames (up to 3000: 2 min at 25 "
+                  "fps), a PNG holds at most 100")
+      ->check(CLI::Range(1, 3000))
       ->capture_default_str();
   cmd->add_option("--size", f.size, "Tile width in pixels (height is 1.25x)")
       ->check(CLI::Range(32, 2000))
@@ -174,8 +176,13 @@ int run_render(const RenderFlags& f, bool quiet) {
   // A PNG is a sheet (rows of tiles); a GIF plays the tiles as frames, the rows side by side.
   const bool mp4 = f.out.ends_with(".mp4");
   const bool gif = f.out.ends_with(".gif") || mp4;  // both play the tiles as frames
-  io::Image sheet(tile_w * f.count, tile_h * static_cast<Index>(rows.size()));
-  std::vector<io::Image> frames(static_cast<std::size_t>(f.count),
+  ERD_CHECK(gif || f.count <= 100, ErrorKind::kInvalidArgument, "render --count ", f.count,
+            ": a PNG sheet holds at most 100 tiles a row (a .gif or .mp4 --out plays more)");
+  // Only the output's own images: 1500 frames of a minute's animation need no sheet, nor a
+  // sheet its frames.
+  io::Image sheet =
+      gif ? io::Image(1, 1) : io::Image(tile_w * f.count, tile_h * static_cast<Index>(rows.size()));
+  std::vector<io::Image> frames(gif ? static_cast<std::size_t>(f.count) : 0,
                                 io::Image(tile_w * static_cast<Index>(rows.size()), tile_h));
   // Side by side (GIF, MP4), each label must fit its own column: the 2x font when every
   // label fits, else the 1x font, a label cut to its column if even that is too wide.

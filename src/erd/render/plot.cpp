@@ -63,6 +63,16 @@ std::string tick_label(double v, bool log_axis) {
   return buf;
 }
 
+Index legend_chars(const LinePlot& plot) {
+  std::size_t n = 0;
+  for (const PlotSeries& s : plot.series) n = std::max(n, s.name.size());
+  return static_cast<Index>(n);
+}
+
+// The legend's width in the PNG (its 2x font, the sample line and the gaps); the SVG's 13 px
+// text is narrower, so the same room fits both.
+Index legend_width(const LinePlot& plot) { return 60 + legend_chars(plot) * kCellWidth * 2; }
+
 Layout layout(const LinePlot& plot, Index width, Index height) {
   Layout l;
   l.log_y = plot.log_y;
@@ -100,16 +110,10 @@ Layout layout(const LinePlot& plot, Index width, Index height) {
   for (double t : l.y_ticks)
     label_width = std::max(label_width, text_width(tick_label(t, l.log_y)));
   l.left = 2 * label_width + 24;
-  l.right = width - 40;
+  l.right = width - 40 - (plot.legend_right ? legend_width(plot) : 0);
   l.top = 64;
   l.bottom = height - 60;
   return l;
-}
-
-Index legend_chars(const LinePlot& plot) {
-  std::size_t n = 0;
-  for (const PlotSeries& s : plot.series) n = std::max(n, s.name.size());
-  return static_cast<Index>(n);
 }
 
 std::string svg_escape(const std::string& s) {
@@ -191,7 +195,8 @@ std::string plot_svg(const LinePlot& plot, Index width, Index height) {
     flush();
     const auto n = static_cast<Index>(plot.series.size()), row = static_cast<Index>(k);
     const Index ly = plot.legend_below ? l.bottom - 10 - (n - 1 - row) * 18 : l.top + 18 + row * 18;
-    const Index lx = l.right - 50 - 8 * legend_chars(plot);  // ~8 px a character at 13 px
+    const Index lx =
+        plot.legend_right ? l.right + 20 : l.right - 50 - 8 * legend_chars(plot);  // ~8 px a char
     out += "<line x1=\"" + std::to_string(lx) + "\" y1=\"" + std::to_string(ly - 4) + "\" x2=\"" +
            std::to_string(lx + 30) + "\" y2=\"" + std::to_string(ly - 4) + "\" stroke=\"" + color +
            "\" stroke-width=\"2\"" + (s.dashed ? " stroke-dasharray=\"8,6\"" : "") + "/>\n";
@@ -243,7 +248,7 @@ io::Image plot_image(const LinePlot& plot, Index width, Index height) {
     }
     const auto n = static_cast<Index>(plot.series.size()), row = static_cast<Index>(k);
     const Index ly = plot.legend_below ? l.bottom - 14 - (n - row) * 22 : l.top + 14 + row * 22;
-    const Index lx = l.right - 60 - legend_chars(plot) * kCellWidth * 2;
+    const Index lx = plot.legend_right ? l.right + 20 : l.right - legend_width(plot);
     phase = 0.0;
     draw_line(img, lx, ly + 7, lx + 40, ly + 7, c, 3, s.dashed, phase);
     draw_text(img, lx + 50, ly, s.name, black, 2);

@@ -28,6 +28,9 @@ struct LinePlot {
   std::vector<PlotSeries> series;
   bool log_y = false;         // training losses span decades
   bool legend_below = false;  // the legend at the lower right (curves that rise, as PCK's)
+  // The legend right of the axes, outside them (many curves that fill the plot, as speed over
+  // a long synthesis); the axes narrow to make room.
+  bool legend_right = false;
 };
 
 // Both throw kInvalidArgument for a plot with no finite point, mismatched x/y lengths, or a
