@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -219,6 +221,27 @@ TEST(Cli, PlotDrawsResultsAndTrainingLogs) {
   r = run("-q plot --results " + results.string() + " --out x.gif");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("expected a .svg or .png file"), std::string::npos) << r.err;
+}
+
+// An animation may be a minute long; a PNG sheet of that many tiles is refused by name.
+TEST(Cli, RenderPlaysLongMotionAsAnAnimationButRefusesItAsASheet) {
+  erd::testing::TempDir tmp;
+  const auto motion = tmp.path() / "still.txt";
+  {
+    std::ofstream out(motion);
+    for (int t = 0; t < 300; ++t) {
+      for (int k = 0; k < 99; ++k) out << (k ? ",0" : "0");
+      out << "\n";
+    }
+  }
+  const std::string common =
+      "-q render --motion " + motion.string() + " --fps 25 --every 1 --count 150 --size 40";
+  CliRun r = run(common + " --out " + (tmp.path() / "a.png").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--count 150: a PNG sheet holds at most 100"), std::string::npos) << r.err;
+  r = run(common + " --out " + (tmp.path() / "a.gif").string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_GT(std::filesystem::file_size(tmp.path() / "a.gif"), 0u);
 }
 
 TEST(Cli, RenderDrawsTheTruthAndEachModelOnRealData) {
