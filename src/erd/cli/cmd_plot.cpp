@@ -112,6 +112,8 @@ render::LinePlot log_plot(const PlotFlags& f) {
     p.x_label = t.header[0];
     p.y_label = validation ? "Euler-angle error at " + column + " ms (rad)" : column;
     p.log_y = !validation && column == "loss";
+    // A score that rises (a held-out PCK) leaves the upper right to its curves.
+    p.legend_below = column.find("pck") != std::string::npos;
     p.title =
         f.title.empty() ? (validation ? "validation, " + action : "training " + column) : f.title;
     p.series.push_back(std::move(s));
