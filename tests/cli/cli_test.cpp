@@ -47,6 +47,19 @@ TEST(Cli, EvalPrintsOneCsvRowPerModelAndAction) {
   EXPECT_TRUE(r.err.empty()) << "--quiet: " << r.err;
 }
 
+// Noise on the frames fed back applies to the networks that feed theirs back; a baseline in
+// the same list runs without it, and its results say so.
+TEST(Cli, EvalNotesTheModelsThatFeedbackNoiseDoesNotReach) {
+  TinyData data;
+  const CliRun r = run("eval " + data.flag() +
+                       " --model zero-velocity --actions walking --feedback-noise 0.1 --format md");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("zero-velocity does not feed its own frames back: scored without "
+                       "--feedback-noise"),
+            std::string::npos)
+      << r.out;
+}
+
 // A video network given where a motion model is expected is named as such, not misread.
 TEST(Cli, AVideoModelIsRefusedAsAMotionModelWithWhatItIs) {
   TinyData data;

@@ -253,6 +253,11 @@ int run_eval(const EvalFlags& flags, bool quiet) {
       zoo::MadePredictor made =
           zoo::make_predictor(name, dataset ? &*dataset : nullptr, flags.predictor, progress);
       for (const auto& note : made.notes) add_note(note);
+      // erd eval scores a list of models, so noise meant for the networks that feed their
+      // frames back is not an error for the rest, but their results say they ran without it.
+      if (flags.predictor.feedback_noise > 0.0 && !made.feeds_back)
+        add_note(made.label +
+                 " does not feed its own frames back: scored without --feedback-noise");
       if (!made.stochastic || flags.seeds <= 1) {
         const std::string label = made.label;
         const std::string published_as = made.published_as;
