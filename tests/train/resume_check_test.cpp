@@ -38,6 +38,18 @@ TEST(ResumeCheck, AMismatchNamesTheFileTheFlagAndBothValues) {
             "--resume: c.safetensors was trained with --holdout-subject 9, the flags ask for 6");
 }
 
+TEST(ResumeCheck, AFileWithoutTrainingStateIsRefusedByName) {
+  EXPECT_NO_THROW(check_resumable(true, "runs/erd/checkpoint.safetensors"));
+  try {
+    check_resumable(false, "models/erd.safetensors");
+    ADD_FAILURE() << "a final model resumed";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInvalidArgument);
+    EXPECT_STREQ(e.what(),
+                 "models/erd.safetensors holds no training state (a final model?), cannot resume");
+  }
+}
+
 TEST(ResumeCheck, AMatchPasses) {
   PoseTrainConfig recorded;
   recorded.holdout_subject = 9;

@@ -240,8 +240,7 @@ int run_pf(const VideoTrainFlags& f, const std::filesystem::path& out, bool quie
   std::optional<long long> resumed_end;
   if (f.resume) {
     resumed = train::load_pose_model(file);
-    ERD_CHECK(resumed->train_config.has_value(), ErrorKind::kInvalidArgument, file.string(),
-              " holds no training state (a final model?), cannot resume");
+    train::check_resumable(resumed->train_config.has_value(), file);
     train::check_resumed_rendering(resumed->provenance, f.render, file);
     const train::PoseTrainConfig& r = *resumed->train_config;
     train::check_kept_flags(train::kept_flags(r, tc), file);
@@ -304,8 +303,7 @@ int run_erd(const VideoTrainFlags& f, const std::filesystem::path& out, bool qui
   std::optional<long long> resumed_end;
   if (f.resume) {
     resumed = train::load_video_erd(file);
-    ERD_CHECK(resumed->train_config.has_value(), ErrorKind::kInvalidArgument, file.string(),
-              " holds no training state (a final model?), cannot resume");
+    train::check_resumable(resumed->train_config.has_value(), file);
     train::check_resumed_rendering(resumed->provenance, f.render, file);
     const train::VideoErdTrainConfig& r = *resumed->train_config;
     models::VideoErdConfig asked;  // the network is the file's; these must be its own

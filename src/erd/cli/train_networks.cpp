@@ -327,8 +327,7 @@ int run_network_train(const TrainFlags& f, bool quiet) {
   if (f.resume) {
     resumed = train::load_model(checkpoint);
     model = std::move(resumed->model);
-    ERD_CHECK(resumed->train_state.has_value(), ErrorKind::kInvalidArgument, checkpoint.string(),
-              " holds no training state (a final model?), cannot resume");
+    train::check_resumable(resumed->train_state.has_value(), checkpoint);
     const train::TrainConfig asked = tc;
     tc = *resumed->train_config;
     tc.iterations = f.iterations;  // a resumed run may be extended
@@ -401,8 +400,7 @@ int run_mlp_train(const TrainFlags& f, bool quiet) {
   std::optional<train::MlpFile> resumed;
   if (f.resume) {
     resumed = train::load_mlp(file);
-    ERD_CHECK(resumed->train_config.has_value(), ErrorKind::kInvalidArgument, file.string(),
-              " holds no training state (a final model?), cannot resume");
+    train::check_resumable(resumed->train_config.has_value(), file);
     const train::MlpTrainConfig& saved = *resumed->train_config;
     std::vector<std::string> changed = train::changed_flags(train::kept_flags(saved, tc));
     for (auto& n : train::changed_flags(train::kept_flags(resumed->model().config(), mc)))

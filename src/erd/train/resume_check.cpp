@@ -119,6 +119,11 @@ std::vector<std::string> changed_flags(const std::vector<KeptFlag>& kept) {
   return changed;
 }
 
+void check_resumable(bool has_train_state, const std::filesystem::path& file) {
+  ERD_CHECK(has_train_state, ErrorKind::kInvalidArgument, file.string(),
+            " holds no training state (a final model?), cannot resume");
+}
+
 void check_kept_flags(const std::vector<KeptFlag>& kept, const std::filesystem::path& file) {
   for (const KeptFlag& k : kept)
     ERD_CHECK(k.same, ErrorKind::kInvalidArgument, "--resume: ", file.string(),

@@ -74,6 +74,10 @@ std::vector<KeptFlag> kept_flags(const VideoErdTrainConfig& recorded,
                                  const VideoErdTrainConfig& asked,
                                  const models::VideoErdConfig& asked_model);
 
+// kInvalidArgument unless the file to resume holds its training state (a final model file,
+// written by erd export or as best.safetensors, holds parameters only).
+void check_resumable(bool has_train_state, const std::filesystem::path& file);
+
 // The flags of `kept` whose values differ, in its order.
 std::vector<std::string> changed_flags(const std::vector<KeptFlag>& kept);
 // kInvalidArgument on the first flag of `kept` whose values differ: "--resume: FILE was
