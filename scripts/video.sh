@@ -65,13 +65,19 @@ wait
 pf_file=models/pf-v2.safetensors
 [ -f "$pf_file" ] || cp "$pf" "$pf_file"
 label_file=models/video-label-v2.safetensors
-if [ ! -f "$label_file" ]; then
+# (runs/label-v2/f16-differs records a failed check, so that a rerun does not repeat it.)
+if [ ! -f "$label_file" ] && [ ! -f runs/label-v2/f16-differs ]; then
   "$erd" -q export --half --model runs/label-v2/best.safetensors --out "$label_file.tmp"
   a=$("$erd" --threads 2 -q video-eval --subject 9 "${R[@]}" --model "$pf" \
     --erd runs/label-v2/best.safetensors | grep '^|')
   b=$("$erd" --threads 2 -q video-eval --subject 9 "${R[@]}" --model "$pf" \
     --erd "$label_file.tmp" | grep '^|')
-  if [ "$a" = "$b" ]; then mv "$label_file.tmp" "$label_file"; else rm "$label_file.tmp"; fi
+  if [ "$a" = "$b" ]; then
+    mv "$label_file.tmp" "$label_file"
+  else
+    rm "$label_file.tmp"
+    touch runs/label-v2/f16-differs
+  fi
 fi
 [ -f "$label_file" ] || label_file=runs/label-v2/best.safetensors
 
