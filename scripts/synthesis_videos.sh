@@ -14,7 +14,8 @@ cd "$root"
 [ "${ERD_SKIP_BUILD:-0}" = 1 ] || { bash scripts/setup.sh; bash scripts/build.sh; }
 erd="${ERD:-build/erd}"
 model="${MODEL:-models/erd.safetensors}"
-data="${ERD_DATA:-../shared/data/h3.6m/dataset}"
+# The folder erd itself reads ($ERD_DATA, else its default), as erd info names it.
+data=$("$erd" -q info | sed -n 's/^data: //p' | head -n 1)
 name=$(basename "$model" .safetensors)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
