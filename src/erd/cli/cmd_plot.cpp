@@ -159,9 +159,6 @@ render::LinePlot pck_plot(const PlotFlags& f) {
   return p;
 }
 
-// Speed against time of an `erd generate --report` NAME.speed.csv (time_s, then one column
-// "MODEL ACTION" per model and action): the curves of one action, with the bounds of a live
-// synthesis (0.5 and 1.5 times the real motion's speed) dashed.
 // A report names a model "erd (models/erd.safetensors)": the file's stem alone tells the
 // curves apart (two MLP files share the name mlp) and leaves the axes their width.
 std::string curve_name(const std::string& label) {
@@ -172,6 +169,9 @@ std::string curve_name(const std::string& label) {
   return std::filesystem::path(inside).stem().string();
 }
 
+// Speed against time of an `erd generate --report` NAME.speed.csv (time_s, then one column
+// "MODEL ACTION" per model and action): the curves of one action, with the bounds of a live
+// synthesis (0.5 and 1.5 times the real motion's speed) dashed.
 render::LinePlot speed_plot(const PlotFlags& f) {
   const io::Table t = read_csv(f.speed);
   const Index time_col = column_of(t, "time_s", f.speed);

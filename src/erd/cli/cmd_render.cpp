@@ -181,7 +181,7 @@ int run_render(const RenderFlags& f, bool quiet) {
   // Only the output's own images: 1500 frames of a minute's animation need no sheet, nor a
   // sheet its frames.
   io::Image sheet =
-      gif ? io::Image(1, 1) : io::Image(tile_w * f.count, tile_h * static_cast<Index>(rows.size()));
+      gif ? io::Image() : io::Image(tile_w * f.count, tile_h * static_cast<Index>(rows.size()));
   std::vector<io::Image> frames(gif ? static_cast<std::size_t>(f.count) : 0,
                                 io::Image(tile_w * static_cast<Index>(rows.size()), tile_h));
   // Side by side (GIF, MP4), each label must fit its own column: the 2x font when every
